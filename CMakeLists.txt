@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.20)
+project(racsim VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Bit-reproducible arithmetic: no fused multiply-add contraction, no fast-math.
+# The noise generator depends on this (SPEC 2: same bits with any compiler).
+add_compile_options(-ffp-contract=off -Wall -Wextra -Wpedantic)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(Boost REQUIRED COMPONENTS program_options)
+
+# Version string from git describe, fixed at configure time.
+execute_process(COMMAND git describe --tags --always --dirty
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE RACSIM_GIT_DESCRIBE
+                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT RACSIM_GIT_DESCRIBE)
+  set(RACSIM_GIT_DESCRIBE "unknown")
+endif()
+set(RACSIM_VERSION "${PROJECT_VERSION}+${RACSIM_GIT_DESCRIBE}")
+
+add_subdirectory(lib)
+add_subdirectory(app)
+
+option(RACSIM_BUILD_TESTS "Build the tests" ON)
+if(RACSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+option(RACSIM_BUILD_BENCH "Build the benchmarks" ON)
+if(RACSIM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,30 @@
+# The default scenario is embedded in the binary from its file in scenarios/.
+set(RACSIM_DEFAULT_SCENARIO ${CMAKE_SOURCE_DIR}/scenarios/thesis/ch3_slotine_single_zero.yaml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${RACSIM_DEFAULT_SCENARIO})
+file(READ ${RACSIM_DEFAULT_SCENARIO} RACSIM_DEFAULT_SCENARIO_TEXT)
+configure_file(racsim/io/embedded.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded.cpp @ONLY)
+configure_file(racsim/core/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp @ONLY)
+
+add_library(racsim_lib STATIC
+  racsim/core/strings.cpp
+  racsim/model/rigid_arm.cpp
+  racsim/model/regressor.cpp
+  racsim/model/trajectory.cpp
+  racsim/control/blocks.cpp
+  racsim/control/controller.cpp
+  racsim/sim/noise.cpp
+  racsim/sim/scheduler.cpp
+  racsim/sim/metrics.cpp
+  racsim/sim/simulation.cpp
+  racsim/sim/scenario.cpp
+  racsim/sim/expect.cpp
+  racsim/io/yaml_archive.cpp
+  racsim/io/scenario_yaml.cpp
+  racsim/io/hdf5_writer.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp
+)
+target_include_directories(racsim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(racsim_lib SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(racsim_lib PUBLIC Eigen3::Eigen yaml-cpp ${HDF5_C_LIBRARIES})
+target_compile_definitions(racsim_lib PUBLIC ${HDF5_DEFINITIONS})

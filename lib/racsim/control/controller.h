@@ -1,0 +1,38 @@
+#pragma once
+// The digital controller: tasks, each a period, a delay and its share of the
+// composite law (a list of blocks). Built from a resolved ControllerConfig.
+// The scheduler (sim/scheduler.h) decides when each task runs and holds its
+// outputs; the controller only computes.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "racsim/control/blocks.h"
+#include "racsim/control/config.h"
+
+namespace racsim::control {
+
+struct Task {
+  std::string name;
+  double period = 0;       ///< s
+  int delay_samples = 1;
+  std::vector<std::unique_ptr<Block>> blocks;
+};
+
+class Controller {
+ public:
+  Vec2 lambda;             ///< Λ diagonal, 1/s
+  bool prestart = false;
+  std::vector<Task> tasks;  ///< only tasks that own at least one block
+
+  /// ‖x̄‖ over every block with estimates.
+  double estimate_norm() const;
+  /// The first feedforward block, or nullptr.
+  const FeedforwardBlock* feedforward() const;
+};
+
+/// Builds the controller. `cfg` must be resolved (x0 as values).
+std::unique_ptr<Controller> build_controller(const ControllerConfig& cfg);
+
+}  // namespace racsim::control

@@ -1,0 +1,22 @@
+#pragma once
+// Small string helpers: edit distance for "did you mean", number formatting.
+
+#include <string>
+#include <vector>
+
+namespace racsim {
+
+/// Levenshtein edit distance between a and b.
+std::size_t edit_distance(const std::string& a, const std::string& b);
+
+/// The candidate closest to `word` if it is close enough to be a plausible
+/// misspelling (distance <= max(1, |word|/3)), else "".
+std::string closest_match(const std::string& word, const std::vector<std::string>& candidates);
+
+/// Shortest decimal text that reads back to exactly x ("%.17g" trimmed).
+std::string format_number(double x);
+
+/// a, b, c joined with sep.
+std::string join(const std::vector<std::string>& items, const std::string& sep);
+
+}  // namespace racsim

@@ -1,0 +1,177 @@
+#include "racsim/io/hdf5_writer.h"
+
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <stdexcept>
+
+namespace racsim::io {
+
+namespace {
+
+void must(herr_t status, const char* what) {
+  if (status < 0) throw std::runtime_error(std::string("HDF5: ") + what + " failed");
+}
+hid_t must_id(hid_t id, const char* what) {
+  if (id < 0) throw std::runtime_error(std::string("HDF5: ") + what + " failed");
+  return id;
+}
+
+void attr_string(hid_t obj, const char* name, const std::string& value) {
+  const hid_t type = must_id(H5Tcopy(H5T_C_S1), "string type");
+  H5Tset_size(type, H5T_VARIABLE);
+  H5Tset_cset(type, H5T_CSET_UTF8);
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t a = must_id(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT), name);
+  const char* p = value.c_str();
+  must(H5Awrite(a, type, &p), name);
+  H5Aclose(a);
+  H5Sclose(space);
+  H5Tclose(type);
+}
+
+void attr_doubles(hid_t obj, const char* name, const double* v, hsize_t n) {
+  const hid_t space = n == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr);
+  const hid_t a = must_id(H5Acreate2(obj, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT), name);
+  must(H5Awrite(a, H5T_NATIVE_DOUBLE, v), name);
+  H5Aclose(a);
+  H5Sclose(space);
+}
+
+void attr_u64(hid_t obj, const char* name, std::uint64_t v) {
+  const hid_t space = H5Screate(H5S_SCALAR);
+  const hid_t a = must_id(H5Acreate2(obj, name, H5T_STD_U64LE, space, H5P_DEFAULT, H5P_DEFAULT), name);
+  must(H5Awrite(a, H5T_NATIVE_UINT64, &v), name);
+  H5Aclose(a);
+  H5Sclose(space);
+}
+
+}  // namespace
+
+Hdf5Writer::Hdf5Writer(std::string path, RunMetadata meta, std::size_t block_rows)
+    : path_(std::move(path)), meta_(std::move(meta)), block_rows_(block_rows) {
+  tmp_ = path_ + ".tmp." + std::to_string(::getpid());
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by exceptions
+}
+
+Hdf5Writer::~Hdf5Writer() {
+  close_all();
+  if (!committed_) std::remove(tmp_.c_str());  // no half-written output
+}
+
+void Hdf5Writer::close_all() noexcept {
+  for (auto& c : cols_)
+    if (c.dset >= 0) {
+      H5Dclose(c.dset);
+      c.dset = -1;
+    }
+  if (file_ >= 0) {
+    H5Fclose(file_);
+    file_ = -1;
+  }
+}
+
+void Hdf5Writer::begin(const ChannelList& channels) {
+  channels_ = channels;
+  file_ = must_id(H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), ("create " + tmp_).c_str());
+  const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+  H5Pset_create_intermediate_group(lcpl, 1);
+  cols_.clear();
+  cols_.reserve(channels_.size());
+  for (const auto& ch : channels_) {
+    Column col{&ch, -1, std::vector<double>(block_rows_ * static_cast<std::size_t>(ch.width))};
+    const int rank = ch.width == 1 ? 1 : 2;
+    const hsize_t dims[2] = {0, static_cast<hsize_t>(ch.width)};
+    const hsize_t maxd[2] = {H5S_UNLIMITED, static_cast<hsize_t>(ch.width)};
+    const hsize_t chunk[2] = {static_cast<hsize_t>(block_rows_), static_cast<hsize_t>(ch.width)};
+    const hid_t space = H5Screate_simple(rank, dims, maxd);
+    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(dcpl, rank, chunk);
+    H5Pset_shuffle(dcpl);
+    H5Pset_deflate(dcpl, 4);
+    col.dset = must_id(H5Dcreate2(file_, ch.path.c_str(), H5T_IEEE_F64LE, space, lcpl, dcpl, H5P_DEFAULT),
+                       ch.path.c_str());
+    H5Pclose(dcpl);
+    H5Sclose(space);
+    attr_string(col.dset, "units", ch.unit);
+    attr_string(col.dset, "description", ch.description);
+    if (!ch.columns.empty()) {
+      std::string labels;
+      for (std::size_t i = 0; i < ch.columns.size(); ++i) labels += (i ? ", " : "") + ch.columns[i];
+      attr_string(col.dset, "columns", labels);
+    }
+    cols_.push_back(std::move(col));
+  }
+  H5Pclose(lcpl);
+  buffered_ = written_ = 0;
+}
+
+void Hdf5Writer::row() {
+  for (auto& c : cols_) {
+    const std::size_t w = static_cast<std::size_t>(c.ch->width);
+    double* dst = c.buf.data() + buffered_ * w;
+    for (std::size_t j = 0; j < w; ++j) dst[j] = c.ch->data[j];
+  }
+  if (++buffered_ == block_rows_) flush();
+}
+
+void Hdf5Writer::flush() {
+  if (buffered_ == 0) return;
+  for (auto& c : cols_) {
+    const int rank = c.ch->width == 1 ? 1 : 2;
+    const hsize_t w = static_cast<hsize_t>(c.ch->width);
+    const hsize_t new_dims[2] = {written_ + buffered_, w};
+    must(H5Dset_extent(c.dset, new_dims), "extend dataset");
+    const hid_t fspace = H5Dget_space(c.dset);
+    const hsize_t start[2] = {written_, 0};
+    const hsize_t count[2] = {buffered_, w};
+    must(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr), "select rows");
+    const hid_t mspace = H5Screate_simple(rank, count, nullptr);
+    must(H5Dwrite(c.dset, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, c.buf.data()), "write rows");
+    H5Sclose(mspace);
+    H5Sclose(fspace);
+  }
+  written_ += buffered_;
+  buffered_ = 0;
+}
+
+void Hdf5Writer::end(const sim::RunResult& r) {
+  flush();
+  // Root: what produced the file and how it ended.
+  attr_string(file_, "racsim_version", meta_.version);
+  attr_string(file_, "scenario_name", meta_.scenario_name);
+  attr_string(file_, "scenario_source", meta_.source);
+  attr_string(file_, "scenario", meta_.scenario_yaml);
+  attr_u64(file_, "seed", meta_.seed);
+  attr_string(file_, "integrator", meta_.integrator);
+  attr_doubles(file_, "step", &meta_.step, 1);
+  attr_string(file_, "status", sim::status_name(r.status));
+  attr_doubles(file_, "end_time", &r.end_time, 1);
+  if (r.status == sim::Status::diverged) {
+    attr_doubles(file_, "diverged_time", &r.diverged_time, 1);
+    attr_string(file_, "diverged_reason", r.reason);
+  }
+  attr_u64(file_, "rows", written_);
+  // Metrics.
+  const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+  const hid_t g = must_id(H5Gcreate2(file_, "metrics", lcpl, H5P_DEFAULT, H5P_DEFAULT), "metrics group");
+  H5Pclose(lcpl);
+  const auto& m = r.metrics;
+  attr_doubles(g, "max_abs_e", m.max_abs_e.data(), 2);
+  attr_doubles(g, "rms_e", m.rms_e.data(), 2);
+  attr_doubles(g, "max_abs_u", m.max_abs_u.data(), 2);
+  attr_doubles(g, "peak_xbar_norm", &m.peak_xbar_norm, 1);
+  attr_doubles(g, "max_integrator_error", &m.max_integrator_error, 1);
+  attr_doubles(g, "drift", &m.drift, 1);
+  attr_string(g, "units",
+              "max_abs_e: rad; rms_e: rad; max_abs_u: N*m; peak_xbar_norm: parameter units; "
+              "max_integrator_error: state units (rad, rad/s); drift: |x_bar| per s");
+  H5Gclose(g);
+  close_all();
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0)
+    throw std::runtime_error("cannot rename " + tmp_ + " to " + path_);
+  committed_ = true;
+}
+
+}  // namespace racsim::io

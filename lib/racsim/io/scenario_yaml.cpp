@@ -1,0 +1,129 @@
+#include "racsim/io/scenario_yaml.h"
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "racsim/core/error.h"
+
+namespace racsim::io {
+
+namespace {
+
+/// A duplicate key anywhere in the tree is an error at its second occurrence.
+void reject_duplicates(const YAML::Node& n, const std::string& path, const Source& src) {
+  if (n.IsMap()) {
+    std::map<std::string, YAML::Mark> seen;
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string("?");
+      const std::string p = path.empty() ? key : path + "." + key;
+      auto [pos, fresh] = seen.emplace(key, it->first.Mark());
+      if (!fresh)
+        fail(it->first, p, src,
+             "duplicate key (first at line " + std::to_string(pos->second.line + 1) + ", column " +
+                 std::to_string(pos->second.column + 1) + ")");
+      reject_duplicates(it->second, p, src);
+    }
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) reject_duplicates(n[i], path + "." + std::to_string(i), src);
+  }
+}
+
+bool is_index(const std::string& s) { return !s.empty() && std::all_of(s.begin(), s.end(), ::isdigit); }
+
+/// Applies "a.b.c=value" to the tree; records the path as overridden.
+void apply_set(YAML::Node& root, const std::string& assignment, Source& src) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set " + assignment + ": expected PATH=VALUE (e.g. controller.adaptation.P=40)");
+  const std::string path = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  YAML::Node value;
+  try {
+    value = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError("--set " + path + ": the value is not valid YAML: " + e.msg);
+  }
+  std::vector<std::string> parts;
+  std::stringstream ss(path);
+  for (std::string p; std::getline(ss, p, '.');) {
+    if (p.empty()) throw InputError("--set " + path + ": empty component in the key path");
+    parts.push_back(p);
+  }
+  YAML::Node cur = root;
+  std::string walked;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const std::string& p = parts[i];
+    const bool last = i + 1 == parts.size();
+    walked += (walked.empty() ? "" : ".") + p;
+    if (cur.IsSequence() && is_index(p)) {
+      const std::size_t k = std::stoul(p);
+      if (k >= cur.size())
+        throw InputError("--set " + path + ": " + walked + ": index out of range (the list has " +
+                         std::to_string(cur.size()) + " entries)");
+      if (last) {
+        cur[k] = value;
+      } else {
+        YAML::Node next = cur[k];
+        cur.reset(next);
+      }
+    } else {
+      if (!cur.IsMap() && !cur.IsNull())
+        throw InputError("--set " + path + ": " + walked + ": the parent is not a mapping");
+      if (last) {
+        cur[p] = value;
+      } else {
+        if (!cur[p]) cur[p] = YAML::Node(YAML::NodeType::Map);
+        YAML::Node next = cur[p];
+        cur.reset(next);
+      }
+    }
+  }
+  src.overridden.insert(path);
+}
+
+}  // namespace
+
+sim::Scenario load_scenario_text(const std::string& text, const std::string& source, const LoadOptions& opts) {
+  Source src{source, {}};
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(source + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                     ": not valid YAML: " + e.msg);
+  }
+  if (!root.IsMap()) fail(root, "", src, "expected a mapping of scenario keys, found " + describe(root));
+  reject_duplicates(root, "", src);
+  for (const auto& s : opts.sets) apply_set(root, s, src);
+  sim::Scenario s;
+  read(root, s, "", src, Spec{});
+  if (opts.seed) s.noise.seed = *opts.seed;
+  sim::resolve(s);
+  return s;
+}
+
+sim::Scenario load_scenario_file(const std::string& path, const LoadOptions& opts) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the scenario file");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return load_scenario_text(buf.str(), path, opts);
+}
+
+std::string to_yaml(const sim::Scenario& s) {
+  YAML::Emitter out;
+  write(out, s);
+  return std::string(out.c_str()) + "\n";
+}
+
+std::vector<KeyInfo> scenario_keys() {
+  std::vector<KeyInfo> keys;
+  KeyLister l(&keys, "", true);
+  sim::Scenario s;
+  s.visit(l);
+  return keys;
+}
+
+}  // namespace racsim::io

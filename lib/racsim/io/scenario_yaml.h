@@ -1,0 +1,32 @@
+#pragma once
+// Loading a scenario: YAML text → strict read (yaml_archive.h) → --set
+// overrides → seed override → resolve(). And writing the resolved scenario
+// back as YAML (stored in every output file).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "racsim/io/yaml_archive.h"
+#include "racsim/sim/scenario.h"
+
+namespace racsim::io {
+
+struct LoadOptions {
+  std::vector<std::string> sets;     ///< "key.path=YAML value", applied in order
+  std::optional<std::uint64_t> seed; ///< replaces noise.seed
+};
+
+/// Reads, validates and resolves a scenario file. Throws InputError.
+sim::Scenario load_scenario_file(const std::string& path, const LoadOptions& opts = {});
+/// The same from text; `source` names it in messages.
+sim::Scenario load_scenario_text(const std::string& text, const std::string& source, const LoadOptions& opts = {});
+
+/// The scenario as YAML (every key explicit once resolved).
+std::string to_yaml(const sim::Scenario& s);
+
+/// Every key path of the schema with its unit (docs, tests).
+std::vector<KeyInfo> scenario_keys();
+
+}  // namespace racsim::io

@@ -1,0 +1,51 @@
+#include "racsim/sim/expect.h"
+
+#include <cmath>
+
+#include "racsim/core/strings.h"
+
+namespace racsim::sim {
+
+namespace {
+
+void check_bound(const char* name, const std::optional<Bound>& b, const double* v, int n,
+                 std::vector<std::string>& fails) {
+  if (!b) return;
+  auto one = [&](const std::optional<Diag>& lim, bool below) {
+    if (!lim) return;
+    for (int i = 0; i < n; ++i) {
+      const double l = lim->values.size() == 1 ? lim->values[0] : lim->values.at(i);
+      const bool ok = below ? v[i] < l : v[i] > l;
+      if (ok) continue;
+      std::string who = n > 1 ? " joint " + std::to_string(i + 1) : "";
+      fails.push_back(std::string("expect.") + name + (below ? ".below" : ".above") + ":" + who + " measured " +
+                      format_number(v[i]) + ", expected " + (below ? "below " : "above ") + format_number(l));
+    }
+  };
+  one(b->below, true);
+  one(b->above, false);
+}
+
+}  // namespace
+
+std::vector<std::string> check_expectations(const ExpectConfig& x, const RunResult& r) {
+  std::vector<std::string> fails;
+  if (x.status && *x.status != status_name(r.status)) {
+    std::string got = status_name(r.status);
+    if (r.status == Status::diverged) got += " at t = " + format_number(r.diverged_time) + " s (" + r.reason + ")";
+    fails.push_back("expect.status: expected " + *x.status + ", the run " + got);
+  }
+  const auto& m = r.metrics;
+  check_bound("max_abs_e", x.max_abs_e, m.max_abs_e.data(), 2, fails);
+  check_bound("rms_e", x.rms_e, m.rms_e.data(), 2, fails);
+  check_bound("max_abs_u", x.max_abs_u, m.max_abs_u.data(), 2, fails);
+  check_bound("peak_xbar_norm", x.peak_xbar_norm, &m.peak_xbar_norm, 1, fails);
+  check_bound("max_integrator_error", x.max_integrator_error, &m.max_integrator_error, 1, fails);
+  check_bound("drift", x.drift, &m.drift, 1, fails);
+  // A completed run never diverged: its divergence time is +inf.
+  const double td = r.status == Status::diverged ? r.diverged_time : HUGE_VAL;
+  check_bound("diverged_time", x.diverged_time, &td, 1, fails);
+  return fails;
+}
+
+}  // namespace racsim::sim

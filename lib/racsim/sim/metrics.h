@@ -1,0 +1,43 @@
+#pragma once
+// Run metrics (SPEC 6), accumulated at every integrator step instant from the
+// true state (never the measured one):
+//   max |e_i|, RMS e_i     over t ≥ settle_time
+//   max |u_i|              applied input (after saturation), whole run
+//   peak ‖x̄‖               all estimates, whole run
+//   max integrator error   largest local error estimate of a step (rk45)
+//   drift                  least-squares slope of ‖x̄‖ (1/s) over the last
+//                          drift_window fraction of the planned duration
+
+#include <limits>
+
+#include "racsim/core/types.h"
+
+namespace racsim::sim {
+
+struct Metrics {
+  Vec2 max_abs_e = Vec2::Zero();  ///< rad
+  Vec2 rms_e = Vec2::Zero();      ///< rad
+  Vec2 max_abs_u = Vec2::Zero();  ///< N·m
+  double peak_xbar_norm = 0;
+  double max_integrator_error = 0;
+  double drift = 0;  ///< ‖x̄‖ per second
+};
+
+class MetricsAccumulator {
+ public:
+  MetricsAccumulator(double settle_time, double drift_start) : settle_(settle_time), drift_start_(drift_start) {}
+  void add(double t, const Vec2& e, const Vec2& u, double xbar_norm);
+  void add_integrator_error(double err);
+  Metrics result() const;
+
+ private:
+  double settle_, drift_start_;
+  Metrics m_;
+  Vec2 sum_e2_ = Vec2::Zero();
+  long n_e_ = 0;
+  // Σ for the least-squares slope of ‖x̄‖(t).
+  double st_ = 0, sx_ = 0, stt_ = 0, stx_ = 0;
+  long n_d_ = 0;
+};
+
+}  // namespace racsim::sim

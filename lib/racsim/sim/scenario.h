@@ -1,0 +1,212 @@
+#pragma once
+// A scenario: everything one run needs. Plain structs with in-class defaults;
+// each visit() names its keys once, for the strict YAML reader, the YAML
+// writer (the resolved scenario stored in every output) and the key lister.
+// docs/scenario.md documents every key.
+
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "racsim/control/config.h"
+#include "racsim/core/diag.h"
+#include "racsim/model/rigid_arm.h"
+#include "racsim/model/trajectory.h"
+
+namespace racsim::sim {
+
+struct InitialConfig {
+  std::optional<std::vector<double>> q;  ///< rad; default r(0)
+  std::vector<double> qd{0.0, 0.0};      ///< rad/s; the arm starts at rest
+  template <class A>
+  void visit(A& a) {
+    a("q", q, Spec::any("rad"));
+    a("qd", qd, Spec::any("rad/s"));
+    a.check(!q || q->size() == kJoints, "q", "expected 2 values");
+    a.check(qd.size() == kJoints, "qd", "expected 2 values");
+  }
+};
+
+/// At time t, plant parameter `param` := set, *= scale or += add (exactly one).
+struct EventConfig {
+  double t = 0.0;
+  std::string param;
+  std::optional<double> set, scale, add;
+  template <class A>
+  void visit(A& a) {
+    a("t", t, Spec::nonnegative("s"));
+    a("param", param);
+    a("set", set);
+    a("scale", scale);
+    a("add", add);
+    const int n = (a.has("set") ? 1 : 0) + (a.has("scale") ? 1 : 0) + (a.has("add") ? 1 : 0);
+    a.check(n == 1, "param", "an event needs exactly one of set, scale, add");
+  }
+};
+
+struct QuantizationConfig {
+  Diag q = 0.0;   ///< rad, position resolution (0 = none)
+  Diag qd = 0.0;  ///< rad/s, velocity resolution (0 = none)
+  template <class A>
+  void visit(A& a) {
+    a("q", q, Spec::nonnegative("rad"));
+    a("qd", qd, Spec::nonnegative("rad/s"));
+  }
+};
+
+struct NoiseConfig {
+  std::string type = "uniform";  ///< uniform (amplitude = max magnitude) or gaussian (amplitude = std dev)
+  Diag q = 0.0;                  ///< rad
+  Diag qd = 0.0;                 ///< rad/s
+  std::uint64_t seed = 1;
+  QuantizationConfig quantization;
+  template <class A>
+  void visit(A& a) {
+    a("type", type, Spec::one_of({"uniform", "gaussian"}));
+    a("q", q, Spec::nonnegative("rad"));
+    a("qd", qd, Spec::nonnegative("rad/s"));
+    a("seed", seed);
+    a("quantization", quantization);
+    a.check(q.fits(kJoints), "q", "expected a scalar or 2 values");
+    a.check(qd.fits(kJoints), "qd", "expected a scalar or 2 values");
+  }
+};
+
+struct IntegratorConfig {
+  std::string method = "rk45";
+  double step = 0.0005;  ///< s, must divide every task period
+  template <class A>
+  void visit(A& a) {
+    a("method", method, Spec::one_of({"rk45", "rk4"}));
+    a("step", step, Spec::positive("s"));
+  }
+};
+
+struct LoggingConfig {
+  std::optional<double> period;  ///< s; default: the fastest task period
+  template <class A>
+  void visit(A& a) {
+    a("period", period, Spec::positive("s"));
+  }
+};
+
+struct LimitsConfig {
+  double e_max = 3.141592653589793;          ///< rad: |e_i| beyond this is divergence
+  double xbar_norm_max = 1e4;    ///< ‖x̄‖ beyond this is divergence
+  template <class A>
+  void visit(A& a) {
+    a("e_max", e_max, Spec::positive("rad").inf_allowed());
+    a("xbar_norm_max", xbar_norm_max, Spec::positive().inf_allowed());
+  }
+};
+
+struct MetricsConfig {
+  double settle_time = 0.0;   ///< s: error metrics start here
+  double drift_window = 0.25; ///< fraction of the duration, at the end, for the ‖x̄‖ trend
+  template <class A>
+  void visit(A& a) {
+    a("settle_time", settle_time, Spec::nonnegative("s"));
+    a("drift_window", drift_window, Spec::positive().at_most(1.0));
+  }
+};
+
+/// Bounds on one metric: below and/or above, a scalar or one value per joint.
+struct Bound {
+  std::optional<Diag> below, above;
+  template <class A>
+  void visit(A& a) {
+    a("below", below, Spec::any().inf_allowed());
+    a("above", above, Spec::any().inf_allowed());
+  }
+};
+
+/// Expectations checked after the run (`racsim run` exits 3 if one fails).
+struct ExpectConfig {
+  std::optional<std::string> status;  ///< completed or diverged
+  std::optional<Bound> max_abs_e, rms_e, max_abs_u, peak_xbar_norm, max_integrator_error, drift, diverged_time;
+  template <class A>
+  void visit(A& a) {
+    a("status", status, Spec::one_of({"completed", "diverged"}));
+    a("max_abs_e", max_abs_e);
+    a("rms_e", rms_e);
+    a("max_abs_u", max_abs_u);
+    a("peak_xbar_norm", peak_xbar_norm);
+    a("max_integrator_error", max_integrator_error);
+    a("drift", drift);
+    a("diverged_time", diverged_time);
+  }
+};
+
+struct Scenario {
+  std::string name = "unnamed";
+  std::string description;
+  double duration = 10.0;  ///< s
+  model::RigidArmConfig plant;
+  InitialConfig initial;
+  std::vector<model::JointTrajectoryConfig> trajectory{2};
+  std::vector<EventConfig> events;
+  model::DisturbanceConfig disturbance;
+  Diag saturation = HUGE_VAL;  ///< N·m per joint, .inf = none
+  NoiseConfig noise;
+  control::ControllerConfig controller = control::ControllerConfig::preset("slotine_li");
+  IntegratorConfig integrator;
+  LoggingConfig logging;
+  LimitsConfig limits;
+  MetricsConfig metrics;
+  std::optional<ExpectConfig> expect;
+
+  template <class A>
+  void visit(A& a) {
+    a("name", name);
+    a("description", description);
+    a("duration", duration, Spec::positive("s"));
+    a("plant", plant);
+    a("initial", initial);
+    a("trajectory", trajectory);
+    a("events", events);
+    a("disturbance", disturbance);
+    a("saturation", saturation, Spec::positive("N*m").inf_allowed());
+    a("noise", noise);
+    a("controller", controller);
+    a("integrator", integrator);
+    a("logging", logging);
+    a("limits", limits);
+    a("metrics", metrics);
+    a("expect", expect);
+    cross_checks(a);
+  }
+
+ private:
+  template <class A>
+  void cross_checks(A& a) {
+    const double h = integrator.step;
+    a.check(trajectory.size() == kJoints, "trajectory", "expected one entry per joint (2)");
+    a.check(saturation.fits(kJoints), "saturation", "expected a scalar or 2 values");
+    for (const auto& [name, task] : controller.tasks.items)
+      a.check(is_multiple(task.period, h), "controller.tasks." + name + ".period",
+              "expected a multiple of integrator.step = " + std::to_string(h) + " s");
+    a.check(is_multiple(duration, h), "duration", "expected a multiple of integrator.step");
+    if (logging.period)
+      a.check(is_multiple(*logging.period, h), "logging.period", "expected a multiple of integrator.step");
+    const auto params = model::event_parameters(plant);
+    for (std::size_t i = 0; i < events.size(); ++i) {
+      const std::string p = "events." + std::to_string(i);
+      a.check_choice(events[i].param, params, p + ".param");
+      a.check(is_multiple(events[i].t, h), p + ".t", "expected a multiple of integrator.step (events act at instants)");
+    }
+    a.check(metrics.settle_time < duration, "metrics.settle_time", "expected less than duration");
+  }
+  static bool is_multiple(double T, double h) {
+    const double r = T / h;
+    return std::abs(r - std::round(r)) <= 1e-9 * std::max(1.0, r);
+  }
+};
+
+/// Fills what the scenario leaves to be derived: x̄(0) values from "zero"/"true"/
+/// fractions (from the plant at t = 0), initial q from r(0), the logging period
+/// (fastest task). The result is what the output file stores.
+void resolve(Scenario& s);
+
+}  // namespace racsim::sim

@@ -1,0 +1,60 @@
+#pragma once
+// Sampled-data scheduler (SPEC 2, SPEC 8): tasks at integer multiples of a
+// base tick, one-sample (configurable) delay, zero-order hold.
+//
+// Time is the integer tick counter n (t = n · tick, never a float sum). Task i
+// has period p_i ticks and delay d_i samples. At a tick with n mod p_i = 0
+// (sample k = n / p_i) the task computes u_{i,k} from the measurement at t_k,
+// and its held output becomes
+//
+//   held_i = u_{i,k−d_i}       (k ≥ d_i)
+//   held_i = 0                 (k < d_i; with prestart: u_{i,0})
+//
+// so an output is applied from t_{k+d_i} until replaced. The plant input is
+// Σ_i held_i. Held outputs are kept per block, so the logged input parts
+// (feedforward, feedback, integral) are exactly what the plant receives.
+
+#include <vector>
+
+#include "racsim/control/controller.h"
+
+namespace racsim::sim {
+
+class Scheduler {
+ public:
+  /// `tick` must divide every task period (checked when the scenario is read);
+  /// throws std::invalid_argument otherwise.
+  Scheduler(control::Controller& controller, double tick);
+
+  /// True when some task samples at tick n.
+  bool due(long n) const;
+  /// Runs every task due at tick n on signals s and updates the held outputs.
+  void run(long n, const control::Signals& s);
+
+  /// Σ of the held outputs (N·m), the plant input before saturation.
+  const Vec2& held_sum() const { return sum_; }
+  /// Held output of block b (blocks numbered across tasks in order).
+  const Vec2& held(int b) const { return held_[b]; }
+  int block_count() const { return static_cast<int>(held_.size()); }
+  /// Name of block b and its task.
+  const char* block_name(int b) const;
+
+  /// Period of task i in ticks.
+  long period_ticks(int i) const { return tasks_[i].period; }
+
+ private:
+  struct TaskState {
+    control::Task* task;
+    long period;              // ticks
+    int delay;                // samples
+    int first_block;          // index into held_
+    std::vector<Vec2> line;   // (delay + 1) x blocks ring of computed outputs
+  };
+  control::Controller& controller_;
+  std::vector<TaskState> tasks_;
+  std::vector<Vec2> held_;
+  std::vector<const char*> names_;
+  Vec2 sum_ = Vec2::Zero();
+};
+
+}  // namespace racsim::sim

@@ -1,0 +1,220 @@
+#include "racsim/sim/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "racsim/control/controller.h"
+#include "racsim/model/regressor.h"
+#include "racsim/model/rigid_arm.h"
+#include "racsim/model/trajectory.h"
+#include "racsim/sim/integrator.h"
+#include "racsim/sim/noise.h"
+#include "racsim/sim/scheduler.h"
+
+namespace racsim::sim {
+
+namespace {
+
+using State = model::RigidArm::State;
+
+struct PendingEvent {
+  long tick;
+  std::string param;
+  model::RigidArm::Op op;
+  double value;
+};
+
+long ticks(double t, double h) { return std::lround(t / h); }
+
+/// q quantized to resolution res (0 = none).
+double quantize(double v, double res) { return res > 0 ? res * std::round(v / res) : v; }
+
+// Everything a run touches, with stable addresses for the log channels.
+class Run {
+ public:
+  explicit Run(const Scenario& s)
+      : s_(s),
+        h_(s.integrator.step),
+        plant_(s.plant, s.disturbance),
+        traj_(s.trajectory),
+        controller_(control::build_controller(s.controller)),
+        scheduler_(*controller_, h_),
+        stepper_(method_from_name(s.integrator.method)),
+        noise_(s.noise.seed),
+        metrics_(s.metrics.settle_time, s.duration * (1.0 - s.metrics.drift_window)) {
+    if (!s.initial.q || !s.logging.period) throw std::invalid_argument("simulate: scenario is not resolved");
+    x_ << s.initial.q->at(0), s.initial.q->at(1), s.initial.qd.at(0), s.initial.qd.at(1);
+    n_end_ = ticks(s.duration, h_);
+    log_every_ = std::max(1L, ticks(*s.logging.period, h_));
+    umax_ = s.saturation.expand<Vec2>(kJoints);
+    noise_q_ = s.noise.q.expand<Vec2>(kJoints);
+    noise_qd_ = s.noise.qd.expand<Vec2>(kJoints);
+    quant_q_ = s.noise.quantization.q.expand<Vec2>(kJoints);
+    quant_qd_ = s.noise.quantization.qd.expand<Vec2>(kJoints);
+    gaussian_ = s.noise.type == "gaussian";
+    for (const auto& e : s.events) {
+      const auto op = e.set ? model::RigidArm::Op::set : e.scale ? model::RigidArm::Op::scale : model::RigidArm::Op::add;
+      events_.push_back({ticks(e.t, h_), e.param, op, e.set ? *e.set : e.scale ? *e.scale : *e.add});
+    }
+    std::stable_sort(events_.begin(), events_.end(),
+                     [](const PendingEvent& a, const PendingEvent& b) { return a.tick < b.tick; });
+    ff_ = controller_->feedforward();
+    if (ff_) x_true_.resize(ff_->regressor().size());
+    parts_.resize(static_cast<std::size_t>(scheduler_.block_count()), Vec2::Zero());
+  }
+
+  ChannelList channels() {
+    ChannelList c;
+    c.push_back({"time", "s", "time of the row", 1, &t_, {}});
+    c.push_back({"plant/q", "rad", "joint positions (true)", 2, x_.data(), {}});
+    c.push_back({"plant/qd", "rad/s", "joint velocities (true)", 2, x_.data() + 2, {}});
+    c.push_back({"plant/x", "x1..x3 kg*m^2, x4..x5 N*m*s/rad, x6..x7 N*m",
+                 "physical parameters x1..x7 (3.6.3), after events", 7, plant_x_.data(), {}});
+    c.push_back({"measurement/q", "rad", "measured positions at the last sample (noise, quantization)", 2,
+                 meas_q_.data(), {}});
+    c.push_back({"measurement/qd", "rad/s", "measured velocities at the last sample", 2, meas_qd_.data(), {}});
+    c.push_back({"reference/r", "rad", "desired positions r", 2, ref_.r.data(), {}});
+    c.push_back({"reference/rd", "rad/s", "desired velocities r'", 2, ref_.rd.data(), {}});
+    c.push_back({"reference/rdd", "rad/s^2", "desired accelerations r''", 2, ref_.rdd.data(), {}});
+    c.push_back({"error/e", "rad", "tracking error e = r - q (true q)", 2, e_.data(), {}});
+    c.push_back({"error/ed", "rad/s", "velocity error e' = r' - q' (true)", 2, ed_.data(), {}});
+    c.push_back({"error/y", "rad/s", "filtered error y = e' + Lambda e (true)", 2, y_.data(), {}});
+    c.push_back({"input/u", "N*m", "applied torque (held sum, after saturation)", 2, u_.data(), {}});
+    c.push_back({"input/saturated", "1", "1 where saturation clipped the input", 2, sat_.data(), {}});
+    for (int b = 0; b < scheduler_.block_count(); ++b)
+      c.push_back({std::string("input/") + scheduler_.block_name(b), "N*m",
+                   std::string("held output of the ") + scheduler_.block_name(b) + " block", 2,
+                   parts_[static_cast<std::size_t>(b)].data(), {}});
+    for (const auto& t : controller_->tasks)
+      for (const auto& b : t.blocks) b->channels(c);
+    if (ff_)
+      c.push_back({"controller/feedforward/x_true", "parameter units (see columns)",
+                   "true parameter vector of the regressor (follows the events)", ff_->regressor().size(),
+                   x_true_.data(), ff_->regressor().parameter_names()});
+    c.push_back({"integrator/error", "state units", "local error estimate of the step ending at this row (rk45)", 1,
+                 &step_err_, {}});
+    return c;
+  }
+
+  RunResult run(LogSink* sink) {
+    if (sink) sink->begin(channels());
+    RunResult r;
+    r.seed = s_.noise.seed;
+    std::size_t next_event = 0;
+    auto f = [this](double t, const State& x) { return plant_.derivatives(t, x, u_); };
+    for (long n = 0;; ++n) {
+      t_ = static_cast<double>(n) * h_;
+      // 1. events due now act before this instant's sample.
+      bool changed = false;
+      while (next_event < events_.size() && events_[next_event].tick == n) {
+        const auto& ev = events_[next_event++];
+        plant_.apply(ev.param, ev.op, ev.value);
+        changed = true;
+      }
+      ref_ = traj_.at(t_);
+      // 2. sample and run the due tasks.
+      if (scheduler_.due(n)) {
+        sample_measurement();
+        const auto sig = control::make_signals(t_, meas_q_, meas_qd_, ref_, controller_->lambda);
+        scheduler_.run(n, sig);
+        xbar_norm_ = controller_->estimate_norm();
+        ++r.samples;
+        changed = true;
+      }
+      if (changed) stepper_.invalidate();
+      // 3. plant input, metrics and divergence on the true state.
+      const Vec2 held = scheduler_.held_sum();
+      u_ = held.cwiseMax(-umax_).cwiseMin(umax_);
+      sat_ = (u_.array() != held.array()).cast<double>().matrix();
+      e_ = ref_.r - x_.head<2>();
+      ed_ = ref_.rd - x_.tail<2>();
+      y_ = ed_ + controller_->lambda.cwiseProduct(e_);
+      metrics_.add(t_, e_, u_, xbar_norm_);
+      const bool diverged = check_divergence(r);
+      // 4. log.
+      if (sink && (n % log_every_ == 0 || diverged || n == n_end_)) {
+        refresh_logged();
+        sink->row();
+      }
+      if (diverged || n == n_end_) break;
+      // 5. integrate to the next instant with u held.
+      step_err_ = stepper_.step(f, t_, x_, h_);
+      metrics_.add_integrator_error(step_err_);
+      ++r.steps;
+    }
+    r.end_time = t_;
+    r.metrics = metrics_.result();
+    if (sink) sink->end(r);
+    return r;
+  }
+
+ private:
+  void sample_measurement() {
+    // One draw per signal per instant, in the order q1, q2, q1', q2'.
+    double w[4];
+    for (double& v : w) v = gaussian_ ? noise_.gaussian(1.0) : noise_.uniform(1.0);
+    for (int i = 0; i < kJoints; ++i) {
+      meas_q_(i) = quantize(x_(i) + noise_q_(i) * w[i], quant_q_(i));
+      meas_qd_(i) = quantize(x_(2 + i) + noise_qd_(i) * w[2 + i], quant_qd_(i));
+    }
+  }
+
+  bool check_divergence(RunResult& r) {
+    std::string why;
+    if (!x_.allFinite()) why = "non-finite plant state";
+    else if (!std::isfinite(xbar_norm_)) why = "non-finite parameter estimate";
+    else if (xbar_norm_ > s_.limits.xbar_norm_max) why = "|x_bar| > " + std::to_string(s_.limits.xbar_norm_max);
+    else
+      for (int i = 0; i < kJoints; ++i)
+        if (std::abs(e_(i)) > s_.limits.e_max) {
+          why = "|e" + std::to_string(i + 1) + "| > " + std::to_string(s_.limits.e_max) + " rad";
+          break;
+        }
+    if (why.empty()) return false;
+    r.status = Status::diverged;
+    r.diverged_time = t_;
+    r.reason = why;
+    return true;
+  }
+
+  void refresh_logged() {
+    plant_x_ = plant_.x();
+    for (int b = 0; b < scheduler_.block_count(); ++b) parts_[static_cast<std::size_t>(b)] = scheduler_.held(b);
+    if (ff_) x_true_ = ff_->regressor().true_parameters(plant_.x());
+  }
+
+  const Scenario& s_;
+  double h_;
+  model::RigidArm plant_;
+  model::Trajectory traj_;
+  std::unique_ptr<control::Controller> controller_;
+  Scheduler scheduler_;
+  Stepper<State> stepper_;
+  NoiseStream noise_;
+  MetricsAccumulator metrics_;
+  std::vector<PendingEvent> events_;
+  const control::FeedforwardBlock* ff_ = nullptr;
+  long n_end_ = 0, log_every_ = 1;
+  Vec2 umax_, noise_q_, noise_qd_, quant_q_, quant_qd_;
+  bool gaussian_ = false;
+
+  // Current values, read by the log channels.
+  double t_ = 0, step_err_ = 0, xbar_norm_ = 0;
+  State x_;
+  model::ArmX plant_x_ = model::ArmX::Zero();
+  Vec2 meas_q_ = Vec2::Zero(), meas_qd_ = Vec2::Zero();
+  model::Reference ref_;
+  Vec2 e_, ed_, y_, u_ = Vec2::Zero(), sat_ = Vec2::Zero();
+  std::vector<Vec2> parts_;
+  model::ParamVec x_true_;
+};
+
+}  // namespace
+
+RunResult simulate(const Scenario& scenario, LogSink* sink) {
+  Run run(scenario);
+  return run.run(sink);
+}
+
+}  // namespace racsim::sim

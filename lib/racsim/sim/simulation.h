@@ -1,0 +1,49 @@
+#pragma once
+// One run: the plant integrated between instants, the controller sampled at
+// them (SPEC 8). At each tick n (t = n h, h = integrator.step), in order:
+//   1. events due at n act on the plant;
+//   2. if a task samples at n: one measurement (true state + one noise draw
+//      per signal, then quantization) and the due tasks run (scheduler.h);
+//   3. u = sat(Σ held outputs); metrics and divergence checks on the true state;
+//   4. a log row every logging.period;
+//   5. integrate to n + 1 with u held.
+// Divergence (non-finite state, |e_i| > e_max, ‖x̄‖ > xbar_norm_max) ends the
+// run early with status diverged: a result, not an error.
+
+#include <cstdint>
+#include <string>
+
+#include "racsim/core/channel.h"
+#include "racsim/sim/metrics.h"
+#include "racsim/sim/scenario.h"
+
+namespace racsim::sim {
+
+enum class Status { completed, diverged };
+inline const char* status_name(Status s) { return s == Status::completed ? "completed" : "diverged"; }
+
+struct RunResult {
+  Status status = Status::completed;
+  double end_time = 0;         ///< s, last instant simulated
+  double diverged_time = 0;    ///< s, when status is diverged
+  std::string reason;          ///< why it diverged
+  Metrics metrics;
+  long steps = 0;              ///< integrator steps taken
+  long samples = 0;            ///< instants at which some task sampled
+  std::uint64_t seed = 0;
+};
+
+/// Receives the logged channels: begin() once, row() at each log instant
+/// (copy the channels' current values), end() once with the result.
+class LogSink {
+ public:
+  virtual ~LogSink() = default;
+  virtual void begin(const ChannelList& channels) = 0;
+  virtual void row() = 0;
+  virtual void end(const RunResult& result) = 0;
+};
+
+/// Runs a resolved scenario (see resolve()). `sink` may be null (metrics only).
+RunResult simulate(const Scenario& scenario, LogSink* sink);
+
+}  // namespace racsim::sim
