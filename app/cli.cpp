@@ -191,7 +191,7 @@ int cmd_run(const std::vector<std::string>& args) {
   } else if (!quiet) {
     std::string status = sim::status_name(r.status);
     if (r.status == sim::Status::diverged)
-      status += " at t = " + format_number(r.diverged_time) + " s (" + r.reason + ")";
+      status += " at t = " + format_short(r.diverged_time, 6) + " s (" + r.reason + ")";
     std::cout << status << "  max|e| = " << vec_text(m.max_abs_e.data(), 2) << " rad  max|u| = "
               << vec_text(m.max_abs_u.data(), 2) << " N*m  -> wrote " << out << "\n";
   }

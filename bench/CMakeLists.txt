@@ -1,1 +1,5 @@
-
+find_package(benchmark REQUIRED)
+add_executable(racsim_bench bench_sim.cpp)
+target_link_libraries(racsim_bench PRIVATE racsim_lib benchmark::benchmark)
+target_compile_definitions(racsim_bench PRIVATE RACSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+set_target_properties(racsim_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

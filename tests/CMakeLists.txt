@@ -1,1 +1,27 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# One executable per library unit, beside its mirror in lib/.
+function(racsim_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE racsim_lib GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    RACSIM_BINARY="$<TARGET_FILE:racsim>"
+    RACSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(${name} racsim)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+racsim_test(model_test model/rigid_arm_test.cpp model/regressor_test.cpp model/trajectory_test.cpp)
+racsim_test(control_test control/tustin_test.cpp control/blocks_test.cpp)
+racsim_test(sim_test sim/integrator_test.cpp sim/noise_test.cpp sim/scheduler_test.cpp sim/simulation_test.cpp)
+racsim_test(alloc_test sim/alloc_test.cpp)
+racsim_test(io_test io/scenario_yaml_test.cpp io/hdf5_writer_test.cpp)
+racsim_test(cli_test app/cli_test.cpp)
+
+# The plotting script draws a PNG from a real run (needs Debian's python3-h5py, -matplotlib).
+add_test(NAME plot_run_script
+  COMMAND ${CMAKE_COMMAND} -E env MPLBACKEND=Agg
+          sh -c "cd \"$1\" && \"$2\" run \"$3\" --set duration=1 -q -o plot_test.h5 && /usr/bin/python3 \"$4\" plot_test.h5 -o plot_test.png && test -s plot_test.png"
+          sh ${CMAKE_CURRENT_BINARY_DIR} $<TARGET_FILE:racsim>
+          ${CMAKE_SOURCE_DIR}/scenarios/thesis/ch3_slotine_single_zero.yaml ${CMAKE_SOURCE_DIR}/scripts/plot_run.py)

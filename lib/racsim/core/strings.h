@@ -16,6 +16,9 @@ std::string closest_match(const std::string& word, const std::vector<std::string
 /// Shortest decimal text that reads back to exactly x ("%.17g" trimmed).
 std::string format_number(double x);
 
+/// x with `digits` significant digits, for people ("0.1435", "3.142").
+std::string format_short(double x, int digits = 4);
+
 /// a, b, c joined with sep.
 std::string join(const std::vector<std::string>& items, const std::string& sep);
 

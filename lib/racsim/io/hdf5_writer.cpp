@@ -56,8 +56,19 @@ Hdf5Writer::Hdf5Writer(std::string path, RunMetadata meta, std::size_t block_row
 }
 
 Hdf5Writer::~Hdf5Writer() {
+  stop_io();
   close_all();
   if (!committed_) std::remove(tmp_.c_str());  // no half-written output
+}
+
+void Hdf5Writer::stop_io() noexcept {
+  if (!io_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  io_.join();
 }
 
 void Hdf5Writer::close_all() noexcept {
@@ -79,8 +90,13 @@ void Hdf5Writer::begin(const ChannelList& channels) {
   H5Pset_create_intermediate_group(lcpl, 1);
   cols_.clear();
   cols_.reserve(channels_.size());
+  for (auto& b : blocks_) {
+    b.data.clear();
+    b.rows = 0;
+  }
   for (const auto& ch : channels_) {
-    Column col{&ch, -1, std::vector<double>(block_rows_ * static_cast<std::size_t>(ch.width))};
+    Column col{&ch, -1};
+    for (auto& b : blocks_) b.data.emplace_back(block_rows_ * static_cast<std::size_t>(ch.width));
     const int rank = ch.width == 1 ? 1 : 2;
     const hsize_t dims[2] = {0, static_cast<hsize_t>(ch.width)};
     const hsize_t maxd[2] = {H5S_UNLIMITED, static_cast<hsize_t>(ch.width)};
@@ -89,9 +105,13 @@ void Hdf5Writer::begin(const ChannelList& channels) {
     const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
     H5Pset_chunk(dcpl, rank, chunk);
     H5Pset_shuffle(dcpl);
-    H5Pset_deflate(dcpl, 4);
-    col.dset = must_id(H5Dcreate2(file_, ch.path.c_str(), H5T_IEEE_F64LE, space, lcpl, dcpl, H5P_DEFAULT),
-                       ch.path.c_str());
+    H5Pset_deflate(dcpl, 1);  // level 1: most of the size gain at the least time (docs/performance.md)
+    // No chunk cache: a block is one chunk, compressed and written by the I/O
+    // thread as it arrives (a cache would defer the compression to close).
+    const hid_t dapl = H5Pcreate(H5P_DATASET_ACCESS);
+    H5Pset_chunk_cache(dapl, 0, 0, H5D_CHUNK_CACHE_W0_DEFAULT);
+    col.dset = must_id(H5Dcreate2(file_, ch.path.c_str(), H5T_IEEE_F64LE, space, lcpl, dcpl, dapl), ch.path.c_str());
+    H5Pclose(dapl);
     H5Pclose(dcpl);
     H5Sclose(space);
     attr_string(col.dset, "units", ch.unit);
@@ -104,40 +124,86 @@ void Hdf5Writer::begin(const ChannelList& channels) {
     cols_.push_back(std::move(col));
   }
   H5Pclose(lcpl);
-  buffered_ = written_ = 0;
+  written_ = 0;
+  filling_ = 0;
+  pending_ = stop_ = false;
+  io_ = std::thread(&Hdf5Writer::io_loop, this);
 }
 
 void Hdf5Writer::row() {
-  for (auto& c : cols_) {
-    const std::size_t w = static_cast<std::size_t>(c.ch->width);
-    double* dst = c.buf.data() + buffered_ * w;
-    for (std::size_t j = 0; j < w; ++j) dst[j] = c.ch->data[j];
+  Block& b = blocks_[filling_];
+  for (std::size_t i = 0; i < cols_.size(); ++i) {
+    const std::size_t w = static_cast<std::size_t>(cols_[i].ch->width);
+    double* dst = b.data[i].data() + b.rows * w;
+    for (std::size_t j = 0; j < w; ++j) dst[j] = cols_[i].ch->data[j];
   }
-  if (++buffered_ == block_rows_) flush();
+  if (++b.rows == block_rows_) hand_off();
 }
 
-void Hdf5Writer::flush() {
-  if (buffered_ == 0) return;
-  for (auto& c : cols_) {
+void Hdf5Writer::wait_idle() {
+  std::unique_lock<std::mutex> lock(mu_);
+  cv_.wait(lock, [this] { return !pending_; });
+  if (io_error_) std::rethrow_exception(io_error_);
+}
+
+void Hdf5Writer::hand_off() {
+  wait_idle();  // the other block is free again
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    pending_ = true;
+    filling_ = 1 - filling_;
+  }
+  cv_.notify_all();
+}
+
+void Hdf5Writer::io_loop() {
+  for (;;) {
+    std::unique_lock<std::mutex> lock(mu_);
+    cv_.wait(lock, [this] { return pending_ || stop_; });
+    if (!pending_) return;  // stop with nothing left to write
+    Block& b = blocks_[1 - filling_];
+    lock.unlock();
+    std::exception_ptr err;
+    try {
+      write_block(b);
+    } catch (...) {
+      err = std::current_exception();
+    }
+    lock.lock();
+    if (err && !io_error_) io_error_ = err;
+    pending_ = false;
+    lock.unlock();
+    cv_.notify_all();
+  }
+}
+
+void Hdf5Writer::write_block(Block& b) {
+  if (b.rows == 0) return;
+  for (std::size_t i = 0; i < cols_.size(); ++i) {
+    const Column& c = cols_[i];
     const int rank = c.ch->width == 1 ? 1 : 2;
     const hsize_t w = static_cast<hsize_t>(c.ch->width);
-    const hsize_t new_dims[2] = {written_ + buffered_, w};
+    const hsize_t new_dims[2] = {written_ + b.rows, w};
     must(H5Dset_extent(c.dset, new_dims), "extend dataset");
     const hid_t fspace = H5Dget_space(c.dset);
     const hsize_t start[2] = {written_, 0};
-    const hsize_t count[2] = {buffered_, w};
+    const hsize_t count[2] = {b.rows, w};
     must(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr), "select rows");
     const hid_t mspace = H5Screate_simple(rank, count, nullptr);
-    must(H5Dwrite(c.dset, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, c.buf.data()), "write rows");
+    const herr_t ok = H5Dwrite(c.dset, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, b.data[i].data());
     H5Sclose(mspace);
     H5Sclose(fspace);
+    must(ok, "write rows");
   }
-  written_ += buffered_;
-  buffered_ = 0;
+  written_ += b.rows;
+  b.rows = 0;
 }
 
 void Hdf5Writer::end(const sim::RunResult& r) {
-  flush();
+  // The last, partial block, then the I/O thread ends: HDF5 is ours again.
+  if (blocks_[filling_].rows > 0) hand_off();
+  wait_idle();
+  stop_io();
   // Root: what produced the file and how it ended.
   attr_string(file_, "racsim_version", meta_.version);
   attr_string(file_, "scenario_name", meta_.scenario_name);

@@ -8,9 +8,18 @@
 // holds the run metrics as attributes. The file is written under a temporary
 // name in the target folder and renamed when complete; if the writer is
 // destroyed before end(), the temporary file is removed.
+//
+// Threading: row() fills one of two preallocated blocks; a full block is
+// handed to an I/O thread that extends, compresses and writes it while the
+// simulation fills the other. HDF5 is only ever called by one thread at a
+// time: the caller's in begin() and end(), the I/O thread in between.
 
+#include <condition_variable>
 #include <cstdint>
+#include <exception>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "racsim/sim/simulation.h"
@@ -29,7 +38,7 @@ struct RunMetadata {
 
 class Hdf5Writer final : public sim::LogSink {
  public:
-  Hdf5Writer(std::string path, RunMetadata meta, std::size_t block_rows = 2048);
+  Hdf5Writer(std::string path, RunMetadata meta, std::size_t block_rows = 512);
   ~Hdf5Writer() override;
   Hdf5Writer(const Hdf5Writer&) = delete;
   Hdf5Writer& operator=(const Hdf5Writer&) = delete;
@@ -44,9 +53,16 @@ class Hdf5Writer final : public sim::LogSink {
   struct Column {
     const Channel* ch;
     long long dset = -1;
-    std::vector<double> buf;  // block_rows x width
   };
-  void flush();
+  struct Block {
+    std::vector<std::vector<double>> data;  // per column: block_rows x width
+    std::size_t rows = 0;
+  };
+  void hand_off();            // caller: give the filled block to the I/O thread
+  void wait_idle();           // caller: until the I/O thread has written its block
+  void io_loop();             // I/O thread
+  void write_block(Block& b); // I/O thread (or caller when no thread runs)
+  void stop_io() noexcept;
   void close_all() noexcept;
 
   std::string path_, tmp_;
@@ -54,9 +70,18 @@ class Hdf5Writer final : public sim::LogSink {
   std::size_t block_rows_;
   ChannelList channels_;
   std::vector<Column> cols_;
+  Block blocks_[2];
+  int filling_ = 0;           // block the caller fills
   long long file_ = -1;
-  std::size_t buffered_ = 0, written_ = 0;
+  std::size_t written_ = 0;   // rows in the file
   bool committed_ = false;
+
+  std::thread io_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  bool pending_ = false;      // the other block waits for the I/O thread
+  bool stop_ = false;
+  std::exception_ptr io_error_;
 };
 
 }  // namespace racsim::io

@@ -40,12 +40,17 @@ std::string describe(const YAML::Node& n) {
 
 void fail(const YAML::Node& n, const std::string& path, const Source& src, const std::string& msg) {
   std::string where;
-  if (const std::string* o = overriding(path, src)) {
+  const YAML::Mark mark = n.Mark();
+  const std::string* o = overriding(path, src);
+  if (!o && mark.is_null())  // a key that only the command line created
+    for (const auto& s : src.overridden)
+      if (s.compare(0, path.size(), path) == 0 && s.size() > path.size() && s[path.size()] == '.') o = &s;
+  if (o) {
     where = "--set " + *o;
+    if (*o == path) throw InputError(where + ": " + msg);
   } else {
-    const YAML::Mark m = n.Mark();
     where = src.file;
-    if (!m.is_null()) where += ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+    if (!mark.is_null()) where += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
   }
   throw InputError(where + ": " + (path.empty() ? "(top level)" : path) + ": " + msg);
 }

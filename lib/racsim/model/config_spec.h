@@ -17,15 +17,19 @@ struct Spec {
   bool allow_inf = false;
   std::vector<std::string> choices;  ///< for strings: the allowed values (empty = any)
 
-  static Spec any(const char* unit = "") { return Spec{unit}; }
+  static Spec any(const char* unit = "") {
+    Spec s;
+    s.unit = unit;
+    return s;
+  }
   static Spec positive(const char* unit = "") {
-    Spec s{unit};
+    Spec s = any(unit);
     s.min = 0;
     s.min_exclusive = true;
     return s;
   }
   static Spec nonnegative(const char* unit = "") {
-    Spec s{unit};
+    Spec s = any(unit);
     s.min = 0;
     return s;
   }

@@ -73,12 +73,22 @@ Vec2 RigidArm::disturbance(double t) const {
 }
 
 RigidArm::State RigidArm::derivatives(double t, const State& s, const Vec2& u) const {
-  const Vec2 q = s.head<2>();
-  const Vec2 qd = s.tail<2>();
-  const Vec2 rhs = u - coriolis(q, qd) * qd - friction(qd) - gravity(q) - disturbance(t);
+  // M, C q', g written out with each trig function evaluated once (the same
+  // expressions as mass(), coriolis(), gravity(); the tests hold them equal).
+  const double qd1 = s(2), qd2 = s(3);
+  const double c2 = std::cos(s(1)), s2 = std::sin(s(1));
+  const double c1 = std::cos(s(0)), c12 = std::cos(s(0) + s(1));
+  const double m11 = x_(0) + 2 * x_(1) * c2 + x_(2), m12 = x_(0) + x_(1) * c2, m22 = x_(0);
+  const double h = x_(1) * s2;
+  const Vec2 fr = friction(Vec2(qd1, qd2));
+  const Vec2 d = disturbance(t);
+  const double g2 = x_(5) * c12;
+  const double rhs1 = u(0) + h * qd2 * qd1 + h * (qd1 + qd2) * qd2 - fr(0) - (g2 + x_(6) * c1) - d(0);
+  const double rhs2 = u(1) - h * qd1 * qd1 - fr(1) - g2 - d(1);
+  // q'' = M⁻¹ rhs, closed form (M is symmetric positive definite).
+  const double det = m11 * m22 - m12 * m12;
   State out;
-  out.head<2>() = qd;
-  out.tail<2>() = mass(q).llt().solve(rhs);
+  out << qd1, qd2, (m22 * rhs1 - m12 * rhs2) / det, (m11 * rhs2 - m12 * rhs1) / det;
   return out;
 }
 

@@ -32,7 +32,7 @@ std::vector<std::string> check_expectations(const ExpectConfig& x, const RunResu
   std::vector<std::string> fails;
   if (x.status && *x.status != status_name(r.status)) {
     std::string got = status_name(r.status);
-    if (r.status == Status::diverged) got += " at t = " + format_number(r.diverged_time) + " s (" + r.reason + ")";
+    if (r.status == Status::diverged) got += " at t = " + format_short(r.diverged_time, 6) + " s (" + r.reason + ")";
     fails.push_back("expect.status: expected " + *x.status + ", the run " + got);
   }
   const auto& m = r.metrics;

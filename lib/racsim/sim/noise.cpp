@@ -26,14 +26,15 @@ double portable_log(double x) {
   return (de * ln2_hi + (2 * s * p + de * ln2_lo));
 }
 
-namespace {
-std::uint64_t splitmix64(std::uint64_t& z) {
+std::uint64_t NoiseStream::splitmix64(std::uint64_t& z) {
   z += 0x9e3779b97f4a7c15ULL;
   std::uint64_t r = z;
   r = (r ^ (r >> 30)) * 0xbf58476d1ce4e5b9ULL;
   r = (r ^ (r >> 27)) * 0x94d049bb133111ebULL;
   return r ^ (r >> 31);
 }
+
+namespace {
 std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 }  // namespace
 
@@ -52,6 +53,12 @@ std::uint64_t NoiseStream::next_u64() {
   s_[2] ^= t;
   s_[3] = rotl(s_[3], 45);
   return result;
+}
+
+NoiseStream NoiseStream::from_state(const std::uint64_t (&state)[4]) {
+  NoiseStream n(0);
+  for (int i = 0; i < 4; ++i) n.s_[i] = state[i];
+  return n;
 }
 
 double NoiseStream::uniform01() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }

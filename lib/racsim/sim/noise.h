@@ -19,6 +19,10 @@ double portable_log(double x);
 class NoiseStream {
  public:
   explicit NoiseStream(std::uint64_t seed);
+  /// A stream with the given generator state (tests against reference vectors).
+  static NoiseStream from_state(const std::uint64_t (&state)[4]);
+  /// splitmix64: advances z, returns the next output (seeding).
+  static std::uint64_t splitmix64(std::uint64_t& z);
   std::uint64_t next_u64();
   /// Uniform on [0, 1) with 53 random bits.
   double uniform01();

@@ -12,6 +12,7 @@
 
 #include "racsim/control/config.h"
 #include "racsim/core/diag.h"
+#include "racsim/core/strings.h"
 #include "racsim/model/rigid_arm.h"
 #include "racsim/model/trajectory.h"
 
@@ -186,7 +187,7 @@ struct Scenario {
     a.check(saturation.fits(kJoints), "saturation", "expected a scalar or 2 values");
     for (const auto& [name, task] : controller.tasks.items)
       a.check(is_multiple(task.period, h), "controller.tasks." + name + ".period",
-              "expected a multiple of integrator.step = " + std::to_string(h) + " s");
+              "expected a multiple of integrator.step (" + format_number(h) + " s)");
     a.check(is_multiple(duration, h), "duration", "expected a multiple of integrator.step");
     if (logging.period)
       a.check(is_multiple(*logging.period, h), "logging.period", "expected a multiple of integrator.step");

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "racsim/control/controller.h"
+#include "racsim/core/strings.h"
 #include "racsim/model/regressor.h"
 #include "racsim/model/rigid_arm.h"
 #include "racsim/model/trajectory.h"
@@ -164,11 +165,11 @@ class Run {
     std::string why;
     if (!x_.allFinite()) why = "non-finite plant state";
     else if (!std::isfinite(xbar_norm_)) why = "non-finite parameter estimate";
-    else if (xbar_norm_ > s_.limits.xbar_norm_max) why = "|x_bar| > " + std::to_string(s_.limits.xbar_norm_max);
+    else if (xbar_norm_ > s_.limits.xbar_norm_max) why = "|x_bar| > " + format_short(s_.limits.xbar_norm_max);
     else
       for (int i = 0; i < kJoints; ++i)
         if (std::abs(e_(i)) > s_.limits.e_max) {
-          why = "|e" + std::to_string(i + 1) + "| > " + std::to_string(s_.limits.e_max) + " rad";
+          why = "|e" + std::to_string(i + 1) + "| > " + format_short(s_.limits.e_max) + " rad";
           break;
         }
     if (why.empty()) return false;

@@ -1,0 +1,83 @@
+// racsim benchmarks (Google Benchmark). Figures go to docs/performance.md:
+//   build/racsim_bench --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "racsim/core/version.h"
+#include "racsim/io/hdf5_writer.h"
+#include "racsim/io/scenario_yaml.h"
+#include "racsim/model/rigid_arm.h"
+#include "racsim/sim/integrator.h"
+#include "racsim/sim/simulation.h"
+
+namespace {
+
+using namespace racsim;
+
+sim::Scenario thesis(const char* file) {
+  return io::load_scenario_file(std::string(RACSIM_SOURCE_DIR "/scenarios/thesis/") + file);
+}
+
+void BM_PlantDerivatives(benchmark::State& st) {
+  const model::RigidArm arm(model::RigidArmConfig{}, model::DisturbanceConfig{});
+  model::RigidArm::State x;
+  x << 0.3, 1.1, 0.5, -0.4;
+  const Vec2 u(100, 40);
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(x);
+    benchmark::DoNotOptimize(arm.derivatives(0.1, x, u));
+  }
+}
+BENCHMARK(BM_PlantDerivatives);
+
+void BM_PlantStep(benchmark::State& st) {
+  const auto method = static_cast<sim::Method>(st.range(0));
+  const model::RigidArm arm(model::RigidArmConfig{}, model::DisturbanceConfig{});
+  sim::Stepper<model::RigidArm::State> stepper(method);
+  model::RigidArm::State x;
+  x << 0.3, 1.1, 0.5, -0.4;
+  const Vec2 u(100, 40);
+  auto f = [&](double t, const model::RigidArm::State& s) { return arm.derivatives(t, s, u); };
+  double t = 0;
+  for (auto _ : st) {
+    stepper.invalidate();  // worst case: no FSAL reuse
+    benchmark::DoNotOptimize(stepper.step(f, t, x, 0.0005));
+    t += 0.0005;
+    if (t > 1) {
+      t = 0;
+      x << 0.3, 1.1, 0.5, -0.4;
+    }
+  }
+  st.SetLabel(sim::method_name(method));
+}
+BENCHMARK(BM_PlantStep)->Arg(static_cast<int>(sim::Method::rk45))->Arg(static_cast<int>(sim::Method::rk4));
+
+// A whole 10-s run, metrics only: cost per simulated second = time / 10.
+void BM_Run10s(benchmark::State& st, const char* file) {
+  const sim::Scenario s = thesis(file);
+  for (auto _ : st) benchmark::DoNotOptimize(sim::simulate(s, nullptr));
+  st.counters["sim_s"] = s.duration;
+  st.counters["steps"] = s.duration / s.integrator.step;
+}
+BENCHMARK_CAPTURE(BM_Run10s, slotine_li_single, "ch3_slotine_single_zero.yaml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run10s, pd, "ch5_pd.yaml")->Unit(benchmark::kMillisecond);
+
+// The 10-s Slotine–Li case with the HDF5 file written (the target: < 30 ms).
+void BM_Run10sWithHdf5(benchmark::State& st) {
+  const sim::Scenario s = thesis("ch3_slotine_single_zero.yaml");
+  const std::string out = "/tmp/racsim_bench_" + std::to_string(::getpid()) + ".h5";
+  const io::RunMetadata meta{version(), io::to_yaml(s), s.name, "bench", s.integrator.method, s.integrator.step,
+                             s.noise.seed};
+  for (auto _ : st) {
+    io::Hdf5Writer w(out, meta);
+    benchmark::DoNotOptimize(sim::simulate(s, &w));
+  }
+  std::remove(out.c_str());
+}
+BENCHMARK(BM_Run10sWithHdf5)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,83 @@
+#!/usr/bin/python3
+"""Plot one racsim run: tracking errors, inputs, parameter estimates against
+the true values.
+
+usage: /usr/bin/python3 scripts/plot_run.py RUN.h5 [-o RUN.png] [--deg]
+
+Needs Debian's python3-h5py and python3-matplotlib (scripts/bootstrap.sh
+installs them). The file layout is described in docs/output.md.
+"""
+import argparse
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def text(attr):
+    return attr.decode() if isinstance(attr, bytes) else str(attr)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("run", help="racsim HDF5 output")
+    ap.add_argument("-o", "--output", help="PNG to write (default: RUN with .png)")
+    ap.add_argument("--deg", action="store_true", help="errors in degrees")
+    a = ap.parse_args(argv)
+    out = a.output or (a.run[:-3] if a.run.endswith(".h5") else a.run) + ".png"
+
+    with h5py.File(a.run, "r") as f:
+        t = f["time"][:]
+        e = f["error/e"][:]
+        u = f["input/u"][:]
+        parts = {k: f["input/" + k][:] for k in f["input"] if k not in ("u", "saturated")}
+        has_est = "controller/feedforward/x_bar" in f
+        if has_est:
+            xb = f["controller/feedforward/x_bar"][:]
+            xt = f["controller/feedforward/x_true"][:]
+            cols = text(f["controller/feedforward/x_bar"].attrs.get("columns", "")).split(", ")
+        status = text(f.attrs["status"])
+        name = text(f.attrs["scenario_name"])
+        if status == "diverged":
+            status += " at t = %.4g s (%s)" % (f.attrs["diverged_time"], text(f.attrs["diverged_reason"]))
+
+    scale, unit = (180 / np.pi, "deg") if a.deg else (1.0, "rad")
+    rows = 3 if has_est else 2
+    fig, ax = plt.subplots(rows, 1, figsize=(9, 3.0 * rows), sharex=True)
+    fig.suptitle("%s — %s" % (name, status))
+
+    for j in range(e.shape[1]):
+        ax[0].plot(t, scale * e[:, j], label="e%d" % (j + 1))
+    ax[0].set_ylabel("tracking error [%s]" % unit)
+    ax[0].legend(loc="upper right")
+    ax[0].grid(alpha=0.3)
+
+    for j in range(u.shape[1]):
+        line, = ax[1].plot(t, u[:, j], label="u%d applied" % (j + 1))
+        for k, p in parts.items():
+            ax[1].plot(t, p[:, j], ls=":", color=line.get_color(), alpha=0.7, label="u%d %s" % (j + 1, k))
+    ax[1].set_ylabel("input [N·m]")
+    ax[1].legend(loc="upper right", fontsize="small", ncol=2)
+    ax[1].grid(alpha=0.3)
+
+    if has_est:
+        for i in range(xb.shape[1]):
+            line, = ax[2].plot(t, xb[:, i], label=cols[i] if i < len(cols) else "x%d" % (i + 1))
+            ax[2].plot(t, xt[:, i], ls="--", color=line.get_color(), alpha=0.6)
+        ax[2].set_ylabel("estimates x̄ (— ) vs true (- -)")
+        ax[2].legend(loc="upper right", fontsize="small", ncol=2)
+        ax[2].grid(alpha=0.3)
+
+    ax[-1].set_xlabel("time [s]")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    print("wrote", out)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

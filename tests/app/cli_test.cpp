@@ -1,0 +1,156 @@
+// The racsim binary: exit codes, messages, no output file on bad input,
+// expectations, JSON summary, help and version.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Out {
+  int code;
+  std::string text;  // stdout and stderr
+};
+
+class Cli : public ::testing::Test {
+ protected:
+  fs::path dir = fs::temp_directory_path() / ("racsim_cli_" + std::to_string(::getpid()) + "_" +
+                                              ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  void SetUp() override { fs::create_directories(dir); }
+  void TearDown() override { fs::remove_all(dir); }
+
+  Out run(const std::string& args) {
+    const std::string cmd = "cd '" + dir.string() + "' && '" RACSIM_BINARY "' " + args + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    std::string text;
+    char buf[4096];
+    while (std::size_t n = fread(buf, 1, sizeof buf, p)) text.append(buf, n);
+    const int status = pclose(p);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
+  }
+  void write(const std::string& name, const std::string& text) { std::ofstream(dir / name) << text; }
+  std::vector<std::string> files() {
+    std::vector<std::string> out;
+    for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+};
+
+const std::string kThesis = RACSIM_SOURCE_DIR "/scenarios/thesis/ch3_slotine_single_zero.yaml";
+
+TEST_F(Cli, RunWithoutScenarioRunsTheEmbeddedDefaultAndSaysWhere) {
+  const Out o = run("run --set duration=0.5");
+  EXPECT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("completed"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("wrote ch3_slotine_single_zero.h5"), std::string::npos) << o.text;
+  EXPECT_TRUE(fs::exists(dir / "ch3_slotine_single_zero.h5"));
+}
+
+TEST_F(Cli, BadInputExitsTwoWithLocationAndLeavesNoFile) {
+  struct Case {
+    std::string file, yaml, args, says;
+  };
+  const std::vector<Case> cases = {
+      {"unknown.yaml", "name: a\nplant:\n  mass2: 3\n", "", "unknown.yaml:3:3: plant.mass2: unknown key"},
+      {"type.yaml", "duration: long\n", "", "type.yaml:1:11: duration: expected a positive number"},
+      {"range.yaml", "plant: {m1: -2}\n", "", "range.yaml:1:13: plant.m1: expected a positive number"},
+      {"step.yaml", "integrator: {step: 0.0003}\n", "", "expected a multiple of integrator.step"},
+      {"inf.yaml", "duration: .inf\n", "", "inf.yaml:1:11: duration: expected a finite number"},
+      {"dup.yaml", "name: a\nname: b\n", "", "dup.yaml:2:1: name: duplicate key"},
+      {"ok.yaml", "duration: 0.1\n", "--set controller.adaptation.P=abc", "--set controller.adaptation.P: expected"},
+      {"ok2.yaml", "duration: 0.1\n", "--seed -1", "--seed"},
+      {"ok3.yaml", "duration: 0.1\n", "--no-such-option", "unrecognised option"},
+  };
+  for (const auto& c : cases) {
+    write(c.file, c.yaml);
+    const Out o = run("run " + c.file + " " + c.args + " -o out.h5");
+    EXPECT_EQ(o.code, 2) << c.file << ": " << o.text;
+    EXPECT_NE(o.text.find(c.says), std::string::npos) << c.file << ": " << o.text;
+    EXPECT_FALSE(fs::exists(dir / "out.h5")) << c.file;
+    for (const auto& f : files()) EXPECT_EQ(f.find(".h5"), std::string::npos) << "left behind: " << f;
+  }
+  EXPECT_EQ(run("run missing.yaml").code, 2);
+  EXPECT_EQ(run("run " + kThesis + " -o no/such/dir/x.h5").code, 2);
+  EXPECT_EQ(run("frobnicate").code, 2);
+}
+
+TEST_F(Cli, FailedExpectationExitsThreeAndNamesTheMetric) {
+  write("e.yaml", "duration: 0.5\ntrajectory:\n  - cos: [{b: 1, omega: 5}]\n  - cos: [{b: 1, omega: 3}]\n"
+                  "expect:\n  status: completed\n  max_abs_e: {below: 1e-9}\n");
+  const Out o = run("run e.yaml -o e.h5");
+  EXPECT_EQ(o.code, 3) << o.text;
+  EXPECT_NE(o.text.find("expect.max_abs_e.below"), std::string::npos) << o.text;
+  EXPECT_TRUE(fs::exists(dir / "e.h5"));  // the run itself is complete
+  write("ok.yaml", "duration: 0.5\nexpect:\n  status: completed\n  max_abs_e: {below: 1}\n");
+  EXPECT_EQ(run("run ok.yaml -o ok.h5 -q").code, 0);
+}
+
+TEST_F(Cli, DivergedRunMeetingItsExpectationExitsZero) {
+  write("d.yaml", "duration: 2\ntrajectory:\n  - cos: [{b: 1, omega: 5}]\n  - cos: [{b: 1, omega: 3}]\n"
+                  "controller: {adaptation: {P: 1e6}}\nexpect:\n  status: diverged\n  diverged_time: {below: 2}\n");
+  const Out o = run("run d.yaml -o d.h5");
+  EXPECT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("diverged at t ="), std::string::npos) << o.text;
+  write("d2.yaml", "duration: 2\ntrajectory:\n  - cos: [{b: 1, omega: 5}]\n  - cos: [{b: 1, omega: 3}]\n"
+                   "controller: {adaptation: {P: 1e6}}\nexpect: {status: completed}\n");
+  const Out o2 = run("run d2.yaml -o d2.h5");
+  EXPECT_EQ(o2.code, 3) << o2.text;
+  EXPECT_NE(o2.text.find("expect.status: expected completed, the run diverged"), std::string::npos) << o2.text;
+}
+
+TEST_F(Cli, JsonSummaryIsOneLine) {
+  const Out o = run("run " + kThesis + " --set duration=0.5 --json -o j.h5");
+  EXPECT_EQ(o.code, 0) << o.text;
+  EXPECT_EQ(o.text.rfind("{\"status\":\"completed\"", 0), 0u) << o.text;
+  EXPECT_EQ(std::count(o.text.begin(), o.text.end(), '\n'), 1);
+  EXPECT_NE(o.text.find("\"max_abs_e\":["), std::string::npos);
+  EXPECT_NE(o.text.find("\"output\":\"j.h5\""), std::string::npos);
+}
+
+TEST_F(Cli, SetAndSeedReachTheStoredScenario) {
+  const Out o = run("run " + kThesis + " --set controller.adaptation.P=40 --set duration=0.2 --seed 77 -q -o s.h5");
+  EXPECT_EQ(o.code, 0) << o.text;
+  EXPECT_TRUE(o.text.empty()) << o.text;
+  const Out d = run("run " + kThesis + " --set duration=0.2 --seed 77 -q -o s2.h5");
+  const std::string dump = "h5dump -a /scenario s.h5";
+  FILE* p = popen(("cd '" + dir.string() + "' && " + dump).c_str(), "r");
+  std::string text;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, p)) text.append(buf, n);
+  pclose(p);
+  EXPECT_NE(text.find("P: 40"), std::string::npos);
+  EXPECT_NE(text.find("seed: 77"), std::string::npos);
+  EXPECT_NE(text.find("duration: 0.2"), std::string::npos);
+}
+
+TEST_F(Cli, CheckValidatesAndPrintsDerivedQuantities) {
+  const Out o = run("check " RACSIM_SOURCE_DIR "/scenarios/thesis/ch3_slotine_dual_true.yaml");
+  EXPECT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("valid"), std::string::npos);
+  EXPECT_NE(o.text.find("period 10 ms = 20 steps"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("true parameters"), std::string::npos) << o.text;
+  EXPECT_TRUE(files().empty());  // check runs nothing and writes nothing
+  write("bad.yaml", "controller: {scheme: pdd}\n");
+  const Out b = run("check bad.yaml");
+  EXPECT_EQ(b.code, 2);
+  EXPECT_NE(b.text.find("did you mean \"pd\""), std::string::npos) << b.text;
+}
+
+TEST_F(Cli, HelpAndVersion) {
+  const Out h = run("run --help");
+  EXPECT_EQ(h.code, 0);
+  EXPECT_NE(h.text.find("examples:"), std::string::npos);
+  EXPECT_NE(h.text.find("--set"), std::string::npos);
+  EXPECT_EQ(run("check --help").code, 0);
+  const Out v = run("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_EQ(v.text.rfind("racsim 0.1.0+", 0), 0u) << v.text;
+}
+
+}  // namespace

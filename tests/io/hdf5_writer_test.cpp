@@ -1,0 +1,140 @@
+// HDF5 round trip through the HDF5 API: datasets, shapes, units, attributes;
+// a diverged run is a complete file; a failed run leaves no file.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "racsim/io/hdf5_writer.h"
+#include "racsim/io/scenario_yaml.h"
+
+namespace racsim::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TempDir {
+  fs::path p = fs::temp_directory_path() / ("racsim_h5_" + std::to_string(::getpid()));
+  TempDir() { fs::create_directories(p); }
+  ~TempDir() { fs::remove_all(p); }
+};
+
+std::string read_string_attr(hid_t obj, const char* name) {
+  const hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  EXPECT_GE(a, 0) << name;
+  const hid_t t = H5Aget_type(a);
+  char* s = nullptr;
+  H5Aread(a, t, &s);
+  std::string out = s ? s : "";
+  H5free_memory(s);
+  H5Tclose(t);
+  H5Aclose(a);
+  return out;
+}
+
+std::vector<double> read_double_attr(hid_t obj, const char* name) {
+  const hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  const hid_t sp = H5Aget_space(a);
+  const hssize_t n = H5Sget_simple_extent_npoints(sp);
+  std::vector<double> v(static_cast<std::size_t>(n));
+  H5Aread(a, H5T_NATIVE_DOUBLE, v.data());
+  H5Sclose(sp);
+  H5Aclose(a);
+  return v;
+}
+
+std::vector<hsize_t> dims(hid_t f, const char* path) {
+  const hid_t d = H5Dopen2(f, path, H5P_DEFAULT);
+  EXPECT_GE(d, 0) << path;
+  const hid_t sp = H5Dget_space(d);
+  std::vector<hsize_t> out(static_cast<std::size_t>(H5Sget_simple_extent_ndims(sp)));
+  H5Sget_simple_extent_dims(sp, out.data(), nullptr);
+  H5Sclose(sp);
+  H5Dclose(d);
+  return out;
+}
+
+sim::RunResult run_to(const std::string& yaml, const std::string& out, std::size_t block = 64) {
+  const auto s = load_scenario_text(yaml, "test.yaml");
+  RunMetadata meta{"test-version", to_yaml(s), s.name, "test.yaml", s.integrator.method, s.integrator.step, s.noise.seed};
+  Hdf5Writer w(out, meta, block);
+  return sim::simulate(s, &w);
+}
+
+TEST(Hdf5Writer, RoundTripThroughTheHdf5Api) {
+  TempDir tmp;
+  const std::string out = (tmp.p / "run.h5").string();
+  // 1.001 s at 2 ms logging: 501 rows, written in blocks of 64 (not a multiple).
+  const auto r = run_to("name: rt\nduration: 1\nnoise: {q: 1e-4, seed: 9}\n", out);
+  ASSERT_TRUE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(out + ".tmp." + std::to_string(::getpid())));
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t f = H5Fopen(out.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  EXPECT_EQ(dims(f, "time"), std::vector<hsize_t>{501});
+  for (const char* p : {"plant/q", "plant/qd", "reference/r", "error/e", "input/u", "input/feedforward", "input/feedback"})
+    EXPECT_EQ(dims(f, p), (std::vector<hsize_t>{501, 2})) << p;
+  EXPECT_EQ(dims(f, "controller/feedforward/x_bar"), (std::vector<hsize_t>{501, 7}));
+  EXPECT_EQ(dims(f, "plant/x"), (std::vector<hsize_t>{501, 7}));
+  // Units and descriptions.
+  const hid_t q = H5Dopen2(f, "plant/q", H5P_DEFAULT);
+  EXPECT_EQ(read_string_attr(q, "units"), "rad");
+  EXPECT_FALSE(read_string_attr(q, "description").empty());
+  H5Dclose(q);
+  // Time values: exactly k · 2 ms.
+  const hid_t td = H5Dopen2(f, "time", H5P_DEFAULT);
+  std::vector<double> t(501);
+  H5Dread(td, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, t.data());
+  H5Dclose(td);
+  for (int k = 0; k <= 500; ++k) EXPECT_DOUBLE_EQ(t[k], k * 0.0005 * 4);
+  // Root attributes.
+  EXPECT_EQ(read_string_attr(f, "status"), "completed");
+  EXPECT_EQ(read_string_attr(f, "racsim_version"), "test-version");
+  EXPECT_EQ(read_string_attr(f, "integrator"), "rk45");
+  EXPECT_NE(read_string_attr(f, "scenario").find("seed: 9"), std::string::npos);
+  EXPECT_EQ(read_double_attr(f, "step"), std::vector<double>{0.0005});
+  // Metrics equal the run's.
+  const hid_t g = H5Gopen2(f, "metrics", H5P_DEFAULT);
+  EXPECT_EQ(read_double_attr(g, "max_abs_e"), (std::vector<double>{r.metrics.max_abs_e(0), r.metrics.max_abs_e(1)}));
+  EXPECT_EQ(read_double_attr(g, "peak_xbar_norm"), std::vector<double>{r.metrics.peak_xbar_norm});
+  H5Gclose(g);
+  H5Fclose(f);
+}
+
+TEST(Hdf5Writer, DivergedRunIsACompleteFile) {
+  TempDir tmp;
+  const std::string out = (tmp.p / "div.h5").string();
+  const auto r = run_to("name: d\ntrajectory:\n  - cos: [{b: 1, omega: 5}]\n  - cos: [{b: 1, omega: 3}]\n"
+                        "controller: {adaptation: {P: 1e6}}\n",
+                        out);
+  ASSERT_EQ(r.status, sim::Status::diverged);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t f = H5Fopen(out.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  EXPECT_EQ(read_string_attr(f, "status"), "diverged");
+  EXPECT_FALSE(read_string_attr(f, "diverged_reason").empty());
+  EXPECT_EQ(read_double_attr(f, "diverged_time"), std::vector<double>{r.diverged_time});
+  const auto n = dims(f, "time")[0];
+  EXPECT_EQ(dims(f, "input/u"), (std::vector<hsize_t>{n, 2}));
+  H5Fclose(f);
+}
+
+TEST(Hdf5Writer, AbandonedWriterLeavesNoFile) {
+  TempDir tmp;
+  const std::string out = (tmp.p / "gone.h5").string();
+  {
+    RunMetadata meta{"v", "", "x", "x", "rk45", 0.0005, 1};
+    Hdf5Writer w(out, meta);
+    ChannelList c;
+    double v = 1;
+    c.push_back({"time", "s", "", 1, &v, {}});
+    w.begin(c);
+    w.row();
+    EXPECT_TRUE(fs::exists(w.temp_path()));
+  }  // destroyed before end(): e.g. an exception during the run
+  EXPECT_TRUE(fs::is_empty(tmp.p));
+}
+
+}  // namespace
+}  // namespace racsim::io

@@ -1,0 +1,130 @@
+// Strict scenario reading: every class of bad input names file:line:column,
+// the key path, what was expected and what was found; --set; resolution;
+// the resolved YAML reads back to itself; docs cover every key.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "racsim/core/error.h"
+#include "racsim/io/scenario_yaml.h"
+
+namespace racsim::io {
+namespace {
+
+std::string error_of(const std::string& yaml, const std::vector<std::string>& sets = {}) {
+  try {
+    LoadOptions o;
+    o.sets = sets;
+    load_scenario_text(yaml, "s.yaml", o);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+struct BadCase {
+  const char* name;
+  const char* yaml;
+  const char* where;  // expected prefix "s.yaml:L:C: key.path"
+  const char* says;   // expected fragment
+};
+
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+
+class BadInput : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadInput, IsLocatedAndExplained) {
+  const auto& c = GetParam();
+  const std::string msg = error_of(c.yaml);
+  EXPECT_EQ(msg.rfind(c.where, 0), 0u) << msg;
+  EXPECT_NE(msg.find(c.says), std::string::npos) << msg;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Classes, BadInput,
+    ::testing::Values(
+        BadCase{"unknown_key", "name: a\ncontroller:\n  adaptaton: {P: 3}\n", "s.yaml:3:3: controller.adaptaton:",
+                "did you mean \"adaptation\""},
+        BadCase{"wrong_type", "duration: ten\n", "s.yaml:1:11: duration:", "expected a positive number (s), found \"ten\""},
+        BadCase{"negative_mass", "plant:\n  m2: -1\n", "s.yaml:2:7: plant.m2:", "expected a positive number (kg), found \"-1\""},
+        BadCase{"non_finite", "plant:\n  l1: .inf\n", "s.yaml:2:7: plant.l1:", "expected a finite number"},
+        BadCase{"nan", "duration: .nan\n", "s.yaml:1:11: duration:", "expected a finite number"},
+        BadCase{"duplicate_key", "duration: 1\nname: a\nduration: 2\n", "s.yaml:3:1: duration:", "duplicate key (first at line 1"},
+        BadCase{"step_not_dividing", "integrator: {step: 0.0007}\n", "s.yaml:", "expected a multiple of integrator.step"},
+        BadCase{"syntax", "duration: [1\n", "s.yaml:2:1:", "not valid YAML"},
+        BadCase{"wrong_size", "plant:\n  damping: [1, 2, 3]\n", "s.yaml:2:12: plant.damping:", "expected 2 values"},
+        BadCase{"bad_choice", "integrator: {method: rk5}\n", "s.yaml:1:22: integrator.method:", "did you mean \"rk45\""},
+        BadCase{"event_param", "events:\n  - {t: 1, param: m9, scale: 2}\n", "s.yaml:2:19: events.0.param:",
+                "expected one of m1, m2"},
+        BadCase{"event_op", "events:\n  - {t: 1, param: m2}\n", "s.yaml:2:19: events.0.param:", "exactly one of set, scale, add"},
+        BadCase{"block_not_in_scheme", "controller:\n  scheme: pd\n  integral: {K2: 1}\n", "s.yaml:3:13: controller.integral:",
+                "not a block of scheme pd"},
+        BadCase{"unknown_task", "controller:\n  feedback: {task: fast}\n", "s.yaml:2:20: controller.feedback.task:",
+                "expected one of feedback, feedforward"},
+        BadCase{"not_diagonal", "controller:\n  feedback: {K1: [[1, 2], [0, 1]]}\n", "s.yaml:2:23: controller.feedback.K1.0.1:",
+                "expected a diagonal matrix"},
+        BadCase{"negative_seed", "noise: {seed: -3}\n", "s.yaml:1:15: noise.seed:", "non-negative integer"},
+        BadCase{"mapping_expected", "plant: 3\n", "s.yaml:1:8: plant:", "expected a mapping, found \"3\""}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(SetOption, OverridesTheFileAndIsNamedInErrors) {
+  const std::string yaml = "name: a\nduration: 4\n";
+  LoadOptions o;
+  o.sets = {"controller.adaptation.P=40", "duration=20", "controller.feedback.K1=[400, 150]"};
+  const auto s = load_scenario_text(yaml, "s.yaml", o);
+  EXPECT_EQ(s.controller.adaptation->P.values, std::vector<double>{40});
+  EXPECT_EQ(s.duration, 20);
+  EXPECT_EQ(s.controller.feedback->K1.values, (std::vector<double>{400, 150}));
+  EXPECT_EQ(error_of(yaml, {"controller.adaptation.P=-1"}).rfind("--set controller.adaptation.P: expected", 0), 0u);
+  EXPECT_NE(error_of(yaml, {"controller.adaptaton.P=1"}).find("did you mean \"adaptation\""), std::string::npos);
+  EXPECT_NE(error_of(yaml, {"duration"}).find("expected PATH=VALUE"), std::string::npos);
+  EXPECT_NE(error_of("trajectory: [{}, {}]\n", {"trajectory.5.cos=[]"}).find("--set trajectory.5.cos: trajectory.5: index out of range"),
+            std::string::npos);
+}
+
+TEST(Resolve, InitialEstimatesFromThePlant) {
+  const auto t = load_scenario_text("controller: {feedforward: {x0: true}}\n", "s.yaml");
+  const auto& v = t.controller.feedforward->x0.values;
+  ASSERT_EQ(v.size(), 7u);
+  EXPECT_DOUBLE_EQ(v[0], 0.432 * 0.432 * 11.36);
+  EXPECT_DOUBLE_EQ(v[6], (15.91 + 11.36) * 0.432 * 9.81 / 20);
+  const auto f = load_scenario_text("controller: {feedforward: {x0: {fraction_of_true: [0.5, 0.25, 0.5, 0.25, 0.5, 0.25, 0.5]}}}\n", "s.yaml");
+  EXPECT_DOUBLE_EQ(f.controller.feedforward->x0.values[1], 0.25 * v[1]);
+  const auto z = load_scenario_text("name: z\n", "s.yaml");
+  EXPECT_EQ(z.controller.feedforward->x0.values, std::vector<double>(7, 0.0));
+  EXPECT_EQ(*z.logging.period, 0.002);
+  EXPECT_EQ(*z.initial.q, (std::vector<double>{0, 0}));  // r(0) of an empty trajectory
+}
+
+std::vector<std::filesystem::path> scenario_files() {
+  std::vector<std::filesystem::path> out;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(RACSIM_SOURCE_DIR "/scenarios"))
+    if (e.path().extension() == ".yaml") out.push_back(e.path());
+  return out;
+}
+
+TEST(Scenarios, EveryFileLoadsAndItsResolvedFormReadsBackToItself) {
+  const auto files = scenario_files();
+  ASSERT_GE(files.size(), 5u);
+  for (const auto& f : files) {
+    SCOPED_TRACE(f.string());
+    const auto s = load_scenario_file(f.string());
+    const std::string y1 = to_yaml(s);
+    const std::string y2 = to_yaml(load_scenario_text(y1, "resolved"));
+    EXPECT_EQ(y1, y2);
+  }
+}
+
+TEST(Docs, ScenarioReferenceDocumentsEveryKey) {
+  std::ifstream in(RACSIM_SOURCE_DIR "/docs/scenario.md");
+  ASSERT_TRUE(in) << "docs/scenario.md missing";
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string doc = ss.str();
+  for (const auto& k : scenario_keys()) EXPECT_NE(doc.find("`" + k.path + "`"), std::string::npos) << k.path;
+}
+
+}  // namespace
+}  // namespace racsim::io

@@ -1,0 +1,44 @@
+// Trajectories: derivatives agree with finite differences; the quintic move
+// starts and ends at rest at its end points.
+#include <gtest/gtest.h>
+
+#include "racsim/model/trajectory.h"
+
+namespace racsim::model {
+namespace {
+
+Trajectory make() {
+  JointTrajectoryConfig j1, j2;
+  j1.cos = {CosineTerm{0.2, 1.0, 5.0, 0.3}, CosineTerm{0.0, -0.5, 2.0, 0.0}};
+  j2.quintic = QuinticMove{-0.5, 1.0, 0.5, 2.5};
+  return Trajectory({j1, j2});
+}
+
+TEST(Trajectory, DerivativesMatchFiniteDifferences) {
+  const Trajectory tr = make();
+  const double h = 1e-5;
+  for (double t = 0.05; t < 3.0; t += 0.137) {
+    const auto r = tr.at(t), rp = tr.at(t + h), rm = tr.at(t - h);
+    EXPECT_LT(((rp.r - rm.r) / (2 * h) - r.rd).cwiseAbs().maxCoeff(), 1e-6) << t;
+    EXPECT_LT(((rp.rd - rm.rd) / (2 * h) - r.rdd).cwiseAbs().maxCoeff(), 1e-5) << t;
+  }
+}
+
+TEST(Trajectory, CosineSumValues) {
+  const auto r = make().at(0.0);
+  EXPECT_DOUBLE_EQ(r.r(0), 0.2 + std::cos(0.3) - 0.5);
+}
+
+TEST(Trajectory, QuinticMoveEndsAtRest) {
+  const Trajectory tr = make();
+  for (double t : {0.0, 0.5, 2.5, 4.0}) {
+    const auto r = tr.at(t);
+    EXPECT_DOUBLE_EQ(r.r(1), t <= 0.5 ? -0.5 : 1.0);
+    EXPECT_EQ(r.rd(1), 0.0);
+    EXPECT_EQ(r.rdd(1), 0.0);
+  }
+  EXPECT_NEAR(tr.at(1.5).r(1), 0.25, 1e-15);  // midpoint of the move
+}
+
+}  // namespace
+}  // namespace racsim::model

@@ -1,0 +1,97 @@
+// No heap allocation inside the step loop: global operator new is counted
+// between the sink's begin() (after setup) and end() (after the last step).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "racsim/sim/simulation.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void* operator new(std::size_t n, std::align_val_t a) {
+  ++g_allocations;
+  if (void* p = std::aligned_alloc(static_cast<std::size_t>(a), (n + static_cast<std::size_t>(a) - 1) /
+                                                                    static_cast<std::size_t>(a) * static_cast<std::size_t>(a)))
+    return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+namespace racsim::sim {
+namespace {
+
+// Copies every row into preallocated storage, as the HDF5 writer's buffers do.
+class CountingSink final : public LogSink {
+ public:
+  void begin(const ChannelList& c) override {
+    channels_ = c;
+    std::size_t width = 0;
+    for (const auto& ch : c) width += static_cast<std::size_t>(ch.width);
+    buf_.assign(width, 0.0);
+    at_begin = g_allocations.load();
+  }
+  void row() override {
+    std::size_t i = 0;
+    for (const auto& ch : channels_)
+      for (int j = 0; j < ch.width; ++j) buf_[i++] = ch.data[j];
+    ++rows;
+  }
+  void end(const RunResult&) override { at_end = g_allocations.load(); }
+  long at_begin = 0, at_end = 0, rows = 0;
+
+ private:
+  ChannelList channels_;
+  std::vector<double> buf_;
+};
+
+Scenario busy_scenario() {
+  Scenario s;
+  s.duration = 2;
+  s.trajectory[0].cos = {model::CosineTerm{0, 1, 5, 0}};
+  s.trajectory[1].cos = {model::CosineTerm{0, 1, 3, 0}};
+  s.controller = control::ControllerConfig::preset("composite");
+  s.controller.tasks["feedforward"].period = 0.004;  // dual timing (a stable rate for these gains)
+  s.controller.feedforward = control::FeedforwardConfig{};
+  s.controller.feedforward->rho = 10;
+  s.controller.adaptation = control::AdaptationConfig{Diag(20.0), Diag(0.01)};
+  s.controller.feedback = control::FeedbackConfig{"feedback", Diag(std::vector<double>{360, 105})};
+  s.controller.integral = control::IntegralConfig{"feedback", Diag(1.0), Diag(0.0)};
+  s.events.push_back(EventConfig{1.0, "m2", std::nullopt, 2.0, std::nullopt});
+  s.noise.q = Diag(5e-4);
+  s.noise.qd = Diag(5e-4);
+  s.noise.type = "gaussian";
+  s.disturbance.sine = model::SineDisturbanceConfig{{1, 1}, 2, 0};
+  return s;
+}
+
+TEST(Allocation, StepLoopDoesNotTouchTheHeap) {
+  for (const char* method : {"rk45", "rk4"}) {
+    Scenario s = busy_scenario();
+    s.integrator.method = method;
+    resolve(s);
+    CountingSink sink;
+    const RunResult r = simulate(s, &sink);
+    ASSERT_EQ(r.status, Status::completed);
+    ASSERT_GT(sink.rows, 900);
+    EXPECT_GT(sink.at_begin, 0);  // the counter works: setup allocated
+    EXPECT_EQ(sink.at_end - sink.at_begin, 0) << method << ": allocations inside the step loop";
+  }
+}
+
+}  // namespace
+}  // namespace racsim::sim
