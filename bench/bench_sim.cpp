@@ -1,6 +1,7 @@
 // racsim benchmarks (Google Benchmark). Figures go to docs/performance.md:
 //   build/racsim_bench --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -80,4 +81,10 @@ BENCHMARK(BM_Run10sWithHdf5)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);  // the CLI's malloc policy (app/main.cpp)
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
