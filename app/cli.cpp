@@ -193,7 +193,16 @@ int cmd_run(const std::vector<std::string>& args) {
     if (r.status == sim::Status::diverged)
       status += " at t = " + format_short(r.diverged_time, 6) + " s (" + r.reason + ")";
     std::cout << status << "  max|e| = " << vec_text(m.max_abs_e.data(), 2) << " rad  max|u| = "
-              << vec_text(m.max_abs_u.data(), 2) << " N*m  -> wrote " << out << "\n";
+              << vec_text(m.max_abs_u.data(), 2) << " N*m  step error "
+              << (s.integrator.method == "rk4" ? std::string("n/a (rk4)") : "<= " + format_short(m.max_integrator_error, 2))
+              << "  -> wrote " << out << "\n";
+    // The step is too coarse when its local error is not small against the
+    // errors under study (1e-3 of the smallest max |e|, and at least 1e-8).
+    const double err_floor = std::max(1e-8, 1e-3 * m.max_abs_e.minCoeff());
+    if (r.status == sim::Status::completed && m.max_integrator_error > err_floor)
+      std::cerr << "racsim: warning: the largest local error estimate of a step is "
+                << format_short(m.max_integrator_error, 3) << " (rad, rad/s), more than " << format_short(err_floor, 2)
+                << "; consider a smaller integrator.step\n";
   }
   if (s.expect) {
     const auto fails = sim::check_expectations(*s.expect, r);

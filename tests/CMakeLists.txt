@@ -25,3 +25,14 @@ add_test(NAME plot_run_script
           sh -c "cd \"$1\" && \"$2\" run \"$3\" --set duration=1 -q -o plot_test.h5 && /usr/bin/python3 \"$4\" plot_test.h5 -o plot_test.png && test -s plot_test.png"
           sh ${CMAKE_CURRENT_BINARY_DIR} $<TARGET_FILE:racsim>
           ${CMAKE_SOURCE_DIR}/scenarios/thesis/ch3_slotine_single_zero.yaml ${CMAKE_SOURCE_DIR}/scripts/plot_run.py)
+
+# Every shipped scenario passes `racsim check`, and `racsim run` meets its own
+# expect: section (exit 0): the CI gate on the thesis reproductions.
+file(GLOB_RECURSE RACSIM_SCENARIOS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scenarios/*.yaml)
+foreach(scenario ${RACSIM_SCENARIOS})
+  get_filename_component(stem ${scenario} NAME_WE)
+  add_test(NAME scenario_check_${stem} COMMAND racsim check ${scenario})
+  add_test(NAME scenario_run_${stem}
+           COMMAND racsim run ${scenario} -q -o ${CMAKE_CURRENT_BINARY_DIR}/scenario_${stem}.h5)
+  set_tests_properties(scenario_run_${stem} PROPERTIES LABELS thesis)
+endforeach()

@@ -2,6 +2,10 @@
 #   Feedback at 2 ms, feedforward (W x̄ and its adaptation) at 10 ms, one-sample delay each.
 # Claim (thesis 3.6): tracking errors almost zero between 0 and 2 s with exact initial estimates; the present (2-norm) scheme cuts the
 # maximum error of this one by up to 2/3 (that comparison needs the rigid-schemes issue).
+# racsim finds (pinned semantics, SPEC 8): DIVERGES at t = 0.1 s (|x_bar| > 1e4), even from exact estimates: the
+#   10 ms adaptation with P = 40 is unstable; the critical P lies between 5 and 10.
+#   The thesis's dual-timing results do not reproduce with this reading (SPEC 8).
+#   The expect: section below gates this in CI (tests/CMakeLists.txt).
 # Command: racsim run scenarios/thesis/ch3_slotine_dual_true.yaml -o ch3_slotine_dual_true.h5
 name: ch3_slotine_dual_true
 description: "ch. 3 Slotine–Li, dual timing, x_bar(0) = true, m2 doubled from 2 s"
@@ -22,3 +26,6 @@ controller:
   adaptation: {P: 40}
   feedback: {K1: [360, 105]}    # alpha_1, alpha_2
 integrator: {method: rk45, step: 0.0005}
+expect:
+  status: diverged
+  diverged_time: {below: 0.5}

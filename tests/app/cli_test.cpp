@@ -142,6 +142,18 @@ TEST_F(Cli, CheckValidatesAndPrintsDerivedQuantities) {
   EXPECT_NE(b.text.find("did you mean \"pd\""), std::string::npos) << b.text;
 }
 
+TEST_F(Cli, CoarseStepIsReportedAndTheDefaultIsNot) {
+  // Stiff Coulomb friction (slope Dc k = 2e4 N*m*s/rad) defeats a 2 ms step.
+  const std::string stiff = " --set 'plant.coulomb={Dc: [20, 20], k: 1000}' --set duration=1 --set 'expect={}'";
+  const Out coarse = run("run " + kThesis + stiff + " --set integrator.step=0.002 -o c.h5");
+  EXPECT_EQ(coarse.code, 0) << coarse.text;
+  EXPECT_NE(coarse.text.find("consider a smaller integrator.step"), std::string::npos) << coarse.text;
+  const Out normal = run("run " + kThesis + " --set duration=1 -o n.h5");
+  EXPECT_EQ(normal.code, 0) << normal.text;
+  EXPECT_EQ(normal.text.find("warning"), std::string::npos) << normal.text;
+  EXPECT_NE(normal.text.find("step error <= "), std::string::npos) << normal.text;
+}
+
 TEST_F(Cli, HelpAndVersion) {
   const Out h = run("run --help");
   EXPECT_EQ(h.code, 0);

@@ -137,6 +137,22 @@ struct ExpectConfig {
     a("max_integrator_error", max_integrator_error);
     a("drift", drift);
     a("diverged_time", diverged_time);
+    // Per-joint metrics take 1 or 2 values, scalar metrics 1.
+    auto sizes = [&](const std::optional<Bound>& b, const char* name, std::size_t n) {
+      if (!b) return;
+      for (const auto* d : {&b->below, &b->above}) {
+        const char* which = d == &b->below ? ".below" : ".above";
+        a.check(!*d || (*d)->values.size() == 1 || (*d)->values.size() == n, std::string(name) + which,
+                n == 1 ? "expected one value" : "expected a scalar or 2 values");
+      }
+    };
+    sizes(max_abs_e, "max_abs_e", 2);
+    sizes(rms_e, "rms_e", 2);
+    sizes(max_abs_u, "max_abs_u", 2);
+    sizes(peak_xbar_norm, "peak_xbar_norm", 1);
+    sizes(max_integrator_error, "max_integrator_error", 1);
+    sizes(drift, "drift", 1);
+    sizes(diverged_time, "diverged_time", 1);
   }
 };
 
