@@ -4,6 +4,7 @@
 
 #include <boost/program_options.hpp>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -24,6 +25,16 @@ namespace racsim::app {
 namespace po = boost::program_options;
 
 namespace {
+
+// The temporary output file of the run in progress: an interrupted run
+// (Ctrl-C, SIGTERM) removes it, so no half-written file is left behind.
+const char* volatile g_temp_file = nullptr;
+
+extern "C" void on_signal(int sig) {
+  if (const char* p = g_temp_file) ::unlink(p);
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
 
 constexpr int kOk = 0, kFailure = 1, kBadInput = 2, kExpectation = 3;
 
@@ -175,7 +186,11 @@ int cmd_run(const std::vector<std::string>& args) {
   sim::RunResult r;
   {
     io::Hdf5Writer writer(out, meta);
+    g_temp_file = writer.temp_path().c_str();
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
     r = sim::simulate(s, &writer);
+    g_temp_file = nullptr;
   }
   const auto& m = r.metrics;
   if (json) {

@@ -94,6 +94,11 @@ TEST(Hdf5Writer, RoundTripThroughTheHdf5Api) {
   EXPECT_EQ(read_string_attr(f, "integrator"), "rk45");
   EXPECT_NE(read_string_attr(f, "scenario").find("seed: 9"), std::string::npos);
   EXPECT_EQ(read_double_attr(f, "step"), std::vector<double>{0.0005});
+  std::uint64_t steps = 0;
+  const hid_t sa = H5Aopen(f, "steps", H5P_DEFAULT);
+  H5Aread(sa, H5T_NATIVE_UINT64, &steps);
+  H5Aclose(sa);
+  EXPECT_EQ(steps, 2000u);  // 1 s at 0.5 ms
   // Metrics equal the run's.
   const hid_t g = H5Gopen2(f, "metrics", H5P_DEFAULT);
   EXPECT_EQ(read_double_attr(g, "max_abs_e"), (std::vector<double>{r.metrics.max_abs_e(0), r.metrics.max_abs_e(1)}));

@@ -157,6 +157,7 @@ void Hdf5Writer::hand_off() {
 }
 
 void Hdf5Writer::io_loop() {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // per thread in a thread-safe HDF5 build
   for (;;) {
     std::unique_lock<std::mutex> lock(mu_);
     cv_.wait(lock, [this] { return pending_ || stop_; });
@@ -219,6 +220,8 @@ void Hdf5Writer::end(const sim::RunResult& r) {
     attr_string(file_, "diverged_reason", r.reason);
   }
   attr_u64(file_, "rows", written_);
+  attr_u64(file_, "steps", static_cast<std::uint64_t>(r.steps));
+  attr_u64(file_, "samples", static_cast<std::uint64_t>(r.samples));
   // Metrics.
   const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
   const hid_t g = must_id(H5Gcreate2(file_, "metrics", lcpl, H5P_DEFAULT, H5P_DEFAULT), "metrics group");

@@ -98,7 +98,12 @@ sim::Scenario load_scenario_text(const std::string& text, const std::string& sou
   reject_duplicates(root, "", src);
   for (const auto& s : opts.sets) apply_set(root, s, src);
   sim::Scenario s;
-  read(root, s, "", src, Spec{});
+  try {
+    read(root, s, "", src, Spec{});
+  } catch (const YAML::Exception& e) {  // a conversion the reader did not foresee: still bad input
+    throw InputError(source + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) + ": " +
+                     e.msg);
+  }
   if (opts.seed) s.noise.seed = *opts.seed;
   sim::resolve(s);
   return s;

@@ -146,7 +146,8 @@ template <class T>
 void read(const YAML::Node& n, NamedMap<T>& v, const std::string& path, const Source& src, const Spec& spec) {
   if (!n.IsMap()) fail(n, path, src, "expected a mapping of names, found " + describe(n));
   for (auto it = n.begin(); it != n.end(); ++it) {
-    const std::string name = it->first.as<std::string>();
+    if (!it->first.IsScalar()) fail(it->first, path, src, "expected a name, found " + describe(it->first));
+    const std::string name = it->first.Scalar();
     read(it->second, v[name], path + "." + name, src, spec);
   }
 }
@@ -158,7 +159,8 @@ class YamlReader {
 
   template <class T>
   void operator()(const char* key, T& v, const Spec& spec = {}) {
-    const YAML::Node n = node_[key];
+    const YAML::Node& map = node_;  // const lookup: never inserts
+    const YAML::Node n = map[key];
     if (n) read(n, v, child(key), src_, spec);
   }
   bool has(const char* key) const { return static_cast<bool>(node_[key]); }

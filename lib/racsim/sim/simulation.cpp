@@ -131,8 +131,8 @@ class Run {
       e_ = ref_.r - x_.head<2>();
       ed_ = ref_.rd - x_.tail<2>();
       y_ = ed_ + controller_->lambda.cwiseProduct(e_);
-      metrics_.add(t_, e_, u_, xbar_norm_);
       const bool diverged = check_divergence(r);
+      if (e_.allFinite() && u_.allFinite()) metrics_.add(t_, e_, u_, xbar_norm_);  // a NaN would poison the RMS
       // 4. log.
       if (sink && (n % log_every_ == 0 || diverged || n == n_end_)) {
         refresh_logged();
