@@ -10,6 +10,7 @@ add_library(racsim_lib STATIC
   racsim/model/rigid_arm.cpp
   racsim/model/regressor.cpp
   racsim/model/trajectory.cpp
+  racsim/control/adaptation.cpp
   racsim/control/blocks.cpp
   racsim/control/controller.cpp
   racsim/sim/noise.cpp

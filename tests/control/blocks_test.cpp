@@ -48,8 +48,10 @@ TEST(Blocks, FeedforwardAdaptsWithTheCurrentSampleThenOutputsWx) {
   const double T = 0.002, P = 20;
   model::ParamVec x0(7);
   x0 << 1, 2, 3, 4, 5, 6, 7;
-  FeedforwardBlock b(model::make_regressor("coupled7"), 0.0, model::ParamVec::Constant(7, P),
-                     model::ParamVec::Zero(7), x0, T);
+  const model::ParamVec zero = model::ParamVec::Zero(7);
+  std::vector<AdaptationFilter> filters;
+  filters.emplace_back(AdaptationLaw::sigma, model::ParamVec::Constant(7, P), zero, zero, zero, T, x0);
+  FeedforwardBlock b(model::make_regressor("coupled7"), 0.0, std::move(filters), true);
   const Signals s = sample(0.01, 0.95, 1.02, 0.3, -0.1);
   model::RegressorMat W(2, 7);
   model::CoupledRegressor7().evaluate(s.q, s.qd, s.sd, s.sdd, W);

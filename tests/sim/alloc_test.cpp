@@ -68,7 +68,9 @@ Scenario busy_scenario() {
   s.controller.tasks["feedforward"].period = 0.004;  // dual timing (a stable rate for these gains)
   s.controller.feedforward = control::FeedforwardConfig{};
   s.controller.feedforward->rho = 10;
-  s.controller.adaptation = control::AdaptationConfig{Diag(20.0), Diag(0.01)};
+  s.controller.adaptation = control::AdaptationConfig{};
+  s.controller.adaptation->P = Diag(20.0);
+  s.controller.adaptation->P2 = Diag(0.01);
   s.controller.feedback = control::FeedbackConfig{"feedback", Diag(std::vector<double>{360, 105})};
   s.controller.integral = control::IntegralConfig{"feedback", Diag(1.0), Diag(0.0)};
   s.events.push_back(EventConfig{1.0, "m2", std::nullopt, 2.0, std::nullopt});

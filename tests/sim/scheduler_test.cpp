@@ -13,7 +13,7 @@ namespace {
 // Outputs (1 + t_k, 1 + 1000 t_k): never 0, so "nothing applied yet" is visible.
 class SampleTimeBlock final : public control::Block {
  public:
-  const char* name() const override { return "counter"; }
+  SampleTimeBlock() : Block("counter") {}
   Vec2 update(const control::Signals& s) override { return Vec2(1 + s.t, 1 + 1000 * s.t); }
   void reset() override {}
 };

@@ -6,7 +6,9 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "racsim/control/adaptation.h"
 #include "racsim/control/signals.h"
 #include "racsim/control/tustin.h"
 #include "racsim/core/channel.h"
@@ -16,9 +18,10 @@ namespace racsim::control {
 
 class Block {
  public:
+  explicit Block(std::string name) : name_(std::move(name)) {}
   virtual ~Block() = default;
-  /// Section name: "feedforward", "feedback", "integral".
-  virtual const char* name() const = 0;
+  /// Name in the output: "feedforward", "feedback", "integral", "adaptive_feedback_1", ...
+  const std::string& name() const { return name_; }
   /// One sample: the block's output u_k (N·m) from the signals at t_k.
   virtual Vec2 update(const Signals& s) = 0;
   /// Back to the initial state.
@@ -27,13 +30,17 @@ class Block {
   virtual void channels(ChannelList& /*out*/) const {}
   /// Squared norm of the block's parameter estimates (0 if it has none).
   virtual double estimate_norm2() const { return 0.0; }
+  /// False for blocks that only update state shared with another block.
+  virtual bool has_output() const { return true; }
+
+ private:
+  std::string name_;
 };
 
 /// u = K1 y.
 class FeedbackGainBlock final : public Block {
  public:
-  explicit FeedbackGainBlock(const Vec2& K1) : K1_(K1) {}
-  const char* name() const override { return "feedback"; }
+  explicit FeedbackGainBlock(const Vec2& K1) : Block("feedback"), K1_(K1) {}
   Vec2 update(const Signals& s) override { return K1_.cwiseProduct(s.y); }
   void reset() override {}
 
@@ -41,11 +48,22 @@ class FeedbackGainBlock final : public Block {
   Vec2 K1_;
 };
 
+/// u = O(s)[y], O_i = K1_i δ_i (s + β_i)/((s + γ_i)(s + δ_i)) (3.4.26); δ_i = ∞ gives
+/// K1_i (s + β_i)/(s + γ_i). Tustin at T.
+class FeedbackFilterBlock final : public Block {
+ public:
+  FeedbackFilterBlock(const Vec2& K1, const Vec2& beta, const Vec2& gamma, const Vec2& delta, double T);
+  Vec2 update(const Signals& s) override { return O_.update(s.y); }
+  void reset() override { O_.reset(); }
+
+ private:
+  TustinBiquad<Vec2> O_;
+};
+
 /// u = K2 f with f' + P3 f = K2 y (Tustin at T).
 class IntegralBlock final : public Block {
  public:
   IntegralBlock(const Vec2& K2, const Vec2& P3, double T);
-  const char* name() const override { return "integral"; }
   Vec2 update(const Signals& s) override;
   void reset() override { f_.reset(); }
   void channels(ChannelList& out) const override;
@@ -55,28 +73,67 @@ class IntegralBlock final : public Block {
   TustinFilter<Vec2> f_;
 };
 
-/// u = W_k x̄_k with W = W(q, q', σ', σ'' + ρ y) and x̄' + P2 x̄ = P W^T y (Tustin at T,
-/// x̄_{−1} = x0). The adaptation uses the current sample, then the output uses the
-/// updated x̄ (SPEC 8).
+/// Adaptive feedback block j: z_k = F̌[y]_k first, then ĥ_k = F̂[y ∘ z]_k,
+/// output z_k ∘ ĥ_k (SPEC 8), with F̌ = cz/(s + bz), F̂ = ch/(s + bh) per joint
+/// (ch. 3: cz = ǎ b̌, bz = b̌, ch = â b̂, bh = b̂; ch. 4-6: cz = bz = P_f, ch = K3², bh = P4).
+class AdaptiveFeedbackBlock final : public Block {
+ public:
+  AdaptiveFeedbackBlock(int j, const Vec2& cz, const Vec2& bz, const Vec2& ch, const Vec2& bh, double T);
+  Vec2 update(const Signals& s) override;
+  void reset() override {
+    z_.reset();
+    h_.reset();
+  }
+  void channels(ChannelList& out) const override;
+
+ private:
+  TustinFilter<Vec2> z_, h_;
+};
+
+/// u = W_k Σ_j x̄_j,k with W = W(q, q', σ', σ'' + ρ y). The adaptation filters
+/// x̄_j (adaptation.h; x̄_1(0) = x0, the others 0) update with the current
+/// sample, then the output uses the updated estimates (SPEC 8) — here, or on
+/// another task's samples through an AdaptationBlock.
 class FeedforwardBlock final : public Block {
  public:
   using ParamVec = model::ParamVec;
-  FeedforwardBlock(std::unique_ptr<model::Regressor> W, double rho, const ParamVec& P, const ParamVec& P2,
-                   const ParamVec& x0, double T);
-  const char* name() const override { return "feedforward"; }
+  FeedforwardBlock(std::unique_ptr<model::Regressor> W, double rho, std::vector<AdaptationFilter> filters,
+                   bool adapts_here);
   Vec2 update(const Signals& s) override;
-  void reset() override { xbar_.reset(); }
+  void reset() override;
   void channels(ChannelList& out) const override;
-  double estimate_norm2() const override { return xbar_.state().squaredNorm(); }
+  double estimate_norm2() const override;
 
+  /// Updates every x̄_j from the sample s (W evaluated at s).
+  void adapt(const Signals& s);
   const model::Regressor& regressor() const { return *W_; }
-  const ParamVec& x_bar() const { return xbar_.state(); }
+  /// x̄_1, or Σ_j x̄_j: the estimate W multiplies.
+  const ParamVec& x_bar() const { return sum_; }
 
  private:
+  void evaluate(const Signals& s);
   std::unique_ptr<model::Regressor> W_;
   double rho_;
-  TustinFilter<ParamVec> xbar_;
+  std::vector<AdaptationFilter> filters_;
+  bool adapts_here_;
   model::RegressorMat Wk_;  // workspace
+  ParamVec sum_;
+};
+
+/// Updates a FeedforwardBlock's estimates at this task's period (SPEC 8's
+/// "adaptation at a different rate"); no output of its own.
+class AdaptationBlock final : public Block {
+ public:
+  explicit AdaptationBlock(FeedforwardBlock* ff) : Block("adaptation"), ff_(ff) {}
+  Vec2 update(const Signals& s) override {
+    ff_->adapt(s);
+    return Vec2::Zero();
+  }
+  void reset() override {}
+  bool has_output() const override { return false; }
+
+ private:
+  FeedforwardBlock* ff_;
 };
 
 }  // namespace racsim::control

@@ -1,13 +1,15 @@
 #pragma once
 // Controller configuration: the composite law of SPEC 3 as blocks, each on a
-// task (period, delay). Named schemes (pd, pid, slotine_li) preset the blocks
-// and the thesis's gains; `composite` uses exactly the blocks given.
+// task (period, delay). Named schemes preset the blocks and the thesis's gains;
+// `composite` uses exactly the blocks given.
 //
-//   u = W x̄                    feedforward (regressor W, adaptation x̄' + P2 x̄ = P W^T y)
-//     + K1 y                   feedback (the ch. 3 α)
-//     + K2 f, f' + P3 f = K2 y integral (PI when P3 = 0)
+//   u = W Σ_j x̄_j                 feedforward (regressor W, adaptation x̄_j' + P2j x̄_j = P1j W^T y)
+//     + O(s) y                    feedback, O = K1 δ(s+β)/((s+γ)(s+δ)), by default K1 y
+//     + K2 f, f' + P3 f = K2 y    integral (PI when P3 = 0)
+//     + Σ_j z_j ∘ F̂_j[y ∘ z_j]    adaptive feedback, z_j = F̌_j[y]
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,25 +54,106 @@ struct FeedforwardConfig {
   }
 };
 
-/// x̄' + P2 x̄ = P W^T y (4.4.13); P2 = 0 is the pure integrator of ch. 3.
+/// x̄' + P2 x̄ = P W^T y (4.4.13), per parameter, Tustin at the period of the
+/// task that updates it. The leak P2 is fixed (law sigma: P2 = 0 is the pure
+/// integrator, P2 > 0 σ-modification) or switched on bounds x* (thesis's
+/// improved laws):
+///   deadzone_abs (4.4.19): p2_i = 0 if |x̄_i| < x*_i, else p5_i (|x̄_i| − x*_i)
+///   deadzone_pos (4.4.20): p2_i = 0 if 0 < x̄_i < x*_i, else p5_i
+/// evaluated on the previous estimate x̄_{k−1}.
 struct AdaptationConfig {
-  Diag P;         ///< adaptation gain P (= P1), scalar or per parameter
-  Diag P2 = 0.0;  ///< σ-modification leak, 1/s
+  Diag P;                     ///< adaptation gain P (= P1), scalar or per parameter
+  Diag P2 = 0.0;              ///< law sigma: the leak, 1/s
+  std::string law = "sigma";  ///< sigma, deadzone_abs, deadzone_pos
+  Diag x_star;                ///< deadzone laws: bounds per parameter (parameter units)
+  Diag p5;                    ///< deadzone laws: leak gain outside the bounds
+  std::optional<std::string> task;  ///< task whose period updates x̄ (default: the feedforward's)
   template <class A>
   void visit(A& a) {
     a("P", P, Spec::nonnegative());
     a("P2", P2, Spec::nonnegative("1/s"));
+    a("law", law, Spec::one_of({"sigma", "deadzone_abs", "deadzone_pos"}));
+    a("x_star", x_star, Spec::nonnegative("parameter units"));
+    a("p5", p5, Spec::nonnegative());
+    a("task", task);
+    const bool dz = law != "sigma";
+    a.check(!dz || (!x_star.empty() && !p5.empty()), "law", "the deadzone laws need x_star and p5");
+    a.check(dz || (!a.has("x_star") && !a.has("p5")), a.has("x_star") ? "x_star" : "p5",
+            "x_star and p5 belong to the deadzone laws (law: deadzone_abs or deadzone_pos)");
   }
 };
 
+/// A further adaptation filter x̄_j (j ≥ 2), x̄_j(0) = 0, sharing W (4.4.12):
+/// {P, P2}, or chapter 3's F_j = a b/(s + b) as {a, b} (P = a b, P2 = b).
+struct ExtraAdaptationConfig {
+  Diag P, P2 = 0.0;
+  Diag a, b;
+  template <class A>
+  void visit(A& ar) {
+    ar("P", P, Spec::nonnegative());
+    ar("P2", P2, Spec::nonnegative("1/s"));
+    ar("a", a, Spec::nonnegative());
+    ar("b", b, Spec::nonnegative("1/s"));
+    const bool ch3 = ar.has("a") || ar.has("b");
+    ar.check(!ch3 || (ar.has("a") && ar.has("b") && !ar.has("P") && !ar.has("P2")), ar.has("a") ? "a" : "b",
+             "give {P, P2} or chapter 3's {a, b}, not a mix");
+    ar.check(ch3 || !P.empty(), "P", "required: the adaptation gain (or give a and b)");
+  }
+  /// (P, P2) of either form, m values each.
+  std::pair<Diag, Diag> gains() const;
+};
+
+/// O(s) = K1 δ (s + β)/((s + γ)(s + δ)) (3.4.26) per joint; δ = .inf gives
+/// K1 (s + β)/(s + γ), and γ = β a plain gain K1 (the default).
 struct FeedbackConfig {
   std::string task = "feedback";
-  Diag K1;  ///< N·m·s/rad, per joint (ch. 3: α)
+  Diag K1;            ///< N·m·s/rad, per joint (ch. 3: α)
+  Diag beta = 0.0;    ///< 1/s
+  Diag gamma = 0.0;   ///< 1/s (0: an integrator)
+  Diag delta = HUGE_VAL;  ///< 1/s, .inf allowed
   template <class A>
   void visit(A& a) {
     a("task", task);
     a("K1", K1, Spec::nonnegative("N*m*s/rad"));
+    a("beta", beta, Spec::nonnegative("1/s"));
+    a("gamma", gamma, Spec::nonnegative("1/s"));
+    a("delta", delta, Spec::positive("1/s").inf_allowed());
   }
+  /// True when O(s) is the plain gain K1 (γ = β and δ = ∞ on every joint).
+  bool plain_gain() const;
+};
+
+/// Adaptive feedback block (SPEC 3): z = F̌[y], ĥ = F̂[y ∘ z], u = z ∘ ĥ.
+/// Chapter 3 form (3.4.28): F̌ = ǎ b̌/(s + b̌), F̂ = â b̂/(s + b̂).
+/// Chapters 4-6 form: Y_f' + P_f Y_f = P_f Y, h' + P4 h = K3 Y_f y, u = K3 Y_f h,
+/// the same block with ǎ = 1, b̌ = P_f, b̂ = P4, â b̂ = K3².
+struct AdaptiveFeedbackConfig {
+  std::string task = "feedback";
+  std::optional<Diag> Pf, K3, P4;                      ///< chapters 4-6
+  std::optional<Diag> a_check, b_check, a_hat, b_hat;  ///< chapter 3
+  template <class A>
+  void visit(A& a) {
+    a("task", task);
+    a("Pf", Pf, Spec::nonnegative("1/s"));
+    a("K3", K3, Spec::nonnegative());
+    a("P4", P4, Spec::nonnegative("1/s"));
+    a("a_check", a_check, Spec::nonnegative());
+    a("b_check", b_check, Spec::nonnegative("1/s"));
+    a("a_hat", a_hat, Spec::nonnegative());
+    a("b_hat", b_hat, Spec::nonnegative("1/s"));
+    const bool ch4 = Pf || K3 || P4, ch3 = a_check || b_check || a_hat || b_hat;
+    a.check(!(ch4 && ch3), ch4 ? (Pf ? "Pf" : K3 ? "K3" : "P4") : "a_check",
+            "give chapters 4-6's {Pf, K3, P4} or chapter 3's {a_check, b_check, a_hat, b_hat}, not a mix");
+    a.check(!ch4 || (Pf && K3 && P4), Pf ? (K3 ? "K3" : "Pf") : "Pf", "chapters 4-6 form needs Pf, K3 and P4");
+    a.check(!ch3 || (a_check && b_check && a_hat && b_hat), "a_check",
+            "chapter 3 form needs a_check, b_check, a_hat and b_hat");
+    a.check(ch3 || ch4, "task", "give {Pf, K3, P4} or {a_check, b_check, a_hat, b_hat}");
+  }
+  /// Internal form per joint: z = cz/(s + bz)[y], ĥ = ch/(s + bh)[y z].
+  struct Gains {
+    Vec2 cz, bz, ch, bh;
+  };
+  Gains gains() const;
 };
 
 struct IntegralConfig {
@@ -97,8 +180,10 @@ struct ControllerConfig {
   NamedMap<TaskConfig> tasks;
   std::optional<FeedforwardConfig> feedforward;
   std::optional<AdaptationConfig> adaptation;
+  std::vector<ExtraAdaptationConfig> extra_adaptation;
   std::optional<FeedbackConfig> feedback;
   std::optional<IntegralConfig> integral;
+  std::vector<AdaptiveFeedbackConfig> adaptive_feedback;
 
   /// The configuration of scheme `name` with the thesis's defaults.
   static ControllerConfig preset(const std::string& name);
@@ -112,47 +197,84 @@ struct ControllerConfig {
     a("lambda", lambda, Spec::positive("1/s"));
     a("prestart", prestart);
     a("tasks", tasks);
-    const auto allowed = scheme_sections(scheme);
-    for (const char* s : {"feedforward", "adaptation", "feedback", "integral"}) {
-      const bool ok = std::find(allowed.begin(), allowed.end(), s) != allowed.end();
-      a.check(ok || !a.has(s), s,
-              std::string("not a block of scheme ") + scheme + " (use scheme: composite to combine blocks freely)");
-    }
     a("feedforward", feedforward);
     a("adaptation", adaptation);
+    a("extra_adaptation", extra_adaptation);
     a("feedback", feedback);
     a("integral", integral);
-    // Cross-checks: sizes, task names, required gains.
-    a.check(lambda.fits(kJoints), "lambda", "expected a scalar or 2 values");
+    a("adaptive_feedback", adaptive_feedback);
+    // A named scheme takes only its own blocks (an empty list adds none).
+    const auto allowed = scheme_sections(scheme);
+    for (const char* s : {"feedforward", "adaptation", "extra_adaptation", "feedback", "integral", "adaptive_feedback"}) {
+      const bool ok = std::find(allowed.begin(), allowed.end(), s) != allowed.end();
+      const std::string k = s;
+      const bool empty_list = (k == "extra_adaptation" && extra_adaptation.empty()) ||
+                              (k == "adaptive_feedback" && adaptive_feedback.empty());
+      a.check(ok || !a.has(s) || empty_list, s,
+              std::string("not a block of scheme ") + scheme + " (use scheme: composite to combine blocks freely)");
+    }
+    cross_checks(a);
+  }
+
+ private:
+  template <class A>
+  void cross_checks(A& a) {
+    const auto task_names = tasks.names();
+    const std::string n2 = "expected a scalar or 2 values";
+    a.check(lambda.fits(kJoints), "lambda", n2);
     a.check(feedforward.has_value() == adaptation.has_value(), feedforward ? "feedforward" : "adaptation",
             "feedforward and adaptation go together");
-    const auto task_names = tasks.names();
+    a.check(feedforward || extra_adaptation.empty(), "extra_adaptation", "needs a feedforward");
     if (feedforward) {
       a.check_choice(feedforward->task, task_names, "feedforward.task");
       const int m = model::make_regressor(feedforward->regressor)->size();
+      const std::string nm = "expected a scalar or " + std::to_string(m) + " values";
       const auto& x0 = feedforward->x0;
       a.check(x0.kind == InitialEstimate::Kind::zero || x0.kind == InitialEstimate::Kind::true_values ||
                   x0.values.size() == static_cast<std::size_t>(m),
               "feedforward.x0", "expected " + std::to_string(m) + " values for regressor " + feedforward->regressor);
       if (adaptation) {
         a.check(!adaptation->P.empty(), "adaptation.P", "required: the adaptation gain");
-        a.check(adaptation->P.empty() || adaptation->P.fits(m), "adaptation.P",
-                "expected a scalar or " + std::to_string(m) + " values");
-        a.check(adaptation->P2.fits(m), "adaptation.P2", "expected a scalar or " + std::to_string(m) + " values");
+        a.check(adaptation->P.empty() || adaptation->P.fits(m), "adaptation.P", nm);
+        a.check(adaptation->P2.fits(m), "adaptation.P2", nm);
+        a.check(adaptation->x_star.empty() || adaptation->x_star.fits(m), "adaptation.x_star", nm);
+        a.check(adaptation->p5.empty() || adaptation->p5.fits(m), "adaptation.p5", nm);
+        if (adaptation->task) a.check_choice(*adaptation->task, task_names, "adaptation.task");
+      }
+      for (std::size_t j = 0; j < extra_adaptation.size(); ++j) {
+        const auto [P, P2] = extra_adaptation[j].gains();
+        a.check(P.fits(m) && P2.fits(m), "extra_adaptation." + std::to_string(j), nm);
       }
     }
     if (feedback) {
       a.check_choice(feedback->task, task_names, "feedback.task");
       a.check(!feedback->K1.empty(), "feedback.K1", "required: the feedback gain");
-      a.check(feedback->K1.empty() || feedback->K1.fits(kJoints), "feedback.K1", "expected a scalar or 2 values");
+      const std::pair<const char*, const Diag*> gains[] = {
+          {"K1", &feedback->K1}, {"beta", &feedback->beta}, {"gamma", &feedback->gamma}, {"delta", &feedback->delta}};
+      for (const auto& [k, d] : gains) a.check(d->empty() || d->fits(kJoints), std::string("feedback.") + k, n2);
+      if (feedback->beta.fits(kJoints) && feedback->gamma.fits(kJoints) && feedback->delta.fits(kJoints)) {
+        const Vec2 b = feedback->beta.expand<Vec2>(kJoints), g = feedback->gamma.expand<Vec2>(kJoints),
+                   d = feedback->delta.expand<Vec2>(kJoints);
+        for (int i = 0; i < kJoints; ++i) {
+          a.check(b(i) >= g(i), "feedback.gamma", "(3.4.26) needs beta >= gamma");
+          a.check(d(i) > b(i) || (b(i) == g(i) && std::isinf(d(i))), "feedback.delta", "(3.4.26) needs delta > beta");
+        }
+      }
     }
     if (integral) {
       a.check_choice(integral->task, task_names, "integral.task");
       a.check(!integral->K2.empty(), "integral.K2", "required (the thesis gives no default for K2)");
-      a.check(integral->K2.empty() || integral->K2.fits(kJoints), "integral.K2", "expected a scalar or 2 values");
-      a.check(integral->P3.fits(kJoints), "integral.P3", "expected a scalar or 2 values");
+      a.check(integral->K2.empty() || integral->K2.fits(kJoints), "integral.K2", n2);
+      a.check(integral->P3.fits(kJoints), "integral.P3", n2);
     }
-    a.check(feedforward || feedback || integral, "scheme", "the controller has no blocks");
+    for (std::size_t j = 0; j < adaptive_feedback.size(); ++j) {
+      const std::string p = "adaptive_feedback." + std::to_string(j);
+      const auto& b = adaptive_feedback[j];
+      a.check_choice(b.task, task_names, p + ".task");
+      for (const auto* d : {&b.Pf, &b.K3, &b.P4, &b.a_check, &b.b_check, &b.a_hat, &b.b_hat})
+        a.check(!*d || (*d)->fits(kJoints), p, n2 + " for each gain");
+    }
+    a.check(feedforward || feedback || integral || !adaptive_feedback.empty(), "scheme", "the controller has no blocks");
   }
 };
 

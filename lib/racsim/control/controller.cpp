@@ -5,39 +5,104 @@
 
 namespace racsim::control {
 
+// ---- Derived gains -----------------------------------------------------------------
+
+std::pair<Diag, Diag> ExtraAdaptationConfig::gains() const {
+  if (a.empty()) return {P, P2};
+  // F_j = a b/(s + b): P = a b, P2 = b (a and b scalars or per parameter).
+  const std::size_t n = std::max(a.values.size(), b.values.size());
+  std::vector<double> p(n), p2(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ai = a.values.size() == 1 ? a.values[0] : a.values.at(i);
+    const double bi = b.values.size() == 1 ? b.values[0] : b.values.at(i);
+    p[i] = ai * bi;
+    p2[i] = bi;
+  }
+  return {Diag(p), Diag(p2)};
+}
+
+AdaptiveFeedbackConfig::Gains AdaptiveFeedbackConfig::gains() const {
+  auto v = [](const std::optional<Diag>& d) { return d->expand<Vec2>(kJoints); };
+  if (Pf) {  // chapters 4-6: ǎ = 1, b̌ = P_f, b̂ = P4, â b̂ = K3²
+    const Vec2 K3v = v(K3);
+    return {v(Pf), v(Pf), K3v.cwiseProduct(K3v), v(P4)};
+  }
+  return {v(a_check).cwiseProduct(v(b_check)), v(b_check), v(a_hat).cwiseProduct(v(b_hat)), v(b_hat)};
+}
+
+bool FeedbackConfig::plain_gain() const {
+  const Vec2 b = beta.expand<Vec2>(kJoints), g = gamma.expand<Vec2>(kJoints), d = delta.expand<Vec2>(kJoints);
+  return b == g && std::isinf(d(0)) && std::isinf(d(1));
+}
+
 // ---- Named schemes and their thesis defaults -------------------------------
 
-std::vector<std::string> scheme_names() { return {"pd", "pid", "slotine_li", "composite"}; }
+std::vector<std::string> scheme_names() {
+  return {"pd", "pid", "slotine_li", "two_norm", "robust", "decentralized", "composite"};
+}
 
 std::vector<std::string> scheme_sections(const std::string& name) {
   if (name == "pd") return {"feedback"};
   if (name == "pid") return {"feedback", "integral"};
   if (name == "slotine_li") return {"feedforward", "adaptation", "feedback"};
-  return {"feedforward", "adaptation", "feedback", "integral"};
+  if (name == "two_norm") return {"feedforward", "adaptation", "extra_adaptation", "feedback", "adaptive_feedback"};
+  if (name == "decentralized") return {"feedforward", "adaptation", "feedback", "integral", "adaptive_feedback"};
+  return {"feedforward", "adaptation", "extra_adaptation", "feedback", "integral", "adaptive_feedback"};
 }
+
+namespace {
+FeedbackConfig gain(double k1, double k2) { return FeedbackConfig{"feedback", Diag(std::vector<double>{k1, k2})}; }
+AdaptiveFeedbackConfig ch4_block() {  // K3 = 400 I, P_f = 20 I, P4 = 0.5 I (ch. 4-5)
+  AdaptiveFeedbackConfig b;
+  b.Pf = Diag(20.0);
+  b.K3 = Diag(400.0);
+  b.P4 = Diag(0.5);
+  return b;
+}
+}  // namespace
 
 ControllerConfig ControllerConfig::preset(const std::string& name) {
   ControllerConfig c;
   c.scheme = name;
-  auto& tasks = c.tasks;
-  auto& feedback = c.feedback;
-  auto& feedforward = c.feedforward;
-  auto& adaptation = c.adaptation;
-  auto& integral = c.integral;
-  // Both thesis timings start from single timing, 2 ms, one-sample delay (SPEC 2).
-  tasks["feedback"] = TaskConfig{0.002, 1};
+  // Single timing, 2 ms, one-sample delay (SPEC 2); ch. 4 runs its feedforward at 10 ms.
+  c.tasks["feedback"] = TaskConfig{0.002, 1};
   if (name == "pd") {
-    feedback = FeedbackConfig{"feedback", Diag(std::vector<double>{600, 225})};  // ch. 5 PD
+    c.feedback = gain(600, 225);  // ch. 5 PD
   } else if (name == "pid") {
-    feedback = FeedbackConfig{"feedback", Diag(std::vector<double>{400, 150})};  // ch. 4-5 K1
-    integral = IntegralConfig{};  // K2 has no thesis value: required
-  } else if (name == "slotine_li") {
-    tasks["feedforward"] = TaskConfig{0.002, 1};
-    feedforward = FeedforwardConfig{};
-    adaptation = AdaptationConfig{Diag(20.0), Diag(0.0)};                       // ch. 3: P = 20 I
-    feedback = FeedbackConfig{"feedback", Diag(std::vector<double>{360, 105})};  // ch. 3: α
+    c.feedback = gain(400, 150);  // ch. 4-5 K1
+    c.integral = IntegralConfig{};  // K2 has no thesis value: required
+  } else if (name == "slotine_li" || name == "two_norm") {
+    c.tasks["feedforward"] = TaskConfig{0.002, 1};
+    c.feedforward = FeedforwardConfig{};
+    c.adaptation = AdaptationConfig{};
+    c.adaptation->P = Diag(20.0);  // ch. 3: P = 20 I
+    c.feedback = gain(360, 105);   // ch. 3: α
+    if (name == "two_norm") {      // ch. 3 present scheme, single timing
+      c.feedforward->rho = 80;
+      AdaptiveFeedbackConfig b;
+      b.a_check = Diag(20.0);
+      b.b_check = Diag(20.0);
+      b.a_hat = Diag(1e7 / 3);
+      b.b_hat = Diag(3.0);
+      c.adaptive_feedback.push_back(b);
+    }
+  } else if (name == "robust") {  // ch. 4 present scheme (σ-modification), dual timing
+    c.tasks["feedforward"] = TaskConfig{0.010, 1};
+    c.feedforward = FeedforwardConfig{};
+    c.feedforward->regressor = "jointwise10";
+    c.feedforward->rho = 15;
+    c.feedforward->x0.kind = InitialEstimate::Kind::fraction_of_true;  // "around 1/4 - 1/2 of the true values"
+    c.feedforward->x0.values = {0.5, 0.25, 0.5, 0.25, 0.5, 0.25, 0.5, 0.25, 0.5, 0.25};
+    c.adaptation = AdaptationConfig{};
+    c.adaptation->P = Diag(800.0);
+    c.adaptation->P2 = Diag(0.005);
+    c.feedback = gain(400, 150);
+    c.adaptive_feedback.push_back(ch4_block());
+  } else if (name == "decentralized") {  // ch. 5 present scheme: no W
+    c.feedback = gain(400, 150);
+    c.adaptive_feedback.push_back(ch4_block());
   } else {  // composite: blocks exactly as given; a feedforward task is predefined
-    tasks["feedforward"] = TaskConfig{0.002, 1};
+    c.tasks["feedforward"] = TaskConfig{0.002, 1};
   }
   return c;
 }
@@ -58,10 +123,20 @@ const FeedforwardBlock* Controller::feedforward() const {
   return nullptr;
 }
 
+namespace {
+AdaptationLaw law_of(const std::string& n) {
+  if (n == "deadzone_abs") return AdaptationLaw::deadzone_abs;
+  if (n == "deadzone_pos") return AdaptationLaw::deadzone_pos;
+  return AdaptationLaw::sigma;
+}
+}  // namespace
+
 std::unique_ptr<Controller> build_controller(const ControllerConfig& cfg) {
   auto c = std::make_unique<Controller>();
   c->lambda = cfg.lambda.expand<Vec2>(kJoints);
   c->prestart = cfg.prestart;
+  // Tasks are created in order of first use; at an instant where several
+  // sample, they run in that order.
   auto task_of = [&](const std::string& name) -> Task& {
     for (auto& t : c->tasks)
       if (t.name == name) return t;
@@ -70,10 +145,13 @@ std::unique_ptr<Controller> build_controller(const ControllerConfig& cfg) {
     c->tasks.push_back(Task{name, tc->period, tc->delay_samples, {}});
     return c->tasks.back();
   };
-  // Order inside a task: feedforward, feedback, integral (sums commute; the order
-  // only fixes the layout of the logged parts).
+  c->tasks.reserve(cfg.tasks.items.size());  // references into tasks stay valid
   if (cfg.feedforward) {
     const auto& ff = *cfg.feedforward;
+    const auto& ad = *cfg.adaptation;
+    const std::string adapt_task = ad.task.value_or(ff.task);
+    // The task that adapts runs first, so the output at a shared instant uses x̄_k.
+    Task& ta = task_of(adapt_task);
     Task& t = task_of(ff.task);
     auto W = model::make_regressor(ff.regressor);
     const int m = W->size();
@@ -81,18 +159,41 @@ std::unique_ptr<Controller> build_controller(const ControllerConfig& cfg) {
       throw std::invalid_argument("build_controller: x0 must be resolved to values");
     model::ParamVec x0(m);
     for (int i = 0; i < m; ++i) x0(i) = ff.x0.values.at(i);
-    t.blocks.push_back(std::make_unique<FeedforwardBlock>(
-        std::move(W), ff.rho, cfg.adaptation->P.expand<model::ParamVec>(m),
-        cfg.adaptation->P2.expand<model::ParamVec>(m), x0, t.period));
+    const model::ParamVec zero = model::ParamVec::Zero(m);
+    auto exp = [m](const Diag& d) { return d.empty() ? model::ParamVec::Zero(m) : d.expand<model::ParamVec>(m); };
+    std::vector<AdaptationFilter> filters;
+    filters.emplace_back(law_of(ad.law), exp(ad.P), exp(ad.P2), exp(ad.x_star), exp(ad.p5), ta.period, x0);
+    for (const auto& e : cfg.extra_adaptation) {
+      const auto [P, P2] = e.gains();
+      filters.emplace_back(AdaptationLaw::sigma, exp(P), exp(P2), zero, zero, ta.period, zero);
+    }
+    const bool here = adapt_task == ff.task;
+    auto block = std::make_unique<FeedforwardBlock>(std::move(W), ff.rho, std::move(filters), here);
+    if (!here) ta.blocks.push_back(std::make_unique<AdaptationBlock>(block.get()));
+    t.blocks.push_back(std::move(block));
   }
   if (cfg.feedback) {
-    Task& t = task_of(cfg.feedback->task);
-    t.blocks.push_back(std::make_unique<FeedbackGainBlock>(cfg.feedback->K1.expand<Vec2>(kJoints)));
+    const auto& fb = *cfg.feedback;
+    Task& t = task_of(fb.task);
+    const Vec2 K1 = fb.K1.expand<Vec2>(kJoints);
+    if (fb.plain_gain())
+      t.blocks.push_back(std::make_unique<FeedbackGainBlock>(K1));
+    else
+      t.blocks.push_back(std::make_unique<FeedbackFilterBlock>(K1, fb.beta.expand<Vec2>(kJoints),
+                                                               fb.gamma.expand<Vec2>(kJoints),
+                                                               fb.delta.expand<Vec2>(kJoints), t.period));
   }
   if (cfg.integral) {
     Task& t = task_of(cfg.integral->task);
     t.blocks.push_back(std::make_unique<IntegralBlock>(cfg.integral->K2.expand<Vec2>(kJoints),
                                                        cfg.integral->P3.expand<Vec2>(kJoints), t.period));
+  }
+  for (std::size_t j = 0; j < cfg.adaptive_feedback.size(); ++j) {
+    const auto& ab = cfg.adaptive_feedback[j];
+    Task& t = task_of(ab.task);
+    const auto g = ab.gains();
+    t.blocks.push_back(std::make_unique<AdaptiveFeedbackBlock>(static_cast<int>(j + 1), g.cz, g.bz, g.ch, g.bh,
+                                                               t.period));
   }
   return c;
 }

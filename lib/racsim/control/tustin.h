@@ -41,3 +41,66 @@ class TustinFilter {
 };
 
 }  // namespace racsim::control
+
+namespace racsim::control {
+
+/// Second-order (or first-order) transfer function per component, by Tustin
+/// at period T, started at rest (previous inputs and outputs 0):
+///
+///   y_k = (B0 u_k + B1 u_{k−1} + B2 u_{k−2} − A1 y_{k−1} − A2 y_{k−2}) / A0
+///
+/// from H(s) = (n1 s + n0)/(s² + d1 s + d0) with s = K (z − 1)/(z + 1), K = 2/T:
+///   B = (n1 K + n0, 2 n0, n0 − n1 K),  A = (K² + d1 K + d0, 2 d0 − 2 K², K² − d1 K + d0);
+/// or from H(s) = (n1 s + n0)/(s + d0):
+///   B = (n1 K + n0, n0 − n1 K, 0),     A = (K + d0, d0 − K, 0).
+template <class Vec>
+class TustinBiquad {
+ public:
+  TustinBiquad() = default;
+  /// Coefficients per component i: `second(i)` selects the second-order form.
+  template <class Second>
+  TustinBiquad(const Vec& n1, const Vec& n0, const Vec& d1, const Vec& d0, const Second& second, double T)
+      : B0_(n1.size()), B1_(n1.size()), B2_(n1.size()), A1_(n1.size()), A2_(n1.size()) {
+    const double K = 2 / T;
+    for (int i = 0; i < n1.size(); ++i) {
+      double A0;
+      if (second(i)) {
+        A0 = K * K + d1(i) * K + d0(i);
+        B0_(i) = n1(i) * K + n0(i);
+        B1_(i) = 2 * n0(i);
+        B2_(i) = n0(i) - n1(i) * K;
+        A1_(i) = 2 * d0(i) - 2 * K * K;
+        A2_(i) = K * K - d1(i) * K + d0(i);
+      } else {
+        A0 = K + d0(i);
+        B0_(i) = n1(i) * K + n0(i);
+        B1_(i) = n0(i) - n1(i) * K;
+        B2_(i) = 0;
+        A1_(i) = d0(i) - K;
+        A2_(i) = 0;
+      }
+      B0_(i) /= A0, B1_(i) /= A0, B2_(i) /= A0, A1_(i) /= A0, A2_(i) /= A0;
+    }
+    reset();
+  }
+
+  const Vec& update(const Vec& u) {
+    const Vec y = B0_.cwiseProduct(u) + B1_.cwiseProduct(u1_) + B2_.cwiseProduct(u2_) - A1_.cwiseProduct(y1_) -
+                  A2_.cwiseProduct(y2_);
+    u2_ = u1_;
+    u1_ = u;
+    y2_ = y1_;
+    y1_ = y;
+    return y1_;
+  }
+  const Vec& output() const { return y1_; }
+  void reset() {
+    u1_ = u2_ = y1_ = y2_ = Vec::Zero(B0_.size());
+  }
+
+ private:
+  Vec B0_, B1_, B2_, A1_, A2_;  // normalized by A0
+  Vec u1_, u2_, y1_, y2_;
+};
+
+}  // namespace racsim::control

@@ -135,6 +135,17 @@ void read(const YAML::Node& n, std::optional<T>& v, const std::string& path, con
 template <class T>
 std::enable_if_t<has_visit<T>::value> read(const YAML::Node& n, std::vector<T>& v, const std::string& path,
                                             const Source& src, const Spec& spec) {
+  if (n.IsMap()) {  // index keys patch the existing items: {0: {K3: 300}}
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const std::string k = it->first.IsScalar() ? it->first.Scalar() : std::string();
+      const bool index = !k.empty() && k.size() < 6 && k.find_first_not_of("0123456789") == std::string::npos;
+      if (!index || std::stoul(k) >= v.size())
+        fail(it->first, path, src,
+             "expected a list, or a mapping from indices 0.." + std::to_string(v.size()) + " (exclusive) to patch its items, found key \"" + k + "\"");
+      read(it->second, v[std::stoul(k)], path + "." + k, src, spec);
+    }
+    return;
+  }
   if (!n.IsSequence()) fail(n, path, src, "expected a list, found " + describe(n));
   v.clear();
   for (std::size_t i = 0; i < n.size(); ++i) {
@@ -220,6 +231,12 @@ class YamlWriter {
   explicit YamlWriter(YAML::Emitter& out) : out_(out) {}
   template <class T>
   void operator()(const char* key, T& v, const Spec& = {}) {
+    out_ << YAML::Key << key << YAML::Value;
+    write(out_, v);
+  }
+  /// An empty Diag is "not given": nothing to write.
+  void operator()(const char* key, Diag& v, const Spec& = {}) {
+    if (v.empty()) return;
     out_ << YAML::Key << key << YAML::Value;
     write(out_, v);
   }

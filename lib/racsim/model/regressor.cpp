@@ -35,10 +35,59 @@ std::vector<std::string> CoupledRegressor7::parameter_names() const {
           "x5 [N*m*s/rad]", "x6/10 [N*m]", "x7/20 [N*m]"};
 }
 
-std::vector<std::string> regressor_names() { return {"coupled7"}; }
+void JointRegressor10::evaluate(const Vec2& q, const Vec2& qd, const Vec2& v, const Vec2& a, RegressorMat& W) const {
+  const double c2 = std::cos(q(1)), s2 = std::sin(q(1));
+  const double c12 = std::cos(q(0) + q(1)), c1 = std::cos(q(0));
+  W.setZero(kJoints, 10);
+  // Joint 1: columns 1-6.
+  W(0, 0) = a(0) + a(1);
+  W(0, 1) = (2 * a(0) + a(1)) * c2 - (qd(1) * v(0) + qd(0) * v(1) + qd(1) * v(1)) * s2;
+  W(0, 2) = a(0);
+  W(0, 3) = qd(0);
+  W(0, 4) = 10 * c12;
+  W(0, 5) = 20 * c1;
+  // Joint 2: columns 7-10.
+  W(1, 6) = a(0) + a(1);
+  W(1, 7) = a(0) * c2 + qd(0) * v(0) * s2;
+  W(1, 8) = qd(1);
+  W(1, 9) = 10 * c12;
+}
+
+ParamVec JointRegressor10::true_parameters(const ArmX& x) const {
+  ParamVec p(10);
+  p << x(0), x(1), x(2), x(3), x(5) / 10, x(6) / 20, x(0), x(1), x(4), x(5) / 10;
+  return p;
+}
+
+std::vector<std::string> JointRegressor10::parameter_names() const {
+  return {"x1 [kg*m^2]",  "x2 [kg*m^2]",  "x3 [kg*m^2]", "x4 [N*m*s/rad]", "x6/10 [N*m]",
+          "x7/20 [N*m]", "x1 (joint 2) [kg*m^2]", "x2 (joint 2) [kg*m^2]", "x5 [N*m*s/rad]", "x6/10 (joint 2) [N*m]"};
+}
+
+void DecoupledRegressor4::evaluate(const Vec2&, const Vec2&, const Vec2& v, const Vec2& a, RegressorMat& W) const {
+  W.setZero(kJoints, 4);
+  W(0, 0) = a(0);
+  W(1, 1) = a(1);
+  W(0, 2) = v(0);
+  W(1, 3) = v(1);
+}
+
+ParamVec DecoupledRegressor4::true_parameters(const ArmX& x) const {
+  ParamVec p(4);
+  p << x(0) + x(2), x(0), x(3), x(4);
+  return p;
+}
+
+std::vector<std::string> DecoupledRegressor4::parameter_names() const {
+  return {"Md11 [kg*m^2]", "Md22 [kg*m^2]", "D1 [N*m*s/rad]", "D2 [N*m*s/rad]"};
+}
+
+std::vector<std::string> regressor_names() { return {"coupled7", "jointwise10", "decoupled4"}; }
 
 std::unique_ptr<Regressor> make_regressor(const std::string& name) {
   if (name == "coupled7") return std::make_unique<CoupledRegressor7>();
+  if (name == "jointwise10") return std::make_unique<JointRegressor10>();
+  if (name == "decoupled4") return std::make_unique<DecoupledRegressor4>();
   throw std::invalid_argument("unknown regressor: " + name);
 }
 

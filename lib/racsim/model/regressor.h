@@ -43,6 +43,31 @@ class CoupledRegressor7 final : public Regressor {
   std::vector<std::string> parameter_names() const override;
 };
 
+/// Joint-wise 10-parameter regressor (4.6.5)-(4.6.6): joint 1 owns columns 1-6,
+/// joint 2 columns 7-10; the damping columns use q' (not σ'), so
+/// W x = M a + C v + D q' + g. True vector (x1, x2, x3, x4, x6/10, x7/20, x1, x2, x5, x6/10).
+class JointRegressor10 final : public Regressor {
+ public:
+  const char* name() const override { return "jointwise10"; }
+  int size() const override { return 10; }
+  void evaluate(const Vec2& q, const Vec2& qd, const Vec2& v, const Vec2& a, RegressorMat& W) const override;
+  ParamVec true_parameters(const ArmX& x) const override;
+  std::vector<std::string> parameter_names() const override;
+};
+
+/// Decoupled regressor (5.3.11): W x = M_d a + D v with diagonal M_d and D,
+/// W = [a1 0 v1 0; 0 a2 0 v2], parameters (M_d11, M_d22, D1, D2). M depends on
+/// q2, so M_d has no single true value: the logged one is the diagonal of M
+/// averaged over q2, (x1 + x3, x1), with (x4, x5).
+class DecoupledRegressor4 final : public Regressor {
+ public:
+  const char* name() const override { return "decoupled4"; }
+  int size() const override { return 4; }
+  void evaluate(const Vec2& q, const Vec2& qd, const Vec2& v, const Vec2& a, RegressorMat& W) const override;
+  ParamVec true_parameters(const ArmX& x) const override;
+  std::vector<std::string> parameter_names() const override;
+};
+
 /// Names accepted by make_regressor.
 std::vector<std::string> regressor_names();
 /// The regressor called `name` (one of regressor_names()).

@@ -16,7 +16,7 @@ Scheduler::Scheduler(control::Controller& controller, double tick) : controller_
     const int nb = static_cast<int>(t.blocks.size());
     tasks_.push_back(TaskState{&t, p, t.delay_samples, first,
                                std::vector<Vec2>(static_cast<std::size_t>((t.delay_samples + 1) * nb), Vec2::Zero())});
-    for (const auto& b : t.blocks) names_.push_back(b->name());
+    for (const auto& b : t.blocks) blocks_.push_back(b.get());
     first += nb;
   }
   held_.assign(static_cast<std::size_t>(first), Vec2::Zero());
@@ -27,8 +27,6 @@ bool Scheduler::due(long n) const {
     if (n % t.period == 0) return true;
   return false;
 }
-
-const char* Scheduler::block_name(int b) const { return names_[b]; }
 
 void Scheduler::run(long n, const control::Signals& s) {
   bool changed = false;

@@ -36,8 +36,8 @@ class Scheduler {
   /// Held output of block b (blocks numbered across tasks in order).
   const Vec2& held(int b) const { return held_[b]; }
   int block_count() const { return static_cast<int>(held_.size()); }
-  /// Name of block b and its task.
-  const char* block_name(int b) const;
+  /// Block b.
+  const control::Block& block(int b) const { return *blocks_[b]; }
 
   /// Period of task i in ticks.
   long period_ticks(int i) const { return tasks_[i].period; }
@@ -53,7 +53,7 @@ class Scheduler {
   control::Controller& controller_;
   std::vector<TaskState> tasks_;
   std::vector<Vec2> held_;
-  std::vector<const char*> names_;
+  std::vector<const control::Block*> blocks_;
   Vec2 sum_ = Vec2::Zero();
 };
 

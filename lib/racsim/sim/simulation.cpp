@@ -83,10 +83,12 @@ class Run {
     c.push_back({"error/y", "rad/s", "filtered error y = e' + Lambda e (true)", 2, y_.data(), {}});
     c.push_back({"input/u", "N*m", "applied torque (held sum, after saturation)", 2, u_.data(), {}});
     c.push_back({"input/saturated", "1", "1 where saturation clipped the input", 2, sat_.data(), {}});
-    for (int b = 0; b < scheduler_.block_count(); ++b)
-      c.push_back({std::string("input/") + scheduler_.block_name(b), "N*m",
-                   std::string("held output of the ") + scheduler_.block_name(b) + " block", 2,
+    for (int b = 0; b < scheduler_.block_count(); ++b) {
+      const auto& blk = scheduler_.block(b);
+      if (!blk.has_output()) continue;
+      c.push_back({"input/" + blk.name(), "N*m", "held output of the " + blk.name() + " block", 2,
                    parts_[static_cast<std::size_t>(b)].data(), {}});
+    }
     for (const auto& t : controller_->tasks)
       for (const auto& b : t.blocks) b->channels(c);
     if (ff_)
