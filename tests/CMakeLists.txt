@@ -19,6 +19,12 @@ racsim_test(alloc_test sim/alloc_test.cpp)
 racsim_test(io_test io/scenario_yaml_test.cpp io/hdf5_writer_test.cpp)
 racsim_test(cli_test app/cli_test.cpp)
 
+# The thesis's claims on the thesis scenarios (ctest -L thesis).
+add_executable(thesis_test thesis/thesis_claims_test.cpp)
+target_link_libraries(thesis_test PRIVATE racsim_lib GTest::gtest GTest::gtest_main)
+target_compile_definitions(thesis_test PRIVATE RACSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(thesis_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS thesis)
+
 # The plotting script draws a PNG from a real run (needs Debian's python3-h5py, -matplotlib).
 add_test(NAME plot_run_script
   COMMAND ${CMAKE_COMMAND} -E env MPLBACKEND=Agg

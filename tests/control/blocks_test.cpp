@@ -5,6 +5,9 @@
 #include "racsim/control/blocks.h"
 #include "racsim/control/controller.h"
 
+#include <complex>
+#include <random>
+
 namespace racsim::control {
 namespace {
 
@@ -71,6 +74,155 @@ TEST(Schemes, PresetsCarryTheThesisGains) {
   const auto pd = ControllerConfig::preset("pd");
   EXPECT_FALSE(pd.feedforward);
   EXPECT_EQ(pd.feedback->K1.values, (std::vector<double>{600, 225}));
+}
+
+}  // namespace
+}  // namespace racsim::control
+
+// ---- identities of the chapter 3-5 blocks -------------------------------------------------
+
+namespace racsim::control {
+namespace {
+
+std::vector<Signals> random_signals(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> N(0, 1);
+  std::vector<Signals> out;
+  double y1 = 0, y2 = 0;
+  for (int k = 0; k < n; ++k) {
+    // A random walk with jumps: broadband, as the error of a noisy run.
+    y1 = 0.9 * y1 + 0.3 * N(rng);
+    y2 = 0.7 * y2 + 0.5 * N(rng);
+    Signals s = sample(k * 0.002, 1, 1, 0, 0);
+    s.y = Vec2(y1, y2);
+    out.push_back(s);
+  }
+  return out;
+}
+
+TEST(AdaptiveFeedback, ChapterThreeAndFourFormsGiveTheSameInput) {
+  AdaptiveFeedbackConfig ch4;
+  ch4.Pf = Diag(std::vector<double>{20, 15});
+  ch4.K3 = Diag(std::vector<double>{400, 250});
+  ch4.P4 = Diag(std::vector<double>{0.5, 2});
+  AdaptiveFeedbackConfig ch3;  // ǎ = 1, b̌ = P_f, b̂ = P4, â = K3²/P4
+  ch3.a_check = Diag(1.0);
+  ch3.b_check = Diag(std::vector<double>{20, 15});
+  ch3.a_hat = Diag(std::vector<double>{400.0 * 400 / 0.5, 250.0 * 250 / 2});
+  ch3.b_hat = Diag(std::vector<double>{0.5, 2});
+  const double T = 0.002;
+  const auto g4 = ch4.gains(), g3 = ch3.gains();
+  AdaptiveFeedbackBlock b4(1, g4.cz, g4.bz, g4.ch, g4.bh, T), b3(1, g3.cz, g3.bz, g3.ch, g3.bh, T);
+  // Chapter 4 written out directly: Y_f' + P_f Y_f = P_f Y, h' + P4 h = K3 Y_f y, u = K3 Y_f h.
+  TustinFilter<Vec2> Yf(Vec2(20, 15), Vec2(20, 15), T, Vec2::Zero()), h(Vec2(400, 250), Vec2(0.5, 2), T, Vec2::Zero());
+  for (const auto& s : random_signals(3000, 1)) {
+    const Vec2 u4 = b4.update(s), u3 = b3.update(s);
+    const Vec2 yf = Yf.update(s.y);
+    const Vec2 direct = Vec2(400, 250).cwiseProduct(yf).cwiseProduct(h.update(yf.cwiseProduct(s.y)));
+    EXPECT_LT((u4 - u3).cwiseAbs().maxCoeff(), 1e-12 * (1 + u4.cwiseAbs().maxCoeff()));
+    EXPECT_LT((u4 - direct).cwiseAbs().maxCoeff(), 1e-12 * (1 + u4.cwiseAbs().maxCoeff()));
+  }
+}
+
+TEST(AdaptiveFeedback, IsPassive) {
+  // Appendix 3.C: ∫ yᵀ z F̂[y z] ≥ 0 for any y (F̂ positive real; Tustin keeps it so).
+  AdaptiveFeedbackBlock b(1, Vec2(400, 20), Vec2(20, 20), Vec2(1e7, 1e5), Vec2(3, 0.5), 0.002);
+  double integral = 0;
+  for (const auto& s : random_signals(20000, 2)) {
+    integral += s.y.dot(b.update(s)) * 0.002;
+    ASSERT_GE(integral, -1e-9);
+  }
+  EXPECT_GT(integral, 0);
+}
+
+struct Ofilter {
+  double K1, beta, gamma, delta;
+};
+
+TEST(FeedbackFilter, IsPassive) {
+  // Appendix 3.B: ∫ yᵀ O y ≥ 0 for O = K1 δ (s + β)/((s + γ)(s + δ)), δ > β ≥ γ ≥ 0.
+  for (const Ofilter o : {Ofilter{360, 5, 2, 100}, Ofilter{105, 10, 0, 50}, Ofilter{360, 3, 1, HUGE_VAL}}) {
+    FeedbackFilterBlock b(Vec2::Constant(o.K1), Vec2::Constant(o.beta), Vec2::Constant(o.gamma),
+                          Vec2::Constant(o.delta), 0.002);
+    double integral = 0;
+    for (const auto& s : random_signals(20000, 3)) {
+      integral += s.y.dot(b.update(s)) * 0.002;
+      ASSERT_GE(integral, -1e-9) << o.beta << " " << o.gamma << " " << o.delta;
+    }
+    EXPECT_GT(integral, 0);
+  }
+}
+
+TEST(FeedbackFilter, SinusoidalSteadyStateIsTheWarpedFrequencyResponse) {
+  const double T = 0.002, K1 = 360, beta = 8, gamma = 2, delta = 60, w = 40;
+  FeedbackFilterBlock b(Vec2::Constant(K1), Vec2::Constant(beta), Vec2::Constant(gamma), Vec2::Constant(delta), T);
+  const std::complex<double> s(0, 2 / T * std::tan(w * T / 2));
+  const std::complex<double> H = K1 * delta * (s + beta) / ((s + gamma) * (s + delta));
+  double max_err = 0;
+  for (int k = 0; k < 20000; ++k) {
+    Signals sg;
+    sg.y = Vec2::Constant(std::sin(w * k * T));
+    const double u = b.update(sg)(0);
+    if (k > 15000) max_err = std::max(max_err, std::abs(u - std::abs(H) * std::sin(w * k * T + std::arg(H))));
+  }
+  EXPECT_LT(max_err, 1e-8 * std::abs(H));
+}
+
+TEST(FeedbackFilter, GammaEqualsBetaWithInfiniteDeltaIsThePlainGain) {
+  FeedbackConfig c;
+  c.K1 = Diag(std::vector<double>{360, 105});
+  c.beta = c.gamma = Diag(5.0);
+  EXPECT_TRUE(c.plain_gain());
+  FeedbackFilterBlock b(Vec2(360, 105), Vec2::Constant(5), Vec2::Constant(5), Vec2::Constant(HUGE_VAL), 0.002);
+  for (const auto& s : random_signals(500, 4))
+    EXPECT_LT((b.update(s) - Vec2(360, 105).cwiseProduct(s.y)).cwiseAbs().maxCoeff(), 1e-9);
+  c.delta = Diag(100.0);
+  EXPECT_FALSE(c.plain_gain());
+}
+
+TEST(Adaptation, DeadzoneLeaksFollowTheirDefinitions) {
+  model::ParamVec P(3), zero = model::ParamVec::Zero(3), xs(3), p5(3), x0(3);
+  P << 1, 1, 1;
+  xs << 2, 2, 2;
+  p5 << 0.5, 0.5, 0.5;
+  x0 << 0, 0, 0;
+  model::ParamVec x(3);
+  x << 1.0, -3.0, 2.5;
+  const AdaptationFilter abs(AdaptationLaw::deadzone_abs, P, zero, xs, p5, 0.01, x0);
+  const AdaptationFilter pos(AdaptationLaw::deadzone_pos, P, zero, xs, p5, 0.01, x0);
+  const auto la = abs.leak(x), lp = pos.leak(x);
+  EXPECT_EQ(la(0), 0.0);                 // |1| < 2
+  EXPECT_DOUBLE_EQ(la(1), 0.5 * (3 - 2));  // (4.4.19): p5 (|x| − x*)
+  EXPECT_DOUBLE_EQ(la(2), 0.5 * 0.5);
+  EXPECT_EQ(lp(0), 0.0);                 // 0 < 1 < 2
+  EXPECT_EQ(lp(1), 0.5);                 // (4.4.20): negative, outside
+  EXPECT_EQ(lp(2), 0.5);
+}
+
+TEST(Adaptation, SigmaLawIsTheTustinFilter) {
+  model::ParamVec P(2), P2(2), x0(2), zero = model::ParamVec::Zero(2);
+  P << 20, 5;
+  P2 << 0.1, 0;
+  x0 << 1, -1;
+  AdaptationFilter a(AdaptationLaw::sigma, P, P2, zero, zero, 0.01, x0);
+  TustinFilter<model::ParamVec> t(P, P2, 0.01, x0);
+  std::mt19937 rng(9);
+  std::normal_distribution<double> N(0, 1);
+  for (int k = 0; k < 1000; ++k) {
+    model::ParamVec g(2);
+    g << N(rng), N(rng);
+    EXPECT_LT((a.update(g) - t.update(g)).cwiseAbs().maxCoeff(), 1e-12);
+  }
+}
+
+TEST(Adaptation, ChapterThreeFilterFjIsAnExtraEstimate) {
+  // F_j = a b/(s + b) on Wᵀy is x̄_j' + b x̄_j = a b Wᵀy: P = a b, P2 = b.
+  ExtraAdaptationConfig e;
+  e.a = Diag(3.0);
+  e.b = Diag(std::vector<double>{2, 4, 6, 8, 10, 12, 14});
+  const auto [P, P2] = e.gains();
+  EXPECT_EQ(P.values, (std::vector<double>{6, 12, 18, 24, 30, 36, 42}));
+  EXPECT_EQ(P2.values, e.b.values);
 }
 
 }  // namespace

@@ -1,0 +1,37 @@
+# Thesis chapter 4, present scheme at searched gains: P1 = 50 I, P2 = 0.02 I, noise 5e-4, 200 s.
+# Claim (thesis 4.6): sigma-modification keeps the estimates bounded where the integrator law
+#   (ch4_previous_P50, same P1) drifts and diverges.
+# racsim finds: holds — bounded over 200 s (peak |x_bar| 18.7), max |e| (2.6, 3.3) mrad.
+#   (P2 = 0.005 at P1 = 50 only delays the divergence to t = 174 s.)
+# Command: racsim run scenarios/thesis/ch4_present_P50.yaml -o ch4_present_P50.h5
+name: ch4_present_P50
+description: "Thesis chapter 4, present scheme at searched gains: P1 = 50 I, P2 = 0.02 I, noise 5e-4, 200 s."
+duration: 200
+plant: {m1: 15.91, m2: 11.36, l1: 0.432, l2: 0.432, damping: [10.8, 3.2], g0: 9.81}
+trajectory:
+  - cos: [{b: -1, omega: 1}]    # r1 = -cos t
+  - cos: [{b: -1, omega: 2}]    # r2 = -cos 2t
+events:
+  - {t: 2, param: m2, scale: 2}   # m2 doubled on [2, 4) s
+  - {t: 4, param: m2, scale: 0.5}
+noise: {type: uniform, q: 5e-4, qd: 5e-4, seed: 1}   # thesis: uniform, max 5e-4 (drand48)
+controller:
+  scheme: robust
+  lambda: 20
+  tasks:
+    feedback:    {period: 0.002, delay_samples: 1}
+    feedforward: {period: 0.010, delay_samples: 1}
+  feedforward:
+    regressor: jointwise10
+    rho: 15
+    x0: {fraction_of_true: [0.5, 0.25, 0.5, 0.25, 0.5, 0.25, 0.5, 0.25, 0.5, 0.25]}  # 1/4 - 1/2 of true
+  adaptation: {P: 50, P2: 0.02}
+  feedback: {K1: [400, 150]}
+  adaptive_feedback:
+    - {Pf: 20, K3: 400, P4: 0.5}
+logging: {period: 0.01}
+integrator: {method: rk45, step: 0.0005}
+expect:
+  status: completed
+  peak_xbar_norm: {below: 40}
+  max_abs_e: {below: 0.006}

@@ -1,0 +1,37 @@
+# Thesis chapter 4, Figures 4.4-4.6: the previous scheme (integrator law P2 = 0, P1 = 100 I)
+# with sensor noise 5e-4, dual timing 2/10 ms, 10-parameter joint-wise W.
+# Claim (thesis 4.6): x4 drifts, then instability.
+# racsim finds (pinned semantics, SPEC 8): DIVERGES at t = 1.9 s, fast, not after a slow drift:
+#   the 10 ms adaptation at P1 = 100 is already unstable (without noise at 4.7 s).
+#   ch4_previous_P50 shows the drift-then-instability the thesis describes.
+# Command: racsim run scenarios/thesis/ch4_previous.yaml -o ch4_previous.h5
+name: ch4_previous
+description: "Thesis chapter 4, Figures 4.4-4.6: the previous scheme (integrator law P2 = 0, P1 = 100 I)"
+duration: 30
+plant: {m1: 15.91, m2: 11.36, l1: 0.432, l2: 0.432, damping: [10.8, 3.2], g0: 9.81}
+trajectory:
+  - cos: [{b: -1, omega: 1}]    # r1 = -cos t
+  - cos: [{b: -1, omega: 2}]    # r2 = -cos 2t
+events:
+  - {t: 2, param: m2, scale: 2}   # m2 doubled on [2, 4) s
+  - {t: 4, param: m2, scale: 0.5}
+noise: {type: uniform, q: 5e-4, qd: 5e-4, seed: 1}   # thesis: uniform, max 5e-4 (drand48)
+controller:
+  scheme: robust
+  lambda: 20
+  tasks:
+    feedback:    {period: 0.002, delay_samples: 1}
+    feedforward: {period: 0.010, delay_samples: 1}
+  feedforward:
+    regressor: jointwise10
+    rho: 15
+    x0: {fraction_of_true: [0.5, 0.25, 0.5, 0.25, 0.5, 0.25, 0.5, 0.25, 0.5, 0.25]}  # 1/4 - 1/2 of true
+  adaptation: {P: 100, P2: 0}
+  feedback: {K1: [400, 150]}
+  adaptive_feedback:
+    - {Pf: 20, K3: 400, P4: 0.5}
+logging: {period: 0.01}
+integrator: {method: rk45, step: 0.0005}
+expect:
+  status: diverged
+  diverged_time: {below: 5}

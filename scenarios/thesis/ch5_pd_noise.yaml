@@ -1,0 +1,26 @@
+# Thesis chapter 5, Figures 5.5-5.6 (dashed lines): PD, K1 = diag(600, 225), with sensor noise 5e-4.
+# Claim (thesis 5.5): with noise the PD input shows periodic spikes.
+# racsim finds: holds — bursts about every 0.63 s up to |u| = 1384 N*m (427 without noise);
+#   RMS of u minus its 50 ms moving average 138 N*m against the present scheme's 18.
+# Command: racsim run scenarios/thesis/ch5_pd_noise.yaml -o ch5_pd_noise.h5
+name: ch5_pd_noise
+description: "Thesis chapter 5, Figures 5.5-5.6 (dashed lines): PD, K1 = diag(600, 225), with sensor noise 5e-4."
+duration: 10
+plant: {m1: 15.91, m2: 11.36, l1: 0.432, l2: 0.432, damping: [10.8, 3.2], g0: 9.81}
+trajectory:
+  - cos: [{b: 1, omega: 2}]     # r1 = cos 2t
+  - cos: [{b: -1, omega: 5}]    # r2 = -cos 5t
+events:
+  - {t: 2, param: m2, scale: 2}   # m2 doubled on [2, 4) s
+  - {t: 4, param: m2, scale: 0.5}
+noise: {type: uniform, q: 5e-4, qd: 5e-4, seed: 1}   # thesis: uniform, max 5e-4 (drand48)
+controller:
+  scheme: pd
+  lambda: 20
+  tasks:
+    feedback: {period: 0.002, delay_samples: 1}
+  feedback: {K1: [600, 225]}
+integrator: {method: rk45, step: 0.0005}
+expect:
+  status: completed
+  max_abs_u: {above: 800}
