@@ -1,0 +1,91 @@
+#!/usr/bin/python3
+"""Compare racsim runs on one figure: a signal per joint (one panel each), one
+line per run, as the thesis's figures do (e.g. Slotine-Li dashed, present solid).
+
+usage: /usr/bin/python3 scripts/plot_compare.py RUN.h5[:LABEL[:STYLE]] ... -o FIG.png
+           [--signal error/e] [--norm] [--deg] [--tmax T] [--title TEXT] [--ylim LO,HI] [--logy]
+
+--signal   dataset to plot (default error/e); --norm plots its row norm in one
+           panel (e.g. controller/feedforward/x_bar for |x_bar|); --deg shows
+           radians in degrees. A diverged run is drawn up to its divergence and
+           marked. Needs Debian's python3-h5py and python3-matplotlib.
+"""
+import argparse
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def text(v):
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("runs", nargs="+", help="FILE.h5[:label[:matplotlib style, e.g. --]]")
+    ap.add_argument("-o", "--output", required=True)
+    ap.add_argument("--signal", default="error/e")
+    ap.add_argument("--norm", action="store_true")
+    ap.add_argument("--deg", action="store_true")
+    ap.add_argument("--tmax", type=float)
+    ap.add_argument("--title", default="")
+    ap.add_argument("--ylim", help="LO,HI for every panel (a diverging run would flatten the rest)")
+    ap.add_argument("--logy", action="store_true", help="logarithmic y axis")
+    a = ap.parse_args(argv)
+
+    runs = []
+    for spec in a.runs:
+        parts = spec.split(":")
+        path, label = parts[0], parts[1] if len(parts) > 1 else parts[0]
+        style = parts[2] if len(parts) > 2 else "-"
+        with h5py.File(path, "r") as f:
+            t = f["time"][:]
+            if a.signal not in f:
+                sys.exit("%s: no dataset %s" % (path, a.signal))
+            d = f[a.signal][:]
+            unit = text(f[a.signal].attrs.get("units", ""))
+            status = text(f.attrs["status"])
+            if status == "diverged":
+                label += " (diverged at %.3g s)" % f.attrs["diverged_time"]
+        if d.ndim == 1:
+            d = d[:, None]
+        if a.norm:
+            d = np.linalg.norm(d, axis=1)[:, None]
+        runs.append((t, d, label, style, status))
+
+    scale = 180 / np.pi if a.deg else 1.0
+    if a.deg:
+        unit = unit.replace("rad", "deg")
+    ncol = runs[0][1].shape[1]
+    fig, ax = plt.subplots(ncol, 1, figsize=(9, 2.6 * ncol + 0.6), sharex=True, squeeze=False)
+    for t, d, label, style, status in runs:
+        keep = t <= a.tmax if a.tmax else slice(None)
+        for j in range(ncol):
+            line, = ax[j, 0].plot(t[keep], scale * d[keep, j], style, lw=1.0, label=label)
+            if status == "diverged":
+                ax[j, 0].plot(t[keep][-1:], scale * d[keep, j][-1:], "x", color=line.get_color())
+    name = a.signal.split("/")[-1]
+    for j in range(ncol):
+        ax[j, 0].set_ylabel(("|%s|" % name if a.norm else "%s%d" % (name, j + 1)) + (" [%s]" % unit if unit else ""))
+        ax[j, 0].grid(alpha=0.3)
+        if a.ylim:
+            ax[j, 0].set_ylim(*(float(v) for v in a.ylim.split(",")))
+        if a.logy:
+            ax[j, 0].set_yscale("log")
+    ax[0, 0].legend(loc="upper right", fontsize="small")
+    ax[-1, 0].set_xlabel("time [s]")
+    if a.title:
+        fig.suptitle(a.title)
+    fig.tight_layout()
+    fig.savefig(a.output, dpi=100)
+    print("wrote", a.output)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Runs every thesis case in scenarios/thesis/ and draws the figures of
+# docs/thesis.md into docs/figures/ (runs go to build/thesis_runs/).
+#   scripts/reproduce_thesis.sh            # after scripts/bootstrap.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+racsim=build/racsim
+runs=build/thesis_runs
+figs=docs/figures
+py=/usr/bin/python3
+mkdir -p "$runs" "$figs"
+
+echo "== runs"
+for f in scenarios/thesis/*.yaml; do
+  n=$(basename "$f" .yaml)
+  printf '%-36s ' "$n"
+  "$racsim" run "$f" -o "$runs/$n.h5" | cut -c1-100
+done
+
+cmp() { "$py" scripts/plot_compare.py "$@"; }
+r() { echo "$runs/$1.h5:$2:$3"; }
+
+echo "== figures"
+# Chapter 3: Slotine-Li (dashed) against the present scheme (solid), Figures 3.7-3.10.
+for x0 in zero true; do
+  fig_single=$([ $x0 = zero ] && echo 3.7 || echo 3.8)
+  fig_dual=$([ $x0 = zero ] && echo 3.9 || echo 3.10)
+  cmp "$(r ch3_slotine_single_$x0 'Slotine-Li' --)" \
+      "$(r ch3_two_norm_single_${x0}_unitgain 'present, unit-gain F_check' -)" \
+      --deg -o $figs/ch3_single_$x0.png --title "ch. 3 single timing (2 ms), x_bar(0) = $x0 (Fig. $fig_single)"
+  cmp "$(r ch3_slotine_single_$x0 'Slotine-Li' --)" \
+      "$(r ch3_two_norm_single_$x0 'present, literal F_check, thesis gains' -)" \
+      --deg --tmax 0.1 -o $figs/ch3_single_${x0}_literal.png --title "ch. 3 present scheme, literal F_check"
+  cmp "$(r ch3_slotine_dual_$x0 'Slotine-Li, P = 40, thesis' -)" \
+      "$(r ch3_slotine_dual_${x0}_P5 'Slotine-Li, P = 5, search' --)" \
+      --deg -o $figs/ch3_dual_$x0.png --title "ch. 3 dual timing (2/10 ms), x_bar(0) = $x0 (Fig. $fig_dual)"
+done
+# Chapter 4: previous against present, thesis gains and searched gains.
+cmp "$(r ch4_previous 'previous, P1 = 100, thesis' --)" "$(r ch4_present 'present, P1 = 800, thesis' -)" \
+    --signal controller/feedforward/x_bar --norm --logy --tmax 2 -o $figs/ch4_thesis_gains_xbar.png \
+    --title "ch. 4 with noise, thesis gains: |x_bar|"
+cmp "$(r ch4_previous_P50 'integrator law, P1 = 50' --)" "$(r ch4_present_P50 'sigma-mod, P1 = 50, P2 = 0.02' -)" \
+    "$(r ch4_improved_abs 'deadzone 4.4.19' :)" "$(r ch4_improved_pos 'deadzone 4.4.20' -.)" \
+    --signal controller/feedforward/x_bar --norm --ylim 10,30 -o $figs/ch4_searched_xbar.png \
+    --title "ch. 4 with noise, P1 = 50, 200 s: |x_bar|"
+cmp "$(r ch4_present_P50 'sigma-mod' -)" "$(r ch4_improved_abs 'deadzone 4.4.19' :)" \
+    --deg --tmax 20 -o $figs/ch4_searched_errors.png --title "ch. 4 with noise, P1 = 50: tracking errors (Fig. 4.7-4.8)"
+# Chapter 5: PD (dashed) against the present scheme (solid), Figures 5.3-5.6.
+cmp "$(r ch5_pd 'PD' --)" "$(r ch5_present 'present' -)" --deg -o $figs/ch5_errors.png \
+    --title "ch. 5 without noise: tracking errors (Fig. 5.3-5.4)"
+cmp "$(r ch5_pd_noise 'PD' -)" "$(r ch5_present_noise 'present' -)" --signal input/u -o $figs/ch5_noise_inputs.png \
+    --title "ch. 5 with noise 5e-4: inputs (Fig. 5.5-5.6)"
+echo "done: $figs"
