@@ -57,13 +57,21 @@ BENCHMARK(BM_PlantStep)->Arg(static_cast<int>(sim::Method::rk45))->Arg(static_ca
 
 // A whole 10-s run, metrics only: cost per simulated second = time / 10.
 void BM_Run10s(benchmark::State& st, const char* file) {
-  const sim::Scenario s = thesis(file);
+  io::LoadOptions ten_seconds;
+  ten_seconds.sets = {"duration=10", "expect={}"};
+  const sim::Scenario s = io::load_scenario_file(std::string(RACSIM_SOURCE_DIR "/scenarios/thesis/") + file, ten_seconds);
   for (auto _ : st) benchmark::DoNotOptimize(sim::simulate(s, nullptr));
   st.counters["sim_s"] = s.duration;
   st.counters["steps"] = s.duration / s.integrator.step;
 }
 BENCHMARK_CAPTURE(BM_Run10s, slotine_li_single, "ch3_slotine_single_zero.yaml")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Run10s, pd, "ch5_pd.yaml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run10s, two_norm_single, "ch3_two_norm_single_zero_unitgain.yaml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run10s, slotine_li_dual, "ch3_slotine_dual_zero_P5.yaml")->Unit(benchmark::kMillisecond);
+// The richest rigid scheme: ch. 4 present, dual timing, noise (at its stable searched gains).
+BENCHMARK_CAPTURE(BM_Run10s, robust_sigma_dual_noise, "ch4_present_P50.yaml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run10s, robust_deadzone_dual_noise, "ch4_improved_abs.yaml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run10s, decentralized_noise, "ch5_present_noise.yaml")->Unit(benchmark::kMillisecond);
 
 // The 10-s Slotine–Li case with the HDF5 file written (the target: < 30 ms).
 void BM_Run10sWithHdf5(benchmark::State& st) {
