@@ -16,6 +16,7 @@
 #include "racsim/io/embedded.h"
 #include "racsim/io/hdf5_writer.h"
 #include "racsim/io/scenario_yaml.h"
+#include "racsim/control/controller.h"
 #include "racsim/model/regressor.h"
 #include "racsim/sim/expect.h"
 #include "racsim/sim/simulation.h"
@@ -246,19 +247,27 @@ int cmd_check(const std::vector<std::string>& args) {
   const auto& ctl = s.controller;
   std::cout << "controller  scheme " << ctl.scheme << ", lambda = " << vec_text(ctl.lambda.expand<Vec2>(2).data(), 2)
             << " 1/s" << (ctl.prestart ? ", prestart" : "") << "\n";
+  // The blocks as the controller is built, task by task (tasks without blocks are not run).
+  const auto built = control::build_controller(ctl);
   for (const auto& [name, t] : ctl.tasks.items) {
     std::vector<std::string> blocks;
-    if (ctl.feedforward && ctl.feedforward->task == name) blocks.push_back("feedforward W x_bar");
-    if (ctl.feedback && ctl.feedback->task == name) blocks.push_back("feedback K1 y");
-    if (ctl.integral && ctl.integral->task == name) blocks.push_back("integral K2 f");
+    for (const auto& bt : built->tasks)
+      if (bt.name == name)
+        for (const auto& b : bt.blocks) blocks.push_back(b->name());
     std::cout << "  task " << name << ": period " << format_number(t.period * 1e3) << " ms = "
               << std::lround(t.period / h) << " steps, delay " << t.delay_samples << " sample(s), blocks: "
-              << (blocks.empty() ? "none" : join(blocks, ", ")) << "\n";
+              << (blocks.empty() ? "none (not run)" : join(blocks, ", ")) << "\n";
   }
   if (ctl.feedforward) {
     auto W = model::make_regressor(ctl.feedforward->regressor);
     const auto xt = W->true_parameters(arm.x());
     std::cout << "  regressor " << W->name() << ", rho = " << ctl.feedforward->rho << "\n";
+    const auto& ad = *ctl.adaptation;
+    std::cout << "  adaptation law " << ad.law << ", P = " << vec_text(ad.P.values.data(), static_cast<int>(ad.P.values.size()))
+              << (ad.law == "sigma" ? ", P2 = " + vec_text(ad.P2.values.data(), static_cast<int>(ad.P2.values.size())) : "")
+              << ", updated on task " << ad.task.value_or(ctl.feedforward->task)
+              << (ctl.extra_adaptation.empty() ? "" : ", plus " + std::to_string(ctl.extra_adaptation.size()) + " extra estimate(s)")
+              << "\n";
     std::cout << "  true parameters (t = 0) = " << vec_text(xt.data(), W->size()) << "\n";
     std::cout << "  x_bar(0)               = " << vec_text(ctl.feedforward->x0.values.data(), W->size()) << "\n";
   }

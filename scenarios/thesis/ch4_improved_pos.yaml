@@ -8,7 +8,7 @@
 #   Numbers in docs/thesis.md.
 # Command: racsim run scenarios/thesis/ch4_improved_pos.yaml -o ch4_improved_pos.h5
 name: ch4_improved_pos
-description: "Thesis chapter 4, the improved adaptation law (4.4.20), never simulated in the thesis:"
+description: "ch. 4 improved law (4.4.20), P1 = 50, x* = 1.5 nominal, noise, 200 s"
 duration: 200
 plant: {m1: 15.91, m2: 11.36, l1: 0.432, l2: 0.432, damping: [10.8, 3.2], g0: 9.81}
 trajectory:

@@ -6,7 +6,7 @@
 #   ch4_present_P50 (P1 = 50, P2 = 0.02, found by search) shows the claim.
 # Command: racsim run scenarios/thesis/ch4_present.yaml -o ch4_present.h5
 name: ch4_present
-description: "Thesis chapter 4, Figures 4.7-4.9: the present scheme (sigma-modification P1 = 800 I, P2 = 0.005 I)"
+description: "ch. 4 present scheme (sigma-mod), thesis gains P1 = 800, P2 = 0.005, noise"
 duration: 30
 plant: {m1: 15.91, m2: 11.36, l1: 0.432, l2: 0.432, damping: [10.8, 3.2], g0: 9.81}
 trajectory:

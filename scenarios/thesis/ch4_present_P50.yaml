@@ -5,7 +5,7 @@
 #   (P2 = 0.005 at P1 = 50 only delays the divergence to t = 174 s.)
 # Command: racsim run scenarios/thesis/ch4_present_P50.yaml -o ch4_present_P50.h5
 name: ch4_present_P50
-description: "Thesis chapter 4, present scheme at searched gains: P1 = 50 I, P2 = 0.02 I, noise 5e-4, 200 s."
+description: "ch. 4 present scheme (sigma-mod) at searched gains P1 = 50, P2 = 0.02, noise, 200 s"
 duration: 200
 plant: {m1: 15.91, m2: 11.36, l1: 0.432, l2: 0.432, damping: [10.8, 3.2], g0: 9.81}
 trajectory:

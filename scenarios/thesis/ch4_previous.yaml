@@ -6,7 +6,7 @@
 #   ch4_previous_P50 shows the drift-then-instability the thesis describes.
 # Command: racsim run scenarios/thesis/ch4_previous.yaml -o ch4_previous.h5
 name: ch4_previous
-description: "Thesis chapter 4, Figures 4.4-4.6: the previous scheme (integrator law P2 = 0, P1 = 100 I)"
+description: "ch. 4 previous scheme (integrator law), thesis gains P1 = 100, noise"
 duration: 30
 plant: {m1: 15.91, m2: 11.36, l1: 0.432, l2: 0.432, damping: [10.8, 3.2], g0: 9.81}
 trajectory:

@@ -3,7 +3,7 @@
 # racsim finds: holds — the estimates drift and the run diverges at t = 78 s.
 # Command: racsim run scenarios/thesis/ch4_previous_P50.yaml -o ch4_previous_P50.h5
 name: ch4_previous_P50
-description: "Thesis chapter 4, previous scheme at a searched gain: P1 = 50 I, P2 = 0, noise 5e-4, 200 s."
+description: "ch. 4 previous scheme (integrator law) at the searched gain P1 = 50, noise, 200 s"
 duration: 200
 plant: {m1: 15.91, m2: 11.36, l1: 0.432, l2: 0.432, damping: [10.8, 3.2], g0: 9.81}
 trajectory:

@@ -4,7 +4,7 @@
 #   RMS of u minus its 50 ms moving average 138 N*m against the present scheme's 18.
 # Command: racsim run scenarios/thesis/ch5_pd_noise.yaml -o ch5_pd_noise.h5
 name: ch5_pd_noise
-description: "Thesis chapter 5, Figures 5.5-5.6 (dashed lines): PD, K1 = diag(600, 225), with sensor noise 5e-4."
+description: "ch. 5 PD, K1 = diag(600, 225), with sensor noise 5e-4"
 duration: 10
 plant: {m1: 15.91, m2: 11.36, l1: 0.432, l2: 0.432, damping: [10.8, 3.2], g0: 9.81}
 trajectory:

@@ -4,7 +4,7 @@
 # racsim finds: holds — max |e| (14.1, 11.7) mrad against PD's (34.8, 38.9).
 # Command: racsim run scenarios/thesis/ch5_present.yaml -o ch5_present.h5
 name: ch5_present
-description: "Thesis chapter 5, Figures 5.3-5.4 (solid lines): the decentralized present scheme"
+description: "ch. 5 decentralized present scheme, m2 doubled on [2, 4) s"
 duration: 10
 plant: {m1: 15.91, m2: 11.36, l1: 0.432, l2: 0.432, damping: [10.8, 3.2], g0: 9.81}
 trajectory:

@@ -3,7 +3,7 @@
 # racsim finds: holds — max |u| (431, 327) N*m, RMS of u minus its 50 ms moving average 18 N*m.
 # Command: racsim run scenarios/thesis/ch5_present_noise.yaml -o ch5_present_noise.h5
 name: ch5_present_noise
-description: "Thesis chapter 5, Figures 5.5-5.6: the decentralized present scheme with sensor noise 5e-4."
+description: "ch. 5 decentralized present scheme with sensor noise 5e-4"
 duration: 10
 plant: {m1: 15.91, m2: 11.36, l1: 0.432, l2: 0.432, damping: [10.8, 3.2], g0: 9.81}
 trajectory:
