@@ -7,6 +7,10 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <thread>
 #include <iostream>
 #include <sstream>
 
@@ -20,6 +24,8 @@
 #include "racsim/model/regressor.h"
 #include "racsim/sim/expect.h"
 #include "racsim/sim/simulation.h"
+#include "racsim/sweep/bound.h"
+#include "racsim/sweep/sweep.h"
 
 namespace racsim::app {
 
@@ -46,6 +52,9 @@ usage: racsim <command> [options]
 commands:
   run [SCENARIO]   simulate a scenario (default: the embedded thesis case) and write HDF5
   check SCENARIO   validate a scenario and print what it derives, run nothing
+  sweep SCENARIO   run a grid of variations in parallel; summary table (HDF5 + CSV)
+  bound SCENARIO   find the critical value of one key (bounded -> diverged) by bisection
+  merge SHARDS...  join the shards of a sweep
 
   racsim <command> --help    options and examples of a command
   racsim --version           version
@@ -296,6 +305,246 @@ int cmd_check(const std::vector<std::string>& args) {
   return kOk;
 }
 
+
+// ---- sweeps ------------------------------------------------------------------------------
+
+const char* kSweepExamples = R"(
+examples:
+  racsim sweep S.yaml --grid controller.adaptation.P=lin(5,40,8) -o P.h5
+  racsim sweep S.yaml --grid controller.tasks.feedforward.period=0.002,0.004,0.01 \
+      --grid 'controller.adaptation.P=log(1,100,9)' -j 2 -o map.h5
+  racsim sweep S.yaml --zip controller.feedback.K1=400,600 --zip controller.lambda=20,30 -o pairs.h5
+  racsim sweep S.yaml --grid noise.q=log(1e-5,1e-2,7) --shard 2/8 -o shard2.h5   # then: racsim merge
+  racsim sweep S.yaml --grid ... -o big.h5 --resume        # finish an interrupted or partly failed sweep
+
+Every run is a full racsim run (summary only; --keep-runs DIR keeps each run's
+HDF5) with its own seed splitmix64(seed + index). The summary is SWEEP.h5 and
+SWEEP.csv: swept values, status (completed, diverged, failed, timed_out),
+divergence time and reason, metrics, seed, wall time.
+)";
+
+const char* kBoundExamples = R"(
+examples:
+  racsim bound S.yaml --param controller.adaptation.P --lo 1 --hi 100 --log
+  racsim bound S.yaml --param controller.adaptation.P --lo 1 --hi 1000 --log \
+      --grid controller.tasks.feedforward.period=0.002,0.004,0.01,0.02 -o crit.csv
+  racsim bound S.yaml --param noise.q --lo 1e-5 --hi 1e-1 --log --drift-max 0.05
+
+Bounded: the run completes (and its drift stays below --drift-max). The
+critical value is bracketed to --rtol (relative) by bisection.
+)";
+
+std::string scenario_text(const std::string& path, std::string* source) {
+  if (path.empty()) {
+    *source = "<embedded default>";
+    return io::embedded_default_scenario();
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the scenario file");
+  std::stringstream b;
+  b << in.rdbuf();
+  *source = path;
+  return b.str();
+}
+
+struct SweepArgs {
+  Common c;
+  std::vector<std::string> grids, zips;
+  int jobs = 0;
+  double timeout = 0;
+  bool quiet = false;
+};
+
+void add_sweep_options(po::options_description& d, SweepArgs& a) {
+  d.add_options()("grid", po::value(&a.grids)->composing(), "PATH=v1,v2,... | lin(a,b,n) | log(a,b,n) (repeatable)")(
+      "zip", po::value(&a.zips)->composing(), "PATH=values, paired with the other --zip axes")(
+      "jobs,j", po::value(&a.jobs), "parallel runs (default: all cores)")(
+      "timeout", po::value(&a.timeout), "seconds a run may take before it is killed (default: none)")(
+      "quiet,q", po::bool_switch(&a.quiet), "no progress line");
+  add_common(d, a.c);
+}
+
+sweep::SweepSpec make_spec(const SweepArgs& a) {
+  sweep::SweepSpec spec;
+  spec.scenario_text = scenario_text(a.c.scenario, &spec.source);
+  spec.sets = a.c.sets;
+  std::vector<sweep::Axis> axes;
+  for (const auto& g : a.grids) axes.push_back(sweep::parse_axis(g, false));
+  for (const auto& z : a.zips) axes.push_back(sweep::parse_axis(z, true));
+  spec.grid = sweep::Grid(axes);
+  // The base seed: --seed, else the scenario's own.
+  spec.base_seed = !a.c.seed.empty() ? parse_seed(a.c.seed)
+                                     : io::load_scenario_text(spec.scenario_text, spec.source, {spec.sets, {}}).noise.seed;
+  return spec;
+}
+
+/// A live progress line on a terminal: done / running / failed, ETA.
+std::function<void(const sweep::Progress&)> progress_printer(bool quiet, const char* what) {
+  if (quiet || !::isatty(2)) return {};
+  auto last = std::make_shared<double>(-1);
+  return [last, what](const sweep::Progress& p) {
+    if (p.elapsed - *last < 0.2 && p.done < p.total) return;
+    *last = p.elapsed;
+    const double eta = p.done ? p.elapsed / static_cast<double>(p.done) * static_cast<double>(p.total - p.done) : 0;
+    std::fprintf(stderr, "\r%s %zu/%zu done, %zu running, %zu failed, %.1f s, ETA %.0f s   ", what, p.done, p.total,
+                 p.running, p.failed, p.elapsed, eta);
+    if (p.done == p.total) std::fprintf(stderr, "\n");
+  };
+}
+
+int jobs_or_cores(int j) { return j > 0 ? j : std::max(1u, std::thread::hardware_concurrency()); }
+
+std::string csv_path_of(const std::string& h5) {
+  const auto ext = std::filesystem::path(h5).extension();
+  return ext == ".h5" ? std::filesystem::path(h5).replace_extension(".csv").string() : h5 + ".csv";
+}
+
+void check_out_dir(const std::string& out) {
+  const auto dir = std::filesystem::path(out).parent_path();
+  if (!dir.empty() && !std::filesystem::is_directory(dir))
+    throw InputError("-o " + out + ": the folder " + dir.string() + " does not exist");
+}
+
+void print_counts(const sweep::SweepTable& t, const std::string& out) {
+  std::size_t n[4] = {0, 0, 0, 0};
+  for (const auto& r : t.rows) ++n[static_cast<int>(r.outcome.status)];
+  std::cout << t.rows.size() << " runs: " << n[0] << " completed, " << n[1] << " diverged, " << n[2] << " failed, "
+            << n[3] << " timed out -> wrote " << out << " and " << csv_path_of(out) << "\n";
+}
+
+int cmd_sweep(const std::vector<std::string>& args) {
+  SweepArgs a;
+  std::string out, shard = "1/1", keep;
+  bool resume = false;
+  po::options_description desc("sweep options");
+  desc.add_options()("output,o", po::value(&out), "summary HDF5 file (and .csv beside it); required")(
+      "shard", po::value(&shard), "run shard i of N (i/N): the runs with index mod N = i - 1")(
+      "resume", po::bool_switch(&resume), "keep the finished runs of -o (or its journal) and run the rest")(
+      "keep-runs", po::value(&keep), "write every run's HDF5 file into this folder");
+  add_sweep_options(desc, a);
+  if (!parse(args, desc, "sweep SCENARIO --grid PATH=VALUES... -o SWEEP.h5 [options]", kSweepExamples, true, a.c))
+    return kOk;
+  if (out.empty()) throw InputError("sweep: -o SWEEP.h5 is required (see racsim sweep --help)");
+  if (a.grids.empty() && a.zips.empty()) throw InputError("sweep: give at least one --grid or --zip");
+  check_out_dir(out);
+  if (!keep.empty()) std::filesystem::create_directories(keep);
+  sweep::SweepSpec spec = make_spec(a);
+  spec.keep_runs_dir = keep;
+  sweep::ExecuteOptions eo;
+  eo.out = out;
+  std::tie(eo.shard_i, eo.shard_n) = sweep::parse_shard(shard);
+  eo.resume = resume;
+  eo.pool.jobs = jobs_or_cores(a.jobs);
+  eo.pool.timeout = a.timeout;
+  eo.pool.on_progress = progress_printer(a.quiet, "sweep");
+  const sweep::SweepTable t = sweep::execute(spec, eo);
+  sweep::write_table_h5(out, t);
+  sweep::write_table_csv(csv_path_of(out), t);
+  std::remove(sweep::journal_path(out).c_str());
+  if (!a.quiet) print_counts(t, out);
+  return kOk;
+}
+
+int cmd_merge(const std::vector<std::string>& args) {
+  std::vector<std::string> shards;
+  std::string out;
+  bool help = false;
+  po::options_description desc("merge options");
+  desc.add_options()("output,o", po::value(&out), "merged summary HDF5 (and .csv)")("help,h", po::bool_switch(&help),
+                                                                                     "this help");
+  po::options_description all;
+  all.add(desc);
+  all.add_options()("shards", po::value(&shards)->composing());
+  po::positional_options_description pos;
+  pos.add("shards", -1);
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(args).options(all).positional(pos).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    throw InputError(std::string(e.what()) + " (see racsim merge --help)");
+  }
+  if (help) {
+    std::cout << "usage: racsim merge SHARD.h5... -o SWEEP.h5\n\n" << desc
+              << "\nJoins the shards of one sweep (racsim sweep --shard i/N) into one summary;\n"
+                 "refuses shards of different sweeps and reports runs that no shard has.\n";
+    return kOk;
+  }
+  if (shards.empty() || out.empty()) throw InputError("merge: expected SHARD.h5... -o SWEEP.h5");
+  check_out_dir(out);
+  std::vector<sweep::SweepTable> tables;
+  for (const auto& s : shards) tables.push_back(sweep::read_table_h5(s));
+  std::vector<std::size_t> missing;
+  const auto m = sweep::merge_tables(tables, &missing);
+  if (!missing.empty())
+    throw InputError("merge: " + std::to_string(missing.size()) + " of " + std::to_string(m.total) +
+                     " runs are in no shard (first: " + std::to_string(missing.front()) + ")");
+  sweep::write_table_h5(out, m);
+  sweep::write_table_csv(csv_path_of(out), m);
+  print_counts(m, out);
+  return kOk;
+}
+
+int cmd_bound(const std::vector<std::string>& args) {
+  SweepArgs a;
+  sweep::BoundSpec b;
+  std::string out;
+  double drift_max = -1;
+  po::options_description desc("bound options");
+  desc.add_options()("param", po::value(&b.param), "the scenario key searched (required)")(
+      "lo", po::value(&b.lo), "lower end of the search")("hi", po::value(&b.hi), "upper end of the search")(
+      "log", po::bool_switch(&b.log), "bisect in log (lo, hi > 0)")("rtol", po::value(&b.rtol),
+                                                                   "relative width of the final bracket (0.01)")(
+      "drift-max", po::value(&drift_max), "a run whose drift metric exceeds this counts as unbounded")(
+      "output,o", po::value(&out), "write the result as CSV");
+  add_sweep_options(desc, a);
+  if (!parse(args, desc, "bound SCENARIO --param PATH --lo A --hi B [options]", kBoundExamples, true, a.c)) return kOk;
+  if (b.param.empty()) throw InputError("bound: --param PATH is required");
+  if (!(b.hi > b.lo)) throw InputError("bound: expected --hi > --lo");
+  if (b.log && !(b.lo > 0)) throw InputError("bound: --log needs --lo > 0");
+  if (!(b.rtol > 0)) throw InputError("bound: --rtol must be positive");
+  if (!out.empty()) check_out_dir(out);
+  if (drift_max >= 0) b.drift_max = drift_max;
+  b.sweep = make_spec(a);
+  sweep::validate(b.sweep, sweep::shard_indices(b.sweep.grid.size(), 1, 1));
+  {  // the searched key must be valid at both ends
+    sweep::SweepSpec ends = b.sweep;
+    ends.sets.push_back(b.param + "=" + format_number(b.lo));
+    sweep::validate(ends, {0});
+  }
+  sweep::PoolOptions pool;
+  pool.jobs = jobs_or_cores(a.jobs);
+  pool.timeout = a.timeout;
+  const auto rows = sweep::find_bounds(b, pool);
+  std::ostringstream csv;
+  csv << "index";
+  for (const auto& ax : b.sweep.grid.axes()) csv << "," << ax.path;
+  csv << ",critical,bounded,unbounded,rising,runs,note\n";
+  for (const auto& r : rows) {
+    csv << r.index;
+    for (const auto& v : r.values) csv << "," << v;
+    auto n = [](double x) { return std::isnan(x) ? std::string() : format_number(x); };
+    std::string note = r.note;
+    for (char& ch : note)
+      if (ch == ',' || ch == '"') ch = ';';
+    csv << "," << n(r.critical) << "," << n(r.bounded) << "," << n(r.unbounded) << "," << (r.rising ? 1 : 0) << ","
+        << r.runs << "," << note << "\n";
+    if (!a.quiet) {
+      std::cout << (r.values.empty() ? std::string() : join(r.values, " ") + ": ") << b.param << " critical "
+                << (std::isnan(r.critical) ? std::string("none (") + r.note + ")"
+                                           : format_short(r.critical, 6) + "  (bounded at " + format_short(r.bounded, 6) +
+                                                 ", unbounded at " + format_short(r.unbounded, 6) + ", " +
+                                                 std::to_string(r.runs) + " runs)")
+                << "\n";
+    }
+  }
+  if (!out.empty()) {
+    const std::string tmp = out + ".tmp." + std::to_string(::getpid());
+    std::ofstream(tmp) << csv.str();
+    std::rename(tmp.c_str(), out.c_str());
+  }
+  return kOk;
+}
 }  // namespace
 
 int main_cli(int argc, char** argv) {
@@ -313,8 +562,11 @@ int main_cli(int argc, char** argv) {
     args.erase(args.begin());
     if (cmd == "run") return cmd_run(args);
     if (cmd == "check") return cmd_check(args);
+    if (cmd == "sweep") return cmd_sweep(args);
+    if (cmd == "bound") return cmd_bound(args);
+    if (cmd == "merge") return cmd_merge(args);
     std::string msg = "unknown command \"" + cmd + "\"";
-    const std::string close = closest_match(cmd, {"run", "check"});
+    const std::string close = closest_match(cmd, {"run", "check", "sweep", "bound", "merge"});
     if (!close.empty()) msg += "; did you mean \"" + close + "\"?";
     throw InputError(msg + " (see racsim --help)");
   } catch (const InputError& e) {

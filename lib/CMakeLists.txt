@@ -22,6 +22,11 @@ add_library(racsim_lib STATIC
   racsim/io/yaml_archive.cpp
   racsim/io/scenario_yaml.cpp
   racsim/io/hdf5_writer.cpp
+  racsim/sweep/grid.cpp
+  racsim/sweep/pool.cpp
+  racsim/sweep/sweep.cpp
+  racsim/sweep/summary.cpp
+  racsim/sweep/bound.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp
 )

@@ -18,6 +18,7 @@ racsim_test(sim_test sim/integrator_test.cpp sim/noise_test.cpp sim/scheduler_te
 racsim_test(alloc_test sim/alloc_test.cpp)
 racsim_test(io_test io/scenario_yaml_test.cpp io/hdf5_writer_test.cpp)
 racsim_test(cli_test app/cli_test.cpp)
+racsim_test(sweep_test sweep/sweep_test.cpp)
 
 # The thesis's claims on the thesis scenarios (ctest -L thesis).
 add_executable(thesis_test thesis/thesis_claims_test.cpp)
@@ -42,3 +43,8 @@ foreach(scenario ${RACSIM_SCENARIOS})
            COMMAND racsim run ${scenario} -q -o ${CMAKE_CURRENT_BINARY_DIR}/scenario_${stem}.h5)
   set_tests_properties(scenario_run_${stem} PROPERTIES LABELS thesis)
 endforeach()
+
+# Sharding through GNU parallel, merged, equals the unsharded sweep.
+add_test(NAME sweep_shards_gnu_parallel
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sweep/shards_parallel.sh $<TARGET_FILE:racsim>
+                 ${CMAKE_SOURCE_DIR}/scenarios/thesis/ch3_slotine_dual_zero_P5.yaml)

@@ -1,0 +1,45 @@
+#pragma once
+// Critical-value search: the value of one scenario key where a run turns
+// from bounded to unbounded, by bisection, for every point of an outer grid.
+//
+// A run is bounded when it completes (and, with drift_max, when its drift
+// metric stays below it); diverged, failed or timed-out runs are unbounded.
+// Each point first runs lo and hi: a transition must lie between (bounded at
+// lo, unbounded at hi, or the reverse). Then it halves the bracket — in log
+// when `log` — until hi − lo <= rtol · |hi|. All points advance together, each
+// step's runs in parallel. A point keeps one noise seed across its steps.
+
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "racsim/sweep/sweep.h"
+
+namespace racsim::sweep {
+
+struct BoundSpec {
+  SweepSpec sweep;                  ///< scenario, fixed sets, and the outer grid (may be empty: one point)
+  std::string param;                ///< the key searched
+  double lo = 0, hi = 1;
+  bool log = false;
+  double rtol = 0.01;
+  std::optional<double> drift_max;  ///< drift above this is unbounded too
+};
+
+struct BoundRow {
+  std::size_t index = 0;             ///< outer grid point
+  std::vector<std::string> values;   ///< outer grid values
+  double critical = NAN;             ///< the transition (middle of the final bracket), NaN if none
+  double bounded = NAN;              ///< the value of the bracket that stayed bounded
+  double unbounded = NAN;            ///< the value of the bracket that did not
+  bool rising = true;                ///< bounded below the transition (else above)
+  int runs = 0;
+  std::string note;                  ///< "bounded over [lo, hi]", "unbounded over [lo, hi]", or the last unbounded run's reason
+};
+
+bool is_bounded(const RunOutcome& o, const std::optional<double>& drift_max);
+
+std::vector<BoundRow> find_bounds(const BoundSpec& spec, const PoolOptions& pool);
+
+}  // namespace racsim::sweep

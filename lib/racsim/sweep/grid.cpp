@@ -1,0 +1,168 @@
+#include "racsim/sweep/grid.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "racsim/core/error.h"
+#include "racsim/core/strings.h"
+#include "racsim/sim/noise.h"
+
+namespace racsim::sweep {
+
+namespace {
+
+double number(const std::string& s, const std::string& context) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || *end != '\0' || !std::isfinite(v))
+    throw InputError(context + ": expected a number, found \"" + s + "\"");
+  return v;
+}
+
+std::string trim(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+  return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, sep);) out.push_back(trim(item));
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> expand_values(const std::string& spec, const std::string& context) {
+  const std::string s = trim(spec);
+  for (const char* fn : {"lin", "log"}) {
+    const std::string head = std::string(fn) + "(";
+    if (s.rfind(head, 0) != 0) continue;
+    if (s.back() != ')') throw InputError(context + ": expected " + head + "a,b,n)");
+    const auto args = split(s.substr(head.size(), s.size() - head.size() - 1), ',');
+    if (args.size() != 3) throw InputError(context + ": expected " + head + "a,b,n) with three arguments");
+    const double a = number(args[0], context), b = number(args[1], context), nd = number(args[2], context);
+    const long n = std::lround(nd);
+    if (n < 1 || nd != static_cast<double>(n)) throw InputError(context + ": n must be a positive integer");
+    const bool lg = std::string(fn) == "log";
+    if (lg && (a <= 0 || b <= 0)) throw InputError(context + ": log(a,b,n) needs a, b > 0");
+    std::vector<std::string> out;
+    for (long k = 0; k < n; ++k) {
+      const double f = n == 1 ? 0.0 : static_cast<double>(k) / static_cast<double>(n - 1);
+      double v = lg ? std::pow(10.0, std::log10(a) + f * (std::log10(b) - std::log10(a))) : a + f * (b - a);
+      if (k == n - 1) v = b;  // the end points exactly
+      if (k == 0) v = a;
+      // 12 significant digits: 10, not 9.999999999999998; 0.3, not 0.30000000000000004.
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.12g", v);
+      out.push_back(format_number(std::strtod(buf, nullptr)));
+    }
+    return out;
+  }
+  // A list: inside [] or {} commas belong to the value ("[400, 150],[600, 225]").
+  std::vector<std::string> out;
+  std::string cur;
+  int depth = 0;
+  for (char c : s) {
+    if (c == '[' || c == '{') ++depth;
+    if (c == ']' || c == '}') --depth;
+    if (c == ',' && depth == 0) {
+      out.push_back(trim(cur));
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(trim(cur));
+  for (const auto& v : out)
+    if (v.empty()) throw InputError(context + ": empty value in the list");
+  return out;
+}
+
+Axis parse_axis(const std::string& arg, bool zipped) {
+  const std::string opt = zipped ? "--zip " : "--grid ";
+  const auto eq = arg.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(opt + arg + ": expected PATH=VALUES, e.g. controller.adaptation.P=lin(5,40,8)");
+  Axis a;
+  a.path = trim(arg.substr(0, eq));
+  a.values = expand_values(arg.substr(eq + 1), opt + a.path);
+  a.zipped = zipped;
+  return a;
+}
+
+Grid::Grid(std::vector<Axis> axes) : axes_(std::move(axes)) {
+  std::size_t zip_len = 0;
+  bool have_zip = false;
+  for (const auto& a : axes_) {
+    if (a.values.empty()) throw InputError("sweep axis " + a.path + ": no values");
+    for (const auto& b : axes_)
+      if (&a != &b && a.path == b.path) throw InputError("sweep: " + a.path + " is swept twice");
+    if (!a.zipped) continue;
+    if (have_zip && a.values.size() != zip_len)
+      throw InputError("--zip " + a.path + ": " + std::to_string(a.values.size()) + " values, the other --zip axes have " +
+                       std::to_string(zip_len));
+    zip_len = a.values.size();
+    have_zip = true;
+  }
+  // Dimensions: each --grid axis, then the zipped group as one.
+  for (const auto& a : axes_)
+    if (!a.zipped) dims_.push_back(a.values.size());
+  const int zip_dim = static_cast<int>(dims_.size());
+  if (have_zip) dims_.push_back(zip_len);
+  int g = 0;
+  for (const auto& a : axes_) dim_of_axis_.push_back(a.zipped ? zip_dim : g++);
+  for (auto d : dims_) size_ *= d;
+}
+
+std::vector<std::string> Grid::values(std::size_t i) const {
+  // Mixed radix, last dimension fastest.
+  std::vector<std::size_t> idx(dims_.size());
+  for (std::size_t d = dims_.size(); d-- > 0;) {
+    idx[d] = i % dims_[d];
+    i /= dims_[d];
+  }
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < axes_.size(); ++k) out.push_back(axes_[k].values[idx[static_cast<std::size_t>(dim_of_axis_[k])]]);
+  return out;
+}
+
+std::vector<std::string> Grid::assignments(std::size_t i) const {
+  const auto v = values(i);
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < axes_.size(); ++k) out.push_back(axes_[k].path + "=" + v[k]);
+  return out;
+}
+
+std::string Grid::canonical() const {
+  std::string s;
+  for (const auto& a : axes_) s += (a.zipped ? "zip " : "grid ") + a.path + "=" + join(a.values, ",") + "\n";
+  return s;
+}
+
+std::vector<std::size_t> shard_indices(std::size_t total, int i, int n) {
+  std::vector<std::size_t> out;
+  for (std::size_t k = static_cast<std::size_t>(i - 1); k < total; k += static_cast<std::size_t>(n)) out.push_back(k);
+  return out;
+}
+
+std::pair<int, int> parse_shard(const std::string& s) {
+  const auto slash = s.find('/');
+  try {
+    if (slash != std::string::npos) {
+      const int i = std::stoi(s.substr(0, slash)), n = std::stoi(s.substr(slash + 1));
+      if (n >= 1 && i >= 1 && i <= n && s.find_first_not_of("0123456789/") == std::string::npos) return {i, n};
+    }
+  } catch (const std::exception&) {
+  }
+  throw InputError("--shard " + s + ": expected i/N with 1 <= i <= N, e.g. 2/8");
+}
+
+std::uint64_t derived_seed(std::uint64_t base, std::size_t i) {
+  std::uint64_t z = base + static_cast<std::uint64_t>(i);
+  return sim::NoiseStream::splitmix64(z);
+}
+
+}  // namespace racsim::sweep

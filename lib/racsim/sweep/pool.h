@@ -1,0 +1,50 @@
+#pragma once
+// Runs a batch of independent jobs, each in its own child process, up to
+// `jobs` at once. A child that crashes (signal, abort) or exits without a
+// result is recorded as failed; one that exceeds the timeout is killed and
+// recorded as timed out; the others go on. The parent stays single-threaded
+// (fork is safe) and collects each result through a pipe.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "racsim/sim/metrics.h"
+
+namespace racsim::sweep {
+
+enum class RunStatus { completed, diverged, failed, timed_out };
+const char* run_status_name(RunStatus s);
+/// Parses a name back (throws std::invalid_argument).
+RunStatus run_status_from_name(const std::string& s);
+
+/// What one run gives back.
+struct RunOutcome {
+  RunStatus status = RunStatus::failed;
+  double diverged_time = 0;  ///< s, when diverged
+  std::string reason;        ///< divergence reason, or why it failed
+  sim::Metrics metrics;
+  std::uint64_t seed = 0;
+  double wall_time = 0;      ///< s
+};
+
+/// The work of one job, executed in the child: returns the outcome or throws.
+using JobFn = std::function<RunOutcome(std::size_t index)>;
+
+struct Progress {
+  std::size_t total = 0, done = 0, running = 0, failed = 0;
+  double elapsed = 0;  ///< s
+};
+
+struct PoolOptions {
+  int jobs = 1;
+  double timeout = 0;  ///< s per job; 0 = none
+  std::function<void(const Progress&)> on_progress;                   ///< after each change
+  std::function<void(std::size_t, const RunOutcome&)> on_done;         ///< each result, as it arrives
+};
+
+/// Runs fn(i) for every i in `indices`; the outcomes in the same order.
+std::vector<RunOutcome> run_pool(const std::vector<std::size_t>& indices, const JobFn& fn, const PoolOptions& opt);
+
+}  // namespace racsim::sweep

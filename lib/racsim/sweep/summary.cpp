@@ -1,0 +1,364 @@
+// The sweep summary on disk: HDF5 (column datasets under /runs) and CSV.
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "racsim/core/error.h"
+#include "racsim/core/strings.h"
+#include "racsim/sweep/sweep.h"
+
+namespace racsim::sweep {
+
+namespace {
+
+// ---- HDF5 helpers --------------------------------------------------------------------
+
+hid_t check(hid_t id, const std::string& what) {
+  if (id < 0) throw std::runtime_error("HDF5: " + what + " failed");
+  return id;
+}
+
+hid_t vlen_string() {
+  const hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  return t;
+}
+
+void put_attr(hid_t obj, const char* name, const std::string& v) {
+  const hid_t t = vlen_string(), sp = H5Screate(H5S_SCALAR);
+  const hid_t a = check(H5Acreate2(obj, name, t, sp, H5P_DEFAULT, H5P_DEFAULT), name);
+  const char* p = v.c_str();
+  H5Awrite(a, t, &p);
+  H5Aclose(a), H5Sclose(sp), H5Tclose(t);
+}
+void put_attr(hid_t obj, const char* name, std::uint64_t v) {
+  const hid_t sp = H5Screate(H5S_SCALAR);
+  const hid_t a = check(H5Acreate2(obj, name, H5T_STD_U64LE, sp, H5P_DEFAULT, H5P_DEFAULT), name);
+  H5Awrite(a, H5T_NATIVE_UINT64, &v);
+  H5Aclose(a), H5Sclose(sp);
+}
+std::string get_attr_string(hid_t obj, const char* name) {
+  const hid_t a = check(H5Aopen(obj, name, H5P_DEFAULT), std::string("attribute ") + name);
+  const hid_t t = vlen_string();
+  char* p = nullptr;
+  H5Aread(a, t, &p);
+  std::string s = p ? p : "";
+  H5free_memory(p);
+  H5Tclose(t), H5Aclose(a);
+  return s;
+}
+std::uint64_t get_attr_u64(hid_t obj, const char* name) {
+  const hid_t a = check(H5Aopen(obj, name, H5P_DEFAULT), std::string("attribute ") + name);
+  std::uint64_t v = 0;
+  H5Aread(a, H5T_NATIVE_UINT64, &v);
+  H5Aclose(a);
+  return v;
+}
+
+void put(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n, hsize_t cols,
+         const char* units = nullptr) {
+  const hsize_t dims[2] = {n, cols};
+  const hid_t sp = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
+  const hid_t d = check(H5Dcreate2(g, name.c_str(), file_type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name);
+  if (n > 0) H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+  if (units) put_attr(d, "units", std::string(units));
+  H5Dclose(d), H5Sclose(sp);
+}
+void put_doubles(hid_t g, const std::string& name, const std::vector<double>& v, hsize_t cols, const char* units) {
+  put(g, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data(), v.size() / cols, cols, units);
+}
+void put_strings(hid_t g, const std::string& name, const std::vector<std::string>& v) {
+  std::vector<const char*> p;
+  for (const auto& s : v) p.push_back(s.c_str());
+  const hid_t t = vlen_string();
+  put(g, name, t, t, p.data(), v.size(), 1);
+  H5Tclose(t);
+}
+
+hid_t open_ds(hid_t g, const std::string& name) { return check(H5Dopen2(g, name.c_str(), H5P_DEFAULT), "dataset " + name); }
+std::vector<double> get_doubles(hid_t g, const std::string& name, std::size_t n, std::size_t cols) {
+  std::vector<double> v(n * cols);
+  const hid_t d = open_ds(g, name);
+  if (n > 0) H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H5Dclose(d);
+  return v;
+}
+std::vector<std::string> get_strings(hid_t g, const std::string& name, std::size_t n) {
+  std::vector<char*> p(n, nullptr);
+  const hid_t d = open_ds(g, name);
+  const hid_t t = vlen_string();
+  if (n > 0) H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data());
+  std::vector<std::string> out;
+  for (char* s : p) {
+    out.emplace_back(s ? s : "");
+    H5free_memory(s);
+  }
+  H5Tclose(t), H5Dclose(d);
+  return out;
+}
+
+bool numeric(const std::string& s) {
+  char* end = nullptr;
+  std::strtod(s.c_str(), &end);
+  return !s.empty() && *end == '\0';
+}
+
+// ---- CSV ------------------------------------------------------------------------------------
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::vector<std::string> csv_split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') cur += '"', ++i;
+      else if (c == '"') quoted = false;
+      else cur += c;
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+std::string num(double x) { return std::isnan(x) ? "" : format_number(x); }
+
+}  // namespace
+
+std::string csv_header(const std::vector<std::string>& paths) {
+  std::string h = "index";
+  for (const auto& p : paths) h += "," + csv_field(p);
+  return h + ",status,diverged_time,reason,max_abs_e_1,max_abs_e_2,rms_e_1,rms_e_2,max_abs_u_1,max_abs_u_2,"
+             "peak_xbar_norm,max_integrator_error,drift,seed,wall_time";
+}
+
+std::string csv_line(const SweepRow& r) {
+  const auto& o = r.outcome;
+  const auto& m = o.metrics;
+  std::string l = std::to_string(r.index);
+  for (const auto& v : r.values) l += "," + csv_field(v);
+  l += std::string(",") + run_status_name(o.status) + "," + (o.status == RunStatus::diverged ? num(o.diverged_time) : "") +
+       "," + csv_field(o.reason);
+  for (double x : {m.max_abs_e(0), m.max_abs_e(1), m.rms_e(0), m.rms_e(1), m.max_abs_u(0), m.max_abs_u(1),
+                   m.peak_xbar_norm, m.max_integrator_error, m.drift})
+    l += "," + num(x);
+  return l + "," + std::to_string(o.seed) + "," + num(o.wall_time);
+}
+
+std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths) {
+  std::vector<SweepRow> rows;
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);  // header
+  const std::size_t want = 1 + n_paths + 3 + 9 + 2;
+  while (std::getline(in, line)) {
+    const auto f = csv_split(line);
+    if (f.size() != want) continue;  // a line cut short by an interruption
+    try {
+      SweepRow r;
+      std::size_t k = 0;
+      r.index = std::stoul(f[k++]);
+      for (std::size_t p = 0; p < n_paths; ++p) r.values.push_back(f[k++]);
+      auto& o = r.outcome;
+      o.status = run_status_from_name(f[k++]);
+      const std::string dt = f[k++];
+      o.diverged_time = dt.empty() ? 0 : std::stod(dt);
+      o.reason = f[k++];
+      double v[9];
+      for (double& x : v) {
+        const std::string s = f[k++];
+        x = s.empty() ? NAN : std::stod(s);
+      }
+      o.metrics.max_abs_e = Vec2(v[0], v[1]);
+      o.metrics.rms_e = Vec2(v[2], v[3]);
+      o.metrics.max_abs_u = Vec2(v[4], v[5]);
+      o.metrics.peak_xbar_norm = v[6];
+      o.metrics.max_integrator_error = v[7];
+      o.metrics.drift = v[8];
+      o.seed = std::stoull(f[k++]);
+      o.wall_time = f[k].empty() ? 0 : std::stod(f[k]);
+      rows.push_back(std::move(r));
+    } catch (const std::exception&) {
+      continue;
+    }
+  }
+  return rows;
+}
+
+void write_table_csv(const std::string& path, const SweepTable& t) {
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp);
+    out << csv_header(t.paths) << "\n";
+    for (const auto& r : t.rows) out << csv_line(r) << "\n";
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp);
+}
+
+void write_table_h5(const std::string& path, const SweepTable& t) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const hid_t f = check(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create " + tmp);
+  put_attr(f, "kind", std::string("racsim sweep"));
+  put_attr(f, "racsim_version", t.version);
+  put_attr(f, "sweep_id", t.id);
+  put_attr(f, "scenario", t.scenario_yaml);
+  put_attr(f, "scenario_source", t.source);
+  put_attr(f, "grid", t.grid_text);
+  put_attr(f, "paths", join(t.paths, "\n"));
+  put_attr(f, "total_runs", static_cast<std::uint64_t>(t.total));
+  put_attr(f, "shard", t.shard);
+  put_attr(f, "rows", static_cast<std::uint64_t>(t.rows.size()));
+  const hid_t g = check(H5Gcreate2(f, "runs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group runs");
+  const std::size_t n = t.rows.size();
+  std::vector<std::uint64_t> index(n), seed(n);
+  std::vector<std::string> status(n), reason(n);
+  std::vector<double> dt(n), e(2 * n), rms(2 * n), u(2 * n), peak(n), ierr(n), drift(n), wall(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& r = t.rows[i];
+    const auto& m = r.outcome.metrics;
+    index[i] = r.index;
+    seed[i] = r.outcome.seed;
+    status[i] = run_status_name(r.outcome.status);
+    reason[i] = r.outcome.reason;
+    dt[i] = r.outcome.status == RunStatus::diverged ? r.outcome.diverged_time : NAN;
+    for (int j = 0; j < 2; ++j) {
+      e[2 * i + j] = m.max_abs_e(j);
+      rms[2 * i + j] = m.rms_e(j);
+      u[2 * i + j] = m.max_abs_u(j);
+    }
+    peak[i] = m.peak_xbar_norm;
+    ierr[i] = m.max_integrator_error;
+    drift[i] = m.drift;
+    wall[i] = r.outcome.wall_time;
+  }
+  put(g, "index", H5T_STD_U64LE, H5T_NATIVE_UINT64, index.data(), n, 1);
+  put(g, "seed", H5T_STD_U64LE, H5T_NATIVE_UINT64, seed.data(), n, 1);
+  put_strings(g, "status", status);
+  put_strings(g, "reason", reason);
+  put_doubles(g, "diverged_time", dt, 1, "s (NaN unless diverged)");
+  put_doubles(g, "max_abs_e", e, 2, "rad");
+  put_doubles(g, "rms_e", rms, 2, "rad");
+  put_doubles(g, "max_abs_u", u, 2, "N*m");
+  put_doubles(g, "peak_xbar_norm", peak, 1, "parameter units");
+  put_doubles(g, "max_integrator_error", ierr, 1, "rad, rad/s");
+  put_doubles(g, "drift", drift, 1, "|x_bar| per s");
+  put_doubles(g, "wall_time", wall, 1, "s");
+  // The swept values: numbers as doubles, anything else as strings.
+  const hid_t vg = check(H5Gcreate2(g, "values", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group values");
+  for (std::size_t p = 0; p < t.paths.size(); ++p) {
+    std::vector<std::string> sv(n);
+    bool all_num = true;
+    for (std::size_t i = 0; i < n; ++i) {
+      sv[i] = t.rows[i].values.at(p);
+      all_num = all_num && numeric(sv[i]);
+    }
+    if (all_num) {
+      std::vector<double> dv(n);
+      for (std::size_t i = 0; i < n; ++i) dv[i] = std::strtod(sv[i].c_str(), nullptr);
+      put_doubles(vg, t.paths[p], dv, 1, nullptr);
+    } else {
+      put_strings(vg, t.paths[p], sv);
+    }
+  }
+  H5Gclose(vg), H5Gclose(g), H5Fclose(f);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp);
+}
+
+SweepTable read_table_h5(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) throw InputError(path + ": cannot open as HDF5");
+  SweepTable t;
+  try {
+    if (get_attr_string(f, "kind") != "racsim sweep") throw InputError(path + ": not a racsim sweep summary");
+    t.version = get_attr_string(f, "racsim_version");
+    t.id = get_attr_string(f, "sweep_id");
+    t.scenario_yaml = get_attr_string(f, "scenario");
+    t.source = get_attr_string(f, "scenario_source");
+    t.grid_text = get_attr_string(f, "grid");
+    const std::string paths = get_attr_string(f, "paths");
+    std::stringstream ps(paths);
+    for (std::string p; std::getline(ps, p);) t.paths.push_back(p);
+    t.total = get_attr_u64(f, "total_runs");
+    t.shard = get_attr_string(f, "shard");
+    const std::size_t n = get_attr_u64(f, "rows");
+    const hid_t g = check(H5Gopen2(f, "runs", H5P_DEFAULT), "group runs");
+    std::vector<std::uint64_t> index(n), seed(n);
+    auto read_u64 = [&](const char* name, std::vector<std::uint64_t>& v) {
+      const hid_t d = open_ds(g, name);
+      if (n > 0) H5Dread(d, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+      H5Dclose(d);
+    };
+    read_u64("index", index);
+    read_u64("seed", seed);
+    const auto status = get_strings(g, "status", n), reason = get_strings(g, "reason", n);
+    const auto dt = get_doubles(g, "diverged_time", n, 1), e = get_doubles(g, "max_abs_e", n, 2),
+               rms = get_doubles(g, "rms_e", n, 2), u = get_doubles(g, "max_abs_u", n, 2),
+               peak = get_doubles(g, "peak_xbar_norm", n, 1), ierr = get_doubles(g, "max_integrator_error", n, 1),
+               drift = get_doubles(g, "drift", n, 1), wall = get_doubles(g, "wall_time", n, 1);
+    const hid_t vg = check(H5Gopen2(g, "values", H5P_DEFAULT), "group values");
+    std::vector<std::vector<std::string>> vals;
+    for (const auto& p : t.paths) {
+      const hid_t d = open_ds(vg, p);
+      const hid_t ty = H5Dget_type(d);
+      const bool str = H5Tget_class(ty) == H5T_STRING;
+      H5Tclose(ty), H5Dclose(d);
+      if (str) {
+        vals.push_back(get_strings(vg, p, n));
+      } else {
+        std::vector<std::string> sv;
+        for (double x : get_doubles(vg, p, n, 1)) sv.push_back(format_number(x));
+        vals.push_back(sv);
+      }
+    }
+    H5Gclose(vg), H5Gclose(g);
+    for (std::size_t i = 0; i < n; ++i) {
+      SweepRow r;
+      r.index = index[i];
+      for (auto& v : vals) r.values.push_back(v[i]);
+      auto& o = r.outcome;
+      o.status = run_status_from_name(status[i]);
+      o.reason = reason[i];
+      o.diverged_time = std::isnan(dt[i]) ? 0 : dt[i];
+      o.metrics.max_abs_e = Vec2(e[2 * i], e[2 * i + 1]);
+      o.metrics.rms_e = Vec2(rms[2 * i], rms[2 * i + 1]);
+      o.metrics.max_abs_u = Vec2(u[2 * i], u[2 * i + 1]);
+      o.metrics.peak_xbar_norm = peak[i];
+      o.metrics.max_integrator_error = ierr[i];
+      o.metrics.drift = drift[i];
+      o.seed = seed[i];
+      o.wall_time = wall[i];
+      t.rows.push_back(std::move(r));
+    }
+  } catch (...) {
+    H5Fclose(f);
+    throw;
+  }
+  H5Fclose(f);
+  return t;
+}
+
+}  // namespace racsim::sweep

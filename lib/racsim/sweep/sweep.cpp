@@ -1,0 +1,178 @@
+#include "racsim/sweep/sweep.h"
+
+#include <chrono>
+#include <filesystem>
+
+#include "racsim/core/error.h"
+#include "racsim/core/strings.h"
+#include "racsim/core/version.h"
+#include "racsim/io/hdf5_writer.h"
+#include "racsim/io/scenario_yaml.h"
+#include "racsim/sim/simulation.h"
+
+namespace racsim::sweep {
+
+namespace {
+bool sweeps_seed(const Grid& g) {
+  for (const auto& a : g.axes())
+    if (a.path == "noise.seed") return true;
+  return false;
+}
+}  // namespace
+
+sim::Scenario scenario_of(const SweepSpec& spec, std::size_t i) {
+  io::LoadOptions o;
+  o.sets = spec.sets;
+  for (const auto& s : spec.grid.assignments(i)) o.sets.push_back(s);
+  if (!sweeps_seed(spec.grid)) o.seed = derived_seed(spec.base_seed, i);
+  return io::load_scenario_text(spec.scenario_text, spec.source, o);
+}
+
+void validate(const SweepSpec& spec, const std::vector<std::size_t>& indices) {
+  for (auto i : indices) {
+    try {
+      scenario_of(spec, i);
+    } catch (const InputError& e) {
+      throw InputError("run " + std::to_string(i) + " (" + join(spec.grid.assignments(i), " ") + "): " + e.what());
+    }
+  }
+}
+
+RunOutcome run_point(const SweepSpec& spec, std::size_t i) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const sim::Scenario s = scenario_of(spec, i);
+  sim::RunResult r;
+  if (spec.keep_runs_dir.empty()) {
+    r = sim::simulate(s, nullptr);
+  } else {
+    const std::string out = (std::filesystem::path(spec.keep_runs_dir) / ("run_" + std::to_string(i) + ".h5")).string();
+    io::RunMetadata meta{version(), io::to_yaml(s), s.name, spec.source, s.integrator.method, s.integrator.step,
+                         s.noise.seed};
+    io::Hdf5Writer w(out, meta);
+    r = sim::simulate(s, &w);
+  }
+  RunOutcome o;
+  o.status = r.status == sim::Status::completed ? RunStatus::completed : RunStatus::diverged;
+  o.diverged_time = r.diverged_time;
+  o.reason = r.reason;
+  o.metrics = r.metrics;
+  o.seed = r.seed;
+  o.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return o;
+}
+
+std::string sweep_id(const SweepSpec& spec) {
+  // FNV-1a, 64 bit: stable across compilers and runs.
+  std::uint64_t h = 1469598103934665603ULL;
+  auto mix = [&h](const std::string& s) {
+    for (unsigned char c : s) {
+      h ^= c;
+      h *= 1099511628211ULL;
+    }
+    h ^= 0xff;
+    h *= 1099511628211ULL;
+  };
+  mix(spec.scenario_text);
+  for (const auto& s : spec.sets) mix(s);
+  mix(spec.grid.canonical());
+  mix(std::to_string(spec.base_seed));
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace racsim::sweep
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+
+#include "racsim/sim/scenario.h"
+
+namespace racsim::sweep {
+
+std::string journal_path(const std::string& out) { return out + ".journal.csv"; }
+
+SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
+  SweepTable t;
+  t.id = sweep_id(spec);
+  t.version = version();
+  t.source = spec.source;
+  t.grid_text = spec.grid.canonical();
+  t.total = spec.grid.size();
+  t.shard = std::to_string(opt.shard_i) + "/" + std::to_string(opt.shard_n);
+  for (const auto& a : spec.grid.axes()) t.paths.push_back(a.path);
+  {
+    io::LoadOptions o;
+    o.sets = spec.sets;
+    o.seed = spec.base_seed;
+    t.scenario_yaml = io::to_yaml(io::load_scenario_text(spec.scenario_text, spec.source, o));
+  }
+  const auto mine = shard_indices(t.total, opt.shard_i, opt.shard_n);
+  validate(spec, mine);
+
+  // Rows already done (resume): from the finished summary, else from the journal.
+  std::map<std::size_t, SweepRow> done;
+  const std::string journal = journal_path(opt.out);
+  if (opt.resume) {
+    std::vector<SweepRow> prior;
+    if (std::ifstream(opt.out).good()) {
+      const SweepTable old = read_table_h5(opt.out);
+      if (old.id != t.id)
+        throw InputError("--resume: " + opt.out + " holds another sweep (id " + old.id + ", this one " + t.id + ")");
+      prior = old.rows;
+    }
+    for (auto& r : read_csv_rows(journal, t.paths.size())) prior.push_back(std::move(r));
+    for (auto& r : prior)
+      if (r.outcome.status == RunStatus::completed || r.outcome.status == RunStatus::diverged)
+        done[r.index] = std::move(r);
+  }
+  std::vector<std::size_t> todo;
+  for (auto i : mine)
+    if (!done.count(i)) todo.push_back(i);
+
+  // The journal: every finished row, flushed as it comes.
+  std::ofstream j(journal, std::ios::trunc);
+  j << csv_header(t.paths) << "\n";
+  for (const auto& [i, r] : done) j << csv_line(r) << "\n";
+  j.flush();
+  PoolOptions pool = opt.pool;
+  auto user_done = pool.on_done;
+  pool.on_done = [&](std::size_t i, const RunOutcome& o) {
+    SweepRow r{i, spec.grid.values(i), o};
+    j << csv_line(r) << "\n";
+    j.flush();
+    done[i] = std::move(r);
+    if (user_done) user_done(i, o);
+  };
+  const JobFn job = opt.job ? opt.job : JobFn([&spec](std::size_t i) { return run_point(spec, i); });
+  run_pool(todo, job, pool);
+  for (auto i : mine) t.rows.push_back(done.at(i));
+  return t;
+}
+
+SweepTable merge_tables(const std::vector<SweepTable>& shards, std::vector<std::size_t>* missing) {
+  if (shards.empty()) throw InputError("merge: no shards given");
+  SweepTable m = shards.front();
+  m.rows.clear();
+  m.shard = "1/1";
+  std::map<std::size_t, SweepRow> rows;
+  for (const auto& s : shards) {
+    if (s.id != m.id)
+      throw InputError("merge: shard " + s.shard + " belongs to another sweep (id " + s.id + ", the first is " + m.id + ")");
+    for (const auto& r : s.rows) {
+      auto [it, fresh] = rows.emplace(r.index, r);
+      if (!fresh && csv_line(it->second) != csv_line(r))
+        throw InputError("merge: run " + std::to_string(r.index) + " appears in two shards with different results");
+    }
+  }
+  for (auto& [i, r] : rows) m.rows.push_back(std::move(r));
+  if (missing) {
+    missing->clear();
+    for (std::size_t i = 0; i < m.total; ++i)
+      if (!rows.count(i)) missing->push_back(i);
+  }
+  return m;
+}
+
+}  // namespace racsim::sweep

@@ -1,0 +1,88 @@
+#pragma once
+// A sweep: one scenario, a grid of overrides, every run a full racsim run
+// (summary only, or each run's HDF5 kept), with its own derived seed.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <functional>
+
+#include "racsim/sim/scenario.h"
+#include "racsim/sweep/grid.h"
+#include "racsim/sweep/pool.h"
+
+namespace racsim::sweep {
+
+struct SweepSpec {
+  std::string scenario_text;       ///< the scenario as read (file or embedded)
+  std::string source;              ///< where it came from, for messages
+  std::vector<std::string> sets;   ///< fixed --set overrides, before the grid's
+  Grid grid{{}};
+  std::uint64_t base_seed = 1;     ///< runs get derived_seed(base_seed, i) unless the grid sweeps noise.seed
+  std::string keep_runs_dir;       ///< write run_<i>.h5 there ("" = summary only)
+};
+
+/// Run i's scenario, loaded and resolved (throws InputError).
+sim::Scenario scenario_of(const SweepSpec& spec, std::size_t i);
+/// Every run of `indices` loads: an InputError names the run and its values.
+void validate(const SweepSpec& spec, const std::vector<std::size_t>& indices);
+/// Runs point i in this process (the pool calls it in a child).
+RunOutcome run_point(const SweepSpec& spec, std::size_t i);
+/// Identifies the sweep: a hash of the scenario text, the --set overrides,
+/// the grid and the seed. Shards of one sweep share it.
+std::string sweep_id(const SweepSpec& spec);
+
+/// One row of the summary.
+struct SweepRow {
+  std::size_t index = 0;
+  std::vector<std::string> values;  ///< per axis
+  RunOutcome outcome;
+};
+
+/// The summary of a sweep (or of one shard of it).
+struct SweepTable {
+  std::string id, version, scenario_yaml, source, grid_text, shard = "1/1";
+  std::vector<std::string> paths;  ///< the swept keys
+  std::size_t total = 0;           ///< runs in the whole sweep
+  std::vector<SweepRow> rows;      ///< sorted by index
+};
+
+/// HDF5 summary (layout in docs/sweeps.md), written to a temporary name and renamed.
+void write_table_h5(const std::string& path, const SweepTable& t);
+SweepTable read_table_h5(const std::string& path);
+/// CSV summary: one header line, one line per row; numbers in shortest exact form.
+void write_table_csv(const std::string& path, const SweepTable& t);
+/// Journal: the CSV lines of finished runs, appended and flushed one by one,
+/// so an interrupted sweep can be resumed.
+std::string csv_header(const std::vector<std::string>& paths);
+std::string csv_line(const SweepRow& r);
+/// Rows of a CSV summary or journal (lines that do not parse are skipped: an interrupted write).
+std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths);
+
+}  // namespace racsim::sweep
+
+namespace racsim::sweep {
+
+struct ExecuteOptions {
+  std::string out;                 ///< SWEEP.h5; the journal is <out>.journal.csv
+  int shard_i = 1, shard_n = 1;
+  bool resume = false;             ///< keep finished rows of <out> or the journal; rerun the rest
+  PoolOptions pool;
+  JobFn job;                       ///< the work of run i; empty = run_point (tests inject failures here)
+};
+
+/// Runs the sweep (or the shard): validates every point first (InputError),
+/// appends each finished run to the journal, and returns the table sorted by
+/// index. The caller writes it (write_table_h5, write_table_csv) and then
+/// removes the journal.
+SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt);
+
+/// The journal file of a sweep written to `out`.
+std::string journal_path(const std::string& out);
+
+/// Joins shards of one sweep: refuses different sweep ids and runs that appear
+/// twice with different results; `missing` gets the indices no shard has.
+SweepTable merge_tables(const std::vector<SweepTable>& shards, std::vector<std::size_t>* missing);
+
+}  // namespace racsim::sweep

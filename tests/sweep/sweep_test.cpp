@@ -1,0 +1,221 @@
+// Sweeps: grid expansion, a 3x3 grid of real runs, isolation of crashing and
+// hanging runs with resume, sharding and merging, bisection against a fine grid.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "racsim/core/error.h"
+#include "racsim/sweep/bound.h"
+#include "racsim/sweep/sweep.h"
+
+namespace racsim::sweep {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_file(const std::string& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Chapter 3 dual timing at 2 s: stable below P ~ 7, unstable above.
+SweepSpec dual_timing(std::vector<Axis> axes) {
+  SweepSpec s;
+  s.source = RACSIM_SOURCE_DIR "/scenarios/thesis/ch3_slotine_dual_zero_P5.yaml";
+  s.scenario_text = read_file(s.source);
+  s.sets = {"duration=2", "expect={}"};
+  s.grid = Grid(std::move(axes));
+  return s;
+}
+
+struct TempDir {
+  fs::path p = fs::temp_directory_path() /
+               ("racsim_sweep_" + std::to_string(::getpid()) + "_" +
+                ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  TempDir() { fs::create_directories(p); }
+  ~TempDir() { fs::remove_all(p); }
+  std::string operator/(const std::string& f) const { return (p / f).string(); }
+};
+
+TEST(Grid, ExpandsListsRangesAndKeepsYamlValuesWhole) {
+  EXPECT_EQ(expand_values("1,2.5,x", "t"), (std::vector<std::string>{"1", "2.5", "x"}));
+  EXPECT_EQ(expand_values("lin(0,1,5)", "t"), (std::vector<std::string>{"0", "0.25", "0.5", "0.75", "1"}));
+  EXPECT_EQ(expand_values("log(1,1000,4)", "t"), (std::vector<std::string>{"1", "10", "100", "1000"}));
+  EXPECT_EQ(expand_values("[400, 150],[600, 225]", "t"), (std::vector<std::string>{"[400, 150]", "[600, 225]"}));
+  EXPECT_THROW(expand_values("lin(0,1)", "t"), InputError);
+  EXPECT_THROW(expand_values("log(0,1,3)", "t"), InputError);
+  EXPECT_THROW(parse_axis("noequals", false), InputError);
+}
+
+TEST(Grid, ProductOrderZipAndShards) {
+  const Grid g({parse_axis("a=1,2,3", false), parse_axis("b=x,y", false), parse_axis("c=10,20", true),
+                parse_axis("d=p,q", true)});
+  ASSERT_EQ(g.size(), 12u);  // 3 x 2 x (zip of 2)
+  EXPECT_EQ(g.assignments(0), (std::vector<std::string>{"a=1", "b=x", "c=10", "d=p"}));
+  EXPECT_EQ(g.assignments(1), (std::vector<std::string>{"a=1", "b=x", "c=20", "d=q"}));  // zip: paired
+  EXPECT_EQ(g.assignments(2), (std::vector<std::string>{"a=1", "b=y", "c=10", "d=p"}));
+  EXPECT_EQ(g.assignments(11), (std::vector<std::string>{"a=3", "b=y", "c=20", "d=q"}));
+  EXPECT_THROW(Grid({parse_axis("c=1,2", true), parse_axis("d=1,2,3", true)}), InputError);
+  EXPECT_EQ(shard_indices(10, 2, 3), (std::vector<std::size_t>{1, 4, 7}));
+  EXPECT_EQ(parse_shard("2/8"), std::make_pair(2, 8));
+  EXPECT_THROW(parse_shard("9/8"), InputError);
+  EXPECT_NE(derived_seed(1, 0), derived_seed(1, 1));
+  EXPECT_EQ(derived_seed(1, 5), derived_seed(1, 5));
+}
+
+TEST(Sweep, ThreeByThreeGridGivesNineRowsWithTheRightValuesAndStatuses) {
+  TempDir tmp;
+  const SweepSpec spec = dual_timing({parse_axis("controller.adaptation.P=2,5,20", false),
+                                      parse_axis("controller.lambda=15,20,25", false)});
+  ExecuteOptions o;
+  o.out = tmp / "s.h5";
+  o.pool.jobs = 2;
+  const SweepTable t = execute(spec, o);
+  ASSERT_EQ(t.rows.size(), 9u);
+  for (std::size_t i = 0; i < 9; ++i) {
+    const auto& r = t.rows[i];
+    EXPECT_EQ(r.index, i);
+    EXPECT_EQ(r.values[0], (std::vector<std::string>{"2", "5", "20"})[i / 3]);
+    EXPECT_EQ(r.values[1], (std::vector<std::string>{"15", "20", "25"})[i % 3]);
+    // P = 2 is stable, P = 20 (above the critical ~7) diverges.
+    if (i / 3 == 0) {
+      EXPECT_EQ(r.outcome.status, RunStatus::completed) << i;
+    }
+    if (i / 3 == 2) {
+      EXPECT_EQ(r.outcome.status, RunStatus::diverged) << i;
+    }
+    EXPECT_EQ(r.outcome.seed, derived_seed(spec.base_seed, i));
+  }
+  // The summary files read back to the same rows.
+  write_table_h5(o.out, t);
+  const SweepTable back = read_table_h5(o.out);
+  ASSERT_EQ(back.rows.size(), 9u);
+  for (std::size_t i = 0; i < 9; ++i) EXPECT_EQ(csv_line(back.rows[i]), csv_line(t.rows[i]));
+  EXPECT_EQ(back.id, sweep_id(spec));
+}
+
+TEST(Sweep, CrashingAndHangingRunsDoNotStopTheSweepAndResumeCompletesIt) {
+  TempDir tmp;
+  const SweepSpec spec = dual_timing({parse_axis("controller.adaptation.P=1,2,3,4,5,6", false)});
+  const std::string healed = tmp / "healed";
+  ExecuteOptions o;
+  o.out = tmp / "r.h5";
+  o.pool.jobs = 2;
+  o.pool.timeout = 2.0;
+  // First pass: run 1 aborts and run 4 hangs, until the marker file exists.
+  o.job = [&](std::size_t i) {
+    if (!fs::exists(healed) && i == 1) std::abort();
+    if (!fs::exists(healed) && i == 4) std::this_thread::sleep_for(std::chrono::seconds(60));
+    return run_point(spec, i);
+  };
+  const auto t1 = std::chrono::steady_clock::now();
+  const SweepTable first = execute(spec, o);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), 30);
+  ASSERT_EQ(first.rows.size(), 6u);
+  EXPECT_EQ(first.rows[1].outcome.status, RunStatus::failed);
+  EXPECT_NE(first.rows[1].outcome.reason.find("signal"), std::string::npos) << first.rows[1].outcome.reason;
+  EXPECT_EQ(first.rows[4].outcome.status, RunStatus::timed_out);
+  for (std::size_t i : {0, 2, 3, 5}) EXPECT_EQ(first.rows[i].outcome.status, RunStatus::completed) << i;
+  write_table_h5(o.out, first);
+  // Resume: only the failed and timed-out runs run again.
+  std::ofstream(healed) << "ok";
+  std::vector<std::size_t> rerun;
+  o.resume = true;
+  o.pool.on_done = [&](std::size_t i, const RunOutcome&) { rerun.push_back(i); };
+  const SweepTable second = execute(spec, o);
+  std::sort(rerun.begin(), rerun.end());
+  EXPECT_EQ(rerun, (std::vector<std::size_t>{1, 4}));
+  for (const auto& r : second.rows) EXPECT_EQ(r.outcome.status, RunStatus::completed) << r.index;
+  for (std::size_t i : {0, 2, 3, 5})  // kept, not recomputed
+    EXPECT_EQ(csv_line(second.rows[i]), csv_line(first.rows[i]));
+}
+
+TEST(Sweep, ResumeFromTheJournalOfAnInterruptedSweep) {
+  TempDir tmp;
+  const SweepSpec spec = dual_timing({parse_axis("controller.adaptation.P=1,2,3,4", false)});
+  ExecuteOptions o;
+  o.out = tmp / "j.h5";
+  const SweepTable full = execute(spec, o);
+  // An interrupted sweep left a journal with runs 0 and 2 (and a torn last line).
+  {
+    std::ofstream j(journal_path(o.out));
+    j << csv_header(full.paths) << "\n" << csv_line(full.rows[0]) << "\n" << csv_line(full.rows[2]) << "\n3,4,compl";
+  }
+  std::vector<std::size_t> rerun;
+  o.resume = true;
+  o.pool.on_done = [&](std::size_t i, const RunOutcome&) { rerun.push_back(i); };
+  const SweepTable t = execute(spec, o);
+  std::sort(rerun.begin(), rerun.end());
+  EXPECT_EQ(rerun, (std::vector<std::size_t>{1, 3}));
+  ASSERT_EQ(t.rows.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(t.rows[i].outcome.metrics.max_abs_e, full.rows[i].outcome.metrics.max_abs_e);
+}
+
+TEST(Sweep, MergeRefusesShardsOfAnotherSweep) {
+  TempDir tmp;
+  ExecuteOptions o;
+  o.out = tmp / "a.h5";
+  const SweepTable a = execute(dual_timing({parse_axis("controller.adaptation.P=1,2", false)}), o);
+  const SweepTable b = execute(dual_timing({parse_axis("controller.adaptation.P=1,3", false)}), o);
+  EXPECT_THROW(merge_tables({a, b}, nullptr), InputError);
+  std::vector<std::size_t> missing;
+  o.shard_n = 2;
+  const SweepTable half = execute(dual_timing({parse_axis("controller.adaptation.P=1,2", false)}), o);
+  merge_tables({half}, &missing);
+  EXPECT_EQ(missing, std::vector<std::size_t>{1});
+}
+
+TEST(Bound, BisectionAgreesWithAFineGrid) {
+  // Fine grid over P: the first diverging value brackets the transition to 0.025.
+  const SweepSpec grid = dual_timing({parse_axis("controller.adaptation.P=lin(6.5,7.5,41)", false)});
+  ExecuteOptions o;
+  o.out = (fs::temp_directory_path() / ("racsim_fine_" + std::to_string(::getpid()) + ".h5")).string();
+  o.pool.jobs = 2;
+  const SweepTable fine = execute(grid, o);
+  std::remove(journal_path(o.out).c_str());
+  double first_unstable = NAN, last_stable = NAN;
+  for (const auto& r : fine.rows) {
+    const double P = std::stod(r.values[0]);
+    if (r.outcome.status == RunStatus::completed && std::isnan(first_unstable)) last_stable = P;
+    if (r.outcome.status != RunStatus::completed && std::isnan(first_unstable)) first_unstable = P;
+  }
+  ASSERT_FALSE(std::isnan(first_unstable));
+  ASSERT_FALSE(std::isnan(last_stable));
+  BoundSpec b;
+  b.sweep = dual_timing({});
+  b.param = "controller.adaptation.P";
+  b.lo = 1;
+  b.hi = 40;
+  b.log = true;
+  b.rtol = 0.002;
+  PoolOptions pool;
+  pool.jobs = 2;
+  const auto rows = find_bounds(b, pool);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_TRUE(rows[0].rising);
+  // The bisection's bracket lies within the fine grid's, up to its tolerance.
+  EXPECT_GE(rows[0].bounded, last_stable * (1 - b.rtol));
+  EXPECT_LE(rows[0].unbounded, first_unstable * (1 + b.rtol));
+  EXPECT_LE(rows[0].unbounded - rows[0].bounded, b.rtol * rows[0].unbounded * 1.0001);
+}
+
+TEST(Bound, ReportsNoTransitionWhenBothEndsAgree) {
+  BoundSpec b;
+  b.sweep = dual_timing({});
+  b.param = "controller.adaptation.P";
+  b.lo = 1;
+  b.hi = 2;
+  const auto rows = find_bounds(b, PoolOptions{});
+  EXPECT_TRUE(std::isnan(rows[0].critical));
+  EXPECT_NE(rows[0].note.find("no transition"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace racsim::sweep
