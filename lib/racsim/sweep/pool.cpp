@@ -72,113 +72,155 @@ RunOutcome from_wire(const Wire& w) {
   return o;
 }
 
-struct Child {
-  pid_t pid;
-  int fd;
-  std::size_t slot;  // position in indices
+// A worker process: reads job indices from `in`, runs them, writes one Wire
+// per job to `out`; exits at end of input.
+struct Worker {
+  pid_t pid = -1;
+  int in = -1, out = -1;   // the parent's ends
+  bool busy = false;
+  std::size_t slot = 0;    // position in indices of its current job
   Clock::time_point start;
 };
 
-[[noreturn]] void child_main(int fd, const JobFn& fn, std::size_t index) {
-  RunOutcome o;
-  try {
-    o = fn(index);
-  } catch (const std::exception& e) {
-    o = RunOutcome{};
-    o.status = RunStatus::failed;
-    o.reason = std::string("error: ") + e.what();
+[[noreturn]] void worker_main(int in, int out, const JobFn& fn) {
+  std::size_t index;
+  while (::read(in, &index, sizeof index) == static_cast<ssize_t>(sizeof index)) {
+    RunOutcome o;
+    try {
+      o = fn(index);
+    } catch (const std::exception& e) {
+      o = RunOutcome{};
+      o.status = RunStatus::failed;
+      o.reason = std::string("error: ") + e.what();
+    }
+    const Wire w = to_wire(o);
+    if (::write(out, &w, sizeof w) != static_cast<ssize_t>(sizeof w)) ::_exit(1);
   }
-  const Wire w = to_wire(o);
-  const ssize_t n = ::write(fd, &w, sizeof w);
-  ::_exit(n == static_cast<ssize_t>(sizeof w) ? 0 : 1);
+  ::_exit(0);
 }
 
 }  // namespace
 
 std::vector<RunOutcome> run_pool(const std::vector<std::size_t>& indices, const JobFn& fn, const PoolOptions& opt) {
   std::vector<RunOutcome> out(indices.size());
-  std::vector<Child> running;
+  std::vector<Worker> workers;
   std::size_t next = 0;
   Progress pr;
   pr.total = indices.size();
   const auto t0 = Clock::now();
-  const int jobs = opt.jobs < 1 ? 1 : opt.jobs;
+  const std::size_t jobs = std::min<std::size_t>(opt.jobs < 1 ? 1 : static_cast<std::size_t>(opt.jobs), indices.size());
+  auto busy_count = [&] {
+    std::size_t n = 0;
+    for (const auto& w : workers) n += w.busy ? 1 : 0;
+    return n;
+  };
   auto report = [&] {
-    pr.running = running.size();
+    pr.running = busy_count();
     pr.elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
     if (opt.on_progress) opt.on_progress(pr);
   };
-  auto finish = [&](const Child& c, RunOutcome o) {
-    out[c.slot] = std::move(o);
+  auto finish = [&](std::size_t slot, RunOutcome o) {
+    out[slot] = std::move(o);
     ++pr.done;
-    if (out[c.slot].status == RunStatus::failed || out[c.slot].status == RunStatus::timed_out) ++pr.failed;
-    if (opt.on_done) opt.on_done(indices[c.slot], out[c.slot]);
+    if (out[slot].status == RunStatus::failed || out[slot].status == RunStatus::timed_out) ++pr.failed;
+    if (opt.on_done) opt.on_done(indices[slot], out[slot]);
   };
-  std::fflush(nullptr);  // nothing buffered may be written twice by the children
-
-  while (next < indices.size() || !running.empty()) {
-    // Start jobs up to the limit.
-    while (next < indices.size() && static_cast<int>(running.size()) < jobs) {
-      int p[2];
-      if (::pipe(p) != 0) throw std::runtime_error("sweep: pipe failed");
-      const pid_t pid = ::fork();
-      if (pid < 0) throw std::runtime_error("sweep: fork failed");
-      if (pid == 0) {
-        ::close(p[0]);
-        for (const auto& c : running) ::close(c.fd);
-        child_main(p[1], fn, indices[next]);
-      }
-      ::close(p[1]);
-      running.push_back({pid, p[0], next, Clock::now()});
-      ++next;
+  auto spawn = [&]() -> Worker {
+    int to_child[2], from_child[2];
+    if (::pipe(to_child) != 0 || ::pipe(from_child) != 0) throw std::runtime_error("sweep: pipe failed");
+    std::fflush(nullptr);  // nothing buffered may be written twice
+    const pid_t pid = ::fork();
+    if (pid < 0) throw std::runtime_error("sweep: fork failed");
+    if (pid == 0) {
+      ::close(to_child[1]);
+      ::close(from_child[0]);
+      for (const auto& w : workers) ::close(w.in), ::close(w.out);
+      worker_main(to_child[0], from_child[1], fn);
     }
+    ::close(to_child[0]);
+    ::close(from_child[1]);
+    Worker w;
+    w.pid = pid;
+    w.in = to_child[1];
+    w.out = from_child[0];
+    return w;
+  };
+  auto retire = [&](Worker& w, bool kill_it) {
+    if (kill_it) ::kill(w.pid, SIGKILL);
+    ::close(w.in);
+    ::close(w.out);
+    int st = 0;
+    ::waitpid(w.pid, &st, 0);
+    w.pid = -1;
+    return st;
+  };
+  auto assign = [&](Worker& w) {
+    if (next >= indices.size()) return false;
+    const std::size_t index = indices[next];
+    if (::write(w.in, &index, sizeof index) != static_cast<ssize_t>(sizeof index)) return false;
+    w.busy = true;
+    w.slot = next++;
+    w.start = Clock::now();
+    return true;
+  };
+  ::signal(SIGPIPE, SIG_IGN);  // a dead worker's pipe is reported by write, not by a signal
+
+  for (std::size_t k = 0; k < jobs; ++k) workers.push_back(spawn());
+  for (auto& w : workers) assign(w);
+  while (busy_count() > 0) {
     report();
-    // Wait for a result or the nearest timeout.
     std::vector<pollfd> fds;
-    for (const auto& c : running) fds.push_back({c.fd, POLLIN, 0});
+    std::vector<std::size_t> who;
     int wait_ms = 1000;
-    if (opt.timeout > 0) {
-      for (const auto& c : running) {
-        const double left = opt.timeout - std::chrono::duration<double>(Clock::now() - c.start).count();
+    for (std::size_t k = 0; k < workers.size(); ++k) {
+      if (!workers[k].busy) continue;
+      fds.push_back({workers[k].out, POLLIN, 0});
+      who.push_back(k);
+      if (opt.timeout > 0) {
+        const double left = opt.timeout - std::chrono::duration<double>(Clock::now() - workers[k].start).count();
         wait_ms = std::min(wait_ms, std::max(0, static_cast<int>(left * 1000) + 1));
       }
     }
     ::poll(fds.data(), fds.size(), wait_ms);
-    // Collect what finished; kill what overran.
-    for (std::size_t k = 0; k < running.size();) {
-      Child& c = running[k];
-      const bool ready = fds[k].revents != 0;
-      const double age = std::chrono::duration<double>(Clock::now() - c.start).count();
-      if (!ready && !(opt.timeout > 0 && age > opt.timeout)) {
-        ++k;
-        continue;
-      }
+    for (std::size_t f = 0; f < fds.size(); ++f) {
+      Worker& w = workers[who[f]];
+      const double age = std::chrono::duration<double>(Clock::now() - w.start).count();
+      const bool ready = fds[f].revents != 0;
+      if (!ready && !(opt.timeout > 0 && age > opt.timeout)) continue;
       RunOutcome o;
+      bool replace = false;
       if (ready) {
-        Wire w{};
-        const ssize_t n = ::read(c.fd, &w, sizeof w);
-        int st = 0;
-        ::waitpid(c.pid, &st, 0);
-        if (n == static_cast<ssize_t>(sizeof w)) {
-          o = from_wire(w);
-        } else {
+        Wire wire{};
+        const ssize_t n = ::read(w.out, &wire, sizeof wire);
+        if (n == static_cast<ssize_t>(sizeof wire)) {
+          o = from_wire(wire);
+        } else {  // the worker died during the job
+          const int st = retire(w, false);
           o.status = RunStatus::failed;
           o.reason = WIFSIGNALED(st) ? "crashed: signal " + std::to_string(WTERMSIG(st)) + " (" + strsignal(WTERMSIG(st)) + ")"
                                      : "exited with status " + std::to_string(WEXITSTATUS(st)) + " without a result";
+          replace = true;
         }
       } else {
-        ::kill(c.pid, SIGKILL);
-        ::waitpid(c.pid, nullptr, 0);
+        retire(w, true);
         o.status = RunStatus::timed_out;
         o.reason = "killed after the timeout of " + std::to_string(opt.timeout) + " s";
         o.wall_time = age;
+        replace = true;
       }
-      ::close(c.fd);
-      finish(c, std::move(o));
-      running.erase(running.begin() + static_cast<long>(k));
-      fds.erase(fds.begin() + static_cast<long>(k));
+      w.busy = false;
+      finish(w.slot, std::move(o));
+      if (replace && next < indices.size()) w = spawn();
+      if (w.pid > 0 && !assign(w) && next < indices.size()) {  // its pipe broke: replace it
+        retire(w, true);
+        w = spawn();
+        assign(w);
+      }
     }
   }
+  // No jobs left: end of input lets every worker exit.
+  for (auto& w : workers)
+    if (w.pid > 0) retire(w, false);
   report();
   return out;
 }

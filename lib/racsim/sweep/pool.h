@@ -1,9 +1,10 @@
 #pragma once
-// Runs a batch of independent jobs, each in its own child process, up to
-// `jobs` at once. A child that crashes (signal, abort) or exits without a
-// result is recorded as failed; one that exceeds the timeout is killed and
-// recorded as timed out; the others go on. The parent stays single-threaded
-// (fork is safe) and collects each result through a pipe.
+// Runs a batch of independent jobs in `jobs` worker processes, forked once
+// and fed job indices through pipes (a fork per job cost 2-4 ms of kernel
+// time: docs/performance.md). A worker that crashes during a job (signal,
+// abort) records that job as failed; a job that exceeds the timeout is
+// killed with its worker and recorded as timed out; a fresh worker takes
+// over and the others go on. The parent stays single-threaded (fork is safe).
 
 #include <cstdint>
 #include <functional>
