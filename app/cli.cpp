@@ -328,7 +328,7 @@ examples:
   racsim bound S.yaml --param controller.adaptation.P --lo 1 --hi 100 --log
   racsim bound S.yaml --param controller.adaptation.P --lo 1 --hi 1000 --log \
       --grid controller.tasks.feedforward.period=0.002,0.004,0.01,0.02 -o crit.csv
-  racsim bound S.yaml --param noise.q --lo 1e-5 --hi 1e-1 --log --drift-max 0.05
+  racsim bound S.yaml --param noise.q --param noise.qd --lo 1e-5 --hi 1e-1 --log --drift-max 0.05
 
 Bounded: the run completes (and its drift stays below --drift-max). The
 critical value is bracketed to --rtol (relative) by bisection.
@@ -491,7 +491,8 @@ int cmd_bound(const std::vector<std::string>& args) {
   std::string out;
   double drift_max = -1;
   po::options_description desc("bound options");
-  desc.add_options()("param", po::value(&b.param), "the scenario key searched (required)")(
+  desc.add_options()("param", po::value(&b.params)->composing(),
+                     "the scenario key searched (required; repeat it to set several keys to the value)")(
       "lo", po::value(&b.lo), "lower end of the search")("hi", po::value(&b.hi), "upper end of the search")(
       "log", po::bool_switch(&b.log), "bisect in log (lo, hi > 0)")("rtol", po::value(&b.rtol),
                                                                    "relative width of the final bracket (0.01)")(
@@ -499,7 +500,7 @@ int cmd_bound(const std::vector<std::string>& args) {
       "output,o", po::value(&out), "write the result as CSV");
   add_sweep_options(desc, a);
   if (!parse(args, desc, "bound SCENARIO --param PATH --lo A --hi B [options]", kBoundExamples, true, a.c)) return kOk;
-  if (b.param.empty()) throw InputError("bound: --param PATH is required");
+  if (b.params.empty()) throw InputError("bound: --param PATH is required");
   if (!(b.hi > b.lo)) throw InputError("bound: expected --hi > --lo");
   if (b.log && !(b.lo > 0)) throw InputError("bound: --log needs --lo > 0");
   if (!(b.rtol > 0)) throw InputError("bound: --rtol must be positive");
@@ -509,7 +510,7 @@ int cmd_bound(const std::vector<std::string>& args) {
   sweep::validate(b.sweep, sweep::shard_indices(b.sweep.grid.size(), 1, 1));
   {  // the searched key must be valid at both ends
     sweep::SweepSpec ends = b.sweep;
-    ends.sets.push_back(b.param + "=" + format_number(b.lo));
+    for (const auto& p : b.params) ends.sets.push_back(p + "=" + format_number(b.lo));
     sweep::validate(ends, {0});
   }
   sweep::PoolOptions pool;
@@ -530,7 +531,7 @@ int cmd_bound(const std::vector<std::string>& args) {
     csv << "," << n(r.critical) << "," << n(r.bounded) << "," << n(r.unbounded) << "," << (r.rising ? 1 : 0) << ","
         << r.runs << "," << note << "\n";
     if (!a.quiet) {
-      std::cout << (r.values.empty() ? std::string() : join(r.values, " ") + ": ") << b.param << " critical "
+      std::cout << (r.values.empty() ? std::string() : join(r.values, " ") + ": ") << join(b.params, ", ") << " critical "
                 << (std::isnan(r.critical) ? std::string("none (") + r.note + ")"
                                            : format_short(r.critical, 6) + "  (bounded at " + format_short(r.bounded, 6) +
                                                  ", unbounded at " + format_short(r.unbounded, 6) + ", " +

@@ -190,7 +190,7 @@ TEST(Bound, BisectionAgreesWithAFineGrid) {
   ASSERT_FALSE(std::isnan(last_stable));
   BoundSpec b;
   b.sweep = dual_timing({});
-  b.param = "controller.adaptation.P";
+  b.params = {"controller.adaptation.P"};
   b.lo = 1;
   b.hi = 40;
   b.log = true;
@@ -209,7 +209,7 @@ TEST(Bound, BisectionAgreesWithAFineGrid) {
 TEST(Bound, ReportsNoTransitionWhenBothEndsAgree) {
   BoundSpec b;
   b.sweep = dual_timing({});
-  b.param = "controller.adaptation.P";
+  b.params = {"controller.adaptation.P"};
   b.lo = 1;
   b.hi = 2;
   const auto rows = find_bounds(b, PoolOptions{});

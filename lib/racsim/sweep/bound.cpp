@@ -33,7 +33,7 @@ std::vector<BoundRow> find_bounds(const BoundSpec& spec, const PoolOptions& pool
           // Run point p with the searched value; its seed depends on p only,
           // so every step of one point's search sees the same noise.
           SweepSpec one = spec.sweep;
-          one.sets.push_back(spec.param + "=" + format_number(jobs[k].value));
+          for (const auto& p : spec.params) one.sets.push_back(p + "=" + format_number(jobs[k].value));
           return run_point(one, jobs[k].point);
         },
         pool);

@@ -20,7 +20,7 @@ namespace racsim::sweep {
 
 struct BoundSpec {
   SweepSpec sweep;                  ///< scenario, fixed sets, and the outer grid (may be empty: one point)
-  std::string param;                ///< the key searched
+  std::vector<std::string> params;  ///< the keys searched, all set to the same value (e.g. noise.q and noise.qd)
   double lo = 0, hi = 1;
   bool log = false;
   double rtol = 0.01;

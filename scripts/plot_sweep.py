@@ -1,0 +1,136 @@
+#!/usr/bin/python3
+"""Plot racsim sweep and bound results.
+
+  stability map:   /usr/bin/python3 scripts/plot_sweep.py SWEEP.h5 -o map.png
+                       [--x PATH] [--y PATH] [--metric max_abs_e] [--logx] [--logy]
+  critical curve:  /usr/bin/python3 scripts/plot_sweep.py --bound BOUND.csv [BOUND2.csv:label ...] -o crit.png
+                       [--loglog]
+
+A map colours each run by the metric (log scale; the larger joint for per-joint
+metrics) and marks diverged runs (x), failed and timed-out runs (square).
+With one swept key it draws the metric against it. A critical curve plots the
+critical value against the outer grid's key; --loglog also fits and prints
+the slope. Needs Debian's python3-h5py and python3-matplotlib.
+"""
+import argparse
+import csv
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.colors import LogNorm  # noqa: E402
+
+
+def text(v):
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def stability_map(a):
+    with h5py.File(a.sweep, "r") as f:
+        paths = [p for p in text(f.attrs["paths"]).split("\n") if p]
+        status = np.array([text(s) for s in f["runs/status"][:]])
+        metric = f["runs/" + a.metric][:]
+        unit = text(f["runs/" + a.metric].attrs.get("units", ""))
+        vals = {}
+        for p in paths:
+            d = f["runs/values/" + p][:]
+            if d.dtype.kind in "OSU":
+                sys.exit("%s is not numeric: cannot be an axis" % p)
+            vals[p] = d
+    if metric.ndim == 2:
+        metric = metric.max(axis=1)
+    x = a.x or paths[0]
+    y = a.y or (paths[1] if len(paths) > 1 else None)
+    ok = (status == "completed") & np.isfinite(metric) & (metric > 0)
+    div = status == "diverged"
+    bad = (status == "failed") | (status == "timed_out")
+    fig, ax = plt.subplots(figsize=(7.5, 5.5))
+    if y is None:
+        ax.plot(vals[x][ok], metric[ok], "o-", label="completed")
+        ax.plot(vals[x][div], np.full(div.sum(), np.nanmax(metric[ok]) if ok.any() else 1), "rx", ms=9,
+                label="diverged")
+        ax.set_yscale("log")
+        ax.set_ylabel("%s [%s]" % (a.metric, unit))
+    else:
+        sc = ax.scatter(vals[x][ok], vals[y][ok], c=metric[ok], cmap="viridis", s=90, marker="s",
+                        norm=LogNorm() if ok.any() else None)
+        if ok.any():
+            fig.colorbar(sc, ax=ax, label="%s [%s], completed runs" % (a.metric, unit))
+        ax.scatter(vals[x][div], vals[y][div], c="red", marker="x", s=70, label="diverged")
+        ax.scatter(vals[x][bad], vals[y][bad], facecolors="none", edgecolors="k", marker="s", s=90,
+                   label="failed / timed out")
+        ax.set_ylabel(y)
+        if a.logy:
+            ax.set_yscale("log")
+    if a.logx:
+        ax.set_xscale("log")
+    ax.set_xlabel(x)
+    ax.legend(loc="best", fontsize="small")
+    ax.grid(alpha=0.3)
+    ax.set_title(a.title or "%d runs: %d completed, %d diverged" % (len(status), ok.sum(), div.sum()))
+    fig.tight_layout()
+    fig.savefig(a.output, dpi=100)
+
+
+def critical_curves(a):
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    for spec in a.bound:
+        path, _, label = spec.partition(":")
+        rows = list(csv.DictReader(open(path)))
+        keys = [k for k in rows[0].keys() if k not in
+                ("index", "critical", "bounded", "unbounded", "rising", "runs", "note")]
+        xk = keys[0] if keys else None
+        xs = np.array([float(r[xk]) for r in rows]) if xk else np.zeros(len(rows))
+        cs = np.array([float(r["critical"]) if r["critical"] else np.nan for r in rows])
+        lo = np.array([float(r["bounded"]) if r["bounded"] else np.nan for r in rows])
+        hi = np.array([float(r["unbounded"]) if r["unbounded"] else np.nan for r in rows])
+        line, = ax.plot(xs, cs, "o-", label=label or path)
+        ax.fill_between(xs, lo, hi, color=line.get_color(), alpha=0.2)
+        if a.loglog:
+            good = np.isfinite(cs) & (xs > 0) & (cs > 0)
+            if good.sum() >= 2:
+                slope, icpt = np.polyfit(np.log(xs[good]), np.log(cs[good]), 1)
+                print("%s: log-log slope %.3f" % (label or path, slope))
+                line.set_label("%s (slope %.2f)" % (label or path, slope))
+        ax.set_xlabel(xk or "")
+    if a.loglog:
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+    ax.set_ylabel("critical value")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize="small")
+    if a.title:
+        ax.set_title(a.title)
+    fig.tight_layout()
+    fig.savefig(a.output, dpi=100)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("sweep", nargs="?", help="sweep summary HDF5")
+    ap.add_argument("--bound", nargs="+", help="bound CSV files (FILE[:label])")
+    ap.add_argument("-o", "--output", required=True)
+    ap.add_argument("--x")
+    ap.add_argument("--y")
+    ap.add_argument("--metric", default="max_abs_e")
+    ap.add_argument("--logx", action="store_true")
+    ap.add_argument("--logy", action="store_true")
+    ap.add_argument("--loglog", action="store_true")
+    ap.add_argument("--title", default="")
+    a = ap.parse_args(argv)
+    if a.bound:
+        critical_curves(a)
+    elif a.sweep:
+        stability_map(a)
+    else:
+        ap.error("give a SWEEP.h5 or --bound BOUND.csv")
+    print("wrote", a.output)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
