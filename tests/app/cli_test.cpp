@@ -154,6 +154,34 @@ TEST_F(Cli, CoarseStepIsReportedAndTheDefaultIsNot) {
   EXPECT_NE(normal.text.find("step error <= "), std::string::npos) << normal.text;
 }
 
+TEST_F(Cli, SweepWritesItsSummaryAndRejectsBadInputWithoutOutput) {
+  const std::string dual = RACSIM_SOURCE_DIR "/scenarios/thesis/ch3_slotine_dual_zero_P5.yaml";
+  const Out ok = run("sweep " + dual + " --set duration=1 --grid 'controller.adaptation.P=1,20' -j 2 -o s.h5");
+  EXPECT_EQ(ok.code, 0) << ok.text;
+  EXPECT_NE(ok.text.find("2 runs: 1 completed, 1 diverged"), std::string::npos) << ok.text;
+  EXPECT_TRUE(fs::exists(dir / "s.h5"));
+  EXPECT_TRUE(fs::exists(dir / "s.csv"));
+  EXPECT_FALSE(fs::exists(dir / "s.h5.journal.csv"));  // removed once the summary is written
+  for (const std::string bad : {"--grid 'controller.adaptaton.P=1,2'", "--grid 'controller.adaptation.P=lin(1,2)'",
+                                "--grid 'controller.adaptation.P=-1,2'", "--grid 'controller.adaptation.P=1' --shard 3/2"}) {
+    const Out o = run("sweep " + dual + " " + bad + " -o bad.h5");
+    EXPECT_EQ(o.code, 2) << bad << ": " << o.text;
+    EXPECT_FALSE(fs::exists(dir / "bad.h5")) << bad;
+    EXPECT_FALSE(fs::exists(dir / "bad.csv")) << bad;
+  }
+  EXPECT_EQ(run("sweep " + dual + " --grid 'controller.adaptation.P=1'").code, 2);  // -o required
+}
+
+TEST_F(Cli, BoundPrintsTheCriticalValue) {
+  const std::string dual = RACSIM_SOURCE_DIR "/scenarios/thesis/ch3_slotine_dual_zero_P5.yaml";
+  const Out o = run("bound " + dual + " --set duration=2 --param controller.adaptation.P --lo 1 --hi 40 --log --rtol 0.05 -o b.csv");
+  EXPECT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("controller.adaptation.P critical 7."), std::string::npos) << o.text;
+  EXPECT_TRUE(fs::exists(dir / "b.csv"));
+  EXPECT_EQ(run("bound " + dual + " --lo 1 --hi 2").code, 2);  // --param required
+  EXPECT_EQ(run("bound " + dual + " --param controller.adaptation.P --lo 2 --hi 1").code, 2);
+}
+
 TEST_F(Cli, HelpAndVersion) {
   const Out h = run("run --help");
   EXPECT_EQ(h.code, 0);
