@@ -21,6 +21,7 @@ add_library(racsim_lib STATIC
   racsim/sim/expect.cpp
   racsim/io/yaml_archive.cpp
   racsim/io/scenario_yaml.cpp
+  racsim/io/hdf5_util.cpp
   racsim/io/hdf5_writer.cpp
   racsim/sweep/grid.cpp
   racsim/sweep/pool.cpp

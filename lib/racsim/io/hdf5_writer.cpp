@@ -1,5 +1,7 @@
 #include "racsim/io/hdf5_writer.h"
 
+#include "racsim/io/hdf5_util.h"
+
 #include <hdf5.h>
 #include <unistd.h>
 
@@ -13,39 +15,7 @@ namespace {
 void must(herr_t status, const char* what) {
   if (status < 0) throw std::runtime_error(std::string("HDF5: ") + what + " failed");
 }
-hid_t must_id(hid_t id, const char* what) {
-  if (id < 0) throw std::runtime_error(std::string("HDF5: ") + what + " failed");
-  return id;
-}
-
-void attr_string(hid_t obj, const char* name, const std::string& value) {
-  const hid_t type = must_id(H5Tcopy(H5T_C_S1), "string type");
-  H5Tset_size(type, H5T_VARIABLE);
-  H5Tset_cset(type, H5T_CSET_UTF8);
-  const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t a = must_id(H5Acreate2(obj, name, type, space, H5P_DEFAULT, H5P_DEFAULT), name);
-  const char* p = value.c_str();
-  must(H5Awrite(a, type, &p), name);
-  H5Aclose(a);
-  H5Sclose(space);
-  H5Tclose(type);
-}
-
-void attr_doubles(hid_t obj, const char* name, const double* v, hsize_t n) {
-  const hid_t space = n == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr);
-  const hid_t a = must_id(H5Acreate2(obj, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT), name);
-  must(H5Awrite(a, H5T_NATIVE_DOUBLE, v), name);
-  H5Aclose(a);
-  H5Sclose(space);
-}
-
-void attr_u64(hid_t obj, const char* name, std::uint64_t v) {
-  const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t a = must_id(H5Acreate2(obj, name, H5T_STD_U64LE, space, H5P_DEFAULT, H5P_DEFAULT), name);
-  must(H5Awrite(a, H5T_NATIVE_UINT64, &v), name);
-  H5Aclose(a);
-  H5Sclose(space);
-}
+hid_t must_id(hid_t id, const char* what) { return h5_check(id, what); }
 
 }  // namespace
 
@@ -114,12 +84,12 @@ void Hdf5Writer::begin(const ChannelList& channels) {
     H5Pclose(dapl);
     H5Pclose(dcpl);
     H5Sclose(space);
-    attr_string(col.dset, "units", ch.unit);
-    attr_string(col.dset, "description", ch.description);
+    h5_attr(col.dset, "units", ch.unit);
+    h5_attr(col.dset, "description", ch.description);
     if (!ch.columns.empty()) {
       std::string labels;
       for (std::size_t i = 0; i < ch.columns.size(); ++i) labels += (i ? ", " : "") + ch.columns[i];
-      attr_string(col.dset, "columns", labels);
+      h5_attr(col.dset, "columns", labels);
     }
     cols_.push_back(std::move(col));
   }
@@ -206,34 +176,34 @@ void Hdf5Writer::end(const sim::RunResult& r) {
   wait_idle();
   stop_io();
   // Root: what produced the file and how it ended.
-  attr_string(file_, "racsim_version", meta_.version);
-  attr_string(file_, "scenario_name", meta_.scenario_name);
-  attr_string(file_, "scenario_source", meta_.source);
-  attr_string(file_, "scenario", meta_.scenario_yaml);
-  attr_u64(file_, "seed", meta_.seed);
-  attr_string(file_, "integrator", meta_.integrator);
-  attr_doubles(file_, "step", &meta_.step, 1);
-  attr_string(file_, "status", sim::status_name(r.status));
-  attr_doubles(file_, "end_time", &r.end_time, 1);
+  h5_attr(file_, "racsim_version", meta_.version);
+  h5_attr(file_, "scenario_name", meta_.scenario_name);
+  h5_attr(file_, "scenario_source", meta_.source);
+  h5_attr(file_, "scenario", meta_.scenario_yaml);
+  h5_attr(file_, "seed", meta_.seed);
+  h5_attr(file_, "integrator", meta_.integrator);
+  h5_attr(file_, "step", &meta_.step, 1);
+  h5_attr(file_, "status", sim::status_name(r.status));
+  h5_attr(file_, "end_time", &r.end_time, 1);
   if (r.status == sim::Status::diverged) {
-    attr_doubles(file_, "diverged_time", &r.diverged_time, 1);
-    attr_string(file_, "diverged_reason", r.reason);
+    h5_attr(file_, "diverged_time", &r.diverged_time, 1);
+    h5_attr(file_, "diverged_reason", r.reason);
   }
-  attr_u64(file_, "rows", written_);
-  attr_u64(file_, "steps", static_cast<std::uint64_t>(r.steps));
-  attr_u64(file_, "samples", static_cast<std::uint64_t>(r.samples));
+  h5_attr(file_, "rows", written_);
+  h5_attr(file_, "steps", static_cast<std::uint64_t>(r.steps));
+  h5_attr(file_, "samples", static_cast<std::uint64_t>(r.samples));
   // Metrics.
   const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
   const hid_t g = must_id(H5Gcreate2(file_, "metrics", lcpl, H5P_DEFAULT, H5P_DEFAULT), "metrics group");
   H5Pclose(lcpl);
   const auto& m = r.metrics;
-  attr_doubles(g, "max_abs_e", m.max_abs_e.data(), 2);
-  attr_doubles(g, "rms_e", m.rms_e.data(), 2);
-  attr_doubles(g, "max_abs_u", m.max_abs_u.data(), 2);
-  attr_doubles(g, "peak_xbar_norm", &m.peak_xbar_norm, 1);
-  attr_doubles(g, "max_integrator_error", &m.max_integrator_error, 1);
-  attr_doubles(g, "drift", &m.drift, 1);
-  attr_string(g, "units",
+  h5_attr(g, "max_abs_e", m.max_abs_e.data(), 2);
+  h5_attr(g, "rms_e", m.rms_e.data(), 2);
+  h5_attr(g, "max_abs_u", m.max_abs_u.data(), 2);
+  h5_attr(g, "peak_xbar_norm", &m.peak_xbar_norm, 1);
+  h5_attr(g, "max_integrator_error", &m.max_integrator_error, 1);
+  h5_attr(g, "drift", &m.drift, 1);
+  h5_attr(g, "units",
               "max_abs_e: rad; rms_e: rad; max_abs_u: N*m; peak_xbar_norm: parameter units; "
               "max_integrator_error: state units (rad, rad/s); drift: |x_bar| per s");
   H5Gclose(g);

@@ -11,6 +11,7 @@
 
 #include "racsim/core/error.h"
 #include "racsim/core/strings.h"
+#include "racsim/io/hdf5_util.h"
 #include "racsim/sweep/sweep.h"
 
 namespace racsim::sweep {
@@ -19,48 +20,11 @@ namespace {
 
 // ---- HDF5 helpers --------------------------------------------------------------------
 
-hid_t check(hid_t id, const std::string& what) {
-  if (id < 0) throw std::runtime_error("HDF5: " + what + " failed");
-  return id;
-}
-
-hid_t vlen_string() {
-  const hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, H5T_VARIABLE);
-  H5Tset_cset(t, H5T_CSET_UTF8);
-  return t;
-}
-
-void put_attr(hid_t obj, const char* name, const std::string& v) {
-  const hid_t t = vlen_string(), sp = H5Screate(H5S_SCALAR);
-  const hid_t a = check(H5Acreate2(obj, name, t, sp, H5P_DEFAULT, H5P_DEFAULT), name);
-  const char* p = v.c_str();
-  H5Awrite(a, t, &p);
-  H5Aclose(a), H5Sclose(sp), H5Tclose(t);
-}
-void put_attr(hid_t obj, const char* name, std::uint64_t v) {
-  const hid_t sp = H5Screate(H5S_SCALAR);
-  const hid_t a = check(H5Acreate2(obj, name, H5T_STD_U64LE, sp, H5P_DEFAULT, H5P_DEFAULT), name);
-  H5Awrite(a, H5T_NATIVE_UINT64, &v);
-  H5Aclose(a), H5Sclose(sp);
-}
-std::string get_attr_string(hid_t obj, const char* name) {
-  const hid_t a = check(H5Aopen(obj, name, H5P_DEFAULT), std::string("attribute ") + name);
-  const hid_t t = vlen_string();
-  char* p = nullptr;
-  H5Aread(a, t, &p);
-  std::string s = p ? p : "";
-  H5free_memory(p);
-  H5Tclose(t), H5Aclose(a);
-  return s;
-}
-std::uint64_t get_attr_u64(hid_t obj, const char* name) {
-  const hid_t a = check(H5Aopen(obj, name, H5P_DEFAULT), std::string("attribute ") + name);
-  std::uint64_t v = 0;
-  H5Aread(a, H5T_NATIVE_UINT64, &v);
-  H5Aclose(a);
-  return v;
-}
+using io::h5_attr;
+using io::h5_attr_string;
+using io::h5_attr_u64;
+hid_t check(hid_t id, const std::string& what) { return io::h5_check(id, what); }
+hid_t vlen_string() { return io::h5_vlen_string(); }
 
 void put(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n, hsize_t cols,
          const char* units = nullptr) {
@@ -68,7 +32,7 @@ void put(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, cons
   const hid_t sp = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
   const hid_t d = check(H5Dcreate2(g, name.c_str(), file_type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name);
   if (n > 0) H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
-  if (units) put_attr(d, "units", std::string(units));
+  if (units) h5_attr(d, "units", std::string(units));
   H5Dclose(d), H5Sclose(sp);
 }
 void put_doubles(hid_t g, const std::string& name, const std::vector<double>& v, hsize_t cols, const char* units) {
@@ -221,16 +185,16 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   const hid_t f = check(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create " + tmp);
-  put_attr(f, "kind", std::string("racsim sweep"));
-  put_attr(f, "racsim_version", t.version);
-  put_attr(f, "sweep_id", t.id);
-  put_attr(f, "scenario", t.scenario_yaml);
-  put_attr(f, "scenario_source", t.source);
-  put_attr(f, "grid", t.grid_text);
-  put_attr(f, "paths", join(t.paths, "\n"));
-  put_attr(f, "total_runs", static_cast<std::uint64_t>(t.total));
-  put_attr(f, "shard", t.shard);
-  put_attr(f, "rows", static_cast<std::uint64_t>(t.rows.size()));
+  h5_attr(f, "kind", std::string("racsim sweep"));
+  h5_attr(f, "racsim_version", t.version);
+  h5_attr(f, "sweep_id", t.id);
+  h5_attr(f, "scenario", t.scenario_yaml);
+  h5_attr(f, "scenario_source", t.source);
+  h5_attr(f, "grid", t.grid_text);
+  h5_attr(f, "paths", join(t.paths, "\n"));
+  h5_attr(f, "total_runs", static_cast<std::uint64_t>(t.total));
+  h5_attr(f, "shard", t.shard);
+  h5_attr(f, "rows", static_cast<std::uint64_t>(t.rows.size()));
   const hid_t g = check(H5Gcreate2(f, "runs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group runs");
   const std::size_t n = t.rows.size();
   std::vector<std::uint64_t> index(n), seed(n);
@@ -293,18 +257,18 @@ SweepTable read_table_h5(const std::string& path) {
   if (f < 0) throw InputError(path + ": cannot open as HDF5");
   SweepTable t;
   try {
-    if (get_attr_string(f, "kind") != "racsim sweep") throw InputError(path + ": not a racsim sweep summary");
-    t.version = get_attr_string(f, "racsim_version");
-    t.id = get_attr_string(f, "sweep_id");
-    t.scenario_yaml = get_attr_string(f, "scenario");
-    t.source = get_attr_string(f, "scenario_source");
-    t.grid_text = get_attr_string(f, "grid");
-    const std::string paths = get_attr_string(f, "paths");
+    if (h5_attr_string(f, "kind") != "racsim sweep") throw InputError(path + ": not a racsim sweep summary");
+    t.version = h5_attr_string(f, "racsim_version");
+    t.id = h5_attr_string(f, "sweep_id");
+    t.scenario_yaml = h5_attr_string(f, "scenario");
+    t.source = h5_attr_string(f, "scenario_source");
+    t.grid_text = h5_attr_string(f, "grid");
+    const std::string paths = h5_attr_string(f, "paths");
     std::stringstream ps(paths);
     for (std::string p; std::getline(ps, p);) t.paths.push_back(p);
-    t.total = get_attr_u64(f, "total_runs");
-    t.shard = get_attr_string(f, "shard");
-    const std::size_t n = get_attr_u64(f, "rows");
+    t.total = h5_attr_u64(f, "total_runs");
+    t.shard = h5_attr_string(f, "shard");
+    const std::size_t n = h5_attr_u64(f, "rows");
     const hid_t g = check(H5Gopen2(f, "runs", H5P_DEFAULT), "group runs");
     std::vector<std::uint64_t> index(n), seed(n);
     auto read_u64 = [&](const char* name, std::vector<std::uint64_t>& v) {
