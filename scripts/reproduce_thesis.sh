@@ -34,6 +34,9 @@ for x0 in zero true; do
   cmp "$(r ch3_slotine_dual_$x0 'Slotine-Li, P = 40, thesis' -)" \
       "$(r ch3_slotine_dual_${x0}_P5 'Slotine-Li, P = 5, search' --)" \
       --deg -o $figs/ch3_dual_$x0.png --title "ch. 3 dual timing (2/10 ms), x_bar(0) = $x0 (Fig. $fig_dual)"
+  cmp "$(r ch3_slotine_dual_${x0}_P5 'Slotine-Li, P = 5' --)" \
+      "$(r ch3_two_norm_dual_${x0}_P5_rhofb 'present, P = 5, rho M y at 2 ms, unit-gain F_check' -)" \
+      --deg -o $figs/ch3_dual_present_$x0.png --title "ch. 3 dual timing, x_bar(0) = $x0: the reading where the claim holds"
 done
 # Chapter 4: previous against present, thesis gains and searched gains.
 cmp "$(r ch4_previous 'previous, P1 = 100, thesis' --)" "$(r ch4_present 'present, P1 = 800, thesis' -)" \

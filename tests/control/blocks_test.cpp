@@ -4,6 +4,7 @@
 
 #include "racsim/control/blocks.h"
 #include "racsim/control/controller.h"
+#include "racsim/model/rigid_arm.h"
 
 #include <complex>
 #include <random>
@@ -178,6 +179,36 @@ TEST(FeedbackFilter, GammaEqualsBetaWithInfiniteDeltaIsThePlainGain) {
     EXPECT_LT((b.update(s) - Vec2(360, 105).cwiseProduct(s.y)).cwiseAbs().maxCoeff(), 1e-9);
   c.delta = Diag(100.0);
   EXPECT_FALSE(c.plain_gain());
+}
+
+TEST(ModelFeedback, IsMbarTimesRhoY) {
+  // With x̄ = the true parameters, [W(q, q', 0, ρ y) − W(q, q', 0, 0)] x̄ = M(q) ρ y.
+  const model::RigidArm arm(model::RigidArmConfig{}, model::DisturbanceConfig{});
+  for (const char* reg : {"coupled7", "jointwise10"}) {
+    auto W = model::make_regressor(reg);
+    const int m = W->size();
+    const model::ParamVec xt = W->true_parameters(arm.x()), zero = model::ParamVec::Zero(m);
+    std::vector<AdaptationFilter> f;
+    f.emplace_back(AdaptationLaw::sigma, zero, zero, zero, zero, 0.01, xt);  // P = 0: x̄ stays x_true
+    FeedforwardBlock ff(model::make_regressor(reg), 15, std::move(f), true, true);
+    ModelFeedbackBlock mf(&ff, model::make_regressor(reg), 15);
+    for (const auto& s : random_signals(50, 7)) {
+      Signals sg = s;
+      sg.q = Vec2(0.3 + s.y(0), -0.7 + s.y(1));
+      sg.qd = Vec2(s.y(1), s.y(0));
+      const Vec2 want = arm.mass(sg.q) * (15 * sg.y);
+      EXPECT_LT((mf.update(sg) - want).cwiseAbs().maxCoeff(), 1e-9 * (1 + want.cwiseAbs().maxCoeff())) << reg;
+      // ... and the two parts add up to the unsplit W(σ'' + ρ y) x̄.
+      FeedforwardBlock whole_ff = [&] {
+        std::vector<AdaptationFilter> g;
+        g.emplace_back(AdaptationLaw::sigma, zero, zero, zero, zero, 0.01, xt);
+        return FeedforwardBlock(model::make_regressor(reg), 15, std::move(g), true, false);
+      }();
+      const Vec2 sum = ff.update(sg) + mf.update(sg);
+      const Vec2 whole = whole_ff.update(sg);
+      EXPECT_LT((sum - whole).cwiseAbs().maxCoeff(), 1e-9 * (1 + whole.cwiseAbs().maxCoeff())) << reg;
+    }
+  }
 }
 
 TEST(Adaptation, DeadzoneLeaksFollowTheirDefinitions) {

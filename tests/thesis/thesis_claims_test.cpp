@@ -84,6 +84,23 @@ TEST(Chapter3, DualTimingWithTheThesisGainsDivergesAndAStableGainExists) {
   }
 }
 
+TEST(Chapter3, DualTimingClaimHoldsWithRhoAtTheFeedbackRateAndTheSearchedGain) {
+  // Readings: ρ M̄ y with the 2 ms feedback, unit-gain F̌, P = 5 (the thesis's 40 diverges).
+  for (const char* x0 : {"zero", "true"}) {
+    SCOPED_TRACE(x0);
+    const auto sl = run(std::string("ch3_slotine_dual_") + x0 + "_P5");
+    const auto tn = run(std::string("ch3_two_norm_dual_") + x0 + "_P5_rhofb");
+    ASSERT_EQ(tn.status, sim::Status::completed);
+    const Vec2 ratio = tn.metrics.max_abs_e.cwiseQuotient(sl.metrics.max_abs_e);
+    EXPECT_LT(ratio.maxCoeff(), 0.75) << ratio.transpose();  // measured 0.62 / 0.25 (zero), 0.43 / 0.32 (true)
+    EXPECT_LT(ratio.minCoeff(), 0.40) << ratio.transpose();
+    // Without the split (ρ M̄ y at 10 ms) the same gains diverge.
+    EXPECT_EQ(run(std::string("ch3_two_norm_dual_") + x0 + "_P5_rhofb", {"controller.feedforward.rho_task=feedforward"})
+                  .status,
+              sim::Status::diverged);
+  }
+}
+
 // ---- chapter 4 ---------------------------------------------------------------------
 
 TEST(Chapter4, ThesisGainsDivergeUnderThePinnedSemantics) {

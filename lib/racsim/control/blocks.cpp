@@ -56,12 +56,13 @@ void AdaptiveFeedbackBlock::channels(ChannelList& out) const {
 }
 
 FeedforwardBlock::FeedforwardBlock(std::unique_ptr<model::Regressor> W, double rho,
-                                   std::vector<AdaptationFilter> filters, bool adapts_here)
+                                   std::vector<AdaptationFilter> filters, bool adapts_here, bool rho_elsewhere)
     : Block("feedforward"),
       W_(std::move(W)),
       rho_(rho),
       filters_(std::move(filters)),
       adapts_here_(adapts_here),
+      rho_elsewhere_(rho_elsewhere),
       Wk_(kJoints, W_->size()),
       sum_(ParamVec::Zero(W_->size())) {
   reset();
@@ -90,7 +91,18 @@ void FeedforwardBlock::adapt(const Signals& s) {
 Vec2 FeedforwardBlock::update(const Signals& s) {
   if (adapts_here_) adapt(s);  // adaptation with the current sample first
   else evaluate(s);
+  if (rho_elsewhere_) W_->evaluate(s.q, s.qd, s.sd, s.sdd, Wk_);  // ρ M̄ y is another block's output
   return Wk_ * sum_;
+}
+
+ModelFeedbackBlock::ModelFeedbackBlock(const FeedforwardBlock* ff, std::unique_ptr<model::Regressor> W, double rho)
+    : Block("model_feedback"), ff_(ff), W_(std::move(W)), rho_(rho), W1_(kJoints, W_->size()), W0_(kJoints, W_->size()) {}
+
+Vec2 ModelFeedbackBlock::update(const Signals& s) {
+  // W is linear in (v, a) but for its gravity columns: the difference is M̄(q) ρ y.
+  W_->evaluate(s.q, s.qd, Vec2::Zero(), rho_ * s.y, W1_);
+  W_->evaluate(s.q, s.qd, Vec2::Zero(), Vec2::Zero(), W0_);
+  return (W1_ - W0_) * ff_->x_bar();
 }
 
 double FeedforwardBlock::estimate_norm2() const {

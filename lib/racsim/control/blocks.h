@@ -97,8 +97,10 @@ class AdaptiveFeedbackBlock final : public Block {
 class FeedforwardBlock final : public Block {
  public:
   using ParamVec = model::ParamVec;
+  /// rho_elsewhere: the ρ M̄ y part is output by a ModelFeedbackBlock, so this
+  /// block outputs W(q, q', σ', σ'') x̄ (the adaptation still uses ρ).
   FeedforwardBlock(std::unique_ptr<model::Regressor> W, double rho, std::vector<AdaptationFilter> filters,
-                   bool adapts_here);
+                   bool adapts_here, bool rho_elsewhere = false);
   Vec2 update(const Signals& s) override;
   void reset() override;
   void channels(ChannelList& out) const override;
@@ -115,9 +117,25 @@ class FeedforwardBlock final : public Block {
   std::unique_ptr<model::Regressor> W_;
   double rho_;
   std::vector<AdaptationFilter> filters_;
-  bool adapts_here_;
+  bool adapts_here_, rho_elsewhere_;
   model::RegressorMat Wk_;  // workspace
   ParamVec sum_;
+};
+
+/// u = M̄ ρ y = [W(q, q', 0, ρ y) − W(q, q', 0, 0)] x̄ with the estimates of a
+/// FeedforwardBlock: the "feedback compensator whose gain is M̄" (3.5 remark 2)
+/// at this task's rate, when the feedforward runs slower.
+class ModelFeedbackBlock final : public Block {
+ public:
+  ModelFeedbackBlock(const FeedforwardBlock* ff, std::unique_ptr<model::Regressor> W, double rho);
+  Vec2 update(const Signals& s) override;
+  void reset() override {}
+
+ private:
+  const FeedforwardBlock* ff_;
+  std::unique_ptr<model::Regressor> W_;
+  double rho_;
+  model::RegressorMat W1_, W0_;
 };
 
 /// Updates a FeedforwardBlock's estimates at this task's period (SPEC 8's

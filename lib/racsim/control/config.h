@@ -45,12 +45,16 @@ struct FeedforwardConfig {
   std::string regressor = "coupled7";
   double rho = 0.0;  ///< 1/s, ρ in a = σ'' + ρ y
   InitialEstimate x0;
+  /// Compute the ρ M̄ y part of W x̄ on this task (a feedback rate) instead of with
+  /// W x̄: M̄ ρ y = [W(q, q', 0, ρ y) − W(q, q', 0, 0)] x̄. Empty: with W x̄.
+  std::optional<std::string> rho_task;
   template <class A>
   void visit(A& a) {
     a("task", task);
     a("regressor", regressor, Spec::one_of(model::regressor_names()));
     a("rho", rho, Spec::nonnegative("1/s"));
     a("x0", x0, Spec::any("parameter units"));
+    a("rho_task", rho_task);
   }
 };
 
@@ -233,6 +237,7 @@ struct ControllerConfig {
       a.check(x0.kind == InitialEstimate::Kind::zero || x0.kind == InitialEstimate::Kind::true_values ||
                   x0.values.size() == static_cast<std::size_t>(m),
               "feedforward.x0", "expected " + std::to_string(m) + " values for regressor " + feedforward->regressor);
+      if (feedforward->rho_task) a.check_choice(*feedforward->rho_task, task_names, "feedforward.rho_task");
       if (adaptation) {
         a.check(!adaptation->P.empty(), "adaptation.P", "required: the adaptation gain");
         a.check(adaptation->P.empty() || adaptation->P.fits(m), "adaptation.P", nm);

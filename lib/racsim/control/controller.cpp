@@ -168,8 +168,13 @@ std::unique_ptr<Controller> build_controller(const ControllerConfig& cfg) {
       filters.emplace_back(AdaptationLaw::sigma, exp(P), exp(P2), zero, zero, ta.period, zero);
     }
     const bool here = adapt_task == ff.task;
-    auto block = std::make_unique<FeedforwardBlock>(std::move(W), ff.rho, std::move(filters), here);
+    const bool rho_split = ff.rho_task.has_value() && ff.rho > 0;
+    auto block = std::make_unique<FeedforwardBlock>(std::move(W), ff.rho, std::move(filters), here, rho_split);
     if (!here) ta.blocks.push_back(std::make_unique<AdaptationBlock>(block.get()));
+    if (rho_split) {
+      Task& tr = task_of(*ff.rho_task);
+      tr.blocks.push_back(std::make_unique<ModelFeedbackBlock>(block.get(), model::make_regressor(ff.regressor), ff.rho));
+    }
     t.blocks.push_back(std::move(block));
   }
   if (cfg.feedback) {
