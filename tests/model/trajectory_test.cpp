@@ -40,5 +40,32 @@ TEST(Trajectory, QuinticMoveEndsAtRest) {
   EXPECT_NEAR(tr.at(1.5).r(1), 0.25, 1e-15);  // midpoint of the move
 }
 
+TEST(Trajectory, FilteredStepSolvesTheReferenceModel) {
+  // y'' + κ1 y' + κ2 (y − A) = 0 after t0, at rest at t0, settling at A; under-,
+  // over- and critically damped.
+  for (const double k1 : {4.0, 20.0, 50.0}) {
+    const FilteredStep f{0.8, 0.5, k1, 100.0};
+    SCOPED_TRACE(k1);
+    double y, yd, ydd;
+    filtered_step(f, 0.5, &y, &yd, &ydd);
+    EXPECT_NEAR(y, 0, 1e-15);
+    EXPECT_NEAR(yd, 0, 1e-12);
+    EXPECT_NEAR(ydd, 0.8 * 100, 1e-9);  // the step's first effect: y'' = κ2 A
+    for (double t = 0.51; t < 3; t += 0.07) {
+      filtered_step(f, t, &y, &yd, &ydd);
+      EXPECT_NEAR(ydd + k1 * yd + 100 * (y - 0.8), 0, 1e-9);
+      double yp, ydp, yddp, ym, ydm, yddm;
+      filtered_step(f, t + 1e-6, &yp, &ydp, &yddp);
+      filtered_step(f, t - 1e-6, &ym, &ydm, &yddm);
+      EXPECT_NEAR((yp - ym) / 2e-6, yd, 1e-6);
+      EXPECT_NEAR((ydp - ydm) / 2e-6, ydd, 1e-5);
+    }
+    filtered_step(f, 20, &y, &yd, &ydd);
+    EXPECT_NEAR(y, 0.8, 1e-9);
+    filtered_step(f, 0.2, &y, &yd, &ydd);
+    EXPECT_EQ(y, 0.0);  // before t0
+  }
+}
+
 }  // namespace
 }  // namespace racsim::model

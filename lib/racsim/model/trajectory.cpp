@@ -1,9 +1,32 @@
 #include "racsim/model/trajectory.h"
 
 #include <cmath>
+#include <complex>
 #include <stdexcept>
 
 namespace racsim::model {
+
+void filtered_step(const FilteredStep& f, double t, double* y, double* yd, double* ydd) {
+  *y = *yd = *ydd = 0;
+  const double tau = t - f.t0;
+  if (tau < 0) return;
+  const double A = f.amplitude, k1 = f.kappa1, k2 = f.kappa2;
+  const double disc = k1 * k1 - 4 * k2;
+  if (std::abs(disc) <= 1e-12 * k1 * k1) {  // critically damped: λ1 = λ2 = λ
+    const double l = -k1 / 2, e = std::exp(l * tau);
+    *y = A * (1 - (1 - l * tau) * e);
+    *yd = A * l * l * tau * e;
+    *ydd = A * l * l * (1 + l * tau) * e;
+    return;
+  }
+  using C = std::complex<double>;
+  const C sq = std::sqrt(C(disc, 0));
+  const C l1 = (-k1 + sq) / 2.0, l2 = (-k1 - sq) / 2.0;
+  const C e1 = std::exp(l1 * tau), e2 = std::exp(l2 * tau), d = l1 - l2;
+  *y = A * (1 + ((l2 * e1 - l1 * e2) / d).real());
+  *yd = A * k2 * ((e1 - e2) / d).real();
+  *ydd = A * k2 * ((l1 * e1 - l2 * e2) / d).real();
+}
 
 Trajectory::Trajectory(const std::vector<JointTrajectoryConfig>& joints) : joints_(joints) {
   if (joints_.size() != static_cast<std::size_t>(kJoints))
@@ -36,6 +59,13 @@ Reference Trajectory::at(double t) const {
         rd += dq * 30 * s2 * (1 - 2 * s + s2) / T;
         rdd += dq * 60 * s * (1 - 3 * s + 2 * s2) / (T * T);
       }
+    }
+    for (const auto& f : j.steps) {
+      double y, yd, ydd;
+      filtered_step(f, t, &y, &yd, &ydd);
+      r += y;
+      rd += yd;
+      rdd += ydd;
     }
     ref.r(i) = r;
     ref.rd(i) = rd;

@@ -3,6 +3,10 @@
 //   cosine terms      a + b cos(ω t + φ)
 //   a quintic move    q0 + (q1 - q0) p(s), p = 10 s³ - 15 s⁴ + 6 s⁵, s = (t - t0)/(t1 - t0)
 //                     clamped to [0, 1]: at rest before t0 and after t1.
+//   filtered steps    a step of `amplitude` at t0 through the reference model
+//                     κ2/(s² + κ1 s + κ2) (unit DC gain; thesis (2.3.10) with r = κ2·amplitude):
+//                     y = A [1 + (λ2 e^{λ1 τ} − λ1 e^{λ2 τ})/(λ1 − λ2)], τ = t − t0 ≥ 0,
+//                     λ1,2 the roots of s² + κ1 s + κ2 (the critically damped limit when equal).
 
 #include <optional>
 #include <vector>
@@ -41,15 +45,34 @@ struct QuinticMove {
   }
 };
 
+struct FilteredStep {
+  double amplitude = 0.0;  ///< rad, the step's height (the filtered output settles there)
+  double t0 = 0.0;         ///< s, when the step is commanded
+  double kappa1 = 20.0;    ///< 1/s, κ1 (2 ζ ωn)
+  double kappa2 = 100.0;   ///< 1/s², κ2 (ωn²)
+  template <class A>
+  void visit(A& ar) {
+    ar("amplitude", amplitude, Spec::any("rad"));
+    ar("t0", t0, Spec::nonnegative("s"));
+    ar("kappa1", kappa1, Spec::positive("1/s"));
+    ar("kappa2", kappa2, Spec::positive("1/s^2"));
+  }
+};
+
 struct JointTrajectoryConfig {
   std::vector<CosineTerm> cos;
   std::optional<QuinticMove> quintic;
+  std::vector<FilteredStep> steps;
   template <class A>
   void visit(A& ar) {
     ar("cos", cos);
     ar("quintic", quintic);
+    ar("steps", steps);
   }
 };
+
+/// The filtered step's y, y', y'' at t (all 0 before t0).
+void filtered_step(const FilteredStep& f, double t, double* y, double* yd, double* ydd);
 
 /// r, r', r'' at one instant (rad, rad/s, rad/s²).
 struct Reference {
