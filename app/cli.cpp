@@ -207,8 +207,8 @@ int cmd_run(const std::vector<std::string>& args) {
     std::cout << "{\"status\":" << json_string(sim::status_name(r.status))
               << ",\"diverged_time\":" << (r.status == sim::Status::diverged ? json_number(r.diverged_time) : "null")
               << ",\"reason\":" << (r.reason.empty() ? "null" : json_string(r.reason))
-              << ",\"max_abs_e\":" << json_vec(m.max_abs_e.data(), 2) << ",\"rms_e\":" << json_vec(m.rms_e.data(), 2)
-              << ",\"max_abs_u\":" << json_vec(m.max_abs_u.data(), 2)
+              << ",\"max_abs_e\":" << json_vec(m.max_abs_e.data(), r.dof)
+              << ",\"rms_e\":" << json_vec(m.rms_e.data(), r.dof) << ",\"max_abs_u\":" << json_vec(m.max_abs_u.data(), r.dof)
               << ",\"peak_xbar_norm\":" << json_number(m.peak_xbar_norm)
               << ",\"max_integrator_error\":" << json_number(m.max_integrator_error)
               << ",\"drift\":" << json_number(m.drift) << ",\"seed\":" << r.seed
@@ -217,13 +217,14 @@ int cmd_run(const std::vector<std::string>& args) {
     std::string status = sim::status_name(r.status);
     if (r.status == sim::Status::diverged)
       status += " at t = " + format_short(r.diverged_time, 6) + " s (" + r.reason + ")";
-    std::cout << status << "  max|e| = " << vec_text(m.max_abs_e.data(), 2) << " rad  max|u| = "
-              << vec_text(m.max_abs_u.data(), 2) << " N*m  step error "
+    const bool siso = r.dof == 1;
+    std::cout << status << "  max|e| = " << vec_text(m.max_abs_e.data(), r.dof) << (siso ? " m" : " rad")
+              << "  max|u| = " << vec_text(m.max_abs_u.data(), r.dof) << (siso ? " N" : " N*m") << "  step error "
               << (s.integrator.method == "rk4" ? std::string("n/a (rk4)") : "<= " + format_short(m.max_integrator_error, 2))
               << "  -> wrote " << out << "\n";
     // The step is too coarse when its local error is not small against the
     // errors under study (1e-3 of the smallest max |e|, and at least 1e-8).
-    const double err_floor = std::max(1e-8, 1e-3 * m.max_abs_e.minCoeff());
+    const double err_floor = std::max(1e-8, 1e-3 * m.max_abs_e.head(r.dof).minCoeff());
     if (r.status == sim::Status::completed && m.max_integrator_error > err_floor)
       std::cerr << "racsim: warning: the largest local error estimate of a step is "
                 << format_short(m.max_integrator_error, 3) << " (rad, rad/s), more than " << format_short(err_floor, 2)

@@ -10,13 +10,17 @@ add_library(racsim_lib STATIC
   racsim/model/rigid_arm.cpp
   racsim/model/regressor.cpp
   racsim/model/trajectory.cpp
+  racsim/model/msd.cpp
   racsim/control/adaptation.cpp
   racsim/control/blocks.cpp
   racsim/control/controller.cpp
+  racsim/control/siso.cpp
+  racsim/control/lyapunov.cpp
   racsim/sim/noise.cpp
   racsim/sim/scheduler.cpp
   racsim/sim/metrics.cpp
   racsim/sim/simulation.cpp
+  racsim/sim/siso_simulation.cpp
   racsim/sim/scenario.cpp
   racsim/sim/expect.cpp
   racsim/io/yaml_archive.cpp

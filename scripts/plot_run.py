@@ -30,22 +30,32 @@ def main(argv=None):
     a = ap.parse_args(argv)
     out = a.output or (a.run[:-3] if a.run.endswith(".h5") else a.run) + ".png"
 
+    def cols2(d):  # 1-DOF runs store vectors; plot them as one column
+        return d[:, None] if d.ndim == 1 else d
+
     with h5py.File(a.run, "r") as f:
         t = f["time"][:]
-        e = f["error/e"][:]
-        u = f["input/u"][:]
-        parts = {k: f["input/" + k][:] for k in f["input"] if k not in ("u", "saturated")}
-        has_est = "controller/feedforward/x_bar" in f
+        e = cols2(f["error/e"][:])
+        u = cols2(f["input/u"][:])
+        parts = {k: cols2(f["input/" + k][:]) for k in f["input"] if k not in ("u", "saturated")}
+        # Estimates against their true values: the arm's x_bar, the STR's theta, the MRAC's estimates.
+        pairs = (("controller/feedforward/x_bar", "controller/feedforward/x_true"),
+                 ("controller/str/theta", "controller/str/true"),
+                 ("controller/mrac/estimates", "controller/mrac/true"))
+        est = next(((p, q) for p, q in pairs if p in f), None)
+        has_est = est is not None
         if has_est:
-            xb = f["controller/feedforward/x_bar"][:]
-            xt = f["controller/feedforward/x_true"][:]
-            cols = text(f["controller/feedforward/x_bar"].attrs.get("columns", "")).split(", ")
+            xb = cols2(f[est[0]][:])
+            xt = cols2(f[est[1]][:])
+            cols = text(f[est[0]].attrs.get("columns", "")).split(", ")
+        f_units_u = text(f["input/u"].attrs.get("units", "N*m"))
+        e_unit = text(f["error/e"].attrs.get("units", "rad"))
         status = text(f.attrs["status"])
         name = text(f.attrs["scenario_name"])
         if status == "diverged":
             status += " at t = %.4g s (%s)" % (f.attrs["diverged_time"], text(f.attrs["diverged_reason"]))
 
-    scale, unit = (180 / np.pi, "deg") if a.deg else (1.0, "rad")
+    scale, unit = (180 / np.pi, "deg") if a.deg and e_unit == "rad" else (1.0, e_unit)
     rows = 3 if has_est else 2
     fig, ax = plt.subplots(rows, 1, figsize=(9, 3.0 * rows), sharex=True)
     fig.suptitle("%s — %s" % (name, status))
@@ -60,7 +70,7 @@ def main(argv=None):
         line, = ax[1].plot(t, u[:, j], label="u%d applied" % (j + 1))
         for k, p in parts.items():
             ax[1].plot(t, p[:, j], ls=":", color=line.get_color(), alpha=0.7, label="u%d %s" % (j + 1, k))
-    ax[1].set_ylabel("input [N·m]")
+    ax[1].set_ylabel("input [%s]" % text(f_units_u))
     ax[1].legend(loc="upper right", fontsize="small", ncol=2)
     ax[1].grid(alpha=0.3)
 
@@ -68,7 +78,9 @@ def main(argv=None):
         for i in range(xb.shape[1]):
             line, = ax[2].plot(t, xb[:, i], label=cols[i] if i < len(cols) else "x%d" % (i + 1))
             ax[2].plot(t, xt[:, i], ls="--", color=line.get_color(), alpha=0.6)
-        ax[2].set_ylabel("estimates x̄ (— ) vs true (- -)")
+        ax[2].set_ylabel("estimates (—) vs true (- -)")
+        if "str" in est[0]:
+            ax[2].set_yscale("symlog", linthresh=1e-5)
         ax[2].legend(loc="upper right", fontsize="small", ncol=2)
         ax[2].grid(alpha=0.3)
 

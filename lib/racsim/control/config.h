@@ -172,6 +172,50 @@ struct IntegralConfig {
   }
 };
 
+/// Chapter 2's self-tuning regulator (control/siso.h), for the mass-spring-damper.
+struct StrConfig {
+  std::string task = "control";
+  double lambda = 0.0;           ///< input weight λ of (2.2.19)
+  std::vector<double> theta0;    ///< θ̂0 = (α1, α2, α3, α4), required
+  Diag Psi0 = 1000.0;            ///< Ψ0 (diagonal) of (2.2.5)
+  template <class A>
+  void visit(A& a) {
+    a("task", task);
+    a("lambda", lambda, Spec::nonnegative());
+    a("theta0", theta0, Spec::any());
+    a("Psi0", Psi0, Spec::positive());
+  }
+};
+
+/// Chapter 2's MRAC by Lyapunov's method (control/siso.h), for the mass-spring-damper.
+struct MracConfig {
+  std::string task = "control";
+  std::string design = "auxiliary";  ///< acceleration (2.3.25) or auxiliary (2.3.32)
+  double ka = 0.5;                   ///< acceleration gain, 0 < k_a < m
+  double kv = 20.0;                  ///< velocity gain
+  double kp = 100.0;                 ///< position gain
+  Diag Q = 1.0;                      ///< Q of (2.3.19), diagonal (2 values)
+  Diag beta = 10.0;                  ///< (β2, β3, β4), adaptation gains of m_e, d_e, k_e
+  std::vector<double> x0{0.0, 0.0, 0.0};  ///< (m_e, d_e, k_e) at t = 0
+  template <class A>
+  void visit(A& a) {
+    a("task", task);
+    a("design", design, Spec::one_of({"acceleration", "auxiliary"}));
+    a("ka", ka, Spec::positive());
+    a("kv", kv, Spec::positive());
+    a("kp", kp, Spec::positive());
+    a("Q", Q, Spec::positive());
+    a("beta", beta, Spec::nonnegative());
+    a("x0", x0, Spec::any());
+    a.check(Q.fits(2), "Q", "expected a scalar or 2 values");
+    a.check(beta.fits(3), "beta", "expected a scalar or 3 values (beta2, beta3, beta4)");
+    a.check(x0.size() == 3, "x0", "expected 3 values (m_e, d_e, k_e)");
+  }
+};
+
+/// True for the single-input schemes of chapter 2 (they need plant type msd).
+inline bool is_siso_scheme(const std::string& s) { return s == "str" || s == "mrac"; }
+
 /// Scheme names and the blocks each one uses.
 std::vector<std::string> scheme_names();
 /// Sections (feedforward, adaptation, feedback, integral) scheme `name` uses; all for composite.
@@ -188,6 +232,8 @@ struct ControllerConfig {
   std::optional<FeedbackConfig> feedback;
   std::optional<IntegralConfig> integral;
   std::vector<AdaptiveFeedbackConfig> adaptive_feedback;
+  std::optional<StrConfig> str;
+  std::optional<MracConfig> mrac;
 
   /// The configuration of scheme `name` with the thesis's defaults.
   static ControllerConfig preset(const std::string& name);
@@ -207,9 +253,12 @@ struct ControllerConfig {
     a("feedback", feedback);
     a("integral", integral);
     a("adaptive_feedback", adaptive_feedback);
+    a("str", str);
+    a("mrac", mrac);
     // A named scheme takes only its own blocks (an empty list adds none).
     const auto allowed = scheme_sections(scheme);
-    for (const char* s : {"feedforward", "adaptation", "extra_adaptation", "feedback", "integral", "adaptive_feedback"}) {
+    for (const char* s : {"feedforward", "adaptation", "extra_adaptation", "feedback", "integral", "adaptive_feedback",
+                          "str", "mrac"}) {
       const bool ok = std::find(allowed.begin(), allowed.end(), s) != allowed.end();
       const std::string k = s;
       const bool empty_list = (k == "extra_adaptation" && extra_adaptation.empty()) ||
@@ -279,7 +328,14 @@ struct ControllerConfig {
       for (const auto* d : {&b.Pf, &b.K3, &b.P4, &b.a_check, &b.b_check, &b.a_hat, &b.b_hat})
         a.check(!*d || (*d)->fits(kJoints), p, n2 + " for each gain");
     }
-    a.check(feedforward || feedback || integral || !adaptive_feedback.empty(), "scheme", "the controller has no blocks");
+    if (str) {
+      a.check_choice(str->task, task_names, "str.task");
+      a.check(str->theta0.size() == 4, "str.theta0", "required: 4 values (alpha1, alpha2, alpha3, alpha4) of (2.2.2)");
+      a.check(str->Psi0.fits(4), "str.Psi0", "expected a scalar or 4 values");
+    }
+    if (mrac) a.check_choice(mrac->task, task_names, "mrac.task");
+    a.check(feedforward || feedback || integral || !adaptive_feedback.empty() || str || mrac, "scheme",
+            "the controller has no blocks");
   }
 };
 

@@ -38,7 +38,7 @@ bool FeedbackConfig::plain_gain() const {
 // ---- Named schemes and their thesis defaults -------------------------------
 
 std::vector<std::string> scheme_names() {
-  return {"pd", "pid", "slotine_li", "two_norm", "robust", "decentralized", "composite"};
+  return {"pd", "pid", "slotine_li", "two_norm", "robust", "decentralized", "composite", "str", "mrac"};
 }
 
 std::vector<std::string> scheme_sections(const std::string& name) {
@@ -47,6 +47,8 @@ std::vector<std::string> scheme_sections(const std::string& name) {
   if (name == "slotine_li") return {"feedforward", "adaptation", "feedback"};
   if (name == "two_norm") return {"feedforward", "adaptation", "extra_adaptation", "feedback", "adaptive_feedback"};
   if (name == "decentralized") return {"feedforward", "adaptation", "feedback", "integral", "adaptive_feedback"};
+  if (name == "str") return {"str"};
+  if (name == "mrac") return {"mrac"};
   return {"feedforward", "adaptation", "extra_adaptation", "feedback", "integral", "adaptive_feedback"};
 }
 
@@ -64,6 +66,16 @@ AdaptiveFeedbackConfig ch4_block() {  // K3 = 400 I, P_f = 20 I, P4 = 0.5 I (ch.
 ControllerConfig ControllerConfig::preset(const std::string& name) {
   ControllerConfig c;
   c.scheme = name;
+  if (name == "str") {  // chapter 2: discrete by design, u_i applied at t_i
+    c.tasks["control"] = TaskConfig{0.01, 0};
+    c.str = StrConfig{};
+    return c;
+  }
+  if (name == "mrac") {  // chapter 2: a continuous design, sampled fast
+    c.tasks["control"] = TaskConfig{0.001, 1};
+    c.mrac = MracConfig{};
+    return c;
+  }
   // Single timing, 2 ms, one-sample delay (SPEC 2); ch. 4 runs its feedforward at 10 ms.
   c.tasks["feedback"] = TaskConfig{0.002, 1};
   if (name == "pd") {

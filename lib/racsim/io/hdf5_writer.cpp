@@ -197,9 +197,10 @@ void Hdf5Writer::end(const sim::RunResult& r) {
   const hid_t g = must_id(H5Gcreate2(file_, "metrics", lcpl, H5P_DEFAULT, H5P_DEFAULT), "metrics group");
   H5Pclose(lcpl);
   const auto& m = r.metrics;
-  h5_attr(g, "max_abs_e", m.max_abs_e.data(), 2);
-  h5_attr(g, "rms_e", m.rms_e.data(), 2);
-  h5_attr(g, "max_abs_u", m.max_abs_u.data(), 2);
+  const hsize_t dof = static_cast<hsize_t>(r.dof);  // 1 for the mass-spring-damper
+  h5_attr(g, "max_abs_e", m.max_abs_e.data(), dof);
+  h5_attr(g, "rms_e", m.rms_e.data(), dof);
+  h5_attr(g, "max_abs_u", m.max_abs_u.data(), dof);
   h5_attr(g, "peak_xbar_norm", &m.peak_xbar_norm, 1);
   h5_attr(g, "max_integrator_error", &m.max_integrator_error, 1);
   h5_attr(g, "drift", &m.drift, 1);

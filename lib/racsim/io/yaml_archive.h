@@ -7,7 +7,7 @@
 //   a.has("key")                   was the key given (reader only; false otherwise)
 //   a.check(ok, "key.path", msg)   a cross-field check, reported at key.path
 //   a.check_choice(v, choices, "key.path")
-//   A::kReading                    compile-time: is this the reader
+//   A::kReading, A::kWriting       compile-time: is this the reader / the writer
 //
 // Reader errors are InputError "FILE:LINE:COL: key.path: expected ..., found ...",
 // or "--set key.path: ..." for values from the command line.
@@ -50,6 +50,7 @@ struct KeyInfo {
 class KeyLister {
  public:
   static constexpr bool kReading = false;
+  static constexpr bool kWriting = false;
   KeyLister(std::vector<KeyInfo>* out, std::string prefix, bool recurse) : out_(out), prefix_(std::move(prefix)), recurse_(recurse) {}
 
   template <class T>
@@ -166,6 +167,7 @@ void read(const YAML::Node& n, NamedMap<T>& v, const std::string& path, const So
 class YamlReader {
  public:
   static constexpr bool kReading = true;
+  static constexpr bool kWriting = false;
   YamlReader(const YAML::Node& map, std::string path, const Source& src) : node_(map), path_(std::move(path)), src_(src) {}
 
   template <class T>
@@ -228,6 +230,7 @@ void write(YAML::Emitter& out, const NamedMap<T>& v) {
 class YamlWriter {
  public:
   static constexpr bool kReading = false;
+  static constexpr bool kWriting = true;
   explicit YamlWriter(YAML::Emitter& out) : out_(out) {}
   template <class T>
   void operator()(const char* key, T& v, const Spec& = {}) {

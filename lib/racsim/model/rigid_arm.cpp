@@ -6,6 +6,7 @@
 namespace racsim::model {
 
 std::vector<std::string> event_parameters(const RigidArmConfig& cfg) {
+  if (cfg.type == "msd") return {"m", "d", "k"};
   if (cfg.x) return {"x1", "x2", "x3", "x4", "x5", "x6", "x7"};
   return {"m1", "m2", "l1", "l2", "g0", "d1", "d2"};
 }

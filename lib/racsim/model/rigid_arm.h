@@ -57,9 +57,14 @@ struct DisturbanceConfig {
   }
 };
 
-/// Plant description: either physical (m1, m2, l1, l2, damping, g0) or x1..x7 directly.
+/// Plant description. type rigid2: the arm, either physical (m1, m2, l1, l2,
+/// damping, g0) or x1..x7 directly. type msd: the mass-spring-damper
+/// m y'' + d y' + k y = u of chapter 2 (model/msd.h), from m, d, k.
 struct RigidArmConfig {
   std::string type = "rigid2";
+  double m = 1.0;   ///< msd: mass
+  double d = 0.5;   ///< msd: damping
+  double k = 2.0;   ///< msd: stiffness
   double m1 = 15.91;                        ///< kg
   double m2 = 11.36;                        ///< kg
   double l1 = 0.432;                        ///< m
@@ -70,9 +75,22 @@ struct RigidArmConfig {
   CoulombConfig coulomb;
   template <class A>
   void visit(A& a) {
-    a("type", type, Spec::one_of({"rigid2"}));
-    for (const char* k : {"m1", "m2", "l1", "l2", "g0", "damping"})
-      a.check(!(a.has("x") && a.has(k)), k, "give the plant either physically (m1, m2, l1, l2, damping, g0) or as x, not both");
+    a("type", type, Spec::one_of({"rigid2", "msd"}));
+    const bool msd = type == "msd";
+    for (const char* key : {"m1", "m2", "l1", "l2", "g0", "damping", "x", "coulomb"})
+      a.check(!(msd && a.has(key)), key, "not a key of plant type msd (which takes m, d, k)");
+    for (const char* key : {"m", "d", "k"})
+      a.check(msd || !a.has(key), key, "a key of plant type msd; the arm (rigid2) takes m1, m2, l1, l2, damping, g0 or x");
+    for (const char* key : {"m1", "m2", "l1", "l2", "g0", "damping"})
+      a.check(!(a.has("x") && a.has(key)), key, "give the plant either physically (m1, m2, l1, l2, damping, g0) or as x, not both");
+    // The writer writes the keys of this plant type only (the reader and the lister see all).
+    const bool msd_keys = !A::kWriting || msd, arm_keys = !A::kWriting || !msd;
+    if (msd_keys) {
+      a("m", m, Spec::positive("kg"));
+      a("d", d, Spec::nonnegative("N*s/m"));
+      a("k", k, Spec::nonnegative("N/m"));
+    }
+    if (!arm_keys) return;
     a("m1", m1, Spec::positive("kg"));
     a("m2", m2, Spec::positive("kg"));
     a("l1", l1, Spec::positive("m"));

@@ -36,9 +36,9 @@ std::vector<std::string> check_expectations(const ExpectConfig& x, const RunResu
     fails.push_back("expect.status: expected " + *x.status + ", the run " + got);
   }
   const auto& m = r.metrics;
-  check_bound("max_abs_e", x.max_abs_e, m.max_abs_e.data(), 2, fails);
-  check_bound("rms_e", x.rms_e, m.rms_e.data(), 2, fails);
-  check_bound("max_abs_u", x.max_abs_u, m.max_abs_u.data(), 2, fails);
+  check_bound("max_abs_e", x.max_abs_e, m.max_abs_e.data(), r.dof, fails);
+  check_bound("rms_e", x.rms_e, m.rms_e.data(), r.dof, fails);
+  check_bound("max_abs_u", x.max_abs_u, m.max_abs_u.data(), r.dof, fails);
   check_bound("peak_xbar_norm", x.peak_xbar_norm, &m.peak_xbar_norm, 1, fails);
   check_bound("max_integrator_error", x.max_integrator_error, &m.max_integrator_error, 1, fails);
   check_bound("drift", x.drift, &m.drift, 1, fails);

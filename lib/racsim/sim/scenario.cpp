@@ -21,11 +21,18 @@ void resolve(Scenario& s) {
     x0.kind = K::values;
     x0.values = v;
   }
+  // The mass-spring-damper has one degree of freedom: drop the arm's defaults.
+  const bool msd = s.plant.type == "msd";
+  if (msd) {
+    s.trajectory.resize(1);
+    s.initial.qd.resize(1);
+  }
   // q(0) = r(0) unless given.
   if (!s.initial.q) {
-    const model::Trajectory traj(s.trajectory);
-    const auto ref = traj.at(0.0);
-    s.initial.q = std::vector<double>{ref.r(0), ref.r(1)};
+    auto joints = s.trajectory;
+    joints.resize(kJoints);  // the 1-DOF trajectory as joint 1 of an arm trajectory
+    const auto ref = model::Trajectory(joints).at(0.0);
+    s.initial.q = msd ? std::vector<double>{ref.r(0)} : std::vector<double>{ref.r(0), ref.r(1)};
   }
   // Logging at the fastest task by default.
   if (!s.logging.period) {

@@ -24,9 +24,7 @@ struct InitialConfig {
   template <class A>
   void visit(A& a) {
     a("q", q, Spec::any("rad"));
-    a("qd", qd, Spec::any("rad/s"));
-    a.check(!q || q->size() == kJoints, "q", "expected 2 values");
-    a.check(qd.size() == kJoints, "qd", "expected 2 values");
+    a("qd", qd, Spec::any("rad/s"));  // sizes are checked against the plant (Scenario)
   }
 };
 
@@ -199,7 +197,16 @@ struct Scenario {
   template <class A>
   void cross_checks(A& a) {
     const double h = integrator.step;
-    a.check(trajectory.size() == kJoints, "trajectory", "expected one entry per joint (2)");
+    // Degrees of freedom: the arm's 2 joints, or the mass-spring-damper's 1.
+    const bool msd = plant.type == "msd";
+    const std::size_t dof = msd ? 1 : kJoints;
+    const std::string per = msd ? "expected 1 value (plant type msd)" : "expected 2 values, one per joint";
+    a.check(trajectory.size() == dof || (msd && !a.has("trajectory")), "trajectory",
+            msd ? "expected 1 entry (plant type msd)" : "expected one entry per joint (2)");
+    a.check(!initial.q || initial.q->size() == dof, "initial.q", per);
+    a.check(initial.qd.size() == dof || (msd && initial.qd == std::vector<double>{0.0, 0.0}), "initial.qd", per);
+    a.check(control::is_siso_scheme(controller.scheme) == msd, "controller.scheme",
+            msd ? "plant type msd takes scheme str or mrac" : "schemes str and mrac are for plant type msd");
     a.check(saturation.fits(kJoints), "saturation", "expected a scalar or 2 values");
     for (const auto& [name, task] : controller.tasks.items)
       a.check(is_multiple(task.period, h), "controller.tasks." + name + ".period",

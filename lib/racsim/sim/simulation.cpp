@@ -216,6 +216,7 @@ class Run {
 }  // namespace
 
 RunResult simulate(const Scenario& scenario, LogSink* sink) {
+  if (scenario.plant.type == "msd") return simulate_siso(scenario, sink);
   Run run(scenario);
   return run.run(sink);
 }

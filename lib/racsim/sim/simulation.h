@@ -31,6 +31,7 @@ struct RunResult {
   long steps = 0;              ///< integrator steps taken
   long samples = 0;            ///< instants at which some task sampled
   std::uint64_t seed = 0;
+  int dof = 2;                 ///< entries of the per-joint metrics that are real (1 for the mass-spring-damper)
 };
 
 /// Receives the logged channels: begin() once, row() at each log instant
@@ -45,5 +46,8 @@ class LogSink {
 
 /// Runs a resolved scenario (see resolve()). `sink` may be null (metrics only).
 RunResult simulate(const Scenario& scenario, LogSink* sink);
+
+/// The same for plant type msd with a chapter 2 scheme (sim/siso_simulation.cpp).
+RunResult simulate_siso(const Scenario& scenario, LogSink* sink);
 
 }  // namespace racsim::sim

@@ -1,0 +1,206 @@
+// The chapter 2 loop: mass-spring-damper, one controller task with its delay
+// and ZOH, the same instants and order as the arm (simulation.h):
+// events, sample (one noise draw each for y, y', y''), the task computes,
+// the output of delay_samples periods ago is held, integrate to the next tick.
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "racsim/control/siso.h"
+#include "racsim/core/strings.h"
+#include "racsim/model/msd.h"
+#include "racsim/model/trajectory.h"
+#include "racsim/sim/integrator.h"
+#include "racsim/sim/noise.h"
+#include "racsim/sim/simulation.h"
+
+namespace racsim::sim {
+
+namespace {
+
+using State = model::MassSpringDamper::State;
+
+long ticks(double t, double h) { return std::lround(t / h); }
+
+std::unique_ptr<control::SisoController> build(const control::ControllerConfig& c, double T, int delay) {
+  if (c.str) {
+    const auto& s = *c.str;
+    const auto psi = s.Psi0.expand<Eigen::Vector4d>(4);
+    return std::make_unique<control::SelfTuningRegulator>(
+        std::array<double, 4>{s.theta0[0], s.theta0[1], s.theta0[2], s.theta0[3]},
+        std::array<double, 4>{psi(0), psi(1), psi(2), psi(3)}, s.lambda, T, delay);
+  }
+  const auto& m = *c.mrac;
+  const Eigen::Vector2d q = m.Q.expand<Eigen::Vector2d>(2);
+  return std::make_unique<control::MracLyapunov>(m.design == "acceleration", m.ka, m.kv, m.kp, q.asDiagonal(),
+                                                 m.beta.expand<Eigen::Vector3d>(3),
+                                                 Eigen::Vector3d(m.x0[0], m.x0[1], m.x0[2]), T);
+}
+
+class SisoRun {
+ public:
+  explicit SisoRun(const Scenario& s)
+      : s_(s), h_(s.integrator.step), plant_(s.plant.m, s.plant.d, s.plant.k), traj_(padded(s.trajectory)),
+        stepper_(method_from_name(s.integrator.method)), noise_(s.noise.seed),
+        metrics_(s.metrics.settle_time, s.duration * (1.0 - s.metrics.drift_window)) {
+    const std::string task = s.controller.str ? s.controller.str->task : s.controller.mrac->task;
+    const auto* tc = s.controller.tasks.find(task);
+    if (!tc || !s.initial.q || !s.logging.period) throw std::invalid_argument("simulate_siso: scenario not resolved");
+    T_ = tc->period;
+    period_ = ticks(T_, h_);
+    delay_ = tc->delay_samples;
+    prestart_ = s.controller.prestart;
+    ctrl_ = build(s.controller, T_, delay_);
+    line_.assign(static_cast<std::size_t>(delay_ + 1), 0.0);
+    x_ << s.initial.q->at(0), s.initial.qd.at(0);
+    n_end_ = ticks(s.duration, h_);
+    log_every_ = std::max(1L, ticks(*s.logging.period, h_));
+    umax_ = s.saturation.values.at(0);
+    nq_ = s.noise.q.values.at(0);
+    nqd_ = s.noise.qd.values.at(0);
+    gaussian_ = s.noise.type == "gaussian";
+    for (const auto& e : s.events) {
+      const int op = e.set ? 0 : e.scale ? 1 : 2;
+      events_.push_back({ticks(e.t, h_), e.param, op, e.set ? *e.set : e.scale ? *e.scale : *e.add});
+    }
+    std::stable_sort(events_.begin(), events_.end(), [](const Ev& a, const Ev& b) { return a.tick < b.tick; });
+    x_true_.assign(static_cast<std::size_t>(ctrl_->parameter_count()), 0.0);
+  }
+
+  RunResult run(LogSink* sink) {
+    if (sink) sink->begin(channels());
+    RunResult r;
+    r.seed = s_.noise.seed;
+    r.dof = 1;
+    std::size_t next_event = 0;
+    auto f = [this](double t, const State& x) { return plant_.derivatives(t, x, u_); };
+    for (long n = 0;; ++n) {
+      t_ = static_cast<double>(n) * h_;
+      bool changed = false;
+      while (next_event < events_.size() && events_[next_event].tick == n) {
+        const auto& ev = events_[next_event++];
+        plant_.apply(ev.param, ev.op, ev.value);
+        changed = true;
+      }
+      const model::Reference ref = traj_.at(t_);
+      r_ = ref.r(0);
+      if (n % period_ == 0) {
+        const long k = n / period_;
+        // Measurement: one draw each for y, y', y'' (y'' from the plant under the held input).
+        const double w[3] = {draw(), draw(), draw()};
+        const double ydd = plant_.derivatives(t_, x_, u_)(1);
+        control::SisoSample smp;
+        smp.t = t_;
+        smp.y = meas_y_ = x_(0) + nq_ * w[0];
+        smp.yd = x_(1) + nqd_ * w[1];
+        smp.ydd = ydd + nqd_ * w[2];
+        smp.r = ref.r(0);
+        smp.rd = ref.rd(0);
+        smp.rdd = ref.rdd(0);
+        smp.r_next = traj_.at(t_ + T_).r(0);
+        const double out = ctrl_->update(smp);
+        const std::size_t slots = line_.size();
+        line_[static_cast<std::size_t>(k) % slots] = out;
+        held_ = k >= delay_ ? line_[static_cast<std::size_t>(k - delay_) % slots] : (prestart_ ? line_[0] : 0.0);
+        est_norm_ = ctrl_->estimate_norm();
+        ++r.samples;
+        changed = true;
+      }
+      if (changed) stepper_.invalidate();
+      u_ = std::clamp(held_, -umax_, umax_);
+      sat_ = u_ != held_ ? 1.0 : 0.0;
+      e_ = ref.r(0) - x_(0);
+      ed_ = ref.rd(0) - x_(1);
+      const bool diverged = check(r);
+      if (std::isfinite(e_) && std::isfinite(u_)) metrics_.add(t_, Vec2(e_, 0), Vec2(u_, 0), est_norm_);
+      if (sink && (n % log_every_ == 0 || diverged || n == n_end_)) {
+        ctrl_->true_parameters(plant_.m(), plant_.d(), plant_.k(), x_true_.data());
+        sink->row();
+      }
+      if (diverged || n == n_end_) break;
+      step_err_ = stepper_.step(f, t_, x_, h_);
+      metrics_.add_integrator_error(step_err_);
+      ++r.steps;
+    }
+    r.end_time = t_;
+    r.metrics = metrics_.result();
+    if (sink) sink->end(r);
+    return r;
+  }
+
+ private:
+  struct Ev {
+    long tick;
+    std::string param;
+    int op;
+    double value;
+  };
+
+  static std::vector<model::JointTrajectoryConfig> padded(std::vector<model::JointTrajectoryConfig> j) {
+    j.resize(kJoints);  // the 1-DOF reference as joint 1
+    return j;
+  }
+  double draw() { return gaussian_ ? noise_.gaussian(1.0) : noise_.uniform(1.0); }
+
+  bool check(RunResult& r) {
+    std::string why;
+    if (!x_.allFinite()) why = "non-finite plant state";
+    else if (!std::isfinite(est_norm_)) why = "non-finite parameter estimate";
+    else if (est_norm_ > s_.limits.xbar_norm_max) why = "|estimates| > " + format_short(s_.limits.xbar_norm_max);
+    else if (std::abs(e_) > s_.limits.e_max) why = "|e| > " + format_short(s_.limits.e_max);
+    if (why.empty()) return false;
+    r.status = Status::diverged;
+    r.diverged_time = t_;
+    r.reason = why;
+    return true;
+  }
+
+  ChannelList channels() {
+    ChannelList c;
+    c.push_back({"time", "s", "time of the row", 1, &t_, {}});
+    c.push_back({"plant/y", "m", "output y (true)", 1, x_.data(), {}});
+    c.push_back({"plant/yd", "m/s", "output velocity y' (true)", 1, x_.data() + 1, {}});
+    c.push_back({"measurement/y", "m", "measured y at the last sample", 1, &meas_y_, {}});
+    c.push_back({"reference/r", "m", "reference (model output y_m for MRAC)", 1, &r_, {}});
+    c.push_back({"error/e", "m", "e = r - y (true y)", 1, &e_, {}});
+    c.push_back({"error/ed", "m/s", "e' = r' - y' (true)", 1, &ed_, {}});
+    c.push_back({"input/u", "N", "applied input (held, after saturation)", 1, &u_, {}});
+    c.push_back({"input/saturated", "1", "1 where saturation clipped the input", 1, &sat_, {}});
+    ctrl_->channels(c);
+    c.push_back({std::string("controller/") + ctrl_->name() + "/true", "as the estimates",
+                 "true values of the estimated parameters (follow the events)", ctrl_->parameter_count(),
+                 x_true_.data(), {}});
+    c.push_back({"integrator/error", "state units", "local error estimate of the step ending at this row (rk45)", 1,
+                 &step_err_, {}});
+    return c;
+  }
+
+  const Scenario& s_;
+  double h_, T_ = 0;
+  long period_ = 1, n_end_ = 0, log_every_ = 1;
+  int delay_ = 0;
+  bool prestart_ = false, gaussian_ = false;
+  model::MassSpringDamper plant_;
+  model::Trajectory traj_;
+  Stepper<State> stepper_;
+  NoiseStream noise_;
+  MetricsAccumulator metrics_;
+  std::unique_ptr<control::SisoController> ctrl_;
+  std::vector<double> line_;
+  std::vector<Ev> events_;
+  double umax_ = HUGE_VAL, nq_ = 0, nqd_ = 0;
+  // Current values, read by the log channels.
+  double t_ = 0, held_ = 0, u_ = 0, sat_ = 0, e_ = 0, ed_ = 0, r_ = 0, meas_y_ = 0, est_norm_ = 0, step_err_ = 0;
+  State x_ = State::Zero();
+  std::vector<double> x_true_;
+};
+
+}  // namespace
+
+RunResult simulate_siso(const Scenario& scenario, LogSink* sink) {
+  SisoRun run(scenario);
+  return run.run(sink);
+}
+
+}  // namespace racsim::sim
