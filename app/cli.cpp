@@ -21,6 +21,8 @@
 #include "racsim/io/hdf5_writer.h"
 #include "racsim/io/scenario_yaml.h"
 #include "racsim/control/controller.h"
+#include "racsim/control/siso.h"
+#include "racsim/model/msd.h"
 #include "racsim/model/regressor.h"
 #include "racsim/sim/expect.h"
 #include "racsim/sim/simulation.h"
@@ -238,6 +240,47 @@ int cmd_run(const std::vector<std::string>& args) {
   return kOk;
 }
 
+/// check's report for the mass-spring-damper schemes of chapter 2.
+int check_siso(const sim::Scenario& s) {
+  const auto& c = s.controller;
+  const std::string task = c.str ? c.str->task : c.mrac->task;
+  const auto* t = c.tasks.find(task);
+  const double T = t->period;
+  std::cout << "plant       mass-spring-damper m = " << format_number(s.plant.m) << " kg, d = " << format_number(s.plant.d)
+            << " N*s/m, k = " << format_number(s.plant.k) << " N/m\n";
+  const auto a = model::zoh_arma(s.plant.m, s.plant.d, s.plant.k, T);
+  std::cout << "  ZOH model at T = " << format_number(T * 1e3) << " ms (2.2.2): alpha = " << vec_text(a.data(), 4, 8)
+            << "\n";
+  std::cout << "controller  scheme " << c.scheme << ", task " << task << ": period " << format_number(T * 1e3)
+            << " ms, delay " << t->delay_samples << " sample(s)\n";
+  if (c.str) {
+    const Eigen::Vector4d th0(c.str->theta0[0], c.str->theta0[1], c.str->theta0[2], c.str->theta0[3]);
+    const Eigen::Vector4d tht(a[0], a[1], a[2], a[3]);
+    const auto p0 = control::SelfTuningRegulator::closed_loop_poles(th0, c.str->lambda);
+    const auto pt = control::SelfTuningRegulator::closed_loop_poles(tht, c.str->lambda);
+    std::cout << "  lambda = " << format_number(c.str->lambda) << "; closed-loop poles (2.2.24) with theta0: "
+              << vec_text(p0.data(), 4) << ", with the true model: " << vec_text(pt.data(), 4) << " (re, im pairs)\n";
+    if (t->delay_samples != 0)
+      std::cout << "  warning: the one-step-ahead law assumes delay_samples 0; with a delay it is mis-specified\n";
+  } else {
+    const auto& m = *c.mrac;
+    const control::MracLyapunov law(m.design == "acceleration", m.ka, m.kv, m.kp,
+                                    m.Q.expand<Eigen::Vector2d>(2).asDiagonal(), m.beta.expand<Eigen::Vector3d>(3),
+                                    Eigen::Vector3d::Zero(), T);
+    const auto& P = law.P();
+    std::cout << "  design " << m.design << ", P (2.3.19) = [[" << format_short(P(0, 0), 6) << ", " << format_short(P(0, 1), 6)
+              << "], [" << format_short(P(1, 0), 6) << ", " << format_short(P(1, 1), 6) << "]], rho1 = "
+              << format_short(P(1, 1) / m.ka, 6) << ", rho2 = " << format_short(P(0, 1) / P(1, 1), 6) << "\n";
+    std::cout << "  estimates tend to (m - ka, d, k) = (" << format_number(s.plant.m - m.ka) << ", "
+              << format_number(s.plant.d) << ", " << format_number(s.plant.k) << ")\n";
+    if (!(m.ka < s.plant.m)) std::cout << "  warning: the design needs 0 < ka < m\n";
+  }
+  const long steps = std::lround(s.duration / s.integrator.step);
+  std::cout << "integrator  " << s.integrator.method << ", step " << format_number(s.integrator.step * 1e3) << " ms, "
+            << steps << " steps over " << format_number(s.duration) << " s\n";
+  return kOk;
+}
+
 int cmd_check(const std::vector<std::string>& args) {
   Common c;
   bool resolved = false;
@@ -250,9 +293,10 @@ int cmd_check(const std::vector<std::string>& args) {
   const sim::Scenario s = load(c, &source);
 
   const double h = s.integrator.step;
-  const model::RigidArm arm(s.plant, s.disturbance);
   std::cout << source << ": valid\n";
   std::cout << "scenario    " << s.name << (s.description.empty() ? "" : " — " + s.description) << "\n";
+  if (s.plant.type == "msd") return check_siso(s);
+  const model::RigidArm arm(s.plant, s.disturbance);
   std::cout << "plant       rigid two-link, x1..x7 = " << vec_text(arm.x().data(), 7) << "\n";
   const auto& ctl = s.controller;
   std::cout << "controller  scheme " << ctl.scheme << ", lambda = " << vec_text(ctl.lambda.expand<Vec2>(2).data(), 2)
