@@ -9,6 +9,14 @@
 
 namespace racsim {
 
+/// How an event changes a plant parameter p: p := v, p *= v, p += v.
+enum class ParamOp { set, scale, add };
+inline void apply_op(double& p, ParamOp op, double v) {
+  if (op == ParamOp::set) p = v;
+  else if (op == ParamOp::scale) p *= v;
+  else p += v;
+}
+
 struct Spec {
   const char* unit = "";
   double min = -std::numeric_limits<double>::infinity();

@@ -5,12 +5,10 @@
 
 namespace racsim::model {
 
-void MassSpringDamper::apply(const std::string& name, int op, double value) {
+void MassSpringDamper::apply(const std::string& name, ParamOp op, double value) {
   double* p = name == "m" ? &m_ : name == "d" ? &d_ : name == "k" ? &k_ : nullptr;
   if (!p) throw std::invalid_argument("unknown plant parameter for an event: " + name);
-  if (op == 0) *p = value;
-  else if (op == 1) *p *= value;
-  else *p += value;
+  apply_op(*p, op, value);
 }
 
 std::array<double, 4> zoh_arma(double m, double d, double k, double T) {

@@ -27,8 +27,8 @@ class MassSpringDamper {
   State derivatives(double /*t*/, const State& s, double u) const {
     return State(s(1), (u - d_ * s(1) - k_ * s(0)) / m_);
   }
-  /// Event: "m", "d" or "k" := value, *= value or += value (op 0, 1, 2).
-  void apply(const std::string& name, int op, double value);
+  /// Event: "m", "d" or "k" := value, *= value or += value.
+  void apply(const std::string& name, ParamOp op, double value);
   double m() const { return m_; }
   double d() const { return d_; }
   double k() const { return k_; }

@@ -105,11 +105,7 @@ void RigidArm::apply(const std::string& name, Op op, double value) {
   else if (name == "d1") p = &damping_(0);
   else if (name == "d2") p = &damping_(1);
   if (!p) throw std::invalid_argument("unknown plant parameter for an event: " + name);
-  switch (op) {
-    case Op::set: *p = value; break;
-    case Op::scale: *p *= value; break;
-    case Op::add: *p += value; break;
-  }
+  apply_op(*p, op, value);
   if (!direct_) recompute_x();
 }
 

@@ -132,7 +132,7 @@ class RigidArm {
   State derivatives(double t, const State& s, const Vec2& u) const;
 
   /// Event: parameter `name` (see event_parameters) := value, *= value or += value.
-  enum class Op { set, scale, add };
+  using Op = ParamOp;
   void apply(const std::string& name, Op op, double value);
 
  private:

@@ -9,6 +9,8 @@
 #include "racsim/model/regressor.h"
 #include "racsim/model/rigid_arm.h"
 #include "racsim/model/trajectory.h"
+#include "racsim/sim/events.h"
+#include "racsim/sim/instant_loop.h"
 #include "racsim/sim/integrator.h"
 #include "racsim/sim/noise.h"
 #include "racsim/sim/scheduler.h"
@@ -18,13 +20,6 @@ namespace racsim::sim {
 namespace {
 
 using State = model::RigidArm::State;
-
-struct PendingEvent {
-  long tick;
-  std::string param;
-  model::RigidArm::Op op;
-  double value;
-};
 
 long ticks(double t, double h) { return std::lround(t / h); }
 
@@ -43,7 +38,8 @@ class Run {
         scheduler_(*controller_, h_),
         stepper_(method_from_name(s.integrator.method)),
         noise_(s.noise.seed),
-        metrics_(s.metrics.settle_time, s.duration * (1.0 - s.metrics.drift_window)) {
+        metrics_(s.metrics.settle_time, s.duration * (1.0 - s.metrics.drift_window)),
+        events_(s.events, s.integrator.step) {
     if (!s.initial.q || !s.logging.period) throw std::invalid_argument("simulate: scenario is not resolved");
     x_ << s.initial.q->at(0), s.initial.q->at(1), s.initial.qd.at(0), s.initial.qd.at(1);
     n_end_ = ticks(s.duration, h_);
@@ -54,12 +50,6 @@ class Run {
     quant_q_ = s.noise.quantization.q.expand<Vec2>(kJoints);
     quant_qd_ = s.noise.quantization.qd.expand<Vec2>(kJoints);
     gaussian_ = s.noise.type == "gaussian";
-    for (const auto& e : s.events) {
-      const auto op = e.set ? model::RigidArm::Op::set : e.scale ? model::RigidArm::Op::scale : model::RigidArm::Op::add;
-      events_.push_back({ticks(e.t, h_), e.param, op, e.set ? *e.set : e.scale ? *e.scale : *e.add});
-    }
-    std::stable_sort(events_.begin(), events_.end(),
-                     [](const PendingEvent& a, const PendingEvent& b) { return a.tick < b.tick; });
     ff_ = controller_->feedforward();
     if (ff_) x_true_.resize(ff_->regressor().size());
     parts_.resize(static_cast<std::size_t>(scheduler_.block_count()), Vec2::Zero());
@@ -101,55 +91,50 @@ class Run {
   }
 
   RunResult run(LogSink* sink) {
-    if (sink) sink->begin(channels());
     RunResult r;
     r.seed = s_.noise.seed;
-    std::size_t next_event = 0;
-    auto f = [this](double t, const State& x) { return plant_.derivatives(t, x, u_); };
-    for (long n = 0;; ++n) {
-      t_ = static_cast<double>(n) * h_;
-      // 1. events due now act before this instant's sample.
-      bool changed = false;
-      while (next_event < events_.size() && events_[next_event].tick == n) {
-        const auto& ev = events_[next_event++];
-        plant_.apply(ev.param, ev.op, ev.value);
-        changed = true;
-      }
-      ref_ = traj_.at(t_);
-      // 2. sample and run the due tasks.
-      if (scheduler_.due(n)) {
-        sample_measurement();
-        const auto sig = control::make_signals(t_, meas_q_, meas_qd_, ref_, controller_->lambda);
-        scheduler_.run(n, sig);
-        xbar_norm_ = controller_->estimate_norm();
-        ++r.samples;
-        changed = true;
-      }
-      if (changed) stepper_.invalidate();
-      // 3. plant input, metrics and divergence on the true state.
-      const Vec2 held = scheduler_.held_sum();
-      u_ = held.cwiseMax(-umax_).cwiseMin(umax_);
-      sat_ = (u_.array() != held.array()).cast<double>().matrix();
-      e_ = ref_.r - x_.head<2>();
-      ed_ = ref_.rd - x_.tail<2>();
-      y_ = ed_ + controller_->lambda.cwiseProduct(e_);
-      const bool diverged = check_divergence(r);
-      if (e_.allFinite() && u_.allFinite()) metrics_.add(t_, e_, u_, xbar_norm_);  // a NaN would poison the RMS
-      // 4. log.
-      if (sink && (n % log_every_ == 0 || diverged || n == n_end_)) {
-        refresh_logged();
-        sink->row();
-      }
-      if (diverged || n == n_end_) break;
-      // 5. integrate to the next instant with u held.
-      step_err_ = stepper_.step(f, t_, x_, h_);
-      metrics_.add_integrator_error(step_err_);
-      ++r.steps;
-    }
-    r.end_time = t_;
-    r.metrics = metrics_.result();
-    if (sink) sink->end(r);
-    return r;
+    return run_instants(*this, sink, h_, n_end_, log_every_, r);
+  }
+
+  // ---- the hooks of run_instants (instant_loop.h), in their order ----
+  bool events(long n, double t) {
+    t_ = t;
+    return events_.apply_due(n, plant_);
+  }
+  bool sample(long n, double t, RunResult& r) {
+    ref_ = traj_.at(t);
+    if (!scheduler_.due(n)) return false;
+    sample_measurement();
+    const auto sig = control::make_signals(t, meas_q_, meas_qd_, ref_, controller_->lambda);
+    scheduler_.run(n, sig);
+    xbar_norm_ = controller_->estimate_norm();
+    ++r.samples;
+    return true;
+  }
+  void input_and_errors(double) {
+    const Vec2 held = scheduler_.held_sum();
+    u_ = held.cwiseMax(-umax_).cwiseMin(umax_);
+    sat_ = (u_.array() != held.array()).cast<double>().matrix();
+    e_ = ref_.r - x_.head<2>();
+    ed_ = ref_.rd - x_.tail<2>();
+    y_ = ed_ + controller_->lambda.cwiseProduct(e_);
+  }
+  bool diverged(double, RunResult& r) { return check_divergence(r); }
+  void add_metrics(double t) {
+    if (e_.allFinite() && u_.allFinite()) metrics_.add(t, e_, u_, xbar_norm_);  // a NaN would poison the RMS
+  }
+  void step(double t) {
+    // x' = f(t, x) under the held input u_ (the integrator never sees the controller).
+    auto f = [this](double tt, const State& x) { return plant_.derivatives(tt, x, u_); };
+    step_err_ = stepper_.step(f, t, x_, h_);
+    metrics_.add_integrator_error(step_err_);
+  }
+  void invalidate() { stepper_.invalidate(); }
+  Metrics metrics() const { return metrics_.result(); }
+  void refresh_logged() {
+    plant_x_ = plant_.x();
+    for (int b = 0; b < scheduler_.block_count(); ++b) parts_[static_cast<std::size_t>(b)] = scheduler_.held(b);
+    if (ff_) x_true_ = ff_->regressor().true_parameters(plant_.x());
   }
 
  private:
@@ -181,12 +166,6 @@ class Run {
     return true;
   }
 
-  void refresh_logged() {
-    plant_x_ = plant_.x();
-    for (int b = 0; b < scheduler_.block_count(); ++b) parts_[static_cast<std::size_t>(b)] = scheduler_.held(b);
-    if (ff_) x_true_ = ff_->regressor().true_parameters(plant_.x());
-  }
-
   const Scenario& s_;
   double h_;
   model::RigidArm plant_;
@@ -196,7 +175,7 @@ class Run {
   Stepper<State> stepper_;
   NoiseStream noise_;
   MetricsAccumulator metrics_;
-  std::vector<PendingEvent> events_;
+  EventQueue events_;
   const control::FeedforwardBlock* ff_ = nullptr;
   long n_end_ = 0, log_every_ = 1;
   Vec2 umax_, noise_q_, noise_qd_, quant_q_, quant_qd_;

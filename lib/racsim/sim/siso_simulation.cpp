@@ -11,6 +11,8 @@
 #include "racsim/core/strings.h"
 #include "racsim/model/msd.h"
 #include "racsim/model/trajectory.h"
+#include "racsim/sim/events.h"
+#include "racsim/sim/instant_loop.h"
 #include "racsim/sim/integrator.h"
 #include "racsim/sim/noise.h"
 #include "racsim/sim/simulation.h"
@@ -43,7 +45,8 @@ class SisoRun {
   explicit SisoRun(const Scenario& s)
       : s_(s), h_(s.integrator.step), plant_(s.plant.m, s.plant.d, s.plant.k), traj_(padded(s.trajectory)),
         stepper_(method_from_name(s.integrator.method)), noise_(s.noise.seed),
-        metrics_(s.metrics.settle_time, s.duration * (1.0 - s.metrics.drift_window)) {
+        metrics_(s.metrics.settle_time, s.duration * (1.0 - s.metrics.drift_window)),
+        events_(s.events, s.integrator.step) {
     const std::string task = s.controller.str ? s.controller.str->task : s.controller.mrac->task;
     const auto* tc = s.controller.tasks.find(task);
     if (!tc || !s.initial.q || !s.logging.period) throw std::invalid_argument("simulate_siso: scenario not resolved");
@@ -60,83 +63,65 @@ class SisoRun {
     nq_ = s.noise.q.values.at(0);
     nqd_ = s.noise.qd.values.at(0);
     gaussian_ = s.noise.type == "gaussian";
-    for (const auto& e : s.events) {
-      const int op = e.set ? 0 : e.scale ? 1 : 2;
-      events_.push_back({ticks(e.t, h_), e.param, op, e.set ? *e.set : e.scale ? *e.scale : *e.add});
-    }
-    std::stable_sort(events_.begin(), events_.end(), [](const Ev& a, const Ev& b) { return a.tick < b.tick; });
     x_true_.assign(static_cast<std::size_t>(ctrl_->parameter_count()), 0.0);
   }
 
   RunResult run(LogSink* sink) {
-    if (sink) sink->begin(channels());
     RunResult r;
     r.seed = s_.noise.seed;
     r.dof = 1;
-    std::size_t next_event = 0;
-    auto f = [this](double t, const State& x) { return plant_.derivatives(t, x, u_); };
-    for (long n = 0;; ++n) {
-      t_ = static_cast<double>(n) * h_;
-      bool changed = false;
-      while (next_event < events_.size() && events_[next_event].tick == n) {
-        const auto& ev = events_[next_event++];
-        plant_.apply(ev.param, ev.op, ev.value);
-        changed = true;
-      }
-      const model::Reference ref = traj_.at(t_);
-      r_ = ref.r(0);
-      if (n % period_ == 0) {
-        const long k = n / period_;
-        // Measurement: one draw each for y, y', y'' (y'' from the plant under the held input).
-        const double w[3] = {draw(), draw(), draw()};
-        const double ydd = plant_.derivatives(t_, x_, u_)(1);
-        control::SisoSample smp;
-        smp.t = t_;
-        smp.y = meas_y_ = x_(0) + nq_ * w[0];
-        smp.yd = x_(1) + nqd_ * w[1];
-        smp.ydd = ydd + nqd_ * w[2];
-        smp.r = ref.r(0);
-        smp.rd = ref.rd(0);
-        smp.rdd = ref.rdd(0);
-        smp.r_next = traj_.at(t_ + T_).r(0);
-        const double out = ctrl_->update(smp);
-        const std::size_t slots = line_.size();
-        line_[static_cast<std::size_t>(k) % slots] = out;
-        held_ = k >= delay_ ? line_[static_cast<std::size_t>(k - delay_) % slots] : (prestart_ ? line_[0] : 0.0);
-        est_norm_ = ctrl_->estimate_norm();
-        ++r.samples;
-        changed = true;
-      }
-      if (changed) stepper_.invalidate();
-      u_ = std::clamp(held_, -umax_, umax_);
-      sat_ = u_ != held_ ? 1.0 : 0.0;
-      e_ = ref.r(0) - x_(0);
-      ed_ = ref.rd(0) - x_(1);
-      const bool diverged = check(r);
-      if (std::isfinite(e_) && std::isfinite(u_)) metrics_.add(t_, Vec2(e_, 0), Vec2(u_, 0), est_norm_);
-      if (sink && (n % log_every_ == 0 || diverged || n == n_end_)) {
-        ctrl_->true_parameters(plant_.m(), plant_.d(), plant_.k(), x_true_.data());
-        sink->row();
-      }
-      if (diverged || n == n_end_) break;
-      step_err_ = stepper_.step(f, t_, x_, h_);
-      metrics_.add_integrator_error(step_err_);
-      ++r.steps;
-    }
-    r.end_time = t_;
-    r.metrics = metrics_.result();
-    if (sink) sink->end(r);
-    return r;
+    return run_instants(*this, sink, h_, n_end_, log_every_, r);
   }
 
- private:
-  struct Ev {
-    long tick;
-    std::string param;
-    int op;
-    double value;
-  };
+  // ---- the hooks of run_instants (instant_loop.h), in their order ----
+  bool events(long n, double t) {
+    t_ = t;
+    return events_.apply_due(n, plant_);
+  }
+  bool sample(long n, double t, RunResult& r) {
+    ref_ = traj_.at(t);
+    r_ = ref_.r(0);
+    if (n % period_ != 0) return false;
+    const long k = n / period_;
+    // Measurement: one draw each for y, y', y'' (y'' from the plant under the held input).
+    const double w[3] = {draw(), draw(), draw()};
+    control::SisoSample smp;
+    smp.t = t;
+    smp.y = meas_y_ = x_(0) + nq_ * w[0];
+    smp.yd = x_(1) + nqd_ * w[1];
+    smp.ydd = plant_.derivatives(t, x_, u_)(1) + nqd_ * w[2];
+    smp.r = ref_.r(0);
+    smp.rd = ref_.rd(0);
+    smp.rdd = ref_.rdd(0);
+    smp.r_next = traj_.at(t + T_).r(0);
+    // The output of delay_samples periods ago is held (0, or with prestart the first output, before).
+    const std::size_t slots = line_.size();
+    line_[static_cast<std::size_t>(k) % slots] = ctrl_->update(smp);
+    held_ = k >= delay_ ? line_[static_cast<std::size_t>(k - delay_) % slots] : (prestart_ ? line_[0] : 0.0);
+    est_norm_ = ctrl_->estimate_norm();
+    ++r.samples;
+    return true;
+  }
+  void input_and_errors(double) {
+    u_ = std::clamp(held_, -umax_, umax_);
+    sat_ = u_ != held_ ? 1.0 : 0.0;
+    e_ = ref_.r(0) - x_(0);
+    ed_ = ref_.rd(0) - x_(1);
+  }
+  bool diverged(double, RunResult& r) { return check(r); }
+  void add_metrics(double t) {
+    if (std::isfinite(e_) && std::isfinite(u_)) metrics_.add(t, Vec2(e_, 0), Vec2(u_, 0), est_norm_);
+  }
+  void refresh_logged() { ctrl_->true_parameters(plant_.m(), plant_.d(), plant_.k(), x_true_.data()); }
+  void step(double t) {
+    auto f = [this](double tt, const State& x) { return plant_.derivatives(tt, x, u_); };
+    step_err_ = stepper_.step(f, t, x_, h_);
+    metrics_.add_integrator_error(step_err_);
+  }
+  void invalidate() { stepper_.invalidate(); }
+  Metrics metrics() const { return metrics_.result(); }
 
+ private:
   static std::vector<model::JointTrajectoryConfig> padded(std::vector<model::JointTrajectoryConfig> j) {
     j.resize(kJoints);  // the 1-DOF reference as joint 1
     return j;
@@ -156,6 +141,7 @@ class SisoRun {
     return true;
   }
 
+ public:
   ChannelList channels() {
     ChannelList c;
     c.push_back({"time", "s", "time of the row", 1, &t_, {}});
@@ -176,6 +162,7 @@ class SisoRun {
     return c;
   }
 
+ private:
   const Scenario& s_;
   double h_, T_ = 0;
   long period_ = 1, n_end_ = 0, log_every_ = 1;
@@ -188,7 +175,8 @@ class SisoRun {
   MetricsAccumulator metrics_;
   std::unique_ptr<control::SisoController> ctrl_;
   std::vector<double> line_;
-  std::vector<Ev> events_;
+  EventQueue events_;
+  model::Reference ref_;
   double umax_ = HUGE_VAL, nq_ = 0, nqd_ = 0;
   // Current values, read by the log channels.
   double t_ = 0, held_ = 0, u_ = 0, sat_ = 0, e_ = 0, ed_ = 0, r_ = 0, meas_y_ = 0, est_norm_ = 0, step_err_ = 0;
