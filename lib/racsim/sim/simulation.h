@@ -1,12 +1,9 @@
 #pragma once
 // One run: the plant integrated between instants, the controller sampled at
-// them (SPEC 8). At each tick n (t = n h, h = integrator.step), in order:
-//   1. events due at n act on the plant;
-//   2. if a task samples at n: one measurement (true state + one noise draw
-//      per signal, then quantization) and the due tasks run (scheduler.h);
-//   3. u = sat(Σ held outputs); metrics and divergence checks on the true state;
-//   4. a log row every logging.period;
-//   5. integrate to n + 1 with u held.
+// them, in the order of SPEC 8 that sim/instant_loop.h states once for every
+// plant: events, sample (true state + one noise draw per signal, then
+// quantization) and the due tasks (scheduler.h), u = sat(Σ held outputs),
+// metrics and divergence on the true state, a log row, integrate with u held.
 // Divergence (non-finite state, |e_i| > e_max, ‖x̄‖ > xbar_norm_max) ends the
 // run early with status diverged: a result, not an error.
 
