@@ -69,5 +69,36 @@ TEST(Integrator, FsalReuseGivesTheSameBitsAsFreshEvaluation) {
   EXPECT_EQ(ya, yb);
 }
 
+TEST(Integrator, AdaptiveRk45MeetsItsToleranceAndLandsOnTheStep) {
+  for (const double tol : {1e-6, 1e-9}) {
+    Stepper<S2> st(Method::rk45_adaptive, tol, tol);
+    S2 y = exact(0);
+    const double H = 0.5;  // coarse instants: the error control must subdivide them
+    for (int k = 0; k < 4; ++k) st.step(f, k * H, y, H);
+    EXPECT_LT((y - exact(2.0)).cwiseAbs().maxCoeff(), 50 * tol) << tol;
+    EXPECT_GT(st.substeps(), 4) << tol;
+  }
+  Stepper<S2> loose(Method::rk45_adaptive, 1e-4, 1e-4), tight(Method::rk45_adaptive, 1e-10, 1e-10);
+  S2 a = exact(0), b = exact(0);
+  loose.step(f, 0, a, 2.0);
+  tight.step(f, 0, b, 2.0);
+  EXPECT_GT(tight.substeps(), 3 * loose.substeps());
+}
+
+TEST(Integrator, AdaptiveRk45FollowsAStiffCornerWhereTheFixedStepBlowsUp) {
+  // y' = −λ (y − cos t), λ = 5e5 (the flexible arm's friction: 2 µs): y ≈ cos t + sin t / λ.
+  using S1 = Eigen::Matrix<double, 1, 1>;
+  const double lam = 5e5;
+  auto g = [lam](double t, const S1& y) { return S1::Constant(-lam * (y(0) - std::cos(t))); };
+  Stepper<S1> fixed(Method::rk45), adapt(Method::rk45_adaptive, 1e-8, 1e-10);
+  S1 yf = S1::Constant(1.0), ya = S1::Constant(1.0);
+  for (int k = 0; k < 100; ++k) {
+    fixed.step(g, k * 1e-3, yf, 1e-3);
+    adapt.step(g, k * 1e-3, ya, 1e-3);
+  }
+  EXPECT_FALSE(std::abs(yf(0)) < 10);  // unstable: far outside the solution (or non-finite)
+  EXPECT_NEAR(ya(0), std::cos(0.1) + std::sin(0.1) / lam, 1e-7);
+}
+
 }  // namespace
 }  // namespace racsim::sim

@@ -3,6 +3,11 @@
 // the step (the controller never runs inside a step).
 //
 //   rk4   classic 4th-order Runge–Kutta, 4 evaluations per step
+//   rk45_adaptive  Dormand–Prince 5(4) with error control inside each step:
+//         sub-steps chosen so that every component's local error estimate
+//         stays below atol + rtol |x_i|, landing exactly on t + h (for stiff
+//         corners such as the flexible arm's friction, time constant ~2 µs).
+//         The step's reported error is the largest accepted sub-step's.
 //   rk45  Dormand–Prince 5(4): the 5th-order solution is propagated; the
 //         embedded 4th-order one gives the local error estimate
 //         err = ‖x5 − x4‖∞ (same units as the state), reported per step.
@@ -12,19 +17,27 @@
 //
 // Coefficients: Dormand & Prince, J. Comp. Appl. Math. 6 (1980) 19–26.
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace racsim::sim {
 
-enum class Method { rk4, rk45 };
+enum class Method { rk4, rk45, rk45_adaptive };
 
-inline Method method_from_name(const std::string& n) { return n == "rk4" ? Method::rk4 : Method::rk45; }
-inline const char* method_name(Method m) { return m == Method::rk4 ? "rk4" : "rk45"; }
+inline Method method_from_name(const std::string& n) {
+  return n == "rk4" ? Method::rk4 : n == "rk45_adaptive" ? Method::rk45_adaptive : Method::rk45;
+}
+inline const char* method_name(Method m) {
+  return m == Method::rk4 ? "rk4" : m == Method::rk45_adaptive ? "rk45_adaptive" : "rk45";
+}
 
 template <class State>
 class Stepper {
  public:
-  explicit Stepper(Method m) : method_(m) {}
+  explicit Stepper(Method m, double rtol = 1e-8, double atol = 1e-10) : method_(m), rtol_(rtol), atol_(atol) {}
+  /// Sub-steps taken by rk45_adaptive so far (1 per step for the fixed methods).
+  long substeps() const { return substeps_; }
 
   /// Force the next step to evaluate its first stage afresh.
   void invalidate() { k1_valid_ = false; }
@@ -32,6 +45,8 @@ class Stepper {
   /// Advances x from t to t + h. Returns the local error estimate (0 for rk4).
   template <class F>
   double step(F&& f, double t, State& x, double h) {
+    if (method_ == Method::rk45_adaptive) return step_adaptive(f, t, x, h);
+    ++substeps_;
     return method_ == Method::rk4 ? step_rk4(f, t, x, h) : step_dp45(f, t, x, h);
   }
 
@@ -68,15 +83,66 @@ class Stepper {
     const State x5 = x + h * (b1 * k1 + b3 * k3 + b4 * k4 + b5 * k5 + b6 * k6);
     const State k7 = f(t + h, x5);
     const State err = h * (e1 * k1 + e3 * k3 + e4 * k4 + e5 * k5 + e6 * k6 + e7 * k7);
+    last_err_ = err;
     x = x5;
     k1_ = k7;
     k1_valid_ = true;
     return err.cwiseAbs().maxCoeff();
   }
 
+  // Sub-steps from t to exactly t + H with step-size control (the last
+  // accepted size carries over to the next call).
+  template <class F>
+  double step_adaptive(F& f, double t, State& x, double H) {
+    const double t_end = t + H;
+    double worst = 0;
+    double tau = t;
+    if (!(h_ > 0) || h_ > H) h_ = H;
+    for (int guard = 0; tau < t_end && guard < 100000000; ++guard) {
+      double h = std::min(h_, t_end - tau);
+      const bool last = h >= t_end - tau;
+      State trial = x;
+      const bool keep_k1 = k1_valid_;
+      const State k1_saved = k1_;
+      const double est = step_dp45_raw(f, tau, trial, h);
+      // Scaled error: max_i |e_i| / (atol + rtol |x_i|).
+      const double ratio = err_ratio_;
+      if (ratio <= 1.0 || h <= 1e-15 * (1 + std::abs(tau))) {
+        x = trial;
+        tau = last ? t_end : tau + h;
+        worst = std::max(worst, est);
+        ++substeps_;
+        const double grow = ratio > 0 ? 0.9 * std::pow(ratio, -0.2) : 5.0;
+        if (!last) h_ = h * std::min(5.0, std::max(0.2, grow));
+        else h_ = std::max(h_, h * std::min(5.0, std::max(0.2, grow)));
+      } else {
+        k1_ = k1_saved;
+        k1_valid_ = keep_k1;
+        h_ = h * std::max(0.1, 0.9 * std::pow(ratio, -0.2));
+      }
+    }
+    return worst;
+  }
+
+  template <class F>
+  double step_dp45_raw(F& f, double t, State& x, double h) {
+    const State x0 = x;
+    const double est = step_dp45(f, t, x, h);
+    err_ratio_ = 0;
+    for (int i = 0; i < x.size(); ++i) {
+      const double scale = atol_ + rtol_ * std::max(std::abs(x0(i)), std::abs(x(i)));
+      err_ratio_ = std::max(err_ratio_, std::abs(last_err_(i)) / scale);
+    }
+    return est;
+  }
+
   Method method_;
+  double rtol_, atol_;
   State k1_;
+  State last_err_;
   bool k1_valid_ = false;
+  double h_ = 0, err_ratio_ = 0;
+  long substeps_ = 0;
 };
 
 }  // namespace racsim::sim

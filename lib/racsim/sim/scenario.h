@@ -76,10 +76,14 @@ struct NoiseConfig {
 struct IntegratorConfig {
   std::string method = "rk45";
   double step = 0.0005;  ///< s, must divide every task period
+  double rtol = 1e-8;    ///< rk45_adaptive: relative tolerance of each sub-step
+  double atol = 1e-10;   ///< rk45_adaptive: absolute tolerance (rad, rad/s)
   template <class A>
   void visit(A& a) {
-    a("method", method, Spec::one_of({"rk45", "rk4"}));
+    a("method", method, Spec::one_of({"rk45", "rk4", "rk45_adaptive"}));
     a("step", step, Spec::positive("s"));
+    a("rtol", rtol, Spec::positive());
+    a("atol", atol, Spec::positive());
   }
 };
 

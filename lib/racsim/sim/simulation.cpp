@@ -36,7 +36,7 @@ class Run {
         traj_(s.trajectory),
         controller_(control::build_controller(s.controller)),
         scheduler_(*controller_, h_),
-        stepper_(method_from_name(s.integrator.method)),
+        stepper_(method_from_name(s.integrator.method), s.integrator.rtol, s.integrator.atol),
         noise_(s.noise.seed),
         metrics_(s.metrics.settle_time, s.duration * (1.0 - s.metrics.drift_window)),
         events_(s.events, s.integrator.step) {

@@ -44,7 +44,7 @@ class SisoRun {
  public:
   explicit SisoRun(const Scenario& s)
       : s_(s), h_(s.integrator.step), plant_(s.plant.m, s.plant.d, s.plant.k), traj_(padded(s.trajectory)),
-        stepper_(method_from_name(s.integrator.method)), noise_(s.noise.seed),
+        stepper_(method_from_name(s.integrator.method), s.integrator.rtol, s.integrator.atol), noise_(s.noise.seed),
         metrics_(s.metrics.settle_time, s.duration * (1.0 - s.metrics.drift_window)),
         events_(s.events, s.integrator.step) {
     const std::string task = s.controller.str ? s.controller.str->task : s.controller.mrac->task;
