@@ -22,6 +22,7 @@
 #include "racsim/io/scenario_yaml.h"
 #include "racsim/control/controller.h"
 #include "racsim/control/siso.h"
+#include "racsim/model/flexible_arm.h"
 #include "racsim/model/msd.h"
 #include "racsim/model/regressor.h"
 #include "racsim/sim/expect.h"
@@ -240,6 +241,35 @@ int cmd_run(const std::vector<std::string>& args) {
   return kOk;
 }
 
+/// check's design report for the flexible-joint arm (6.2.16)-(6.2.24).
+void check_flexible(const sim::Scenario& s) {
+  const model::FlexibleArm arm(s.plant, s.disturbance);
+  const auto& f = *s.controller.flexibility;
+  const model::FlexDesign d = model::flex_design(arm, f.Kcv.expand<Vec2>(kJoints), f.Kcp.expand<Vec2>(kJoints),
+                                                 f.Knt.expand<Vec2>(kJoints));
+  std::cout << "flexible    N = " << vec_text(arm.N().data(), 2) << ", Kc = " << vec_text(arm.Kc().data(), 2)
+            << " N*m/rad, Ja = " << vec_text(arm.Ja().data(), 2) << ", Ba = " << vec_text(arm.Ba().data(), 2) << "\n";
+  std::cout << "  K_t = " << vec_text(d.Kt.data(), 2, 6) << ", P_u = K_nt K_t^-1 = " << vec_text(d.Pu.data(), 2, 6)
+            << ", K_nt = " << vec_text(f.Knt.expand<Vec2>(kJoints).data(), 2, 6) << "\n";
+  std::cout << "  prefilter: uncompensated wn = " << vec_text(d.wn_uncompensated.data(), 2) << " rad/s; compensated wn = "
+            << vec_text(d.wn.data(), 2) << " rad/s, zeta = " << vec_text(d.zeta.data(), 2) << "\n";
+  const auto* t = s.controller.tasks.find(f.task);
+  std::cout << "  compensator task " << f.task << ": " << format_number(t->period * 1e3) << " ms, Nyquist "
+            << format_short(M_PI / t->period, 4) << " rad/s, delay " << t->delay_samples << "\n";
+  for (int i = 0; i < kJoints; ++i) {
+    if (!(d.zeta(i) > 1 / std::sqrt(3.0)))
+      std::cout << "  warning: joint " << i + 1 << ": zeta = " << format_short(d.zeta(i), 3)
+                << " is not above 1/sqrt(3) (6.4 remark 5)\n";
+    if (d.wn(i) > M_PI / t->period)
+      std::cout << "  warning: joint " << i + 1 << ": the compensated prefilter's wn is above the compensator's Nyquist frequency\n";
+  }
+  const double stiff = arm.stiffest_rate();
+  if (s.integrator.method != "rk45_adaptive" && s.integrator.step * stiff > 3.0)
+    std::cout << "  warning: the actuator friction's rate Fc kf/Ja = " << format_short(stiff, 3)
+              << " 1/s needs an explicit step below ~" << format_short(3.0 / stiff, 2)
+              << " s; integrator.step is " << format_number(s.integrator.step) << " s: use rk45_adaptive\n";
+}
+
 /// check's report for the mass-spring-damper schemes of chapter 2.
 int check_siso(const sim::Scenario& s) {
   const auto& c = s.controller;
@@ -297,7 +327,9 @@ int cmd_check(const std::vector<std::string>& args) {
   std::cout << "scenario    " << s.name << (s.description.empty() ? "" : " — " + s.description) << "\n";
   if (s.plant.type == "msd") return check_siso(s);
   const model::RigidArm arm(s.plant, s.disturbance);
-  std::cout << "plant       rigid two-link, x1..x7 = " << vec_text(arm.x().data(), 7) << "\n";
+  if (s.plant.type == "flexible2") check_flexible(s);
+  std::cout << (s.plant.type == "flexible2" ? "link side   two-link, x1..x7 = " : "plant       rigid two-link, x1..x7 = ")
+            << vec_text(arm.x().data(), 7) << "\n";
   const auto& ctl = s.controller;
   std::cout << "controller  scheme " << ctl.scheme << ", lambda = " << vec_text(ctl.lambda.expand<Vec2>(2).data(), 2)
             << " 1/s" << (ctl.prestart ? ", prestart" : "") << "\n";
@@ -308,6 +340,7 @@ int cmd_check(const std::vector<std::string>& args) {
     for (const auto& bt : built->tasks)
       if (bt.name == name)
         for (const auto& b : bt.blocks) blocks.push_back(b->name());
+    if (ctl.flexibility && ctl.flexibility->task == name) blocks.push_back("flexibility compensator uc");
     std::cout << "  task " << name << ": period " << format_number(t.period * 1e3) << " ms = "
               << std::lround(t.period / h) << " steps, delay " << t.delay_samples << " sample(s), blocks: "
               << (blocks.empty() ? "none (not run)" : join(blocks, ", ")) << "\n";

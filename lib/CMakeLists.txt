@@ -11,6 +11,7 @@ add_library(racsim_lib STATIC
   racsim/model/regressor.cpp
   racsim/model/trajectory.cpp
   racsim/model/msd.cpp
+  racsim/model/flexible_arm.cpp
   racsim/control/adaptation.cpp
   racsim/control/blocks.cpp
   racsim/control/controller.cpp
@@ -21,6 +22,7 @@ add_library(racsim_lib STATIC
   racsim/sim/metrics.cpp
   racsim/sim/simulation.cpp
   racsim/sim/siso_simulation.cpp
+  racsim/sim/flexible_simulation.cpp
   racsim/sim/scenario.cpp
   racsim/sim/expect.cpp
   racsim/io/yaml_archive.cpp

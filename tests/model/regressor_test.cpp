@@ -64,6 +64,22 @@ TEST(JointRegressor10, ReproducesTheDynamicsWithDampingOnQdot) {
   }
 }
 
+TEST(JointRegressor11, ReproducesTheDynamicsWithTheReflectedActuatorTerms) {
+  // W x = M a + C v + D q' + g + diag(Je) a + diag(Be) q' (6.6.11)-(6.6.12), (6.3.5).
+  const JointRegressor11 W;
+  const Vec2 Je(0.003, 0.004), Be(0.01, 0.02);
+  for (const auto& c : random_cases(100)) {
+    RegressorMat Wm(2, 11);
+    W.evaluate(c.q, c.qd, c.v, c.a, Wm);
+    ParamVec p = W.true_parameters(c.arm.x());
+    JointRegressor11::add_actuator(p, Je, Be);
+    const Vec2 rhs = c.arm.mass(c.q) * c.a + c.arm.coriolis(c.q, c.qd) * c.v +
+                     Vec2(c.arm.x()(3) * c.qd(0), c.arm.x()(4) * c.qd(1)) + c.arm.gravity(c.q) +
+                     Je.cwiseProduct(c.a) + Be.cwiseProduct(c.qd);
+    EXPECT_LT((Wm * p - rhs).cwiseAbs().maxCoeff(), 1e-10 * (1 + rhs.cwiseAbs().maxCoeff()));
+  }
+}
+
 TEST(DecoupledRegressor4, IsTheDiagonalModel) {
   const DecoupledRegressor4 W;
   for (const auto& c : random_cases(50)) {

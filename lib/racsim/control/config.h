@@ -213,6 +213,35 @@ struct MracConfig {
   }
 };
 
+/// Flexibility compensator (SPEC 3, (6.2.11), (6.2.16), (6.5.7)-(6.5.9)) on its own task:
+///   ua = K_nt N⁻¹ u_ta + uc,   uc = −H2(s) (K_cv v' + K_cp v),   H2 = P6/(s + P6)
+/// with v, v' from the measured link and actuator signals (Tustin for H2).
+/// K_nt given directly, or from a nominal stiffness: K_nt = (N⁻¹ K_nc + K_cp) K_nc⁻¹ N.
+struct FlexibilityConfig {
+  std::string task = "flexibility";
+  Diag Kcv;          ///< N*m*s/rad (actuator side per unit v')
+  Diag Kcp;          ///< N*m/rad
+  Diag P6 = 300.0;   ///< 1/s, low-pass break of H2
+  Diag Knt;          ///< gain on the link-side torque (resolved from Knc when not given)
+  Diag Knc;          ///< N*m/rad, nominal stiffness for K_nt
+  template <class A>
+  void visit(A& a) {
+    a("task", task);
+    a("Kcv", Kcv, Spec::nonnegative("N*m*s/rad"));
+    a("Kcp", Kcp, Spec::nonnegative("N*m/rad"));
+    a("P6", P6, Spec::positive("1/s"));
+    a("Knt", Knt, Spec::positive());
+    a("Knc", Knc, Spec::positive("N*m/rad"));
+    if constexpr (A::kReading)
+      if (a.has("Knc") && !a.has("Knt")) Knt = Diag();  // K_nt will come from K_nc
+    a.check(!Kcv.empty() && !Kcp.empty(), "Kcv", "required: Kcv and Kcp");
+    a.check(!(a.has("Knt") && a.has("Knc")), "Knc", "give Knt or Knc, not both");
+    a.check(!Knt.empty() || !Knc.empty(), "Knt", "required: Knt, or Knc to derive it (6.2.16)");
+    for (const Diag* d : {&Kcv, &Kcp, &P6, &Knt, &Knc})
+      a.check(d->empty() || d->fits(kJoints), "Kcv", "expected a scalar or 2 values per gain");
+  }
+};
+
 /// True for the single-input schemes of chapter 2 (they need plant type msd).
 inline bool is_siso_scheme(const std::string& s) { return s == "str" || s == "mrac"; }
 
@@ -234,6 +263,7 @@ struct ControllerConfig {
   std::vector<AdaptiveFeedbackConfig> adaptive_feedback;
   std::optional<StrConfig> str;
   std::optional<MracConfig> mrac;
+  std::optional<FlexibilityConfig> flexibility;
 
   /// The configuration of scheme `name` with the thesis's defaults.
   static ControllerConfig preset(const std::string& name);
@@ -255,10 +285,11 @@ struct ControllerConfig {
     a("adaptive_feedback", adaptive_feedback);
     a("str", str);
     a("mrac", mrac);
+    a("flexibility", flexibility);
     // A named scheme takes only its own blocks (an empty list adds none).
     const auto allowed = scheme_sections(scheme);
     for (const char* s : {"feedforward", "adaptation", "extra_adaptation", "feedback", "integral", "adaptive_feedback",
-                          "str", "mrac"}) {
+                          "str", "mrac", "flexibility"}) {
       const bool ok = std::find(allowed.begin(), allowed.end(), s) != allowed.end();
       const std::string k = s;
       const bool empty_list = (k == "extra_adaptation" && extra_adaptation.empty()) ||
@@ -334,6 +365,7 @@ struct ControllerConfig {
       a.check(str->Psi0.fits(4), "str.Psi0", "expected a scalar or 4 values");
     }
     if (mrac) a.check_choice(mrac->task, task_names, "mrac.task");
+    if (flexibility) a.check_choice(flexibility->task, task_names, "flexibility.task");
     a.check(feedforward || feedback || integral || !adaptive_feedback.empty() || str || mrac, "scheme",
             "the controller has no blocks");
   }

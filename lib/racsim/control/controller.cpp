@@ -38,7 +38,7 @@ bool FeedbackConfig::plain_gain() const {
 // ---- Named schemes and their thesis defaults -------------------------------
 
 std::vector<std::string> scheme_names() {
-  return {"pd", "pid", "slotine_li", "two_norm", "robust", "decentralized", "composite", "str", "mrac"};
+  return {"pd", "pid", "slotine_li", "two_norm", "robust", "decentralized", "composite", "str", "mrac", "flexible"};
 }
 
 std::vector<std::string> scheme_sections(const std::string& name) {
@@ -48,8 +48,10 @@ std::vector<std::string> scheme_sections(const std::string& name) {
   if (name == "two_norm") return {"feedforward", "adaptation", "extra_adaptation", "feedback", "adaptive_feedback"};
   if (name == "decentralized") return {"feedforward", "adaptation", "feedback", "integral", "adaptive_feedback"};
   if (name == "str") return {"str"};
+  if (name == "flexible")
+    return {"feedforward", "adaptation", "extra_adaptation", "feedback", "integral", "adaptive_feedback", "flexibility"};
   if (name == "mrac") return {"mrac"};
-  return {"feedforward", "adaptation", "extra_adaptation", "feedback", "integral", "adaptive_feedback"};
+  return {"feedforward", "adaptation", "extra_adaptation", "feedback", "integral", "adaptive_feedback", "flexibility"};
 }
 
 namespace {
@@ -110,6 +112,25 @@ ControllerConfig ControllerConfig::preset(const std::string& name) {
     c.adaptation->P2 = Diag(0.005);
     c.feedback = gain(400, 150);
     c.adaptive_feedback.push_back(ch4_block());
+  } else if (name == "flexible") {  // ch. 6 case A (Kc = 100 I): triple timing 1 / 2 / 10 ms
+    c.tasks["flexibility"] = TaskConfig{0.001, 1};
+    c.tasks["feedforward"] = TaskConfig{0.010, 1};
+    c.feedforward = FeedforwardConfig{};
+    c.feedforward->regressor = "jointwise11";
+    c.feedforward->rho = 15;
+    c.feedforward->x0.kind = InitialEstimate::Kind::fraction_of_true;
+    c.feedforward->x0.values = {0.5, 0.25, 0.5, 0.25, 0.5, 0.25, 0.5, 0.25, 0.5, 0.25, 0.5};
+    c.adaptation = AdaptationConfig{};
+    c.adaptation->P = Diag(500.0);
+    c.adaptation->P2 = Diag(0.005);
+    c.feedback = gain(720, 840);
+    AdaptiveFeedbackConfig b = ch4_block();
+    b.K3 = Diag(150.0);
+    c.adaptive_feedback.push_back(b);
+    c.flexibility = FlexibilityConfig{};
+    c.flexibility->Kcv = Diag(500.0);    // 5 Kc
+    c.flexibility->Kcp = Diag(15000.0);  // 150 Kc
+    c.flexibility->Knt = Diag(std::vector<double>{12e3, 6e3});
   } else if (name == "decentralized") {  // ch. 5 present scheme: no W
     c.feedback = gain(400, 150);
     c.adaptive_feedback.push_back(ch4_block());

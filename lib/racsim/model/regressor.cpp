@@ -64,6 +64,41 @@ std::vector<std::string> JointRegressor10::parameter_names() const {
           "x7/20 [N*m]", "x1 (joint 2) [kg*m^2]", "x2 (joint 2) [kg*m^2]", "x5 [N*m*s/rad]", "x6/10 (joint 2) [N*m]"};
 }
 
+void JointRegressor11::evaluate(const Vec2& q, const Vec2& qd, const Vec2& v, const Vec2& a, RegressorMat& W) const {
+  const double c2 = std::cos(q(1)), s2 = std::sin(q(1));
+  const double c12 = std::cos(q(0) + q(1)), c1 = std::cos(q(0));
+  W.setZero(kJoints, 11);
+  W(0, 0) = a(0) + a(1);
+  W(0, 1) = (2 * a(0) + a(1)) * c2 - (qd(1) * v(0) + qd(0) * v(1) + qd(1) * v(1)) * s2;
+  W(0, 2) = a(0);
+  W(0, 3) = qd(0);
+  W(0, 4) = 10 * c12;
+  W(0, 5) = 20 * c1;
+  W(1, 6) = a(0) + a(1);
+  W(1, 7) = a(0) * c2 + qd(0) * v(0) * s2;
+  W(1, 8) = a(1);
+  W(1, 9) = qd(1);
+  W(1, 10) = 10 * c12;
+}
+
+ParamVec JointRegressor11::true_parameters(const ArmX& x) const {
+  ParamVec p(11);
+  p << x(0), x(1), x(2), x(3), x(5) / 10, x(6) / 20, x(0), x(1), 0.0, x(4), x(5) / 10;
+  return p;
+}
+
+void JointRegressor11::add_actuator(ParamVec& p, const Vec2& Je, const Vec2& Be) {
+  p(2) += Je(0);
+  p(3) += Be(0);
+  p(8) += Je(1);
+  p(9) += Be(1);
+}
+
+std::vector<std::string> JointRegressor11::parameter_names() const {
+  return {"x1 [kg*m^2]", "x2 [kg*m^2]", "x3+Je1 [kg*m^2]", "x4+Be1 [N*m*s/rad]", "x6/10 [N*m]", "x7/20 [N*m]",
+          "x1 (joint 2) [kg*m^2]", "x2 (joint 2) [kg*m^2]", "Je2 [kg*m^2]", "x5+Be2 [N*m*s/rad]", "x6/10 (joint 2) [N*m]"};
+}
+
 void DecoupledRegressor4::evaluate(const Vec2&, const Vec2&, const Vec2& v, const Vec2& a, RegressorMat& W) const {
   W.setZero(kJoints, 4);
   W(0, 0) = a(0);
@@ -82,11 +117,12 @@ std::vector<std::string> DecoupledRegressor4::parameter_names() const {
   return {"Md11 [kg*m^2]", "Md22 [kg*m^2]", "D1 [N*m*s/rad]", "D2 [N*m*s/rad]"};
 }
 
-std::vector<std::string> regressor_names() { return {"coupled7", "jointwise10", "decoupled4"}; }
+std::vector<std::string> regressor_names() { return {"coupled7", "jointwise10", "jointwise11", "decoupled4"}; }
 
 std::unique_ptr<Regressor> make_regressor(const std::string& name) {
   if (name == "coupled7") return std::make_unique<CoupledRegressor7>();
   if (name == "jointwise10") return std::make_unique<JointRegressor10>();
+  if (name == "jointwise11") return std::make_unique<JointRegressor11>();
   if (name == "decoupled4") return std::make_unique<DecoupledRegressor4>();
   throw std::invalid_argument("unknown regressor: " + name);
 }

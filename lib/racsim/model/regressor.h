@@ -55,6 +55,23 @@ class JointRegressor10 final : public Regressor {
   std::vector<std::string> parameter_names() const override;
 };
 
+/// Joint-wise 11-parameter regressor with actuator terms (6.6.11)-(6.6.12): as
+/// jointwise10 plus w9 = a2 for joint 2's reflected actuator inertia, w10 = q2',
+/// w11 = 10 cos(q1+q2). True vector (x1, x2, x3 + Je1, x4 + Be1, x6/10, x7/20,
+/// x1, x2, Je2, x5 + Be2, x6/10) with Je = K_t⁻¹ N² Ja, Be = K_t⁻¹ N² Ba (6.3.5):
+/// true_parameters() gives it with Je = Be = 0 (the link side); add_actuator()
+/// adds them.
+class JointRegressor11 final : public Regressor {
+ public:
+  const char* name() const override { return "jointwise11"; }
+  int size() const override { return 11; }
+  void evaluate(const Vec2& q, const Vec2& qd, const Vec2& v, const Vec2& a, RegressorMat& W) const override;
+  ParamVec true_parameters(const ArmX& x) const override;
+  std::vector<std::string> parameter_names() const override;
+  /// Adds the reflected actuator terms Je, Be (per joint) to a true vector.
+  static void add_actuator(ParamVec& p, const Vec2& Je, const Vec2& Be);
+};
+
 /// Decoupled regressor (5.3.11): W x = M_d a + D v with diagonal M_d and D,
 /// W = [a1 0 v1 0; 0 a2 0 v2], parameters (M_d11, M_d22, D1, D2). M depends on
 /// q2, so M_d has no single true value: the logged one is the diagonal of M

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "racsim/core/diag.h"
 #include "racsim/core/types.h"
 #include "racsim/model/config_spec.h"
 
@@ -62,6 +63,13 @@ struct DisturbanceConfig {
 /// m y'' + d y' + k y = u of chapter 2 (model/msd.h), from m, d, k.
 struct RigidArmConfig {
   std::string type = "rigid2";
+  // flexible2: the link side as rigid2, coupled to actuators (SPEC 1.2, (6.6.1)-(6.6.2)).
+  Diag N = 100.0;     ///< gear ratio
+  Diag Ja = 0.005;    ///< kg*m^2, actuator inertia
+  Diag Ba = 0.02;     ///< N*m*s/rad, actuator damping
+  Diag Kc = 100.0;    ///< N*m/rad, joint stiffness
+  Diag Fc = 50.0;     ///< N*m, actuator friction level: Fc tanh(kf qa')
+  double kf = 50.0;   ///< s/rad, friction slope
   double m = 1.0;   ///< msd: mass
   double d = 0.5;   ///< msd: damping
   double k = 2.0;   ///< msd: stiffness
@@ -75,8 +83,10 @@ struct RigidArmConfig {
   CoulombConfig coulomb;
   template <class A>
   void visit(A& a) {
-    a("type", type, Spec::one_of({"rigid2", "msd"}));
-    const bool msd = type == "msd";
+    a("type", type, Spec::one_of({"rigid2", "msd", "flexible2"}));
+    const bool msd = type == "msd", flex = type == "flexible2";
+    for (const char* key : {"N", "Ja", "Ba", "Kc", "Fc", "kf"})
+      a.check(flex || !a.has(key), key, "a key of plant type flexible2");
     for (const char* key : {"m1", "m2", "l1", "l2", "g0", "damping", "x", "coulomb"})
       a.check(!(msd && a.has(key)), key, "not a key of plant type msd (which takes m, d, k)");
     for (const char* key : {"m", "d", "k"})
@@ -91,6 +101,15 @@ struct RigidArmConfig {
       a("k", k, Spec::nonnegative("N/m"));
     }
     if (!arm_keys) return;
+    if (!A::kWriting || flex) {
+      a("N", N, Spec::positive());
+      a("Ja", Ja, Spec::positive("kg*m^2"));
+      a("Ba", Ba, Spec::nonnegative("N*m*s/rad"));
+      a("Kc", Kc, Spec::positive("N*m/rad"));
+      a("Fc", Fc, Spec::nonnegative("N*m"));
+      a("kf", kf, Spec::positive("s/rad"));
+      for (const Diag* d : {&N, &Ja, &Ba, &Kc, &Fc}) a.check(d->fits(kJoints), "N", "expected a scalar or 2 values");
+    }
     a("m1", m1, Spec::positive("kg"));
     a("m2", m2, Spec::positive("kg"));
     a("l1", l1, Spec::positive("m"));

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "racsim/model/regressor.h"
+
 namespace racsim::sim {
 
 void resolve(Scenario& s) {
@@ -9,7 +11,15 @@ void resolve(Scenario& s) {
   if (auto& ff = s.controller.feedforward) {
     auto W = model::make_regressor(ff->regressor);
     const model::RigidArm arm(s.plant, s.disturbance);
-    const model::ParamVec xt = W->true_parameters(arm.x());
+    model::ParamVec xt = W->true_parameters(arm.x());
+    if (s.plant.type == "flexible2" && s.controller.flexibility && xt.size() == 11) {
+      // The reflected actuator terms Je = K_t⁻¹ N² Ja, Be = K_t⁻¹ N² Ba (6.3.5).
+      const Vec2 N = s.plant.N.expand<Vec2>(kJoints), Kc = s.plant.Kc.expand<Vec2>(kJoints);
+      const Vec2 Kt = (Kc.cwiseQuotient(N) + s.controller.flexibility->Kcp.expand<Vec2>(kJoints)).cwiseQuotient(Kc).cwiseProduct(N);
+      const Vec2 N2 = N.cwiseProduct(N).cwiseQuotient(Kt);
+      model::JointRegressor11::add_actuator(xt, N2.cwiseProduct(s.plant.Ja.expand<Vec2>(kJoints)),
+                                            N2.cwiseProduct(s.plant.Ba.expand<Vec2>(kJoints)));
+    }
     auto& x0 = ff->x0;
     using K = control::InitialEstimate::Kind;
     std::vector<double> v(static_cast<std::size_t>(W->size()), 0.0);
@@ -20,6 +30,12 @@ void resolve(Scenario& s) {
     }
     x0.kind = K::values;
     x0.values = v;
+  }
+  // K_nt from a nominal stiffness (6.2.16): K_nt = (N⁻¹ K_nc + K_cp) K_nc⁻¹ N.
+  if (auto& f = s.controller.flexibility; f && f->Knt.empty() && !f->Knc.empty()) {
+    const Vec2 N = s.plant.N.expand<Vec2>(kJoints), Knc = f->Knc.expand<Vec2>(kJoints);
+    const Vec2 Knt = (Knc.cwiseQuotient(N) + f->Kcp.expand<Vec2>(kJoints)).cwiseQuotient(Knc).cwiseProduct(N);
+    f->Knt = Diag(std::vector<double>{Knt(0), Knt(1)});
   }
   // The mass-spring-damper has one degree of freedom: drop the arm's defaults.
   const bool msd = s.plant.type == "msd";

@@ -211,6 +211,10 @@ struct Scenario {
     a.check(initial.qd.size() == dof || (msd && initial.qd == std::vector<double>{0.0, 0.0}), "initial.qd", per);
     a.check(control::is_siso_scheme(controller.scheme) == msd, "controller.scheme",
             msd ? "plant type msd takes scheme str or mrac" : "schemes str and mrac are for plant type msd");
+    const bool flex = plant.type == "flexible2";
+    a.check(flex == controller.flexibility.has_value(), flex ? "controller.scheme" : "controller.flexibility",
+            flex ? "plant type flexible2 needs a flexibility compensator (scheme flexible, or composite with flexibility)"
+                 : "the flexibility compensator is for plant type flexible2");
     a.check(saturation.fits(kJoints), "saturation", "expected a scalar or 2 values");
     for (const auto& [name, task] : controller.tasks.items)
       a.check(is_multiple(task.period, h), "controller.tasks." + name + ".period",

@@ -196,6 +196,7 @@ class Run {
 
 RunResult simulate(const Scenario& scenario, LogSink* sink) {
   if (scenario.plant.type == "msd") return simulate_siso(scenario, sink);
+  if (scenario.plant.type == "flexible2") return simulate_flexible(scenario, sink);
   Run run(scenario);
   return run.run(sink);
 }

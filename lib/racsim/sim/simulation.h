@@ -46,5 +46,7 @@ RunResult simulate(const Scenario& scenario, LogSink* sink);
 
 /// The same for plant type msd with a chapter 2 scheme (sim/siso_simulation.cpp).
 RunResult simulate_siso(const Scenario& scenario, LogSink* sink);
+/// The same for plant type flexible2 (sim/flexible_simulation.cpp).
+RunResult simulate_flexible(const Scenario& scenario, LogSink* sink);
 
 }  // namespace racsim::sim
