@@ -21,6 +21,7 @@
 #include "racsim/io/hdf5_writer.h"
 #include "racsim/io/scenario_yaml.h"
 #include "racsim/control/controller.h"
+#include "racsim/control/flex_loop.h"
 #include "racsim/control/siso.h"
 #include "racsim/model/flexible_arm.h"
 #include "racsim/model/msd.h"
@@ -256,7 +257,17 @@ void check_flexible(const sim::Scenario& s) {
   const auto* t = s.controller.tasks.find(f.task);
   std::cout << "  compensator task " << f.task << ": " << format_number(t->period * 1e3) << " ms, Nyquist "
             << format_short(M_PI / t->period, 4) << " rad/s, delay " << t->delay_samples << "\n";
+  const Vec2 Kcv = f.Kcv.expand<Vec2>(kJoints), Kcp = f.Kcp.expand<Vec2>(kJoints), P6 = f.P6.expand<Vec2>(kJoints);
   for (int i = 0; i < kJoints; ++i) {
+    const auto L = control::analyze_flex_loop(arm.N()(i) * arm.Ja()(i), arm.N()(i) * arm.Ba()(i),
+                                              arm.Kc()(i) / arm.N()(i), Kcv(i), Kcp(i), P6(i), t->period,
+                                              t->delay_samples);
+    std::cout << "  joint " << i + 1 << " flexibility loop (link held, ZOH and delay): crossover "
+              << format_short(L.crossover, 4) << " rad/s, phase margin " << format_short(L.phase_margin, 3)
+              << " deg, closed-loop spectral radius " << format_short(L.spectral_radius, 5) << ": "
+              << (L.stable() ? "stable" : "UNSTABLE") << "\n";
+    if (!L.stable())
+      std::cout << "  warning: joint " << i + 1 << ": the flexibility loop is unstable in discrete time; the run will diverge\n";
     if (!(d.zeta(i) > 1 / std::sqrt(3.0)))
       std::cout << "  warning: joint " << i + 1 << ": zeta = " << format_short(d.zeta(i), 3)
                 << " is not above 1/sqrt(3) (6.4 remark 5)\n";

@@ -17,6 +17,7 @@ add_library(racsim_lib STATIC
   racsim/control/controller.cpp
   racsim/control/siso.cpp
   racsim/control/lyapunov.cpp
+  racsim/control/flex_loop.cpp
   racsim/sim/noise.cpp
   racsim/sim/scheduler.cpp
   racsim/sim/metrics.cpp
