@@ -2,22 +2,18 @@
 
 #include <cmath>
 #include <complex>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include <Eigen/Dense>
+
+#include "racsim/model/msd.h"
 
 namespace racsim::control {
 
 FlexLoopReport analyze_flex_loop(double a, double b, double c, double Kcv, double Kcp, double P6, double T, int d) {
-  // ZOH discretization of v'' = (u − b v' − c v)/a.
-  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
-  M(0, 1) = T;
-  M(1, 0) = -c / a * T;
-  M(1, 1) = -b / a * T;
-  M(1, 2) = T / a;
-  const Eigen::Matrix3d E = M.exp();
-  const Eigen::Matrix2d Phi = E.topLeftCorner<2, 2>();
-  const Eigen::Vector2d Gam = E.topRightCorner<2, 1>();
+  // ZOH sampling of a v'' + b v' + c v = u.
+  Eigen::Matrix2d Phi;
+  Eigen::Vector2d Gam;
+  model::zoh_discretize(a, b, c, T, &Phi, &Gam);
   const double al = (1 - P6 * T / 2) / (1 + P6 * T / 2), be = (P6 * T / 2) / (1 + P6 * T / 2);
   // Closed-loop state z_k = (v, v', h_{k−1}, w_{k−1}, uc_{k−1}, ..., uc_{k−d}).
   const int n = 4 + d;

@@ -104,7 +104,6 @@ std::vector<std::string> keys_of(T v) {
 
 // ---- Reader -----------------------------------------------------------------------
 
-class YamlReader;
 
 /// Throws InputError located at node n (or the --set that produced path).
 [[noreturn]] void fail(const YAML::Node& n, const std::string& path, const Source& src, const std::string& msg);
@@ -208,7 +207,6 @@ void write(YAML::Emitter& out, const std::vector<double>& v);
 void write(YAML::Emitter& out, const Diag& v);
 void write(YAML::Emitter& out, const control::InitialEstimate& v);
 
-class YamlWriter;
 template <class T>
 std::enable_if_t<has_visit<T>::value> write(YAML::Emitter& out, const T& v);
 template <class T>

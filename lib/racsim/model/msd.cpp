@@ -11,7 +11,7 @@ void MassSpringDamper::apply(const std::string& name, ParamOp op, double value) 
   apply_op(*p, op, value);
 }
 
-std::array<double, 4> zoh_arma(double m, double d, double k, double T) {
+void zoh_discretize(double m, double d, double k, double T, Eigen::Matrix2d* Phi, Eigen::Vector2d* Gamma) {
   // exp of [[A T, B T], [0, 0]] gives Φ and Γ together.
   Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
   M(0, 1) = T;
@@ -19,8 +19,14 @@ std::array<double, 4> zoh_arma(double m, double d, double k, double T) {
   M(1, 1) = -d / m * T;
   M(1, 2) = T / m;
   const Eigen::Matrix3d E = M.exp();
-  const Eigen::Matrix2d Phi = E.topLeftCorner<2, 2>();
-  const Eigen::Vector2d Gamma = E.topRightCorner<2, 1>();
+  *Phi = E.topLeftCorner<2, 2>();
+  *Gamma = E.topRightCorner<2, 1>();
+}
+
+std::array<double, 4> zoh_arma(double m, double d, double k, double T) {
+  Eigen::Matrix2d Phi;
+  Eigen::Vector2d Gamma;
+  zoh_discretize(m, d, k, T, &Phi, &Gamma);
   const double tr = Phi.trace();
   const double cg = Gamma(0);
   const double cpg = (Phi * Gamma)(0);

@@ -37,6 +37,10 @@ class MassSpringDamper {
   double m_, d_, k_;
 };
 
+/// Exact ZOH sampling of m y'' + d y' + k y = u at period T: (y, y')_{k+1} =
+/// Φ (y, y')_k + Γ u_k with Φ = e^{AT}, Γ = ∫_0^T e^{As} ds B.
+void zoh_discretize(double m, double d, double k, double T, Eigen::Matrix2d* Phi, Eigen::Vector2d* Gamma);
+
 /// (α1, α2, α3, α4) of the ZOH equivalent at period T.
 std::array<double, 4> zoh_arma(double m, double d, double k, double T);
 

@@ -35,22 +35,30 @@ std::vector<std::string> CoupledRegressor7::parameter_names() const {
           "x5 [N*m*s/rad]", "x6/10 [N*m]", "x7/20 [N*m]"};
 }
 
-void JointRegressor10::evaluate(const Vec2& q, const Vec2& qd, const Vec2& v, const Vec2& a, RegressorMat& W) const {
+namespace {
+// Joint-wise W (4.6.5)-(4.6.6): joint 1 in columns 0-5, joint 2 from column 6:
+// (a1 + a2, a1 c2 + q1' v1 s2, [a2 if `actuator`], q2', 10 c12) — (6.6.12) adds a2.
+void fill_jointwise(const Vec2& q, const Vec2& qd, const Vec2& v, const Vec2& a, bool actuator, RegressorMat& W) {
   const double c2 = std::cos(q(1)), s2 = std::sin(q(1));
   const double c12 = std::cos(q(0) + q(1)), c1 = std::cos(q(0));
-  W.setZero(kJoints, 10);
-  // Joint 1: columns 1-6.
+  W.setZero(kJoints, actuator ? 11 : 10);
   W(0, 0) = a(0) + a(1);
   W(0, 1) = (2 * a(0) + a(1)) * c2 - (qd(1) * v(0) + qd(0) * v(1) + qd(1) * v(1)) * s2;
   W(0, 2) = a(0);
   W(0, 3) = qd(0);
   W(0, 4) = 10 * c12;
   W(0, 5) = 20 * c1;
-  // Joint 2: columns 7-10.
-  W(1, 6) = a(0) + a(1);
-  W(1, 7) = a(0) * c2 + qd(0) * v(0) * s2;
-  W(1, 8) = qd(1);
-  W(1, 9) = 10 * c12;
+  int col = 6;
+  W(1, col++) = a(0) + a(1);
+  W(1, col++) = a(0) * c2 + qd(0) * v(0) * s2;
+  if (actuator) W(1, col++) = a(1);
+  W(1, col++) = qd(1);
+  W(1, col) = 10 * c12;
+}
+}  // namespace
+
+void JointRegressor10::evaluate(const Vec2& q, const Vec2& qd, const Vec2& v, const Vec2& a, RegressorMat& W) const {
+  fill_jointwise(q, qd, v, a, false, W);
 }
 
 ParamVec JointRegressor10::true_parameters(const ArmX& x) const {
@@ -65,20 +73,7 @@ std::vector<std::string> JointRegressor10::parameter_names() const {
 }
 
 void JointRegressor11::evaluate(const Vec2& q, const Vec2& qd, const Vec2& v, const Vec2& a, RegressorMat& W) const {
-  const double c2 = std::cos(q(1)), s2 = std::sin(q(1));
-  const double c12 = std::cos(q(0) + q(1)), c1 = std::cos(q(0));
-  W.setZero(kJoints, 11);
-  W(0, 0) = a(0) + a(1);
-  W(0, 1) = (2 * a(0) + a(1)) * c2 - (qd(1) * v(0) + qd(0) * v(1) + qd(1) * v(1)) * s2;
-  W(0, 2) = a(0);
-  W(0, 3) = qd(0);
-  W(0, 4) = 10 * c12;
-  W(0, 5) = 20 * c1;
-  W(1, 6) = a(0) + a(1);
-  W(1, 7) = a(0) * c2 + qd(0) * v(0) * s2;
-  W(1, 8) = a(1);
-  W(1, 9) = qd(1);
-  W(1, 10) = 10 * c12;
+  fill_jointwise(q, qd, v, a, true, W);
 }
 
 ParamVec JointRegressor11::true_parameters(const ArmX& x) const {

@@ -17,6 +17,7 @@
 #include "racsim/sim/instant_loop.h"
 #include "racsim/sim/integrator.h"
 #include "racsim/sim/noise.h"
+#include "racsim/sim/run_parts.h"
 #include "racsim/sim/scheduler.h"
 #include "racsim/sim/simulation.h"
 
@@ -118,21 +119,8 @@ class FlexRun {
     v_ = x_.segment<2>(2).cwiseQuotient(plant_.N()) - x_.segment<2>(0);
   }
   bool diverged(double t, RunResult& r) {
-    std::string why;
-    if (!x_.allFinite()) why = "non-finite plant state";
-    else if (!std::isfinite(xbar_norm_)) why = "non-finite parameter estimate";
-    else if (xbar_norm_ > s_.limits.xbar_norm_max) why = "|x_bar| > " + format_short(s_.limits.xbar_norm_max);
-    else
-      for (int i = 0; i < kJoints; ++i)
-        if (std::abs(e_(i)) > s_.limits.e_max) {
-          why = "|e" + std::to_string(i + 1) + "| > " + format_short(s_.limits.e_max) + " rad";
-          break;
-        }
-    if (why.empty()) return false;
-    r.status = Status::diverged;
-    r.diverged_time = t;
-    r.reason = why;
-    return true;
+    return mark_diverged(divergence_reason(x_.allFinite(), xbar_norm_, e_.data(), kJoints, s_.limits, "x_bar", " rad"),
+                         t, r);
   }
   void add_metrics(double t) {
     if (e_.allFinite() && u_.allFinite()) metrics_.add(t, e_, u_, xbar_norm_);
@@ -169,18 +157,8 @@ class FlexRun {
     c.push_back({"input/saturated", "1", "1 where saturation clipped the input", 2, sat_.data(), {}});
     c.push_back({"input/torque_part", "N*m", "K_nt N^-1 u_ta, the rigid scheme's part of ua", 2, torque_part_.data(), {}});
     c.push_back({"input/uc", "N*m", "held flexibility compensation uc", 2, uc_.data(), {}});
-    for (int b = 0; b < scheduler_.block_count(); ++b) {
-      const auto& blk = scheduler_.block(b);
-      if (!blk.has_output()) continue;
-      c.push_back({"input/" + blk.name(), "N*m", "held link-side torque of the " + blk.name() + " block", 2,
-                   parts_[static_cast<std::size_t>(b)].data(), {}});
-    }
-    for (const auto& t : controller_->tasks)
-      for (const auto& b : t.blocks) b->channels(c);
-    if (ff_)
-      c.push_back({"controller/feedforward/x_true", "parameter units (see columns)",
-                   "true parameter vector of the regressor, with Je, Be (6.3.5)", ff_->regressor().size(),
-                   x_true_.data(), ff_->regressor().parameter_names()});
+    controller_channels(c, scheduler_, *controller_, parts_, ff_, x_true_, "held link-side torque",
+                        "true parameter vector of the regressor, with Je, Be (6.3.5)");
     c.push_back({"integrator/error", "state units", "largest local error estimate of the step ending at this row", 1,
                  &step_err_, {}});
     return c;

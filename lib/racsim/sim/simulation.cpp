@@ -13,6 +13,7 @@
 #include "racsim/sim/instant_loop.h"
 #include "racsim/sim/integrator.h"
 #include "racsim/sim/noise.h"
+#include "racsim/sim/run_parts.h"
 #include "racsim/sim/scheduler.h"
 
 namespace racsim::sim {
@@ -73,18 +74,8 @@ class Run {
     c.push_back({"error/y", "rad/s", "filtered error y = e' + Lambda e (true)", 2, y_.data(), {}});
     c.push_back({"input/u", "N*m", "applied torque (held sum, after saturation)", 2, u_.data(), {}});
     c.push_back({"input/saturated", "1", "1 where saturation clipped the input", 2, sat_.data(), {}});
-    for (int b = 0; b < scheduler_.block_count(); ++b) {
-      const auto& blk = scheduler_.block(b);
-      if (!blk.has_output()) continue;
-      c.push_back({"input/" + blk.name(), "N*m", "held output of the " + blk.name() + " block", 2,
-                   parts_[static_cast<std::size_t>(b)].data(), {}});
-    }
-    for (const auto& t : controller_->tasks)
-      for (const auto& b : t.blocks) b->channels(c);
-    if (ff_)
-      c.push_back({"controller/feedforward/x_true", "parameter units (see columns)",
-                   "true parameter vector of the regressor (follows the events)", ff_->regressor().size(),
-                   x_true_.data(), ff_->regressor().parameter_names()});
+    controller_channels(c, scheduler_, *controller_, parts_, ff_, x_true_, "held output",
+                        "true parameter vector of the regressor (follows the events)");
     c.push_back({"integrator/error", "state units", "local error estimate of the step ending at this row (rk45)", 1,
                  &step_err_, {}});
     return c;
@@ -119,7 +110,10 @@ class Run {
     ed_ = ref_.rd - x_.tail<2>();
     y_ = ed_ + controller_->lambda.cwiseProduct(e_);
   }
-  bool diverged(double, RunResult& r) { return check_divergence(r); }
+  bool diverged(double t, RunResult& r) {
+    return mark_diverged(divergence_reason(x_.allFinite(), xbar_norm_, e_.data(), kJoints, s_.limits, "x_bar", " rad"),
+                         t, r);
+  }
   void add_metrics(double t) {
     if (e_.allFinite() && u_.allFinite()) metrics_.add(t, e_, u_, xbar_norm_);  // a NaN would poison the RMS
   }
@@ -146,24 +140,6 @@ class Run {
       meas_q_(i) = quantize(x_(i) + noise_q_(i) * w[i], quant_q_(i));
       meas_qd_(i) = quantize(x_(2 + i) + noise_qd_(i) * w[2 + i], quant_qd_(i));
     }
-  }
-
-  bool check_divergence(RunResult& r) {
-    std::string why;
-    if (!x_.allFinite()) why = "non-finite plant state";
-    else if (!std::isfinite(xbar_norm_)) why = "non-finite parameter estimate";
-    else if (xbar_norm_ > s_.limits.xbar_norm_max) why = "|x_bar| > " + format_short(s_.limits.xbar_norm_max);
-    else
-      for (int i = 0; i < kJoints; ++i)
-        if (std::abs(e_(i)) > s_.limits.e_max) {
-          why = "|e" + std::to_string(i + 1) + "| > " + format_short(s_.limits.e_max) + " rad";
-          break;
-        }
-    if (why.empty()) return false;
-    r.status = Status::diverged;
-    r.diverged_time = t_;
-    r.reason = why;
-    return true;
   }
 
   const Scenario& s_;

@@ -15,6 +15,7 @@
 #include "racsim/sim/instant_loop.h"
 #include "racsim/sim/integrator.h"
 #include "racsim/sim/noise.h"
+#include "racsim/sim/run_parts.h"
 #include "racsim/sim/simulation.h"
 
 namespace racsim::sim {
@@ -108,7 +109,9 @@ class SisoRun {
     e_ = ref_.r(0) - x_(0);
     ed_ = ref_.rd(0) - x_(1);
   }
-  bool diverged(double, RunResult& r) { return check(r); }
+  bool diverged(double t, RunResult& r) {
+    return mark_diverged(divergence_reason(x_.allFinite(), est_norm_, &e_, 1, s_.limits, "estimates", ""), t, r);
+  }
   void add_metrics(double t) {
     if (std::isfinite(e_) && std::isfinite(u_)) metrics_.add(t, Vec2(e_, 0), Vec2(u_, 0), est_norm_);
   }
@@ -127,19 +130,6 @@ class SisoRun {
     return j;
   }
   double draw() { return gaussian_ ? noise_.gaussian(1.0) : noise_.uniform(1.0); }
-
-  bool check(RunResult& r) {
-    std::string why;
-    if (!x_.allFinite()) why = "non-finite plant state";
-    else if (!std::isfinite(est_norm_)) why = "non-finite parameter estimate";
-    else if (est_norm_ > s_.limits.xbar_norm_max) why = "|estimates| > " + format_short(s_.limits.xbar_norm_max);
-    else if (std::abs(e_) > s_.limits.e_max) why = "|e| > " + format_short(s_.limits.e_max);
-    if (why.empty()) return false;
-    r.status = Status::diverged;
-    r.diverged_time = t_;
-    r.reason = why;
-    return true;
-  }
 
  public:
   ChannelList channels() {
