@@ -195,6 +195,8 @@ int cmd_run(const std::vector<std::string>& args) {
   if (!dir.empty() && !std::filesystem::is_directory(dir))
     throw InputError("-o " + out + ": the folder " + dir.string() + " does not exist");
 
+  if (const std::string w = sim::stiffness_warning(s); !w.empty() && !quiet)
+    std::cerr << "racsim: warning: " << w << "\n";
   io::RunMetadata meta{version(), io::to_yaml(s), s.name, source, s.integrator.method, s.integrator.step,
                        s.noise.seed};
   sim::RunResult r;
@@ -274,11 +276,7 @@ void check_flexible(const sim::Scenario& s) {
     if (d.wn(i) > M_PI / t->period)
       std::cout << "  warning: joint " << i + 1 << ": the compensated prefilter's wn is above the compensator's Nyquist frequency\n";
   }
-  const double stiff = arm.stiffest_rate();
-  if (s.integrator.method != "rk45_adaptive" && s.integrator.step * stiff > 3.0)
-    std::cout << "  warning: the actuator friction's rate Fc kf/Ja = " << format_short(stiff, 3)
-              << " 1/s needs an explicit step below ~" << format_short(3.0 / stiff, 2)
-              << " s; integrator.step is " << format_number(s.integrator.step) << " s: use rk45_adaptive\n";
+  if (const std::string w = sim::stiffness_warning(s); !w.empty()) std::cout << "  warning: " << w << "\n";
 }
 
 /// check's report for the mass-spring-damper schemes of chapter 2.

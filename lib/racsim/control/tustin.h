@@ -30,6 +30,12 @@ class TustinFilter {
   }
 
   const Vec& state() const { return x_; }
+  /// The filter as if it had been fed u for ever (its DC steady state, x = (c/b) u,
+  /// previous input u); needs b > 0 in every component.
+  void settle_at(const Vec& u) {
+    x_ = (2 * g_.cwiseProduct(u)).cwiseQuotient(Vec::Ones(a_.size()) - a_);
+    u_prev_ = u;
+  }
   void reset() {
     x_ = x0_;
     u_prev_.setZero();

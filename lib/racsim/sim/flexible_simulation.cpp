@@ -101,7 +101,10 @@ class FlexRun {
       const long k = n / fperiod_;
       const Vec2 v = mqa_.cwiseQuotient(plant_.N()) - mql_, vd = mqad_.cwiseQuotient(plant_.N()) - mqld_;
       const std::size_t slots = fline_.size();
-      fline_[static_cast<std::size_t>(k) % slots] = -h2_.update(kcv_.cwiseProduct(vd) + kcp_.cwiseProduct(v));
+      const Vec2 in = kcv_.cwiseProduct(vd) + kcp_.cwiseProduct(v);
+      // prestart: the controller ran at rest before t = 0, so H2 had settled on its input.
+      if (k == 0 && controller_->prestart) h2_.settle_at(in);
+      fline_[static_cast<std::size_t>(k) % slots] = -h2_.update(in);
       uc_ = k >= fdelay_ ? fline_[static_cast<std::size_t>(k - fdelay_) % slots]
                          : (controller_->prestart ? fline_[0] : Vec2::Zero());
     }

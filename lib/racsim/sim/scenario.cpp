@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "racsim/core/strings.h"
+#include "racsim/model/flexible_arm.h"
 #include "racsim/model/regressor.h"
 
 namespace racsim::sim {
@@ -36,6 +38,7 @@ void resolve(Scenario& s) {
     const Vec2 N = s.plant.N.expand<Vec2>(kJoints), Knc = f->Knc.expand<Vec2>(kJoints);
     const Vec2 Knt = (Knc.cwiseQuotient(N) + f->Kcp.expand<Vec2>(kJoints)).cwiseQuotient(Knc).cwiseProduct(N);
     f->Knt = Diag(std::vector<double>{Knt(0), Knt(1)});
+    f->Knc = Diag();  // the resolved scenario states K_nt, the value used
   }
   // The mass-spring-damper has one degree of freedom: drop the arm's defaults.
   const bool msd = s.plant.type == "msd";
@@ -50,12 +53,24 @@ void resolve(Scenario& s) {
     const auto ref = model::Trajectory(joints).at(0.0);
     s.initial.q = msd ? std::vector<double>{ref.r(0)} : std::vector<double>{ref.r(0), ref.r(1)};
   }
+  if (s.integrator.method == "auto") s.integrator.method = s.plant.type == "flexible2" ? "rk45_adaptive" : "rk45";
   // Logging at the fastest task by default.
   if (!s.logging.period) {
     double fastest = s.duration;
     for (const auto& [name, t] : s.controller.tasks.items) fastest = std::min(fastest, t.period);
     s.logging.period = fastest;
   }
+}
+
+std::string stiffness_warning(const Scenario& s) {
+  if (s.plant.type != "flexible2" || s.integrator.method == "rk45_adaptive") return {};
+  // An explicit Runge-Kutta step is stable on a real pole -a while h a < ~3
+  // (Dormand-Prince 3.3, RK4 2.8): above that the friction corner is not resolved.
+  const double rate = model::FlexibleArm(s.plant, s.disturbance).stiffest_rate();
+  if (s.integrator.step * rate <= 3.0) return {};
+  return "the actuator friction's rate Fc kf/Ja = " + format_short(rate, 3) + " 1/s needs an explicit step below ~" +
+         format_short(3.0 / rate, 2) + " s; integrator.step is " + format_number(s.integrator.step) + " s with " +
+         s.integrator.method + ": use integrator.method rk45_adaptive (the default for this plant)";
 }
 
 }  // namespace racsim::sim

@@ -74,13 +74,13 @@ struct NoiseConfig {
 };
 
 struct IntegratorConfig {
-  std::string method = "rk45";
+  std::string method = "auto";  ///< resolve(): rk45_adaptive for the flexible arm, else rk45
   double step = 0.0005;  ///< s, must divide every task period
   double rtol = 1e-8;    ///< rk45_adaptive: relative tolerance of each sub-step
   double atol = 1e-10;   ///< rk45_adaptive: absolute tolerance (rad, rad/s)
   template <class A>
   void visit(A& a) {
-    a("method", method, Spec::one_of({"rk45", "rk4", "rk45_adaptive"}));
+    a("method", method, Spec::one_of({"auto", "rk45", "rk4", "rk45_adaptive"}));
     a("step", step, Spec::positive("s"));
     a("rtol", rtol, Spec::positive());
     a("atol", atol, Spec::positive());
@@ -238,7 +238,13 @@ struct Scenario {
 
 /// Fills what the scenario leaves to be derived: x̄(0) values from "zero"/"true"/
 /// fractions (from the plant at t = 0), initial q from r(0), the logging period
-/// (fastest task). The result is what the output file stores.
+/// (fastest task), integrator.method `auto` (rk45_adaptive for the flexible arm,
+/// else rk45). The result is what the output file stores.
 void resolve(Scenario& s);
+
+/// For a resolved scenario: a warning when its explicit fixed step cannot resolve
+/// the plant's stiffest rate (the flexible arm's actuator friction Fc kf / Ja), the
+/// step at which a fixed-step run turns unstable or silently inaccurate; empty if none.
+std::string stiffness_warning(const Scenario& s);
 
 }  // namespace racsim::sim
