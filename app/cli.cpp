@@ -269,7 +269,7 @@ void check_flexible(const sim::Scenario& s) {
               << " deg, closed-loop spectral radius " << format_short(L.spectral_radius, 5) << ": "
               << (L.stable() ? "stable" : "UNSTABLE") << "\n";
     if (!L.stable())
-      std::cout << "  warning: joint " << i + 1 << ": the flexibility loop is unstable in discrete time; the run will diverge\n";
+      std::cout << "  warning: joint " << i + 1 << ": the flexibility loop is unstable in discrete time; the run diverges, or rings at the saturation limits\n";
     if (!(d.zeta(i) > 1 / std::sqrt(3.0)))
       std::cout << "  warning: joint " << i + 1 << ": zeta = " << format_short(d.zeta(i), 3)
                 << " is not above 1/sqrt(3) (6.4 remark 5)\n";

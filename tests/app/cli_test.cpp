@@ -154,6 +154,27 @@ TEST_F(Cli, CoarseStepIsReportedAndTheDefaultIsNot) {
   EXPECT_NE(normal.text.find("step error <= "), std::string::npos) << normal.text;
 }
 
+TEST_F(Cli, FlexibleArmStepTooCoarseForItsFrictionIsReportedByCheckAndRun) {
+  // The actuator friction's rate Fc kf / Ja = 5e5 1/s: a fixed 1 ms step is 170x too coarse, and the
+  // run "completes" with a wrong answer unless told; the default (method auto: rk45_adaptive) is not.
+  const std::string a = RACSIM_SOURCE_DIR "/scenarios/thesis/ch6_case_a_tuned.yaml";
+  const std::string fixed = " --set integrator.method=rk45 --set duration=0.5 --set 'expect={}'";
+  const Out check = run("check " + a + fixed);
+  EXPECT_EQ(check.code, 0) << check.text;
+  EXPECT_NE(check.text.find("warning: the actuator friction's rate Fc kf/Ja = 5e+05 1/s"), std::string::npos)
+      << check.text;
+  const Out coarse = run("run " + a + fixed + " -o c.h5");
+  EXPECT_NE(coarse.text.find("racsim: warning: the actuator friction's rate"), std::string::npos) << coarse.text;
+  // A fixed step that resolves the corner (2 us: h rate = 1) is not warned about.
+  const Out fine = run("check " + a + fixed + " --set integrator.step=0.000002");
+  EXPECT_EQ(fine.text.find("friction's rate"), std::string::npos) << fine.text;
+  for (const char* cmd : {"check ", "run "}) {
+    const Out normal = run(cmd + a + " --set duration=0.5 --set 'expect={}'" + (cmd[0] == 'r' ? " -o n.h5" : ""));
+    EXPECT_EQ(normal.code, 0) << normal.text;
+    EXPECT_EQ(normal.text.find("warning"), std::string::npos) << cmd << normal.text;
+  }
+}
+
 TEST_F(Cli, SweepWritesItsSummaryAndRejectsBadInputWithoutOutput) {
   const std::string dual = RACSIM_SOURCE_DIR "/scenarios/thesis/ch3_slotine_dual_zero_P5.yaml";
   const Out ok = run("sweep " + dual + " --set duration=1 --grid 'controller.adaptation.P=1,20' -j 2 -o s.h5");

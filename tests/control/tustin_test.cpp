@@ -31,6 +31,20 @@ TEST(Tustin, StartsAtRestWithTheFirstSampleHalfWeighted) {
   EXPECT_DOUBLE_EQ(f.update(v1(10))(0), ((1 - b * T / 2) * 1.5 + c * T / 2 * 10) / (1 + b * T / 2));
 }
 
+TEST(Tustin, SettledFilterStaysAtItsDcResponse) {
+  // After settle_at(u) the filter is where feeding u for ever leaves it: x = (c/b) u, unchanged by
+  // further samples of u (prestart of the flexibility compensator's H2).
+  const double T = 0.001, b = 300, c = 300;
+  TustinFilter<V1> f(v1(c), v1(b), T, v1(0));
+  f.settle_at(v1(-3.5));
+  for (int k = 0; k < 5; ++k) EXPECT_NEAR(f.update(v1(-3.5))(0), -3.5, 1e-13) << k;
+  // ... and from there it responds to a step like the filter started at rest, shifted.
+  TustinFilter<V1> rest(v1(c), v1(b), T, v1(0));
+  f.settle_at(v1(2));
+  rest.update(v1(0));
+  for (int k = 0; k < 20; ++k) EXPECT_NEAR(f.update(v1(5))(0) - 2, rest.update(v1(3))(0), 1e-12) << k;
+}
+
 TEST(Tustin, SinusoidalSteadyStateIsTheWarpedFrequencyResponse) {
   // Tustin maps z = e^{jωT} to s = j(2/T) tan(ωT/2): the discrete steady state
   // equals the continuous response c/(s + b) at the warped frequency, exactly.

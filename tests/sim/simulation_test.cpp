@@ -165,5 +165,36 @@ TEST(Simulation, SaturationClipsTheAppliedInput) {
   EXPECT_GT(clipped, 0);
 }
 
+TEST(Simulation, FlexibleCompensatorUnderPrestartActsFromTheFirstInstantOnTheSettledFilter) {
+  // At rest the springs hold gravity: v(0) = Kc^-1 g(ql(0)) != 0, v'(0) = 0. With prestart H2 has
+  // settled on its input, so the held uc(0) = -K_cp v(0) exactly; without, uc is 0 until the first
+  // output takes effect one 1 ms sample later, and then it is H2's first Tustin step from rest.
+  Scenario s;
+  s.duration = 0.004;
+  s.plant.type = "flexible2";
+  s.controller = control::ControllerConfig::preset("flexible");
+  const double Kcp = s.controller.flexibility->Kcp.values[0], P6 = 300, T = 0.001;
+  s.integrator.step = T;
+  for (const bool prestart : {true, false}) {
+    Scenario c = s;
+    c.controller.prestart = prestart;
+    resolve(c);
+    testing::CaptureSink log;
+    simulate(c, &log);
+    const auto& v = log["plant/v"];
+    const auto& uc = log["input/uc"];
+    ASSERT_GT(std::abs(v[0][0]), 0.1);
+    for (int j = 0; j < 2; ++j) {
+      if (prestart) {
+        EXPECT_NEAR(uc[0][j], -Kcp * v[0][j], 1e-9 * Kcp) << j;
+      } else {
+        EXPECT_EQ(uc[0][j], 0.0) << j;
+        const double first = (P6 * T / 2) / (1 + P6 * T / 2) * Kcp * v[0][j];  // x_0 = g u_0 from rest
+        EXPECT_NEAR(uc[1][j], -first, 1e-9 * Kcp) << j;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace racsim::sim

@@ -8,7 +8,9 @@
 #include <numeric>
 
 #include "../support/capture_sink.h"
+#include "racsim/control/flex_loop.h"
 #include "racsim/io/scenario_yaml.h"
+#include "racsim/model/flexible_arm.h"
 #include "racsim/sim/simulation.h"
 
 namespace racsim {
@@ -180,6 +182,118 @@ TEST(Chapter5, WithNoisePdInputSpikesAndThePresentSchemeDoesNot) {
   testing::CaptureSink quiet;
   sim::simulate(load("ch5_pd"), &quiet);
   EXPECT_GT(s_pd, 4 * spikiness(quiet, 25));
+}
+
+// ---- chapter 6 ---------------------------------------------------------------------
+
+constexpr double kDeg = M_PI / 180;
+
+// The design report's discrete-time verdict on joint 1's flexibility loop (link held).
+control::FlexLoopReport flex_loop(const sim::Scenario& s) {
+  const model::FlexibleArm arm(s.plant, s.disturbance);
+  const auto& f = *s.controller.flexibility;
+  const auto* t = s.controller.tasks.find(f.task);
+  return control::analyze_flex_loop(arm.N()(0) * arm.Ja()(0), arm.N()(0) * arm.Ba()(0), arm.Kc()(0) / arm.N()(0),
+                                     f.Kcv.values[0], f.Kcp.values[0], f.P6.values[0], t->period, t->delay_samples);
+}
+
+TEST(Chapter6, ThesisGainsDivergeUnderThePinnedSemantics) {
+  for (const char* name : {"ch6_case_a", "ch6_case_b"}) {
+    const auto r = run(name);
+    EXPECT_EQ(r.status, sim::Status::diverged) << name;  // the thesis: about 1 degree. Not reproduced.
+    EXPECT_LT(r.diverged_time, 0.5) << name;
+  }
+  // Case A's compensator is unstable with its 1 ms delay; case B's is stable (link held), so
+  // case B diverges through the link-side gains K1 = diag(720, 840).
+  EXPECT_FALSE(flex_loop(load("ch6_case_a")).stable());
+  EXPECT_TRUE(flex_loop(load("ch6_case_b")).stable());
+}
+
+TEST(Chapter6, SearchedGainsTrackBothStiffnessesToAboutADegreeWithinSaturation) {
+  for (const char* name : {"ch6_case_a_tuned", "ch6_case_b_tuned"}) {
+    testing::CaptureSink log;
+    const auto s = load(name);
+    sim::simulate(s, &log);
+    const auto& r = log.result;
+    ASSERT_EQ(r.status, sim::Status::completed) << name;
+    EXPECT_LT(r.metrics.max_abs_e.maxCoeff(), 1.2 * kDeg) << name;  // measured 1.00, 0.62 deg
+    // The input respects the limit by saturation, and the limit is rarely active: at the start,
+    // while the estimates are at 1/4-1/2 of the true values, and just after the payload changes.
+    const auto& sat = log["input/saturated"];
+    const auto& t = log["time"];
+    std::size_t clipped = 0, clipped_late = 0;
+    for (std::size_t k = 0; k < sat.size(); ++k) {
+      if (sat[k][0] + sat[k][1] == 0) continue;
+      ++clipped;
+      const double tk = t[k][0];
+      const bool near_event = (tk >= 2 && tk < 2.05) || (tk >= 5 && tk < 5.05);
+      if (tk > 0.2 && !near_event) ++clipped_late;
+    }
+    EXPECT_LT(static_cast<double>(clipped) / sat.size(), 0.01) << name;  // measured 0.45 %, 0.47 %
+    EXPECT_EQ(clipped_late, 0u) << name;
+    for (const auto& u : log["input/u"])
+      for (int j = 0; j < 2; ++j) EXPECT_LE(std::abs(u[j]), s.saturation.values[0]);
+  }
+}
+
+TEST(Chapter6, LongCaseBRunHasNoParameterDrift) {
+  testing::CaptureSink log;
+  sim::simulate(load("ch6_case_b_long"), &log);
+  ASSERT_EQ(log.result.status, sim::Status::completed);
+  const auto& t = log["time"];
+  const auto& x = log["controller/feedforward/x_bar"];
+  auto norm_at = [&](double when) {
+    std::size_t k = 0;
+    while (k + 1 < t.size() && t[k][0] < when) ++k;
+    double n2 = 0;
+    for (double v : x[k]) n2 += v * v;
+    return std::sqrt(n2);
+  };
+  // Bounded, and settled: |x_bar| changes by less than 2 % over the second 100 s.
+  EXPECT_LT(log.result.metrics.peak_xbar_norm, 20);
+  EXPECT_LT(std::abs(norm_at(200) - norm_at(100)), 0.02 * norm_at(100));
+  // The error shrinks rather than grows: the last 100 s below a third of the first 10 s.
+  const auto& e = log["error/e"];
+  double first = 0, last = 0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const double m = std::max(std::abs(e[k][0]), std::abs(e[k][1]));
+    if (t[k][0] <= 10) first = std::max(first, m);
+    if (t[k][0] >= 100) last = std::max(last, m);
+  }
+  EXPECT_LT(last, first / 3) << last << " vs " << first;  // measured 0.23 vs 1.00 deg
+}
+
+TEST(Chapter6, DesignReportVerdictAgreesWithTheFullPlant) {
+  // The searched link side, with compensators on both sides of the report's boundary. Without
+  // saturation an unstable verdict diverges and a stable one completes; with the 700 N*m limit an
+  // unstable loop either diverges or rings at the limits (the thesis's case A compensator does:
+  // bang-bang at +-700 N*m most of the time while the link still tracks).
+  struct Case {
+    const char* flex;
+    bool stable;
+  };
+  for (const Case& c : {Case{"{Kcv: 220, Kcp: 9000, P6: 300, Knc: 100}", true},
+                        Case{"{Kcv: 250, Kcp: 9000, P6: 300, Knc: 100}", true},
+                        Case{"{Kcv: 450, Kcp: 9000, P6: 300, Knc: 100}", false},
+                        Case{"{Kcv: 500, Kcp: 15000, P6: 300, Knc: 100}", false},  // the thesis's case A
+                        Case{"{Kcv: 400, Kcp: 12000, P6: 1000, Knc: 100}", false}}) {
+    const std::string flex = std::string("controller.flexibility=") + c.flex;
+    const auto s = load("ch6_case_a_tuned", {flex, "expect={}"});
+    EXPECT_EQ(flex_loop(s).stable(), c.stable) << c.flex;
+    const auto free = sim::simulate(load("ch6_case_a_tuned", {flex, "expect={}", "saturation=.inf"}), nullptr);
+    EXPECT_EQ(free.status, c.stable ? sim::Status::completed : sim::Status::diverged) << c.flex;
+    testing::CaptureSink log;
+    sim::simulate(s, &log);
+    std::size_t clipped = 0;
+    for (const auto& row : log["input/saturated"]) clipped += row[0] + row[1] > 0;
+    const double fraction = static_cast<double>(clipped) / log.rows();
+    if (c.stable) {
+      EXPECT_EQ(log.result.status, sim::Status::completed) << c.flex;
+      EXPECT_LT(fraction, 0.01) << c.flex;
+    } else {
+      EXPECT_TRUE(log.result.status == sim::Status::diverged || fraction > 0.5) << c.flex << ": " << fraction;
+    }
+  }
 }
 
 }  // namespace
