@@ -60,9 +60,11 @@ void BM_Run10s(benchmark::State& st, const char* file) {
   io::LoadOptions ten_seconds;
   ten_seconds.sets = {"duration=10", "expect={}"};
   const sim::Scenario s = io::load_scenario_file(std::string(RACSIM_SOURCE_DIR "/scenarios/thesis/") + file, ten_seconds);
-  for (auto _ : st) benchmark::DoNotOptimize(sim::simulate(s, nullptr));
+  sim::RunResult r;
+  for (auto _ : st) benchmark::DoNotOptimize(r = sim::simulate(s, nullptr));
   st.counters["sim_s"] = s.duration;
-  st.counters["steps"] = s.duration / s.integrator.step;
+  st.counters["steps"] = static_cast<double>(r.steps);
+  st.counters["substeps"] = static_cast<double>(r.substeps);
 }
 BENCHMARK_CAPTURE(BM_Run10s, slotine_li_single, "ch3_slotine_single_zero.yaml")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Run10s, pd, "ch5_pd.yaml")->Unit(benchmark::kMillisecond);
@@ -72,6 +74,10 @@ BENCHMARK_CAPTURE(BM_Run10s, slotine_li_dual, "ch3_slotine_dual_zero_P5.yaml")->
 BENCHMARK_CAPTURE(BM_Run10s, robust_sigma_dual_noise, "ch4_present_P50.yaml")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Run10s, robust_deadzone_dual_noise, "ch4_improved_abs.yaml")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Run10s, decentralized_noise, "ch5_present_noise.yaml")->Unit(benchmark::kMillisecond);
+// Chapter 6: the flexible-joint arm (case A, searched gains), rk45_adaptive at its default tolerances
+// (rtol 1e-8, atol 1e-10), three tasks (1 / 2 / 10 ms), the 11-parameter regressor.
+BENCHMARK_CAPTURE(BM_Run10s, flexible_case_a, "ch6_case_a_tuned.yaml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run10s, flexible_case_b, "ch6_case_b_tuned.yaml")->Unit(benchmark::kMillisecond);
 
 // The 10-s Slotine–Li case with the HDF5 file written (the target: < 30 ms).
 void BM_Run10sWithHdf5(benchmark::State& st) {

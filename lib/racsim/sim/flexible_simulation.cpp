@@ -141,6 +141,7 @@ class FlexRun {
     metrics_.add_integrator_error(step_err_);
   }
   void invalidate() { stepper_.invalidate(); }
+  long substeps() const { return stepper_.substeps(); }
   Metrics metrics() const { return metrics_.result(); }
 
   ChannelList channels() {

@@ -11,7 +11,7 @@
 // A Run supplies: channels(), events(n, t) -> bool (something changed),
 // sample(n, t, result) -> bool (a task ran), input_and_errors(t),
 // diverged(t, result) -> bool, add_metrics(t), refresh_logged(), step(t),
-// invalidate(), and metrics() -> Metrics.
+// invalidate(), substeps() -> long, and metrics() -> Metrics.
 
 #include "racsim/sim/simulation.h"
 
@@ -38,6 +38,7 @@ RunResult run_instants(Run& run, LogSink* sink, double h, long n_end, long log_e
     ++r.steps;
   }
   r.end_time = t;
+  r.substeps = run.substeps();
   r.metrics = run.metrics();
   if (sink) sink->end(r);
   return r;

@@ -124,6 +124,7 @@ class Run {
     metrics_.add_integrator_error(step_err_);
   }
   void invalidate() { stepper_.invalidate(); }
+  long substeps() const { return stepper_.substeps(); }
   Metrics metrics() const { return metrics_.result(); }
   void refresh_logged() {
     plant_x_ = plant_.x();

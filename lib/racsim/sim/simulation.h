@@ -26,6 +26,7 @@ struct RunResult {
   std::string reason;          ///< why it diverged
   Metrics metrics;
   long steps = 0;              ///< integrator steps taken
+  long substeps = 0;           ///< accepted integrator sub-steps (rk45_adaptive; equal to steps otherwise)
   long samples = 0;            ///< instants at which some task sampled
   std::uint64_t seed = 0;
   int dof = 2;                 ///< entries of the per-joint metrics that are real (1 for the mass-spring-damper)
