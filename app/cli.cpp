@@ -21,12 +21,12 @@
 #include "racsim/io/hdf5_writer.h"
 #include "racsim/io/scenario_yaml.h"
 #include "racsim/control/controller.h"
-#include "racsim/control/flex_loop.h"
 #include "racsim/control/siso.h"
 #include "racsim/model/flexible_arm.h"
 #include "racsim/model/msd.h"
 #include "racsim/model/regressor.h"
 #include "racsim/sim/expect.h"
+#include "racsim/sim/flex_report.h"
 #include "racsim/sim/simulation.h"
 #include "racsim/sweep/bound.h"
 #include "racsim/sweep/sweep.h"
@@ -246,38 +246,49 @@ int cmd_run(const std::vector<std::string>& args) {
   return kOk;
 }
 
-/// check's design report for the flexible-joint arm (6.2.16)-(6.2.24).
+/// check's design report for the flexible-joint arm (6.2.16)-(6.2.24), sim/flex_report.h.
 void check_flexible(const sim::Scenario& s) {
   const model::FlexibleArm arm(s.plant, s.disturbance);
-  const auto& f = *s.controller.flexibility;
-  const model::FlexDesign d = model::flex_design(arm, f.Kcv.expand<Vec2>(kJoints), f.Kcp.expand<Vec2>(kJoints),
-                                                 f.Knt.expand<Vec2>(kJoints));
+  const sim::FlexReport r = sim::flex_report(s);
+  const auto& d = r.design;
   std::cout << "flexible    N = " << vec_text(arm.N().data(), 2) << ", Kc = " << vec_text(arm.Kc().data(), 2)
             << " N*m/rad, Ja = " << vec_text(arm.Ja().data(), 2) << ", Ba = " << vec_text(arm.Ba().data(), 2) << "\n";
   std::cout << "  K_t = " << vec_text(d.Kt.data(), 2, 6) << ", P_u = K_nt K_t^-1 = " << vec_text(d.Pu.data(), 2, 6)
-            << ", K_nt = " << vec_text(f.Knt.expand<Vec2>(kJoints).data(), 2, 6) << "\n";
+            << ", K_nt = " << vec_text(r.Knt.data(), 2, 6) << "\n";
   std::cout << "  prefilter: uncompensated wn = " << vec_text(d.wn_uncompensated.data(), 2) << " rad/s; compensated wn = "
             << vec_text(d.wn.data(), 2) << " rad/s, zeta = " << vec_text(d.zeta.data(), 2) << "\n";
-  const auto* t = s.controller.tasks.find(f.task);
-  std::cout << "  compensator task " << f.task << ": " << format_number(t->period * 1e3) << " ms, Nyquist "
-            << format_short(M_PI / t->period, 4) << " rad/s, delay " << t->delay_samples << "\n";
-  const Vec2 Kcv = f.Kcv.expand<Vec2>(kJoints), Kcp = f.Kcp.expand<Vec2>(kJoints), P6 = f.P6.expand<Vec2>(kJoints);
+  std::cout << "  compensator task " << s.controller.flexibility->task << ": " << format_number(r.flex_period * 1e3)
+            << " ms, Nyquist " << format_short(M_PI / r.flex_period, 4) << " rad/s, delay " << r.flex_delay << "\n";
   for (int i = 0; i < kJoints; ++i) {
-    const auto L = control::analyze_flex_loop(arm.N()(i) * arm.Ja()(i), arm.N()(i) * arm.Ba()(i),
-                                              arm.Kc()(i) / arm.N()(i), Kcv(i), Kcp(i), P6(i), t->period,
-                                              t->delay_samples);
+    const auto& L = r.held[i];
     std::cout << "  joint " << i + 1 << " flexibility loop (link held, ZOH and delay): crossover "
               << format_short(L.crossover, 4) << " rad/s, phase margin " << format_short(L.phase_margin, 3)
               << " deg, closed-loop spectral radius " << format_short(L.spectral_radius, 5) << ": "
               << (L.stable() ? "stable" : "UNSTABLE") << "\n";
     if (!L.stable())
-      std::cout << "  warning: joint " << i + 1 << ": the flexibility loop is unstable in discrete time; the run diverges, or rings at the saturation limits\n";
+      std::cout << "  warning: joint " << i + 1
+                << ": the flexibility loop is unstable in discrete time; the run diverges, or rings at the saturation limits\n";
     if (!(d.zeta(i) > 1 / std::sqrt(3.0)))
       std::cout << "  warning: joint " << i + 1 << ": zeta = " << format_short(d.zeta(i), 3)
                 << " is not above 1/sqrt(3) (6.4 remark 5)\n";
-    if (d.wn(i) > M_PI / t->period)
+    if (d.wn(i) > M_PI / r.flex_period)
       std::cout << "  warning: joint " << i + 1 << ": the compensated prefilter's wn is above the compensator's Nyquist frequency\n";
   }
+  const auto& C0 = r.coupled_start;
+  const auto& C = r.coupled_worst;
+  std::cout << "  whole loop (link side + compensated actuators, linearized at rest, ZOH and delays): spectral radius "
+            << format_short(C0.spectral_radius, 6) << " per " << format_number(C0.hyperperiod * 1e3) << " ms at q(0) (rate "
+            << format_short(C0.rate(), 3) << " 1/s); worst along the reference " << format_short(C.spectral_radius, 6)
+            << " (rate " << format_short(C.rate(), 3) << " 1/s) at t = " << format_short(r.coupled_worst_time, 4)
+            << " s of " << r.coupled_samples << " configurations: " << (C.stable() ? "stable" : "UNSTABLE") << "\n";
+  if (!r.coupled_notes.empty()) {
+    std::cout << "    (";
+    for (std::size_t k = 0; k < r.coupled_notes.size(); ++k) std::cout << (k ? "; " : "") << r.coupled_notes[k];
+    std::cout << ")\n";
+  }
+  if (!C.stable())
+    std::cout << "  warning: the link side and the compensated actuators together are unstable"
+              << (C0.stable() ? " at some configurations of the reference" : " at q(0)") << ": expect divergence\n";
   if (const std::string w = sim::stiffness_warning(s); !w.empty()) std::cout << "  warning: " << w << "\n";
 }
 

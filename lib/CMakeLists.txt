@@ -18,6 +18,7 @@ add_library(racsim_lib STATIC
   racsim/control/siso.cpp
   racsim/control/lyapunov.cpp
   racsim/control/flex_loop.cpp
+  racsim/control/coupled_loop.cpp
   racsim/sim/noise.cpp
   racsim/sim/scheduler.cpp
   racsim/sim/metrics.cpp
@@ -25,6 +26,7 @@ add_library(racsim_lib STATIC
   racsim/sim/siso_simulation.cpp
   racsim/sim/flexible_simulation.cpp
   racsim/sim/scenario.cpp
+  racsim/sim/flex_report.cpp
   racsim/sim/expect.cpp
   racsim/io/yaml_archive.cpp
   racsim/io/scenario_yaml.cpp

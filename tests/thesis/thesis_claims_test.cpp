@@ -8,9 +8,8 @@
 #include <numeric>
 
 #include "../support/capture_sink.h"
-#include "racsim/control/flex_loop.h"
 #include "racsim/io/scenario_yaml.h"
-#include "racsim/model/flexible_arm.h"
+#include "racsim/sim/flex_report.h"
 #include "racsim/sim/simulation.h"
 
 namespace racsim {
@@ -189,13 +188,7 @@ TEST(Chapter5, WithNoisePdInputSpikesAndThePresentSchemeDoesNot) {
 constexpr double kDeg = M_PI / 180;
 
 // The design report's discrete-time verdict on joint 1's flexibility loop (link held).
-control::FlexLoopReport flex_loop(const sim::Scenario& s) {
-  const model::FlexibleArm arm(s.plant, s.disturbance);
-  const auto& f = *s.controller.flexibility;
-  const auto* t = s.controller.tasks.find(f.task);
-  return control::analyze_flex_loop(arm.N()(0) * arm.Ja()(0), arm.N()(0) * arm.Ba()(0), arm.Kc()(0) / arm.N()(0),
-                                     f.Kcv.values[0], f.Kcp.values[0], f.P6.values[0], t->period, t->delay_samples);
-}
+control::FlexLoopReport flex_loop(const sim::Scenario& s) { return sim::flex_report(s).held[0]; }
 
 TEST(Chapter6, ThesisGainsDivergeUnderThePinnedSemantics) {
   for (const char* name : {"ch6_case_a", "ch6_case_b"}) {
