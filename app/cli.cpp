@@ -217,7 +217,8 @@ int cmd_run(const std::vector<std::string>& args) {
               << ",\"rms_e\":" << json_vec(m.rms_e.data(), r.dof) << ",\"max_abs_u\":" << json_vec(m.max_abs_u.data(), r.dof)
               << ",\"peak_xbar_norm\":" << json_number(m.peak_xbar_norm)
               << ",\"max_integrator_error\":" << json_number(m.max_integrator_error)
-              << ",\"drift\":" << json_number(m.drift) << ",\"steps\":" << r.steps
+              << ",\"drift\":" << json_number(m.drift) << ",\"saturated\":" << json_number(m.saturated)
+              << ",\"steps\":" << r.steps
               << ",\"substeps\":" << r.substeps << ",\"seed\":" << r.seed
               << ",\"scenario\":" << json_string(s.name) << ",\"output\":" << json_string(out) << "}\n";
   } else if (!quiet) {
@@ -229,6 +230,7 @@ int cmd_run(const std::vector<std::string>& args) {
               << "  max|u| = " << vec_text(m.max_abs_u.data(), r.dof) << (siso ? " N" : " N*m") << "  step error "
               << (s.integrator.method == "rk4" ? std::string("n/a (rk4)") : "<= " + format_short(m.max_integrator_error, 2))
               << (r.substeps > r.steps ? " (" + std::to_string(r.substeps) + " sub-steps)" : std::string())
+              << (m.saturated > 0 ? "  input clipped " + format_short(100 * m.saturated, 2) + " % of the time" : std::string())
               << "  -> wrote " << out << "\n";
     // The step is too coarse when its local error is not small against the
     // errors under study (1e-3 of the smallest max |e|, and at least 1e-8).

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Plot one racsim run: tracking errors, inputs, parameter estimates against
-the true values.
+the true values (the flexible arm: also the link-side torque and the joint
+deflections).
 
 usage: /usr/bin/python3 scripts/plot_run.py RUN.h5 [-o RUN.png] [--deg]
 
@@ -38,6 +39,12 @@ def main(argv=None):
         e = cols2(f["error/e"][:])
         u = cols2(f["input/u"][:])
         parts = {k: cols2(f["input/" + k][:]) for k in f["input"] if k not in ("u", "saturated")}
+        # The flexible arm: ua = K_nt N^-1 u_ta + uc (actuator units) is drawn apart from the
+        # link-side torques u_ta (its blocks), and the deflection v beside them.
+        flexible = "uc" in parts
+        if flexible:
+            flex_parts = {k: parts.pop(k) for k in ("torque_part", "uc")}
+            v = f["plant/v"][:]
         # Estimates against their true values: the arm's x_bar, the STR's theta, the MRAC's estimates.
         pairs = (("controller/feedforward/x_bar", "controller/feedforward/x_true"),
                  ("controller/str/theta", "controller/str/true"),
@@ -56,7 +63,7 @@ def main(argv=None):
             status += " at t = %.4g s (%s)" % (f.attrs["diverged_time"], text(f.attrs["diverged_reason"]))
 
     scale, unit = (180 / np.pi, "deg") if a.deg and e_unit == "rad" else (1.0, e_unit)
-    rows = 3 if has_est else 2
+    rows = (3 if has_est else 2) + (2 if flexible else 0)
     fig, ax = plt.subplots(rows, 1, figsize=(9, 3.0 * rows), sharex=True)
     fig.suptitle("%s — %s" % (name, status))
 
@@ -66,23 +73,45 @@ def main(argv=None):
     ax[0].legend(loc="upper right")
     ax[0].grid(alpha=0.3)
 
-    for j in range(u.shape[1]):
-        line, = ax[1].plot(t, u[:, j], label="u%d applied" % (j + 1))
-        for k, p in parts.items():
-            ax[1].plot(t, p[:, j], ls=":", color=line.get_color(), alpha=0.7, label="u%d %s" % (j + 1, k))
-    ax[1].set_ylabel("input [%s]" % text(f_units_u))
-    ax[1].legend(loc="upper right", fontsize="small", ncol=2)
-    ax[1].grid(alpha=0.3)
+    if flexible:
+        for j in range(u.shape[1]):
+            line, = ax[1].plot(t, u[:, j], label="ua%d applied" % (j + 1))
+            for k, p in flex_parts.items():
+                ax[1].plot(t, p[:, j], ls=":", color=line.get_color(), alpha=0.7,
+                           label="%s%d" % ("K_nt N^-1 u_ta" if k == "torque_part" else "uc", j + 1))
+        ax[1].set_ylabel("actuator input [%s]" % text(f_units_u))
+        lim = np.abs(u).max()
+        ax[1].set_ylim(-3 * lim, 3 * lim)  # the two parts cancel to ua: keep ua readable
+        for j in range(u.shape[1]):
+            line, = ax[2].plot(t, sum(p[:, j] for p in parts.values()), label="u_ta%d" % (j + 1))
+            for k, p in parts.items():
+                ax[2].plot(t, p[:, j], ls=":", color=line.get_color(), alpha=0.7, label="%s%d" % (k, j + 1))
+        ax[2].set_ylabel("link-side torque u_ta [N*m]")
+        for j in range(v.shape[1]):
+            ax[3].plot(t, v[:, j], label="v%d" % (j + 1))
+        ax[3].set_ylabel("deflection v [rad]")
+        for k in (1, 2, 3):
+            ax[k].legend(loc="upper right", fontsize="small", ncol=3)
+            ax[k].grid(alpha=0.3)
+    else:
+        for j in range(u.shape[1]):
+            line, = ax[1].plot(t, u[:, j], label="u%d applied" % (j + 1))
+            for k, p in parts.items():
+                ax[1].plot(t, p[:, j], ls=":", color=line.get_color(), alpha=0.7, label="u%d %s" % (j + 1, k))
+        ax[1].set_ylabel("input [%s]" % text(f_units_u))
+        ax[1].legend(loc="upper right", fontsize="small", ncol=2)
+        ax[1].grid(alpha=0.3)
 
     if has_est:
+        ea = ax[-1]
         for i in range(xb.shape[1]):
-            line, = ax[2].plot(t, xb[:, i], label=cols[i] if i < len(cols) else "x%d" % (i + 1))
-            ax[2].plot(t, xt[:, i], ls="--", color=line.get_color(), alpha=0.6)
-        ax[2].set_ylabel("estimates (—) vs true (- -)")
+            line, = ea.plot(t, xb[:, i], label=cols[i] if i < len(cols) else "x%d" % (i + 1))
+            ea.plot(t, xt[:, i], ls="--", color=line.get_color(), alpha=0.6)
+        ea.set_ylabel("estimates (—) vs true (- -)")
         if "str" in est[0]:
-            ax[2].set_yscale("symlog", linthresh=1e-5)
-        ax[2].legend(loc="upper right", fontsize="small", ncol=2)
-        ax[2].grid(alpha=0.3)
+            ea.set_yscale("symlog", linthresh=1e-5)
+        ea.legend(loc="upper right", fontsize="small", ncol=2)
+        ea.grid(alpha=0.3)
 
     ax[-1].set_xlabel("time [s]")
     fig.tight_layout()

@@ -53,4 +53,21 @@ cmp "$(r ch5_pd 'PD' --)" "$(r ch5_present 'present' -)" --deg -o $figs/ch5_erro
     --title "ch. 5 without noise: tracking errors (Fig. 5.3-5.4)"
 cmp "$(r ch5_pd_noise 'PD' -)" "$(r ch5_present_noise 'present' -)" --signal input/u -o $figs/ch5_noise_inputs.png \
     --title "ch. 5 with noise 5e-4: inputs (Fig. 5.5-5.6)"
+# Chapter 6: the flexible-joint arm. Thesis gains (diverge), the searched gains for both stiffnesses
+# (Fig. 6.6-6.9), the 200-s case B run (Fig. 6.10), and a stability map of the searched case A.
+cmp "$(r ch6_case_a 'case A, Kc = 100, thesis gains' -)" "$(r ch6_case_b 'case B, Kc = 10, thesis gains' --)" \
+    --deg --ylim=-20,20 -o $figs/ch6_thesis_gains.png --title "ch. 6 with the thesis's gains: tracking errors (diverge at 0.1 s)"
+cmp "$(r ch6_case_a_tuned 'case A, Kc = 100' -)" "$(r ch6_case_b_tuned 'case B, Kc = 10' --)" \
+    --deg -o $figs/ch6_tuned_errors.png --title "ch. 6, searched gains, delays kept: tracking errors (Fig. 6.6-6.9)"
+for n in ch6_case_a_tuned ch6_case_b_tuned ch6_case_b_long; do
+  "$py" scripts/plot_run.py "$runs/$n.h5" --deg -o $figs/$n.png
+done
+cmp "$(r ch6_case_b_long 'case B, 200 s' -)" --signal controller/feedforward/x_bar --norm \
+    -o $figs/ch6_long_xbar.png --title "ch. 6 case B, 200 s: |x_bar| (no drift; Fig. 6.10)"
+"$racsim" sweep scenarios/thesis/ch6_case_a_tuned.yaml -q --grid 'controller.flexibility.Kcv=lin(100,500,9)' \
+    --grid 'controller.lambda=lin(6,26,11)' -o "$runs/map_ch6.h5"
+"$py" scripts/plot_sweep.py "$runs/map_ch6.h5" --x controller.flexibility.Kcv --y controller.lambda \
+    -o $figs/map_ch6_Kcv_lambda.png --title "ch. 6 case A, searched gains: max |e| over K_cv and lambda"
+"$py" scripts/plot_sweep.py "$runs/map_ch6.h5" --x controller.flexibility.Kcv --y controller.lambda --metric saturated \
+    -o $figs/map_ch6_Kcv_lambda_saturated.png --title "ch. 6 case A: fraction of the time the input is clipped"
 echo "done: $figs"

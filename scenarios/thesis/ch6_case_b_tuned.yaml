@@ -39,3 +39,4 @@ integrator: {step: 0.001}   # method auto: rk45_adaptive (rtol 1e-8, atol 1e-10)
 expect:
   status: completed
   max_abs_e: {below: 0.0209}    # 1.2 degrees
+  saturated: {below: 0.01}      # the limit is active less than 1 % of the time

@@ -163,6 +163,18 @@ TEST(Simulation, SaturationClipsTheAppliedInput) {
   double clipped = 0;
   for (const auto& row : sink["input/saturated"]) clipped += row[0] + row[1];
   EXPECT_GT(clipped, 0);
+  // The metric is the fraction of instants with some component clipped: with a row at every
+  // integrator step the log shows the same instants.
+  Scenario every = s;
+  every.logging.period = every.integrator.step;
+  testing::CaptureSink all;
+  const RunResult re = simulate(every, &all);
+  std::size_t rows_clipped = 0;
+  for (const auto& row : all["input/saturated"]) rows_clipped += row[0] + row[1] > 0;
+  EXPECT_EQ(all.rows(), static_cast<std::size_t>(re.steps + 1));
+  EXPECT_DOUBLE_EQ(re.metrics.saturated, static_cast<double>(rows_clipped) / all.rows());
+  EXPECT_GT(re.metrics.saturated, 0);
+  EXPECT_LT(re.metrics.saturated, 1);
 }
 
 TEST(Simulation, FlexibleCompensatorUnderPrestartActsFromTheFirstInstantOnTheSettledFilter) {

@@ -204,9 +204,11 @@ void Hdf5Writer::end(const sim::RunResult& r) {
   h5_attr(g, "peak_xbar_norm", &m.peak_xbar_norm, 1);
   h5_attr(g, "max_integrator_error", &m.max_integrator_error, 1);
   h5_attr(g, "drift", &m.drift, 1);
+  h5_attr(g, "saturated", &m.saturated, 1);
   h5_attr(g, "units",
               "max_abs_e: rad; rms_e: rad; max_abs_u: N*m; peak_xbar_norm: parameter units; "
-              "max_integrator_error: state units (rad, rad/s); drift: |x_bar| per s");
+              "max_integrator_error: state units (rad, rad/s); drift: |x_bar| per s; "
+              "saturated: fraction of instants with an input clipped");
   H5Gclose(g);
   close_all();
   if (std::rename(tmp_.c_str(), path_.c_str()) != 0)

@@ -42,6 +42,7 @@ std::vector<std::string> check_expectations(const ExpectConfig& x, const RunResu
   check_bound("peak_xbar_norm", x.peak_xbar_norm, &m.peak_xbar_norm, 1, fails);
   check_bound("max_integrator_error", x.max_integrator_error, &m.max_integrator_error, 1, fails);
   check_bound("drift", x.drift, &m.drift, 1, fails);
+  check_bound("saturated", x.saturated, &m.saturated, 1, fails);
   // A completed run never diverged: its divergence time is +inf.
   const double td = r.status == Status::diverged ? r.diverged_time : HUGE_VAL;
   check_bound("diverged_time", x.diverged_time, &td, 1, fails);

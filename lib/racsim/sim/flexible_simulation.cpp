@@ -126,7 +126,7 @@ class FlexRun {
                          t, r);
   }
   void add_metrics(double t) {
-    if (e_.allFinite() && u_.allFinite()) metrics_.add(t, e_, u_, xbar_norm_);
+    if (e_.allFinite() && u_.allFinite()) metrics_.add(t, e_, u_, xbar_norm_, sat_.sum() > 0);
   }
   void refresh_logged() {
     for (int b = 0; b < scheduler_.block_count(); ++b) parts_[static_cast<std::size_t>(b)] = scheduler_.held(b);

@@ -4,7 +4,9 @@
 
 namespace racsim::sim {
 
-void MetricsAccumulator::add(double t, const Vec2& e, const Vec2& u, double xbar_norm) {
+void MetricsAccumulator::add(double t, const Vec2& e, const Vec2& u, double xbar_norm, bool clipped) {
+  ++n_all_;
+  n_clipped_ += clipped;
   if (t >= settle_) {
     m_.max_abs_e = m_.max_abs_e.cwiseMax(e.cwiseAbs());
     sum_e2_ += e.cwiseAbs2();
@@ -28,6 +30,7 @@ void MetricsAccumulator::add_integrator_error(double err) {
 
 Metrics MetricsAccumulator::result() const {
   Metrics m = m_;
+  if (n_all_ > 0) m.saturated = static_cast<double>(n_clipped_) / static_cast<double>(n_all_);
   if (n_e_ > 0) m.rms_e = (sum_e2_ / static_cast<double>(n_e_)).cwiseSqrt();
   const double n = static_cast<double>(n_d_);
   const double den = n * stt_ - st_ * st_;

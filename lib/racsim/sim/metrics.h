@@ -7,6 +7,8 @@
 //   max integrator error   largest local error estimate of a step (rk45)
 //   drift                  least-squares slope of ‖x̄‖ (1/s) over the last
 //                          drift_window fraction of the planned duration
+//   saturated              fraction of the instants at which saturation clipped
+//                          some input component, whole run
 
 #include <limits>
 
@@ -21,12 +23,13 @@ struct Metrics {
   double peak_xbar_norm = 0;
   double max_integrator_error = 0;
   double drift = 0;  ///< ‖x̄‖ per second
+  double saturated = 0;  ///< fraction of instants with an input clipped
 };
 
 class MetricsAccumulator {
  public:
   MetricsAccumulator(double settle_time, double drift_start) : settle_(settle_time), drift_start_(drift_start) {}
-  void add(double t, const Vec2& e, const Vec2& u, double xbar_norm);
+  void add(double t, const Vec2& e, const Vec2& u, double xbar_norm, bool clipped);
   void add_integrator_error(double err);
   Metrics result() const;
 
@@ -34,7 +37,7 @@ class MetricsAccumulator {
   double settle_, drift_start_;
   Metrics m_;
   Vec2 sum_e2_ = Vec2::Zero();
-  long n_e_ = 0;
+  long n_e_ = 0, n_all_ = 0, n_clipped_ = 0;
   // Σ for the least-squares slope of ‖x̄‖(t).
   double st_ = 0, sx_ = 0, stt_ = 0, stx_ = 0;
   long n_d_ = 0;

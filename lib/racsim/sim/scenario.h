@@ -128,7 +128,8 @@ struct Bound {
 /// Expectations checked after the run (`racsim run` exits 3 if one fails).
 struct ExpectConfig {
   std::optional<std::string> status;  ///< completed or diverged
-  std::optional<Bound> max_abs_e, rms_e, max_abs_u, peak_xbar_norm, max_integrator_error, drift, diverged_time;
+  std::optional<Bound> max_abs_e, rms_e, max_abs_u, peak_xbar_norm, max_integrator_error, drift, saturated,
+      diverged_time;
   template <class A>
   void visit(A& a) {
     a("status", status, Spec::one_of({"completed", "diverged"}));
@@ -138,6 +139,7 @@ struct ExpectConfig {
     a("peak_xbar_norm", peak_xbar_norm);
     a("max_integrator_error", max_integrator_error);
     a("drift", drift);
+    a("saturated", saturated);
     a("diverged_time", diverged_time);
     // Per-joint metrics take 1 or 2 values, scalar metrics 1.
     auto sizes = [&](const std::optional<Bound>& b, const char* name, std::size_t n) {
@@ -154,6 +156,7 @@ struct ExpectConfig {
     sizes(peak_xbar_norm, "peak_xbar_norm", 1);
     sizes(max_integrator_error, "max_integrator_error", 1);
     sizes(drift, "drift", 1);
+    sizes(saturated, "saturated", 1);
     sizes(diverged_time, "diverged_time", 1);
   }
 };

@@ -115,7 +115,7 @@ class Run {
                          t, r);
   }
   void add_metrics(double t) {
-    if (e_.allFinite() && u_.allFinite()) metrics_.add(t, e_, u_, xbar_norm_);  // a NaN would poison the RMS
+    if (e_.allFinite() && u_.allFinite()) metrics_.add(t, e_, u_, xbar_norm_, sat_.sum() > 0);  // a NaN would poison the RMS
   }
   void step(double t) {
     // x' = f(t, x) under the held input u_ (the integrator never sees the controller).

@@ -113,7 +113,7 @@ class SisoRun {
     return mark_diverged(divergence_reason(x_.allFinite(), est_norm_, &e_, 1, s_.limits, "estimates", ""), t, r);
   }
   void add_metrics(double t) {
-    if (std::isfinite(e_) && std::isfinite(u_)) metrics_.add(t, Vec2(e_, 0), Vec2(u_, 0), est_norm_);
+    if (std::isfinite(e_) && std::isfinite(u_)) metrics_.add(t, Vec2(e_, 0), Vec2(u_, 0), est_norm_, sat_ > 0);
   }
   void refresh_logged() { ctrl_->true_parameters(plant_.m(), plant_.d(), plant_.k(), x_true_.data()); }
   void step(double t) {

@@ -36,7 +36,7 @@ using Clock = std::chrono::steady_clock;
 struct Wire {
   int status;
   double diverged_time;
-  double m[11];  // max_abs_e 2, rms_e 2, max_abs_u 2, peak, integrator error, drift, wall, (spare)
+  double m[11];  // max_abs_e 2, rms_e 2, max_abs_u 2, peak, integrator error, drift, wall, saturated
   std::uint64_t seed;
   char reason[256];
 };
@@ -48,7 +48,7 @@ Wire to_wire(const RunOutcome& o) {
   w.diverged_time = o.diverged_time;
   const auto& m = o.metrics;
   const double v[] = {m.max_abs_e(0), m.max_abs_e(1), m.rms_e(0), m.rms_e(1), m.max_abs_u(0), m.max_abs_u(1),
-                      m.peak_xbar_norm, m.max_integrator_error, m.drift, o.wall_time, 0};
+                      m.peak_xbar_norm, m.max_integrator_error, m.drift, o.wall_time, m.saturated};
   std::memcpy(w.m, v, sizeof v);
   w.seed = o.seed;
   std::snprintf(w.reason, sizeof w.reason, "%s", o.reason.c_str());
@@ -67,6 +67,7 @@ RunOutcome from_wire(const Wire& w) {
   m.max_integrator_error = w.m[7];
   m.drift = w.m[8];
   o.wall_time = w.m[9];
+  m.saturated = w.m[10];
   o.seed = w.seed;
   o.reason = w.reason;
   return o;

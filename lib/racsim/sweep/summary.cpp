@@ -114,7 +114,7 @@ std::string csv_header(const std::vector<std::string>& paths) {
   std::string h = "index";
   for (const auto& p : paths) h += "," + csv_field(p);
   return h + ",status,diverged_time,reason,max_abs_e_1,max_abs_e_2,rms_e_1,rms_e_2,max_abs_u_1,max_abs_u_2,"
-             "peak_xbar_norm,max_integrator_error,drift,seed,wall_time";
+             "peak_xbar_norm,max_integrator_error,drift,saturated,seed,wall_time";
 }
 
 std::string csv_line(const SweepRow& r) {
@@ -125,7 +125,7 @@ std::string csv_line(const SweepRow& r) {
   l += std::string(",") + run_status_name(o.status) + "," + (o.status == RunStatus::diverged ? num(o.diverged_time) : "") +
        "," + csv_field(o.reason);
   for (double x : {m.max_abs_e(0), m.max_abs_e(1), m.rms_e(0), m.rms_e(1), m.max_abs_u(0), m.max_abs_u(1),
-                   m.peak_xbar_norm, m.max_integrator_error, m.drift})
+                   m.peak_xbar_norm, m.max_integrator_error, m.drift, m.saturated})
     l += "," + num(x);
   return l + "," + std::to_string(o.seed) + "," + num(o.wall_time);
 }
@@ -135,7 +135,7 @@ std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths
   std::ifstream in(path);
   std::string line;
   std::getline(in, line);  // header
-  const std::size_t want = 1 + n_paths + 3 + 9 + 2;
+  const std::size_t want = 1 + n_paths + 3 + 10 + 2;
   while (std::getline(in, line)) {
     const auto f = csv_split(line);
     if (f.size() != want) continue;  // a line cut short by an interruption
@@ -149,7 +149,7 @@ std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths
       const std::string dt = f[k++];
       o.diverged_time = dt.empty() ? 0 : std::stod(dt);
       o.reason = f[k++];
-      double v[9];
+      double v[10];
       for (double& x : v) {
         const std::string s = f[k++];
         x = s.empty() ? NAN : std::stod(s);
@@ -160,6 +160,7 @@ std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths
       o.metrics.peak_xbar_norm = v[6];
       o.metrics.max_integrator_error = v[7];
       o.metrics.drift = v[8];
+      o.metrics.saturated = v[9];
       o.seed = std::stoull(f[k++]);
       o.wall_time = f[k].empty() ? 0 : std::stod(f[k]);
       rows.push_back(std::move(r));
@@ -199,7 +200,7 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
   const std::size_t n = t.rows.size();
   std::vector<std::uint64_t> index(n), seed(n);
   std::vector<std::string> status(n), reason(n);
-  std::vector<double> dt(n), e(2 * n), rms(2 * n), u(2 * n), peak(n), ierr(n), drift(n), wall(n);
+  std::vector<double> dt(n), e(2 * n), rms(2 * n), u(2 * n), peak(n), ierr(n), drift(n), sat(n), wall(n);
   for (std::size_t i = 0; i < n; ++i) {
     const auto& r = t.rows[i];
     const auto& m = r.outcome.metrics;
@@ -216,6 +217,7 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
     peak[i] = m.peak_xbar_norm;
     ierr[i] = m.max_integrator_error;
     drift[i] = m.drift;
+    sat[i] = m.saturated;
     wall[i] = r.outcome.wall_time;
   }
   put(g, "index", H5T_STD_U64LE, H5T_NATIVE_UINT64, index.data(), n, 1);
@@ -229,6 +231,7 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
   put_doubles(g, "peak_xbar_norm", peak, 1, "parameter units");
   put_doubles(g, "max_integrator_error", ierr, 1, "rad, rad/s");
   put_doubles(g, "drift", drift, 1, "|x_bar| per s");
+  put_doubles(g, "saturated", sat, 1, "fraction of instants with an input clipped");
   put_doubles(g, "wall_time", wall, 1, "s");
   // The swept values: numbers as doubles, anything else as strings.
   const hid_t vg = check(H5Gcreate2(g, "values", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group values");
@@ -282,7 +285,8 @@ SweepTable read_table_h5(const std::string& path) {
     const auto dt = get_doubles(g, "diverged_time", n, 1), e = get_doubles(g, "max_abs_e", n, 2),
                rms = get_doubles(g, "rms_e", n, 2), u = get_doubles(g, "max_abs_u", n, 2),
                peak = get_doubles(g, "peak_xbar_norm", n, 1), ierr = get_doubles(g, "max_integrator_error", n, 1),
-               drift = get_doubles(g, "drift", n, 1), wall = get_doubles(g, "wall_time", n, 1);
+               drift = get_doubles(g, "drift", n, 1), sat = get_doubles(g, "saturated", n, 1),
+               wall = get_doubles(g, "wall_time", n, 1);
     const hid_t vg = check(H5Gopen2(g, "values", H5P_DEFAULT), "group values");
     std::vector<std::vector<std::string>> vals;
     for (const auto& p : t.paths) {
@@ -313,6 +317,7 @@ SweepTable read_table_h5(const std::string& path) {
       o.metrics.peak_xbar_norm = peak[i];
       o.metrics.max_integrator_error = ierr[i];
       o.metrics.drift = drift[i];
+      o.metrics.saturated = sat[i];
       o.seed = seed[i];
       o.wall_time = wall[i];
       t.rows.push_back(std::move(r));
