@@ -2,12 +2,11 @@
 #   K1 = diag(720, 840), K3 = 150 I, P1 = 500 I, P2 = 0.005 I, rho = 15, 11-parameter W, flexibility
 #   compensator Kcv: 500, Kcp: 15000, P6: 300, Knt: [12e3, 6e3]; |ua| <= 700; triple timing 1 / 2 / 10 ms, one-sample delays.
 # Claim (thesis 6.6): maximum tracking error about 1 degree within the saturation limits.
-# racsim finds (pinned semantics, SPEC 8): DIVERGES at t = 0.1 s. K1 = 840 alone is beyond the 2 ms
-#   loop's limit (the rigid arm with these link-side gains diverges within 0.06 s even at P1 = 1;
-#   the PD limit with equal gains at 2 ms is 588, docs/bounds.md), and the compensator loop
-#   H2 (K_cv s + K_cp) G with the 1 ms delay has no phase margin left at its ~550 rad/s crossover.
-#   No gain set tried so far tracks (issue 5 continues: the design report's discrete-loop
-#   analysis and a search over K_cv, K_cp, P6, K1, P1 are next).
+# racsim finds (pinned semantics, SPEC 8): DIVERGES at t = 0.1 s. racsim check: the compensator loop
+#   H2 (K_cv s + K_cp) G with its 1 ms delay is unstable (link held: crossover 508 rad/s, phase
+#   margin -16.5 deg, radius 1.056), and so is the whole loop with the link side (radius 1.72 per
+#   10 ms); with exact frozen estimates and no saturation it still diverges (0.23 s).
+#   Gains found by racsim's searches that track this case to 1.0 deg: ch6_case_a_tuned.yaml.
 # Command: racsim run scenarios/thesis/ch6_case_a.yaml -o ch6_case_a.h5
 name: ch6_case_a
 description: "ch. 6 flexible-joint arm, case A (Kc = 100 I), thesis gains"
@@ -24,7 +23,7 @@ saturation: 700
 controller:
   scheme: flexible
   flexibility: {Kcv: 500, Kcp: 15000, P6: 300, Knt: [12e3, 6e3]}
-integrator: {method: rk45_adaptive, step: 0.001, rtol: 1e-7, atol: 1e-9}
+integrator: {step: 0.001}   # method auto: rk45_adaptive for this plant
 expect:
   status: diverged
   diverged_time: {below: 0.5}

@@ -2,12 +2,12 @@
 #   K1 = diag(720, 840), K3 = 150 I, P1 = 500 I, P2 = 0.005 I, rho = 15, 11-parameter W, flexibility
 #   compensator Kcv: 300, Kcp: 9000, P6: 300, Knt: [8e4, 4e4]; |ua| <= 6500; triple timing 1 / 2 / 10 ms, one-sample delays.
 # Claim (thesis 6.6): maximum tracking error about 1 degree within the saturation limits.
-# racsim finds (pinned semantics, SPEC 8): DIVERGES at t = 0.1 s. K1 = 840 alone is beyond the 2 ms
-#   loop's limit (the rigid arm with these link-side gains diverges within 0.06 s even at P1 = 1;
-#   the PD limit with equal gains at 2 ms is 588, docs/bounds.md), and the compensator loop
-#   H2 (K_cv s + K_cp) G with the 1 ms delay has no phase margin left at its ~550 rad/s crossover.
-#   No gain set tried so far tracks (issue 5 continues: the design report's discrete-loop
-#   analysis and a search over K_cv, K_cp, P6, K1, P1 are next).
+# racsim finds (pinned semantics, SPEC 8): DIVERGES at t = 0.1 s. racsim check calls both loops
+#   stable (link held: margin 2.1 deg, radius 0.994; whole loop: worst radius 0.990 per 10 ms), so
+#   the causes are elsewhere: P1 = 500 makes the estimates run away (0.06 s, also without
+#   saturation), and with exact frozen estimates these gains need |ua| up to 8e4, 12 times the
+#   6500 limit (completes without the limit, diverges at 0.34 s with it).
+#   Gains found by racsim's searches that track this case to 1.0 deg: ch6_case_b_tuned.yaml.
 # Command: racsim run scenarios/thesis/ch6_case_b.yaml -o ch6_case_b.h5
 name: ch6_case_b
 description: "ch. 6 flexible-joint arm, case B (Kc = 10 I), thesis gains"
@@ -24,7 +24,7 @@ saturation: 6500
 controller:
   scheme: flexible
   flexibility: {Kcv: 300, Kcp: 9000, P6: 300, Knt: [8e4, 4e4]}
-integrator: {method: rk45_adaptive, step: 0.001, rtol: 1e-7, atol: 1e-9}
+integrator: {step: 0.001}   # method auto: rk45_adaptive for this plant
 expect:
   status: diverged
   diverged_time: {below: 0.5}

@@ -1,8 +1,9 @@
 #pragma once
 // The flexible-joint arm's design report (racsim check, issue 5): the
 // quantities of (6.2.16)-(6.2.24), the flexibility loop of each joint with the
-// link held (control/flex_loop.h), and the whole loop linearized at q(0)
-// (control/coupled_loop.h), all from a resolved scenario.
+// link held (control/flex_loop.h), and the whole loop linearized at rest at
+// q(0) and frozen at configurations along the reference (control/coupled_loop.h),
+// all from a resolved scenario.
 #include <string>
 #include <vector>
 
