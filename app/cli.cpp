@@ -539,6 +539,7 @@ int cmd_sweep(const std::vector<std::string>& args) {
   eo.pool.jobs = jobs_or_cores(a.jobs);
   eo.pool.timeout = a.timeout;
   eo.pool.on_progress = progress_printer(a.quiet, "sweep");
+  eo.on_warning = [](const std::string& w) { std::cerr << "racsim: warning: " << w << "\n"; };
   const sweep::SweepTable t = sweep::execute(spec, eo);
   sweep::write_table_h5(out, t);
   sweep::write_table_csv(csv_path_of(out), t);
@@ -609,7 +610,8 @@ int cmd_bound(const std::vector<std::string>& args) {
   if (!out.empty()) check_out_dir(out);
   if (drift_max >= 0) b.drift_max = drift_max;
   b.sweep = make_spec(a);
-  sweep::validate(b.sweep, sweep::shard_indices(b.sweep.grid.size(), 1, 1));
+  if (const std::string w = sweep::validate(b.sweep, sweep::shard_indices(b.sweep.grid.size(), 1, 1)); !w.empty())
+    std::cerr << "racsim: warning: " << w << "\n";
   {  // the searched key must be valid at both ends
     sweep::SweepSpec ends = b.sweep;
     for (const auto& p : b.params) ends.sets.push_back(p + "=" + format_number(b.lo));

@@ -168,6 +168,11 @@ TEST_F(Cli, FlexibleArmStepTooCoarseForItsFrictionIsReportedByCheckAndRun) {
   // A fixed step that resolves the corner (2 us: h rate = 1) is not warned about.
   const Out fine = run("check " + a + fixed + " --set integrator.step=0.000002");
   EXPECT_EQ(fine.text.find("friction's rate"), std::string::npos) << fine.text;
+  // A sweep says how many of its runs are too coarse, naming the first.
+  const Out sw = run("sweep " + a + " --set duration=0.05 --set 'expect={}' --grid integrator.method=auto,rk45 -j 1 -o s.h5");
+  EXPECT_EQ(sw.code, 0) << sw.text;
+  EXPECT_NE(sw.text.find("warning: 1 of 2 runs have a step too coarse for the plant (run 1: "), std::string::npos)
+      << sw.text;
   for (const char* cmd : {"check ", "run "}) {
     const Out normal = run(cmd + a + " --set duration=0.5 --set 'expect={}'" + (cmd[0] == 'r' ? " -o n.h5" : ""));
     EXPECT_EQ(normal.code, 0) << normal.text;

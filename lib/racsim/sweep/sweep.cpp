@@ -28,14 +28,22 @@ sim::Scenario scenario_of(const SweepSpec& spec, std::size_t i) {
   return io::load_scenario_text(spec.scenario_text, spec.source, o);
 }
 
-void validate(const SweepSpec& spec, const std::vector<std::size_t>& indices) {
+std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& indices) {
+  std::size_t warned = 0;
+  std::string first;
   for (auto i : indices) {
+    std::string w;
     try {
-      scenario_of(spec, i);
+      w = sim::stiffness_warning(scenario_of(spec, i));
     } catch (const InputError& e) {
       throw InputError("run " + std::to_string(i) + " (" + join(spec.grid.assignments(i), " ") + "): " + e.what());
     }
+    if (w.empty()) continue;
+    if (warned++ == 0) first = "run " + std::to_string(i) + ": " + w;
   }
+  if (warned == 0) return {};
+  return std::to_string(warned) + " of " + std::to_string(indices.size()) + " runs have a step too coarse for the plant (" +
+         first + ")";
 }
 
 RunOutcome run_point(const SweepSpec& spec, std::size_t i) {
@@ -109,7 +117,7 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
     t.scenario_yaml = io::to_yaml(io::load_scenario_text(spec.scenario_text, spec.source, o));
   }
   const auto mine = shard_indices(t.total, opt.shard_i, opt.shard_n);
-  validate(spec, mine);
+  if (const std::string w = validate(spec, mine); !w.empty() && opt.on_warning) opt.on_warning(w);
 
   // Rows already done (resume): from the finished summary, else from the journal.
   std::map<std::size_t, SweepRow> done;

@@ -26,7 +26,9 @@ struct SweepSpec {
 /// Run i's scenario, loaded and resolved (throws InputError).
 sim::Scenario scenario_of(const SweepSpec& spec, std::size_t i);
 /// Every run of `indices` loads: an InputError names the run and its values.
-void validate(const SweepSpec& spec, const std::vector<std::size_t>& indices);
+/// Returns, for the runs whose integrator step is too coarse for their plant
+/// (sim::stiffness_warning), one line naming how many and the first; else empty.
+std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& indices);
 /// Runs point i in this process (the pool calls it in a child).
 RunOutcome run_point(const SweepSpec& spec, std::size_t i);
 /// Identifies the sweep: a hash of the scenario text, the --set overrides,
@@ -70,6 +72,7 @@ struct ExecuteOptions {
   bool resume = false;             ///< keep finished rows of <out> or the journal; rerun the rest
   PoolOptions pool;
   JobFn job;                       ///< the work of run i; empty = run_point (tests inject failures here)
+  std::function<void(const std::string&)> on_warning;  ///< validate()'s warning, if any
 };
 
 /// Runs the sweep (or the shard): validates every point first (InputError),
