@@ -265,8 +265,10 @@ void check_flexible(const sim::Scenario& s) {
     const auto& L = r.held[i];
     std::cout << "  joint " << i + 1 << " flexibility loop (link held, ZOH and delay): crossover "
               << format_short(L.crossover, 4) << " rad/s, phase margin " << format_short(L.phase_margin, 3)
-              << " deg, closed-loop spectral radius " << format_short(L.spectral_radius, 5) << ": "
-              << (L.stable() ? "stable" : "UNSTABLE") << "\n";
+              << " deg, closed-loop spectral radius " << format_short(L.spectral_radius, 5) << " (dominant eigenvalue "
+              << format_short(L.dominant.real(), 5) << (L.dominant.imag() < 0 ? " - " : " + ")
+              << format_short(std::abs(L.dominant.imag()), 5) << "j, " << format_short(L.dominant_frequency, 4)
+              << " rad/s): " << (L.stable() ? "stable" : "UNSTABLE") << "\n";
     if (!L.stable())
       std::cout << "  warning: joint " << i + 1
                 << ": the flexibility loop is unstable in discrete time; the run diverges, or rings at the saturation limits\n";

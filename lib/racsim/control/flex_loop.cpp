@@ -34,7 +34,16 @@ FlexLoopReport analyze_flex_loop(double a, double b, double c, double Kcv, doubl
   if (d >= 1) A.row(4) = uc;
   for (int j = 2; j <= d; ++j) A.row(3 + j) = e(3 + j - 1);
   FlexLoopReport r;
-  r.spectral_radius = A.eigenvalues().cwiseAbs().maxCoeff();
+  const Eigen::VectorXcd ev = A.eigenvalues();
+  for (int i = 0; i < ev.size(); ++i) {
+    const double m = std::abs(ev(i));
+    // Ties (a conjugate pair) keep the upper one.
+    if (m > r.spectral_radius * (1 + 1e-12) || (m >= r.spectral_radius * (1 - 1e-12) && ev(i).imag() > r.dominant.imag())) {
+      r.spectral_radius = std::max(r.spectral_radius, m);
+      r.dominant = ev(i);
+    }
+  }
+  r.dominant_frequency = std::abs(std::arg(r.dominant)) / T;
   // Open loop on the unit circle, from low frequency up to Nyquist.
   using C = std::complex<double>;
   auto L = [&](double wf) {

@@ -10,10 +10,14 @@
 // crossover and phase margin of the sampled open loop
 //   L(e^{jωT}) = H2(e^{jωT}) [K_cp G_v + K_cv G_v'](e^{jωT}) e^{−jωTd}.
 
+#include <complex>
+
 namespace racsim::control {
 
 struct FlexLoopReport {
   double spectral_radius = 0;  ///< of the closed loop, < 1 for stability
+  std::complex<double> dominant;  ///< the closed-loop eigenvalue of largest modulus (upper half plane)
+  double dominant_frequency = 0;  ///< rad/s, |arg dominant| / T (below the Nyquist frequency π/T)
   double crossover = 0;        ///< rad/s, first |L| = 1 (0 if none below Nyquist)
   double phase_margin = 0;     ///< degrees at the crossover (+inf if none)
   bool stable() const { return spectral_radius < 1.0; }
