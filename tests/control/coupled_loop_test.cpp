@@ -2,11 +2,15 @@
 // with the link immovable it reduces to the link-held loop of flex_loop.h (an
 // independent construction: hand-written closed-loop rows there, matrix
 // exponential and a monodromy by unit vectors here); the hyperperiod; the
-// torque loop's bandwidth limit on the link-side gain. Its verdict against the
+// torque loop's bandwidth limit on the link-side gain; the rigid arm as the joints
+// stiffen (against a hand-derived map of the sampled rigid loop). Its verdict against the
 // full nonlinear plant: tests/sim/flex_report_test.cpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include <Eigen/Dense>
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include "racsim/control/coupled_loop.h"
 #include "racsim/control/flex_loop.h"
@@ -67,6 +71,50 @@ TEST(CoupledLoop, LinkSideGainBeyondTheTorqueLoopsBandwidthIsUnstable) {
   m.link[0].Kd *= 5;
   m.link[0].Kp *= 5;
   EXPECT_FALSE(analyze_coupled_loop(m).stable());
+}
+
+TEST(CoupledLoop, StiffJointsWithoutCompensatorAreTheSampledRigidArm) {
+  // Kc -> infinity (well damped), no compensator, K_nt = N: the link sees u_ta through a rigid
+  // joint and the reflected actuator, M0 + N^2 Ja, D + N^2 Ba. The rigid arm under PD on a 2 ms
+  // task with one sample of delay has, over one period, the map (x = (q, q'), o = the output
+  // computed at the previous sample, which acts now):
+  //   x+ = Phi^2 x + (Phi + I) Gam o,   o+ = -(Kp q + Kd q'),   Phi, Gam: ZOH over 1 ms.
+  CoupledLoopModel m = thesis_actuators(0, 0, 300);
+  m.N = Vec2(1, 1);
+  m.Ja = Vec2(1e-4, 1e-4);
+  m.Ba = Vec2(1.0, 1.0);
+  m.Kc = Vec2(1e8, 1e8);  // joint mode at 1e6 rad/s, damping ratio 0.005: gone within a sample
+  m.Knt = m.N;
+  m.M0 << 9.5, 3.3, 3.3, 2.12;
+  m.D = Vec2(10.8, 3.2).asDiagonal();
+  m.G << -40, -20, -20, -20;
+  const Mat2 Kd = Vec2(300, 120).asDiagonal(), Kp = 18 * Kd;
+  m.link.push_back(LinkTask{2, 1, Kd, Kp});
+  const Mat2 Mr = m.M0 + Mat2(m.Ja.asDiagonal()), Dr = m.D + Mat2(m.Ba.asDiagonal());
+  Eigen::Matrix<double, 6, 6> F = Eigen::Matrix<double, 6, 6>::Zero();
+  F.block<2, 2>(0, 2).setIdentity();
+  F.block<2, 2>(2, 0) = -Mr.inverse() * m.G;
+  F.block<2, 2>(2, 2) = -Mr.inverse() * Dr;
+  F.block<2, 2>(2, 4) = Mr.inverse();
+  const Eigen::Matrix<double, 6, 6> E = (F * 1e-3).exp();
+  const Eigen::Matrix4d Phi = E.block<4, 4>(0, 0);
+  const Eigen::Matrix<double, 4, 2> Gam = E.block<4, 2>(0, 4);
+  Eigen::Matrix<double, 6, 6> mono = Eigen::Matrix<double, 6, 6>::Zero();
+  mono.block<4, 4>(0, 0) = Phi * Phi;
+  mono.block<4, 2>(0, 4) = (Phi + Eigen::Matrix4d::Identity()) * Gam;
+  mono.block<2, 2>(4, 0) = -Kp;
+  mono.block<2, 2>(4, 2) = -Kd;
+  const double rigid = mono.eigenvalues().cwiseAbs().maxCoeff();
+  const auto whole = analyze_coupled_loop(m);
+  EXPECT_NEAR(whole.spectral_radius, rigid, 1e-5 * rigid);  // measured 3e-8 (finite Kc)
+  // Unstable gains agree too.
+  m.link[0].Kd *= 6;
+  m.link[0].Kp *= 6;
+  mono.block<2, 2>(4, 0) = -6 * Kp;
+  mono.block<2, 2>(4, 2) = -6 * Kd;
+  const double rigid6 = mono.eigenvalues().cwiseAbs().maxCoeff();
+  EXPECT_GT(rigid6, 1);
+  EXPECT_NEAR(analyze_coupled_loop(m).spectral_radius, rigid6, 1e-5 * rigid6);  // 1.3e-6
 }
 
 }  // namespace
