@@ -594,7 +594,7 @@ int cmd_bound(const std::vector<std::string>& args) {
   SweepArgs a;
   sweep::BoundSpec b;
   std::string out;
-  double drift_max = -1;
+  double drift_max = -1, saturated_max = -1;
   po::options_description desc("bound options");
   desc.add_options()("param", po::value(&b.params)->composing(),
                      "the scenario key searched (required; repeat it to set several keys to the value)")(
@@ -602,6 +602,8 @@ int cmd_bound(const std::vector<std::string>& args) {
       "log", po::bool_switch(&b.log), "bisect in log (lo, hi > 0)")("rtol", po::value(&b.rtol),
                                                                    "relative width of the final bracket (0.01)")(
       "drift-max", po::value(&drift_max), "a run whose drift metric exceeds this counts as unbounded")(
+      "saturated-max", po::value(&saturated_max),
+      "a run whose input is clipped more than this fraction of the time counts as unbounded")(
       "output,o", po::value(&out), "write the result as CSV");
   add_sweep_options(desc, a);
   if (!parse(args, desc, "bound SCENARIO --param PATH --lo A --hi B [options]", kBoundExamples, true, a.c)) return kOk;
@@ -611,6 +613,7 @@ int cmd_bound(const std::vector<std::string>& args) {
   if (!(b.rtol > 0)) throw InputError("bound: --rtol must be positive");
   if (!out.empty()) check_out_dir(out);
   if (drift_max >= 0) b.drift_max = drift_max;
+  if (saturated_max >= 0) b.saturated_max = saturated_max;
   b.sweep = make_spec(a);
   if (const std::string w = sweep::validate(b.sweep, sweep::shard_indices(b.sweep.grid.size(), 1, 1)); !w.empty())
     std::cerr << "racsim: warning: " << w << "\n";

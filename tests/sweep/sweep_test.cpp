@@ -217,5 +217,28 @@ TEST(Bound, ReportsNoTransitionWhenBothEndsAgree) {
   EXPECT_NE(rows[0].note.find("no transition"), std::string::npos);
 }
 
+TEST(Bound, CriteriaBeyondCompletionMakeARunUnbounded) {
+  BoundSpec b;
+  RunOutcome o;
+  o.status = RunStatus::completed;
+  o.metrics.drift = 0.01;
+  o.metrics.saturated = 0.3;
+  EXPECT_EQ(unbounded_reason(o, b), "");  // completion alone
+  b.saturated_max = 0.5;
+  EXPECT_EQ(unbounded_reason(o, b), "");
+  b.saturated_max = 0.1;  // ringing at the limits is not stable
+  EXPECT_NE(unbounded_reason(o, b).find("input clipped 0.3 of the time > 0.1"), std::string::npos)
+      << unbounded_reason(o, b);
+  b.saturated_max.reset();
+  b.drift_max = 0.001;
+  EXPECT_NE(unbounded_reason(o, b).find("drift 0.01 > 0.001"), std::string::npos) << unbounded_reason(o, b);
+  o.status = RunStatus::diverged;
+  o.reason = "|e1| > 3.142 rad";
+  EXPECT_EQ(unbounded_reason(o, b), "|e1| > 3.142 rad");
+  o.status = RunStatus::timed_out;
+  o.reason.clear();
+  EXPECT_EQ(unbounded_reason(o, b), "timed_out");
+}
+
 }  // namespace
 }  // namespace racsim::sweep

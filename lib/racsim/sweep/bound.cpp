@@ -4,10 +4,19 @@
 
 namespace racsim::sweep {
 
-bool is_bounded(const RunOutcome& o, const std::optional<double>& drift_max) {
-  if (o.status != RunStatus::completed) return false;
-  return !drift_max || o.metrics.drift <= *drift_max;
+std::string unbounded_reason(const RunOutcome& o, const BoundSpec& spec) {
+  if (o.status != RunStatus::completed) return o.reason.empty() ? run_status_name(o.status) : o.reason;
+  if (spec.drift_max && !(o.metrics.drift <= *spec.drift_max))
+    return "drift " + format_short(o.metrics.drift, 3) + " > " + format_number(*spec.drift_max);
+  if (spec.saturated_max && !(o.metrics.saturated <= *spec.saturated_max))
+    return "input clipped " + format_short(o.metrics.saturated, 3) + " of the time > " +
+           format_number(*spec.saturated_max);
+  return {};
 }
+
+namespace {
+bool is_bounded(const RunOutcome& o, const BoundSpec& spec) { return unbounded_reason(o, spec).empty(); }
+}  // namespace
 
 std::vector<BoundRow> find_bounds(const BoundSpec& spec, const PoolOptions& pool) {
   const std::size_t n = spec.sweep.grid.size();
@@ -51,7 +60,7 @@ std::vector<BoundRow> find_bounds(const BoundSpec& spec, const PoolOptions& pool
   }
   auto out = run_jobs();
   for (std::size_t p = 0; p < n; ++p) {
-    const bool blo = is_bounded(out[2 * p], spec.drift_max), bhi = is_bounded(out[2 * p + 1], spec.drift_max);
+    const bool blo = is_bounded(out[2 * p], spec), bhi = is_bounded(out[2 * p + 1], spec);
     const std::string range = "[" + format_number(spec.lo) + ", " + format_number(spec.hi) + "]";
     if (blo == bhi) {
       st[p].done = true;
@@ -62,7 +71,7 @@ std::vector<BoundRow> find_bounds(const BoundSpec& spec, const PoolOptions& pool
     st[p].a = blo ? spec.lo : spec.hi;
     st[p].b = blo ? spec.hi : spec.lo;
     st[p].bracketed = true;
-    rows[p].note = (blo ? out[2 * p + 1] : out[2 * p]).reason;
+    rows[p].note = unbounded_reason(blo ? out[2 * p + 1] : out[2 * p], spec);
   }
   // Bisection, all points in step.
   for (;;) {
@@ -80,11 +89,11 @@ std::vector<BoundRow> find_bounds(const BoundSpec& spec, const PoolOptions& pool
     out = run_jobs();
     for (std::size_t k = 0; k < jobs.size(); ++k) {
       auto& s = st[jobs[k].point];
-      if (is_bounded(out[k], spec.drift_max)) {
+      if (is_bounded(out[k], spec)) {
         s.a = jobs[k].value;
       } else {
         s.b = jobs[k].value;
-        rows[jobs[k].point].note = out[k].reason;
+        rows[jobs[k].point].note = unbounded_reason(out[k], spec);
       }
     }
   }

@@ -3,7 +3,9 @@
 // from bounded to unbounded, by bisection, for every point of an outer grid.
 //
 // A run is bounded when it completes (and, with drift_max, when its drift
-// metric stays below it); diverged, failed or timed-out runs are unbounded.
+// metric stays below it; with saturated_max, when its input is clipped at most
+// that fraction of the time: a loop ringing at the limits is not stable);
+// diverged, failed or timed-out runs are unbounded.
 // Each point first runs lo and hi: a transition must lie between (bounded at
 // lo, unbounded at hi, or the reverse). Then it halves the bracket — in log
 // when `log` — until hi − lo <= rtol · |hi|. All points advance together, each
@@ -24,7 +26,8 @@ struct BoundSpec {
   double lo = 0, hi = 1;
   bool log = false;
   double rtol = 0.01;
-  std::optional<double> drift_max;  ///< drift above this is unbounded too
+  std::optional<double> drift_max;      ///< drift above this is unbounded too
+  std::optional<double> saturated_max;  ///< a clipped fraction above this is unbounded too
 };
 
 struct BoundRow {
@@ -38,7 +41,8 @@ struct BoundRow {
   std::string note;                  ///< "bounded over [lo, hi]", "unbounded over [lo, hi]", or the last unbounded run's reason
 };
 
-bool is_bounded(const RunOutcome& o, const std::optional<double>& drift_max);
+/// Why a run counts as unbounded under the spec's criteria; empty when it is bounded.
+std::string unbounded_reason(const RunOutcome& o, const BoundSpec& spec);
 
 std::vector<BoundRow> find_bounds(const BoundSpec& spec, const PoolOptions& pool);
 
