@@ -208,5 +208,50 @@ TEST(Simulation, FlexibleCompensatorUnderPrestartActsFromTheFirstInstantOnTheSet
   }
 }
 
+TEST(Simulation, MeasurementsAreRoundedToTheSensorResolutionOnEveryPlant) {
+  // noise.quantization on the rigid arm, the flexible arm (link and actuator sensors) and the
+  // mass-spring-damper: every measured angle and rate a multiple of its resolution, after the noise.
+  auto multiples = [](const testing::CaptureSink& log, const std::string& path, double res) {
+    int rows = 0;
+    for (const auto& row : log[path])
+      for (double v : row) {
+        EXPECT_NEAR(v / res, std::round(v / res), 1e-6) << path << " " << v;
+        ++rows;
+      }
+    return rows;
+  };
+  const double rq = 1e-3, rqd = 4e-3;
+  auto quantized = [&](Scenario s) {
+    s.noise.q = Diag(5e-4);
+    s.noise.qd = Diag(5e-4);
+    s.noise.quantization.q = Diag(rq);
+    s.noise.quantization.qd = Diag(rqd);
+    resolve(s);
+    testing::CaptureSink log;
+    simulate(s, &log);
+    return log;
+  };
+  Scenario arm = thesis_ch3("zero");
+  arm.duration = 0.2;
+  const auto a = quantized(arm);
+  EXPECT_GT(multiples(a, "measurement/q", rq) + multiples(a, "measurement/qd", rqd), 0);
+  Scenario flex;
+  flex.duration = 0.02;
+  flex.plant.type = "flexible2";
+  flex.controller = control::ControllerConfig::preset("flexible");
+  flex.integrator.step = 0.001;
+  const auto f = quantized(flex);
+  for (const char* p : {"measurement/q", "measurement/qa"}) EXPECT_GT(multiples(f, p, rq), 0) << p;
+  for (const char* p : {"measurement/qd", "measurement/qad"}) EXPECT_GT(multiples(f, p, rqd), 0) << p;
+  Scenario msd;
+  msd.duration = 0.2;
+  msd.plant.type = "msd";
+  msd.controller = control::ControllerConfig::preset("mrac");
+  msd.trajectory.resize(1);
+  msd.trajectory[0].cos = {CosineTerm{0, 0.1, 2, 0}};
+  const auto m = quantized(msd);
+  EXPECT_GT(multiples(m, "measurement/y", rq), 0);
+}
+
 }  // namespace
 }  // namespace racsim::sim

@@ -58,6 +58,8 @@ class FlexRun {
     umax_ = s.saturation.expand<Vec2>(kJoints);
     nq_ = s.noise.q.expand<Vec2>(kJoints);
     nqd_ = s.noise.qd.expand<Vec2>(kJoints);
+    rq_ = s.noise.quantization.q.expand<Vec2>(kJoints);
+    rqd_ = s.noise.quantization.qd.expand<Vec2>(kJoints);
     gaussian_ = s.noise.type == "gaussian";
     ff_ = controller_->feedforward();
     if (ff_) x_true_.resize(ff_->regressor().size());
@@ -84,14 +86,15 @@ class FlexRun {
     ref_ = traj_.at(t);
     const bool ctl = scheduler_.due(n), flex = n % fperiod_ == 0;
     if (!ctl && !flex) return false;
-    // One measurement, one draw per signal: ql1, ql2, ql1', ql2', qa1, qa2, qa1', qa2'.
+    // One measurement, one draw per signal: ql1, ql2, ql1', ql2', qa1, qa2, qa1', qa2'; the link and
+    // the actuator sensors share the noise amplitudes and the resolution (noise.quantization).
     double w[8];
     for (double& v : w) v = gaussian_ ? noise_.gaussian(1.0) : noise_.uniform(1.0);
     for (int i = 0; i < kJoints; ++i) {
-      mql_(i) = x_(i) + nq_(i) * w[i];
-      mqld_(i) = x_(4 + i) + nqd_(i) * w[2 + i];
-      mqa_(i) = x_(2 + i) + nq_(i) * w[4 + i];
-      mqad_(i) = x_(6 + i) + nqd_(i) * w[6 + i];
+      mql_(i) = quantize(x_(i) + nq_(i) * w[i], rq_(i));
+      mqld_(i) = quantize(x_(4 + i) + nqd_(i) * w[2 + i], rqd_(i));
+      mqa_(i) = quantize(x_(2 + i) + nq_(i) * w[4 + i], rq_(i));
+      mqad_(i) = quantize(x_(6 + i) + nqd_(i) * w[6 + i], rqd_(i));
     }
     if (ctl) {
       scheduler_.run(n, control::make_signals(t, mql_, mqld_, ref_, controller_->lambda));
@@ -152,6 +155,11 @@ class FlexRun {
     c.push_back({"plant/qa", "rad", "actuator positions qa (true)", 2, x_.data() + 2, {}});
     c.push_back({"plant/qad", "rad/s", "actuator velocities qa' (true)", 2, x_.data() + 6, {}});
     c.push_back({"plant/v", "rad", "joint deflection v = N^-1 qa - ql (true)", 2, v_.data(), {}});
+    c.push_back({"measurement/q", "rad", "measured link positions at the last sample (noise, quantization)", 2,
+                 mql_.data(), {}});
+    c.push_back({"measurement/qd", "rad/s", "measured link velocities at the last sample", 2, mqld_.data(), {}});
+    c.push_back({"measurement/qa", "rad", "measured actuator positions at the last sample", 2, mqa_.data(), {}});
+    c.push_back({"measurement/qad", "rad/s", "measured actuator velocities at the last sample", 2, mqad_.data(), {}});
     c.push_back({"reference/r", "rad", "desired positions r", 2, ref_.r.data(), {}});
     c.push_back({"reference/rd", "rad/s", "desired velocities r'", 2, ref_.rd.data(), {}});
     c.push_back({"error/e", "rad", "tracking error e = r - ql (true)", 2, e_.data(), {}});
@@ -184,7 +192,7 @@ class FlexRun {
   int fdelay_ = 1;
   std::vector<Vec2> fline_;
   control::TustinFilter<Vec2> h2_;
-  Vec2 kcv_, kcp_, gain_, umax_, nq_, nqd_, Je_, Be_;
+  Vec2 kcv_, kcp_, gain_, umax_, nq_, nqd_, rq_, rqd_, Je_, Be_;
   bool gaussian_ = false;
   // Current values, read by the log channels.
   double t_ = 0, step_err_ = 0, xbar_norm_ = 0;

@@ -24,8 +24,6 @@ using State = model::RigidArm::State;
 
 long ticks(double t, double h) { return std::lround(t / h); }
 
-/// q quantized to resolution res (0 = none).
-double quantize(double v, double res) { return res > 0 ? res * std::round(v / res) : v; }
 
 // Everything a run touches, with stable addresses for the log channels.
 class Run {

@@ -63,6 +63,8 @@ class SisoRun {
     umax_ = s.saturation.values.at(0);
     nq_ = s.noise.q.values.at(0);
     nqd_ = s.noise.qd.values.at(0);
+    rq_ = s.noise.quantization.q.values.at(0);
+    rqd_ = s.noise.quantization.qd.values.at(0);
     gaussian_ = s.noise.type == "gaussian";
     x_true_.assign(static_cast<std::size_t>(ctrl_->parameter_count()), 0.0);
   }
@@ -88,9 +90,9 @@ class SisoRun {
     const double w[3] = {draw(), draw(), draw()};
     control::SisoSample smp;
     smp.t = t;
-    smp.y = meas_y_ = x_(0) + nq_ * w[0];
-    smp.yd = x_(1) + nqd_ * w[1];
-    smp.ydd = plant_.derivatives(t, x_, u_)(1) + nqd_ * w[2];
+    smp.y = meas_y_ = quantize(x_(0) + nq_ * w[0], rq_);
+    smp.yd = quantize(x_(1) + nqd_ * w[1], rqd_);
+    smp.ydd = plant_.derivatives(t, x_, u_)(1) + nqd_ * w[2];  // an accelerometer: no resolution given
     smp.r = ref_.r(0);
     smp.rd = ref_.rd(0);
     smp.rdd = ref_.rdd(0);
@@ -168,7 +170,7 @@ class SisoRun {
   std::vector<double> line_;
   EventQueue events_;
   model::Reference ref_;
-  double umax_ = HUGE_VAL, nq_ = 0, nqd_ = 0;
+  double umax_ = HUGE_VAL, nq_ = 0, nqd_ = 0, rq_ = 0, rqd_ = 0;
   // Current values, read by the log channels.
   double t_ = 0, held_ = 0, u_ = 0, sat_ = 0, e_ = 0, ed_ = 0, r_ = 0, meas_y_ = 0, est_norm_ = 0, step_err_ = 0;
   State x_ = State::Zero();
