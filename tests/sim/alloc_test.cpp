@@ -95,5 +95,38 @@ TEST(Allocation, StepLoopDoesNotTouchTheHeap) {
   }
 }
 
+TEST(Allocation, FlexibleArmStepLoopWithAdaptiveSubStepsDoesNotTouchTheHeap) {
+  // The chapter 6 loop: three tasks, the compensator, the 11-parameter regressor, noise and
+  // payload events, integrated by rk45_adaptive (sub-steps at the friction corner).
+  Scenario s;
+  s.duration = 1;
+  s.plant.type = "flexible2";
+  s.trajectory[0].cos = {model::CosineTerm{0, -1, 3, 0}};
+  s.trajectory[1].cos = {model::CosineTerm{0, -1, 2.5, 0}};
+  s.controller = control::ControllerConfig::preset("flexible");
+  s.controller.prestart = true;
+  s.controller.lambda = Diag(18.0);
+  s.controller.feedforward->rho = 0;
+  s.controller.adaptation->P = Diag(2.0);
+  s.controller.feedback->K1 = Diag(std::vector<double>{300, 120});
+  s.controller.adaptive_feedback[0].K3 = Diag(50.0);
+  s.controller.flexibility->Kcv = Diag(220.0);
+  s.controller.flexibility->Kcp = Diag(9000.0);
+  s.controller.flexibility->Knt = Diag(9001.0);
+  s.events.push_back(EventConfig{0.5, "m2", std::nullopt, std::nullopt, 5.0});
+  s.noise.q = Diag(5e-4);
+  s.noise.qd = Diag(5e-4);
+  s.saturation = Diag(700.0);
+  s.integrator.step = 0.001;
+  resolve(s);
+  ASSERT_EQ(s.integrator.method, "rk45_adaptive");
+  CountingSink sink;
+  const RunResult r = simulate(s, &sink);
+  ASSERT_EQ(r.status, Status::completed) << r.reason;
+  ASSERT_GT(r.substeps, r.steps);  // the sub-stepping was exercised
+  EXPECT_GT(sink.at_begin, 0);
+  EXPECT_EQ(sink.at_end - sink.at_begin, 0) << "allocations inside the flexible step loop";
+}
+
 }  // namespace
 }  // namespace racsim::sim
