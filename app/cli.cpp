@@ -594,7 +594,7 @@ int cmd_bound(const std::vector<std::string>& args) {
   SweepArgs a;
   sweep::BoundSpec b;
   std::string out;
-  double drift_max = -1, saturated_max = -1;
+  double drift_max = NAN, saturated_max = NAN;  // NaN: not given
   po::options_description desc("bound options");
   desc.add_options()("param", po::value(&b.params)->composing(),
                      "the scenario key searched (required; repeat it to set several keys to the value)")(
@@ -612,8 +612,11 @@ int cmd_bound(const std::vector<std::string>& args) {
   if (b.log && !(b.lo > 0)) throw InputError("bound: --log needs --lo > 0");
   if (!(b.rtol > 0)) throw InputError("bound: --rtol must be positive");
   if (!out.empty()) check_out_dir(out);
-  if (drift_max >= 0) b.drift_max = drift_max;
-  if (saturated_max >= 0) b.saturated_max = saturated_max;
+  if (drift_max < 0) throw InputError("bound: --drift-max must be >= 0, found " + format_number(drift_max));
+  if (saturated_max < 0 || saturated_max > 1)
+    throw InputError("bound: --saturated-max is a fraction in [0, 1], found " + format_number(saturated_max));
+  if (!std::isnan(drift_max)) b.drift_max = drift_max;
+  if (!std::isnan(saturated_max)) b.saturated_max = saturated_max;
   b.sweep = make_spec(a);
   if (const std::string w = sweep::validate(b.sweep, sweep::shard_indices(b.sweep.grid.size(), 1, 1)); !w.empty())
     std::cerr << "racsim: warning: " << w << "\n";

@@ -206,6 +206,10 @@ TEST_F(Cli, BoundPrintsTheCriticalValue) {
   EXPECT_TRUE(fs::exists(dir / "b.csv"));
   EXPECT_EQ(run("bound " + dual + " --lo 1 --hi 2").code, 2);  // --param required
   EXPECT_EQ(run("bound " + dual + " --param controller.adaptation.P --lo 2 --hi 1").code, 2);
+  const Out sat = run("bound " + dual + " --param controller.adaptation.P --lo 1 --hi 2 --saturated-max 1.5");
+  EXPECT_EQ(sat.code, 2);
+  EXPECT_NE(sat.text.find("--saturated-max is a fraction in [0, 1], found 1.5"), std::string::npos) << sat.text;
+  EXPECT_EQ(run("bound " + dual + " --param controller.adaptation.P --lo 1 --hi 2 --drift-max -1").code, 2);
 }
 
 TEST_F(Cli, HelpAndVersion) {
