@@ -11,8 +11,8 @@
 # racsim finds: holds with these gains: max |e| = (1.00, 0.62) deg; the input is clipped 0.47 % of the
 #   time (the first 0.12 s, while the estimates are at 1/4-1/2 of the true values, and a few ms
 #   after each payload change). The compensator loop (link held) has a 10.6 deg phase margin at
-#   309 rad/s (racsim check). Without prestart it diverges at 0.4 s: with the controller starting
-#   at t = 0, uc = -K_cp v acts on the gravity-loaded springs 1 ms after start, the feedforward 20 ms.
+#   309 rad/s (racsim check). Without prestart it diverges at 0.36 s: with the controller starting
+#   at t = 0, uc = -K_cp v acts on the gravity-loaded springs 1 ms after start, the feedforward 10 ms.
 # Command: racsim run scenarios/thesis/ch6_case_b_tuned.yaml -o ch6_case_b_tuned.h5
 name: ch6_case_b_tuned
 description: "ch. 6 flexible-joint arm, case B (Kc = 10 I), searched gains"
