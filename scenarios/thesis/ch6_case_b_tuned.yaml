@@ -1,6 +1,6 @@
 # Thesis chapter 6, case B (Kc = 10 I) with gains found by racsim's searches (the thesis's gains
 #   diverge: ch6_case_b.yaml). The delays are kept: triple timing 1 / 2 / 10 ms, one sample each.
-#   Searched (docs/thesis.md, chapter 6): K_cv, K_cp, P6, K1, lambda, P1, K3 over ~3500 runs of
+#   Searched (docs/thesis.md, chapter 6): K_cv, K_cp, P6, K1, lambda, P1, K3 over about 4700 runs of
 #   both stiffness cases. One gain set tracks both cases:
 #   compensator K_cv = 220, K_cp = 9000 (the thesis's case B value), P6 = 300 (the thesis's),
 #   K_nt from the true stiffness (K_nc = Kc, so P_u = I); link side: the ch. 4-6 robust scheme with
