@@ -37,7 +37,7 @@ Vec2 FlexibleArm::resting_actuators(const Vec2& ql) const {
 FlexDesign flex_design(const FlexibleArm& a, const Vec2& Kcv, const Vec2& Kcp, const Vec2& Knt) {
   FlexDesign d;
   const Vec2 N = a.N(), Kc = a.Kc(), Ja = a.Ja(), Ba = a.Ba();
-  d.Kt = (Kc.cwiseQuotient(N) + Kcp).cwiseQuotient(Kc).cwiseProduct(N);
+  d.Kt = torque_gain(N, Kc, Kcp);
   d.Pu = Knt.cwiseQuotient(d.Kt);
   d.wn_uncompensated = Kc.cwiseQuotient(N.cwiseProduct(N).cwiseProduct(Ja)).cwiseSqrt();
   const Vec2 Jc = N.cwiseProduct(N).cwiseProduct(Ja).cwiseQuotient(d.Kt);
@@ -45,6 +45,19 @@ FlexDesign flex_design(const FlexibleArm& a, const Vec2& Kcv, const Vec2& Kcp, c
   d.wn = Kc.cwiseQuotient(Jc).cwiseSqrt();
   d.zeta = Cc.cwiseQuotient(2 * Jc.cwiseProduct(Kc).cwiseSqrt());
   return d;
+}
+
+Vec2 torque_gain(const Vec2& N, const Vec2& K, const Vec2& Kcp) {
+  return (K.cwiseQuotient(N) + Kcp).cwiseQuotient(K).cwiseProduct(N);
+}
+
+ParamVec flexible_true_parameters(const Regressor& W, const FlexibleArm& arm, const Vec2& Kcp) {
+  ParamVec p = W.true_parameters(arm.link().x());
+  if (p.size() == 11) {
+    const Vec2 n2 = arm.N().cwiseProduct(arm.N()).cwiseQuotient(torque_gain(arm.N(), arm.Kc(), Kcp));
+    JointRegressor11::add_actuator(p, n2.cwiseProduct(arm.Ja()), n2.cwiseProduct(arm.Ba()));
+  }
+  return p;
 }
 
 }  // namespace racsim::model

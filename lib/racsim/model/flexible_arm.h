@@ -9,6 +9,7 @@
 // Fc kf on Ja makes the plant stiff near qa' = 0 (Ja/(Fc kf) = 2 µs for the
 // thesis values): integrate it with rk45_adaptive, or a very small fixed step.
 
+#include "racsim/model/regressor.h"
 #include "racsim/model/rigid_arm.h"
 
 namespace racsim::model {
@@ -46,5 +47,14 @@ struct FlexDesign {
   Vec2 Kt, Pu, wn_uncompensated, wn, zeta;
 };
 FlexDesign flex_design(const FlexibleArm& arm, const Vec2& Kcv, const Vec2& Kcp, const Vec2& Knt);
+
+/// (N⁻¹ K + K_cp) K⁻¹ N per joint (6.2.16): K_t for the true stiffness K = Kc, and K_nt
+/// for a nominal stiffness K = K_nc.
+Vec2 torque_gain(const Vec2& N, const Vec2& K, const Vec2& Kcp);
+
+/// The regressor's true parameter vector on the flexible arm under a compensator
+/// with K_cp: the link side's, and for the 11-parameter regressor the reflected
+/// actuator terms Je = K_t⁻¹ N² Ja, Be = K_t⁻¹ N² Ba (6.3.5) added.
+ParamVec flexible_true_parameters(const Regressor& W, const FlexibleArm& arm, const Vec2& Kcp);
 
 }  // namespace racsim::model

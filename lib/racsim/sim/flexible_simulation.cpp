@@ -64,11 +64,6 @@ class FlexRun {
     ff_ = controller_->feedforward();
     if (ff_) x_true_.resize(ff_->regressor().size());
     parts_.resize(static_cast<std::size_t>(scheduler_.block_count()), Vec2::Zero());
-    // Reflected actuator terms for the logged true vector (6.3.5).
-    const Vec2 Kt = (plant_.Kc().cwiseQuotient(plant_.N()) + kcp_).cwiseQuotient(plant_.Kc()).cwiseProduct(plant_.N());
-    const Vec2 n2 = plant_.N().cwiseProduct(plant_.N()).cwiseQuotient(Kt);
-    Je_ = n2.cwiseProduct(plant_.Ja());
-    Be_ = n2.cwiseProduct(plant_.Ba());
   }
 
   RunResult run(LogSink* sink) {
@@ -133,10 +128,7 @@ class FlexRun {
   }
   void refresh_logged() {
     for (int b = 0; b < scheduler_.block_count(); ++b) parts_[static_cast<std::size_t>(b)] = scheduler_.held(b);
-    if (ff_) {
-      x_true_ = ff_->regressor().true_parameters(plant_.link().x());
-      if (x_true_.size() == 11) model::JointRegressor11::add_actuator(x_true_, Je_, Be_);
-    }
+    if (ff_) x_true_ = model::flexible_true_parameters(ff_->regressor(), plant_, kcp_);
   }
   void step(double t) {
     auto f = [this](double tt, const State& x) { return plant_.derivatives(tt, x, u_); };
@@ -192,7 +184,7 @@ class FlexRun {
   int fdelay_ = 1;
   std::vector<Vec2> fline_;
   control::TustinFilter<Vec2> h2_;
-  Vec2 kcv_, kcp_, gain_, umax_, nq_, nqd_, rq_, rqd_, Je_, Be_;
+  Vec2 kcv_, kcp_, gain_, umax_, nq_, nqd_, rq_, rqd_;
   bool gaussian_ = false;
   // Current values, read by the log channels.
   double t_ = 0, step_err_ = 0, xbar_norm_ = 0;

@@ -12,16 +12,12 @@ void resolve(Scenario& s) {
   // x̄(0)
   if (auto& ff = s.controller.feedforward) {
     auto W = model::make_regressor(ff->regressor);
-    const model::RigidArm arm(s.plant, s.disturbance);
-    model::ParamVec xt = W->true_parameters(arm.x());
-    if (s.plant.type == "flexible2" && s.controller.flexibility && xt.size() == 11) {
-      // The reflected actuator terms Je = K_t⁻¹ N² Ja, Be = K_t⁻¹ N² Ba (6.3.5).
-      const Vec2 N = s.plant.N.expand<Vec2>(kJoints), Kc = s.plant.Kc.expand<Vec2>(kJoints);
-      const Vec2 Kt = (Kc.cwiseQuotient(N) + s.controller.flexibility->Kcp.expand<Vec2>(kJoints)).cwiseQuotient(Kc).cwiseProduct(N);
-      const Vec2 N2 = N.cwiseProduct(N).cwiseQuotient(Kt);
-      model::JointRegressor11::add_actuator(xt, N2.cwiseProduct(s.plant.Ja.expand<Vec2>(kJoints)),
-                                            N2.cwiseProduct(s.plant.Ba.expand<Vec2>(kJoints)));
-    }
+    // The flexible arm's vector has the reflected actuator terms (6.3.5) for the regressor that has them.
+    const model::ParamVec xt =
+        s.plant.type == "flexible2" && s.controller.flexibility
+            ? model::flexible_true_parameters(*W, model::FlexibleArm(s.plant, s.disturbance),
+                                              s.controller.flexibility->Kcp.expand<Vec2>(kJoints))
+            : W->true_parameters(model::RigidArm(s.plant, s.disturbance).x());
     auto& x0 = ff->x0;
     using K = control::InitialEstimate::Kind;
     std::vector<double> v(static_cast<std::size_t>(W->size()), 0.0);
@@ -35,8 +31,8 @@ void resolve(Scenario& s) {
   }
   // K_nt from a nominal stiffness (6.2.16): K_nt = (N⁻¹ K_nc + K_cp) K_nc⁻¹ N.
   if (auto& f = s.controller.flexibility; f && f->Knt.empty() && !f->Knc.empty()) {
-    const Vec2 N = s.plant.N.expand<Vec2>(kJoints), Knc = f->Knc.expand<Vec2>(kJoints);
-    const Vec2 Knt = (Knc.cwiseQuotient(N) + f->Kcp.expand<Vec2>(kJoints)).cwiseQuotient(Knc).cwiseProduct(N);
+    const Vec2 Knt = model::torque_gain(s.plant.N.expand<Vec2>(kJoints), f->Knc.expand<Vec2>(kJoints),
+                                        f->Kcp.expand<Vec2>(kJoints));
     f->Knt = Diag(std::vector<double>{Knt(0), Knt(1)});
     f->Knc = Diag();  // the resolved scenario states K_nt, the value used
   }
