@@ -16,9 +16,9 @@
 #include "racsim/sim/events.h"
 #include "racsim/sim/instant_loop.h"
 #include "racsim/sim/integrator.h"
-#include "racsim/sim/noise.h"
 #include "racsim/sim/run_parts.h"
 #include "racsim/sim/scheduler.h"
+#include "racsim/sim/sensors.h"
 #include "racsim/sim/simulation.h"
 
 namespace racsim::sim {
@@ -34,7 +34,7 @@ class FlexRun {
   explicit FlexRun(const Scenario& s)
       : s_(s), h_(s.integrator.step), plant_(s.plant, s.disturbance), traj_(s.trajectory),
         controller_(control::build_controller(s.controller)), scheduler_(*controller_, h_),
-        stepper_(method_from_name(s.integrator.method), s.integrator.rtol, s.integrator.atol), noise_(s.noise.seed),
+        stepper_(method_from_name(s.integrator.method), s.integrator.rtol, s.integrator.atol), sensors_(s.noise),
         metrics_(s.metrics.settle_time, s.duration * (1.0 - s.metrics.drift_window)),
         events_(s.events, s.integrator.step) {
     const auto& f = *s.controller.flexibility;
@@ -56,11 +56,6 @@ class FlexRun {
     n_end_ = ticks(s.duration, h_);
     log_every_ = std::max(1L, ticks(*s.logging.period, h_));
     umax_ = s.saturation.expand<Vec2>(kJoints);
-    nq_ = s.noise.q.expand<Vec2>(kJoints);
-    nqd_ = s.noise.qd.expand<Vec2>(kJoints);
-    rq_ = s.noise.quantization.q.expand<Vec2>(kJoints);
-    rqd_ = s.noise.quantization.qd.expand<Vec2>(kJoints);
-    gaussian_ = s.noise.type == "gaussian";
     ff_ = controller_->feedforward();
     if (ff_) x_true_.resize(ff_->regressor().size());
     parts_.resize(static_cast<std::size_t>(scheduler_.block_count()), Vec2::Zero());
@@ -83,14 +78,10 @@ class FlexRun {
     if (!ctl && !flex) return false;
     // One measurement, one draw per signal: ql1, ql2, ql1', ql2', qa1, qa2, qa1', qa2'; the link and
     // the actuator sensors share the noise amplitudes and the resolution (noise.quantization).
-    double w[8];
-    for (double& v : w) v = gaussian_ ? noise_.gaussian(1.0) : noise_.uniform(1.0);
-    for (int i = 0; i < kJoints; ++i) {
-      mql_(i) = quantize(x_(i) + nq_(i) * w[i], rq_(i));
-      mqld_(i) = quantize(x_(4 + i) + nqd_(i) * w[2 + i], rqd_(i));
-      mqa_(i) = quantize(x_(2 + i) + nq_(i) * w[4 + i], rq_(i));
-      mqad_(i) = quantize(x_(6 + i) + nqd_(i) * w[6 + i], rqd_(i));
-    }
+    for (int i = 0; i < kJoints; ++i) mql_(i) = sensors_.angle(x_(i), i);
+    for (int i = 0; i < kJoints; ++i) mqld_(i) = sensors_.rate(x_(4 + i), i);
+    for (int i = 0; i < kJoints; ++i) mqa_(i) = sensors_.angle(x_(2 + i), i);
+    for (int i = 0; i < kJoints; ++i) mqad_(i) = sensors_.rate(x_(6 + i), i);
     if (ctl) {
       scheduler_.run(n, control::make_signals(t, mql_, mqld_, ref_, controller_->lambda));
       xbar_norm_ = controller_->estimate_norm();
@@ -176,7 +167,7 @@ class FlexRun {
   std::unique_ptr<control::Controller> controller_;
   Scheduler scheduler_;
   Stepper<State> stepper_;
-  NoiseStream noise_;
+  Sensors sensors_;
   MetricsAccumulator metrics_;
   EventQueue events_;
   const control::FeedforwardBlock* ff_ = nullptr;
@@ -184,8 +175,7 @@ class FlexRun {
   int fdelay_ = 1;
   std::vector<Vec2> fline_;
   control::TustinFilter<Vec2> h2_;
-  Vec2 kcv_, kcp_, gain_, umax_, nq_, nqd_, rq_, rqd_;
-  bool gaussian_ = false;
+  Vec2 kcv_, kcp_, gain_, umax_;
   // Current values, read by the log channels.
   double t_ = 0, step_err_ = 0, xbar_norm_ = 0;
   State x_ = State::Zero();

@@ -1,7 +1,7 @@
 #pragma once
-// Pieces every run shares (arm, flexible arm, mass-spring-damper): sensor
-// quantization, the divergence test of SPEC 6/8 and the log channels of a
-// blocks controller.
+// Pieces every run shares (arm, flexible arm, mass-spring-damper): the
+// divergence test of SPEC 6/8 and the log channels of a blocks controller
+// (the sensors: sensors.h).
 
 #include <cmath>
 #include <string>
@@ -13,9 +13,6 @@
 #include "racsim/sim/simulation.h"
 
 namespace racsim::sim {
-
-/// A measured value v rounded to the sensor resolution res (0 = none), after the noise.
-inline double quantize(double v, double res) { return res > 0 ? res * std::round(v / res) : v; }
 
 /// The first divergence criterion met, in this order: non-finite state,
 /// non-finite estimate, ‖estimates‖ above the limit, some |e_i| above e_max;

@@ -12,9 +12,9 @@
 #include "racsim/sim/events.h"
 #include "racsim/sim/instant_loop.h"
 #include "racsim/sim/integrator.h"
-#include "racsim/sim/noise.h"
 #include "racsim/sim/run_parts.h"
 #include "racsim/sim/scheduler.h"
+#include "racsim/sim/sensors.h"
 
 namespace racsim::sim {
 
@@ -36,7 +36,7 @@ class Run {
         controller_(control::build_controller(s.controller)),
         scheduler_(*controller_, h_),
         stepper_(method_from_name(s.integrator.method), s.integrator.rtol, s.integrator.atol),
-        noise_(s.noise.seed),
+        sensors_(s.noise),
         metrics_(s.metrics.settle_time, s.duration * (1.0 - s.metrics.drift_window)),
         events_(s.events, s.integrator.step) {
     if (!s.initial.q || !s.logging.period) throw std::invalid_argument("simulate: scenario is not resolved");
@@ -44,11 +44,6 @@ class Run {
     n_end_ = ticks(s.duration, h_);
     log_every_ = std::max(1L, ticks(*s.logging.period, h_));
     umax_ = s.saturation.expand<Vec2>(kJoints);
-    noise_q_ = s.noise.q.expand<Vec2>(kJoints);
-    noise_qd_ = s.noise.qd.expand<Vec2>(kJoints);
-    quant_q_ = s.noise.quantization.q.expand<Vec2>(kJoints);
-    quant_qd_ = s.noise.quantization.qd.expand<Vec2>(kJoints);
-    gaussian_ = s.noise.type == "gaussian";
     ff_ = controller_->feedforward();
     if (ff_) x_true_.resize(ff_->regressor().size());
     parts_.resize(static_cast<std::size_t>(scheduler_.block_count()), Vec2::Zero());
@@ -133,12 +128,8 @@ class Run {
  private:
   void sample_measurement() {
     // One draw per signal per instant, in the order q1, q2, q1', q2'.
-    double w[4];
-    for (double& v : w) v = gaussian_ ? noise_.gaussian(1.0) : noise_.uniform(1.0);
-    for (int i = 0; i < kJoints; ++i) {
-      meas_q_(i) = quantize(x_(i) + noise_q_(i) * w[i], quant_q_(i));
-      meas_qd_(i) = quantize(x_(2 + i) + noise_qd_(i) * w[2 + i], quant_qd_(i));
-    }
+    for (int i = 0; i < kJoints; ++i) meas_q_(i) = sensors_.angle(x_(i), i);
+    for (int i = 0; i < kJoints; ++i) meas_qd_(i) = sensors_.rate(x_(2 + i), i);
   }
 
   const Scenario& s_;
@@ -148,13 +139,12 @@ class Run {
   std::unique_ptr<control::Controller> controller_;
   Scheduler scheduler_;
   Stepper<State> stepper_;
-  NoiseStream noise_;
+  Sensors sensors_;
   MetricsAccumulator metrics_;
   EventQueue events_;
   const control::FeedforwardBlock* ff_ = nullptr;
   long n_end_ = 0, log_every_ = 1;
-  Vec2 umax_, noise_q_, noise_qd_, quant_q_, quant_qd_;
-  bool gaussian_ = false;
+  Vec2 umax_;
 
   // Current values, read by the log channels.
   double t_ = 0, step_err_ = 0, xbar_norm_ = 0;

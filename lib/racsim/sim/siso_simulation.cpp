@@ -14,7 +14,7 @@
 #include "racsim/sim/events.h"
 #include "racsim/sim/instant_loop.h"
 #include "racsim/sim/integrator.h"
-#include "racsim/sim/noise.h"
+#include "racsim/sim/sensors.h"
 #include "racsim/sim/run_parts.h"
 #include "racsim/sim/simulation.h"
 
@@ -45,7 +45,7 @@ class SisoRun {
  public:
   explicit SisoRun(const Scenario& s)
       : s_(s), h_(s.integrator.step), plant_(s.plant.m, s.plant.d, s.plant.k), traj_(padded(s.trajectory)),
-        stepper_(method_from_name(s.integrator.method), s.integrator.rtol, s.integrator.atol), noise_(s.noise.seed),
+        stepper_(method_from_name(s.integrator.method), s.integrator.rtol, s.integrator.atol), sensors_(s.noise),
         metrics_(s.metrics.settle_time, s.duration * (1.0 - s.metrics.drift_window)),
         events_(s.events, s.integrator.step) {
     const std::string task = s.controller.str ? s.controller.str->task : s.controller.mrac->task;
@@ -61,11 +61,6 @@ class SisoRun {
     n_end_ = ticks(s.duration, h_);
     log_every_ = std::max(1L, ticks(*s.logging.period, h_));
     umax_ = s.saturation.values.at(0);
-    nq_ = s.noise.q.values.at(0);
-    nqd_ = s.noise.qd.values.at(0);
-    rq_ = s.noise.quantization.q.values.at(0);
-    rqd_ = s.noise.quantization.qd.values.at(0);
-    gaussian_ = s.noise.type == "gaussian";
     x_true_.assign(static_cast<std::size_t>(ctrl_->parameter_count()), 0.0);
   }
 
@@ -87,12 +82,11 @@ class SisoRun {
     if (n % period_ != 0) return false;
     const long k = n / period_;
     // Measurement: one draw each for y, y', y'' (y'' from the plant under the held input).
-    const double w[3] = {draw(), draw(), draw()};
     control::SisoSample smp;
     smp.t = t;
-    smp.y = meas_y_ = quantize(x_(0) + nq_ * w[0], rq_);
-    smp.yd = quantize(x_(1) + nqd_ * w[1], rqd_);
-    smp.ydd = plant_.derivatives(t, x_, u_)(1) + nqd_ * w[2];  // an accelerometer: no resolution given
+    smp.y = meas_y_ = sensors_.angle(x_(0), 0);
+    smp.yd = sensors_.rate(x_(1), 0);
+    smp.ydd = sensors_.unquantized_rate(plant_.derivatives(t, x_, u_)(1), 0);  // an accelerometer: no resolution given
     smp.r = ref_.r(0);
     smp.rd = ref_.rd(0);
     smp.rdd = ref_.rdd(0);
@@ -132,7 +126,6 @@ class SisoRun {
     j.resize(kJoints);  // the 1-DOF reference as joint 1
     return j;
   }
-  double draw() { return gaussian_ ? noise_.gaussian(1.0) : noise_.uniform(1.0); }
 
  public:
   ChannelList channels() {
@@ -160,17 +153,17 @@ class SisoRun {
   double h_, T_ = 0;
   long period_ = 1, n_end_ = 0, log_every_ = 1;
   int delay_ = 0;
-  bool prestart_ = false, gaussian_ = false;
+  bool prestart_ = false;
   model::MassSpringDamper plant_;
   model::Trajectory traj_;
   Stepper<State> stepper_;
-  NoiseStream noise_;
+  Sensors sensors_;
   MetricsAccumulator metrics_;
   std::unique_ptr<control::SisoController> ctrl_;
   std::vector<double> line_;
   EventQueue events_;
   model::Reference ref_;
-  double umax_ = HUGE_VAL, nq_ = 0, nqd_ = 0, rq_ = 0, rqd_ = 0;
+  double umax_ = HUGE_VAL;
   // Current values, read by the log channels.
   double t_ = 0, held_ = 0, u_ = 0, sat_ = 0, e_ = 0, ed_ = 0, r_ = 0, meas_y_ = 0, est_norm_ = 0, step_err_ = 0;
   State x_ = State::Zero();
