@@ -17,7 +17,7 @@ class EventQueue {
   EventQueue(const std::vector<EventConfig>& events, double tick) {
     for (const auto& e : events) {
       const ParamOp op = e.set ? ParamOp::set : e.scale ? ParamOp::scale : ParamOp::add;
-      pending_.push_back({std::lround(e.t / tick), e.param, op, e.set ? *e.set : e.scale ? *e.scale : *e.add});
+      pending_.push_back({ticks(e.t, tick), e.param, op, e.set ? *e.set : e.scale ? *e.scale : *e.add});
     }
     std::stable_sort(pending_.begin(), pending_.end(), [](const Item& a, const Item& b) { return a.tick < b.tick; });
   }

@@ -9,7 +9,6 @@
 namespace racsim::sim {
 
 namespace {
-long ticks(double t, double h) { return std::lround(t / h); }
 Mat2 diag(const Diag& d) { return d.expand<Vec2>(kJoints).asDiagonal(); }
 }  // namespace
 
@@ -93,7 +92,7 @@ FlexReport flex_report(const Scenario& s) {
   long tick = -1;
   for (int k = 0; k <= n; ++k) {
     const double t = span * k / n;
-    for (const long to = std::lround(t / s.integrator.step); tick < to;) events.apply_due(++tick, moving);
+    for (const long to = ticks(t, s.integrator.step); tick < to;) events.apply_due(++tick, moving);
     const auto rep = control::analyze_coupled_loop(coupled_model(s, moving, traj.at(t).r));
     if (rep.spectral_radius > r.coupled_worst.spectral_radius) {
       r.coupled_worst = rep;

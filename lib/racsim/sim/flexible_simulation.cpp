@@ -27,8 +27,6 @@ namespace {
 
 using State = model::FlexibleArm::State;
 
-long ticks(double t, double h) { return std::lround(t / h); }
-
 class FlexRun {
  public:
   explicit FlexRun(const Scenario& s)
@@ -53,18 +51,10 @@ class FlexRun {
     const Vec2 ql0(s.initial.q->at(0), s.initial.q->at(1));
     x_ << ql0, plant_.resting_actuators(ql0), s.initial.qd.at(0), s.initial.qd.at(1),
         plant_.N().cwiseProduct(Vec2(s.initial.qd.at(0), s.initial.qd.at(1)));
-    n_end_ = ticks(s.duration, h_);
-    log_every_ = std::max(1L, ticks(*s.logging.period, h_));
     umax_ = s.saturation.expand<Vec2>(kJoints);
     ff_ = controller_->feedforward();
     if (ff_) x_true_.resize(ff_->regressor().size());
     parts_.resize(static_cast<std::size_t>(scheduler_.block_count()), Vec2::Zero());
-  }
-
-  RunResult run(LogSink* sink) {
-    RunResult r;
-    r.seed = s_.noise.seed;
-    return run_instants(*this, sink, h_, n_end_, log_every_, r);
   }
 
   // ---- the hooks of run_instants (instant_loop.h), in their order ----
@@ -171,7 +161,7 @@ class FlexRun {
   MetricsAccumulator metrics_;
   EventQueue events_;
   const control::FeedforwardBlock* ff_ = nullptr;
-  long n_end_ = 0, log_every_ = 1, fperiod_ = 1;
+  long fperiod_ = 1;
   int fdelay_ = 1;
   std::vector<Vec2> fline_;
   control::TustinFilter<Vec2> h2_;
@@ -190,7 +180,7 @@ class FlexRun {
 
 RunResult simulate_flexible(const Scenario& scenario, LogSink* sink) {
   FlexRun run(scenario);
-  return run.run(sink);
+  return run_instants(run, sink, scenario);
 }
 
 }  // namespace racsim::sim

@@ -13,12 +13,20 @@
 // diverged(t, result) -> bool, add_metrics(t), refresh_logged(), step(t),
 // invalidate(), substeps() -> long, and metrics() -> Metrics.
 
+#include <algorithm>
+
 #include "racsim/sim/simulation.h"
 
 namespace racsim::sim {
 
+/// Runs the resolved scenario s on `run` (its plant has `dof` degrees of freedom).
 template <class Run>
-RunResult run_instants(Run& run, LogSink* sink, double h, long n_end, long log_every, RunResult r) {
+RunResult run_instants(Run& run, LogSink* sink, const Scenario& s, int dof = kJoints) {
+  const double h = s.integrator.step;
+  const long n_end = ticks(s.duration, h), log_every = std::max(1L, ticks(*s.logging.period, h));
+  RunResult r;
+  r.seed = s.noise.seed;
+  r.dof = dof;
   if (sink) sink->begin(run.channels());
   double t = 0;
   for (long n = 0;; ++n) {

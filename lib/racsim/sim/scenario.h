@@ -239,6 +239,10 @@ struct Scenario {
   }
 };
 
+/// An instant as its integer count of integrator steps (SPEC 8: every task period,
+/// event time and the duration is a multiple of the step).
+inline long ticks(double t, double step) { return std::lround(t / step); }
+
 /// Fills what the scenario leaves to be derived: x̄(0) values from "zero"/"true"/
 /// fractions (from the plant at t = 0), initial q from r(0), the logging period
 /// (fastest task), integrator.method `auto` (rk45_adaptive for the flexible arm,

@@ -22,8 +22,6 @@ namespace {
 
 using State = model::RigidArm::State;
 
-long ticks(double t, double h) { return std::lround(t / h); }
-
 
 // Everything a run touches, with stable addresses for the log channels.
 class Run {
@@ -41,8 +39,6 @@ class Run {
         events_(s.events, s.integrator.step) {
     if (!s.initial.q || !s.logging.period) throw std::invalid_argument("simulate: scenario is not resolved");
     x_ << s.initial.q->at(0), s.initial.q->at(1), s.initial.qd.at(0), s.initial.qd.at(1);
-    n_end_ = ticks(s.duration, h_);
-    log_every_ = std::max(1L, ticks(*s.logging.period, h_));
     umax_ = s.saturation.expand<Vec2>(kJoints);
     ff_ = controller_->feedforward();
     if (ff_) x_true_.resize(ff_->regressor().size());
@@ -72,12 +68,6 @@ class Run {
     c.push_back({"integrator/error", "state units", "local error estimate of the step ending at this row (rk45)", 1,
                  &step_err_, {}});
     return c;
-  }
-
-  RunResult run(LogSink* sink) {
-    RunResult r;
-    r.seed = s_.noise.seed;
-    return run_instants(*this, sink, h_, n_end_, log_every_, r);
   }
 
   // ---- the hooks of run_instants (instant_loop.h), in their order ----
@@ -143,7 +133,6 @@ class Run {
   MetricsAccumulator metrics_;
   EventQueue events_;
   const control::FeedforwardBlock* ff_ = nullptr;
-  long n_end_ = 0, log_every_ = 1;
   Vec2 umax_;
 
   // Current values, read by the log channels.
@@ -163,7 +152,7 @@ RunResult simulate(const Scenario& scenario, LogSink* sink) {
   if (scenario.plant.type == "msd") return simulate_siso(scenario, sink);
   if (scenario.plant.type == "flexible2") return simulate_flexible(scenario, sink);
   Run run(scenario);
-  return run.run(sink);
+  return run_instants(run, sink, scenario);
 }
 
 }  // namespace racsim::sim

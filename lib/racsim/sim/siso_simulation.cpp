@@ -24,8 +24,6 @@ namespace {
 
 using State = model::MassSpringDamper::State;
 
-long ticks(double t, double h) { return std::lround(t / h); }
-
 std::unique_ptr<control::SisoController> build(const control::ControllerConfig& c, double T, int delay) {
   if (c.str) {
     const auto& s = *c.str;
@@ -58,17 +56,8 @@ class SisoRun {
     ctrl_ = build(s.controller, T_, delay_);
     line_.assign(static_cast<std::size_t>(delay_ + 1), 0.0);
     x_ << s.initial.q->at(0), s.initial.qd.at(0);
-    n_end_ = ticks(s.duration, h_);
-    log_every_ = std::max(1L, ticks(*s.logging.period, h_));
     umax_ = s.saturation.values.at(0);
     x_true_.assign(static_cast<std::size_t>(ctrl_->parameter_count()), 0.0);
-  }
-
-  RunResult run(LogSink* sink) {
-    RunResult r;
-    r.seed = s_.noise.seed;
-    r.dof = 1;
-    return run_instants(*this, sink, h_, n_end_, log_every_, r);
   }
 
   // ---- the hooks of run_instants (instant_loop.h), in their order ----
@@ -151,7 +140,7 @@ class SisoRun {
  private:
   const Scenario& s_;
   double h_, T_ = 0;
-  long period_ = 1, n_end_ = 0, log_every_ = 1;
+  long period_ = 1;
   int delay_ = 0;
   bool prestart_ = false;
   model::MassSpringDamper plant_;
@@ -174,7 +163,7 @@ class SisoRun {
 
 RunResult simulate_siso(const Scenario& scenario, LogSink* sink) {
   SisoRun run(scenario);
-  return run.run(sink);
+  return run_instants(run, sink, scenario, 1);
 }
 
 }  // namespace racsim::sim
