@@ -13,6 +13,7 @@
 #include "racsim/model/flexible_arm.h"
 #include "racsim/model/regressor.h"
 #include "racsim/model/trajectory.h"
+#include "racsim/sim/delay_line.h"
 #include "racsim/sim/events.h"
 #include "racsim/sim/instant_loop.h"
 #include "racsim/sim/integrator.h"
@@ -40,8 +41,7 @@ class FlexRun {
     if (!tc || !s.initial.q || !s.logging.period || f.Knt.empty())
       throw std::invalid_argument("simulate_flexible: scenario not resolved");
     fperiod_ = ticks(tc->period, h_);
-    fdelay_ = tc->delay_samples;
-    fline_.assign(static_cast<std::size_t>(fdelay_ + 1), Vec2::Zero());
+    fline_ = DelayLine<Vec2>(tc->delay_samples, s.controller.prestart, Vec2::Zero());
     const Vec2 p6 = f.P6.expand<Vec2>(kJoints);
     // H2 (K_cv v' + K_cp v) by Tustin: the low-pass P6/(s + P6) of the measured combination.
     h2_ = control::TustinFilter<Vec2>(p6, p6, tc->period, Vec2::Zero());
@@ -79,13 +79,10 @@ class FlexRun {
     if (flex) {
       const long k = n / fperiod_;
       const Vec2 v = mqa_.cwiseQuotient(plant_.N()) - mql_, vd = mqad_.cwiseQuotient(plant_.N()) - mqld_;
-      const std::size_t slots = fline_.size();
       const Vec2 in = kcv_.cwiseProduct(vd) + kcp_.cwiseProduct(v);
       // prestart: the controller ran at rest before t = 0, so H2 had settled on its input.
       if (k == 0 && controller_->prestart) h2_.settle_at(in);
-      fline_[static_cast<std::size_t>(k) % slots] = -h2_.update(in);
-      uc_ = k >= fdelay_ ? fline_[static_cast<std::size_t>(k - fdelay_) % slots]
-                         : (controller_->prestart ? fline_[0] : Vec2::Zero());
+      uc_ = fline_.push(k, -h2_.update(in));
     }
     ++r.samples;
     return true;
@@ -162,8 +159,7 @@ class FlexRun {
   EventQueue events_;
   const control::FeedforwardBlock* ff_ = nullptr;
   long fperiod_ = 1;
-  int fdelay_ = 1;
-  std::vector<Vec2> fline_;
+  DelayLine<Vec2> fline_;  // the compensator's outputs through its task's delay
   control::TustinFilter<Vec2> h2_;
   Vec2 kcv_, kcp_, gain_, umax_;
   // Current values, read by the log channels.

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "racsim/control/controller.h"
+#include "racsim/sim/delay_line.h"
 
 namespace racsim::sim {
 
@@ -46,13 +47,12 @@ class Scheduler {
   struct TaskState {
     control::Task* task;
     long period;              // ticks
-    int delay;                // samples
-    int first_block;          // index into held_
-    std::vector<Vec2> line;   // (delay + 1) x blocks ring of computed outputs
+    int first_block;          // index into held_ and lines_
   };
   control::Controller& controller_;
   std::vector<TaskState> tasks_;
   std::vector<Vec2> held_;
+  std::vector<DelayLine<Vec2>> lines_;  // per block
   std::vector<const control::Block*> blocks_;
   Vec2 sum_ = Vec2::Zero();
 };

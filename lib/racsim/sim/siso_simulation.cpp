@@ -14,6 +14,7 @@
 #include "racsim/sim/events.h"
 #include "racsim/sim/instant_loop.h"
 #include "racsim/sim/integrator.h"
+#include "racsim/sim/delay_line.h"
 #include "racsim/sim/sensors.h"
 #include "racsim/sim/run_parts.h"
 #include "racsim/sim/simulation.h"
@@ -51,10 +52,8 @@ class SisoRun {
     if (!tc || !s.initial.q || !s.logging.period) throw std::invalid_argument("simulate_siso: scenario not resolved");
     T_ = tc->period;
     period_ = ticks(T_, h_);
-    delay_ = tc->delay_samples;
-    prestart_ = s.controller.prestart;
-    ctrl_ = build(s.controller, T_, delay_);
-    line_.assign(static_cast<std::size_t>(delay_ + 1), 0.0);
+    ctrl_ = build(s.controller, T_, tc->delay_samples);
+    line_ = DelayLine<double>(tc->delay_samples, s.controller.prestart, 0.0);
     x_ << s.initial.q->at(0), s.initial.qd.at(0);
     umax_ = s.saturation.values.at(0);
     x_true_.assign(static_cast<std::size_t>(ctrl_->parameter_count()), 0.0);
@@ -81,9 +80,7 @@ class SisoRun {
     smp.rdd = ref_.rdd(0);
     smp.r_next = traj_.at(t + T_).r(0);
     // The output of delay_samples periods ago is held (0, or with prestart the first output, before).
-    const std::size_t slots = line_.size();
-    line_[static_cast<std::size_t>(k) % slots] = ctrl_->update(smp);
-    held_ = k >= delay_ ? line_[static_cast<std::size_t>(k - delay_) % slots] : (prestart_ ? line_[0] : 0.0);
+    held_ = line_.push(k, ctrl_->update(smp));
     est_norm_ = ctrl_->estimate_norm();
     ++r.samples;
     return true;
@@ -141,15 +138,13 @@ class SisoRun {
   const Scenario& s_;
   double h_, T_ = 0;
   long period_ = 1;
-  int delay_ = 0;
-  bool prestart_ = false;
   model::MassSpringDamper plant_;
   model::Trajectory traj_;
   Stepper<State> stepper_;
   Sensors sensors_;
   MetricsAccumulator metrics_;
   std::unique_ptr<control::SisoController> ctrl_;
-  std::vector<double> line_;
+  DelayLine<double> line_;
   EventQueue events_;
   model::Reference ref_;
   double umax_ = HUGE_VAL;
