@@ -213,12 +213,11 @@ int cmd_run(const std::vector<std::string>& args) {
     std::cout << "{\"status\":" << json_string(sim::status_name(r.status))
               << ",\"diverged_time\":" << (r.status == sim::Status::diverged ? json_number(r.diverged_time) : "null")
               << ",\"reason\":" << (r.reason.empty() ? "null" : json_string(r.reason))
-              << ",\"max_abs_e\":" << json_vec(m.max_abs_e.data(), r.dof)
-              << ",\"rms_e\":" << json_vec(m.rms_e.data(), r.dof) << ",\"max_abs_u\":" << json_vec(m.max_abs_u.data(), r.dof)
-              << ",\"peak_xbar_norm\":" << json_number(m.peak_xbar_norm)
-              << ",\"max_integrator_error\":" << json_number(m.max_integrator_error)
-              << ",\"drift\":" << json_number(m.drift) << ",\"saturated\":" << json_number(m.saturated)
-              << ",\"steps\":" << r.steps
+;
+    sim::for_each_metric(m, [&](const char* name, int width, const char*, const double* v) {
+      std::cout << ",\"" << name << "\":" << (width == 2 ? json_vec(v, r.dof) : json_number(*v));
+    });
+    std::cout << ",\"steps\":" << r.steps
               << ",\"substeps\":" << r.substeps << ",\"seed\":" << r.seed
               << ",\"scenario\":" << json_string(s.name) << ",\"output\":" << json_string(out) << "}\n";
   } else if (!quiet) {

@@ -198,13 +198,9 @@ void Hdf5Writer::end(const sim::RunResult& r) {
   H5Pclose(lcpl);
   const auto& m = r.metrics;
   const hsize_t dof = static_cast<hsize_t>(r.dof);  // 1 for the mass-spring-damper
-  h5_attr(g, "max_abs_e", m.max_abs_e.data(), dof);
-  h5_attr(g, "rms_e", m.rms_e.data(), dof);
-  h5_attr(g, "max_abs_u", m.max_abs_u.data(), dof);
-  h5_attr(g, "peak_xbar_norm", &m.peak_xbar_norm, 1);
-  h5_attr(g, "max_integrator_error", &m.max_integrator_error, 1);
-  h5_attr(g, "drift", &m.drift, 1);
-  h5_attr(g, "saturated", &m.saturated, 1);
+  sim::for_each_metric(m, [&](const char* name, int width, const char*, const double* v) {
+    h5_attr(g, name, v, width == 2 ? dof : 1);
+  });
   h5_attr(g, "units",
               "max_abs_e: rad; rms_e: rad; max_abs_u: N*m; peak_xbar_norm: parameter units; "
               "max_integrator_error: state units (rad, rad/s); drift: |x_bar| per s; "

@@ -26,6 +26,21 @@ struct Metrics {
   double saturated = 0;  ///< fraction of instants with an input clipped
 };
 
+/// Every metric in its table order (the sweep's CSV columns, its HDF5 datasets,
+/// the --json summary, a run file's attributes): f(name, width, units, values)
+/// with width 2 for a per-joint metric (values = its 2 entries) and 1 for a
+/// scalar. M is Metrics or const Metrics.
+template <class M, class F>
+void for_each_metric(M& m, F&& f) {
+  f("max_abs_e", 2, "rad", m.max_abs_e.data());
+  f("rms_e", 2, "rad", m.rms_e.data());
+  f("max_abs_u", 2, "N*m", m.max_abs_u.data());
+  f("peak_xbar_norm", 1, "parameter units", &m.peak_xbar_norm);
+  f("max_integrator_error", 1, "rad, rad/s", &m.max_integrator_error);
+  f("drift", 1, "|x_bar| per s", &m.drift);
+  f("saturated", 1, "fraction of instants with an input clipped", &m.saturated);
+}
+
 class MetricsAccumulator {
  public:
   MetricsAccumulator(double settle_time, double drift_start) : settle_(settle_time), drift_start_(drift_start) {}

@@ -36,7 +36,7 @@ using Clock = std::chrono::steady_clock;
 struct Wire {
   int status;
   double diverged_time;
-  double m[11];  // max_abs_e 2, rms_e 2, max_abs_u 2, peak, integrator error, drift, wall, saturated
+  double m[11];  // the metrics in their table order (sim::for_each_metric: 10 values), wall time
   std::uint64_t seed;
   char reason[256];
 };
@@ -46,10 +46,11 @@ Wire to_wire(const RunOutcome& o) {
   Wire w{};
   w.status = static_cast<int>(o.status);
   w.diverged_time = o.diverged_time;
-  const auto& m = o.metrics;
-  const double v[] = {m.max_abs_e(0), m.max_abs_e(1), m.rms_e(0), m.rms_e(1), m.max_abs_u(0), m.max_abs_u(1),
-                      m.peak_xbar_norm, m.max_integrator_error, m.drift, o.wall_time, m.saturated};
-  std::memcpy(w.m, v, sizeof v);
+  std::size_t k = 0;
+  sim::for_each_metric(o.metrics, [&](const char*, int width, const char*, const double* v) {
+    for (int j = 0; j < width; ++j) w.m[k++] = v[j];
+  });
+  w.m[k] = o.wall_time;
   w.seed = o.seed;
   std::snprintf(w.reason, sizeof w.reason, "%s", o.reason.c_str());
   return w;
@@ -59,15 +60,11 @@ RunOutcome from_wire(const Wire& w) {
   RunOutcome o;
   o.status = static_cast<RunStatus>(w.status);
   o.diverged_time = w.diverged_time;
-  auto& m = o.metrics;
-  m.max_abs_e = Vec2(w.m[0], w.m[1]);
-  m.rms_e = Vec2(w.m[2], w.m[3]);
-  m.max_abs_u = Vec2(w.m[4], w.m[5]);
-  m.peak_xbar_norm = w.m[6];
-  m.max_integrator_error = w.m[7];
-  m.drift = w.m[8];
-  o.wall_time = w.m[9];
-  m.saturated = w.m[10];
+  std::size_t k = 0;
+  sim::for_each_metric(o.metrics, [&](const char*, int width, const char*, double* v) {
+    for (int j = 0; j < width; ++j) v[j] = w.m[k++];
+  });
+  o.wall_time = w.m[k];
   o.seed = w.seed;
   o.reason = w.reason;
   return o;

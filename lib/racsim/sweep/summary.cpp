@@ -113,8 +113,13 @@ std::string num(double x) { return std::isnan(x) ? "" : format_number(x); }
 std::string csv_header(const std::vector<std::string>& paths) {
   std::string h = "index";
   for (const auto& p : paths) h += "," + csv_field(p);
-  return h + ",status,diverged_time,reason,max_abs_e_1,max_abs_e_2,rms_e_1,rms_e_2,max_abs_u_1,max_abs_u_2,"
-             "peak_xbar_norm,max_integrator_error,drift,saturated,seed,wall_time";
+  h += ",status,diverged_time,reason";
+  const sim::Metrics m;
+  sim::for_each_metric(m, [&](const char* name, int width, const char*, const double*) {
+    if (width == 1) h += std::string(",") + name;
+    for (int j = 1; width == 2 && j <= 2; ++j) h += std::string(",") + name + "_" + std::to_string(j);
+  });
+  return h + ",seed,wall_time";
 }
 
 std::string csv_line(const SweepRow& r) {
@@ -124,9 +129,9 @@ std::string csv_line(const SweepRow& r) {
   for (const auto& v : r.values) l += "," + csv_field(v);
   l += std::string(",") + run_status_name(o.status) + "," + (o.status == RunStatus::diverged ? num(o.diverged_time) : "") +
        "," + csv_field(o.reason);
-  for (double x : {m.max_abs_e(0), m.max_abs_e(1), m.rms_e(0), m.rms_e(1), m.max_abs_u(0), m.max_abs_u(1),
-                   m.peak_xbar_norm, m.max_integrator_error, m.drift, m.saturated})
-    l += "," + num(x);
+  sim::for_each_metric(m, [&](const char*, int width, const char*, const double* v) {
+    for (int j = 0; j < width; ++j) l += "," + num(v[j]);
+  });
   return l + "," + std::to_string(o.seed) + "," + num(o.wall_time);
 }
 
@@ -135,7 +140,10 @@ std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths
   std::ifstream in(path);
   std::string line;
   std::getline(in, line);  // header
-  const std::size_t want = 1 + n_paths + 3 + 10 + 2;
+  std::size_t metric_columns = 0;
+  const sim::Metrics shape;
+  sim::for_each_metric(shape, [&](const char*, int width, const char*, const double*) { metric_columns += width; });
+  const std::size_t want = 1 + n_paths + 3 + metric_columns + 2;
   while (std::getline(in, line)) {
     const auto f = csv_split(line);
     if (f.size() != want) continue;  // a line cut short by an interruption
@@ -149,18 +157,12 @@ std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths
       const std::string dt = f[k++];
       o.diverged_time = dt.empty() ? 0 : std::stod(dt);
       o.reason = f[k++];
-      double v[10];
-      for (double& x : v) {
-        const std::string s = f[k++];
-        x = s.empty() ? NAN : std::stod(s);
-      }
-      o.metrics.max_abs_e = Vec2(v[0], v[1]);
-      o.metrics.rms_e = Vec2(v[2], v[3]);
-      o.metrics.max_abs_u = Vec2(v[4], v[5]);
-      o.metrics.peak_xbar_norm = v[6];
-      o.metrics.max_integrator_error = v[7];
-      o.metrics.drift = v[8];
-      o.metrics.saturated = v[9];
+      sim::for_each_metric(o.metrics, [&](const char*, int width, const char*, double* v) {
+        for (int j = 0; j < width; ++j) {
+          const std::string s = f[k++];
+          v[j] = s.empty() ? NAN : std::stod(s);
+        }
+      });
       o.seed = std::stoull(f[k++]);
       o.wall_time = f[k].empty() ? 0 : std::stod(f[k]);
       rows.push_back(std::move(r));
@@ -200,24 +202,14 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
   const std::size_t n = t.rows.size();
   std::vector<std::uint64_t> index(n), seed(n);
   std::vector<std::string> status(n), reason(n);
-  std::vector<double> dt(n), e(2 * n), rms(2 * n), u(2 * n), peak(n), ierr(n), drift(n), sat(n), wall(n);
+  std::vector<double> dt(n), wall(n);
   for (std::size_t i = 0; i < n; ++i) {
     const auto& r = t.rows[i];
-    const auto& m = r.outcome.metrics;
     index[i] = r.index;
     seed[i] = r.outcome.seed;
     status[i] = run_status_name(r.outcome.status);
     reason[i] = r.outcome.reason;
     dt[i] = r.outcome.status == RunStatus::diverged ? r.outcome.diverged_time : NAN;
-    for (int j = 0; j < 2; ++j) {
-      e[2 * i + j] = m.max_abs_e(j);
-      rms[2 * i + j] = m.rms_e(j);
-      u[2 * i + j] = m.max_abs_u(j);
-    }
-    peak[i] = m.peak_xbar_norm;
-    ierr[i] = m.max_integrator_error;
-    drift[i] = m.drift;
-    sat[i] = m.saturated;
     wall[i] = r.outcome.wall_time;
   }
   put(g, "index", H5T_STD_U64LE, H5T_NATIVE_UINT64, index.data(), n, 1);
@@ -225,13 +217,22 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
   put_strings(g, "status", status);
   put_strings(g, "reason", reason);
   put_doubles(g, "diverged_time", dt, 1, "s (NaN unless diverged)");
-  put_doubles(g, "max_abs_e", e, 2, "rad");
-  put_doubles(g, "rms_e", rms, 2, "rad");
-  put_doubles(g, "max_abs_u", u, 2, "N*m");
-  put_doubles(g, "peak_xbar_norm", peak, 1, "parameter units");
-  put_doubles(g, "max_integrator_error", ierr, 1, "rad, rad/s");
-  put_doubles(g, "drift", drift, 1, "|x_bar| per s");
-  put_doubles(g, "saturated", sat, 1, "fraction of instants with an input clipped");
+  // One dataset per metric, rows x width, in the metrics' table order.
+  std::vector<std::vector<double>> cols;
+  for (const auto& r : t.rows) {
+    std::size_t c = 0;
+    sim::for_each_metric(r.outcome.metrics, [&](const char*, int width, const char*, const double* v) {
+      if (c == cols.size()) cols.emplace_back();
+      auto& col = cols[c++];
+      col.insert(col.end(), v, v + width);
+    });
+  }
+  std::size_t c = 0;
+  const sim::Metrics shape;
+  sim::for_each_metric(shape, [&](const char* name, int width, const char* units, const double*) {
+    put_doubles(g, name, c < cols.size() ? cols[c] : std::vector<double>{}, static_cast<hsize_t>(width), units);
+    ++c;
+  });
   put_doubles(g, "wall_time", wall, 1, "s");
   // The swept values: numbers as doubles, anything else as strings.
   const hid_t vg = check(H5Gcreate2(g, "values", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group values");
@@ -282,11 +283,12 @@ SweepTable read_table_h5(const std::string& path) {
     read_u64("index", index);
     read_u64("seed", seed);
     const auto status = get_strings(g, "status", n), reason = get_strings(g, "reason", n);
-    const auto dt = get_doubles(g, "diverged_time", n, 1), e = get_doubles(g, "max_abs_e", n, 2),
-               rms = get_doubles(g, "rms_e", n, 2), u = get_doubles(g, "max_abs_u", n, 2),
-               peak = get_doubles(g, "peak_xbar_norm", n, 1), ierr = get_doubles(g, "max_integrator_error", n, 1),
-               drift = get_doubles(g, "drift", n, 1), sat = get_doubles(g, "saturated", n, 1),
-               wall = get_doubles(g, "wall_time", n, 1);
+    const auto dt = get_doubles(g, "diverged_time", n, 1), wall = get_doubles(g, "wall_time", n, 1);
+    std::vector<std::vector<double>> cols;  // per metric, rows x width, in table order
+    const sim::Metrics shape;
+    sim::for_each_metric(shape, [&](const char* name, int width, const char*, const double*) {
+      cols.push_back(get_doubles(g, name, n, static_cast<std::size_t>(width)));
+    });
     const hid_t vg = check(H5Gopen2(g, "values", H5P_DEFAULT), "group values");
     std::vector<std::vector<std::string>> vals;
     for (const auto& p : t.paths) {
@@ -311,13 +313,11 @@ SweepTable read_table_h5(const std::string& path) {
       o.status = run_status_from_name(status[i]);
       o.reason = reason[i];
       o.diverged_time = std::isnan(dt[i]) ? 0 : dt[i];
-      o.metrics.max_abs_e = Vec2(e[2 * i], e[2 * i + 1]);
-      o.metrics.rms_e = Vec2(rms[2 * i], rms[2 * i + 1]);
-      o.metrics.max_abs_u = Vec2(u[2 * i], u[2 * i + 1]);
-      o.metrics.peak_xbar_norm = peak[i];
-      o.metrics.max_integrator_error = ierr[i];
-      o.metrics.drift = drift[i];
-      o.metrics.saturated = sat[i];
+      std::size_t c = 0;
+      sim::for_each_metric(o.metrics, [&](const char*, int width, const char*, double* v) {
+        for (int j = 0; j < width; ++j) v[j] = cols[c][i * static_cast<std::size_t>(width) + static_cast<std::size_t>(j)];
+        ++c;
+      });
       o.seed = seed[i];
       o.wall_time = wall[i];
       t.rows.push_back(std::move(r));
