@@ -212,13 +212,11 @@ int cmd_run(const std::vector<std::string>& args) {
   if (json) {
     std::cout << "{\"status\":" << json_string(sim::status_name(r.status))
               << ",\"diverged_time\":" << (r.status == sim::Status::diverged ? json_number(r.diverged_time) : "null")
-              << ",\"reason\":" << (r.reason.empty() ? "null" : json_string(r.reason))
-;
+              << ",\"reason\":" << (r.reason.empty() ? "null" : json_string(r.reason));
     sim::for_each_metric(m, [&](const char* name, int width, const char*, const double* v) {
       std::cout << ",\"" << name << "\":" << (width == 2 ? json_vec(v, r.dof) : json_number(*v));
     });
-    std::cout << ",\"steps\":" << r.steps
-              << ",\"substeps\":" << r.substeps << ",\"seed\":" << r.seed
+    std::cout << ",\"steps\":" << r.steps << ",\"substeps\":" << r.substeps << ",\"seed\":" << r.seed
               << ",\"scenario\":" << json_string(s.name) << ",\"output\":" << json_string(out) << "}\n";
   } else if (!quiet) {
     std::string status = sim::status_name(r.status);
