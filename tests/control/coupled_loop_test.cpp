@@ -83,13 +83,11 @@ TEST(CoupledLoop, StiffJointsWithoutCompensatorAreTheSampledRigidArm) {
   m.N = Vec2(1, 1);
   m.Ja = Vec2(1e-4, 1e-4);
   m.Ba = Vec2(1.0, 1.0);
-  m.Kc = Vec2(1e8, 1e8);  // joint mode at 1e6 rad/s, damping ratio 0.005: gone within a sample
   m.Knt = m.N;
   m.M0 << 9.5, 3.3, 3.3, 2.12;
   m.D = Vec2(10.8, 3.2).asDiagonal();
   m.G << -40, -20, -20, -20;
   const Mat2 Kd = Vec2(300, 120).asDiagonal(), Kp = 18 * Kd;
-  m.link.push_back(LinkTask{2, 1, Kd, Kp});
   const Mat2 Mr = m.M0 + Mat2(m.Ja.asDiagonal()), Dr = m.D + Mat2(m.Ba.asDiagonal());
   Eigen::Matrix<double, 6, 6> F = Eigen::Matrix<double, 6, 6>::Zero();
   F.block<2, 2>(0, 2).setIdentity();
@@ -99,22 +97,32 @@ TEST(CoupledLoop, StiffJointsWithoutCompensatorAreTheSampledRigidArm) {
   const Eigen::Matrix<double, 6, 6> E = (F * 1e-3).exp();
   const Eigen::Matrix4d Phi = E.block<4, 4>(0, 0);
   const Eigen::Matrix<double, 4, 2> Gam = E.block<4, 2>(0, 4);
-  Eigen::Matrix<double, 6, 6> mono = Eigen::Matrix<double, 6, 6>::Zero();
-  mono.block<4, 4>(0, 0) = Phi * Phi;
-  mono.block<4, 2>(0, 4) = (Phi + Eigen::Matrix4d::Identity()) * Gam;
-  mono.block<2, 2>(4, 0) = -Kp;
-  mono.block<2, 2>(4, 2) = -Kd;
-  const double rigid = mono.eigenvalues().cwiseAbs().maxCoeff();
-  const auto whole = analyze_coupled_loop(m);
-  EXPECT_NEAR(whole.spectral_radius, rigid, 1e-5 * rigid);  // measured 3e-8 (finite Kc)
-  // Unstable gains agree too.
-  m.link[0].Kd *= 6;
-  m.link[0].Kp *= 6;
-  mono.block<2, 2>(4, 0) = -6 * Kp;
-  mono.block<2, 2>(4, 2) = -6 * Kd;
-  const double rigid6 = mono.eigenvalues().cwiseAbs().maxCoeff();
-  EXPECT_GT(rigid6, 1);
-  EXPECT_NEAR(analyze_coupled_loop(m).spectral_radius, rigid6, 1e-5 * rigid6);  // 1.3e-6
+  auto rigid = [&](double gain) {  // the hand-derived map's spectral radius
+    Eigen::Matrix<double, 6, 6> mono = Eigen::Matrix<double, 6, 6>::Zero();
+    mono.block<4, 4>(0, 0) = Phi * Phi;
+    mono.block<4, 2>(0, 4) = (Phi + Eigen::Matrix4d::Identity()) * Gam;
+    mono.block<2, 2>(4, 0) = -gain * Kp;
+    mono.block<2, 2>(4, 2) = -gain * Kd;
+    return mono.eigenvalues().cwiseAbs().maxCoeff();
+  };
+  auto whole = [&](double Kc, double gain) {  // joint mode near sqrt(Kc / Ja), damping ratio Ba / (2 sqrt(Kc Ja))
+    CoupledLoopModel k = m;
+    k.Kc = Vec2(Kc, Kc);
+    k.link.push_back(LinkTask{2, 1, gain * Kd, gain * Kp});
+    return analyze_coupled_loop(k).spectral_radius;
+  };
+  // A stable and an unstable gain (6x): the whole loop converges to the rigid map like 1/Kc
+  // (measured for the unstable gain: 1.8e-4, 1.8e-5, 1.9e-6 at Kc = 1e6, 1e7, 1e8).
+  EXPECT_LT(rigid(1), 1);
+  EXPECT_GT(rigid(6), 1);
+  for (const double gain : {1.0, 6.0}) {
+    const double r = rigid(gain);
+    EXPECT_LT(std::abs(whole(1e8, gain) - r), 1e-5 * r) << gain;
+  }
+  const double d6 = std::abs(whole(1e6, 6) - rigid(6)), d7 = std::abs(whole(1e7, 6) - rigid(6)),
+               d8 = std::abs(whole(1e8, 6) - rigid(6));
+  EXPECT_GT(d6 / d7, 5);
+  EXPECT_GT(d7 / d8, 5);
 }
 
 }  // namespace
