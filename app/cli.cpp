@@ -20,13 +20,8 @@
 #include "racsim/io/embedded.h"
 #include "racsim/io/hdf5_writer.h"
 #include "racsim/io/scenario_yaml.h"
-#include "racsim/control/controller.h"
-#include "racsim/control/siso.h"
-#include "racsim/model/flexible_arm.h"
-#include "racsim/model/msd.h"
-#include "racsim/model/regressor.h"
+#include "racsim/sim/check_report.h"
 #include "racsim/sim/expect.h"
-#include "racsim/sim/flex_report.h"
 #include "racsim/sim/simulation.h"
 #include "racsim/sweep/bound.h"
 #include "racsim/sweep/sweep.h"
@@ -83,15 +78,6 @@ examples:
   racsim check scenarios/thesis/ch3_slotine_dual_true.yaml
   racsim check S.yaml --set integrator.step=0.001 --resolved
 )";
-
-std::string vec_text(const double* v, int n, int prec = 4) {
-  std::ostringstream os;
-  os.precision(prec);
-  os << "[";
-  for (int i = 0; i < n; ++i) os << (i ? ", " : "") << v[i];
-  os << "]";
-  return os.str();
-}
 
 std::string json_number(double x) { return std::isfinite(x) ? format_number(x) : "null"; }
 std::string json_vec(const double* v, int n) {
@@ -213,8 +199,8 @@ int cmd_run(const std::vector<std::string>& args) {
     std::cout << "{\"status\":" << json_string(sim::status_name(r.status))
               << ",\"diverged_time\":" << (r.status == sim::Status::diverged ? json_number(r.diverged_time) : "null")
               << ",\"reason\":" << (r.reason.empty() ? "null" : json_string(r.reason));
-    sim::for_each_metric(m, [&](const char* name, int width, const char*, const double* v) {
-      std::cout << ",\"" << name << "\":" << (width == 2 ? json_vec(v, r.dof) : json_number(*v));
+    sim::for_each_metric(m, [&](const char* name, int width, bool per_joint, const char*, const double* v) {
+      std::cout << ",\"" << name << "\":" << (per_joint ? json_vec(v, width) : json_number(*v));
     });
     std::cout << ",\"steps\":" << r.steps << ",\"substeps\":" << r.substeps << ",\"seed\":" << r.seed
               << ",\"scenario\":" << json_string(s.name) << ",\"output\":" << json_string(out) << "}\n";
@@ -223,8 +209,8 @@ int cmd_run(const std::vector<std::string>& args) {
     if (r.status == sim::Status::diverged)
       status += " at t = " + format_short(r.diverged_time, 6) + " s (" + r.reason + ")";
     const bool siso = r.dof == 1;
-    std::cout << status << "  max|e| = " << vec_text(m.max_abs_e.data(), r.dof) << (siso ? " m" : " rad")
-              << "  max|u| = " << vec_text(m.max_abs_u.data(), r.dof) << (siso ? " N" : " N*m") << "  step error "
+    std::cout << status << "  max|e| = " << format_vector(m.max_abs_e.data(), r.dof) << (siso ? " m" : " rad")
+              << "  max|u| = " << format_vector(m.max_abs_u.data(), r.dof) << (siso ? " N" : " N*m") << "  step error "
               << (s.integrator.method == "rk4" ? std::string("n/a (rk4)") : "<= " + format_short(m.max_integrator_error, 2))
               << (r.substeps > r.steps ? " (" + std::to_string(r.substeps) + " sub-steps)" : std::string())
               << (m.saturated > 0 ? "  input clipped " + format_short(100 * m.saturated, 2) + " % of the time" : std::string())
@@ -245,95 +231,6 @@ int cmd_run(const std::vector<std::string>& args) {
   return kOk;
 }
 
-/// check's design report for the flexible-joint arm (6.2.16)-(6.2.24), sim/flex_report.h.
-void check_flexible(const sim::Scenario& s) {
-  const model::FlexibleArm arm(s.plant, s.disturbance);
-  const sim::FlexReport r = sim::flex_report(s);
-  const auto& d = r.design;
-  std::cout << "flexible    N = " << vec_text(arm.N().data(), 2) << ", Kc = " << vec_text(arm.Kc().data(), 2)
-            << " N*m/rad, Ja = " << vec_text(arm.Ja().data(), 2) << ", Ba = " << vec_text(arm.Ba().data(), 2) << "\n";
-  std::cout << "  K_t = " << vec_text(d.Kt.data(), 2, 6) << ", P_u = K_nt K_t^-1 = " << vec_text(d.Pu.data(), 2, 6)
-            << ", K_nt = " << vec_text(r.Knt.data(), 2, 6) << "\n";
-  std::cout << "  prefilter: uncompensated wn = " << vec_text(d.wn_uncompensated.data(), 2) << " rad/s; compensated wn = "
-            << vec_text(d.wn.data(), 2) << " rad/s, zeta = " << vec_text(d.zeta.data(), 2) << "\n";
-  std::cout << "  compensator task " << s.controller.flexibility->task << ": " << format_number(r.flex_period * 1e3)
-            << " ms, Nyquist " << format_short(M_PI / r.flex_period, 4) << " rad/s, delay " << r.flex_delay << "\n";
-  for (int i = 0; i < kJoints; ++i) {
-    const auto& L = r.held[i];
-    std::cout << "  joint " << i + 1 << " flexibility loop (link held, ZOH and delay): crossover "
-              << format_short(L.crossover, 4) << " rad/s, phase margin " << format_short(L.phase_margin, 3)
-              << " deg, closed-loop spectral radius " << format_short(L.spectral_radius, 5) << " (dominant eigenvalue "
-              << format_short(L.dominant.real(), 5) << (L.dominant.imag() < 0 ? " - " : " + ")
-              << format_short(std::abs(L.dominant.imag()), 5) << "j, " << format_short(L.dominant_frequency, 4)
-              << " rad/s): " << (L.stable() ? "stable" : "UNSTABLE") << "\n";
-    if (!L.stable())
-      std::cout << "  warning: joint " << i + 1
-                << ": the flexibility loop is unstable in discrete time; the run diverges, or rings at the saturation limits\n";
-    if (!(d.zeta(i) > 1 / std::sqrt(3.0)))
-      std::cout << "  warning: joint " << i + 1 << ": zeta = " << format_short(d.zeta(i), 3)
-                << " is not above 1/sqrt(3) (6.4 remark 5)\n";
-    if (d.wn(i) > M_PI / r.flex_period)
-      std::cout << "  warning: joint " << i + 1 << ": the compensated prefilter's wn is above the compensator's Nyquist frequency\n";
-  }
-  const auto& C0 = r.coupled_start;
-  const auto& C = r.coupled_worst;
-  std::cout << "  whole loop (link side + compensated actuators, linearized at rest, ZOH and delays): spectral radius "
-            << format_short(C0.spectral_radius, 6) << " per " << format_number(C0.hyperperiod * 1e3) << " ms at q(0) (rate "
-            << format_short(C0.rate(), 3) << " 1/s); worst along the reference " << format_short(C.spectral_radius, 6)
-            << " (rate " << format_short(C.rate(), 3) << " 1/s) at t = " << format_short(r.coupled_worst_time, 4)
-            << " s of " << r.coupled_samples << " configurations: " << (C.stable() ? "stable" : "UNSTABLE") << "\n";
-  if (!r.coupled_notes.empty()) {
-    std::cout << "    (";
-    for (std::size_t k = 0; k < r.coupled_notes.size(); ++k) std::cout << (k ? "; " : "") << r.coupled_notes[k];
-    std::cout << ")\n";
-  }
-  if (!C.stable())
-    std::cout << "  warning: the link side and the compensated actuators together are unstable"
-              << (C0.stable() ? " at some configurations of the reference" : " at q(0)") << ": expect divergence\n";
-  if (const std::string w = sim::stiffness_warning(s); !w.empty()) std::cout << "  warning: " << w << "\n";
-}
-
-/// check's report for the mass-spring-damper schemes of chapter 2.
-int check_siso(const sim::Scenario& s) {
-  const auto& c = s.controller;
-  const std::string task = c.str ? c.str->task : c.mrac->task;
-  const auto* t = c.tasks.find(task);
-  const double T = t->period;
-  std::cout << "plant       mass-spring-damper m = " << format_number(s.plant.m) << " kg, d = " << format_number(s.plant.d)
-            << " N*s/m, k = " << format_number(s.plant.k) << " N/m\n";
-  const auto a = model::zoh_arma(s.plant.m, s.plant.d, s.plant.k, T);
-  std::cout << "  ZOH model at T = " << format_number(T * 1e3) << " ms (2.2.2): alpha = " << vec_text(a.data(), 4, 8)
-            << "\n";
-  std::cout << "controller  scheme " << c.scheme << ", task " << task << ": period " << format_number(T * 1e3)
-            << " ms, delay " << t->delay_samples << " sample(s)\n";
-  if (c.str) {
-    const Eigen::Vector4d th0(c.str->theta0[0], c.str->theta0[1], c.str->theta0[2], c.str->theta0[3]);
-    const Eigen::Vector4d tht(a[0], a[1], a[2], a[3]);
-    const auto p0 = control::SelfTuningRegulator::closed_loop_poles(th0, c.str->lambda);
-    const auto pt = control::SelfTuningRegulator::closed_loop_poles(tht, c.str->lambda);
-    std::cout << "  lambda = " << format_number(c.str->lambda) << "; closed-loop poles (2.2.24) with theta0: "
-              << vec_text(p0.data(), 4) << ", with the true model: " << vec_text(pt.data(), 4) << " (re, im pairs)\n";
-    if (t->delay_samples != 0)
-      std::cout << "  warning: the one-step-ahead law assumes delay_samples 0; with a delay it is mis-specified\n";
-  } else {
-    const auto& m = *c.mrac;
-    const control::MracLyapunov law(m.design == "acceleration", m.ka, m.kv, m.kp,
-                                    m.Q.expand<Eigen::Vector2d>(2).asDiagonal(), m.beta.expand<Eigen::Vector3d>(3),
-                                    Eigen::Vector3d::Zero(), T);
-    const auto& P = law.P();
-    std::cout << "  design " << m.design << ", P (2.3.19) = [[" << format_short(P(0, 0), 6) << ", " << format_short(P(0, 1), 6)
-              << "], [" << format_short(P(1, 0), 6) << ", " << format_short(P(1, 1), 6) << "]], rho1 = "
-              << format_short(P(1, 1) / m.ka, 6) << ", rho2 = " << format_short(P(0, 1) / P(1, 1), 6) << "\n";
-    std::cout << "  estimates tend to (m - ka, d, k) = (" << format_number(s.plant.m - m.ka) << ", "
-              << format_number(s.plant.d) << ", " << format_number(s.plant.k) << ")\n";
-    if (!(m.ka < s.plant.m)) std::cout << "  warning: the design needs 0 < ka < m\n";
-  }
-  const long steps = std::lround(s.duration / s.integrator.step);
-  std::cout << "integrator  " << s.integrator.method << ", step " << format_number(s.integrator.step * 1e3) << " ms, "
-            << steps << " steps over " << format_number(s.duration) << " s\n";
-  return kOk;
-}
-
 int cmd_check(const std::vector<std::string>& args) {
   Common c;
   bool resolved = false;
@@ -345,63 +242,7 @@ int cmd_check(const std::vector<std::string>& args) {
   std::string source;
   const sim::Scenario s = load(c, &source);
 
-  const double h = s.integrator.step;
-  std::cout << source << ": valid\n";
-  std::cout << "scenario    " << s.name << (s.description.empty() ? "" : " — " + s.description) << "\n";
-  if (s.plant.type == "msd") return check_siso(s);
-  const model::RigidArm arm(s.plant, s.disturbance);
-  if (s.plant.type == "flexible2") check_flexible(s);
-  std::cout << (s.plant.type == "flexible2" ? "link side   two-link, x1..x7 = " : "plant       rigid two-link, x1..x7 = ")
-            << vec_text(arm.x().data(), 7) << "\n";
-  const auto& ctl = s.controller;
-  std::cout << "controller  scheme " << ctl.scheme << ", lambda = " << vec_text(ctl.lambda.expand<Vec2>(2).data(), 2)
-            << " 1/s" << (ctl.prestart ? ", prestart" : "") << "\n";
-  // The blocks as the controller is built, task by task (tasks without blocks are not run).
-  const auto built = control::build_controller(ctl);
-  for (const auto& [name, t] : ctl.tasks.items) {
-    std::vector<std::string> blocks;
-    for (const auto& bt : built->tasks)
-      if (bt.name == name)
-        for (const auto& b : bt.blocks) blocks.push_back(b->name());
-    if (ctl.flexibility && ctl.flexibility->task == name) blocks.push_back("flexibility compensator uc");
-    std::cout << "  task " << name << ": period " << format_number(t.period * 1e3) << " ms = "
-              << std::lround(t.period / h) << " steps, delay " << t.delay_samples << " sample(s), blocks: "
-              << (blocks.empty() ? "none (not run)" : join(blocks, ", ")) << "\n";
-  }
-  if (ctl.feedforward) {
-    auto W = model::make_regressor(ctl.feedforward->regressor);
-    const auto xt = W->true_parameters(arm.x());
-    std::cout << "  regressor " << W->name() << ", rho = " << ctl.feedforward->rho << "\n";
-    const auto& ad = *ctl.adaptation;
-    std::cout << "  adaptation law " << ad.law << ", P = " << vec_text(ad.P.values.data(), static_cast<int>(ad.P.values.size()))
-              << (ad.law == "sigma" ? ", P2 = " + vec_text(ad.P2.values.data(), static_cast<int>(ad.P2.values.size())) : "")
-              << ", updated on task " << ad.task.value_or(ctl.feedforward->task)
-              << (ctl.extra_adaptation.empty() ? "" : ", plus " + std::to_string(ctl.extra_adaptation.size()) + " extra estimate(s)")
-              << "\n";
-    std::cout << "  true parameters (t = 0) = " << vec_text(xt.data(), W->size()) << "\n";
-    std::cout << "  x_bar(0)               = " << vec_text(ctl.feedforward->x0.values.data(), W->size()) << "\n";
-  }
-  const long steps = std::lround(s.duration / h);
-  std::cout << "integrator  " << s.integrator.method << ", step " << format_number(h * 1e3) << " ms, " << steps
-            << " steps over " << format_number(s.duration) << " s\n";
-  std::cout << "logging     every " << format_number(*s.logging.period * 1e3) << " ms, "
-            << steps / std::lround(*s.logging.period / h) + 1 << " rows\n";
-  for (const auto& e : s.events) {
-    const char* op = e.set ? "set to" : e.scale ? "scaled by" : "plus";
-    const double v = e.set ? *e.set : e.scale ? *e.scale : *e.add;
-    std::cout << "event       t = " << format_number(e.t) << " s: " << e.param << " " << op << " " << format_number(v)
-              << "\n";
-  }
-  const auto nq = s.noise.q.expand<Vec2>(2), nqd = s.noise.qd.expand<Vec2>(2);
-  if (nq.isZero() && nqd.isZero()) std::cout << "noise       none (seed " << s.noise.seed << ")\n";
-  else
-    std::cout << "noise       " << s.noise.type << ", q " << vec_text(nq.data(), 2) << " rad, qd "
-              << vec_text(nqd.data(), 2) << " rad/s, seed " << s.noise.seed << "\n";
-  const auto sat = s.saturation.expand<Vec2>(2);
-  std::cout << "saturation  " << (std::isinf(sat(0)) && std::isinf(sat(1)) ? "none" : vec_text(sat.data(), 2) + " N*m")
-            << "\n";
-  std::cout << "limits      |e| <= " << format_number(s.limits.e_max) << " rad, |x_bar| <= "
-            << format_number(s.limits.xbar_norm_max) << "\n";
+  for (const auto& line : sim::check_report(s, source)) std::cout << line << "\n";
   if (resolved) std::cout << "\n# resolved scenario\n" << io::to_yaml(s);
   return kOk;
 }

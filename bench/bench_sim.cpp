@@ -22,7 +22,7 @@ sim::Scenario thesis(const char* file) {
 }
 
 void BM_PlantDerivatives(benchmark::State& st) {
-  const model::RigidArm arm(model::RigidArmConfig{}, model::DisturbanceConfig{});
+  const model::RigidArm arm(model::PlantConfig{}, model::DisturbanceConfig{});
   model::RigidArm::State x;
   x << 0.3, 1.1, 0.5, -0.4;
   const Vec2 u(100, 40);
@@ -35,7 +35,7 @@ BENCHMARK(BM_PlantDerivatives);
 
 void BM_PlantStep(benchmark::State& st) {
   const auto method = static_cast<sim::Method>(st.range(0));
-  const model::RigidArm arm(model::RigidArmConfig{}, model::DisturbanceConfig{});
+  const model::RigidArm arm(model::PlantConfig{}, model::DisturbanceConfig{});
   sim::Stepper<model::RigidArm::State> stepper(method);
   model::RigidArm::State x;
   x << 0.3, 1.1, 0.5, -0.4;

@@ -21,12 +21,10 @@ add_library(racsim_lib STATIC
   racsim/control/coupled_loop.cpp
   racsim/sim/noise.cpp
   racsim/sim/scheduler.cpp
-  racsim/sim/metrics.cpp
-  racsim/sim/simulation.cpp
-  racsim/sim/siso_simulation.cpp
-  racsim/sim/flexible_simulation.cpp
+  racsim/sim/plants.cpp
+  racsim/sim/siso_run.cpp
   racsim/sim/scenario.cpp
-  racsim/sim/flex_report.cpp
+  racsim/sim/check_report.cpp
   racsim/sim/expect.cpp
   racsim/io/yaml_archive.cpp
   racsim/io/scenario_yaml.cpp

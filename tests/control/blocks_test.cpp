@@ -55,7 +55,7 @@ TEST(Blocks, FeedforwardAdaptsWithTheCurrentSampleThenOutputsWx) {
   const model::ParamVec zero = model::ParamVec::Zero(7);
   std::vector<AdaptationFilter> filters;
   filters.emplace_back(AdaptationLaw::sigma, model::ParamVec::Constant(7, P), zero, zero, zero, T, x0);
-  FeedforwardBlock b(model::make_regressor("coupled7"), 0.0, std::move(filters), true);
+  FeedforwardBlock b(model::TwoLinkRegressors().make("coupled7"), 0.0, std::move(filters), true);
   const Signals s = sample(0.01, 0.95, 1.02, 0.3, -0.1);
   model::RegressorMat W(2, 7);
   model::CoupledRegressor7().evaluate(s.q, s.qd, s.sd, s.sdd, W);
@@ -112,7 +112,7 @@ TEST(AdaptiveFeedback, ChapterThreeAndFourFormsGiveTheSameInput) {
   ch3.a_hat = Diag(std::vector<double>{400.0 * 400 / 0.5, 250.0 * 250 / 2});
   ch3.b_hat = Diag(std::vector<double>{0.5, 2});
   const double T = 0.002;
-  const auto g4 = ch4.gains(), g3 = ch3.gains();
+  const auto g4 = ch4.gains(2), g3 = ch3.gains(2);
   AdaptiveFeedbackBlock b4(1, g4.cz, g4.bz, g4.ch, g4.bh, T), b3(1, g3.cz, g3.bz, g3.ch, g3.bh, T);
   // Chapter 4 written out directly: Y_f' + P_f Y_f = P_f Y, h' + P4 h = K3 Y_f y, u = K3 Y_f h.
   TustinFilter<Vec2> Yf(Vec2(20, 15), Vec2(20, 15), T, Vec2::Zero()), h(Vec2(400, 250), Vec2(0.5, 2), T, Vec2::Zero());
@@ -173,25 +173,25 @@ TEST(FeedbackFilter, GammaEqualsBetaWithInfiniteDeltaIsThePlainGain) {
   FeedbackConfig c;
   c.K1 = Diag(std::vector<double>{360, 105});
   c.beta = c.gamma = Diag(5.0);
-  EXPECT_TRUE(c.plain_gain());
+  EXPECT_TRUE(c.plain_gain(2));
   FeedbackFilterBlock b(Vec2(360, 105), Vec2::Constant(5), Vec2::Constant(5), Vec2::Constant(HUGE_VAL), 0.002);
   for (const auto& s : random_signals(500, 4))
     EXPECT_LT((b.update(s) - Vec2(360, 105).cwiseProduct(s.y)).cwiseAbs().maxCoeff(), 1e-9);
   c.delta = Diag(100.0);
-  EXPECT_FALSE(c.plain_gain());
+  EXPECT_FALSE(c.plain_gain(2));
 }
 
 TEST(ModelFeedback, IsMbarTimesRhoY) {
   // With x̄ = the true parameters, [W(q, q', 0, ρ y) − W(q, q', 0, 0)] x̄ = M(q) ρ y.
-  const model::RigidArm arm(model::RigidArmConfig{}, model::DisturbanceConfig{});
+  const model::RigidArm arm(model::PlantConfig{}, model::DisturbanceConfig{});
   for (const char* reg : {"coupled7", "jointwise10"}) {
-    auto W = model::make_regressor(reg);
+    auto W = model::TwoLinkRegressors().make(reg);
     const int m = W->size();
-    const model::ParamVec xt = W->true_parameters(arm.x()), zero = model::ParamVec::Zero(m);
+    const model::ParamVec xt = W->true_parameters({arm.x(), {}, {}}), zero = model::ParamVec::Zero(m);
     std::vector<AdaptationFilter> f;
     f.emplace_back(AdaptationLaw::sigma, zero, zero, zero, zero, 0.01, xt);  // P = 0: x̄ stays x_true
-    FeedforwardBlock ff(model::make_regressor(reg), 15, std::move(f), true, true);
-    ModelFeedbackBlock mf(&ff, model::make_regressor(reg), 15);
+    FeedforwardBlock ff(model::TwoLinkRegressors().make(reg), 15, std::move(f), true, true);
+    ModelFeedbackBlock mf(&ff, model::TwoLinkRegressors().make(reg), 15);
     for (const auto& s : random_signals(50, 7)) {
       Signals sg = s;
       sg.q = Vec2(0.3 + s.y(0), -0.7 + s.y(1));
@@ -202,7 +202,7 @@ TEST(ModelFeedback, IsMbarTimesRhoY) {
       FeedforwardBlock whole_ff = [&] {
         std::vector<AdaptationFilter> g;
         g.emplace_back(AdaptationLaw::sigma, zero, zero, zero, zero, 0.01, xt);
-        return FeedforwardBlock(model::make_regressor(reg), 15, std::move(g), true, false);
+        return FeedforwardBlock(model::TwoLinkRegressors().make(reg), 15, std::move(g), true, false);
       }();
       const Vec2 sum = ff.update(sg) + mf.update(sg);
       const Vec2 whole = whole_ff.update(sg);

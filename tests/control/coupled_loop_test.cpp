@@ -20,6 +20,8 @@ namespace {
 
 CoupledLoopModel thesis_actuators(double Kcv, double Kcp, double P6) {
   CoupledLoopModel m;
+  m.M0 = Mat2::Identity();
+  m.D = m.G = Mat2::Zero();
   m.N = Vec2(100, 100);
   m.Ja = Vec2(0.005, 0.005);
   m.Ba = Vec2(0.02, 0.02);

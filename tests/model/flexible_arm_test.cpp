@@ -8,8 +8,8 @@
 namespace racsim::model {
 namespace {
 
-RigidArmConfig flexible(double Kc, double Ja, double N) {
-  RigidArmConfig c;
+PlantConfig flexible(double Kc, double Ja, double N) {
+  PlantConfig c;
   c.type = "flexible2";
   c.Kc = Diag(Kc);
   c.Ja = Diag(Ja);
@@ -32,7 +32,7 @@ TEST(FlexibleArm, RestsUnderItsHoldingTorque) {
 
 TEST(FlexibleArm, ApproachesTheRigidArmAsTheJointsStiffen) {
   // Open loop, the same input: gravity at the start plus a sinusoid, 0.3 s.
-  const RigidArm rigid(RigidArmConfig{}, DisturbanceConfig{});
+  const RigidArm rigid(PlantConfig{}, DisturbanceConfig{});
   const Vec2 q0(-0.8, 0.6);
   auto u_of = [&](double t) -> Vec2 { return rigid.gravity(q0) + Vec2(20 * std::sin(7 * t), 8 * std::cos(5 * t)); };
   RigidArm::State xr;
@@ -71,11 +71,11 @@ TEST(FlexDesign, KtAndPuEqualTheThesisValues) {
   } cases[] = {{100, 500, 15000, 15e3, Vec2(12e3, 6e3), Vec2(0.8, 0.4)},
                {10, 300, 9000, 9e4, Vec2(8e4, 4e4), Vec2(8.0 / 9, 4.0 / 9)}};
   for (const auto& c : cases) {
-    RigidArmConfig cfg;
+    PlantConfig cfg;
     cfg.type = "flexible2";
     cfg.Kc = Diag(c.Kc);
     const FlexibleArm a(cfg, DisturbanceConfig{});
-    const FlexDesign d = flex_design(a, Vec2::Constant(c.Kcv), Vec2::Constant(c.Kcp), c.Knt);
+    const FlexDesign d = flex_design(a.N(), a.Kc(), a.Ja(), a.Ba(), Vec2::Constant(c.Kcv), Vec2::Constant(c.Kcp), c.Knt);
     for (int i = 0; i < 2; ++i) {
       EXPECT_NEAR(d.Kt(i), c.kt, 1e-4 * c.kt) << c.Kc;
       EXPECT_NEAR(d.Pu(i), c.Pu(i), 1e-4) << c.Kc;

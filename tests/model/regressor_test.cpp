@@ -4,6 +4,7 @@
 #include <random>
 
 #include "racsim/model/regressor.h"
+#include "racsim/model/rigid_arm.h"
 
 namespace racsim::model {
 namespace {
@@ -13,7 +14,7 @@ TEST(CoupledRegressor7, ReproducesTheDynamicsAtRandomStates) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> U(-3, 3), M(5, 20);
   for (int trial = 0; trial < 200; ++trial) {
-    RigidArmConfig cfg;
+    PlantConfig cfg;
     cfg.m1 = M(rng);
     cfg.m2 = M(rng);
     cfg.damping = {U(rng) + 5, U(rng) + 5};
@@ -21,7 +22,7 @@ TEST(CoupledRegressor7, ReproducesTheDynamicsAtRandomStates) {
     const Vec2 q(U(rng), U(rng)), qd(U(rng), U(rng)), v(U(rng), U(rng)), a(U(rng), U(rng));
     RegressorMat Wm(2, 7);
     W.evaluate(q, qd, v, a, Wm);
-    const Vec2 lhs = Wm * W.true_parameters(arm.x());
+    const Vec2 lhs = Wm * W.true_parameters({arm.x(), {}, {}});
     const Vec2 rhs = arm.mass(q) * a + arm.coriolis(q, qd) * v + Vec2(arm.x()(3) * v(0), arm.x()(4) * v(1)) +
                      arm.gravity(q);
     EXPECT_LT((lhs - rhs).cwiseAbs().maxCoeff(), 1e-10 * (1 + rhs.cwiseAbs().maxCoeff()));
@@ -38,7 +39,7 @@ std::vector<Case> random_cases(int n) {
   std::uniform_real_distribution<double> U(-3, 3), M(5, 20);
   std::vector<Case> out;
   for (int i = 0; i < n; ++i) {
-    RigidArmConfig cfg;
+    PlantConfig cfg;
     cfg.m1 = M(rng);
     cfg.m2 = M(rng);
     cfg.l1 = 0.2 + 0.05 * M(rng) / 5;
@@ -54,7 +55,7 @@ TEST(JointRegressor10, ReproducesTheDynamicsWithDampingOnQdot) {
   for (const auto& c : random_cases(200)) {
     RegressorMat Wm(2, 10);
     W.evaluate(c.q, c.qd, c.v, c.a, Wm);
-    const Vec2 lhs = Wm * W.true_parameters(c.arm.x());
+    const Vec2 lhs = Wm * W.true_parameters({c.arm.x(), {}, {}});
     const Vec2 rhs = c.arm.mass(c.q) * c.a + c.arm.coriolis(c.q, c.qd) * c.v +
                      Vec2(c.arm.x()(3) * c.qd(0), c.arm.x()(4) * c.qd(1)) + c.arm.gravity(c.q);
     EXPECT_LT((lhs - rhs).cwiseAbs().maxCoeff(), 1e-10 * (1 + rhs.cwiseAbs().maxCoeff()));
@@ -71,12 +72,12 @@ TEST(JointRegressor11, ReproducesTheDynamicsWithTheReflectedActuatorTerms) {
   for (const auto& c : random_cases(100)) {
     RegressorMat Wm(2, 11);
     W.evaluate(c.q, c.qd, c.v, c.a, Wm);
-    ParamVec p = W.true_parameters(c.arm.x());
-    JointRegressor11::add_actuator(p, Je, Be);
+    const ParamVec p = W.true_parameters({c.arm.x(), Je, Be});
     const Vec2 rhs = c.arm.mass(c.q) * c.a + c.arm.coriolis(c.q, c.qd) * c.v +
                      Vec2(c.arm.x()(3) * c.qd(0), c.arm.x()(4) * c.qd(1)) + c.arm.gravity(c.q) +
                      Je.cwiseProduct(c.a) + Be.cwiseProduct(c.qd);
-    EXPECT_LT((Wm * p - rhs).cwiseAbs().maxCoeff(), 1e-10 * (1 + rhs.cwiseAbs().maxCoeff()));
+    const Vec2 lhs = Wm * p;
+    EXPECT_LT((lhs - rhs).cwiseAbs().maxCoeff(), 1e-10 * (1 + rhs.cwiseAbs().maxCoeff()));
   }
 }
 
@@ -91,20 +92,20 @@ TEST(DecoupledRegressor4, IsTheDiagonalModel) {
     EXPECT_NEAR(u(0), 2.0 * c.a(0) + 3.0 * c.v(0), 1e-12);
     EXPECT_NEAR(u(1), 0.5 * c.a(1) + 1.5 * c.v(1), 1e-12);
   }
-  const ParamVec t = W.true_parameters(RigidArm(RigidArmConfig{}, DisturbanceConfig{}).x());
-  const ArmX x = RigidArm(RigidArmConfig{}, DisturbanceConfig{}).x();
+  const ParamVec t = W.true_parameters({RigidArm(PlantConfig{}, DisturbanceConfig{}).x(), {}, {}});
+  const ArmX x = RigidArm(PlantConfig{}, DisturbanceConfig{}).x();
   EXPECT_DOUBLE_EQ(t(0), x(0) + x(2));  // M11 averaged over q2
   EXPECT_DOUBLE_EQ(t(1), x(0));
 }
 
 TEST(CoupledRegressor7, TrueVectorScalesTheGravityColumns) {
-  const RigidArm arm(RigidArmConfig{}, DisturbanceConfig{});
-  const ParamVec p = CoupledRegressor7().true_parameters(arm.x());
+  const RigidArm arm(PlantConfig{}, DisturbanceConfig{});
+  const ParamVec p = CoupledRegressor7().true_parameters({arm.x(), {}, {}});
   ASSERT_EQ(p.size(), 7);
   EXPECT_DOUBLE_EQ(p(5), arm.x()(5) / 10);
   EXPECT_DOUBLE_EQ(p(6), arm.x()(6) / 20);
-  EXPECT_EQ(make_regressor("coupled7")->size(), 7);
-  EXPECT_THROW(make_regressor("nope"), std::invalid_argument);
+  EXPECT_EQ(TwoLinkRegressors().make("coupled7")->size(), 7);
+  EXPECT_THROW(TwoLinkRegressors().make("nope"), std::invalid_argument);
 }
 
 }  // namespace

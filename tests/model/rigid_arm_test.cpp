@@ -9,7 +9,7 @@
 namespace racsim::model {
 namespace {
 
-RigidArm thesis_arm() { return RigidArm(RigidArmConfig{}, DisturbanceConfig{}); }
+RigidArm thesis_arm() { return RigidArm(PlantConfig{}, DisturbanceConfig{}); }
 
 TEST(RigidArm, ParametersFollowTheThesisFormulas) {
   const RigidArm arm = thesis_arm();
@@ -49,11 +49,11 @@ TEST(RigidArm, MdotMinus2CIsSkewSymmetric) {
 }
 
 TEST(RigidArm, DerivativesSatisfyTheEquationOfMotion) {
-  RigidArmConfig cfg;
+  PlantConfig cfg;
   cfg.coulomb.Dc = {2.0, 1.0};
   DisturbanceConfig d;
-  d.constant = {0.5, -0.25};
-  d.sine = SineDisturbanceConfig{{1.0, 2.0}, 3.0, 0.1};
+  d.constant = Diag(std::vector<double>{0.5, -0.25});
+  d.sine = SineDisturbanceConfig{Diag(std::vector<double>{1.0, 2.0}), 3.0, 0.1};
   const RigidArm arm(cfg, d);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U(-2, 2);
@@ -86,7 +86,7 @@ TEST(RigidArm, MassEventsChangeTheParameters) {
   EXPECT_DOUBLE_EQ(arm.x()(0), 0.432 * 0.432 * 16.36);
   EXPECT_THROW(arm.apply("x1", RigidArm::Op::set, 1.0), std::invalid_argument);
 
-  RigidArmConfig direct;
+  PlantConfig direct;
   direct.x = std::vector<double>{1, 2, 3, 4, 5, 6, 7};
   RigidArm d(direct, DisturbanceConfig{});
   d.apply("x4", RigidArm::Op::set, 40.0);

@@ -77,7 +77,7 @@ Scenario busy_scenario() {
   s.noise.q = Diag(5e-4);
   s.noise.qd = Diag(5e-4);
   s.noise.type = "gaussian";
-  s.disturbance.sine = model::SineDisturbanceConfig{{1, 1}, 2, 0};
+  s.disturbance.sine = model::SineDisturbanceConfig{Diag(1.0), 2, 0};
   return s;
 }
 

@@ -9,6 +9,8 @@
 #include "racsim/sim/flex_report.h"
 #include "racsim/sim/simulation.h"
 
+#include <cmath>
+
 namespace racsim::sim {
 namespace {
 
@@ -55,6 +57,35 @@ TEST(FlexReport, TheSearchedGainsAreStableAndTheThesisCaseAIsNot) {
   const FlexReport a = flex_report(thesis("ch6_case_a"));
   EXPECT_FALSE(a.coupled_start.stable());  // radius 1.72 per 10 ms: unstable already at q(0)
   EXPECT_GT(a.coupled_worst.spectral_radius, 1.5);
+}
+
+TEST(FlexReport, SpectralRadiusIsTheGrowthOfTheHyperperiodMapAndIsWellConditioned) {
+  // Case B at q(0): the map mixes radians and 1e4 N*m, and its dominant eigenvalue is nearly
+  // defective (the two joints' loops are alike): its digits beyond ~1e-3 are round-off. The
+  // spectral radius must equal the growth of the map's powers, lim ||Phi^k||^(1/k) (k = 2^14),
+  // and must not move when the model changes by round-off. Without balancing, the eigenvalues
+  // are off by 7e-3 and move by 5e-3 under a 1e-14 change.
+  const Scenario s = io::load_scenario_file(RACSIM_SOURCE_DIR "/scenarios/thesis/ch6_case_b.yaml");
+  const model::FlexibleArm arm(s.plant, s.disturbance);
+  const JVec q0 = Vec2(s.initial.q->at(0), s.initial.q->at(1));
+  const auto m = coupled_model(s, arm, q0);
+  const double radius = control::analyze_coupled_loop(m).spectral_radius;
+  Eigen::MatrixXd P = control::coupled_loop_monodromy(m);
+  double log_norm = 0;
+  int k = 1;
+  for (int i = 0; i < 14; ++i, k *= 2) {
+    P = P * P;
+    const double nrm = P.norm();
+    log_norm = 2 * log_norm + std::log(nrm);
+    P /= nrm;
+  }
+  const double growth = std::exp(log_norm / k);  // ||Phi^k||^(1/k)
+  EXPECT_NEAR(growth, radius, 3e-3);
+  for (const double eps : {1e-14, 1e-12, 1e-10}) {
+    auto perturbed = m;
+    perturbed.M0(0, 0) *= 1 + eps;
+    EXPECT_NEAR(control::analyze_coupled_loop(perturbed).spectral_radius, radius, 2e-3) << eps;
+  }
 }
 
 }  // namespace

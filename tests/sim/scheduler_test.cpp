@@ -14,8 +14,12 @@ namespace {
 class SampleTimeBlock final : public control::Block {
  public:
   SampleTimeBlock() : Block("counter") {}
-  Vec2 update(const control::Signals& s) override { return Vec2(1 + s.t, 1 + 1000 * s.t); }
+  const JVec& update(const control::Signals& s) override {
+    out_ = Vec2(1 + s.t, 1 + 1000 * s.t);
+    return out_;
+  }
   void reset() override {}
+  JVec out_;
 };
 
 control::Signals at(double t) {
@@ -26,6 +30,7 @@ control::Signals at(double t) {
 
 std::unique_ptr<control::Controller> two_tasks(int delay_fast, int delay_slow, bool prestart) {
   auto c = std::make_unique<control::Controller>();
+  c->lambda = Vec2(20, 20);  // two joints
   c->prestart = prestart;
   c->tasks.push_back({"fast", 0.002, delay_fast, {}});
   c->tasks.back().blocks.push_back(std::make_unique<SampleTimeBlock>());

@@ -97,7 +97,7 @@ TEST(Sweep, ThreeByThreeGridGivesNineRowsWithTheRightValuesAndStatuses) {
   write_table_h5(o.out, t);
   const SweepTable back = read_table_h5(o.out);
   ASSERT_EQ(back.rows.size(), 9u);
-  for (std::size_t i = 0; i < 9; ++i) EXPECT_EQ(csv_line(back.rows[i]), csv_line(t.rows[i]));
+  for (std::size_t i = 0; i < 9; ++i) EXPECT_EQ(csv_line(back.rows[i], 2), csv_line(t.rows[i], 2));
   EXPECT_EQ(back.id, sweep_id(spec));
 }
 
@@ -134,7 +134,7 @@ TEST(Sweep, CrashingAndHangingRunsDoNotStopTheSweepAndResumeCompletesIt) {
   EXPECT_EQ(rerun, (std::vector<std::size_t>{1, 4}));
   for (const auto& r : second.rows) EXPECT_EQ(r.outcome.status, RunStatus::completed) << r.index;
   for (std::size_t i : {0, 2, 3, 5})  // kept, not recomputed
-    EXPECT_EQ(csv_line(second.rows[i]), csv_line(first.rows[i]));
+    EXPECT_EQ(csv_line(second.rows[i], 2), csv_line(first.rows[i], 2));
 }
 
 TEST(Sweep, ResumeFromTheJournalOfAnInterruptedSweep) {
@@ -146,7 +146,7 @@ TEST(Sweep, ResumeFromTheJournalOfAnInterruptedSweep) {
   // An interrupted sweep left a journal with runs 0 and 2 (and a torn last line).
   {
     std::ofstream j(journal_path(o.out));
-    j << csv_header(full.paths) << "\n" << csv_line(full.rows[0]) << "\n" << csv_line(full.rows[2]) << "\n3,4,compl";
+    j << csv_header(full.paths, 2) << "\n" << csv_line(full.rows[0], 2) << "\n" << csv_line(full.rows[2], 2) << "\n3,4,compl";
   }
   std::vector<std::size_t> rerun;
   o.resume = true;

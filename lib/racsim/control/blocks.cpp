@@ -4,12 +4,13 @@
 
 namespace racsim::control {
 
-FeedbackFilterBlock::FeedbackFilterBlock(const Vec2& K1, const Vec2& beta, const Vec2& gamma, const Vec2& delta,
+FeedbackFilterBlock::FeedbackFilterBlock(const JVec& K1, const JVec& beta, const JVec& gamma, const JVec& delta,
                                          double T)
     : Block("feedback") {
   // δ finite: K1 δ (s + β)/(s² + (γ + δ) s + γ δ); δ = ∞: K1 (s + β)/(s + γ).
-  Vec2 n1, n0, d1, d0;
-  for (int i = 0; i < kJoints; ++i) {
+  const int n = static_cast<int>(K1.size());
+  JVec n1(n), n0(n), d1(n), d0(n);
+  for (int i = 0; i < n; ++i) {
     if (std::isinf(delta(i))) {
       n1(i) = K1(i);
       n0(i) = K1(i) * beta(i);
@@ -22,36 +23,41 @@ FeedbackFilterBlock::FeedbackFilterBlock(const Vec2& K1, const Vec2& beta, const
       d0(i) = gamma(i) * delta(i);
     }
   }
-  O_ = TustinBiquad<Vec2>(n1, n0, d1, d0, [&](int i) { return !std::isinf(delta(i)); }, T);
+  O_ = TustinBiquad<JVec>(n1, n0, d1, d0, [&](int i) { return !std::isinf(delta(i)); }, T);
 }
 
-IntegralBlock::IntegralBlock(const Vec2& K2, const Vec2& P3, double T)
-    : Block("integral"), K2_(K2), f_(K2, P3, T, Vec2::Zero()) {}
+IntegralBlock::IntegralBlock(const JVec& K2, const JVec& P3, double T)
+    : Block("integral"), K2_(K2), f_(K2, P3, T, JVec::Zero(K2.size())) {}
 
-Vec2 IntegralBlock::update(const Signals& s) { return K2_.cwiseProduct(f_.update(s.y)); }
+const JVec& IntegralBlock::update(const Signals& s) {
+  out_ = K2_.cwiseProduct(f_.update(s.y));
+  return out_;
+}
 
 void IntegralBlock::channels(ChannelList& out) const {
   out.push_back({"controller/integral/f", "sqrt(N*m*rad)*s^-1", "integral state f, f' + P3 f = K2 y",
-                 kJoints, f_.state().data(), {}});
+                 static_cast<int>(K2_.size()), f_.state().data(), {}});
 }
 
-AdaptiveFeedbackBlock::AdaptiveFeedbackBlock(int j, const Vec2& cz, const Vec2& bz, const Vec2& ch, const Vec2& bh,
+AdaptiveFeedbackBlock::AdaptiveFeedbackBlock(int j, const JVec& cz, const JVec& bz, const JVec& ch, const JVec& bh,
                                              double T)
     : Block("adaptive_feedback_" + std::to_string(j)),
-      z_(cz, bz, T, Vec2::Zero()),
-      h_(ch, bh, T, Vec2::Zero()) {}
+      z_(cz, bz, T, JVec::Zero(cz.size())),
+      h_(ch, bh, T, JVec::Zero(cz.size())) {}
 
-Vec2 AdaptiveFeedbackBlock::update(const Signals& s) {
-  const Vec2& z = z_.update(s.y);
-  const Vec2& h = h_.update(s.y.cwiseProduct(z));
-  return z.cwiseProduct(h);
+const JVec& AdaptiveFeedbackBlock::update(const Signals& s) {
+  const JVec& z = z_.update(s.y);
+  const JVec& h = h_.update(s.y.cwiseProduct(z));
+  out_ = z.cwiseProduct(h);
+  return out_;
 }
 
 void AdaptiveFeedbackBlock::channels(ChannelList& out) const {
   const std::string base = "controller/" + name() + "/";
-  out.push_back({base + "z", "rad/s (times the F-check DC gain)", "z = F_check[y] (ch. 4-6: Y_f)", kJoints,
+  const int n = static_cast<int>(z_.state().size());
+  out.push_back({base + "z", "rad/s (times the F-check DC gain)", "z = F_check[y] (ch. 4-6: Y_f)", n,
                  z_.state().data(), {}});
-  out.push_back({base + "h", "N*m/(rad/s)", "h_hat = F_hat[y z] (ch. 4-6: K3 h); the output is z h_hat", kJoints,
+  out.push_back({base + "h", "N*m/(rad/s)", "h_hat = F_hat[y z] (ch. 4-6: K3 h); the output is z h_hat", n,
                  h_.state().data(), {}});
 }
 
@@ -63,8 +69,10 @@ FeedforwardBlock::FeedforwardBlock(std::unique_ptr<model::Regressor> W, double r
       filters_(std::move(filters)),
       adapts_here_(adapts_here),
       rho_elsewhere_(rho_elsewhere),
-      Wk_(kJoints, W_->size()),
-      sum_(ParamVec::Zero(W_->size())) {
+      Wk_(W_->dof(), W_->size()),
+      sum_(ParamVec::Zero(W_->size())),
+      g_(ParamVec::Zero(W_->size())),
+      out_(JVec::Zero(W_->dof())) {
   reset();
 }
 
@@ -78,31 +86,44 @@ void FeedforwardBlock::reset() {
 
 void FeedforwardBlock::evaluate(const Signals& s) {
   // Regressor at this sample: v = σ', a = σ'' + ρ y.
-  W_->evaluate(s.q, s.qd, s.sd, s.sdd + rho_ * s.y, Wk_);
+  a_.resize(s.y.size());
+  for (Eigen::Index i = 0; i < s.y.size(); ++i) a_(i) = s.sdd(i) + rho_ * s.y(i);
+  W_->evaluate(s.q, s.qd, s.sd, a_, Wk_);
 }
 
 void FeedforwardBlock::adapt(const Signals& s) {
   evaluate(s);
-  const ParamVec g = Wk_.transpose() * s.y;
+  model::regressor_transpose_times(Wk_, s.y, g_);
   sum_.setZero();
-  for (auto& f : filters_) sum_ += f.update(g);
+  for (auto& f : filters_) sum_ += f.update(g_);
 }
 
-Vec2 FeedforwardBlock::update(const Signals& s) {
+const JVec& FeedforwardBlock::update(const Signals& s) {
   if (adapts_here_) adapt(s);  // adaptation with the current sample first
   else evaluate(s);
   if (rho_elsewhere_) W_->evaluate(s.q, s.qd, s.sd, s.sdd, Wk_);  // ρ M̄ y is another block's output
-  return Wk_ * sum_;
+  model::regressor_times(Wk_, sum_, out_);
+  return out_;
 }
 
 ModelFeedbackBlock::ModelFeedbackBlock(const FeedforwardBlock* ff, std::unique_ptr<model::Regressor> W, double rho)
-    : Block("model_feedback"), ff_(ff), W_(std::move(W)), rho_(rho), W1_(kJoints, W_->size()), W0_(kJoints, W_->size()) {}
+    : Block("model_feedback"),
+      ff_(ff),
+      W_(std::move(W)),
+      rho_(rho),
+      W1_(W_->dof(), W_->size()),
+      W0_(W_->dof(), W_->size()),
+      zero_(JVec::Zero(W_->dof())) {}
 
-Vec2 ModelFeedbackBlock::update(const Signals& s) {
+const JVec& ModelFeedbackBlock::update(const Signals& s) {
   // W is linear in (v, a) but for its gravity columns: the difference is M̄(q) ρ y.
-  W_->evaluate(s.q, s.qd, Vec2::Zero(), rho_ * s.y, W1_);
-  W_->evaluate(s.q, s.qd, Vec2::Zero(), Vec2::Zero(), W0_);
-  return (W1_ - W0_) * ff_->x_bar();
+  W_->evaluate(s.q, s.qd, zero_, rho_ * s.y, W1_);
+  W_->evaluate(s.q, s.qd, zero_, zero_, W0_);
+  const model::ParamVec& x = ff_->x_bar();
+  out_.setZero(W1_.rows());
+  for (int j = 0; j < W1_.cols(); ++j)
+    for (int i = 0; i < W1_.rows(); ++i) out_(i) += (W1_(i, j) - W0_(i, j)) * x(j);
+  return out_;
 }
 
 double FeedforwardBlock::estimate_norm2() const {

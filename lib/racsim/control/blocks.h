@@ -22,8 +22,8 @@ class Block {
   virtual ~Block() = default;
   /// Name in the output: "feedforward", "feedback", "integral", "adaptive_feedback_1", ...
   const std::string& name() const { return name_; }
-  /// One sample: the block's output u_k (N·m) from the signals at t_k.
-  virtual Vec2 update(const Signals& s) = 0;
+  /// One sample: the block's output u_k (N·m) from the signals at t_k (valid until the next call).
+  virtual const JVec& update(const Signals& s) = 0;
   /// Back to the initial state.
   virtual void reset() = 0;
   /// Internal state to log (pointers stay valid for the block's lifetime).
@@ -40,37 +40,40 @@ class Block {
 /// u = K1 y.
 class FeedbackGainBlock final : public Block {
  public:
-  explicit FeedbackGainBlock(const Vec2& K1) : Block("feedback"), K1_(K1) {}
-  Vec2 update(const Signals& s) override { return K1_.cwiseProduct(s.y); }
+  explicit FeedbackGainBlock(const JVec& K1) : Block("feedback"), K1_(K1) {}
+  const JVec& update(const Signals& s) override {
+    out_ = K1_.cwiseProduct(s.y);
+    return out_;
+  }
   void reset() override {}
 
  private:
-  Vec2 K1_;
+  JVec K1_, out_;
 };
 
 /// u = O(s)[y], O_i = K1_i δ_i (s + β_i)/((s + γ_i)(s + δ_i)) (3.4.26); δ_i = ∞ gives
 /// K1_i (s + β_i)/(s + γ_i). Tustin at T.
 class FeedbackFilterBlock final : public Block {
  public:
-  FeedbackFilterBlock(const Vec2& K1, const Vec2& beta, const Vec2& gamma, const Vec2& delta, double T);
-  Vec2 update(const Signals& s) override { return O_.update(s.y); }
+  FeedbackFilterBlock(const JVec& K1, const JVec& beta, const JVec& gamma, const JVec& delta, double T);
+  const JVec& update(const Signals& s) override { return O_.update(s.y); }
   void reset() override { O_.reset(); }
 
  private:
-  TustinBiquad<Vec2> O_;
+  TustinBiquad<JVec> O_;
 };
 
 /// u = K2 f with f' + P3 f = K2 y (Tustin at T).
 class IntegralBlock final : public Block {
  public:
-  IntegralBlock(const Vec2& K2, const Vec2& P3, double T);
-  Vec2 update(const Signals& s) override;
+  IntegralBlock(const JVec& K2, const JVec& P3, double T);
+  const JVec& update(const Signals& s) override;
   void reset() override { f_.reset(); }
   void channels(ChannelList& out) const override;
 
  private:
-  Vec2 K2_;
-  TustinFilter<Vec2> f_;
+  JVec K2_, out_;
+  TustinFilter<JVec> f_;
 };
 
 /// Adaptive feedback block j: z_k = F̌[y]_k first, then ĥ_k = F̂[y ∘ z]_k,
@@ -78,8 +81,8 @@ class IntegralBlock final : public Block {
 /// (ch. 3: cz = ǎ b̌, bz = b̌, ch = â b̂, bh = b̂; ch. 4-6: cz = bz = P_f, ch = K3², bh = P4).
 class AdaptiveFeedbackBlock final : public Block {
  public:
-  AdaptiveFeedbackBlock(int j, const Vec2& cz, const Vec2& bz, const Vec2& ch, const Vec2& bh, double T);
-  Vec2 update(const Signals& s) override;
+  AdaptiveFeedbackBlock(int j, const JVec& cz, const JVec& bz, const JVec& ch, const JVec& bh, double T);
+  const JVec& update(const Signals& s) override;
   void reset() override {
     z_.reset();
     h_.reset();
@@ -87,7 +90,8 @@ class AdaptiveFeedbackBlock final : public Block {
   void channels(ChannelList& out) const override;
 
  private:
-  TustinFilter<Vec2> z_, h_;
+  TustinFilter<JVec> z_, h_;
+  JVec out_;
 };
 
 /// u = W_k Σ_j x̄_j,k with W = W(q, q', σ', σ'' + ρ y). The adaptation filters
@@ -101,7 +105,7 @@ class FeedforwardBlock final : public Block {
   /// block outputs W(q, q', σ', σ'') x̄ (the adaptation still uses ρ).
   FeedforwardBlock(std::unique_ptr<model::Regressor> W, double rho, std::vector<AdaptationFilter> filters,
                    bool adapts_here, bool rho_elsewhere = false);
-  Vec2 update(const Signals& s) override;
+  const JVec& update(const Signals& s) override;
   void reset() override;
   void channels(ChannelList& out) const override;
   double estimate_norm2() const override;
@@ -119,7 +123,8 @@ class FeedforwardBlock final : public Block {
   std::vector<AdaptationFilter> filters_;
   bool adapts_here_, rho_elsewhere_;
   model::RegressorMat Wk_;  // workspace
-  ParamVec sum_;
+  ParamVec sum_, g_;
+  JVec a_, out_;
 };
 
 /// u = M̄ ρ y = [W(q, q', 0, ρ y) − W(q, q', 0, 0)] x̄ with the estimates of a
@@ -128,7 +133,7 @@ class FeedforwardBlock final : public Block {
 class ModelFeedbackBlock final : public Block {
  public:
   ModelFeedbackBlock(const FeedforwardBlock* ff, std::unique_ptr<model::Regressor> W, double rho);
-  Vec2 update(const Signals& s) override;
+  const JVec& update(const Signals& s) override;
   void reset() override {}
 
  private:
@@ -136,6 +141,7 @@ class ModelFeedbackBlock final : public Block {
   std::unique_ptr<model::Regressor> W_;
   double rho_;
   model::RegressorMat W1_, W0_;
+  JVec zero_, out_;
 };
 
 /// Updates a FeedforwardBlock's estimates at this task's period (SPEC 8's
@@ -143,15 +149,17 @@ class ModelFeedbackBlock final : public Block {
 class AdaptationBlock final : public Block {
  public:
   explicit AdaptationBlock(FeedforwardBlock* ff) : Block("adaptation"), ff_(ff) {}
-  Vec2 update(const Signals& s) override {
+  const JVec& update(const Signals& s) override {
     ff_->adapt(s);
-    return Vec2::Zero();
+    zero_.setZero(s.y.size());
+    return zero_;
   }
   void reset() override {}
   bool has_output() const override { return false; }
 
  private:
   FeedforwardBlock* ff_;
+  JVec zero_;
 };
 
 }  // namespace racsim::control

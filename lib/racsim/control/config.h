@@ -38,11 +38,16 @@ struct InitialEstimate {
   enum class Kind { zero, true_values, values, fraction_of_true };
   Kind kind = Kind::zero;
   std::vector<double> values;  ///< values, or fractions for fraction_of_true
+  /// fraction_of_true: the fractions are a pattern repeated over the m parameters (the
+  /// presets' (1/2, 1/4, 1/2, ...)); not a key: a file gives m fractions, or one for all.
+  bool cyclic = false;
 };
 
 struct FeedforwardConfig {
   std::string task = "feedforward";
-  std::string regressor = "coupled7";
+  /// A regressor of the plant's family (model/regressor.h); "auto" is resolved to the
+  /// one the thesis uses with the scheme on this arm (resolve()).
+  std::string regressor = "auto";
   double rho = 0.0;  ///< 1/s, ρ in a = σ'' + ρ y
   InitialEstimate x0;
   /// Compute the ρ M̄ y part of W x̄ on this task (a feedback rate) instead of with
@@ -51,7 +56,7 @@ struct FeedforwardConfig {
   template <class A>
   void visit(A& a) {
     a("task", task);
-    a("regressor", regressor, Spec::one_of(model::regressor_names()));
+    a("regressor", regressor);  // checked against the plant's regressors (Scenario)
     a("rho", rho, Spec::nonnegative("1/s"));
     a("x0", x0, Spec::any("parameter units"));
     a("rho_task", rho_task);
@@ -123,8 +128,8 @@ struct FeedbackConfig {
     a("gamma", gamma, Spec::nonnegative("1/s"));
     a("delta", delta, Spec::positive("1/s").inf_allowed());
   }
-  /// True when O(s) is the plain gain K1 (γ = β and δ = ∞ on every joint).
-  bool plain_gain() const;
+  /// True when O(s) is the plain gain K1 (γ = β and δ = ∞ on every joint of n).
+  bool plain_gain(int n) const;
 };
 
 /// Adaptive feedback block (SPEC 3): z = F̌[y], ĥ = F̂[y ∘ z], u = z ∘ ĥ.
@@ -155,9 +160,10 @@ struct AdaptiveFeedbackConfig {
   }
   /// Internal form per joint: z = cz/(s + bz)[y], ĥ = ch/(s + bh)[y z].
   struct Gains {
-    Vec2 cz, bz, ch, bh;
+    JVec cz, bz, ch, bh;
   };
-  Gains gains() const;
+  /// The gains for n joints.
+  Gains gains(int n) const;
 };
 
 struct IntegralConfig {
@@ -237,8 +243,6 @@ struct FlexibilityConfig {
     a.check(!Kcv.empty() && !Kcp.empty(), "Kcv", "required: Kcv and Kcp");
     a.check(!(a.has("Knt") && a.has("Knc")), "Knc", "give Knt or Knc, not both");
     a.check(!Knt.empty() || !Knc.empty(), "Knt", "required: Knt, or Knc to derive it (6.2.16)");
-    for (const Diag* d : {&Kcv, &Kcp, &P6, &Knt, &Knc})
-      a.check(d->empty() || d->fits(kJoints), "Kcv", "expected a scalar or 2 values per gain");
   }
 };
 
@@ -304,61 +308,27 @@ struct ControllerConfig {
   template <class A>
   void cross_checks(A& a) {
     const auto task_names = tasks.names();
-    const std::string n2 = "expected a scalar or 2 values";
-    a.check(lambda.fits(kJoints), "lambda", n2);
     a.check(feedforward.has_value() == adaptation.has_value(), feedforward ? "feedforward" : "adaptation",
             "feedforward and adaptation go together");
     a.check(feedforward || extra_adaptation.empty(), "extra_adaptation", "needs a feedforward");
     if (feedforward) {
       a.check_choice(feedforward->task, task_names, "feedforward.task");
-      const int m = model::make_regressor(feedforward->regressor)->size();
-      const std::string nm = "expected a scalar or " + std::to_string(m) + " values";
-      const auto& x0 = feedforward->x0;
-      a.check(x0.kind == InitialEstimate::Kind::zero || x0.kind == InitialEstimate::Kind::true_values ||
-                  x0.values.size() == static_cast<std::size_t>(m),
-              "feedforward.x0", "expected " + std::to_string(m) + " values for regressor " + feedforward->regressor);
       if (feedforward->rho_task) a.check_choice(*feedforward->rho_task, task_names, "feedforward.rho_task");
       if (adaptation) {
         a.check(!adaptation->P.empty(), "adaptation.P", "required: the adaptation gain");
-        a.check(adaptation->P.empty() || adaptation->P.fits(m), "adaptation.P", nm);
-        a.check(adaptation->P2.fits(m), "adaptation.P2", nm);
-        a.check(adaptation->x_star.empty() || adaptation->x_star.fits(m), "adaptation.x_star", nm);
-        a.check(adaptation->p5.empty() || adaptation->p5.fits(m), "adaptation.p5", nm);
         if (adaptation->task) a.check_choice(*adaptation->task, task_names, "adaptation.task");
-      }
-      for (std::size_t j = 0; j < extra_adaptation.size(); ++j) {
-        const auto [P, P2] = extra_adaptation[j].gains();
-        a.check(P.fits(m) && P2.fits(m), "extra_adaptation." + std::to_string(j), nm);
       }
     }
     if (feedback) {
       a.check_choice(feedback->task, task_names, "feedback.task");
       a.check(!feedback->K1.empty(), "feedback.K1", "required: the feedback gain");
-      const std::pair<const char*, const Diag*> gains[] = {
-          {"K1", &feedback->K1}, {"beta", &feedback->beta}, {"gamma", &feedback->gamma}, {"delta", &feedback->delta}};
-      for (const auto& [k, d] : gains) a.check(d->empty() || d->fits(kJoints), std::string("feedback.") + k, n2);
-      if (feedback->beta.fits(kJoints) && feedback->gamma.fits(kJoints) && feedback->delta.fits(kJoints)) {
-        const Vec2 b = feedback->beta.expand<Vec2>(kJoints), g = feedback->gamma.expand<Vec2>(kJoints),
-                   d = feedback->delta.expand<Vec2>(kJoints);
-        for (int i = 0; i < kJoints; ++i) {
-          a.check(b(i) >= g(i), "feedback.gamma", "(3.4.26) needs beta >= gamma");
-          a.check(d(i) > b(i) || (b(i) == g(i) && std::isinf(d(i))), "feedback.delta", "(3.4.26) needs delta > beta");
-        }
-      }
     }
     if (integral) {
       a.check_choice(integral->task, task_names, "integral.task");
       a.check(!integral->K2.empty(), "integral.K2", "required (the thesis gives no default for K2)");
-      a.check(integral->K2.empty() || integral->K2.fits(kJoints), "integral.K2", n2);
-      a.check(integral->P3.fits(kJoints), "integral.P3", n2);
     }
-    for (std::size_t j = 0; j < adaptive_feedback.size(); ++j) {
-      const std::string p = "adaptive_feedback." + std::to_string(j);
-      const auto& b = adaptive_feedback[j];
-      a.check_choice(b.task, task_names, p + ".task");
-      for (const auto* d : {&b.Pf, &b.K3, &b.P4, &b.a_check, &b.b_check, &b.a_hat, &b.b_hat})
-        a.check(!*d || (*d)->fits(kJoints), p, n2 + " for each gain");
-    }
+    for (std::size_t j = 0; j < adaptive_feedback.size(); ++j)
+      a.check_choice(adaptive_feedback[j].task, task_names, "adaptive_feedback." + std::to_string(j) + ".task");
     if (str) {
       a.check_choice(str->task, task_names, "str.task");
       a.check(str->theta0.size() == 4, "str.theta0", "required: 4 values (alpha1, alpha2, alpha3, alpha4) of (2.2.2)");
@@ -368,6 +338,76 @@ struct ControllerConfig {
     if (flexibility) a.check_choice(flexibility->task, task_names, "flexibility.task");
     a.check(feedforward || feedback || integral || !adaptive_feedback.empty() || str || mrac, "scheme",
             "the controller has no blocks");
+  }
+
+ public:
+  /// The checks that need the plant: every per-joint gain fits n joints, every
+  /// per-parameter gain the regressor's m parameters (m < 0: no feedforward).
+  /// Keys are reported under `prefix` ("controller.").
+  template <class A>
+  void size_checks(A& a, const std::string& prefix, int n, int m) const {
+    const std::string per_joint = "expected a scalar or " + std::to_string(n) + " values, one per joint (the plant has " +
+                                  std::to_string(n) + (n == 1 ? " joint)" : " joints)");
+    auto joint = [&](const Diag& d, const std::string& key) {
+      const bool thesis_default = n != 2 && d.values.size() == 2 && !a.has_path(prefix + key);
+      a.check(d.empty() || d.fits(n), prefix + key,
+              thesis_default ? per_joint + "; the default is the thesis's two-link value, give this key" : per_joint);
+    };
+    joint(lambda, "lambda");
+    if (feedback) {
+      const std::pair<const char*, const Diag*> gains[] = {
+          {"K1", &feedback->K1}, {"beta", &feedback->beta}, {"gamma", &feedback->gamma}, {"delta", &feedback->delta}};
+      for (const auto& [k, d] : gains) joint(*d, std::string("feedback.") + k);
+      if (feedback->beta.fits(n) && feedback->gamma.fits(n) && feedback->delta.fits(n)) {
+        const JVec b = feedback->beta.expand<JVec>(n), g = feedback->gamma.expand<JVec>(n),
+                   d = feedback->delta.expand<JVec>(n);
+        for (int i = 0; i < n; ++i) {
+          a.check(b(i) >= g(i), prefix + "feedback.gamma", "(3.4.26) needs beta >= gamma");
+          a.check(d(i) > b(i) || (b(i) == g(i) && std::isinf(d(i))), prefix + "feedback.delta",
+                  "(3.4.26) needs delta > beta");
+        }
+      }
+    }
+    if (integral) {
+      joint(integral->K2, "integral.K2");
+      joint(integral->P3, "integral.P3");
+    }
+    for (std::size_t j = 0; j < adaptive_feedback.size(); ++j) {
+      const auto& b = adaptive_feedback[j];
+      const std::string p = "adaptive_feedback." + std::to_string(j) + ".";
+      const std::pair<const char*, const std::optional<Diag>*> gains[] = {
+          {"Pf", &b.Pf},           {"K3", &b.K3},         {"P4", &b.P4},       {"a_check", &b.a_check},
+          {"b_check", &b.b_check}, {"a_hat", &b.a_hat}, {"b_hat", &b.b_hat}};
+      for (const auto& [k, d] : gains)
+        if (*d) joint(**d, p + k);
+    }
+    if (flexibility) {
+      const std::pair<const char*, const Diag*> gains[] = {
+          {"Kcv", &flexibility->Kcv}, {"Kcp", &flexibility->Kcp}, {"P6", &flexibility->P6},
+          {"Knt", &flexibility->Knt}, {"Knc", &flexibility->Knc}};
+      for (const auto& [k, d] : gains) joint(*d, std::string("flexibility.") + k);
+    }
+    if (!feedforward || m < 0) return;
+    const std::string nm = "expected a scalar or " + std::to_string(m) + " values (regressor " +
+                           feedforward->regressor + " has " + std::to_string(m) + " parameters)";
+    const auto& x0 = feedforward->x0;
+    using K = InitialEstimate::Kind;
+    const bool x0_ok = x0.kind == K::zero || x0.kind == K::true_values ||
+                       x0.values.size() == static_cast<std::size_t>(m) ||
+                       (x0.kind == K::fraction_of_true && (x0.cyclic || x0.values.size() == 1));
+    a.check(x0_ok, prefix + "feedforward.x0",
+            "expected " + std::to_string(m) + " values for regressor " + feedforward->regressor +
+                (x0.kind == K::fraction_of_true ? " (or one fraction for all)" : ""));
+    if (adaptation) {
+      a.check(adaptation->P.empty() || adaptation->P.fits(m), prefix + "adaptation.P", nm);
+      a.check(adaptation->P2.fits(m), prefix + "adaptation.P2", nm);
+      a.check(adaptation->x_star.empty() || adaptation->x_star.fits(m), prefix + "adaptation.x_star", nm);
+      a.check(adaptation->p5.empty() || adaptation->p5.fits(m), prefix + "adaptation.p5", nm);
+    }
+    for (std::size_t j = 0; j < extra_adaptation.size(); ++j) {
+      const auto [P, P2] = extra_adaptation[j].gains();
+      a.check(P.fits(m) && P2.fits(m), prefix + "extra_adaptation." + std::to_string(j), nm);
+    }
   }
 };
 

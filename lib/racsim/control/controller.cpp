@@ -21,18 +21,18 @@ std::pair<Diag, Diag> ExtraAdaptationConfig::gains() const {
   return {Diag(p), Diag(p2)};
 }
 
-AdaptiveFeedbackConfig::Gains AdaptiveFeedbackConfig::gains() const {
-  auto v = [](const std::optional<Diag>& d) { return d->expand<Vec2>(kJoints); };
+AdaptiveFeedbackConfig::Gains AdaptiveFeedbackConfig::gains(int n) const {
+  auto v = [n](const std::optional<Diag>& d) { return d->expand<JVec>(n); };
   if (Pf) {  // chapters 4-6: ǎ = 1, b̌ = P_f, b̂ = P4, â b̂ = K3²
-    const Vec2 K3v = v(K3);
+    const JVec K3v = v(K3);
     return {v(Pf), v(Pf), K3v.cwiseProduct(K3v), v(P4)};
   }
   return {v(a_check).cwiseProduct(v(b_check)), v(b_check), v(a_hat).cwiseProduct(v(b_hat)), v(b_hat)};
 }
 
-bool FeedbackConfig::plain_gain() const {
-  const Vec2 b = beta.expand<Vec2>(kJoints), g = gamma.expand<Vec2>(kJoints), d = delta.expand<Vec2>(kJoints);
-  return b == g && std::isinf(d(0)) && std::isinf(d(1));
+bool FeedbackConfig::plain_gain(int n) const {
+  const JVec b = beta.expand<JVec>(n), g = gamma.expand<JVec>(n), d = delta.expand<JVec>(n);
+  return b == g && d.array().isInf().all();
 }
 
 // ---- Named schemes and their thesis defaults -------------------------------
@@ -103,10 +103,10 @@ ControllerConfig ControllerConfig::preset(const std::string& name) {
   } else if (name == "robust") {  // ch. 4 present scheme (σ-modification), dual timing
     c.tasks["feedforward"] = TaskConfig{0.010, 1};
     c.feedforward = FeedforwardConfig{};
-    c.feedforward->regressor = "jointwise10";
     c.feedforward->rho = 15;
     c.feedforward->x0.kind = InitialEstimate::Kind::fraction_of_true;  // "around 1/4 - 1/2 of the true values"
-    c.feedforward->x0.values = {0.5, 0.25, 0.5, 0.25, 0.5, 0.25, 0.5, 0.25, 0.5, 0.25};
+    c.feedforward->x0.values = {0.5, 0.25};
+    c.feedforward->x0.cyclic = true;
     c.adaptation = AdaptationConfig{};
     c.adaptation->P = Diag(800.0);
     c.adaptation->P2 = Diag(0.005);
@@ -116,10 +116,10 @@ ControllerConfig ControllerConfig::preset(const std::string& name) {
     c.tasks["flexibility"] = TaskConfig{0.001, 1};
     c.tasks["feedforward"] = TaskConfig{0.010, 1};
     c.feedforward = FeedforwardConfig{};
-    c.feedforward->regressor = "jointwise11";
     c.feedforward->rho = 15;
     c.feedforward->x0.kind = InitialEstimate::Kind::fraction_of_true;
-    c.feedforward->x0.values = {0.5, 0.25, 0.5, 0.25, 0.5, 0.25, 0.5, 0.25, 0.5, 0.25, 0.5};
+    c.feedforward->x0.values = {0.5, 0.25};
+    c.feedforward->x0.cyclic = true;
     c.adaptation = AdaptationConfig{};
     c.adaptation->P = Diag(500.0);
     c.adaptation->P2 = Diag(0.005);
@@ -164,9 +164,9 @@ AdaptationLaw law_of(const std::string& n) {
 }
 }  // namespace
 
-std::unique_ptr<Controller> build_controller(const ControllerConfig& cfg) {
+std::unique_ptr<Controller> build_controller(const ControllerConfig& cfg, int n, const model::RegressorFamily* family) {
   auto c = std::make_unique<Controller>();
-  c->lambda = cfg.lambda.expand<Vec2>(kJoints);
+  c->lambda = cfg.lambda.expand<JVec>(n);
   c->prestart = cfg.prestart;
   // Tasks are created in order of first use; at an instant where several
   // sample, they run in that order.
@@ -186,12 +186,13 @@ std::unique_ptr<Controller> build_controller(const ControllerConfig& cfg) {
     // The task that adapts runs first, so the output at a shared instant uses x̄_k.
     Task& ta = task_of(adapt_task);
     Task& t = task_of(ff.task);
-    auto W = model::make_regressor(ff.regressor);
+    if (!family) throw std::invalid_argument("build_controller: the plant offers no regressors");
+    auto W = family->make(ff.regressor);
     const int m = W->size();
     if (ff.x0.kind != InitialEstimate::Kind::values)
       throw std::invalid_argument("build_controller: x0 must be resolved to values");
     model::ParamVec x0(m);
-    for (int i = 0; i < m; ++i) x0(i) = ff.x0.values.at(i);
+    for (int i = 0; i < m; ++i) x0(i) = ff.x0.values.at(static_cast<std::size_t>(i));
     const model::ParamVec zero = model::ParamVec::Zero(m);
     auto exp = [m](const Diag& d) { return d.empty() ? model::ParamVec::Zero(m) : d.expand<model::ParamVec>(m); };
     std::vector<AdaptationFilter> filters;
@@ -206,30 +207,29 @@ std::unique_ptr<Controller> build_controller(const ControllerConfig& cfg) {
     if (!here) ta.blocks.push_back(std::make_unique<AdaptationBlock>(block.get()));
     if (rho_split) {
       Task& tr = task_of(*ff.rho_task);
-      tr.blocks.push_back(std::make_unique<ModelFeedbackBlock>(block.get(), model::make_regressor(ff.regressor), ff.rho));
+      tr.blocks.push_back(std::make_unique<ModelFeedbackBlock>(block.get(), family->make(ff.regressor), ff.rho));
     }
     t.blocks.push_back(std::move(block));
   }
   if (cfg.feedback) {
     const auto& fb = *cfg.feedback;
     Task& t = task_of(fb.task);
-    const Vec2 K1 = fb.K1.expand<Vec2>(kJoints);
-    if (fb.plain_gain())
+    const JVec K1 = fb.K1.expand<JVec>(n);
+    if (fb.plain_gain(n))
       t.blocks.push_back(std::make_unique<FeedbackGainBlock>(K1));
     else
-      t.blocks.push_back(std::make_unique<FeedbackFilterBlock>(K1, fb.beta.expand<Vec2>(kJoints),
-                                                               fb.gamma.expand<Vec2>(kJoints),
-                                                               fb.delta.expand<Vec2>(kJoints), t.period));
+      t.blocks.push_back(std::make_unique<FeedbackFilterBlock>(K1, fb.beta.expand<JVec>(n), fb.gamma.expand<JVec>(n),
+                                                               fb.delta.expand<JVec>(n), t.period));
   }
   if (cfg.integral) {
     Task& t = task_of(cfg.integral->task);
-    t.blocks.push_back(std::make_unique<IntegralBlock>(cfg.integral->K2.expand<Vec2>(kJoints),
-                                                       cfg.integral->P3.expand<Vec2>(kJoints), t.period));
+    t.blocks.push_back(std::make_unique<IntegralBlock>(cfg.integral->K2.expand<JVec>(n),
+                                                       cfg.integral->P3.expand<JVec>(n), t.period));
   }
   for (std::size_t j = 0; j < cfg.adaptive_feedback.size(); ++j) {
     const auto& ab = cfg.adaptive_feedback[j];
     Task& t = task_of(ab.task);
-    const auto g = ab.gains();
+    const auto g = ab.gains(n);
     t.blocks.push_back(std::make_unique<AdaptiveFeedbackBlock>(static_cast<int>(j + 1), g.cz, g.bz, g.ch, g.bh,
                                                                t.period));
   }

@@ -22,7 +22,7 @@ struct Task {
 
 class Controller {
  public:
-  Vec2 lambda;             ///< Λ diagonal, 1/s
+  JVec lambda;             ///< Λ diagonal, 1/s
   bool prestart = false;
   std::vector<Task> tasks;  ///< only tasks that own at least one block
 
@@ -32,7 +32,9 @@ class Controller {
   const FeedforwardBlock* feedforward() const;
 };
 
-/// Builds the controller. `cfg` must be resolved (x0 as values).
-std::unique_ptr<Controller> build_controller(const ControllerConfig& cfg);
+/// Builds the controller of an arm of n joints, whose regressors come from `family`
+/// (may be null without a feedforward). `cfg` must be resolved (x0 as values, the
+/// regressor named).
+std::unique_ptr<Controller> build_controller(const ControllerConfig& cfg, int n, const model::RegressorFamily* family);
 
 }  // namespace racsim::control

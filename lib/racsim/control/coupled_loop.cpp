@@ -12,104 +12,146 @@ double CoupledLoopReport::rate() const { return std::log(spectral_radius) / hype
 
 namespace {
 
-using Mat8 = Eigen::Matrix<double, 8, 8>;
-using Mat82 = Eigen::Matrix<double, 8, 2>;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
 
-// Exact ZOH sampling of x' = A x + B u over h: exp([[A, B], [0, 0]] h).
-void sample_plant(const CoupledLoopModel& m, Mat8* Phi, Mat82* Gam) {
-  // x = (ql, qa, ql', qa').
-  const Mat2 Minv = m.M0.inverse();
-  const Vec2 invN = m.N.cwiseInverse();
-  Eigen::Matrix<double, 10, 10> F = Eigen::Matrix<double, 10, 10>::Zero();
-  F.block<2, 2>(0, 4).setIdentity();
-  F.block<2, 2>(2, 6).setIdentity();
+// Exact ZOH sampling of x' = A x + B u over h: exp([[A, B], [0, 0]] h), x = (ql, qa, ql', qa').
+void sample_plant(const CoupledLoopModel& m, MatrixXd* Phi, MatrixXd* Gam) {
+  const int n = m.dof();
+  const MatrixXd Minv = MatrixXd(m.M0).inverse();
+  const VectorXd invN = VectorXd(m.N).cwiseInverse();
+  MatrixXd F = MatrixXd::Zero(5 * n, 5 * n);
+  F.block(0, 2 * n, n, n).setIdentity();
+  F.block(n, 3 * n, n, n).setIdentity();
   // Spring torque Kc v = Kc N⁻¹ qa − Kc ql.
-  const Mat2 dv_dql = -Mat2::Identity(), dv_dqa = invN.asDiagonal();
-  const Mat2 Kc = m.Kc.asDiagonal();
-  F.block<2, 2>(4, 0) = Minv * (Kc * dv_dql - m.G);
-  F.block<2, 2>(4, 2) = Minv * Kc * dv_dqa;
-  F.block<2, 2>(4, 4) = -Minv * m.D;
-  const Mat2 JaInv = m.Ja.cwiseInverse().asDiagonal();
-  F.block<2, 2>(6, 0) = -JaInv * invN.asDiagonal() * Kc * dv_dql;
-  F.block<2, 2>(6, 2) = -JaInv * invN.asDiagonal() * Kc * dv_dqa;
-  F.block<2, 2>(6, 6) = -JaInv * Mat2(m.Ba.asDiagonal());
-  F.block<2, 2>(6, 8) = JaInv;
-  const Eigen::Matrix<double, 10, 10> E = (F * m.tick).exp();
-  *Phi = E.block<8, 8>(0, 0);
-  *Gam = E.block<8, 2>(0, 8);
+  const MatrixXd dv_dql = -MatrixXd::Identity(n, n), dv_dqa = invN.asDiagonal();
+  const MatrixXd Kc = VectorXd(m.Kc).asDiagonal();
+  F.block(2 * n, 0, n, n) = Minv * (Kc * dv_dql - MatrixXd(m.G));
+  F.block(2 * n, n, n, n) = Minv * Kc * dv_dqa;
+  F.block(2 * n, 2 * n, n, n) = -Minv * MatrixXd(m.D);
+  const MatrixXd JaInv = VectorXd(m.Ja).cwiseInverse().asDiagonal();
+  const MatrixXd NinvKc = MatrixXd(invN.asDiagonal()) * Kc;
+  F.block(3 * n, 0, n, n) = -JaInv * NinvKc * dv_dql;
+  F.block(3 * n, n, n, n) = -JaInv * NinvKc * dv_dqa;
+  F.block(3 * n, 3 * n, n, n) = -JaInv * MatrixXd(VectorXd(m.Ba).asDiagonal());
+  F.block(3 * n, 4 * n, n, n) = JaInv;
+  const MatrixXd E = (F * m.tick).exp();
+  *Phi = E.block(0, 0, 4 * n, 4 * n);
+  *Gam = E.block(0, 4 * n, 4 * n, n);
 }
 
-// The closed-loop state: plant (8), H2 state and previous input (2 + 2), then per
+// The closed-loop state: plant (4n), H2 state and previous input (n + n), then per
 // task (flexibility first, then the link tasks) its last delay + 1 outputs,
 // newest first; the oldest is the held output.
 struct Layout {
-  int flex_line = 12;
+  int flex_line = 0;
   std::vector<int> link_line;
   int size = 0;
 };
 
 Layout layout(const CoupledLoopModel& m) {
+  const int n = m.dof();
   Layout l;
-  int at = l.flex_line + 2 * (m.flex_delay + 1);
+  l.flex_line = 6 * n;
+  int at = l.flex_line + n * (m.flex_delay + 1);
   for (const auto& t : m.link) {
     l.link_line.push_back(at);
-    at += 2 * (t.delay + 1);
+    at += n * (t.delay + 1);
   }
   l.size = at;
   return l;
 }
 
 // Pushes a task's new output into its line (newest first) and returns the held one.
-Vec2 push(Eigen::VectorXd& z, int line, int delay, const Vec2& out) {
-  for (int k = delay; k >= 1; --k) z.segment<2>(line + 2 * k) = z.segment<2>(line + 2 * (k - 1));
-  z.segment<2>(line) = out;
-  return z.segment<2>(line + 2 * delay);
+VectorXd push(VectorXd& z, int line, int delay, const VectorXd& out) {
+  const int n = static_cast<int>(out.size());
+  for (int k = delay; k >= 1; --k) z.segment(line + n * k, n) = z.segment(line + n * (k - 1), n);
+  z.segment(line, n) = out;
+  return z.segment(line + n * delay, n);
+}
+
+// Diagonal similarity scaling by powers of two (Parlett and Reinsch 1969) until every
+// row and column have norms of one order: the loop's states mix radians and torques of
+// 1e4 N*m, and without it the eigenvalues of the monodromy lose most of their digits.
+void balance(MatrixXd& A) {
+  const Eigen::Index n = A.rows();
+  for (bool done = false; !done;) {
+    done = true;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double c = 0, r = 0;
+      for (Eigen::Index j = 0; j < n; ++j)
+        if (j != i) c += std::abs(A(j, i)), r += std::abs(A(i, j));
+      if (c == 0 || r == 0) continue;
+      const double s = c + r;
+      double f = 1;
+      for (const double g = r / 2; c < g; c *= 4) f *= 2;
+      for (const double g = r * 2; c > g; c /= 4) f /= 2;
+      if ((c + r) / f < 0.95 * s) {
+        done = false;
+        A.row(i) /= f;
+        A.col(i) *= f;
+      }
+    }
+  }
 }
 
 }  // namespace
 
-CoupledLoopReport analyze_coupled_loop(const CoupledLoopModel& m) {
-  Mat8 Phi;
-  Mat82 Gam;
+Eigen::MatrixXd coupled_loop_monodromy(const CoupledLoopModel& m, double* hyperperiod) {
+  const int n = m.dof();
+  MatrixXd Phi, Gam;
   sample_plant(m, &Phi, &Gam);
   long H = m.flex_period;
   for (const auto& t : m.link) H = std::lcm(H, t.period);
   const Layout L = layout(m);
   const double T = m.flex_period * m.tick;
-  const Vec2 half = m.P6 * (T / 2);
-  const Vec2 al = (Vec2::Ones() - half).cwiseQuotient(Vec2::Ones() + half);
-  const Vec2 be = half.cwiseQuotient(Vec2::Ones() + half);
-  const Vec2 gain = m.Knt.cwiseQuotient(m.N);
+  const VectorXd half = VectorXd(m.P6) * (T / 2);
+  const VectorXd one = VectorXd::Ones(n);
+  const VectorXd al = (one - half).cwiseQuotient(one + half);
+  const VectorXd be = half.cwiseQuotient(one + half);
+  const VectorXd N = m.N, Kcv = m.Kcv, Kcp = m.Kcp;
+  const VectorXd gain = VectorXd(m.Knt).cwiseQuotient(N);
+  std::vector<MatrixXd> Kd, Kp;
+  for (const auto& t : m.link) {
+    Kd.emplace_back(t.Kd);
+    Kp.emplace_back(t.Kp);
+  }
 
   // One hyperperiod of the loop of SPEC 8 (sample, compute, hold, integrate), on a state z.
-  auto advance = [&](Eigen::VectorXd z) {
-    for (long n = 0; n < H; ++n) {
-      const Vec2 ql = z.segment<2>(0), qa = z.segment<2>(2), qld = z.segment<2>(4), qad = z.segment<2>(6);
-      Vec2 held_c = z.segment<2>(L.flex_line + 2 * m.flex_delay);
-      if (n % m.flex_period == 0) {
-        const Vec2 v = qa.cwiseQuotient(m.N) - ql, vd = qad.cwiseQuotient(m.N) - qld;
-        const Vec2 w = m.Kcv.cwiseProduct(vd) + m.Kcp.cwiseProduct(v);
-        const Vec2 h = al.cwiseProduct(z.segment<2>(8)) + be.cwiseProduct(w + z.segment<2>(10));
-        z.segment<2>(8) = h;
-        z.segment<2>(10) = w;
+  auto advance = [&](VectorXd z) {
+    for (long k = 0; k < H; ++k) {
+      const VectorXd ql = z.segment(0, n), qa = z.segment(n, n), qld = z.segment(2 * n, n), qad = z.segment(3 * n, n);
+      VectorXd held_c = z.segment(L.flex_line + n * m.flex_delay, n);
+      if (k % m.flex_period == 0) {
+        const VectorXd v = qa.cwiseQuotient(N) - ql, vd = qad.cwiseQuotient(N) - qld;
+        const VectorXd w = Kcv.cwiseProduct(vd) + Kcp.cwiseProduct(v);
+        const VectorXd h = al.cwiseProduct(z.segment(4 * n, n)) + be.cwiseProduct(w + z.segment(5 * n, n));
+        z.segment(4 * n, n) = h;
+        z.segment(5 * n, n) = w;
         held_c = push(z, L.flex_line, m.flex_delay, -h);
       }
-      Vec2 u_ta = Vec2::Zero();
+      VectorXd u_ta = VectorXd::Zero(n);
       for (std::size_t j = 0; j < m.link.size(); ++j) {
         const auto& t = m.link[j];
-        if (n % t.period == 0) push(z, L.link_line[j], t.delay, t.Kd * (-qld) + t.Kp * (-ql));
-        u_ta += z.segment<2>(L.link_line[j] + 2 * t.delay);
+        if (k % t.period == 0) push(z, L.link_line[j], t.delay, Kd[j] * (-qld) + Kp[j] * (-ql));
+        u_ta += z.segment(L.link_line[j] + n * t.delay, n);
       }
-      const Vec2 ua = gain.cwiseProduct(u_ta) + held_c;
-      const Eigen::Matrix<double, 8, 1> x = Phi * z.head<8>() + Gam * ua;
-      z.head<8>() = x;
+      const VectorXd ua = gain.cwiseProduct(u_ta) + held_c;
+      const VectorXd x = Phi * z.head(4 * n) + Gam * ua;
+      z.head(4 * n) = x;
     }
     return z;
   };
-  Eigen::MatrixXd Mono(L.size, L.size);
-  for (int j = 0; j < L.size; ++j) Mono.col(j) = advance(Eigen::VectorXd::Unit(L.size, j));
+  MatrixXd Mono(L.size, L.size);
+  for (int j = 0; j < L.size; ++j) Mono.col(j) = advance(VectorXd::Unit(L.size, j));
+  if (hyperperiod) *hyperperiod = H * m.tick;
+  return Mono;
+}
+
+CoupledLoopReport analyze_coupled_loop(const CoupledLoopModel& m) {
   CoupledLoopReport r;
-  r.hyperperiod = H * m.tick;
+  MatrixXd Mono = coupled_loop_monodromy(m, &r.hyperperiod);
+  balance(Mono);
   r.spectral_radius = Mono.eigenvalues().cwiseAbs().maxCoeff();
   return r;
 }

@@ -4,7 +4,7 @@
 // stable while the arm is not: the compensated actuator delivers the link
 // torque through a lag, and the link-side gains close a second loop around it.
 //
-// Linearized at rest at q0 (both joints, coupled):
+// Linearized at rest at q0 (all n joints, coupled):
 //   M0 ql'' + D ql' + G ql = Kc v,      G = dg/dq (q0),  v = N⁻¹ qa − ql
 //   Ja qa'' + Ba qa' + N⁻¹ Kc v = ua    (friction left out: flat while the actuators move)
 //   ua = K_nt N⁻¹ Σ held link-side outputs + held uc
@@ -18,6 +18,8 @@
 
 #include <vector>
 
+#include <Eigen/Dense>
+
 #include "racsim/core/types.h"
 
 namespace racsim::control {
@@ -25,18 +27,20 @@ namespace racsim::control {
 struct LinkTask {
   long period = 1;  ///< base ticks
   int delay = 1;    ///< samples
-  Mat2 Kd = Mat2::Zero(), Kp = Mat2::Zero();
+  JMat Kd, Kp;      ///< n x n
 };
 
+/// The loop of n joints: every matrix n x n, every vector n entries.
 struct CoupledLoopModel {
-  Mat2 M0 = Mat2::Identity(), D = Mat2::Zero(), G = Mat2::Zero();
-  Vec2 N = Vec2::Ones(), Ja = Vec2::Ones(), Ba = Vec2::Zero(), Kc = Vec2::Ones();
-  Vec2 Knt = Vec2::Ones();  ///< K_nt (ua = K_nt N⁻¹ u_ta + uc)
+  JMat M0, D, G;
+  JVec N, Ja, Ba, Kc;
+  JVec Knt;  ///< K_nt (ua = K_nt N⁻¹ u_ta + uc)
   std::vector<LinkTask> link;
   long flex_period = 1;  ///< base ticks
   int flex_delay = 1;
-  Vec2 Kcv = Vec2::Zero(), Kcp = Vec2::Zero(), P6 = Vec2::Ones();
+  JVec Kcv, Kcp, P6;
   double tick = 1e-3;  ///< s
+  int dof() const { return static_cast<int>(N.size()); }
 };
 
 struct CoupledLoopReport {
@@ -47,6 +51,13 @@ struct CoupledLoopReport {
   bool stable() const { return spectral_radius < 1.0; }
 };
 
+/// The spectral radius of the hyperperiod map, from its eigenvalues after balancing (the map
+/// mixes radians and 1e4 N*m: unbalanced, the dominant eigenvalue of a stiff case moves by
+/// 1e-2 under a 1e-14 change of the model).
 CoupledLoopReport analyze_coupled_loop(const CoupledLoopModel& m);
+
+/// The hyperperiod map itself (the closed loop's state after one hyperperiod, per unit
+/// initial state), and the hyperperiod in s.
+Eigen::MatrixXd coupled_loop_monodromy(const CoupledLoopModel& m, double* hyperperiod = nullptr);
 
 }  // namespace racsim::control

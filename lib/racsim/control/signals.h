@@ -11,22 +11,26 @@ namespace racsim::control {
 
 struct Signals {
   double t = 0;    ///< s, sample instant
-  Vec2 q, qd;      ///< measured position (rad) and velocity (rad/s)
-  Vec2 e, ed, y;   ///< rad, rad/s, rad/s
-  Vec2 sd, sdd;    ///< σ' (rad/s), σ'' (rad/s²)
+  JVec q, qd;      ///< measured position (rad) and velocity (rad/s)
+  JVec e, ed, y;   ///< rad, rad/s, rad/s
+  JVec sd, sdd;    ///< σ' (rad/s), σ'' (rad/s²)
 };
 
-inline Signals make_signals(double t, const Vec2& q, const Vec2& qd, const model::Reference& ref,
-                            const Vec2& lambda) {
+inline Signals make_signals(double t, const JVec& q, const JVec& qd, const model::Reference& ref,
+                            const JVec& lambda) {
   Signals s;
   s.t = t;
   s.q = q;
   s.qd = qd;
-  s.e = ref.r - q;
-  s.ed = ref.rd - qd;
-  s.y = s.ed + lambda.cwiseProduct(s.e);
-  s.sd = ref.rd + lambda.cwiseProduct(s.e);
-  s.sdd = ref.rdd + lambda.cwiseProduct(s.ed);
+  const auto n = q.size();
+  s.e.resize(n), s.ed.resize(n), s.y.resize(n), s.sd.resize(n), s.sdd.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    s.e(i) = ref.r(i) - q(i);
+    s.ed(i) = ref.rd(i) - qd(i);
+    s.y(i) = s.ed(i) + lambda(i) * s.e(i);
+    s.sd(i) = ref.rd(i) + lambda(i) * s.e(i);
+    s.sdd(i) = ref.rdd(i) + lambda(i) * s.ed(i);
+  }
   return s;
 }
 

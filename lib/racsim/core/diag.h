@@ -23,6 +23,8 @@ struct Diag {
   /// The n-vector diagonal (a scalar is repeated).
   template <class Vec = Eigen::VectorXd>
   Vec expand(int n) const {
+    if constexpr (Vec::MaxSizeAtCompileTime != Eigen::Dynamic)  // bounds the copy (and tells the compiler so)
+      n = n < 0 ? 0 : n > Vec::MaxSizeAtCompileTime ? Vec::MaxSizeAtCompileTime : n;
     Vec v(n);
     for (int i = 0; i < n; ++i) v(i) = values.size() == 1 ? values[0] : values.at(i);
     return v;

@@ -1,5 +1,7 @@
 #include "racsim/core/strings.h"
 
+#include <sstream>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -63,6 +65,15 @@ std::string format_short(double x, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*g", digits, x);
   return buf;
+}
+
+std::string format_vector(const double* v, int n, int prec) {
+  std::ostringstream os;
+  os.precision(prec);
+  os << "[";
+  for (int i = 0; i < n; ++i) os << (i ? ", " : "") << v[i];
+  os << "]";
+  return os.str();
 }
 
 std::string join(const std::vector<std::string>& items, const std::string& sep) {

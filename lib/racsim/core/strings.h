@@ -19,6 +19,9 @@ std::string format_number(double x);
 /// x with `digits` significant digits, for people ("0.1435", "3.142").
 std::string format_short(double x, int digits = 4);
 
+/// "[v0, v1, ...]" with `prec` significant digits (an ostream's default format).
+std::string format_vector(const double* v, int n, int prec = 4);
+
 /// a, b, c joined with sep.
 std::string join(const std::vector<std::string>& items, const std::string& sep);
 

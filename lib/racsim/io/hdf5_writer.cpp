@@ -196,10 +196,8 @@ void Hdf5Writer::end(const sim::RunResult& r) {
   const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
   const hid_t g = must_id(H5Gcreate2(file_, "metrics", lcpl, H5P_DEFAULT, H5P_DEFAULT), "metrics group");
   H5Pclose(lcpl);
-  const auto& m = r.metrics;
-  const hsize_t dof = static_cast<hsize_t>(r.dof);  // 1 for the mass-spring-damper
-  sim::for_each_metric(m, [&](const char* name, int width, const char*, const double* v) {
-    h5_attr(g, name, v, width == 2 ? dof : 1);
+  sim::for_each_metric(r.metrics, [&](const char* name, int width, bool, const char*, const double* v) {
+    h5_attr(g, name, v, static_cast<hsize_t>(width));
   });
   h5_attr(g, "units",
               "max_abs_e: rad; rms_e: rad; max_abs_u: N*m; peak_xbar_norm: parameter units; "

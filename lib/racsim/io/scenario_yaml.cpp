@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "racsim/core/error.h"
+#include "racsim/sim/plant_checks.h"
 
 namespace racsim::io {
 
@@ -105,6 +106,9 @@ sim::Scenario load_scenario_text(const std::string& text, const std::string& sou
                      e.msg);
   }
   if (opts.seed) s.noise.seed = *opts.seed;
+  // Second phase: what needs the plant (joint counts, its parameters and regressors).
+  const YamlReader top(root, "", src);
+  sim::plant_checks(s, top);
   sim::resolve(s);
   return s;
 }

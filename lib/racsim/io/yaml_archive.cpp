@@ -186,6 +186,26 @@ YAML::Node YamlReader::locate(const std::string& dotted) const {
   return cur;
 }
 
+bool YamlReader::has_path(const std::string& dotted) const {
+  YAML::Node cur = node_;
+  std::stringstream ss(dotted);
+  std::string part;
+  while (std::getline(ss, part, '.')) {
+    YAML::Node next;
+    if (cur.IsSequence() && !part.empty() && std::all_of(part.begin(), part.end(), ::isdigit)) {
+      const std::size_t i = std::stoul(part);
+      if (i >= cur.size()) return false;
+      next = cur[i];
+    } else if (cur.IsMap() && cur[part]) {
+      next = cur[part];
+    } else {
+      return false;
+    }
+    cur.reset(next);
+  }
+  return true;
+}
+
 void YamlReader::check(bool ok, const std::string& key, const std::string& msg) const {
   if (ok) return;
   const YAML::Node n = locate(key);

@@ -176,6 +176,8 @@ class YamlReader {
     if (n) read(n, v, child(key), src_, spec);
   }
   bool has(const char* key) const { return static_cast<bool>(node_[key]); }
+  /// True when the dotted path ("controller.feedback.K1", list items by index) is in the YAML.
+  bool has_path(const std::string& dotted) const;
   void check(bool ok, const std::string& key, const std::string& msg) const;
   void check_choice(const std::string& value, const std::vector<std::string>& choices, const std::string& key) const;
 

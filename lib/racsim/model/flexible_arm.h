@@ -8,6 +8,10 @@
 // Kc v. State (ql1, ql2, qa1, qa2, ql1', ql2', qa1', qa2'). The friction slope
 // Fc kf on Ja makes the plant stiff near qa' = 0 (Ja/(Fc kf) = 2 µs for the
 // thesis values): integrate it with rk45_adaptive, or a very small fixed step.
+//
+// Below it, what every flexible-joint arm shares (any n): the compensator's
+// design quantities and the regressor's true vector with the reflected
+// actuator terms.
 
 #include "racsim/model/regressor.h"
 #include "racsim/model/rigid_arm.h"
@@ -16,25 +20,28 @@ namespace racsim::model {
 
 class FlexibleArm {
  public:
+  static constexpr int kDof = 2;
   using State = Eigen::Matrix<double, 8, 1>;
-  FlexibleArm(const RigidArmConfig& cfg, const DisturbanceConfig& dist);
+  FlexibleArm(const PlantConfig& cfg, const DisturbanceConfig& dist);
 
-  State derivatives(double t, const State& s, const Vec2& ua) const;
+  int dof() const { return kDof; }
+  State derivatives(double t, const State& s, const JVec& ua) const;
   /// Actuator angles that hold the arm at rest at ql: qa = N (ql + Kc⁻¹ g(ql)).
-  Vec2 resting_actuators(const Vec2& ql) const;
+  JVec resting_actuators(const JVec& ql) const;
   void apply(const std::string& name, ParamOp op, double value) { link_.apply(name, op, value); }
 
   const RigidArm& link() const { return link_; }
-  const Vec2& N() const { return N_; }
-  const Vec2& Ja() const { return Ja_; }
-  const Vec2& Ba() const { return Ba_; }
-  const Vec2& Kc() const { return Kc_; }
+  const JVec& N() const { return Nj_; }
+  const JVec& Ja() const { return Jaj_; }
+  const JVec& Ba() const { return Baj_; }
+  const JVec& Kc() const { return Kcj_; }
   /// The stiffest rate of the actuator dynamics, Fc kf / Ja (1/s): what a fixed explicit step must resolve.
   double stiffest_rate() const { return (Fc_ * kf_).cwiseQuotient(Ja_).maxCoeff(); }
 
  private:
   RigidArm link_;
   Vec2 N_, Ja_, Ba_, Kc_, Fc_;
+  JVec Nj_, Jaj_, Baj_, Kcj_;
   double kf_;
 };
 
@@ -44,17 +51,19 @@ class FlexibleArm {
 ///   compensated J_c = N² K_t⁻¹ Ja, C_c = N K_t⁻¹ (N Ba + K_cv): ωn = sqrt(Kc/J_c), ζ = C_c / (2 sqrt(J_c Kc)).
 /// The analysis needs ζ > 1/√3 (6.4 remark 5).
 struct FlexDesign {
-  Vec2 Kt, Pu, wn_uncompensated, wn, zeta;
+  JVec Kt, Pu, wn_uncompensated, wn, zeta;
 };
-FlexDesign flex_design(const FlexibleArm& arm, const Vec2& Kcv, const Vec2& Kcp, const Vec2& Knt);
+FlexDesign flex_design(const JVec& N, const JVec& Kc, const JVec& Ja, const JVec& Ba, const JVec& Kcv,
+                       const JVec& Kcp, const JVec& Knt);
 
 /// (N⁻¹ K + K_cp) K⁻¹ N per joint (6.2.16): K_t for the true stiffness K = Kc, and K_nt
 /// for a nominal stiffness K = K_nc.
-Vec2 torque_gain(const Vec2& N, const Vec2& K, const Vec2& Kcp);
+JVec torque_gain(const JVec& N, const JVec& K, const JVec& Kcp);
 
-/// The regressor's true parameter vector on the flexible arm under a compensator
-/// with K_cp: the link side's, and for the 11-parameter regressor the reflected
-/// actuator terms Je = K_t⁻¹ N² Ja, Be = K_t⁻¹ N² Ba (6.3.5) added.
-ParamVec flexible_true_parameters(const Regressor& W, const FlexibleArm& arm, const Vec2& Kcp);
+/// The plant parameters a regressor's true vector is made of on a flexible-joint arm
+/// under a compensator with K_cp: the link side's, and the reflected actuator terms
+/// Je = K_t⁻¹ N² Ja, Be = K_t⁻¹ N² Ba (6.3.5).
+PlantParameters flexible_plant_parameters(const ParamVec& link, const JVec& N, const JVec& Kc, const JVec& Ja,
+                                          const JVec& Ba, const JVec& Kcp);
 
 }  // namespace racsim::model

@@ -1,35 +1,83 @@
 #pragma once
-// Regressors W(q, q', v, a) with W x = M(q) a + C(q, q') v + D v + g(q) (3.4.11).
-// In the controller v = σ' and a = σ'' + ρ y. Each regressor has its own
-// parameter vector; true_parameters() maps the plant's x1..x7 onto it (for
-// logging and for "x0: true"; the controller never reads the plant).
+// Regressors W(q, q', v, a) with W x = M(q) a + C(q, q') v + D v + g(q) (3.4.11),
+// n x m for an arm of n joints. In the controller v = σ' and a = σ'' + ρ y.
+// Each regressor has its own parameter vector; true_parameters() maps the
+// plant's parameters onto it (for logging and for "x0: true"; the controller
+// never reads the plant). A plant's link model offers a family of them
+// (RegressorFamily), named in the scenario's feedforward.regressor.
 
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "racsim/core/types.h"
-#include "racsim/model/rigid_arm.h"
 
 namespace racsim::model {
 
 /// Largest parameter count of any regressor (storage bound, no heap use).
-inline constexpr int kMaxParams = 16;
+inline constexpr int kMaxParams = 256;
 using ParamVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxParams, 1>;
-using RegressorMat = Eigen::Matrix<double, kJoints, Eigen::Dynamic, 0, kJoints, kMaxParams>;
+using RegressorMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJoints, kMaxParams>;
+
+/// What a regressor's true vector is made of: the plant's own parameters
+/// (x1..x7 of the two-link arm; a serial arm's standard parameters) and, on a
+/// flexible-joint arm under the compensator, the reflected actuator inertia and
+/// damping per joint, Je = K_t⁻¹ N² Ja and Be = K_t⁻¹ N² Ba (6.3.5); empty on a rigid arm.
+struct PlantParameters {
+  ParamVec link;
+  JVec Je, Be;
+};
 
 class Regressor {
  public:
   virtual ~Regressor() = default;
   virtual const char* name() const = 0;
+  /// n, the number of joints (rows).
+  virtual int dof() const = 0;
   /// m, the number of parameters.
   virtual int size() const = 0;
-  /// Fills W (2 x m).
-  virtual void evaluate(const Vec2& q, const Vec2& qd, const Vec2& v, const Vec2& a, RegressorMat& W) const = 0;
-  /// The regressor's true parameter vector (m) for plant parameters x1..x7.
-  virtual ParamVec true_parameters(const ArmX& x) const = 0;
-  /// Units of each parameter, for the output file.
+  /// Fills W (n x m).
+  virtual void evaluate(const JVec& q, const JVec& qd, const JVec& v, const JVec& a, RegressorMat& W) const = 0;
+  /// The regressor's true parameter vector (m) for the plant's parameters.
+  virtual ParamVec true_parameters(const PlantParameters& p) const = 0;
+  /// Each parameter's name and unit ("x1 [kg*m^2]"), for the output file.
   virtual std::vector<std::string> parameter_names() const = 0;
+};
+
+/// y = W x with the sum over columns in order (the order the results are pinned to).
+inline void regressor_times(const RegressorMat& W, const ParamVec& x, JVec& y) {
+  y.setZero(W.rows());
+  for (int j = 0; j < W.cols(); ++j)
+    for (int i = 0; i < W.rows(); ++i) y(i) += W(i, j) * x(j);
+}
+/// g = W^T y with the sum over rows in order.
+inline void regressor_transpose_times(const RegressorMat& W, const JVec& y, ParamVec& g) {
+  g.resize(W.cols());
+  for (int j = 0; j < W.cols(); ++j) {
+    double s = W(0, j) * y(0);
+    for (int i = 1; i < W.rows(); ++i) s += W(i, j) * y(i);
+    g(j) = s;
+  }
+}
+
+/// The regressors a plant's link model offers, by name.
+class RegressorFamily {
+ public:
+  virtual ~RegressorFamily() = default;
+  /// The names feedforward.regressor accepts (besides "auto").
+  virtual std::vector<std::string> names() const = 0;
+  /// The regressor called `name` (throws std::invalid_argument for another name).
+  virtual std::unique_ptr<Regressor> make(const std::string& name) const = 0;
+  /// What "auto" means for a scheme: the regressor the thesis uses with it on this arm.
+  virtual std::string default_for(const std::string& scheme) const = 0;
+};
+
+/// The two-link arm's regressors: coupled7, jointwise10, jointwise11, decoupled4.
+class TwoLinkRegressors final : public RegressorFamily {
+ public:
+  std::vector<std::string> names() const override;
+  std::unique_ptr<Regressor> make(const std::string& name) const override;
+  std::string default_for(const std::string& scheme) const override;
 };
 
 /// Coupled 7-parameter regressor (3.6.10)-(3.6.11). Gravity columns scaled by
@@ -37,9 +85,10 @@ class Regressor {
 class CoupledRegressor7 final : public Regressor {
  public:
   const char* name() const override { return "coupled7"; }
+  int dof() const override { return 2; }
   int size() const override { return 7; }
-  void evaluate(const Vec2& q, const Vec2& qd, const Vec2& v, const Vec2& a, RegressorMat& W) const override;
-  ParamVec true_parameters(const ArmX& x) const override;
+  void evaluate(const JVec& q, const JVec& qd, const JVec& v, const JVec& a, RegressorMat& W) const override;
+  ParamVec true_parameters(const PlantParameters& p) const override;
   std::vector<std::string> parameter_names() const override;
 };
 
@@ -49,27 +98,26 @@ class CoupledRegressor7 final : public Regressor {
 class JointRegressor10 final : public Regressor {
  public:
   const char* name() const override { return "jointwise10"; }
+  int dof() const override { return 2; }
   int size() const override { return 10; }
-  void evaluate(const Vec2& q, const Vec2& qd, const Vec2& v, const Vec2& a, RegressorMat& W) const override;
-  ParamVec true_parameters(const ArmX& x) const override;
+  void evaluate(const JVec& q, const JVec& qd, const JVec& v, const JVec& a, RegressorMat& W) const override;
+  ParamVec true_parameters(const PlantParameters& p) const override;
   std::vector<std::string> parameter_names() const override;
 };
 
 /// Joint-wise 11-parameter regressor with actuator terms (6.6.11)-(6.6.12): as
 /// jointwise10 plus w9 = a2 for joint 2's reflected actuator inertia, w10 = q2',
 /// w11 = 10 cos(q1+q2). True vector (x1, x2, x3 + Je1, x4 + Be1, x6/10, x7/20,
-/// x1, x2, Je2, x5 + Be2, x6/10) with Je = K_t⁻¹ N² Ja, Be = K_t⁻¹ N² Ba (6.3.5):
-/// true_parameters() gives it with Je = Be = 0 (the link side); add_actuator()
-/// adds them.
+/// x1, x2, Je2, x5 + Be2, x6/10) with Je = K_t⁻¹ N² Ja, Be = K_t⁻¹ N² Ba (6.3.5)
+/// (Je = Be = 0 when the plant parameters have none).
 class JointRegressor11 final : public Regressor {
  public:
   const char* name() const override { return "jointwise11"; }
+  int dof() const override { return 2; }
   int size() const override { return 11; }
-  void evaluate(const Vec2& q, const Vec2& qd, const Vec2& v, const Vec2& a, RegressorMat& W) const override;
-  ParamVec true_parameters(const ArmX& x) const override;
+  void evaluate(const JVec& q, const JVec& qd, const JVec& v, const JVec& a, RegressorMat& W) const override;
+  ParamVec true_parameters(const PlantParameters& p) const override;
   std::vector<std::string> parameter_names() const override;
-  /// Adds the reflected actuator terms Je, Be (per joint) to a true vector.
-  static void add_actuator(ParamVec& p, const Vec2& Je, const Vec2& Be);
 };
 
 /// Decoupled regressor (5.3.11): W x = M_d a + D v with diagonal M_d and D,
@@ -79,15 +127,12 @@ class JointRegressor11 final : public Regressor {
 class DecoupledRegressor4 final : public Regressor {
  public:
   const char* name() const override { return "decoupled4"; }
+  int dof() const override { return 2; }
   int size() const override { return 4; }
-  void evaluate(const Vec2& q, const Vec2& qd, const Vec2& v, const Vec2& a, RegressorMat& W) const override;
-  ParamVec true_parameters(const ArmX& x) const override;
+  void evaluate(const JVec& q, const JVec& qd, const JVec& v, const JVec& a, RegressorMat& W) const override;
+  ParamVec true_parameters(const PlantParameters& p) const override;
   std::vector<std::string> parameter_names() const override;
 };
 
-/// Names accepted by make_regressor.
-std::vector<std::string> regressor_names();
-/// The regressor called `name` (one of regressor_names()).
-std::unique_ptr<Regressor> make_regressor(const std::string& name);
 
 }  // namespace racsim::model

@@ -5,22 +5,21 @@
 
 namespace racsim::model {
 
-std::vector<std::string> event_parameters(const RigidArmConfig& cfg) {
-  if (cfg.type == "msd") return {"m", "d", "k"};
+std::vector<std::string> rigid2_event_parameters(const PlantConfig& cfg) {
   if (cfg.x) return {"x1", "x2", "x3", "x4", "x5", "x6", "x7"};
   return {"m1", "m2", "l1", "l2", "g0", "d1", "d2"};
 }
 
-RigidArm::RigidArm(const RigidArmConfig& cfg, const DisturbanceConfig& dist)
+RigidArm::RigidArm(const PlantConfig& cfg, const DisturbanceConfig& dist)
     : direct_(cfg.x.has_value()),
       m1_(cfg.m1), m2_(cfg.m2), l1_(cfg.l1), l2_(cfg.l2), g0_(cfg.g0),
       damping_(cfg.damping.at(0), cfg.damping.at(1)),
       Dc_(cfg.coulomb.Dc.at(0), cfg.coulomb.Dc.at(1)),
       kc_(cfg.coulomb.k),
       dist_(dist),
-      d_const_(dist.constant.at(0), dist.constant.at(1)),
+      d_const_(dist.constant.expand<Vec2>(kDof)),
       d_amp_(Vec2::Zero()) {
-  if (dist.sine) d_amp_ = Vec2(dist.sine->amplitude.at(0), dist.sine->amplitude.at(1));
+  if (dist.sine) d_amp_ = dist.sine->amplitude.expand<Vec2>(kDof);
   if (direct_) {
     for (int i = 0; i < 7; ++i) x_(i) = cfg.x->at(i);
   } else {

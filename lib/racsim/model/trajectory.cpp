@@ -29,14 +29,23 @@ void filtered_step(const FilteredStep& f, double t, double* y, double* yd, doubl
 }
 
 Trajectory::Trajectory(const std::vector<JointTrajectoryConfig>& joints) : joints_(joints) {
-  if (joints_.size() != static_cast<std::size_t>(kJoints))
+  if (joints_.empty() || joints_.size() > static_cast<std::size_t>(kMaxJoints))
     throw std::invalid_argument("trajectory: expected one entry per joint");
 }
 
 Reference Trajectory::at(double t) const {
   Reference ref;
-  for (int i = 0; i < kJoints; ++i) {
-    const auto& j = joints_[i];
+  const int n = dof();
+  ref.r.resize(n);
+  ref.rd.resize(n);
+  ref.rdd.resize(n);
+  at(t, ref.r, ref.rd, ref.rdd);
+  return ref;
+}
+
+void Trajectory::joint(int i, double t, double* r_out, double* rd_out, double* rdd_out) const {
+  {
+    const auto& j = joints_[static_cast<std::size_t>(i)];
     double r = 0, rd = 0, rdd = 0;
     for (const auto& c : j.cos) {
       const double th = c.omega * t + c.phi;
@@ -67,11 +76,10 @@ Reference Trajectory::at(double t) const {
       rd += yd;
       rdd += ydd;
     }
-    ref.r(i) = r;
-    ref.rd(i) = rd;
-    ref.rdd(i) = rdd;
+    *r_out = r;
+    *rd_out = rd;
+    *rdd_out = rdd;
   }
-  return ref;
 }
 
 }  // namespace racsim::model

@@ -74,17 +74,24 @@ struct JointTrajectoryConfig {
 /// The filtered step's y, y', y'' at t (all 0 before t0).
 void filtered_step(const FilteredStep& f, double t, double* y, double* yd, double* ydd);
 
-/// r, r', r'' at one instant (rad, rad/s, rad/s²).
+/// r, r', r'' at one instant (rad, rad/s, rad/s²), one entry per joint.
 struct Reference {
-  Vec2 r = Vec2::Zero();
-  Vec2 rd = Vec2::Zero();
-  Vec2 rdd = Vec2::Zero();
+  JVec r, rd, rdd;
 };
 
+/// The reference of n joints (one JointTrajectoryConfig each).
 class Trajectory {
  public:
   explicit Trajectory(const std::vector<JointTrajectoryConfig>& joints);
+  int dof() const { return static_cast<int>(joints_.size()); }
   Reference at(double t) const;
+  /// The same into vectors of any type with n entries (a run's fixed-size ones).
+  template <class V>
+  void at(double t, V& r, V& rd, V& rdd) const {
+    for (int i = 0; i < dof(); ++i) joint(i, t, &r(i), &rd(i), &rdd(i));
+  }
+  /// Joint i's r, r', r'' at t.
+  void joint(int i, double t, double* r, double* rd, double* rdd) const;
 
  private:
   std::vector<JointTrajectoryConfig> joints_;

@@ -21,7 +21,7 @@ namespace racsim::sim {
 
 /// Runs the resolved scenario s on `run` (its plant has `dof` degrees of freedom).
 template <class Run>
-RunResult run_instants(Run& run, LogSink* sink, const Scenario& s, int dof = kJoints) {
+RunResult run_instants(Run& run, LogSink* sink, const Scenario& s, int dof) {
   const double h = s.integrator.step;
   const long n_end = ticks(s.duration, h), log_every = std::max(1L, ticks(*s.logging.period, h));
   RunResult r;

@@ -3,6 +3,7 @@
 // divergence test of SPEC 6/8 and the log channels of a blocks controller
 // (the sensors: sensors.h).
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -29,6 +30,18 @@ inline std::string divergence_reason(bool state_finite, double est_norm, const d
   return "";
 }
 
+/// The quick test of every step: no divergence criterion is met (divergence_reason() would be "").
+template <class State, class E>
+bool within_limits(const State& x, double est_norm, const E& e, const LimitsConfig& lim) {
+  if (!x.allFinite() || !std::isfinite(est_norm) || est_norm > lim.xbar_norm_max) return false;
+  for (int i = 0; i < e.size(); ++i)
+    if (std::abs(e(i)) > lim.e_max) return false;
+  return true;
+}
+
+/// u clipped to [−umax, umax] (a NaN stays NaN, as Eigen's cwiseMax/cwiseMin keep it).
+inline double saturate(double u, double umax) { return std::min(std::max(u, -umax), umax); }
+
 /// Records a divergence in r; true when there is one.
 inline bool mark_diverged(const std::string& why, double t, RunResult& r) {
   if (why.empty()) return false;
@@ -42,13 +55,14 @@ inline bool mark_diverged(const std::string& why, double t, RunResult& r) {
 /// `held_what` describing it), each block's internal state, and the regressor's
 /// true vector (described by `true_what`) when there is a feedforward.
 inline void controller_channels(ChannelList& c, const Scheduler& sch, const control::Controller& ctl,
-                                const std::vector<Vec2>& parts, const control::FeedforwardBlock* ff,
+                                const std::vector<JVec>& parts, const control::FeedforwardBlock* ff,
                                 const model::ParamVec& x_true, const std::string& held_what,
                                 const std::string& true_what) {
+  const int n = static_cast<int>(ctl.lambda.size());
   for (int b = 0; b < sch.block_count(); ++b) {
     const auto& blk = sch.block(b);
     if (!blk.has_output()) continue;
-    c.push_back({"input/" + blk.name(), "N*m", held_what + " of the " + blk.name() + " block", 2,
+    c.push_back({"input/" + blk.name(), "N*m", held_what + " of the " + blk.name() + " block", n,
                  parts[static_cast<std::size_t>(b)].data(), {}});
   }
   for (const auto& t : ctl.tasks)

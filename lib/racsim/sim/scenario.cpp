@@ -5,51 +5,62 @@
 #include "racsim/core/strings.h"
 #include "racsim/model/flexible_arm.h"
 #include "racsim/model/regressor.h"
+#include "racsim/sim/plants.h"
 
 namespace racsim::sim {
 
+int joints(const Scenario& s) { return plant_kind(s.plant.type).joints(s); }
+
+namespace {
+// A per-joint value written as one value per joint.
+void per_joint(Diag& d, int n) {
+  if (d.values.size() == 1) d.values.assign(static_cast<std::size_t>(n), d.values[0]);
+}
+}  // namespace
+
 void resolve(Scenario& s) {
-  // x̄(0)
+  const PlantKind& kind = plant_kind(s.plant.type);
+  const int n = kind.joints(s);
+  // The regressor and x̄(0).
   if (auto& ff = s.controller.feedforward) {
-    auto W = model::make_regressor(ff->regressor);
-    // The flexible arm's vector has the reflected actuator terms (6.3.5) for the regressor that has them.
-    const model::ParamVec xt =
-        s.plant.type == "flexible2" && s.controller.flexibility
-            ? model::flexible_true_parameters(*W, model::FlexibleArm(s.plant, s.disturbance),
-                                              s.controller.flexibility->Kcp.expand<Vec2>(kJoints))
-            : W->true_parameters(model::RigidArm(s.plant, s.disturbance).x());
+    const auto family = kind.regressors(s);
+    if (ff->regressor == "auto") ff->regressor = family->default_for(s.controller.scheme);
+    const auto W = family->make(ff->regressor);
+    const model::ParamVec xt = W->true_parameters(kind.parameters(s));
     auto& x0 = ff->x0;
     using K = control::InitialEstimate::Kind;
     std::vector<double> v(static_cast<std::size_t>(W->size()), 0.0);
-    for (int i = 0; i < W->size(); ++i) {
-      if (x0.kind == K::true_values) v[i] = xt(i);
-      else if (x0.kind == K::fraction_of_true) v[i] = x0.values.at(i) * xt(i);
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const double fraction = x0.values.empty() ? 0.0 : x0.values[x0.values.size() == 1 ? 0 : i % x0.values.size()];
+      if (x0.kind == K::true_values) v[i] = xt(static_cast<int>(i));
+      else if (x0.kind == K::fraction_of_true) v[i] = fraction * xt(static_cast<int>(i));
       else if (x0.kind == K::values) v[i] = x0.values.at(i);
     }
     x0.kind = K::values;
     x0.values = v;
+    x0.cyclic = false;
   }
   // K_nt from a nominal stiffness (6.2.16): K_nt = (N⁻¹ K_nc + K_cp) K_nc⁻¹ N.
   if (auto& f = s.controller.flexibility; f && f->Knt.empty() && !f->Knc.empty()) {
-    const Vec2 Knt = model::torque_gain(s.plant.N.expand<Vec2>(kJoints), f->Knc.expand<Vec2>(kJoints),
-                                        f->Kcp.expand<Vec2>(kJoints));
-    f->Knt = Diag(std::vector<double>{Knt(0), Knt(1)});
+    const JVec Knt = model::torque_gain(s.plant.N.expand<JVec>(n), f->Knc.expand<JVec>(n), f->Kcp.expand<JVec>(n));
+    f->Knt = Diag(std::vector<double>(Knt.data(), Knt.data() + n));
     f->Knc = Diag();  // the resolved scenario states K_nt, the value used
   }
-  // The mass-spring-damper has one degree of freedom: drop the arm's defaults.
-  const bool msd = s.plant.type == "msd";
-  if (msd) {
-    s.trajectory.resize(1);
-    s.initial.qd.resize(1);
-  }
+  // One entry per joint where the output states one: the reference (zero if not given),
+  // the initial velocities (at rest), the disturbance.
+  const bool zero_reference = std::all_of(s.trajectory.begin(), s.trajectory.end(), [](const auto& j) {
+    return j.cos.empty() && !j.quintic && j.steps.empty();
+  });
+  if (zero_reference) s.trajectory.resize(static_cast<std::size_t>(n));
+  if (s.initial.qd.empty()) s.initial.qd.assign(static_cast<std::size_t>(n), 0.0);
+  per_joint(s.disturbance.constant, n);
+  if (s.disturbance.sine) per_joint(s.disturbance.sine->amplitude, n);
   // q(0) = r(0) unless given.
   if (!s.initial.q) {
-    auto joints = s.trajectory;
-    joints.resize(kJoints);  // the 1-DOF trajectory as joint 1 of an arm trajectory
-    const auto ref = model::Trajectory(joints).at(0.0);
-    s.initial.q = msd ? std::vector<double>{ref.r(0)} : std::vector<double>{ref.r(0), ref.r(1)};
+    const auto ref = model::Trajectory(s.trajectory).at(0.0);
+    s.initial.q = std::vector<double>(ref.r.data(), ref.r.data() + n);
   }
-  if (s.integrator.method == "auto") s.integrator.method = s.plant.type == "flexible2" ? "rk45_adaptive" : "rk45";
+  if (s.integrator.method == "auto") s.integrator.method = kind.default_method;
   // Logging at the fastest task by default.
   if (!s.logging.period) {
     double fastest = s.duration;
@@ -59,14 +70,8 @@ void resolve(Scenario& s) {
 }
 
 std::string stiffness_warning(const Scenario& s) {
-  if (s.plant.type != "flexible2" || s.integrator.method == "rk45_adaptive") return {};
-  // An explicit Runge-Kutta step is stable on a real pole -a while h a < ~3
-  // (Dormand-Prince 3.3, RK4 2.8): above that the friction corner is not resolved.
-  const double rate = model::FlexibleArm(s.plant, s.disturbance).stiffest_rate();
-  if (s.integrator.step * rate <= 3.0) return {};
-  return "the actuator friction's rate Fc kf/Ja = " + format_short(rate, 3) + " 1/s needs an explicit step below ~" +
-         format_short(3.0 / rate, 2) + " s; integrator.step is " + format_number(s.integrator.step) + " s with " +
-         s.integrator.method + ": use integrator.method rk45_adaptive (the default for this plant)";
+  const PlantKind& kind = plant_kind(s.plant.type);
+  return kind.stiffness_warning ? kind.stiffness_warning(s) : std::string();
 }
 
 }  // namespace racsim::sim

@@ -13,14 +13,14 @@
 #include "racsim/control/config.h"
 #include "racsim/core/diag.h"
 #include "racsim/core/strings.h"
-#include "racsim/model/rigid_arm.h"
+#include "racsim/model/plant_config.h"
 #include "racsim/model/trajectory.h"
 
 namespace racsim::sim {
 
 struct InitialConfig {
   std::optional<std::vector<double>> q;  ///< rad; default r(0)
-  std::vector<double> qd{0.0, 0.0};      ///< rad/s; the arm starts at rest
+  std::vector<double> qd;                ///< rad/s; empty: at rest (resolve() writes the n zeros)
   template <class A>
   void visit(A& a) {
     a("q", q, Spec::any("rad"));
@@ -68,8 +68,6 @@ struct NoiseConfig {
     a("qd", qd, Spec::nonnegative("rad/s"));
     a("seed", seed);
     a("quantization", quantization);
-    a.check(q.fits(kJoints), "q", "expected a scalar or 2 values");
-    a.check(qd.fits(kJoints), "qd", "expected a scalar or 2 values");
   }
 };
 
@@ -141,23 +139,17 @@ struct ExpectConfig {
     a("drift", drift);
     a("saturated", saturated);
     a("diverged_time", diverged_time);
-    // Per-joint metrics take 1 or 2 values, scalar metrics 1.
-    auto sizes = [&](const std::optional<Bound>& b, const char* name, std::size_t n) {
-      if (!b) return;
-      for (const auto* d : {&b->below, &b->above}) {
-        const char* which = d == &b->below ? ".below" : ".above";
-        a.check(!*d || (*d)->values.size() == 1 || (*d)->values.size() == n, std::string(name) + which,
-                n == 1 ? "expected one value" : "expected a scalar or 2 values");
+    // Scalar metrics take one value (per-joint ones 1 or n: Scenario::plant_checks).
+    const std::pair<const char*, const std::optional<Bound>*> scalars[] = {
+        {"peak_xbar_norm", &peak_xbar_norm}, {"max_integrator_error", &max_integrator_error}, {"drift", &drift},
+        {"saturated", &saturated}, {"diverged_time", &diverged_time}};
+    for (const auto& [name, b] : scalars) {
+      if (!*b) continue;
+      for (const char* which : {"below", "above"}) {
+        const auto& d = std::string(which) == "below" ? (*b)->below : (*b)->above;
+        a.check(!d || d->values.size() == 1, std::string(name) + "." + which, "expected one value");
       }
-    };
-    sizes(max_abs_e, "max_abs_e", 2);
-    sizes(rms_e, "rms_e", 2);
-    sizes(max_abs_u, "max_abs_u", 2);
-    sizes(peak_xbar_norm, "peak_xbar_norm", 1);
-    sizes(max_integrator_error, "max_integrator_error", 1);
-    sizes(drift, "drift", 1);
-    sizes(saturated, "saturated", 1);
-    sizes(diverged_time, "diverged_time", 1);
+    }
   }
 };
 
@@ -165,8 +157,9 @@ struct Scenario {
   std::string name = "unnamed";
   std::string description;
   double duration = 10.0;  ///< s
-  model::RigidArmConfig plant;
+  model::PlantConfig plant;
   InitialConfig initial;
+  /// One entry per joint; not given: the zero reference for every joint (resolve() sizes it).
   std::vector<model::JointTrajectoryConfig> trajectory{2};
   std::vector<EventConfig> events;
   model::DisturbanceConfig disturbance;
@@ -201,38 +194,24 @@ struct Scenario {
   }
 
  private:
+  // The checks that need no plant; the plant's (joint counts, parameters, the
+  // scheme it takes) are plant_checks() in sim/plant_checks.h.
   template <class A>
   void cross_checks(A& a) {
     const double h = integrator.step;
-    // Degrees of freedom: the arm's 2 joints, or the mass-spring-damper's 1.
-    const bool msd = plant.type == "msd";
-    const std::size_t dof = msd ? 1 : kJoints;
-    const std::string per = msd ? "expected 1 value (plant type msd)" : "expected 2 values, one per joint";
-    a.check(trajectory.size() == dof || (msd && !a.has("trajectory")), "trajectory",
-            msd ? "expected 1 entry (plant type msd)" : "expected one entry per joint (2)");
-    a.check(!initial.q || initial.q->size() == dof, "initial.q", per);
-    a.check(initial.qd.size() == dof || (msd && initial.qd == std::vector<double>{0.0, 0.0}), "initial.qd", per);
-    a.check(control::is_siso_scheme(controller.scheme) == msd, "controller.scheme",
-            msd ? "plant type msd takes scheme str or mrac" : "schemes str and mrac are for plant type msd");
-    const bool flex = plant.type == "flexible2";
-    a.check(flex == controller.flexibility.has_value(), flex ? "controller.scheme" : "controller.flexibility",
-            flex ? "plant type flexible2 needs a flexibility compensator (scheme flexible, or composite with flexibility)"
-                 : "the flexibility compensator is for plant type flexible2");
-    a.check(saturation.fits(kJoints), "saturation", "expected a scalar or 2 values");
     for (const auto& [name, task] : controller.tasks.items)
       a.check(is_multiple(task.period, h), "controller.tasks." + name + ".period",
               "expected a multiple of integrator.step (" + format_number(h) + " s)");
     a.check(is_multiple(duration, h), "duration", "expected a multiple of integrator.step");
     if (logging.period)
       a.check(is_multiple(*logging.period, h), "logging.period", "expected a multiple of integrator.step");
-    const auto params = model::event_parameters(plant);
-    for (std::size_t i = 0; i < events.size(); ++i) {
-      const std::string p = "events." + std::to_string(i);
-      a.check_choice(events[i].param, params, p + ".param");
-      a.check(is_multiple(events[i].t, h), p + ".t", "expected a multiple of integrator.step (events act at instants)");
-    }
+    for (std::size_t i = 0; i < events.size(); ++i)
+      a.check(is_multiple(events[i].t, h), "events." + std::to_string(i) + ".t",
+              "expected a multiple of integrator.step (events act at instants)");
     a.check(metrics.settle_time < duration, "metrics.settle_time", "expected less than duration");
   }
+
+ public:
   static bool is_multiple(double T, double h) {
     const double r = T / h;
     return std::abs(r - std::round(r)) <= 1e-9 * std::max(1.0, r);
@@ -243,11 +222,16 @@ struct Scenario {
 /// event time and the duration is a multiple of the step).
 inline long ticks(double t, double step) { return std::lround(t / step); }
 
-/// Fills what the scenario leaves to be derived: x̄(0) values from "zero"/"true"/
-/// fractions (from the plant at t = 0), initial q from r(0), the logging period
-/// (fastest task), integrator.method `auto` (rk45_adaptive for the flexible arm,
-/// else rk45). The result is what the output file stores.
+/// Fills what the scenario leaves to be derived: the regressor of "auto", x̄(0)
+/// values from "zero"/"true"/fractions (from the plant at t = 0), K_nt from K_nc,
+/// the trajectory (zero) and the per-joint values given as scalars where the
+/// output states one per joint, initial q from r(0), the logging period (fastest
+/// task), integrator.method `auto` (the plant type's: rk45_adaptive for the
+/// flexible arms, else rk45). The result is what the output file stores.
 void resolve(Scenario& s);
+
+/// The number of joints of the scenario's plant (1 for the mass-spring-damper).
+int joints(const Scenario& s);
 
 /// For a resolved scenario: a warning when its explicit fixed step cannot resolve
 /// the plant's stiffest rate (the flexible arm's actuator friction Fc kf / Ja), the

@@ -7,6 +7,7 @@
 namespace racsim::sim {
 
 Scheduler::Scheduler(control::Controller& controller, double tick) : controller_(controller) {
+  const JVec zero = JVec::Zero(controller_.lambda.size());
   int first = 0;
   for (auto& t : controller_.tasks) {
     const double ratio = t.period / tick;
@@ -17,11 +18,12 @@ Scheduler::Scheduler(control::Controller& controller, double tick) : controller_
     tasks_.push_back(TaskState{&t, p, first});
     for (const auto& b : t.blocks) {
       blocks_.push_back(b.get());
-      lines_.emplace_back(t.delay_samples, controller_.prestart, Vec2::Zero());
+      lines_.emplace_back(t.delay_samples, controller_.prestart, zero);
     }
     first += nb;
   }
-  held_.assign(static_cast<std::size_t>(first), Vec2::Zero());
+  held_.assign(static_cast<std::size_t>(first), zero);
+  sum_ = zero;
 }
 
 bool Scheduler::due(long n) const {
@@ -44,8 +46,12 @@ void Scheduler::run(long n, const control::Signals& s) {
     changed = true;
   }
   if (changed) {
-    sum_.setZero();
-    for (const auto& h : held_) sum_ += h;
+    const auto n = sum_.size();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double s = 0;
+      for (const auto& h : held_) s += h(i);
+      sum_(i) = s;
+    }
   }
 }
 

@@ -33,9 +33,9 @@ class Scheduler {
   void run(long n, const control::Signals& s);
 
   /// Σ of the held outputs (N·m), the plant input before saturation.
-  const Vec2& held_sum() const { return sum_; }
+  const JVec& held_sum() const { return sum_; }
   /// Held output of block b (blocks numbered across tasks in order).
-  const Vec2& held(int b) const { return held_[b]; }
+  const JVec& held(int b) const { return held_[b]; }
   int block_count() const { return static_cast<int>(held_.size()); }
   /// Block b.
   const control::Block& block(int b) const { return *blocks_[b]; }
@@ -51,10 +51,10 @@ class Scheduler {
   };
   control::Controller& controller_;
   std::vector<TaskState> tasks_;
-  std::vector<Vec2> held_;
-  std::vector<DelayLine<Vec2>> lines_;  // per block
+  std::vector<JVec> held_;
+  std::vector<DelayLine<JVec>> lines_;  // per block
   std::vector<const control::Block*> blocks_;
-  Vec2 sum_ = Vec2::Zero();
+  JVec sum_;
 };
 
 }  // namespace racsim::sim

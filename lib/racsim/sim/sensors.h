@@ -19,13 +19,14 @@ inline double quantize(double v, double res) { return res > 0 ? res * std::round
 
 class Sensors {
  public:
-  explicit Sensors(const NoiseConfig& n)
+  /// The sensors of `joints` joints (amplitudes and resolutions per joint).
+  Sensors(const NoiseConfig& n, int joints)
       : noise_(n.seed),
         gaussian_(n.type == "gaussian"),
-        a_q_(n.q.expand<Vec2>(kJoints)),
-        a_qd_(n.qd.expand<Vec2>(kJoints)),
-        res_q_(n.quantization.q.expand<Vec2>(kJoints)),
-        res_qd_(n.quantization.qd.expand<Vec2>(kJoints)) {}
+        a_q_(n.q.expand<JVec>(joints)),
+        a_qd_(n.qd.expand<JVec>(joints)),
+        res_q_(n.quantization.q.expand<JVec>(joints)),
+        res_qd_(n.quantization.qd.expand<JVec>(joints)) {}
 
   /// Joint i's measured angle (rad) and rate (rad/s) from the true v; the
   /// actuator sensors of the flexible arm and the SISO plant's (m, m/s) use the same.
@@ -39,7 +40,7 @@ class Sensors {
 
   NoiseStream noise_;
   bool gaussian_;
-  Vec2 a_q_, a_qd_, res_q_, res_qd_;
+  JVec a_q_, a_qd_, res_q_, res_qd_;
 };
 
 }  // namespace racsim::sim

@@ -29,7 +29,7 @@ struct RunResult {
   long substeps = 0;           ///< accepted integrator sub-steps (rk45_adaptive; equal to steps otherwise)
   long samples = 0;            ///< instants at which some task sampled
   std::uint64_t seed = 0;
-  int dof = 2;                 ///< entries of the per-joint metrics that are real (1 for the mass-spring-damper)
+  int dof = 0;                 ///< joints: entries of the per-joint metrics (1 for the mass-spring-damper)
 };
 
 /// Receives the logged channels: begin() once, row() at each log instant
@@ -42,12 +42,8 @@ class LogSink {
   virtual void end(const RunResult& result) = 0;
 };
 
-/// Runs a resolved scenario (see resolve()). `sink` may be null (metrics only).
+/// Runs a resolved scenario (see resolve()) on its plant type's loop (sim/plants.h).
+/// `sink` may be null (metrics only).
 RunResult simulate(const Scenario& scenario, LogSink* sink);
-
-/// The same for plant type msd with a chapter 2 scheme (sim/siso_simulation.cpp).
-RunResult simulate_siso(const Scenario& scenario, LogSink* sink);
-/// The same for plant type flexible2 (sim/flexible_simulation.cpp).
-RunResult simulate_flexible(const Scenario& scenario, LogSink* sink);
 
 }  // namespace racsim::sim

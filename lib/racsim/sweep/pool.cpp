@@ -35,8 +35,9 @@ using Clock = std::chrono::steady_clock;
 // The result as it crosses the pipe (same binary on both ends; < PIPE_BUF, so one write).
 struct Wire {
   int status;
+  int joints;  // of the per-joint metrics
   double diverged_time;
-  double m[11];  // the metrics in their table order (sim::for_each_metric: 10 values), wall time
+  double m[3 * kMaxJoints + 4 + 1];  // the metrics in their table order (sim::for_each_metric), wall time
   std::uint64_t seed;
   char reason[256];
 };
@@ -46,8 +47,9 @@ Wire to_wire(const RunOutcome& o) {
   Wire w{};
   w.status = static_cast<int>(o.status);
   w.diverged_time = o.diverged_time;
+  w.joints = o.metrics.dof;
   std::size_t k = 0;
-  sim::for_each_metric(o.metrics, [&](const char*, int width, const char*, const double* v) {
+  sim::for_each_metric(o.metrics, [&](const char*, int width, bool, const char*, const double* v) {
     for (int j = 0; j < width; ++j) w.m[k++] = v[j];
   });
   w.m[k] = o.wall_time;
@@ -60,8 +62,9 @@ RunOutcome from_wire(const Wire& w) {
   RunOutcome o;
   o.status = static_cast<RunStatus>(w.status);
   o.diverged_time = w.diverged_time;
+  o.metrics = sim::Metrics(w.joints);
   std::size_t k = 0;
-  sim::for_each_metric(o.metrics, [&](const char*, int width, const char*, double* v) {
+  sim::for_each_metric(o.metrics, [&](const char*, int width, bool, const char*, double* v) {
     for (int j = 0; j < width; ++j) v[j] = w.m[k++];
   });
   o.wall_time = w.m[k];

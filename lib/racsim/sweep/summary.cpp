@@ -110,39 +110,50 @@ std::string num(double x) { return std::isnan(x) ? "" : format_number(x); }
 
 }  // namespace
 
-std::string csv_header(const std::vector<std::string>& paths) {
+std::string csv_header(const std::vector<std::string>& paths, int joints) {
   std::string h = "index";
   for (const auto& p : paths) h += "," + csv_field(p);
   h += ",status,diverged_time,reason";
-  const sim::Metrics m;
-  sim::for_each_metric(m, [&](const char* name, int width, const char*, const double*) {
-    if (width == 1) h += std::string(",") + name;
-    for (int j = 1; width == 2 && j <= 2; ++j) h += std::string(",") + name + "_" + std::to_string(j);
+  const sim::Metrics m(joints);
+  sim::for_each_metric(m, [&](const char* name, int width, bool per_joint, const char*, const double*) {
+    if (!per_joint) h += std::string(",") + name;
+    for (int j = 1; per_joint && j <= width; ++j) h += std::string(",") + name + "_" + std::to_string(j);
   });
   return h + ",seed,wall_time";
 }
 
-std::string csv_line(const SweepRow& r) {
+namespace {
+// The row's metrics with `joints` per-joint entries (a failed run has none: zeros).
+sim::Metrics metrics_of(const RunOutcome& o, int joints) {
+  if (o.metrics.dof == joints) return o.metrics;
+  sim::Metrics m(joints);
+  m.peak_xbar_norm = o.metrics.peak_xbar_norm;
+  m.max_integrator_error = o.metrics.max_integrator_error;
+  m.drift = o.metrics.drift;
+  m.saturated = o.metrics.saturated;
+  return m;
+}
+}  // namespace
+
+std::string csv_line(const SweepRow& r, int joints) {
   const auto& o = r.outcome;
-  const auto& m = o.metrics;
+  const sim::Metrics m = metrics_of(o, joints);
   std::string l = std::to_string(r.index);
   for (const auto& v : r.values) l += "," + csv_field(v);
   l += std::string(",") + run_status_name(o.status) + "," + (o.status == RunStatus::diverged ? num(o.diverged_time) : "") +
        "," + csv_field(o.reason);
-  sim::for_each_metric(m, [&](const char*, int width, const char*, const double* v) {
+  sim::for_each_metric(m, [&](const char*, int width, bool, const char*, const double* v) {
     for (int j = 0; j < width; ++j) l += "," + num(v[j]);
   });
   return l + "," + std::to_string(o.seed) + "," + num(o.wall_time);
 }
 
-std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths) {
+std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths, int joints) {
   std::vector<SweepRow> rows;
   std::ifstream in(path);
   std::string line;
   std::getline(in, line);  // header
-  std::size_t metric_columns = 0;
-  const sim::Metrics shape;
-  sim::for_each_metric(shape, [&](const char*, int width, const char*, const double*) { metric_columns += width; });
+  const std::size_t metric_columns = static_cast<std::size_t>(sim::metric_values(joints));
   const std::size_t want = 1 + n_paths + 3 + metric_columns + 2;
   while (std::getline(in, line)) {
     const auto f = csv_split(line);
@@ -157,7 +168,8 @@ std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths
       const std::string dt = f[k++];
       o.diverged_time = dt.empty() ? 0 : std::stod(dt);
       o.reason = f[k++];
-      sim::for_each_metric(o.metrics, [&](const char*, int width, const char*, double* v) {
+      o.metrics = sim::Metrics(joints);
+      sim::for_each_metric(o.metrics, [&](const char*, int width, bool, const char*, double* v) {
         for (int j = 0; j < width; ++j) {
           const std::string s = f[k++];
           v[j] = s.empty() ? NAN : std::stod(s);
@@ -177,8 +189,8 @@ void write_table_csv(const std::string& path, const SweepTable& t) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   {
     std::ofstream out(tmp);
-    out << csv_header(t.paths) << "\n";
-    for (const auto& r : t.rows) out << csv_line(r) << "\n";
+    out << csv_header(t.paths, t.joints) << "\n";
+    for (const auto& r : t.rows) out << csv_line(r, t.joints) << "\n";
     if (!out) throw std::runtime_error("cannot write " + tmp);
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp);
@@ -196,6 +208,7 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
   h5_attr(f, "grid", t.grid_text);
   h5_attr(f, "paths", join(t.paths, "\n"));
   h5_attr(f, "total_runs", static_cast<std::uint64_t>(t.total));
+  h5_attr(f, "joints", static_cast<std::uint64_t>(t.joints));
   h5_attr(f, "shard", t.shard);
   h5_attr(f, "rows", static_cast<std::uint64_t>(t.rows.size()));
   const hid_t g = check(H5Gcreate2(f, "runs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group runs");
@@ -221,15 +234,16 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
   std::vector<std::vector<double>> cols;
   for (const auto& r : t.rows) {
     std::size_t c = 0;
-    sim::for_each_metric(r.outcome.metrics, [&](const char*, int width, const char*, const double* v) {
+    const sim::Metrics m = metrics_of(r.outcome, t.joints);
+    sim::for_each_metric(m, [&](const char*, int width, bool, const char*, const double* v) {
       if (c == cols.size()) cols.emplace_back();
       auto& col = cols[c++];
       col.insert(col.end(), v, v + width);
     });
   }
   std::size_t c = 0;
-  const sim::Metrics shape;
-  sim::for_each_metric(shape, [&](const char* name, int width, const char* units, const double*) {
+  const sim::Metrics shape(t.joints);
+  sim::for_each_metric(shape, [&](const char* name, int width, bool, const char* units, const double*) {
     put_doubles(g, name, c < cols.size() ? cols[c] : std::vector<double>{}, static_cast<hsize_t>(width), units);
     ++c;
   });
@@ -271,6 +285,7 @@ SweepTable read_table_h5(const std::string& path) {
     std::stringstream ps(paths);
     for (std::string p; std::getline(ps, p);) t.paths.push_back(p);
     t.total = h5_attr_u64(f, "total_runs");
+    t.joints = H5Aexists(f, "joints") > 0 ? static_cast<int>(h5_attr_u64(f, "joints")) : 2;  // files before n joints: 2
     t.shard = h5_attr_string(f, "shard");
     const std::size_t n = h5_attr_u64(f, "rows");
     const hid_t g = check(H5Gopen2(f, "runs", H5P_DEFAULT), "group runs");
@@ -285,8 +300,8 @@ SweepTable read_table_h5(const std::string& path) {
     const auto status = get_strings(g, "status", n), reason = get_strings(g, "reason", n);
     const auto dt = get_doubles(g, "diverged_time", n, 1), wall = get_doubles(g, "wall_time", n, 1);
     std::vector<std::vector<double>> cols;  // per metric, rows x width, in table order
-    const sim::Metrics shape;
-    sim::for_each_metric(shape, [&](const char* name, int width, const char*, const double*) {
+    const sim::Metrics shape(t.joints);
+    sim::for_each_metric(shape, [&](const char* name, int width, bool, const char*, const double*) {
       cols.push_back(get_doubles(g, name, n, static_cast<std::size_t>(width)));
     });
     const hid_t vg = check(H5Gopen2(g, "values", H5P_DEFAULT), "group values");
@@ -314,7 +329,8 @@ SweepTable read_table_h5(const std::string& path) {
       o.reason = reason[i];
       o.diverged_time = std::isnan(dt[i]) ? 0 : dt[i];
       std::size_t c = 0;
-      sim::for_each_metric(o.metrics, [&](const char*, int width, const char*, double* v) {
+      o.metrics = sim::Metrics(t.joints);
+      sim::for_each_metric(o.metrics, [&](const char*, int width, bool, const char*, double* v) {
         for (int j = 0; j < width; ++j) v[j] = cols[c][i * static_cast<std::size_t>(width) + static_cast<std::size_t>(j)];
         ++c;
       });

@@ -31,12 +31,20 @@ sim::Scenario scenario_of(const SweepSpec& spec, std::size_t i) {
 std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& indices) {
   std::size_t warned = 0;
   std::string first;
+  int joints = -1;
   for (auto i : indices) {
     std::string w;
+    const std::string which = "run " + std::to_string(i) + " (" + join(spec.grid.assignments(i), " ") + ")";
     try {
-      w = sim::stiffness_warning(scenario_of(spec, i));
+      const sim::Scenario s = scenario_of(spec, i);
+      w = sim::stiffness_warning(s);
+      const int n = sim::joints(s);
+      if (joints >= 0 && n != joints)
+        throw InputError("its plant has " + std::to_string(n) + " joints, the sweep's first run " +
+                         std::to_string(joints) + ": one sweep keeps the number of joints");
+      joints = n;
     } catch (const InputError& e) {
-      throw InputError("run " + std::to_string(i) + " (" + join(spec.grid.assignments(i), " ") + "): " + e.what());
+      throw InputError(which + ": " + e.what());
     }
     if (w.empty()) continue;
     if (warned++ == 0) first = "run " + std::to_string(i) + ": " + w;
@@ -114,7 +122,9 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
     io::LoadOptions o;
     o.sets = spec.sets;
     o.seed = spec.base_seed;
-    t.scenario_yaml = io::to_yaml(io::load_scenario_text(spec.scenario_text, spec.source, o));
+    const sim::Scenario base = io::load_scenario_text(spec.scenario_text, spec.source, o);
+    t.scenario_yaml = io::to_yaml(base);
+    t.joints = sim::joints(base);
   }
   const auto mine = shard_indices(t.total, opt.shard_i, opt.shard_n);
   if (const std::string w = validate(spec, mine); !w.empty() && opt.on_warning) opt.on_warning(w);
@@ -130,7 +140,7 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
         throw InputError("--resume: " + opt.out + " holds another sweep (id " + old.id + ", this one " + t.id + ")");
       prior = old.rows;
     }
-    for (auto& r : read_csv_rows(journal, t.paths.size())) prior.push_back(std::move(r));
+    for (auto& r : read_csv_rows(journal, t.paths.size(), t.joints)) prior.push_back(std::move(r));
     for (auto& r : prior)
       if (r.outcome.status == RunStatus::completed || r.outcome.status == RunStatus::diverged)
         done[r.index] = std::move(r);
@@ -141,14 +151,14 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
 
   // The journal: every finished row, flushed as it comes.
   std::ofstream j(journal, std::ios::trunc);
-  j << csv_header(t.paths) << "\n";
-  for (const auto& [i, r] : done) j << csv_line(r) << "\n";
+  j << csv_header(t.paths, t.joints) << "\n";
+  for (const auto& [i, r] : done) j << csv_line(r, t.joints) << "\n";
   j.flush();
   PoolOptions pool = opt.pool;
   auto user_done = pool.on_done;
   pool.on_done = [&](std::size_t i, const RunOutcome& o) {
     SweepRow r{i, spec.grid.values(i), o};
-    j << csv_line(r) << "\n";
+    j << csv_line(r, t.joints) << "\n";
     j.flush();
     done[i] = std::move(r);
     if (user_done) user_done(i, o);
@@ -170,7 +180,7 @@ SweepTable merge_tables(const std::vector<SweepTable>& shards, std::vector<std::
       throw InputError("merge: shard " + s.shard + " belongs to another sweep (id " + s.id + ", the first is " + m.id + ")");
     for (const auto& r : s.rows) {
       auto [it, fresh] = rows.emplace(r.index, r);
-      if (!fresh && csv_line(it->second) != csv_line(r))
+      if (!fresh && csv_line(it->second, m.joints) != csv_line(r, m.joints))
         throw InputError("merge: run " + std::to_string(r.index) + " appears in two shards with different results");
     }
   }

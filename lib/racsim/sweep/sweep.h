@@ -46,6 +46,7 @@ struct SweepRow {
 struct SweepTable {
   std::string id, version, scenario_yaml, source, grid_text, shard = "1/1";
   std::vector<std::string> paths;  ///< the swept keys
+  int joints = 2;                  ///< of the plant: the per-joint metrics' width
   std::size_t total = 0;           ///< runs in the whole sweep
   std::vector<SweepRow> rows;      ///< sorted by index
 };
@@ -57,10 +58,11 @@ SweepTable read_table_h5(const std::string& path);
 void write_table_csv(const std::string& path, const SweepTable& t);
 /// Journal: the CSV lines of finished runs, appended and flushed one by one,
 /// so an interrupted sweep can be resumed.
-std::string csv_header(const std::vector<std::string>& paths);
-std::string csv_line(const SweepRow& r);
+std::string csv_header(const std::vector<std::string>& paths, int joints);
+/// A row's line; its per-joint metrics take `joints` columns (a failed run's are 0).
+std::string csv_line(const SweepRow& r, int joints);
 /// Rows of a CSV summary or journal (lines that do not parse are skipped: an interrupted write).
-std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths);
+std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths, int joints);
 
 }  // namespace racsim::sweep
 

@@ -17,7 +17,7 @@
 #include "racsim/sim/delay_line.h"
 #include "racsim/sim/sensors.h"
 #include "racsim/sim/run_parts.h"
-#include "racsim/sim/simulation.h"
+#include "racsim/sim/siso_run.h"
 
 namespace racsim::sim {
 
@@ -43,9 +43,9 @@ std::unique_ptr<control::SisoController> build(const control::ControllerConfig& 
 class SisoRun {
  public:
   explicit SisoRun(const Scenario& s)
-      : s_(s), h_(s.integrator.step), plant_(s.plant.m, s.plant.d, s.plant.k), traj_(padded(s.trajectory)),
-        stepper_(method_from_name(s.integrator.method), s.integrator.rtol, s.integrator.atol), sensors_(s.noise),
-        metrics_(s.metrics.settle_time, s.duration * (1.0 - s.metrics.drift_window)),
+      : s_(s), h_(s.integrator.step), plant_(s.plant.m, s.plant.d, s.plant.k), traj_(s.trajectory),
+        stepper_(method_from_name(s.integrator.method), s.integrator.rtol, s.integrator.atol), sensors_(s.noise, 1),
+        metrics_(1, s.metrics.settle_time, s.duration * (1.0 - s.metrics.drift_window)),
         events_(s.events, s.integrator.step) {
     const std::string task = s.controller.str ? s.controller.str->task : s.controller.mrac->task;
     const auto* tc = s.controller.tasks.find(task);
@@ -95,7 +95,8 @@ class SisoRun {
     return mark_diverged(divergence_reason(x_.allFinite(), est_norm_, &e_, 1, s_.limits, "estimates", ""), t, r);
   }
   void add_metrics(double t) {
-    if (std::isfinite(e_) && std::isfinite(u_)) metrics_.add(t, Vec2(e_, 0), Vec2(u_, 0), est_norm_, sat_ > 0);
+    if (std::isfinite(e_) && std::isfinite(u_))
+      metrics_.add(t, JVec::Constant(1, e_), JVec::Constant(1, u_), est_norm_, sat_ > 0);
   }
   void refresh_logged() { ctrl_->true_parameters(plant_.m(), plant_.d(), plant_.k(), x_true_.data()); }
   void step(double t) {
@@ -107,13 +108,6 @@ class SisoRun {
   long substeps() const { return stepper_.substeps(); }
   Metrics metrics() const { return metrics_.result(); }
 
- private:
-  static std::vector<model::JointTrajectoryConfig> padded(std::vector<model::JointTrajectoryConfig> j) {
-    j.resize(kJoints);  // the 1-DOF reference as joint 1
-    return j;
-  }
-
- public:
   ChannelList channels() {
     ChannelList c;
     c.push_back({"time", "s", "time of the row", 1, &t_, {}});
@@ -142,7 +136,7 @@ class SisoRun {
   model::Trajectory traj_;
   Stepper<State> stepper_;
   Sensors sensors_;
-  MetricsAccumulator metrics_;
+  MetricsAccumulator<> metrics_;
   std::unique_ptr<control::SisoController> ctrl_;
   DelayLine<double> line_;
   EventQueue events_;

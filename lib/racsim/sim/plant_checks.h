@@ -1,0 +1,80 @@
+#pragma once
+// The second phase of reading a scenario: the checks that need its plant (the
+// number of joints n, the parameters an event may change, the regressors it
+// offers). The loader (io/scenario_yaml.cpp) runs them after the strict read,
+// on an archive that locates key paths from the top of the file: A offers
+// check(ok, key, msg), check_choice(value, choices, key) and has_path(key).
+
+#include <string>
+#include <vector>
+
+#include "racsim/sim/plants.h"
+#include "racsim/sim/scenario.h"
+
+namespace racsim::sim {
+
+template <class A>
+void plant_checks(const Scenario& s, A& a) {
+  const PlantKind& kind = plant_kind(s.plant.type);
+  const int n = kind.joints(s);
+  const auto un = static_cast<std::size_t>(n);
+  const std::string joints = std::to_string(n) + (n == 1 ? " joint" : " joints");
+  const std::string per_joint = "expected " + std::to_string(n) + (n == 1 ? " value" : " values, one per joint") +
+                                " (plant type " + s.plant.type + " has " + joints + ")";
+  const std::string diag = "expected a scalar or " + std::to_string(n) + " values, one per joint (plant type " +
+                           s.plant.type + " has " + joints + ")";
+  a.check(!a.has_path("trajectory") || s.trajectory.size() == un, "trajectory",
+          "expected one entry per joint (plant type " + s.plant.type + " has " + joints + ")");
+  a.check(!s.initial.q || s.initial.q->size() == un, "initial.q", per_joint);
+  a.check(s.initial.qd.empty() || s.initial.qd.size() == un, "initial.qd", per_joint);
+  const bool siso_scheme = control::is_siso_scheme(s.controller.scheme);
+  a.check(siso_scheme == kind.siso, "controller.scheme",
+          kind.siso ? "plant type " + s.plant.type + " takes scheme str or mrac"
+                    : "schemes str and mrac are for plant type msd");
+  const bool comp = s.controller.flexibility.has_value();
+  a.check(kind.flexible == comp, kind.flexible ? "controller.scheme" : "controller.flexibility",
+          kind.flexible ? "plant type " + s.plant.type +
+                              " needs a flexibility compensator (scheme flexible, or composite with flexibility)"
+                        : "the flexibility compensator is for the flexible-joint plants");
+  const std::pair<const char*, const Diag*> per[] = {{"saturation", &s.saturation},
+                                                     {"noise.q", &s.noise.q},
+                                                     {"noise.qd", &s.noise.qd},
+                                                     {"noise.quantization.q", &s.noise.quantization.q},
+                                                     {"noise.quantization.qd", &s.noise.quantization.qd},
+                                                     {"disturbance.constant", &s.disturbance.constant}};
+  for (const auto& [key, d] : per) a.check(d->fits(n), key, diag);
+  if (s.disturbance.sine) a.check(s.disturbance.sine->amplitude.fits(n), "disturbance.sine.amplitude", diag);
+  if (kind.flexible) {
+    const std::pair<const char*, const Diag*> flex[] = {
+        {"plant.N", &s.plant.N}, {"plant.Ja", &s.plant.Ja}, {"plant.Ba", &s.plant.Ba},
+        {"plant.Kc", &s.plant.Kc}, {"plant.Fc", &s.plant.Fc}};
+    for (const auto& [key, d] : flex) a.check(d->fits(n), key, diag);
+  }
+  const auto params = kind.event_parameters(s);
+  for (std::size_t i = 0; i < s.events.size(); ++i)
+    a.check_choice(s.events[i].param, params, "events." + std::to_string(i) + ".param");
+  // The regressor, and the sizes of every gain.
+  int m = -1;
+  if (const auto& ff = s.controller.feedforward) {
+    const auto family = kind.regressors ? kind.regressors(s) : nullptr;
+    a.check(family != nullptr, "controller.feedforward", "plant type " + s.plant.type + " offers no regressor");
+    auto names = family->names();
+    names.push_back("auto");
+    a.check_choice(ff->regressor, names, "controller.feedforward.regressor");
+    m = family->make(ff->regressor == "auto" ? family->default_for(s.controller.scheme) : ff->regressor)->size();
+  }
+  s.controller.size_checks(a, "controller.", n, m);
+  if (s.expect) {
+    const std::pair<const char*, const std::optional<Bound>*> bounds[] = {
+        {"max_abs_e", &s.expect->max_abs_e}, {"rms_e", &s.expect->rms_e}, {"max_abs_u", &s.expect->max_abs_u}};
+    for (const auto& [name, b] : bounds) {
+      if (!*b) continue;
+      for (const char* which : {"below", "above"}) {
+        const auto& d = std::string(which) == "below" ? (*b)->below : (*b)->above;
+        a.check(!d || d->fits(n), std::string("expect.") + name + "." + which, diag);
+      }
+    }
+  }
+}
+
+}  // namespace racsim::sim

@@ -1,0 +1,138 @@
+// The plant registry (plants.h): one entry per plant type, in the order the
+// docs list them. Each entry binds a type name to its model (model/), its loop
+// (rigid_run.h, flexible_run.h, siso_run.h) and its report.
+#include "racsim/sim/plants.h"
+
+#include <stdexcept>
+
+#include "racsim/core/strings.h"
+#include "racsim/model/flexible_arm.h"
+#include "racsim/model/rigid_arm.h"
+#include "racsim/sim/check_report.h"
+#include "racsim/sim/flex_report.h"
+#include "racsim/sim/flexible_run.h"
+#include "racsim/sim/rigid_run.h"
+#include "racsim/sim/siso_run.h"
+
+namespace racsim::sim {
+
+namespace {
+
+// ---- rigid2: the closed-form two-link arm -----------------------------------------------
+
+std::unique_ptr<model::RegressorFamily> two_link_regressors(const Scenario&) {
+  return std::make_unique<model::TwoLinkRegressors>();
+}
+std::vector<std::string> two_link_events(const Scenario& s) { return model::rigid2_event_parameters(s.plant); }
+int two_joints(const Scenario&) { return 2; }
+
+PlantKind rigid2() {
+  PlantKind k;
+  k.type = "rigid2";
+  k.summary = "links 2 and 3 of a PUMA 560 in closed form (SPEC 1.1)";
+  k.joints = two_joints;
+  k.event_parameters = two_link_events;
+  k.regressors = two_link_regressors;
+  k.parameters = [](const Scenario& s) {
+    return model::PlantParameters{model::RigidArm(s.plant, s.disturbance).parameters(), {}, {}};
+  };
+  k.simulate = [](const Scenario& s, LogSink* sink) {
+    const model::TwoLinkRegressors family;
+    return simulate_rigid(s, model::RigidArm(s.plant, s.disturbance), &family, sink);
+  };
+  k.report = [](const Scenario& s) {
+    const model::RigidArm arm(s.plant, s.disturbance);
+    return std::vector<std::string>{"plant       rigid two-link, x1..x7 = " + format_vector(arm.x().data(), 7)};
+  };
+  return k;
+}
+
+// ---- flexible2: the two-link arm with flexible joints -------------------------------------
+
+// The true parameters on a flexible arm: the link side's, with the actuator terms reflected
+// through the compensator's K_cp when there is one.
+template <class Arm>
+model::PlantParameters flexible_parameters(const Scenario& s, const Arm& arm) {
+  const auto link = arm.link().parameters();
+  if (!s.controller.flexibility) return {link, {}, {}};
+  return model::flexible_plant_parameters(link, arm.N(), arm.Kc(), arm.Ja(), arm.Ba(),
+                                          s.controller.flexibility->Kcp.expand<JVec>(arm.dof()));
+}
+
+// Fixed explicit steps are stable on a real pole -a while h a < ~3 (Dormand-Prince 3.3, RK4 2.8):
+// above that the actuator friction's corner is not resolved.
+std::string friction_step_warning(const Scenario& s, double rate) {
+  if (s.integrator.method == "rk45_adaptive" || s.integrator.step * rate <= 3.0) return {};
+  return "the actuator friction's rate Fc kf/Ja = " + format_short(rate, 3) + " 1/s needs an explicit step below ~" +
+         format_short(3.0 / rate, 2) + " s; integrator.step is " + format_number(s.integrator.step) + " s with " +
+         s.integrator.method + ": use integrator.method rk45_adaptive (the default for this plant)";
+}
+
+PlantKind flexible2() {
+  PlantKind k;
+  k.type = "flexible2";
+  k.summary = "the two-link arm with flexible joints and actuators of chapter 6 (SPEC 1.2)";
+  k.flexible = true;
+  k.default_method = "rk45_adaptive";
+  k.joints = two_joints;
+  k.event_parameters = two_link_events;
+  k.regressors = two_link_regressors;
+  k.parameters = [](const Scenario& s) {
+    return flexible_parameters(s, model::FlexibleArm(s.plant, s.disturbance));
+  };
+  k.simulate = [](const Scenario& s, LogSink* sink) {
+    const model::TwoLinkRegressors family;
+    return simulate_flexible(s, model::FlexibleArm(s.plant, s.disturbance), &family, sink);
+  };
+  k.design_report = [](const Scenario& s) { return flex_report(s, model::FlexibleArm(s.plant, s.disturbance)); };
+  k.report = [](const Scenario& s) {
+    const model::FlexibleArm arm(s.plant, s.disturbance);
+    auto lines = flex_report_lines(s, flex_report(s, arm), arm.N(), arm.Kc(), arm.Ja(), arm.Ba());
+    lines.push_back("link side   two-link, x1..x7 = " + format_vector(arm.link().x().data(), 7));
+    return lines;
+  };
+  k.stiffness_warning = [](const Scenario& s) {
+    return friction_step_warning(s, model::FlexibleArm(s.plant, s.disturbance).stiffest_rate());
+  };
+  return k;
+}
+
+// ---- msd: chapter 2's mass-spring-damper ---------------------------------------------------
+
+PlantKind msd() {
+  PlantKind k;
+  k.type = "msd";
+  k.summary = "the mass-spring-damper of chapter 2 (SPEC 1.3)";
+  k.siso = true;
+  k.joints = [](const Scenario&) { return 1; };
+  k.event_parameters = [](const Scenario&) { return std::vector<std::string>{"m", "d", "k"}; };
+  k.parameters = [](const Scenario&) { return model::PlantParameters{}; };
+  k.simulate = simulate_siso;
+  k.report = siso_report_lines;
+  return k;
+}
+
+}  // namespace
+
+const std::vector<PlantKind>& plant_kinds() {
+  static const std::vector<PlantKind> kinds = {rigid2(), flexible2(), msd()};
+  return kinds;
+}
+
+const PlantKind& plant_kind(const std::string& type) {
+  for (const auto& k : plant_kinds())
+    if (k.type == type) return k;
+  throw std::invalid_argument("unknown plant type: " + type);
+}
+
+FlexReport flex_report(const Scenario& s) {
+  const PlantKind& kind = plant_kind(s.plant.type);
+  if (!kind.design_report) throw std::invalid_argument("plant type " + s.plant.type + " has no flexible joints");
+  return kind.design_report(s);
+}
+
+RunResult simulate(const Scenario& scenario, LogSink* sink) {
+  return plant_kind(scenario.plant.type).simulate(scenario, sink);
+}
+
+}  // namespace racsim::sim

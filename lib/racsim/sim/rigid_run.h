@@ -1,0 +1,179 @@
+#pragma once
+// The loop of a rigid arm of n joints under a blocks controller, for any arm
+// type (the closed-form two-link arm, a serial arm): the hooks of
+// run_instants (instant_loop.h) in the order of SPEC 8.
+//
+// An Arm offers: kDof (its joint count, or Eigen::Dynamic), State (q, q'
+// stacked, 2n), dof(), derivatives(t, x, u) with u a JVec, apply(name, op,
+// value) for events, parameters() (what its regressors' true vectors are made
+// of) and channels(ChannelList&) (its own logged quantities). The plant kind
+// (plants.cpp) instantiates the loop. The quantities of every step are vectors
+// of the arm's own size (fixed for the two-link arm: its speed stays); the
+// controller, which runs at the samples, works on JVec.
+
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include "racsim/control/controller.h"
+#include "racsim/model/trajectory.h"
+#include "racsim/sim/events.h"
+#include "racsim/sim/instant_loop.h"
+#include "racsim/sim/integrator.h"
+#include "racsim/sim/run_parts.h"
+#include "racsim/sim/scheduler.h"
+#include "racsim/sim/sensors.h"
+
+namespace racsim::sim {
+
+/// The per-joint vector of a run on Arm: fixed-size when the arm's joint count is.
+template <class Arm>
+using JointVector = Eigen::Matrix<double, Arm::kDof, 1, 0, Arm::kDof == Eigen::Dynamic ? kMaxJoints : Arm::kDof, 1>;
+
+template <class Arm>
+class RigidRun {
+ public:
+  using State = typename Arm::State;
+  using JV = JointVector<Arm>;
+
+  /// `family`: the arm's regressors (null if the controller has no feedforward).
+  RigidRun(const Scenario& s, Arm plant, const model::RegressorFamily* family)
+      : s_(s),
+        h_(s.integrator.step),
+        plant_(std::move(plant)),
+        n_(plant_.dof()),
+        traj_(s.trajectory),
+        controller_(control::build_controller(s.controller, n_, family)),
+        scheduler_(*controller_, h_),
+        stepper_(method_from_name(s.integrator.method), s.integrator.rtol, s.integrator.atol),
+        sensors_(s.noise, n_),
+        metrics_(n_, s.metrics.settle_time, s.duration * (1.0 - s.metrics.drift_window)),
+        events_(s.events, s.integrator.step) {
+    if (!s.initial.q || !s.logging.period) throw std::invalid_argument("simulate: scenario is not resolved");
+    x_ = State::Zero(2 * n_);
+    for (int i = 0; i < n_; ++i) {
+      x_(i) = s.initial.q->at(static_cast<std::size_t>(i));
+      x_(n_ + i) = s.initial.qd.at(static_cast<std::size_t>(i));
+    }
+    umax_ = s.saturation.expand<JV>(n_);
+    meas_q_ = meas_qd_ = u_ = sat_ = e_ = ed_ = y_ = r_ = rd_ = rdd_ = JV::Zero(n_);
+    ff_ = controller_->feedforward();
+    if (ff_) x_true_.resize(ff_->regressor().size());
+    parts_.resize(static_cast<std::size_t>(scheduler_.block_count()), JVec::Zero(n_));
+  }
+
+  int dof() const { return n_; }
+
+  ChannelList channels() {
+    ChannelList c;
+    c.push_back({"time", "s", "time of the row", 1, &t_, {}});
+    c.push_back({"plant/q", "rad", "joint positions (true)", n_, x_.data(), {}});
+    c.push_back({"plant/qd", "rad/s", "joint velocities (true)", n_, x_.data() + n_, {}});
+    plant_.channels(c);
+    c.push_back({"measurement/q", "rad", "measured positions at the last sample (noise, quantization)", n_,
+                 meas_q_.data(), {}});
+    c.push_back({"measurement/qd", "rad/s", "measured velocities at the last sample", n_, meas_qd_.data(), {}});
+    c.push_back({"reference/r", "rad", "desired positions r", n_, r_.data(), {}});
+    c.push_back({"reference/rd", "rad/s", "desired velocities r'", n_, rd_.data(), {}});
+    c.push_back({"reference/rdd", "rad/s^2", "desired accelerations r''", n_, rdd_.data(), {}});
+    c.push_back({"error/e", "rad", "tracking error e = r - q (true q)", n_, e_.data(), {}});
+    c.push_back({"error/ed", "rad/s", "velocity error e' = r' - q' (true)", n_, ed_.data(), {}});
+    c.push_back({"error/y", "rad/s", "filtered error y = e' + Lambda e (true)", n_, y_.data(), {}});
+    c.push_back({"input/u", "N*m", "applied torque (held sum, after saturation)", n_, u_.data(), {}});
+    c.push_back({"input/saturated", "1", "1 where saturation clipped the input", n_, sat_.data(), {}});
+    controller_channels(c, scheduler_, *controller_, parts_, ff_, x_true_, "held output",
+                        "true parameter vector of the regressor (follows the events)");
+    c.push_back({"integrator/error", "state units", "local error estimate of the step ending at this row (rk45)", 1,
+                 &step_err_, {}});
+    return c;
+  }
+
+  // ---- the hooks of run_instants (instant_loop.h), in their order ----
+  bool events(long n, double t) {
+    t_ = t;
+    const bool changed = events_.apply_due(n, plant_);
+    plant_changed_ = plant_changed_ || changed;
+    return changed;
+  }
+  bool sample(long n, double t, RunResult& r) {
+    traj_.at(t, r_, rd_, rdd_);
+    if (!scheduler_.due(n)) return false;
+    // One draw per signal per instant, in the order q1..qn, q1'..qn'.
+    for (int i = 0; i < n_; ++i) meas_q_(i) = sensors_.angle(x_(i), i);
+    for (int i = 0; i < n_; ++i) meas_qd_(i) = sensors_.rate(x_(n_ + i), i);
+    const model::Reference ref{r_, rd_, rdd_};
+    const auto sig = control::make_signals(t, meas_q_, meas_qd_, ref, controller_->lambda);
+    scheduler_.run(n, sig);
+    xbar_norm_ = controller_->estimate_norm();
+    ++r.samples;
+    return true;
+  }
+  void input_and_errors(double) {
+    // Saturate the held sum; the errors on the true state. Written on the arm's own vector
+    // type (for the two-link arm, fixed-size: the same vectorized code as before n joints).
+    constexpr int K = Arm::kDof;
+    const Eigen::Map<const JV> held(scheduler_.held_sum().data(), n_);
+    const Eigen::Map<const JV> lambda(controller_->lambda.data(), n_);
+    u_ = held.cwiseMax(-umax_).cwiseMin(umax_);
+    sat_ = (u_.array() != held.array()).template cast<double>().matrix();
+    e_ = r_ - x_.template segment<K>(0, n_);
+    ed_ = rd_ - x_.template segment<K>(n_, n_);
+    y_ = ed_ + lambda.cwiseProduct(e_);
+  }
+  bool diverged(double t, RunResult& r) {
+    if (within_limits(x_, xbar_norm_, e_, s_.limits)) return false;
+    return mark_diverged(divergence_reason(x_.allFinite(), xbar_norm_, e_.data(), n_, s_.limits, "x_bar", " rad"), t,
+                         r);
+  }
+  void add_metrics(double t) {
+    if (e_.allFinite() && u_.allFinite()) metrics_.add(t, e_, u_, xbar_norm_, sat_.sum() > 0);  // a NaN would poison the RMS
+  }
+  void step(double t) {
+    // x' = f(t, x) under the held input u_ (the integrator never sees the controller).
+    auto f = [this](double tt, const State& x) { return plant_.derivatives(tt, x, u_); };
+    step_err_ = stepper_.step(f, t, x_, h_);
+    metrics_.add_integrator_error(step_err_);
+  }
+  void invalidate() { stepper_.invalidate(); }
+  long substeps() const { return stepper_.substeps(); }
+  Metrics metrics() const { return metrics_.result(); }
+  void refresh_logged() {
+    for (int b = 0; b < scheduler_.block_count(); ++b) parts_[static_cast<std::size_t>(b)] = scheduler_.held(b);
+    if (ff_ && plant_changed_) x_true_ = ff_->regressor().true_parameters({plant_.parameters(), {}, {}});
+    plant_changed_ = false;
+  }
+
+ private:
+  const Scenario& s_;
+  double h_;
+  Arm plant_;
+  int n_;
+  model::Trajectory traj_;
+  std::unique_ptr<control::Controller> controller_;
+  Scheduler scheduler_;
+  Stepper<State> stepper_;
+  Sensors sensors_;
+  MetricsAccumulator<JV> metrics_;
+  EventQueue events_;
+  const control::FeedforwardBlock* ff_ = nullptr;
+  JV umax_;
+  bool plant_changed_ = true;  // the true parameter vector is recomputed after events only
+
+  // Current values, read by the log channels.
+  double t_ = 0, step_err_ = 0, xbar_norm_ = 0;
+  State x_;
+  JV meas_q_, meas_qd_;
+  JV r_, rd_, rdd_;  // the reference at this instant
+  JV e_, ed_, y_, u_, sat_;
+  std::vector<JVec> parts_;
+  model::ParamVec x_true_;
+};
+
+/// Runs a resolved scenario on `arm` (whose regressors are `family`).
+template <class Arm>
+RunResult simulate_rigid(const Scenario& s, Arm arm, const model::RegressorFamily* family, LogSink* sink) {
+  RigidRun<Arm> run(s, std::move(arm), family);
+  return run_instants(run, sink, s, run.dof());
+}
+
+}  // namespace racsim::sim

@@ -1,0 +1,12 @@
+#pragma once
+// The chapter 2 loop: the mass-spring-damper under a single-input scheme (str,
+// mrac) on one task (siso_run.cpp).
+
+#include "racsim/sim/simulation.h"
+
+namespace racsim::sim {
+
+/// Runs a resolved scenario of plant type msd with a chapter 2 scheme.
+RunResult simulate_siso(const Scenario& scenario, LogSink* sink);
+
+}  // namespace racsim::sim
