@@ -12,6 +12,9 @@ add_library(racsim_lib STATIC
   racsim/model/trajectory.cpp
   racsim/model/msd.cpp
   racsim/model/flexible_arm.cpp
+  racsim/model/serial_arm.cpp
+  racsim/model/serial_description.cpp
+  racsim/model/serial_regressors.cpp
   racsim/control/adaptation.cpp
   racsim/control/blocks.cpp
   racsim/control/controller.cpp

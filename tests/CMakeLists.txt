@@ -13,7 +13,7 @@ function(racsim_test name)
 endfunction()
 
 racsim_test(model_test model/rigid_arm_test.cpp model/regressor_test.cpp model/trajectory_test.cpp
-            model/flexible_arm_test.cpp)
+            model/flexible_arm_test.cpp model/serial_arm_test.cpp)
 racsim_test(control_test control/tustin_test.cpp control/blocks_test.cpp control/siso_test.cpp
             control/flex_loop_test.cpp control/coupled_loop_test.cpp)
 racsim_test(sim_test sim/integrator_test.cpp sim/noise_test.cpp sim/scheduler_test.cpp sim/simulation_test.cpp

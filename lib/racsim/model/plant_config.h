@@ -6,6 +6,7 @@
 // does when it runs is registered in sim/plants.cpp.
 
 #include <algorithm>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,8 +18,10 @@
 
 namespace racsim::model {
 
+struct SerialDescription;  // model/serial_arm.h
+
 /// Every plant type, in the order the docs list them.
-inline std::vector<std::string> plant_types() { return {"rigid2", "flexible2", "msd"}; }
+inline std::vector<std::string> plant_types() { return {"rigid2", "flexible2", "msd", "serial", "flexible_serial"}; }
 
 /// The plant types that own each plant key (other than `type`).
 struct PlantKey {
@@ -28,11 +31,15 @@ struct PlantKey {
 inline const std::vector<PlantKey>& plant_keys() {
   static const std::vector<PlantKey> k = {
       {"m", {"msd"}}, {"d", {"msd"}}, {"k", {"msd"}},
-      {"N", {"flexible2"}}, {"Ja", {"flexible2"}}, {"Ba", {"flexible2"}},
-      {"Kc", {"flexible2"}}, {"Fc", {"flexible2"}}, {"kf", {"flexible2"}},
+      {"N", {"flexible2", "flexible_serial"}}, {"Ja", {"flexible2", "flexible_serial"}},
+      {"Ba", {"flexible2", "flexible_serial"}}, {"Kc", {"flexible2", "flexible_serial"}},
+      {"Fc", {"flexible2", "flexible_serial"}}, {"kf", {"flexible2", "flexible_serial"}},
       {"m1", {"rigid2", "flexible2"}}, {"m2", {"rigid2", "flexible2"}}, {"l1", {"rigid2", "flexible2"}},
-      {"l2", {"rigid2", "flexible2"}}, {"g0", {"rigid2", "flexible2"}}, {"damping", {"rigid2", "flexible2"}},
-      {"x", {"rigid2", "flexible2"}}, {"coulomb", {"rigid2", "flexible2"}},
+      {"l2", {"rigid2", "flexible2"}}, {"g0", {"rigid2", "flexible2", "serial", "flexible_serial"}},
+      {"damping", {"rigid2", "flexible2"}}, {"x", {"rigid2", "flexible2"}}, {"coulomb", {"rigid2", "flexible2"}},
+      {"urdf", {"serial", "flexible_serial"}}, {"convention", {"serial", "flexible_serial"}},
+      {"dh", {"serial", "flexible_serial"}}, {"links", {"serial", "flexible_serial"}},
+      {"drives", {"serial", "flexible_serial"}}, {"base", {"serial", "flexible_serial"}},
   };
   return k;
 }
@@ -84,6 +91,56 @@ struct DisturbanceConfig {
   }
 };
 
+/// One link's inertial data in a DH description (SPEC 9): mass, centre of mass in the
+/// link's frame, inertia about the centre of mass in the link's axes.
+struct LinkConfig {
+  std::string name;                          ///< default "link<i>"; events name it ("<name>.m")
+  double m = 0;                              ///< kg
+  std::vector<double> r{0.0, 0.0, 0.0};      ///< m
+  std::vector<double> I{0, 0, 0, 0, 0, 0};   ///< kg m², (xx, yy, zz, xy, yz, xz)
+  template <class A>
+  void visit(A& a) {
+    a("name", name);
+    a("m", m, Spec::nonnegative("kg"));
+    a("r", r, Spec::any("m"));
+    a("I", I, Spec::any("kg*m^2"));
+    a.check(r.size() == 3, "r", "expected 3 values (x, y, z)");
+    a.check(I.size() == 6, "I", "expected 6 values (xx, yy, zz, xy, yz, xz)");
+  }
+};
+
+/// The drives of a serial arm (SPEC 9), per joint (a scalar applies to every joint):
+/// the rotor inertia Jm and gear ratio G add Jm G² to M_ii; the viscous B (at the motor)
+/// adds B G² q'; Coulomb adds |G| Tc_pos when q' > 0, |G| Tc_neg (≤ 0) when q' < 0.
+struct DrivesConfig {
+  Diag Jm = 0.0;      ///< kg m²
+  Diag G = 1.0;       ///< gear ratio (sign: the motor's sense)
+  Diag B = 0.0;       ///< N m s/rad at the motor
+  Diag Tc_pos = 0.0;  ///< N m at the motor, q' > 0
+  Diag Tc_neg = 0.0;  ///< N m at the motor, q' < 0 (≤ 0)
+  template <class A>
+  void visit(A& a) {
+    a("Jm", Jm, Spec::nonnegative("kg*m^2"));
+    a("G", G, Spec::any());
+    a("B", B, Spec::nonnegative("N*m*s/rad"));
+    a("Tc_pos", Tc_pos, Spec::nonnegative("N*m"));
+    a("Tc_neg", Tc_neg, Spec::any("N*m").at_most(0));
+  }
+};
+
+/// Where frame 0 of a DH table (or the URDF's root) sits in the world frame, whose −z gravity pulls along.
+struct BaseConfig {
+  std::vector<double> xyz{0.0, 0.0, 0.0};  ///< m
+  std::vector<double> rpy{0.0, 0.0, 0.0};  ///< rad, roll-pitch-yaw (URDF's convention: Rz(y) Ry(p) Rx(r))
+  template <class A>
+  void visit(A& a) {
+    a("xyz", xyz, Spec::any("m"));
+    a("rpy", rpy, Spec::any("rad"));
+    a.check(xyz.size() == 3, "xyz", "expected 3 values");
+    a.check(rpy.size() == 3, "rpy", "expected 3 values");
+  }
+};
+
 /// Plant description. type rigid2: the two-link arm (model/rigid_arm.h), either
 /// physical (m1, m2, l1, l2, damping, g0) or x1..x7 directly. flexible2: its
 /// flexible-joint form (model/flexible_arm.h). msd: the mass-spring-damper
@@ -108,6 +165,15 @@ struct PlantConfig {
   std::vector<double> damping{10.8, 3.2};   ///< N·m·s/rad (x4, x5)
   std::optional<std::vector<double>> x;     ///< x1..x7 given directly (excludes the physical keys)
   CoulombConfig coulomb;
+  // serial, flexible_serial: an arm of n joints from a URDF file or a DH table (model/serial_arm.h).
+  std::string urdf;                           ///< URDF file (relative to the scenario's folder)
+  std::string convention = "standard";        ///< DH form: standard or modified (Craig)
+  std::vector<std::vector<double>> dh;        ///< rows [d, a, alpha] or [d, a, alpha, offset]
+  std::vector<LinkConfig> links;              ///< DH: one per row
+  DrivesConfig drives;
+  std::optional<BaseConfig> base;
+  /// The arm described by urdf or dh, attached when the scenario is loaded (not a key).
+  std::shared_ptr<const SerialDescription> arm;
 
   template <class A>
   void visit(A& a) {
@@ -145,6 +211,29 @@ struct PlantConfig {
       a.check(damping.size() == 2, "damping", "expected 2 values (x4, x5)");
       a.check(!x || x->size() == 7, "x", "expected 7 values x1..x7");
       a.check(coulomb.Dc.size() == 2, "coulomb", "Dc: expected 2 values");
+    }
+    if (mine("urdf")) {
+      a("urdf", urdf);
+      a("convention", convention, Spec::one_of({"standard", "modified"}));
+      a("dh", dh, Spec::any("m, m, rad, rad"));
+      a("links", links);
+      a("drives", drives);
+      a("base", base);
+      if (A::kWriting && (type == "serial" || type == "flexible_serial")) a("g0", g0, Spec::nonnegative("m/s^2"));
+      const bool serial = type == "serial" || type == "flexible_serial";
+      if (serial) {
+        a.check(urdf.empty() != dh.empty(), urdf.empty() ? "type" : "dh",
+                "a serial arm is described by urdf (a file) or dh (a table), one of them");
+        a.check(urdf.empty() || !a.has("links"), "links", "a URDF file carries its links' inertial data");
+        a.check(urdf.empty() || !a.has("convention"), "convention", "the DH convention belongs to a dh table");
+        for (std::size_t i = 0; i < dh.size(); ++i)
+          a.check(dh[i].size() == 3 || dh[i].size() == 4, "dh." + std::to_string(i),
+                  "expected a row [d, a, alpha] or [d, a, alpha, offset] (m, m, rad, rad), found a row of " +
+                      std::to_string(dh[i].size()));
+        a.check(dh.empty() || links.size() == dh.size(), "links",
+                "expected one entry per dh row (" + std::to_string(dh.size()) + "), found " +
+                    std::to_string(links.size()));
+      }
     }
   }
 };

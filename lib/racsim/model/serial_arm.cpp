@@ -1,0 +1,444 @@
+#include "racsim/model/serial_arm.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace racsim::model {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+namespace {
+
+// ---- Spatial vectors in body coordinates ------------------------------------------------
+
+struct Motion {  // angular velocity, linear velocity of the point at the frame origin
+  Vector3d w = Vector3d::Zero(), v = Vector3d::Zero();
+};
+struct Force {  // moment about the frame origin, force
+  Vector3d n = Vector3d::Zero(), f = Vector3d::Zero();
+};
+
+Motion operator+(const Motion& a, const Motion& b) { return {a.w + b.w, a.v + b.v}; }
+Motion operator*(const Motion& a, double s) { return {a.w * s, a.v * s}; }
+Force& operator+=(Force& a, const Force& b) {
+  a.n += b.n;
+  a.f += b.f;
+  return a;
+}
+// Motion cross motion: (w1, v1) x (w2, v2) = (w1 x w2, w1 x v2 + v1 x w2).
+Motion cross(const Motion& a, const Motion& b) { return {a.w.cross(b.w), a.w.cross(b.v) + a.v.cross(b.w)}; }
+// Motion cross force: (w, v) x* (n, f) = (w x n + v x f, w x f).
+Force cross_star(const Motion& a, const Force& b) { return {a.w.cross(b.n) + a.v.cross(b.f), a.w.cross(b.f)}; }
+double dot(const Motion& a, const Force& b) { return a.w.dot(b.n) + a.v.dot(b.f); }
+
+// The spatial inertia (m, h = m c, I about the origin) applied to a motion.
+Force inertia_times(double m, const Vector3d& h, const Matrix3d& I, const Motion& x) {
+  return {I * x.w + h.cross(x.v), m * x.v - h.cross(x.w)};
+}
+
+// Parent -> child for motions; child -> parent for forces. R: the child's axes in the
+// parent's coordinates; p: the child's origin in the parent's coordinates.
+Motion to_child(const Matrix3d& R, const Vector3d& p, const Motion& x) {
+  return {R.transpose() * x.w, R.transpose() * (x.v + x.w.cross(p))};
+}
+Force to_parent(const Matrix3d& R, const Vector3d& p, const Force& x) {
+  const Vector3d f = R * x.f;
+  return {R * x.n + p.cross(f), f};
+}
+
+Matrix3d skew(const Vector3d& a) {
+  Matrix3d s;
+  s << 0, -a(2), a(1), a(2), 0, -a(0), -a(1), a(0), 0;
+  return s;
+}
+
+// Column c of K(w): the linear map π -> I(π) w for one link's 10 standard parameters
+// (m, hx, hy, hz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz).
+Force inertia_column(int c, const Motion& x) {
+  Force out;
+  if (c == 0) {  // m: f = m v
+    out.f = x.v;
+  } else if (c <= 3) {  // h: n = h x v, f = -h x w = w x h
+    Vector3d e = Vector3d::Zero();
+    e(c - 1) = 1;
+    out.n = e.cross(x.v);
+    out.f = x.w.cross(e);
+  } else {  // I about the origin: n = I w
+    const Vector3d& w = x.w;
+    switch (c) {
+      case 4: out.n = Vector3d(w(0), 0, 0); break;     // Ixx
+      case 5: out.n = Vector3d(w(1), w(0), 0); break;  // Ixy
+      case 6: out.n = Vector3d(w(2), 0, w(0)); break;  // Ixz
+      case 7: out.n = Vector3d(0, w(1), 0); break;     // Iyy
+      case 8: out.n = Vector3d(0, w(2), w(1)); break;  // Iyz
+      default: out.n = Vector3d(0, 0, w(2)); break;    // Izz
+    }
+  }
+  return out;
+}
+
+Motion twist_of(const Eigen::Matrix<double, 6, kMaxJoints>& S, int i) {
+  return {S.col(i).head<3>(), S.col(i).tail<3>()};
+}
+
+// x = M⁻¹ b for a symmetric positive definite M, by Cholesky M = L L^T (small n: written out).
+JVec cholesky_solve(JMat M, const JVec& b) {
+  const int n = static_cast<int>(M.rows());
+  for (int j = 0; j < n; ++j) {  // L in the lower triangle of M
+    double d = M(j, j);
+    for (int k = 0; k < j; ++k) d -= M(j, k) * M(j, k);
+    if (!(d > 0)) return JVec::Constant(n, std::numeric_limits<double>::quiet_NaN());  // not positive definite
+    const double l = std::sqrt(d);
+    M(j, j) = l;
+    for (int i = j + 1; i < n; ++i) {
+      double s = M(i, j);
+      for (int k = 0; k < j; ++k) s -= M(i, k) * M(j, k);
+      M(i, j) = s / l;
+    }
+  }
+  JVec x = b;
+  for (int i = 0; i < n; ++i) {  // L y = b
+    for (int k = 0; k < i; ++k) x(i) -= M(i, k) * x(k);
+    x(i) /= M(i, i);
+  }
+  for (int i = n - 1; i >= 0; --i) {  // L^T x = y
+    for (int k = i + 1; k < n; ++k) x(i) -= M(k, i) * x(k);
+    x(i) /= M(i, i);
+  }
+  return x;
+}
+
+}  // namespace
+
+DriveTerms SerialDescription::drive_terms() const {
+  DriveTerms t;
+  for (const auto& l : links) {
+    t.armature = t.armature || l.Jm != 0;
+    t.viscous = t.viscous || l.B != 0 || l.damping != 0;
+    t.coulomb = t.coulomb || l.Tc_pos != 0 || l.Tc_neg != 0 || l.friction != 0;
+  }
+  return t;
+}
+
+// The pose of every body frame in its parent's at one configuration.
+struct SerialArm::Frames {
+  Matrix3d R[kMaxJoints];
+  Vector3d p[kMaxJoints];
+};
+
+SerialArm::SerialArm(std::shared_ptr<const SerialDescription> d, const DisturbanceConfig& dist,
+                     std::optional<DriveTerms> terms)
+    : d_(std::move(d)), n_(d_->dof()), terms_(terms.value_or(d_->drive_terms())), dist_(dist) {
+  if (n_ < 1 || n_ > kMaxJoints)
+    throw std::invalid_argument(d_->source + ": " + std::to_string(n_) + " joints; racsim takes 1 to " +
+                                std::to_string(kMaxJoints));
+  d_const_ = dist.constant.expand<JVec>(n_);
+  d_amp_ = dist.sine ? dist.sine->amplitude.expand<JVec>(n_) : JVec::Zero(n_);
+  S_.setZero();
+  mass_.resize(n_);
+  armature_.resize(n_), Fv_.resize(n_), Fcp_.resize(n_), Fcn_.resize(n_);
+  for (int i = 0; i < n_; ++i) {
+    const SerialLink& l = d_->links[static_cast<std::size_t>(i)];
+    const Vector3d axis = l.RP.transpose() * Vector3d::UnitZ();
+    if (l.prismatic) {
+      S_.col(i) << Vector3d::Zero(), axis;
+    } else {
+      S_.col(i) << axis, axis.cross(l.RP.transpose() * l.pP);
+    }
+    mass_(i) = l.m;
+    armature_(i) = l.Jm * l.G * l.G;
+    Fv_(i) = l.B * l.G * l.G + l.damping;
+    Fcp_(i) = std::abs(l.G) * l.Tc_pos + l.friction;
+    Fcn_(i) = std::abs(l.G) * l.Tc_neg - l.friction;
+  }
+  const int p = 10 * n_ + n_ * ((terms_.armature ? 1 : 0) + (terms_.viscous ? 1 : 0) + (terms_.coulomb ? 2 : 0));
+  if (p > kMaxParams)
+    throw std::invalid_argument(d_->source + ": " + std::to_string(p) + " standard parameters; racsim takes up to " +
+                                std::to_string(kMaxParams));
+  pi_.setZero(p);
+  update_inertias();
+}
+
+void SerialArm::update_inertias() {
+  for (int i = 0; i < n_; ++i) {
+    const SerialLink& l = d_->links[static_cast<std::size_t>(i)];
+    const double m = mass_(i);
+    m_[i] = m;
+    h_[i] = m * l.c;
+    // Parallel axes: I_O = I_c + m (|c|² 1 − c c^T).
+    I_[i] = l.Ic + m * (l.c.squaredNorm() * Matrix3d::Identity() - l.c * l.c.transpose());
+    pi_.segment<10>(10 * i) << m, h_[i](0), h_[i](1), h_[i](2), I_[i](0, 0), I_[i](0, 1), I_[i](0, 2), I_[i](1, 1),
+        I_[i](1, 2), I_[i](2, 2);
+  }
+  int k = 10 * n_;
+  if (terms_.armature) pi_.segment(k, n_) = armature_, k += n_;
+  if (terms_.viscous) pi_.segment(k, n_) = Fv_, k += n_;
+  if (terms_.coulomb) {
+    pi_.segment(k, n_) = Fcp_, k += n_;
+    pi_.segment(k, n_) = Fcn_;
+  }
+}
+
+void SerialArm::frames(const JVec& q, Frames& f) const {
+  for (int i = 0; i < n_; ++i) {
+    const SerialLink& l = d_->links[static_cast<std::size_t>(i)];
+    const double x = q(i) + l.offset;
+    if (l.prismatic) {
+      f.R[i] = l.RA * l.RP;
+      f.p[i] = l.pA + l.RA * (l.pP + x * Vector3d::UnitZ());
+    } else {
+      const double c = std::cos(x), s = std::sin(x);
+      Matrix3d RAz;  // RA Rz(x): the columns of RA turned about its third
+      RAz.col(0) = c * l.RA.col(0) + s * l.RA.col(1);
+      RAz.col(1) = c * l.RA.col(1) - s * l.RA.col(0);
+      RAz.col(2) = l.RA.col(2);
+      f.R[i] = RAz * l.RP;
+      f.p[i] = l.pA + RAz * l.pP;
+    }
+  }
+}
+
+void SerialArm::recursion(const Frames& fr, const JVec& qd, const JVec& v, const JVec& a, bool gravity,
+                          JVec& tau) const {
+  Motion vel, velr, accr;  // of the parent, in its coordinates
+  if (gravity) accr.v = Vector3d(0, 0, d_->g0);  // the base accelerates up: gravity on every link
+  Force F[kMaxJoints];
+  for (int i = 0; i < n_; ++i) {
+    const Motion S = twist_of(S_, i);
+    vel = to_child(fr.R[i], fr.p[i], vel) + S * qd(i);
+    velr = to_child(fr.R[i], fr.p[i], velr) + S * v(i);
+    accr = to_child(fr.R[i], fr.p[i], accr) + S * a(i) + cross(velr, S * qd(i));
+    // F = I a_r + ½ [v x* I v_r + I (v x v_r) + v_r x* I v]  (Christoffel-consistent)
+    const Force Ivr = inertia_times(m_[i], h_[i], I_[i], velr), Iv = inertia_times(m_[i], h_[i], I_[i], vel);
+    Force Fi = inertia_times(m_[i], h_[i], I_[i], accr + cross(vel, velr) * 0.5);
+    const Force c1 = cross_star(vel, Ivr), c2 = cross_star(velr, Iv);
+    Fi.n += 0.5 * (c1.n + c2.n);
+    Fi.f += 0.5 * (c1.f + c2.f);
+    F[i] = Fi;
+  }
+  tau.resize(n_);
+  for (int i = n_ - 1; i >= 0; --i) {
+    tau(i) = dot(twist_of(S_, i), F[i]);
+    if (i > 0) F[i - 1] += to_parent(fr.R[i], fr.p[i], F[i]);
+  }
+}
+
+void SerialArm::bias(const Frames& fr, const JVec& qd, JVec& tau) const {
+  Motion vel, acc;
+  acc.v = Vector3d(0, 0, d_->g0);
+  Force F[kMaxJoints];
+  for (int i = 0; i < n_; ++i) {
+    const Motion Sq = twist_of(S_, i) * qd(i);
+    vel = to_child(fr.R[i], fr.p[i], vel) + Sq;
+    acc = to_child(fr.R[i], fr.p[i], acc) + cross(vel, Sq);
+    F[i] = inertia_times(m_[i], h_[i], I_[i], acc);
+    F[i] += cross_star(vel, inertia_times(m_[i], h_[i], I_[i], vel));
+  }
+  tau.resize(n_);
+  for (int i = n_ - 1; i >= 0; --i) {
+    tau(i) = dot(twist_of(S_, i), F[i]);
+    if (i > 0) F[i - 1] += to_parent(fr.R[i], fr.p[i], F[i]);
+  }
+}
+
+JVec SerialArm::friction(const JVec& v) const {
+  JVec f(n_);
+  for (int i = 0; i < n_; ++i) f(i) = Fv_(i) * v(i) + (v(i) > 0 ? Fcp_(i) : v(i) < 0 ? Fcn_(i) : 0.0);
+  return f;
+}
+
+JVec SerialArm::viscous() const { return Fv_; }
+
+JVec SerialArm::slotine_li(const JVec& q, const JVec& qd, const JVec& v, const JVec& a) const {
+  Frames fr;
+  frames(q, fr);
+  JVec tau;
+  recursion(fr, qd, v, a, true, tau);
+  return tau + armature_.cwiseProduct(a) + friction(v);
+}
+
+JVec SerialArm::inverse_dynamics(const JVec& q, const JVec& qd, const JVec& qdd) const {
+  return slotine_li(q, qd, qd, qdd);
+}
+
+JVec SerialArm::gravity_torque(const JVec& q) const {
+  Frames fr;
+  frames(q, fr);
+  const JVec zero = JVec::Zero(n_);
+  JVec tau;
+  recursion(fr, zero, zero, zero, true, tau);
+  return tau;
+}
+
+JMat SerialArm::mass_matrix(const JVec& q) const {
+  Frames fr;
+  frames(q, fr);
+  JMat M;
+  mass_matrix(fr, M);
+  return M;
+}
+
+void SerialArm::mass_matrix(const Frames& fr, JMat& M) const {
+  // Composite inertias, tip to base, each in its own body frame.
+  double mc[kMaxJoints];
+  Vector3d hc[kMaxJoints];
+  Matrix3d Icmp[kMaxJoints];
+  for (int i = 0; i < n_; ++i) mc[i] = m_[i], hc[i] = h_[i], Icmp[i] = I_[i];
+  for (int i = n_ - 1; i > 0; --i) {
+    // The subtree's inertia in the parent's frame: I' = R I R^T − m [p]×² − [p]×[Rh]× − [Rh]×[p]×,
+    // with [a]×[b]× = b a^T − (a·b) 1.
+    const Matrix3d& R = fr.R[i];
+    const Vector3d& p = fr.p[i];
+    const Vector3d Rh = R * hc[i];
+    const double m = mc[i];
+    const Matrix3d outer = Rh * p.transpose();
+    Matrix3d add = R * Icmp[i] * R.transpose() - m * (p * p.transpose()) - outer - outer.transpose();
+    add.diagonal().array() += m * p.squaredNorm() + 2 * p.dot(Rh);
+    mc[i - 1] += m;
+    hc[i - 1] += Rh + m * p;
+    Icmp[i - 1] += add;
+  }
+  M.resize(n_, n_);
+  for (int i = 0; i < n_; ++i) {
+    Force F = inertia_times(mc[i], hc[i], Icmp[i], twist_of(S_, i));
+    M(i, i) = dot(twist_of(S_, i), F) + armature_(i);
+    for (int j = i - 1; j >= 0; --j) {
+      F = to_parent(fr.R[j + 1], fr.p[j + 1], F);
+      M(i, j) = M(j, i) = dot(twist_of(S_, j), F);
+    }
+  }
+}
+
+JMat SerialArm::coriolis(const JVec& q, const JVec& qd) const {
+  Frames fr;
+  frames(q, fr);
+  JMat C(n_, n_);
+  const JVec zero = JVec::Zero(n_);
+  for (int j = 0; j < n_; ++j) {
+    JVec e = JVec::Zero(n_), tau;
+    e(j) = 1;
+    recursion(fr, qd, e, zero, false, tau);
+    C.col(j) = tau;
+  }
+  return C;
+}
+
+JVec SerialArm::disturbance(double t) const {
+  if (!dist_.sine) return d_const_;
+  return d_const_ + d_amp_ * std::sin(dist_.sine->omega * t + dist_.sine->phase);
+}
+
+SerialArm::State SerialArm::derivatives(double t, const State& x, const JVec& u) const {
+  const JVec q = x.head(n_), qd = x.tail(n_);
+  Frames fr;
+  frames(q, fr);
+  // Bias: C q' + g + f(q'); then M q'' = u − d − bias by Cholesky.
+  JVec b;
+  bias(fr, qd, b);
+  const JVec rhs = u - disturbance(t) - b - friction(qd);
+  JMat M;
+  mass_matrix(fr, M);
+  State out(2 * n_);
+  out.head(n_) = qd;
+  out.tail(n_) = cholesky_solve(M, rhs);
+  return out;
+}
+
+double SerialArm::energy(const JVec& q, const JVec& qd) const {
+  Frames fr;
+  frames(q, fr);
+  Motion vel;
+  Matrix3d R = Matrix3d::Identity();
+  Vector3d p = Vector3d::Zero();
+  double kinetic = 0, potential = 0;
+  for (int i = 0; i < n_; ++i) {
+    vel = to_child(fr.R[i], fr.p[i], vel) + twist_of(S_, i) * qd(i);
+    kinetic += 0.5 * dot(vel, inertia_times(m_[i], h_[i], I_[i], vel)) + 0.5 * armature_(i) * qd(i) * qd(i);
+    p = p + R * fr.p[i];
+    R = R * fr.R[i];
+    potential += d_->g0 * (m_[i] * p(2) + (R * h_[i])(2));
+  }
+  return kinetic + potential;
+}
+
+void SerialArm::regressor(const JVec& q, const JVec& qd, const JVec& v, const JVec& a, const JVec& fv,
+                          RegressorMat& Y) const {
+  Frames fr;
+  frames(q, fr);
+  const int p = parameter_count();
+  Y.setZero(n_, p);
+  Motion vel, velr, accr;
+  accr.v = Vector3d(0, 0, d_->g0);
+  // Every earlier joint's twist in the current body frame.
+  Motion axes[kMaxJoints];
+  for (int k = 0; k < n_; ++k) {
+    const Motion S = twist_of(S_, k);
+    vel = to_child(fr.R[k], fr.p[k], vel) + S * qd(k);
+    velr = to_child(fr.R[k], fr.p[k], velr) + S * v(k);
+    accr = to_child(fr.R[k], fr.p[k], accr) + S * a(k) + cross(velr, S * qd(k));
+    for (int j = 0; j < k; ++j) axes[j] = to_child(fr.R[k], fr.p[k], axes[j]);
+    axes[k] = S;
+    // Φ_c = K_c(a_r + ½ v x v_r) + ½ [v x* K_c(v_r) + v_r x* K_c(v)]: link k's wrench per parameter.
+    const Motion at = accr + cross(vel, velr) * 0.5;
+    for (int c = 0; c < 10; ++c) {
+      Force phi = inertia_column(c, at);
+      const Force c1 = cross_star(vel, inertia_column(c, velr)), c2 = cross_star(velr, inertia_column(c, vel));
+      phi.n += 0.5 * (c1.n + c2.n);
+      phi.f += 0.5 * (c1.f + c2.f);
+      for (int j = 0; j <= k; ++j) Y(j, 10 * k + c) = dot(axes[j], phi);
+    }
+  }
+  int col = 10 * n_;
+  if (terms_.armature) {
+    for (int j = 0; j < n_; ++j) Y(j, col + j) = a(j);
+    col += n_;
+  }
+  if (terms_.viscous) {
+    for (int j = 0; j < n_; ++j) Y(j, col + j) = fv(j);
+    col += n_;
+  }
+  if (terms_.coulomb) {
+    for (int j = 0; j < n_; ++j) {
+      Y(j, col + j) = fv(j) > 0 ? 1.0 : 0.0;
+      Y(j, col + n_ + j) = fv(j) < 0 ? 1.0 : 0.0;
+    }
+  }
+}
+
+std::vector<std::string> SerialArm::parameter_names() const {
+  std::vector<std::string> out;
+  const char* link_params[] = {"m [kg]", "mcx [kg*m]", "mcy [kg*m]", "mcz [kg*m]", "Ixx [kg*m^2]",
+                               "Ixy [kg*m^2]", "Ixz [kg*m^2]", "Iyy [kg*m^2]", "Iyz [kg*m^2]", "Izz [kg*m^2]"};
+  for (const auto& l : d_->links)
+    for (const char* p : link_params) out.push_back(l.name + "." + p);
+  auto per_joint = [&](const char* what, const char* rev, const char* pri) {
+    for (const auto& l : d_->links) out.push_back(l.joint + "." + what + " [" + (l.prismatic ? pri : rev) + "]");
+  };
+  if (terms_.armature) per_joint("J", "kg*m^2", "kg");
+  if (terms_.viscous) per_joint("Fv", "N*m*s/rad", "N*s/m");
+  if (terms_.coulomb) {
+    per_joint("Fc+", "N*m", "N");
+    per_joint("Fc-", "N*m", "N");
+  }
+  return out;
+}
+
+std::vector<std::string> SerialArm::event_parameters() const {
+  std::vector<std::string> out;
+  for (const auto& l : d_->links) out.push_back(l.name + ".m");
+  return out;
+}
+
+void SerialArm::apply(const std::string& name, ParamOp op, double value) {
+  for (int i = 0; i < n_; ++i)
+    if (name == d_->links[static_cast<std::size_t>(i)].name + ".m") {
+      apply_op(mass_(i), op, value);
+      update_inertias();
+      return;
+    }
+  throw std::invalid_argument("unknown plant parameter for an event: " + name);
+}
+
+}  // namespace racsim::model

@@ -1,0 +1,162 @@
+#pragma once
+// A serial arm of n joints (revolute or prismatic) and its rigid-body dynamics
+// by the recursive algorithms (SPEC 9):
+//
+//   M(q) q'' + C(q, q') q' + g(q) + f(q') + d(t) = u
+//
+// Each link i has a body frame B_i (its DH frame, or its URDF link frame):
+//   B_i = B_{i−1} · A_i · Z_i(q_i + offset_i) · P_i
+// with A_i and P_i fixed transforms and Z_i a rotation about (revolute) or a
+// translation along (prismatic) the z axis of the joint frame. Standard DH:
+// A_i = I (the base pose for i = 1), P_i = Tz(d_i) Tx(a_i) Rx(α_i); Craig's
+// modified DH: A_i = Rx(α_{i−1}) Tx(a_{i−1}), P_i = Tz(d_i); URDF: A_i = the
+// joint origin (aligning its axis with z), P_i = the alignment undone. Gravity
+// acts along −z of the world frame B_0 with magnitude g0.
+//
+// Algorithms, on spatial vectors in body coordinates (motion (ω, v at the
+// frame origin), force (n, f)):
+//   - the Slotine–Li form τ = M(q) a + C(q, q') v + g(q) + f(v) by the modified
+//     Newton–Euler recursion with two velocity arguments (v_i from q', v_ri from
+//     v, a_ri from a): a_ri = X a_r(i−1) + S_i a_i + v_ri × S_i q'_i and, per
+//     body, F_i = I_i a_ri + ½[v_i ×* I_i v_ri + I_i (v_i × v_ri) + v_ri ×* I_i v_i],
+//     whose C is the Christoffel-consistent one (M' − 2C skew, C(q, x) y = C(q, y) x);
+//     with v = q', a = q'' it is the Newton–Euler inverse dynamics;
+//   - M(q) by the composite-rigid-body algorithm; the forward dynamics
+//     q'' = M⁻¹ (u − d − τ(q, q', q', 0)) by Cholesky (see docs/serial.md for why
+//     CRBA + Cholesky rather than ABA);
+//   - the regressor Y with τ = Y π over the standard parameters π: per link
+//     (m, m cx, m cy, m cz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz), the inertia about the
+//     body frame's origin in its axes; then per joint, for the drive terms the
+//     description turns on, the armature J = Jm G², the viscous Fv = B G² +
+//     damping, and the Coulomb levels Fc+ = |G| Tc+ + friction, Fc− = |G| Tc− −
+//     friction (applied when the velocity is > 0, < 0).
+// Nothing allocates on the heap for any n ≤ kMaxJoints.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "racsim/core/channel.h"
+#include "racsim/core/types.h"
+#include "racsim/model/config_spec.h"
+#include "racsim/model/plant_config.h"
+#include "racsim/model/regressor.h"
+
+namespace racsim::model {
+
+/// One joint and the link it moves, as read from a DH table or a URDF file.
+struct SerialLink {
+  std::string joint = "joint";  ///< joint name (URDF), or "joint<i>"
+  std::string name = "link";    ///< link name: events name it ("<name>.m")
+  bool prismatic = false;
+  Eigen::Matrix3d RA = Eigen::Matrix3d::Identity();  ///< A_i: parent body frame -> joint frame
+  Eigen::Vector3d pA = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d RP = Eigen::Matrix3d::Identity();  ///< P_i: joint frame (moved) -> body frame
+  Eigen::Vector3d pP = Eigen::Vector3d::Zero();
+  double offset = 0;  ///< rad (m): the joint's zero
+  double m = 0;                                        ///< kg
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();         ///< m, centre of mass in the body frame
+  Eigen::Matrix3d Ic = Eigen::Matrix3d::Zero();        ///< kg m², inertia about the centre of mass, body axes
+  // Drive at the motor (SPEC 9): rotor inertia, gear ratio, viscous and Coulomb friction.
+  double Jm = 0, G = 1, B = 0, Tc_pos = 0, Tc_neg = 0;
+  // Link side (URDF <dynamics damping friction>).
+  double damping = 0, friction = 0;
+  std::optional<double> lower, upper, velocity, effort;  ///< limits, when given
+};
+
+/// Which drive columns the standard parameter vector carries after the links' 10.
+struct DriveTerms {
+  bool armature = false, viscous = false, coulomb = false;
+};
+
+/// A whole arm: where it came from, gravity, its links base to tip.
+struct SerialDescription {
+  std::string source;  ///< for messages: the URDF file or "plant.dh"
+  double g0 = 9.81;    ///< m/s², along −z of the world frame
+  std::vector<SerialLink> links;
+  int dof() const { return static_cast<int>(links.size()); }
+  /// The drive terms any link has (reflected: a flexible arm adds armature and viscous).
+  DriveTerms drive_terms() const;
+};
+
+class SerialArm {
+ public:
+  static constexpr int kDof = Eigen::Dynamic;
+  using State = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 2 * kMaxJoints, 1>;  ///< (q, q')
+
+  /// `terms`: the drive columns of the regressor (the description's own if not given).
+  explicit SerialArm(std::shared_ptr<const SerialDescription> d, const DisturbanceConfig& dist = {},
+                     std::optional<DriveTerms> terms = std::nullopt);
+
+  int dof() const { return n_; }
+  const SerialDescription& description() const { return *d_; }
+
+  /// State derivative under the held input u.
+  State derivatives(double t, const State& x, const JVec& u) const;
+
+  /// τ = M(q) q'' + C(q, q') q' + g(q) + f(q'): the torque that produces q''.
+  JVec inverse_dynamics(const JVec& q, const JVec& qd, const JVec& qdd) const;
+  /// M(q) a + C(q, q') v + g(q) + f(v), C the Christoffel-consistent matrix.
+  JVec slotine_li(const JVec& q, const JVec& qd, const JVec& v, const JVec& a) const;
+  JMat mass_matrix(const JVec& q) const;
+  /// C(q, q') column by column from the Slotine–Li form.
+  JMat coriolis(const JVec& q, const JVec& qd) const;
+  /// g(q) = ∂V/∂q, the torque that holds the arm still.
+  JVec gravity_torque(const JVec& q) const;
+  /// The friction torque at joint velocities v (viscous and Coulomb, link side).
+  JVec friction(const JVec& v) const;
+  /// Viscous coefficients per joint, link side (Fv = B G² + damping).
+  JVec viscous() const;
+  /// Kinetic (rotor inertias included) plus potential energy, J.
+  double energy(const JVec& q, const JVec& qd) const;
+  /// d(t) per joint.
+  JVec disturbance(double t) const;
+
+  /// The standard parameter vector π (as the events leave it), and its names with units.
+  const ParamVec& parameters() const { return pi_; }
+  int parameter_count() const { return static_cast<int>(pi_.size()); }
+  std::vector<std::string> parameter_names() const;
+  const DriveTerms& drive_terms() const { return terms_; }
+
+  /// Y (n x p) with Y π = M a + C(q, q') v + g + f(fv): the friction columns at velocities fv.
+  void regressor(const JVec& q, const JVec& qd, const JVec& v, const JVec& a, const JVec& fv,
+                 RegressorMat& Y) const;
+
+  /// Names an event may change: "<link>.m" for every link.
+  std::vector<std::string> event_parameters() const;
+  /// Event on "<link>.m": the mass changes, the centre of mass and the inertia about it stay
+  /// (a payload lumped at the centre of mass).
+  void apply(const std::string& name, ParamOp op, double value);
+  /// Its logged quantities: the link masses after the events.
+  void channels(ChannelList& c) const { c.push_back({"plant/m", "kg", "link masses (after events)", n_, mass_.data(), {}}); }
+
+ private:
+  struct Frames;
+  void frames(const JVec& q, Frames& f) const;
+  // The recursion of the Slotine–Li form on the links only (no drive terms): τ for body
+  // velocities from qd, reference velocities from v, reference accelerations from a.
+  void recursion(const Frames& f, const JVec& qd, const JVec& v, const JVec& a, bool gravity, JVec& tau) const;
+  // The plain Newton–Euler recursion (v = q'): C(q, q') q' + g(q) with a = 0, the bias of the forward dynamics.
+  void bias(const Frames& f, const JVec& qd, JVec& tau) const;
+  void mass_matrix(const Frames& f, JMat& M) const;
+  void update_inertias();
+
+  std::shared_ptr<const SerialDescription> d_;
+  int n_;
+  DriveTerms terms_;
+  DisturbanceConfig dist_;
+  JVec d_const_, d_amp_;
+  // Per link: the joint's twist in its body frame, and the spatial inertia about the body origin.
+  Eigen::Matrix<double, 6, kMaxJoints> S_;
+  double m_[kMaxJoints];
+  Eigen::Vector3d h_[kMaxJoints];
+  Eigen::Matrix3d I_[kMaxJoints];
+  JVec mass_;  // logged
+  JVec armature_, Fv_, Fcp_, Fcn_;  // link side, per joint
+  ParamVec pi_;
+};
+
+}  // namespace racsim::model

@@ -1,0 +1,167 @@
+// The serial arm's recursive dynamics (model/serial_arm.h) against independent
+// facts: the closed-form two-link arm (SPEC 1.1) written as a serial arm; on the
+// 6-DOF PUMA 560 (SPEC 9) at random states, M symmetric positive definite,
+// M' − 2C skew with M' by finite differences along a motion, the Christoffel
+// symmetry C(q, x) y = C(q, y) x, Y π equal to the Newton–Euler torque, the base
+// regressor times the base parameters equal to the full product, the forward
+// dynamics inverting the inverse dynamics, and the published gravity load g(qn).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "racsim/model/rigid_arm.h"
+#include "racsim/model/serial_arm.h"
+#include "racsim/model/serial_description.h"
+#include "racsim/model/serial_regressors.h"
+#include "serial_fixtures.h"
+
+namespace racsim::model {
+namespace {
+
+using testing_support::puma560_dh;
+using testing_support::thesis_two_link_dh;
+
+JVec random_vec(std::mt19937& rng, int n, double a) {
+  std::uniform_real_distribution<double> U(-a, a);
+  JVec v(n);
+  for (int i = 0; i < n; ++i) v(i) = U(rng);
+  return v;
+}
+
+double rel(const JVec& a, const JVec& b) { return (a - b).cwiseAbs().maxCoeff() / (1 + b.cwiseAbs().maxCoeff()); }
+double rel(const JMat& a, const JMat& b) { return (a - b).cwiseAbs().maxCoeff() / (1 + b.cwiseAbs().maxCoeff()); }
+
+TEST(SerialTwoLink, EqualsTheClosedFormArm) {
+  const RigidArm closed(PlantConfig{}, DisturbanceConfig{});
+  const SerialArm serial(serial_description(thesis_two_link_dh()));
+  ASSERT_EQ(serial.dof(), 2);
+  std::mt19937 rng(1);
+  for (int trial = 0; trial < 200; ++trial) {
+    const JVec q = random_vec(rng, 2, M_PI), qd = random_vec(rng, 2, 3), v = random_vec(rng, 2, 3),
+               a = random_vec(rng, 2, 10);
+    const Vec2 q2(q(0), q(1)), qd2(qd(0), qd(1));
+    EXPECT_LT(rel(serial.mass_matrix(q), JMat(closed.mass(q2))), 1e-12);
+    EXPECT_LT(rel(serial.coriolis(q, qd), JMat(closed.coriolis(q2, qd2))), 1e-12);
+    EXPECT_LT(rel(serial.gravity_torque(q), JVec(closed.gravity(q2))), 1e-12);
+    // The regressors: Y π (standard and base) against the thesis's W7 x, both M a + C v + D v + g.
+    const TwoLinkRegressors two;
+    const auto W7 = two.make("coupled7");
+    RegressorMat W;
+    W7->evaluate(q, qd, v, a, W);
+    const JVec want = W * W7->true_parameters({closed.x(), {}, {}});
+    const SerialRegressors family(serial_description(thesis_two_link_dh()), serial.drive_terms());
+    for (const char* name : {"standard", "base"}) {
+      const auto Y = family.make(name);
+      RegressorMat Ym;
+      Y->evaluate(q, qd, v, a, Ym);
+      const JVec got = Ym * Y->true_parameters({serial.parameters(), {}, {}});
+      EXPECT_LT(rel(got, want), 1e-12) << name;
+    }
+  }
+}
+
+TEST(SerialTwoLink, BaseParametersAreThoseOfThePlanarTwoLinkArm) {
+  // A planar 2R arm under in-plane gravity has 6 base inertial parameters (Khalil & Dombre:
+  // ZZ1R = ZZ1 + l1² m2, MX1R = MX1 + l1 m2, MY1, ZZ2, MX2, MY2), here with the 2 viscous
+  // coefficients: 8 of the 24 standard ones. (The thesis's 7 x's also assume the centres of
+  // mass on the links' axes, MY1 = MY2 = 0, which is a value, not a structure.)
+  const SerialArm serial(serial_description(thesis_two_link_dh()));
+  ASSERT_EQ(serial.parameter_count(), 2 * 10 + 2);
+  const BaseParameters b = find_base_parameters(serial);
+  EXPECT_EQ(b.rank(), 8);
+}
+
+class Puma : public ::testing::Test {
+ protected:
+  Puma() : d_(serial_description(puma560_dh())), arm_(d_) {}
+  std::shared_ptr<const SerialDescription> d_;
+  SerialArm arm_;
+};
+
+TEST_F(Puma, PublishedGravityLoadAtQn) {
+  // SPEC 9: g(qn) = (0, 31.6399, 6.0351, 0, 0.0283, 0) N m, qn = (0, π/4, π, 0, π/4, 0).
+  JVec qn(6);
+  qn << 0, M_PI / 4, M_PI, 0, M_PI / 4, 0;
+  const JVec g = arm_.gravity_torque(qn);
+  const double want[] = {0, 31.6399, 6.0351, 0, 0.0283, 0};
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(g(i), want[i], 5e-5) << "joint " << i + 1;
+}
+
+TEST_F(Puma, MassMatrixIsSymmetricPositiveDefinite) {
+  std::mt19937 rng(2);
+  for (int trial = 0; trial < 200; ++trial) {
+    const JMat M = arm_.mass_matrix(random_vec(rng, 6, M_PI));
+    EXPECT_LT((M - M.transpose()).cwiseAbs().maxCoeff(), 1e-14 * M.cwiseAbs().maxCoeff());
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<JMat>(M).eigenvalues().minCoeff(), 0);
+  }
+}
+
+TEST_F(Puma, MdotMinusTwoCIsSkew) {
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 50; ++trial) {
+    const JVec q = random_vec(rng, 6, M_PI), qd = random_vec(rng, 6, 2);
+    const double h = 1e-6;  // central difference of M along the motion q + t q'
+    const JMat Mdot = (arm_.mass_matrix(q + h * qd) - arm_.mass_matrix(q - h * qd)) / (2 * h);
+    const JMat N = Mdot - 2 * arm_.coriolis(q, qd);
+    EXPECT_LT((N + N.transpose()).cwiseAbs().maxCoeff(), 1e-7 * (1 + Mdot.cwiseAbs().maxCoeff()));
+    EXPECT_GT(N.cwiseAbs().maxCoeff(), 1e-3);  // skew, not zero
+  }
+}
+
+TEST_F(Puma, CoriolisIsChristoffelSymmetric) {
+  // C(q, x) y = C(q, y) x: the Christoffel symbols are symmetric in their velocity indices.
+  std::mt19937 rng(4);
+  for (int trial = 0; trial < 50; ++trial) {
+    const JVec q = random_vec(rng, 6, M_PI), x = random_vec(rng, 6, 2), y = random_vec(rng, 6, 2);
+    const JVec a = arm_.coriolis(q, x) * y, b = arm_.coriolis(q, y) * x;
+    EXPECT_LT(rel(a, b), 1e-12);
+  }
+}
+
+TEST_F(Puma, RegressorTimesStandardParametersIsTheNewtonEulerTorque) {
+  std::mt19937 rng(5);
+  RegressorMat Y;
+  for (int trial = 0; trial < 100; ++trial) {
+    const JVec q = random_vec(rng, 6, M_PI), qd = random_vec(rng, 6, 2), qdd = random_vec(rng, 6, 5),
+               v = random_vec(rng, 6, 2);
+    arm_.regressor(q, qd, qd, qdd, qd, Y);
+    EXPECT_LT(rel(Y * arm_.parameters(), arm_.inverse_dynamics(q, qd, qdd)), 1e-12);
+    // The Slotine–Li form: M a + C(q, q') v + g + f(v).
+    arm_.regressor(q, qd, v, qdd, v, Y);
+    const JVec sl = arm_.mass_matrix(q) * qdd + arm_.coriolis(q, qd) * v + arm_.gravity_torque(q) + arm_.friction(v);
+    EXPECT_LT(rel(Y * arm_.parameters(), sl), 1e-12);
+    EXPECT_LT(rel(arm_.slotine_li(q, qd, v, qdd), sl), 1e-12);
+  }
+}
+
+TEST_F(Puma, BaseRegressorTimesBaseParametersIsTheFullProduct) {
+  const SerialRegressors family(d_, arm_.drive_terms());
+  const auto base = family.make("base"), full = family.make("standard");
+  EXPECT_LT(base->size(), full->size());
+  const ParamVec pb = base->true_parameters({arm_.parameters(), {}, {}});
+  std::mt19937 rng(6);
+  RegressorMat Yb, Y;
+  for (int trial = 0; trial < 100; ++trial) {
+    const JVec q = random_vec(rng, 6, M_PI), qd = random_vec(rng, 6, 2), v = random_vec(rng, 6, 2),
+               a = random_vec(rng, 6, 5);
+    base->evaluate(q, qd, v, a, Yb);
+    full->evaluate(q, qd, v, a, Y);
+    EXPECT_LT(rel(JVec(Yb * pb), JVec(Y * arm_.parameters())), 1e-10);
+  }
+}
+
+TEST_F(Puma, ForwardDynamicsInvertsTheInverseDynamics) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 100; ++trial) {
+    const JVec q = random_vec(rng, 6, M_PI), qd = random_vec(rng, 6, 2), u = random_vec(rng, 6, 50);
+    SerialArm::State x(12);
+    x << q, qd;
+    const SerialArm::State dx = arm_.derivatives(0, x, u);
+    EXPECT_EQ(JVec(dx.head(6)), qd);
+    EXPECT_LT(rel(arm_.inverse_dynamics(q, qd, dx.tail(6)), u), 1e-10);
+  }
+}
+
+}  // namespace
+}  // namespace racsim::model
