@@ -16,6 +16,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Boost REQUIRED COMPONENTS program_options)
+find_package(urdfdom REQUIRED)
 
 # Version string from git describe, fixed at configure time.
 execute_process(COMMAND git describe --tags --always --dirty

@@ -15,6 +15,7 @@ add_library(racsim_lib STATIC
   racsim/model/serial_arm.cpp
   racsim/model/serial_description.cpp
   racsim/model/serial_regressors.cpp
+  racsim/model/flexible_serial_arm.cpp
   racsim/control/adaptation.cpp
   racsim/control/blocks.cpp
   racsim/control/controller.cpp
@@ -33,6 +34,7 @@ add_library(racsim_lib STATIC
   racsim/io/scenario_yaml.cpp
   racsim/io/hdf5_util.cpp
   racsim/io/hdf5_writer.cpp
+  racsim/io/urdf_reader.cpp
   racsim/sweep/grid.cpp
   racsim/sweep/pool.cpp
   racsim/sweep/sweep.cpp
@@ -44,4 +46,7 @@ add_library(racsim_lib STATIC
 target_include_directories(racsim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(racsim_lib SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(racsim_lib PUBLIC Eigen3::Eigen yaml-cpp ${HDF5_C_LIBRARIES})
+# URDF: urdfdom parses the model; TinyXML (urdfdom's own parser) gives the elements' line numbers.
+target_include_directories(racsim_lib SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(racsim_lib PRIVATE ${urdfdom_LIBRARIES} tinyxml)
 target_compile_definitions(racsim_lib PUBLIC ${HDF5_DEFINITIONS})

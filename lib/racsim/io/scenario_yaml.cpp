@@ -1,11 +1,14 @@
 #include "racsim/io/scenario_yaml.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 
 #include "racsim/core/error.h"
+#include "racsim/io/urdf_reader.h"
+#include "racsim/model/serial_description.h"
 #include "racsim/sim/plant_checks.h"
 
 namespace racsim::io {
@@ -84,6 +87,29 @@ void apply_set(YAML::Node& root, const std::string& assignment, Source& src) {
   src.overridden.insert(path);
 }
 
+/// The serial arm of plant.urdf (read here, relative to the scenario's folder) or plant.dh.
+void attach_arm(sim::Scenario& s, const YAML::Node& root, const Source& src) {
+  auto& p = s.plant;
+  if (!p.urdf.empty()) {
+    namespace fs = std::filesystem;
+    fs::path file(p.urdf);
+    if (file.is_relative() && !src.file.empty() && src.file[0] != '<' && src.file[0] != '-')
+      file = fs::path(src.file).parent_path() / file;
+    std::vector<std::string> warnings;
+    try {
+      model::SerialDescription d = read_urdf(file.lexically_normal().string(), &warnings);
+      model::apply_drives_and_base(p, d);
+      p.arm = std::make_shared<const model::SerialDescription>(std::move(d));
+    } catch (const InputError& e) {
+      const YAML::Node& r = root;
+      fail(r["plant"] && r["plant"]["urdf"] ? r["plant"]["urdf"] : root, "plant.urdf", src, e.what());
+    }
+    p.urdf = fs::absolute(file).lexically_normal().string();  // the resolved scenario names the file read
+  } else if (!p.dh.empty()) {
+    p.arm = model::serial_description(p);
+  }
+}
+
 }  // namespace
 
 sim::Scenario load_scenario_text(const std::string& text, const std::string& source, const LoadOptions& opts) {
@@ -106,9 +132,10 @@ sim::Scenario load_scenario_text(const std::string& text, const std::string& sou
                      e.msg);
   }
   if (opts.seed) s.noise.seed = *opts.seed;
+  attach_arm(s, root, src);
   // Second phase: what needs the plant (joint counts, its parameters and regressors).
   const YamlReader top(root, "", src);
-  sim::plant_checks(s, top);
+  s.warnings = sim::plant_checks(s, top);
   sim::resolve(s);
   return s;
 }

@@ -39,7 +39,7 @@ inline const std::vector<PlantKey>& plant_keys() {
       {"damping", {"rigid2", "flexible2"}}, {"x", {"rigid2", "flexible2"}}, {"coulomb", {"rigid2", "flexible2"}},
       {"urdf", {"serial", "flexible_serial"}}, {"convention", {"serial", "flexible_serial"}},
       {"dh", {"serial", "flexible_serial"}}, {"links", {"serial", "flexible_serial"}},
-      {"drives", {"serial", "flexible_serial"}}, {"base", {"serial", "flexible_serial"}},
+      {"drives", {"serial"}}, {"base", {"serial", "flexible_serial"}},
   };
   return k;
 }
@@ -213,11 +213,14 @@ struct PlantConfig {
       a.check(coulomb.Dc.size() == 2, "coulomb", "Dc: expected 2 values");
     }
     if (mine("urdf")) {
-      a("urdf", urdf);
-      a("convention", convention, Spec::one_of({"standard", "modified"}));
-      a("dh", dh, Spec::any("m, m, rad, rad"));
-      a("links", links);
-      a("drives", drives);
+      // The writer states the form given: the file, or the table.
+      if (!A::kWriting || !urdf.empty()) a("urdf", urdf);
+      if (!A::kWriting || urdf.empty()) {
+        a("convention", convention, Spec::one_of({"standard", "modified"}));
+        a("dh", dh, Spec::any("m, m, rad, rad"));
+        a("links", links);
+      }
+      if (mine("drives")) a("drives", drives);
       a("base", base);
       if (A::kWriting && (type == "serial" || type == "flexible_serial")) a("g0", g0, Spec::nonnegative("m/s^2"));
       const bool serial = type == "serial" || type == "flexible_serial";

@@ -13,9 +13,16 @@
 
 namespace racsim::sim {
 
+/// Returns the plant's warnings (usable but physically odd data).
 template <class A>
-void plant_checks(const Scenario& s, A& a) {
+std::vector<std::string> plant_checks(const Scenario& s, A& a) {
   const PlantKind& kind = plant_kind(s.plant.type);
+  std::vector<std::string> warnings;
+  if (kind.problems)
+    for (const auto& p : kind.problems(s)) {
+      if (p.error) a.check(false, p.key, p.message);
+      warnings.push_back(p.message);
+    }
   const int n = kind.joints(s);
   const auto un = static_cast<std::size_t>(n);
   const std::string joints = std::to_string(n) + (n == 1 ? " joint" : " joints");
@@ -75,6 +82,7 @@ void plant_checks(const Scenario& s, A& a) {
       }
     }
   }
+  return warnings;
 }
 
 }  // namespace racsim::sim

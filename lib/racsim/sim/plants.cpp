@@ -7,7 +7,10 @@
 
 #include "racsim/core/strings.h"
 #include "racsim/model/flexible_arm.h"
+#include "racsim/model/flexible_serial_arm.h"
 #include "racsim/model/rigid_arm.h"
+#include "racsim/model/serial_description.h"
+#include "racsim/model/serial_regressors.h"
 #include "racsim/sim/check_report.h"
 #include "racsim/sim/flex_report.h"
 #include "racsim/sim/flexible_run.h"
@@ -112,10 +115,114 @@ PlantKind msd() {
   return k;
 }
 
+// ---- serial, flexible_serial: an arm of n joints from a URDF file or a DH table ------------
+
+std::shared_ptr<const model::SerialDescription> arm_of(const Scenario& s) { return model::serial_description(s.plant); }
+int serial_joints(const Scenario& s) { return arm_of(s)->dof(); }
+std::vector<std::string> serial_events(const Scenario& s) {
+  return model::SerialArm(arm_of(s)).event_parameters();
+}
+
+// A DH table's links are checked here (a URDF's when it is read, io/urdf_reader.h).
+std::vector<PlantProblem> serial_problems(const Scenario& s) {
+  std::vector<PlantProblem> out;
+  const auto arm = arm_of(s);
+  const bool dh = s.plant.urdf.empty();
+  std::vector<std::string> warnings;
+  for (std::size_t i = 0; i < arm->links.size(); ++i) {
+    std::string error;
+    check_link_physics(arm->links[i], &error, &warnings);
+    if (!error.empty()) {
+      const std::string key = "plant.links." + std::to_string(i) + (error.rfind("a negative mass", 0) == 0 ? ".m" : ".I");
+      out.push_back({dh ? key : "plant.urdf", "link " + arm->links[i].name + ": " + error, true});
+    }
+  }
+  for (const auto& w : warnings) out.push_back({"plant", w, false});
+  return out;
+}
+
+std::string serial_summary(const Scenario& s, const model::SerialArm& link) {
+  const auto& d = link.description();
+  std::string names;
+  for (const auto& l : d.links) names += (names.empty() ? "" : ", ") + l.name + (l.prismatic ? " (prismatic)" : "");
+  std::vector<double> masses;
+  for (int i = 0; i < link.dof(); ++i) masses.push_back(link.parameters()(10 * i));
+  return std::to_string(link.dof()) + " joints from " +
+         (s.plant.urdf.empty() ? "a " + s.plant.convention + " DH table" : s.plant.urdf) + ", links " + names +
+         "; masses " + format_vector(masses.data(), link.dof()) + " kg, g0 = " + format_number(d.g0) + " m/s^2";
+}
+
+PlantKind serial() {
+  PlantKind k;
+  k.type = "serial";
+  k.summary = "a rigid serial arm of n joints from a URDF file or a DH table (SPEC 9)";
+  k.joints = serial_joints;
+  k.event_parameters = serial_events;
+  k.problems = serial_problems;
+  k.regressors = [](const Scenario& s) -> std::unique_ptr<model::RegressorFamily> {
+    const auto arm = arm_of(s);
+    return std::make_unique<model::SerialRegressors>(arm, arm->drive_terms());
+  };
+  k.parameters = [](const Scenario& s) {
+    return model::PlantParameters{model::SerialArm(arm_of(s), s.disturbance).parameters(), {}, {}};
+  };
+  k.simulate = [](const Scenario& s, LogSink* sink) {
+    const auto arm = arm_of(s);
+    const model::SerialRegressors family(arm, arm->drive_terms());
+    return simulate_rigid(s, model::SerialArm(arm, s.disturbance), s.controller.feedforward ? &family : nullptr, sink);
+  };
+  k.report = [](const Scenario& s) {
+    const model::SerialArm arm(arm_of(s), s.disturbance);
+    return std::vector<std::string>{"plant       serial, " + serial_summary(s, arm),
+                                    "  standard parameters " + std::to_string(arm.parameter_count()) + " (10 per link" +
+                                        (arm.drive_terms().armature ? ", armature" : "") +
+                                        (arm.drive_terms().viscous ? ", viscous" : "") +
+                                        (arm.drive_terms().coulomb ? ", Coulomb" : "") + ")"};
+  };
+  return k;
+}
+
+PlantKind flexible_serial() {
+  PlantKind k;
+  k.type = "flexible_serial";
+  k.summary = "a serial arm of n joints with flexible joints and actuators (Spong's model, chapter 6 for any n)";
+  k.flexible = true;
+  k.default_method = "rk45_adaptive";
+  k.joints = serial_joints;
+  k.event_parameters = serial_events;
+  k.problems = serial_problems;
+  k.regressors = [](const Scenario& s) -> std::unique_ptr<model::RegressorFamily> {
+    const auto arm = arm_of(s);
+    return std::make_unique<model::SerialRegressors>(arm, model::FlexibleSerialArm::link_terms(*arm));
+  };
+  k.parameters = [](const Scenario& s) {
+    return flexible_parameters(s, model::FlexibleSerialArm(s.plant, arm_of(s), s.disturbance));
+  };
+  k.simulate = [](const Scenario& s, LogSink* sink) {
+    const auto arm = arm_of(s);
+    const model::SerialRegressors family(arm, model::FlexibleSerialArm::link_terms(*arm));
+    return simulate_flexible(s, model::FlexibleSerialArm(s.plant, arm, s.disturbance),
+                             s.controller.feedforward ? &family : nullptr, sink);
+  };
+  k.design_report = [](const Scenario& s) {
+    return flex_report(s, model::FlexibleSerialArm(s.plant, arm_of(s), s.disturbance));
+  };
+  k.report = [](const Scenario& s) {
+    const model::FlexibleSerialArm arm(s.plant, arm_of(s), s.disturbance);
+    auto lines = flex_report_lines(s, flex_report(s, arm), arm.N(), arm.Kc(), arm.Ja(), arm.Ba());
+    lines.push_back("link side   serial, " + serial_summary(s, arm.link()));
+    return lines;
+  };
+  k.stiffness_warning = [](const Scenario& s) {
+    return friction_step_warning(s, model::FlexibleSerialArm(s.plant, arm_of(s), s.disturbance).stiffest_rate());
+  };
+  return k;
+}
+
 }  // namespace
 
 const std::vector<PlantKind>& plant_kinds() {
-  static const std::vector<PlantKind> kinds = {rigid2(), flexible2(), msd()};
+  static const std::vector<PlantKind> kinds = {rigid2(), flexible2(), msd(), serial(), flexible_serial()};
   return kinds;
 }
 

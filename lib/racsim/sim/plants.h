@@ -14,6 +14,14 @@
 
 namespace racsim::sim {
 
+/// Something wrong with a plant's data: an error (reported at `key`, the file's location) or
+/// a warning (usable but physically odd data; printed by run and check).
+struct PlantProblem {
+  std::string key;      ///< key path, e.g. "plant.links.2.I"
+  std::string message;
+  bool error = false;
+};
+
 struct PlantKind {
   std::string type;     ///< plant.type
   std::string summary;  ///< one line for people
@@ -37,6 +45,8 @@ struct PlantKind {
   FlexReport (*design_report)(const Scenario&) = nullptr;
   /// A warning when the explicit fixed step is too coarse for the plant; empty if none.
   std::string (*stiffness_warning)(const Scenario&) = nullptr;
+  /// Its data's errors and warnings (null: none to check).
+  std::vector<PlantProblem> (*problems)(const Scenario&) = nullptr;
 };
 
 /// The registered type `type` (throws std::invalid_argument for another name).

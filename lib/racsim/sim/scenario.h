@@ -171,6 +171,8 @@ struct Scenario {
   LimitsConfig limits;
   MetricsConfig metrics;
   std::optional<ExpectConfig> expect;
+  /// The plant's warnings found when the scenario was loaded (not a key).
+  std::vector<std::string> warnings;
 
   template <class A>
   void visit(A& a) {

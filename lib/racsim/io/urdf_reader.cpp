@@ -1,0 +1,267 @@
+#include "racsim/io/urdf_reader.h"
+
+#include <console_bridge/console.h>
+#include <tinyxml.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "racsim/core/error.h"
+#include "racsim/core/strings.h"
+#include "racsim/model/serial_description.h"
+
+namespace racsim::io {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+namespace {
+
+// urdfdom reports through console_bridge: keep its errors for our message instead of stderr.
+class Collect final : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty()) first_error = text;
+  }
+  std::string first_error;
+};
+
+// Where each <link> and <joint> starts, by name (urdfdom keeps no line numbers).
+struct Lines {
+  std::map<std::string, int> link, joint;
+};
+
+Lines element_lines(const TiXmlDocument& doc) {
+  Lines l;
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  for (const TiXmlElement* e = robot ? robot->FirstChildElement() : nullptr; e; e = e->NextSiblingElement()) {
+    const char* name = e->Attribute("name");
+    if (!name) continue;
+    if (e->ValueStr() == "link") l.link[name] = e->Row();
+    if (e->ValueStr() == "joint") l.joint[name] = e->Row();
+  }
+  return l;
+}
+
+struct Rigid {  // a pose: R the frame's axes, p its origin, both in the parent's coordinates
+  Matrix3d R = Matrix3d::Identity();
+  Vector3d p = Vector3d::Zero();
+  Rigid operator*(const Rigid& b) const { return {R * b.R, p + R * b.p}; }
+};
+
+Rigid pose_of(const urdf::Pose& P) {
+  double x, y, z, w;
+  P.rotation.getQuaternion(x, y, z, w);
+  return {Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix(),
+          Vector3d(P.position.x, P.position.y, P.position.z)};
+}
+
+// A rotation Q with Q z = a (unit): the joint frame turned so that its axis is z.
+Matrix3d align_z(Vector3d a) {
+  a.normalize();
+  return Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), a).toRotationMatrix();
+}
+
+// A body's mass, first moment and inertia about a frame's origin.
+struct Body {
+  double m = 0;
+  Vector3d h = Vector3d::Zero();
+  Matrix3d I = Matrix3d::Zero();
+};
+
+Body body_of(const urdf::Inertial& in) {
+  const Rigid c = pose_of(in.origin);
+  const Matrix3d Ic = c.R * model::inertia_tensor(in.ixx, in.iyy, in.izz, in.ixy, in.iyz, in.ixz) * c.R.transpose();
+  Body b;
+  b.m = in.mass;
+  b.h = in.mass * c.p;
+  b.I = Ic + in.mass * (c.p.squaredNorm() * Matrix3d::Identity() - c.p * c.p.transpose());
+  return b;
+}
+
+// b, given in a frame at pose T of the target frame, in the target frame.
+Body moved(const Body& b, const Rigid& T) {
+  const Vector3d Rh = T.R * b.h;
+  const Matrix3d outer = Rh * T.p.transpose();
+  Body o;
+  o.m = b.m;
+  o.h = Rh + b.m * T.p;
+  o.I = T.R * b.I * T.R.transpose() - b.m * (T.p * T.p.transpose()) - outer - outer.transpose();
+  o.I.diagonal().array() += b.m * T.p.squaredNorm() + 2 * T.p.dot(Rh);
+  return o;
+}
+
+bool movable(const urdf::Joint& j) {
+  return j.type == urdf::Joint::REVOLUTE || j.type == urdf::Joint::CONTINUOUS || j.type == urdf::Joint::PRISMATIC;
+}
+
+const char* type_name(int t) {
+  switch (t) {
+    case urdf::Joint::REVOLUTE: return "revolute";
+    case urdf::Joint::CONTINUOUS: return "continuous";
+    case urdf::Joint::PRISMATIC: return "prismatic";
+    case urdf::Joint::FLOATING: return "floating";
+    case urdf::Joint::PLANAR: return "planar";
+    case urdf::Joint::FIXED: return "fixed";
+    default: return "unknown";
+  }
+}
+
+// True when the subtree below `link` has a movable joint.
+bool moves(const urdf::Link& link) {
+  // child_joints and child_links are parallel (urdfdom fills them together).
+  for (std::size_t k = 0; k < link.child_joints.size(); ++k)
+    if (movable(*link.child_joints[k]) || moves(*link.child_links[k])) return true;
+  return false;
+}
+
+}  // namespace
+
+model::SerialDescription read_urdf(const std::string& path, std::vector<std::string>* warnings) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the URDF file");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  const std::string xml = buf.str();
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  if (doc.Error())
+    throw InputError(path + ":" + std::to_string(doc.ErrorRow()) + ":" + std::to_string(doc.ErrorCol()) +
+                     ": not valid XML: " + doc.ErrorDesc());
+  if (!doc.FirstChildElement("robot")) throw InputError(path + ": not a URDF file (no <robot> element)");
+  const Lines lines = element_lines(doc);
+  auto at_link = [&](const std::string& name) {
+    const auto it = lines.link.find(name);
+    return path + (it != lines.link.end() ? ":" + std::to_string(it->second) : std::string()) + ": link '" + name + "': ";
+  };
+  auto at_joint = [&](const std::string& name) {
+    const auto it = lines.joint.find(name);
+    return path + (it != lines.joint.end() ? ":" + std::to_string(it->second) : std::string()) + ": joint '" + name +
+           "': ";
+  };
+  // Every <joint> element's type first: urdfdom's own message names no line.
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  for (const TiXmlElement* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
+    const char* name = e->Attribute("name");
+    const std::string type = e->Attribute("type") ? e->Attribute("type") : "";
+    const std::vector<std::string> known = {"revolute", "continuous", "prismatic", "fixed", "floating", "planar"};
+    if (std::find(known.begin(), known.end(), type) == known.end()) {
+      std::string msg = path + ":" + std::to_string(e->Row()) + ": joint '" + (name ? name : "?") +
+                        "': unknown joint type \"" + type + "\" (a serial arm takes revolute, continuous, prismatic, fixed)";
+      const std::string close = closest_match(type, known);
+      if (!close.empty()) msg += "; did you mean \"" + close + "\"?";
+      throw InputError(msg);
+    }
+  }
+  urdf::ModelInterfaceSharedPtr model;
+  {
+    static std::mutex mu;  // console_bridge's handler is global
+    std::lock_guard<std::mutex> lock(mu);
+    Collect collect;
+    console_bridge::useOutputHandler(&collect);
+    model = urdf::parseURDF(xml);
+    console_bridge::restorePreviousOutputHandler();
+    if (!model)
+      throw InputError(path + ": not a valid URDF" + (collect.first_error.empty() ? "" : ": " + collect.first_error));
+  }
+  for (const auto& [name, j] : model->joints_)
+    if (j->type == urdf::Joint::FLOATING || j->type == urdf::Joint::PLANAR)
+      throw InputError(at_joint(name) + "type " + type_name(j->type) +
+                       " is not a joint of a serial arm (revolute, continuous, prismatic, fixed)");
+  // Walk the chain from the root: fixed joints fold into transforms and lumped bodies.
+  model::SerialDescription d;
+  d.source = path;
+  const urdf::Link* link = model->getRoot().get();
+  if (!link) throw InputError(path + ": the URDF has no root link");
+  Rigid to_next;               // from the current body frame to where the next joint hangs
+  model::SerialLink* current = nullptr;  // the movable link being built
+  Body lumped;                 // its body in its frame, with the fixed links hanging from it
+  Rigid to_current;            // from the current movable link's frame to `link`'s frame
+  auto finish = [&]() {
+    if (!current) return;
+    current->m = lumped.m;
+    current->c = lumped.m > 0 ? Vector3d(lumped.h / lumped.m) : Vector3d::Zero();
+    current->Ic = lumped.I - lumped.m * (current->c.squaredNorm() * Matrix3d::Identity() - current->c * current->c.transpose());
+  };
+  for (;;) {
+    // The joints that lead further: movable ones, or fixed ones with movable joints below.
+    std::vector<std::size_t> onward;
+    for (std::size_t k = 0; k < link->child_joints.size(); ++k) {
+      const urdf::Joint& j = *link->child_joints[k];
+      if (movable(j) || moves(*link->child_links[k])) onward.push_back(k);
+      else if (current) {  // a fixed leaf (a tool, a sensor): lumped into the current body
+        const urdf::Link& leaf = *link->child_links[k];
+        const Rigid T = to_current * pose_of(j.parent_to_joint_origin_transform);
+        if (leaf.inertial) {
+          const Body b = moved(body_of(*leaf.inertial), T);
+          lumped.m += b.m, lumped.h += b.h, lumped.I += b.I;
+        }
+      }
+    }
+    if (onward.empty()) break;
+    if (onward.size() > 1) {
+      std::string names;
+      for (std::size_t k : onward) names += (names.empty() ? "" : ", ") + link->child_joints[k]->name;
+      throw InputError(at_link(link->name) + "not a chain: the arm branches here (joints " + names +
+                       "); racsim simulates serial arms");
+    }
+    const urdf::Joint& j = *link->child_joints[onward[0]];
+    const urdf::Link& child = *link->child_links[onward[0]];
+    const Rigid origin = pose_of(j.parent_to_joint_origin_transform);
+    if (!movable(j)) {  // fixed: fold the transform, and the child's body into the current one
+      const Rigid T = to_current * origin;
+      if (current && child.inertial) {
+        const Body b = moved(body_of(*child.inertial), T);
+        lumped.m += b.m, lumped.h += b.h, lumped.I += b.I;
+      }
+      if (current) to_current = T;
+      else to_next = to_next * origin;
+      link = &child;
+      continue;
+    }
+    finish();
+    if (d.links.size() >= static_cast<std::size_t>(kMaxJoints))
+      throw InputError(at_joint(j.name) + "more than " + std::to_string(kMaxJoints) + " movable joints");
+    if (!child.inertial)
+      throw InputError(at_link(child.name) + "missing <inertial> (mass, origin and inertia of the link that joint '" +
+                       j.name + "' moves)");
+    model::SerialLink l;
+    l.joint = j.name;
+    l.name = child.name;
+    l.prismatic = j.type == urdf::Joint::PRISMATIC;
+    const Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
+    if (!(axis.norm() > 0)) throw InputError(at_joint(j.name) + "a zero axis");
+    const Matrix3d Q = align_z(axis);
+    const Rigid A = (current ? to_current : to_next) * origin;
+    // From the previous body frame: for the first joint, from the root (the world).
+    l.RA = A.R * Q;
+    l.pA = A.p;
+    l.RP = Q.transpose();
+    l.pP = Vector3d::Zero();
+    if (j.dynamics) l.damping = j.dynamics->damping, l.friction = j.dynamics->friction;
+    if (j.limits && j.type != urdf::Joint::CONTINUOUS) {
+      l.lower = j.limits->lower, l.upper = j.limits->upper;
+    }
+    if (j.limits) l.velocity = j.limits->velocity, l.effort = j.limits->effort;
+    d.links.push_back(l);
+    current = &d.links.back();
+    lumped = body_of(*child.inertial);
+    // B = parent · origin · Q Rz(q) Q^T = the URDF link frame: its inertial data stay in its axes.
+    to_current = Rigid{};
+    to_next = Rigid{};
+    link = &child;
+  }
+  finish();
+  if (d.links.empty()) throw InputError(path + ": the URDF has no movable joint");
+  for (const auto& l : d.links) {
+    std::string error;
+    check_link_physics(l, &error, warnings);
+    if (!error.empty()) throw InputError(at_link(l.name) + error);
+  }
+  return d;
+}
+
+}  // namespace racsim::io

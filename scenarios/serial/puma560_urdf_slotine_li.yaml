@@ -1,0 +1,43 @@
+# puma560_slotine_li.yaml with the arm read from a URDF file (puma560.urdf,
+# written from the DH table by scripts/dh_to_urdf.py): kinematics and inertias
+# from the URDF, the drives (which URDF cannot state) from here. The two give
+# the same dynamics (tests/io/urdf_reader_test.cpp) and the same run.
+#
+# Trajectory: each joint a + b cos(w t) about the nominal pose qn = (0, pi/4,
+# pi, 0, pi/4, 0), at rest at t = 0, peak speeds 1.2 to 4.8 rad/s (the PUMA's
+# wrist is its fast part). Payload: 2 kg lumped at link 6's centre of mass from
+# 2 s to 5 s (the PUMA 560 carries 2.5 kg). Single timing, 1 ms, one-sample delay.
+name: puma560_urdf_slotine_li
+description: PUMA 560 from its URDF, 6 DOF, Slotine-Li with the base regressor, 2 kg payload on [2, 5) s
+duration: 10
+plant:
+  type: serial
+  urdf: puma560.urdf     # the same arm as puma560_slotine_li.yaml's DH table (scripts/dh_to_urdf.py)
+  g0: 9.81
+  drives:
+    Jm: [200e-6, 200e-6, 200e-6, 33e-6, 33e-6, 33e-6]
+    G: [-62.6111, 107.815, -53.7063, 76.0364, 71.923, 76.686]
+    B: [1.48e-3, 0.817e-3, 1.38e-3, 71.2e-6, 82.6e-6, 36.7e-6]
+    Tc_pos: [0.395, 0.126, 0.132, 11.2e-3, 9.26e-3, 3.96e-3]
+    Tc_neg: [-0.435, -0.071, -0.105, -16.9e-3, -14.5e-3, -10.5e-3]
+trajectory:
+  - cos: [{a: -0.8, b: 0.8, omega: 1.5}]
+  - cos: [{a: 1.0853981633974483, b: -0.3, omega: 2}]
+  - cos: [{a: 2.6415926535897931, b: 0.5, omega: 2.5}]
+  - cos: [{a: -1.0, b: 1.0, omega: 3}]
+  - cos: [{a: 0.1853981633974483, b: 0.6, omega: 3.5}]
+  - cos: [{a: -1.2, b: 1.2, omega: 4}]
+events:
+  - {t: 2, param: link6.m, add: 2}
+  - {t: 5, param: link6.m, add: -2}
+controller:
+  scheme: slotine_li
+  lambda: 20
+  tasks:
+    feedback: {period: 0.001, delay_samples: 1}
+    feedforward: {period: 0.001, delay_samples: 1}
+  feedforward: {regressor: base, x0: zero}
+  adaptation: {P: 5}
+  feedback:
+    K1: [100, 150, 50, 4, 4, 2]
+integrator: {method: rk45, step: 0.0005}
