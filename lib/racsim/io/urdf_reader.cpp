@@ -156,6 +156,17 @@ model::SerialDescription read_urdf(const std::string& path, std::vector<std::str
       throw InputError(msg);
     }
   }
+  // A link that is the child of two joints closes a loop: urdfdom keeps one of them silently.
+  std::map<std::string, std::vector<std::string>> parents;
+  for (const TiXmlElement* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
+    const TiXmlElement* child = e->FirstChildElement("child");
+    if (child && child->Attribute("link") && e->Attribute("name"))
+      parents[child->Attribute("link")].push_back(e->Attribute("name"));
+  }
+  for (const auto& [child, joints] : parents)
+    if (joints.size() > 1)
+      throw InputError(at_link(child) + "not a chain: it is the child of " + std::to_string(joints.size()) +
+                       " joints (" + join(joints, ", ") + "), a loop");
   urdf::ModelInterfaceSharedPtr model;
   {
     static std::mutex mu;  // console_bridge's handler is global

@@ -1,0 +1,237 @@
+// Serial arms read from URDF files and DH tables (io/urdf_reader.h,
+// model/serial_description.h): the shipped PUMA 560 as URDF and as DH table
+// give the same dynamics; URDF details (fixed joints folded in, prismatic
+// joints, <dynamics>); bad robot descriptions are InputErrors naming the file
+// and the element or table row; physically odd data are warnings naming the link.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "racsim/core/error.h"
+#include "racsim/io/scenario_yaml.h"
+#include "racsim/io/urdf_reader.h"
+#include "racsim/model/serial_arm.h"
+
+namespace racsim::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kSerial = RACSIM_SOURCE_DIR "/scenarios/serial/";
+
+// A URDF file of its own in a fresh folder.
+std::string write_urdf(const std::string& name, const std::string& body) {
+  const fs::path dir = fs::temp_directory_path() / ("racsim_urdf_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path p = dir / (name + ".urdf");
+  std::ofstream(p) << "<?xml version=\"1.0\"?>\n<robot name=\"" << name << "\">\n" << body << "</robot>\n";
+  return p.string();
+}
+
+std::string inertial(double m, const std::string& xyz = "0 0 0", double ixx = 0.01, double iyy = 0.01,
+                     double izz = 0.01) {
+  return "    <inertial><origin xyz=\"" + xyz + "\"/><mass value=\"" + std::to_string(m) + "\"/><inertia ixx=\"" +
+         std::to_string(ixx) + "\" iyy=\"" + std::to_string(iyy) + "\" izz=\"" + std::to_string(izz) +
+         "\" ixy=\"0\" iyz=\"0\" ixz=\"0\"/></inertial>\n";
+}
+std::string link(const std::string& name, const std::string& inner = inertial(1)) {
+  return "  <link name=\"" + name + "\">\n" + inner + "  </link>\n";
+}
+std::string joint(const std::string& name, const std::string& type, const std::string& parent,
+                  const std::string& child, const std::string& extra = "") {
+  return "  <joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"" + parent + "\"/><child link=\"" +
+         child + "\"/><origin xyz=\"0 0 0.5\"/><axis xyz=\"0 1 0\"/>" + extra + "</joint>\n";
+}
+
+std::string error_of(const std::string& path) {
+  try {
+    std::vector<std::string> w;
+    read_urdf(path, &w);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(Urdf, ThePumaFromItsUrdfHasTheDynamicsOfItsDhTable) {
+  const sim::Scenario dh = load_scenario_file(kSerial + "puma560_slotine_li.yaml");
+  const sim::Scenario urdf = load_scenario_file(kSerial + "puma560_urdf_slotine_li.yaml");
+  ASSERT_TRUE(dh.plant.arm && urdf.plant.arm);
+  const model::SerialArm a(dh.plant.arm), b(urdf.plant.arm);
+  ASSERT_EQ(b.dof(), 6);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (int trial = 0; trial < 100; ++trial) {
+    JVec q(6), qd(6), qdd(6);
+    for (int i = 0; i < 6; ++i) q(i) = M_PI * U(rng), qd(i) = 2 * U(rng), qdd(i) = 5 * U(rng);
+    const double scale = 1 + a.inverse_dynamics(q, qd, qdd).cwiseAbs().maxCoeff();
+    EXPECT_LT((a.inverse_dynamics(q, qd, qdd) - b.inverse_dynamics(q, qd, qdd)).cwiseAbs().maxCoeff(), 1e-12 * scale);
+    EXPECT_LT((a.mass_matrix(q) - b.mass_matrix(q)).cwiseAbs().maxCoeff(), 1e-12 * scale);
+    EXPECT_LT((a.coriolis(q, qd) - b.coriolis(q, qd)).cwiseAbs().maxCoeff(), 1e-12 * scale);
+    EXPECT_LT((a.gravity_torque(q) - b.gravity_torque(q)).cwiseAbs().maxCoeff(), 1e-12 * scale);
+  }
+}
+
+TEST(Urdf, ThePublishedPumaLinkOneIsUsableWithWarnings) {
+  // SPEC 9: link 1 has m = 0 and an inertia that breaks the triangle inequality.
+  for (const char* file : {"puma560_slotine_li.yaml", "puma560_urdf_slotine_li.yaml"}) {
+    const sim::Scenario s = load_scenario_file(kSerial + file);
+    std::string all;
+    for (const auto& w : s.warnings) all += w + "\n";
+    EXPECT_NE(all.find("link link1: zero mass"), std::string::npos) << file << ": " << all;
+    EXPECT_NE(all.find("link link1: its inertia breaks the triangle inequality"), std::string::npos) << all;
+    EXPECT_EQ(all.find("link2"), std::string::npos) << all;
+  }
+}
+
+TEST(Urdf, FixedJointsAreFoldedIntoTheChain) {
+  // world -fixed-> base -revolute(y)-> arm -fixed-> tool: the tool's 2 kg lumps into the arm.
+  const std::string p = write_urdf(
+      "folded", link("world", "") + link("base", "") + link("arm", inertial(1, "0 0 0.5")) +
+                    link("tool", inertial(2, "0 0 0.25")) + joint("mount", "fixed", "world", "base") +
+                    joint("j1", "revolute", "base", "arm", "<limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"2\"/>") +
+                    joint("flange", "fixed", "arm", "tool"));
+  std::vector<std::string> w;
+  const auto d = std::make_shared<const model::SerialDescription>(read_urdf(p, &w));
+  ASSERT_EQ(d->dof(), 1);
+  EXPECT_EQ(d->links[0].name, "arm");
+  EXPECT_DOUBLE_EQ(d->links[0].m, 3.0);
+  ASSERT_TRUE(d->links[0].lower && d->links[0].effort);
+  EXPECT_DOUBLE_EQ(*d->links[0].upper, 1.0);
+  // About the y axis: the arm's centre of mass 0.5 above the joint, the tool's 0.5 + 0.25; at an angle q
+  // from the vertical the torque that holds them is g0 (1·0.5 + 2·0.75) sin q in magnitude.
+  const model::SerialArm arm(d);
+  JVec q(1);
+  q << 0.3;
+  EXPECT_NEAR(std::abs(arm.gravity_torque(q)(0)), 9.81 * 2.0 * std::sin(0.3), 1e-12);
+}
+
+TEST(Urdf, PrismaticJointsAndDynamicsFriction) {
+  // A vertical slide holding 4 kg: the force that holds it is m g; <dynamics> is link-side friction.
+  const std::string p = write_urdf(
+      "slide", link("base", "") + link("carriage", inertial(4)) +
+                   "  <joint name=\"z\" type=\"prismatic\"><parent link=\"base\"/><child link=\"carriage\"/>"
+                   "<axis xyz=\"0 0 1\"/><limit lower=\"0\" upper=\"1\" effort=\"100\" velocity=\"1\"/>"
+                   "<dynamics damping=\"0.5\" friction=\"0.2\"/></joint>\n");
+  std::vector<std::string> w;
+  const model::SerialArm arm(std::make_shared<const model::SerialDescription>(read_urdf(p, &w)));
+  ASSERT_TRUE(arm.description().links[0].prismatic);
+  JVec q(1), v(1);
+  q << 0.2;
+  v << 0.3;
+  EXPECT_NEAR(arm.gravity_torque(q)(0), 4 * 9.81, 1e-12);
+  EXPECT_NEAR(arm.friction(v)(0), 0.5 * 0.3 + 0.2, 1e-15);
+  EXPECT_NEAR(arm.friction(-v)(0), -0.5 * 0.3 - 0.2, 1e-15);
+  EXPECT_NEAR(arm.mass_matrix(q)(0, 0), 4.0, 1e-15);
+}
+
+struct BadUrdf {
+  const char* name;
+  std::string body;
+  const char* says;  // a fragment of the message, which also names the file
+};
+void PrintTo(const BadUrdf& c, std::ostream* os) { *os << c.name; }
+class BadUrdfs : public ::testing::TestWithParam<BadUrdf> {};
+
+TEST_P(BadUrdfs, AreInputErrorsNamingTheFileAndTheElement) {
+  const auto& c = GetParam();
+  const std::string p = write_urdf(c.name, c.body);
+  const std::string msg = error_of(p);
+  EXPECT_EQ(msg.rfind(p, 0), 0u) << msg;
+  EXPECT_NE(msg.find(c.says), std::string::npos) << msg;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Classes, BadUrdfs,
+    ::testing::Values(
+        BadUrdf{"branches",
+                link("base", "") + link("a") + link("b") + link("c") + joint("ja", "continuous", "base", "a") +
+                    joint("jb", "continuous", "a", "b") + joint("jc", "continuous", "a", "c"),
+                "link 'a': not a chain: the arm branches here (joints jb, jc)"},
+        BadUrdf{"loop",
+                link("base", "") + link("a") + link("b") + joint("ja", "continuous", "base", "a") +
+                    joint("jb", "continuous", "a", "b") + joint("jback", "continuous", "b", "a"),
+                ":5: link 'a': not a chain: it is the child of 2 joints (ja, jback), a loop"},
+        BadUrdf{"missing_inertial", link("base", "") + link("a", "") + joint("ja", "continuous", "base", "a"),
+                ":5: link 'a': missing <inertial>"},
+        BadUrdf{"negative_mass", link("base", "") + link("a", inertial(-2)) + joint("ja", "continuous", "base", "a"),
+                "link 'a': a negative mass"},
+        BadUrdf{"negative_eigenvalue",
+                link("base", "") + link("a", inertial(1, "0 0 0", -0.5, 0.01, 0.01)) +
+                    joint("ja", "continuous", "base", "a"),
+                "link 'a': an inertia tensor with a negative eigenvalue"},
+        BadUrdf{"unknown_joint_type", link("base", "") + link("a") + joint("ja", "revolut", "base", "a"),
+                ":8: joint 'ja': unknown joint type \"revolut\" (a serial arm takes revolute, continuous, prismatic, "
+                "fixed); did you mean \"revolute\"?"},
+        BadUrdf{"floating", link("base", "") + link("a") + joint("ja", "floating", "base", "a"),
+                "joint 'ja': type floating is not a joint of a serial arm"},
+        BadUrdf{"not_xml", "  <link name=\"a\">\n", "not valid XML"}));
+
+std::string load_error(const std::string& yaml) {
+  try {
+    load_scenario_text(yaml, "s.yaml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+const char* kTwoJoints = R"(plant:
+  type: serial
+  dh: [[0, 0.4, 0], [0, 0.3, 0]]
+  links: [{m: 2, r: [-0.2, 0, 0], I: [0.01, 0.02, 0.02, 0, 0, 0]}, {m: 1, r: [-0.15, 0, 0], I: [0.01, 0.01, 0.01, 0, 0, 0]}]
+trajectory: [{cos: [{b: 0.2, omega: 1}]}, {cos: [{b: 0.2, omega: 2}]}]
+controller: {scheme: pd, feedback: {K1: [50, 20]}}
+)";
+
+TEST(SerialScenario, BadDhTablesAndSizesAreLocated) {
+  std::string y = kTwoJoints;
+  // A DH row of the wrong length.
+  std::string bad = y;
+  bad.replace(bad.find("[0, 0.3, 0]"), 11, "[0, 0.3]");
+  std::string msg = load_error(bad);
+  EXPECT_EQ(msg.rfind("s.yaml:3:", 0), 0u) << msg;
+  EXPECT_NE(msg.find("plant.dh.1: expected a row [d, a, alpha] or [d, a, alpha, offset]"), std::string::npos) << msg;
+  // One link too few.
+  bad = y;
+  bad.replace(bad.find(", {m: 1,"), bad.find("]}]") + 3 - bad.find(", {m: 1,"), "]");
+  msg = load_error(bad);
+  EXPECT_NE(msg.find("plant.links: expected one entry per dh row (2), found 1"), std::string::npos) << msg;
+  // An inertia with a negative eigenvalue, located at the link's I.
+  bad = y;
+  bad.replace(bad.find("I: [0.01, 0.01, 0.01"), 20, "I: [-0.01, 0.01, 0.01");
+  msg = load_error(bad);
+  EXPECT_EQ(msg.rfind("s.yaml:4:", 0), 0u) << msg;
+  EXPECT_NE(msg.find("plant.links.1.I: link link2: an inertia tensor with a negative eigenvalue"), std::string::npos)
+      << msg;
+  // A per-joint gain of the wrong length names n.
+  bad = y;
+  bad.replace(bad.find("K1: [50, 20]"), 12, "K1: [50, 20, 5]");
+  msg = load_error(bad);
+  EXPECT_NE(msg.find("controller.feedback.K1: expected a scalar or 2 values, one per joint (the plant has 2 joints)"),
+            std::string::npos)
+      << msg;
+  // The thesis's two-link default gains on a 6-joint arm: the message says to give the key.
+  msg = load_error(std::string("plant: {type: serial, urdf: ") + kSerial + "puma560.urdf}\ncontroller: {scheme: pd}\n");
+  EXPECT_NE(msg.find("controller.feedback.K1: expected a scalar or 6 values, one per joint (the plant has 6 joints); "
+                     "the default is the thesis's two-link value, give this key"),
+            std::string::npos)
+      << msg;
+  // An event on a link that is not there, with a did-you-mean.
+  msg = load_error(y + "events: [{t: 1, param: link3.m, add: 1}]\n");
+  EXPECT_NE(msg.find("events.0.param: expected one of link1.m, link2.m"), std::string::npos) << msg;
+  // A bad URDF through a scenario: the scenario's key and the file's element.
+  const std::string p = write_urdf("scen", link("base", "") + link("a", "") + joint("ja", "continuous", "base", "a"));
+  msg = load_error("plant: {type: serial, urdf: " + p + "}\n");
+  EXPECT_EQ(msg.rfind("s.yaml:1:", 0), 0u) << msg;
+  EXPECT_NE(msg.find("plant.urdf: " + p + ":5: link 'a': missing <inertial>"), std::string::npos) << msg;
+  // The two-link table itself loads, and the resolved scenario reads back to itself.
+  const sim::Scenario s = load_scenario_text(y, "s.yaml");
+  EXPECT_EQ(sim::joints(s), 2);
+  EXPECT_EQ(to_yaml(load_scenario_text(to_yaml(s), "resolved")), to_yaml(s));
+}
+
+}  // namespace
+}  // namespace racsim::io
