@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "racsim/io/scenario_yaml.h"
 #include "racsim/sim/simulation.h"
 
 namespace {
@@ -126,6 +127,21 @@ TEST(Allocation, FlexibleArmStepLoopWithAdaptiveSubStepsDoesNotTouchTheHeap) {
   ASSERT_GT(r.substeps, r.steps);  // the sub-stepping was exercised
   EXPECT_GT(sink.at_begin, 0);
   EXPECT_EQ(sink.at_end - sink.at_begin, 0) << "allocations inside the flexible step loop";
+}
+
+TEST(Allocation, SerialArmStepLoopsDoNotTouchTheHeapForAnyJointCount) {
+  // The 6-DOF PUMA (recursive dynamics, base regressor from a QR, payload events, noise) and the
+  // thesis's two-link arm as a serial plant, every rigid block on the way.
+  for (const char* file : {"puma560_slotine_li.yaml", "two_link_thesis_slotine_li.yaml"}) {
+    io::LoadOptions o;
+    o.sets = {"duration=3", "noise={q: 5e-4, qd: 5e-4}", "controller.adaptation.P=0.2"};
+    const Scenario s = io::load_scenario_file(std::string(RACSIM_SOURCE_DIR "/scenarios/serial/") + file, o);
+    CountingSink sink;
+    const RunResult r = simulate(s, &sink);
+    ASSERT_EQ(r.status, Status::completed) << file << ": " << r.reason;
+    EXPECT_GT(sink.at_begin, 0);
+    EXPECT_EQ(sink.at_end - sink.at_begin, 0) << file << ": allocations inside the step loop";
+  }
 }
 
 }  // namespace

@@ -1,0 +1,126 @@
+// Serial arms in the loop (plant types serial, flexible_serial) against
+// independent facts: without friction or input the PUMA 560's energy drift
+// falls at the integrator's order; the thesis's two-link arm as a serial plant
+// gives the closed form's closed-loop run to round-off; the 6-DOF arm runs every
+// rigid scheme; payload events act on the named link.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../support/capture_sink.h"
+#include "racsim/io/scenario_yaml.h"
+#include "racsim/model/serial_arm.h"
+#include "racsim/sim/integrator.h"
+#include "racsim/sim/simulation.h"
+
+namespace racsim::sim {
+namespace {
+
+const std::string kSerial = RACSIM_SOURCE_DIR "/scenarios/serial/";
+const std::string kThesis = RACSIM_SOURCE_DIR "/scenarios/thesis/";
+
+Scenario load(const std::string& file, std::vector<std::string> sets = {}) {
+  io::LoadOptions o;
+  o.sets = std::move(sets);
+  return io::load_scenario_file(file, o);
+}
+
+// |E(T) − E(0)| of the free PUMA (no friction, no input, rotor inertias kept) from a moving start.
+double energy_drift(Method method, double h) {
+  Scenario s = load(kSerial + "puma560_slotine_li.yaml", {"plant.drives={Jm: [200e-6, 200e-6, 200e-6, 33e-6, 33e-6, 33e-6], G: [-62.6111, 107.815, -53.7063, 76.0364, 71.923, 76.686]}"});
+  const model::SerialArm arm(s.plant.arm);
+  model::SerialArm::State x(12);
+  x << 0.1, 0.7, 2.9, -0.4, 0.9, 0.2, 3.0, -2.4, 3.6, 6.0, -4.5, 9.0;
+  const JVec u = JVec::Zero(6);
+  auto energy = [&](const model::SerialArm::State& z) { return arm.energy(z.head(6), z.tail(6)); };
+  const double e0 = energy(x);
+  Stepper<model::SerialArm::State> st(method);
+  auto f = [&](double t, const model::SerialArm::State& z) { return arm.derivatives(t, z, u); };
+  const long steps = std::lround(1.0 / h);
+  for (long k = 0; k < steps; ++k) st.step(f, static_cast<double>(k) * h, x, h);
+  return std::abs(energy(x) - e0);
+}
+
+TEST(SerialSimulation, EnergyDriftFallsAtTheIntegratorsOrder) {
+  // Dormand–Prince propagates its 5th-order solution, RK4 is 4th order: halving h divides the
+  // drift by about 2^5 and 2^4.
+  for (const auto& [method, order] : {std::pair{Method::rk45, 5.0}, std::pair{Method::rk4, 4.0}}) {
+    const double d1 = energy_drift(method, 0.02), d2 = energy_drift(method, 0.01), d3 = energy_drift(method, 0.005);
+    const double p1 = std::log2(d1 / d2), p2 = std::log2(d2 / d3);
+    EXPECT_GT(d1, 1e-9) << method_name(method);  // measurable at the coarsest step
+    EXPECT_NEAR(p1, order, 0.6) << method_name(method) << ": drifts " << d1 << ", " << d2 << ", " << d3;
+    EXPECT_NEAR(p2, order, 0.6) << method_name(method) << ": drifts " << d1 << ", " << d2 << ", " << d3;
+  }
+}
+
+TEST(SerialSimulation, TheTwoLinkSerialPlantRunsAsTheClosedForm) {
+  // The same controller on both: Slotine–Li with the true estimates held (P = 0), so W x̄ is the
+  // exact M a + C v + D v + g for either regressor; and PD. The runs agree to round-off.
+  const std::vector<std::pair<std::vector<std::string>, std::vector<std::string>>> cases = {
+      {{"controller.adaptation.P=0", "controller.feedforward.x0=true"},
+       {"controller.adaptation.P=0", "controller.feedforward.x0=true"}},
+      {{"controller={scheme: pd, lambda: 20, feedback: {K1: [600, 225]}}"},
+       {"controller={scheme: pd, lambda: 20, feedback: {K1: [600, 225]}}"}}};
+  for (const auto& [closed_sets, serial_sets] : cases) {
+    const Scenario closed = load(kThesis + "ch3_slotine_single_zero.yaml", closed_sets);
+    const Scenario serial = load(kSerial + "two_link_thesis_slotine_li.yaml", serial_sets);
+    testing::CaptureSink a, b;
+    const RunResult ra = simulate(closed, &a), rb = simulate(serial, &b);
+    ASSERT_EQ(ra.status, Status::completed);
+    ASSERT_EQ(rb.status, Status::completed);
+    for (const char* ch : {"plant/q", "plant/qd", "input/u"}) {
+      const auto& x = a[ch];
+      const auto& y = b[ch];
+      ASSERT_EQ(x.size(), y.size()) << ch;
+      double worst = 0, scale = 0;
+      for (std::size_t i = 0; i < x.size(); ++i)
+        for (std::size_t j = 0; j < x[i].size(); ++j)
+          worst = std::max(worst, std::abs(x[i][j] - y[i][j])), scale = std::max(scale, std::abs(x[i][j]));
+      EXPECT_LT(worst, 1e-9 * (1 + scale)) << ch;
+    }
+  }
+}
+
+TEST(SerialSimulation, EveryRigidSchemeRunsOnSixJoints) {
+  const std::string k6 = "[100, 150, 50, 4, 4, 2]";
+  const std::vector<std::vector<std::string>> controllers = {
+      {"controller={scheme: pd, tasks: {feedback: {period: 0.001}}, feedback: {K1: " + k6 + "}}"},
+      {"controller={scheme: pid, tasks: {feedback: {period: 0.001}}, feedback: {K1: " + k6 + "}, integral: {K2: 2}}"},
+      {"controller.adaptation.P=0.2"},
+      {"controller={scheme: two_norm, tasks: {feedback: {period: 0.001}, feedforward: {period: 0.001}}, "
+       "feedforward: {regressor: base, rho: 5}, adaptation: {P: 0.2}, feedback: {K1: " + k6 + "}, "
+       "adaptive_feedback: [{Pf: 20, K3: 2, P4: 0.5}]}"},
+      {"controller={scheme: robust, tasks: {feedback: {period: 0.001}, feedforward: {period: 0.005}}, "
+       "feedforward: {rho: 5}, adaptation: {P: 0.2, P2: 0.005}, feedback: {K1: " + k6 + "}, "
+       "adaptive_feedback: [{Pf: 20, K3: 2, P4: 0.5}]}"},
+      {"controller={scheme: decentralized, tasks: {feedback: {period: 0.001}}, feedback: {K1: " + k6 + "}, "
+       "adaptive_feedback: [{Pf: 20, K3: 2, P4: 0.5}]}"},
+      {"controller={scheme: composite, tasks: {feedback: {period: 0.001}, feedforward: {period: 0.001}}, "
+       "feedforward: {regressor: standard}, adaptation: {P: 0.2}, feedback: {K1: " + k6 + "}}"}};
+  for (const auto& sets : controllers) {
+    std::vector<std::string> all = sets;
+    all.push_back("duration=2");
+    const Scenario s = load(kSerial + "puma560_slotine_li.yaml", all);
+    const RunResult r = simulate(s, nullptr);
+    EXPECT_EQ(r.status, Status::completed) << sets[0] << ": " << r.reason;
+    EXPECT_EQ(r.dof, 6);
+    EXPECT_LT(r.metrics.max_abs_e.maxCoeff(), 0.2) << sets[0];
+  }
+}
+
+TEST(SerialSimulation, PayloadEventsActOnTheNamedLink) {
+  // The 2 kg payload on link 6 from 2 s to 5 s: the logged masses follow, the others stay.
+  const Scenario s = load(kSerial + "puma560_slotine_li.yaml", {"duration=6", "controller.adaptation.P=0.2"});
+  testing::CaptureSink sink;
+  simulate(s, &sink);
+  const auto& m = sink["plant/m"];
+  const auto& t = sink["time"];
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double want = (t[i][0] >= 2 && t[i][0] < 5) ? 2.09 : 0.09;
+    ASSERT_NEAR(m[i][5], want, 1e-12) << "t = " << t[i][0];
+    ASSERT_DOUBLE_EQ(m[i][1], 17.4);
+  }
+}
+
+}  // namespace
+}  // namespace racsim::sim
