@@ -10,6 +10,7 @@
 #include "../support/capture_sink.h"
 #include "racsim/io/scenario_yaml.h"
 #include "racsim/model/serial_arm.h"
+#include "racsim/sim/flex_report.h"
 #include "racsim/sim/integrator.h"
 #include "racsim/sim/simulation.h"
 
@@ -79,6 +80,32 @@ TEST(SerialSimulation, TheTwoLinkSerialPlantRunsAsTheClosedForm) {
       EXPECT_LT(worst, 1e-9 * (1 + scale)) << ch;
     }
   }
+}
+
+TEST(SerialSimulation, TheFlexibleTwoLinkSerialPlantRunsAsTheClosedFormAndHasItsDesignReport) {
+  // Chapter 6 case A with the searched gains, the feedforward at the true estimates held (P = 0),
+  // no saturation: flexible2 and its flexible_serial form give the same run to round-off, and the
+  // same design report.
+  const std::vector<std::string> sets = {"duration=3", "controller.adaptation.P=0", "controller.feedforward.x0=true",
+                                         "saturation=.inf", "expect={}"};
+  const Scenario closed = load(kThesis + "ch6_case_a_tuned.yaml", sets);
+  const Scenario serial = load(kSerial + "two_link_flexible.yaml", sets);
+  testing::CaptureSink a, b;
+  const RunResult ra = simulate(closed, &a), rb = simulate(serial, &b);
+  ASSERT_EQ(ra.status, Status::completed);
+  ASSERT_EQ(rb.status, Status::completed);
+  for (const char* ch : {"plant/q", "plant/qa", "plant/v", "input/u"}) {
+    double worst = 0, scale = 0;
+    for (std::size_t i = 0; i < a[ch].size(); ++i)
+      for (std::size_t j = 0; j < 2; ++j)
+        worst = std::max(worst, std::abs(a[ch][i][j] - b[ch][i][j])), scale = std::max(scale, std::abs(a[ch][i][j]));
+    EXPECT_LT(worst, 1e-8 * (1 + scale)) << ch;
+  }
+  const FlexReport r1 = flex_report(closed), r2 = flex_report(serial);
+  ASSERT_EQ(r2.held.size(), 2u);
+  EXPECT_NEAR(r1.held[0].spectral_radius, r2.held[0].spectral_radius, 1e-12);
+  EXPECT_NEAR(r1.coupled_start.spectral_radius, r2.coupled_start.spectral_radius, 1e-9);
+  EXPECT_NEAR(r1.coupled_worst.spectral_radius, r2.coupled_worst.spectral_radius, 1e-9);
 }
 
 TEST(SerialSimulation, EveryRigidSchemeRunsOnSixJoints) {

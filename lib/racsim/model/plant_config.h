@@ -39,7 +39,7 @@ inline const std::vector<PlantKey>& plant_keys() {
       {"damping", {"rigid2", "flexible2"}}, {"x", {"rigid2", "flexible2"}}, {"coulomb", {"rigid2", "flexible2"}},
       {"urdf", {"serial", "flexible_serial"}}, {"convention", {"serial", "flexible_serial"}},
       {"dh", {"serial", "flexible_serial"}}, {"links", {"serial", "flexible_serial"}},
-      {"drives", {"serial"}}, {"base", {"serial", "flexible_serial"}},
+      {"drives", {"serial", "flexible_serial"}}, {"base", {"serial", "flexible_serial"}},
   };
   return k;
 }
@@ -220,7 +220,7 @@ struct PlantConfig {
         a("dh", dh, Spec::any("m, m, rad, rad"));
         a("links", links);
       }
-      if (mine("drives")) a("drives", drives);
+      a("drives", drives);
       a("base", base);
       if (A::kWriting && (type == "serial" || type == "flexible_serial")) a("g0", g0, Spec::nonnegative("m/s^2"));
       const bool serial = type == "serial" || type == "flexible_serial";
@@ -233,6 +233,8 @@ struct PlantConfig {
           a.check(dh[i].size() == 3 || dh[i].size() == 4, "dh." + std::to_string(i),
                   "expected a row [d, a, alpha] or [d, a, alpha, offset] (m, m, rad, rad), found a row of " +
                       std::to_string(dh[i].size()));
+        a.check(type != "flexible_serial" || drives.Jm.values == std::vector<double>{0.0}, "drives.Jm",
+                "a flexible joint's rotor is its actuator (Ja): give Jm only on a rigid serial arm");
         a.check(dh.empty() || links.size() == dh.size(), "links",
                 "expected one entry per dh row (" + std::to_string(dh.size()) + "), found " +
                     std::to_string(links.size()));
