@@ -1,3 +1,4 @@
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"  // the replaced operator new allocates with malloc
 // No heap allocation inside the step loop: global operator new is counted
 // between the sink's begin() (after setup) and end() (after the last step).
 #include <gtest/gtest.h>

@@ -77,9 +77,15 @@ struct AdaptationConfig {
   Diag x_star;                ///< deadzone laws: bounds per parameter (parameter units)
   Diag p5;                    ///< deadzone laws: leak gain outside the bounds
   std::optional<std::string> task;  ///< task whose period updates x̄ (default: the feedforward's)
+  /// true: P is divided, per parameter, by the mean squared norm of the regressor's column along
+  /// the reference (W at q = r, q' = v = r', a = r''), so that every estimate adapts at a
+  /// comparable rate (what the thesis's 10 and 20 do for its gravity columns). resolve() writes
+  /// the resulting per-parameter P.
+  std::optional<bool> normalize;
   template <class A>
   void visit(A& a) {
     a("P", P, Spec::nonnegative());
+    a("normalize", normalize);
     a("P2", P2, Spec::nonnegative("1/s"));
     a("law", law, Spec::one_of({"sigma", "deadzone_abs", "deadzone_pos"}));
     a("x_star", x_star, Spec::nonnegative("parameter units"));

@@ -98,8 +98,12 @@ class Stepper {
     double worst = 0;
     double tau = t;
     if (!(h_ > 0) || h_ > H) h_ = H;
+    double forced = 0;  // > 0: the error control gave up in this step
     for (int guard = 0; tau < t_end && guard < 100000000; ++guard) {
-      double h = std::min(h_, t_end - tau);
+      // A discontinuous right-hand side (Coulomb friction sticking) can make the error control
+      // chatter at the smallest step: after 10^4 tries in one step, the rest goes in 100 parts.
+      if (guard == 10000) forced = (t_end - tau) / 100;
+      double h = std::min(forced > 0 ? forced : h_, t_end - tau);
       const bool last = h >= t_end - tau;
       State trial = x;
       const bool keep_k1 = k1_valid_;
@@ -107,7 +111,7 @@ class Stepper {
       const double est = step_dp45_raw(f, tau, trial, h);
       // Scaled error: max_i |e_i| / (atol + rtol |x_i|).
       const double ratio = err_ratio_;
-      if (ratio <= 1.0 || h <= 1e-15 * (1 + std::abs(tau))) {
+      if (ratio <= 1.0 || h <= 1e-15 * (1 + std::abs(tau)) || forced > 0) {
         x = trial;
         tau = last ? t_end : tau + h;
         worst = std::max(worst, est);

@@ -39,6 +39,29 @@ void resolve(Scenario& s) {
     x0.kind = K::values;
     x0.values = v;
     x0.cyclic = false;
+    // P normalized by the regressor's column scale along the reference.
+    auto& ad = s.controller.adaptation;
+    if (ad && ad->normalize.value_or(false)) {
+      const int m = W->size();
+      const model::Trajectory traj(s.trajectory.empty() ? std::vector<model::JointTrajectoryConfig>(static_cast<std::size_t>(n))
+                                                        : s.trajectory);
+      std::vector<double> scale(static_cast<std::size_t>(m), 0.0);
+      const int samples = 400;
+      model::RegressorMat Wk;
+      for (int k = 0; k < samples; ++k) {
+        const auto ref = traj.at(s.duration * k / samples);
+        W->evaluate(ref.r, ref.rd, ref.rd, ref.rdd, Wk);
+        for (int i = 0; i < m; ++i) scale[static_cast<std::size_t>(i)] += Wk.col(i).squaredNorm() / samples;
+      }
+      const auto P = ad->P.expand<model::ParamVec>(m);
+      std::vector<double> Pn(static_cast<std::size_t>(m));
+      for (int i = 0; i < m; ++i) {
+        const double si = scale[static_cast<std::size_t>(i)];
+        Pn[static_cast<std::size_t>(i)] = si > 0 ? P(i) / si : 0.0;  // a column the reference never excites: not adapted
+      }
+      ad->P = Diag(Pn);
+      ad->normalize.reset();  // the resolved scenario states the gains used
+    }
   }
   // K_nt from a nominal stiffness (6.2.16): K_nt = (N⁻¹ K_nc + K_cp) K_nc⁻¹ N.
   if (auto& f = s.controller.flexibility; f && f->Knt.empty() && !f->Knc.empty()) {
