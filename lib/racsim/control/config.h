@@ -53,6 +53,9 @@ struct FeedforwardConfig {
   /// Compute the ρ M̄ y part of W x̄ on this task (a feedback rate) instead of with
   /// W x̄: M̄ ρ y = [W(q, q', 0, ρ y) − W(q, q', 0, 0)] x̄. Empty: with W x̄.
   std::optional<std::string> rho_task;
+  /// The parts of the model W x̄ compensates (a serial arm's regressors): inertia (M a),
+  /// coriolis (C v), gravity (g), friction (f). Empty: all of them.
+  std::vector<std::string> compensate;
   template <class A>
   void visit(A& a) {
     a("task", task);
@@ -60,6 +63,9 @@ struct FeedforwardConfig {
     a("rho", rho, Spec::nonnegative("1/s"));
     a("x0", x0, Spec::any("parameter units"));
     a("rho_task", rho_task);
+    if (!A::kWriting || !compensate.empty()) a("compensate", compensate);
+    for (std::size_t i = 0; i < compensate.size(); ++i)
+      a.check_choice(compensate[i], {"inertia", "coriolis", "gravity", "friction"}, "compensate." + std::to_string(i));
   }
 };
 

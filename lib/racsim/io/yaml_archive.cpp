@@ -115,6 +115,13 @@ void read(const YAML::Node& n, std::vector<double>& v, const std::string& path, 
   for (std::size_t i = 0; i < n.size(); ++i) read(n[i], v[i], path + "." + std::to_string(i), src, spec);
 }
 
+void read(const YAML::Node& n, std::vector<std::string>& v, const std::string& path, const Source& src,
+          const Spec& spec) {
+  if (!n.IsSequence()) fail(n, path, src, "expected a list of names, found " + describe(n));
+  v.assign(n.size(), {});
+  for (std::size_t i = 0; i < n.size(); ++i) read(n[i], v[i], path + "." + std::to_string(i), src, spec);
+}
+
 void read(const YAML::Node& n, std::vector<std::vector<double>>& v, const std::string& path, const Source& src,
           const Spec& spec) {
   if (!n.IsSequence()) fail(n, path, src, "expected a list of rows (lists of numbers), found " + describe(n));
@@ -238,6 +245,11 @@ void write(YAML::Emitter& out, const std::string& v) { out << YAML::DoubleQuoted
 void write(YAML::Emitter& out, const std::vector<double>& v) {
   out << YAML::Flow << YAML::BeginSeq;
   for (double x : v) write(out, x);
+  out << YAML::EndSeq;
+}
+void write(YAML::Emitter& out, const std::vector<std::string>& v) {
+  out << YAML::Flow << YAML::BeginSeq;
+  for (const auto& x : v) write(out, x);
   out << YAML::EndSeq;
 }
 void write(YAML::Emitter& out, const std::vector<std::vector<double>>& v) {

@@ -116,6 +116,8 @@ void read(const YAML::Node& n, std::uint64_t& v, const std::string& path, const 
 void read(const YAML::Node& n, bool& v, const std::string& path, const Source& src, const Spec& spec);
 void read(const YAML::Node& n, std::string& v, const std::string& path, const Source& src, const Spec& spec);
 void read(const YAML::Node& n, std::vector<double>& v, const std::string& path, const Source& src, const Spec& spec);
+void read(const YAML::Node& n, std::vector<std::string>& v, const std::string& path, const Source& src,
+          const Spec& spec);
 /// A table: a list of rows, each a list of numbers (its length is the owner's to check).
 void read(const YAML::Node& n, std::vector<std::vector<double>>& v, const std::string& path, const Source& src,
           const Spec& spec);
@@ -210,6 +212,7 @@ void write(YAML::Emitter& out, bool v);
 void write(YAML::Emitter& out, const std::string& v);
 void write(YAML::Emitter& out, const std::vector<double>& v);
 void write(YAML::Emitter& out, const std::vector<std::vector<double>>& v);
+void write(YAML::Emitter& out, const std::vector<std::string>& v);
 void write(YAML::Emitter& out, const Diag& v);
 void write(YAML::Emitter& out, const control::InitialEstimate& v);
 

@@ -70,6 +70,8 @@ class RegressorFamily {
   virtual std::unique_ptr<Regressor> make(const std::string& name) const = 0;
   /// What "auto" means for a scheme: the regressor the thesis uses with it on this arm.
   virtual std::string default_for(const std::string& scheme) const = 0;
+  /// True when its regressors can leave parts of the model out (feedforward.compensate).
+  virtual bool partial_models() const { return false; }
 };
 
 /// The two-link arm's regressors: coupled7, jointwise10, jointwise11, decoupled4.

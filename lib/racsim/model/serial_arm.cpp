@@ -363,14 +363,18 @@ double SerialArm::energy(const JVec& q, const JVec& qd) const {
   return kinetic + potential;
 }
 
-void SerialArm::regressor(const JVec& q, const JVec& qd, const JVec& v, const JVec& a, const JVec& fv,
-                          RegressorMat& Y) const {
+void SerialArm::regressor(const JVec& q, const JVec& qd_in, const JVec& v, const JVec& a_in, const JVec& fv,
+                          RegressorMat& Y, const ModelTerms& terms) const {
   Frames fr;
   frames(q, fr);
   const int p = parameter_count();
   Y.setZero(n_, p);
+  // Leaving out M a: a = 0; leaving out C(q, q') v: the velocity products of q' (q' = 0 there).
+  const JVec zero = JVec::Zero(n_);
+  const JVec& qd = terms.coriolis ? qd_in : zero;
+  const JVec& a = terms.inertia ? a_in : zero;
   Motion vel, velr, accr;
-  accr.v = Vector3d(0, 0, d_->g0);
+  if (terms.gravity) accr.v = Vector3d(0, 0, d_->g0);
   // Every earlier joint's twist in the current body frame.
   Motion axes[kMaxJoints];
   for (int k = 0; k < n_; ++k) {
@@ -395,6 +399,7 @@ void SerialArm::regressor(const JVec& q, const JVec& qd, const JVec& v, const JV
     for (int j = 0; j < n_; ++j) Y(j, col + j) = a(j);
     col += n_;
   }
+  if (!terms.friction) return;
   if (terms_.viscous) {
     for (int j = 0; j < n_; ++j) Y(j, col + j) = fv(j);
     col += n_;

@@ -67,6 +67,13 @@ struct SerialLink {
   std::optional<double> lower, upper, velocity, effort;  ///< limits, when given
 };
 
+/// Which parts of the dynamics a regressor evaluates (a compensator that leaves some out):
+/// M a (inertia, with the armature), C(q, q') v (Coriolis and centripetal), g(q), f(v).
+struct ModelTerms {
+  bool inertia = true, coriolis = true, gravity = true, friction = true;
+  bool all() const { return inertia && coriolis && gravity && friction; }
+};
+
 /// Which drive columns the standard parameter vector carries after the links' 10.
 struct DriveTerms {
   bool armature = false, viscous = false, coulomb = false;
@@ -121,9 +128,10 @@ class SerialArm {
   std::vector<std::string> parameter_names() const;
   const DriveTerms& drive_terms() const { return terms_; }
 
-  /// Y (n x p) with Y π = M a + C(q, q') v + g + f(fv): the friction columns at velocities fv.
-  void regressor(const JVec& q, const JVec& qd, const JVec& v, const JVec& a, const JVec& fv,
-                 RegressorMat& Y) const;
+  /// Y (n x p) with Y π = M a + C(q, q') v + g + f(fv): the friction columns at velocities fv;
+  /// `terms` leaves parts out (their columns' share is then 0).
+  void regressor(const JVec& q, const JVec& qd, const JVec& v, const JVec& a, const JVec& fv, RegressorMat& Y,
+                 const ModelTerms& terms = {}) const;
 
   /// Names an event may change: "<link>.m" for every link.
   std::vector<std::string> event_parameters() const;

@@ -95,8 +95,10 @@ struct SerialRegressors::Shared {
   std::vector<std::string> names;            // of the standard parameters
   std::vector<std::string> base_names;
   int viscous_col = -1, armature_col = -1;   // first column of each block in π, or -1
+  ModelTerms compensate;                     // the parts of the dynamics evaluated
 
-  Shared(std::shared_ptr<const SerialDescription> d, DriveTerms terms) : arm(std::move(d), {}, terms) {
+  Shared(std::shared_ptr<const SerialDescription> d, DriveTerms terms, ModelTerms c)
+      : arm(std::move(d), {}, terms), compensate(c) {
     const int n = arm.dof(), p = arm.parameter_count();
     names = arm.parameter_names();
     base = find_base_parameters(arm);
@@ -186,20 +188,21 @@ class SerialRegressor final : public Regressor {
 
   void evaluate(const JVec& q, const JVec& qd, const JVec& v, const JVec& a, RegressorMat& W) const override {
     const int n = s_->arm.dof();
+    const ModelTerms& t = s_->compensate;
     if (kind_ == Kind::standard) {
-      s_->arm.regressor(q, qd, v, a, v, W);
+      s_->arm.regressor(q, qd, v, a, v, W, t);
       return;
     }
     if (kind_ == Kind::decoupled) {
       W.setZero(n, 2 * n);
       for (int i = 0; i < n; ++i) {
-        W(i, i) = a(i);
-        W(i, n + i) = v(i);
+        W(i, i) = t.inertia ? a(i) : 0.0;
+        W(i, n + i) = t.friction ? v(i) : 0.0;
       }
       return;
     }
     RegressorMat Y;
-    s_->arm.regressor(q, qd, v, a, kind_ == Kind::jointwise ? qd : v, Y);
+    s_->arm.regressor(q, qd, v, a, kind_ == Kind::jointwise ? qd : v, Y, t);
     const auto& kept = s_->base.kept;
     if (kind_ == Kind::base) {
       W.resize(n, m_);
@@ -260,8 +263,8 @@ class SerialRegressor final : public Regressor {
 
 }  // namespace
 
-SerialRegressors::SerialRegressors(std::shared_ptr<const SerialDescription> d, DriveTerms terms)
-    : shared_(std::make_shared<const Shared>(std::move(d), terms)) {}
+SerialRegressors::SerialRegressors(std::shared_ptr<const SerialDescription> d, DriveTerms terms, ModelTerms compensate)
+    : shared_(std::make_shared<const Shared>(std::move(d), terms, compensate)) {}
 
 std::unique_ptr<Regressor> SerialRegressors::make(const std::string& name) const {
   if (name == "standard") return std::make_unique<SerialRegressor>(shared_, Kind::standard);

@@ -45,11 +45,13 @@ BaseParameters find_base_parameters(const SerialArm& arm);
 
 class SerialRegressors final : public RegressorFamily {
  public:
-  /// The regressors of `d` with the drive columns `terms`.
-  SerialRegressors(std::shared_ptr<const SerialDescription> d, DriveTerms terms);
+  /// The regressors of `d` with the drive columns `terms`; `compensate`: the parts of the
+  /// dynamics they evaluate (all by default; the base set is found on all of them).
+  SerialRegressors(std::shared_ptr<const SerialDescription> d, DriveTerms terms, ModelTerms compensate = {});
   std::vector<std::string> names() const override { return {"standard", "base", "jointwise", "decoupled"}; }
   std::unique_ptr<Regressor> make(const std::string& name) const override;
   std::string default_for(const std::string& scheme) const override;
+  bool partial_models() const override { return true; }
 
   struct Shared;  // the kinematic model, the base set, the joint-wise split
 

@@ -68,6 +68,8 @@ std::vector<std::string> plant_checks(const Scenario& s, A& a) {
     auto names = family->names();
     names.push_back("auto");
     a.check_choice(ff->regressor, names, "controller.feedforward.regressor");
+    a.check(ff->compensate.empty() || family->partial_models(), "controller.feedforward.compensate",
+            "leaving parts of the model out needs a serial arm's regressor (plant type serial or flexible_serial)");
     m = family->make(ff->regressor == "auto" ? family->default_for(s.controller.scheme) : ff->regressor)->size();
   }
   s.controller.size_checks(a, "controller.", n, m);

@@ -123,6 +123,20 @@ std::vector<std::string> serial_events(const Scenario& s) {
   return model::SerialArm(arm_of(s)).event_parameters();
 }
 
+// The parts of the model the feedforward compensates (controller.feedforward.compensate).
+model::ModelTerms compensated(const Scenario& s) {
+  const auto& ff = s.controller.feedforward;
+  if (!ff || ff->compensate.empty()) return {};
+  model::ModelTerms t{false, false, false, false};
+  for (const auto& c : ff->compensate) {
+    if (c == "inertia") t.inertia = true;
+    if (c == "coriolis") t.coriolis = true;
+    if (c == "gravity") t.gravity = true;
+    if (c == "friction") t.friction = true;
+  }
+  return t;
+}
+
 // A DH table's links are checked here (a URDF's when it is read, io/urdf_reader.h).
 std::vector<PlantProblem> serial_problems(const Scenario& s) {
   std::vector<PlantProblem> out;
@@ -161,14 +175,14 @@ PlantKind serial() {
   k.problems = serial_problems;
   k.regressors = [](const Scenario& s) -> std::unique_ptr<model::RegressorFamily> {
     const auto arm = arm_of(s);
-    return std::make_unique<model::SerialRegressors>(arm, arm->drive_terms());
+    return std::make_unique<model::SerialRegressors>(arm, arm->drive_terms(), compensated(s));
   };
   k.parameters = [](const Scenario& s) {
     return model::PlantParameters{model::SerialArm(arm_of(s), s.disturbance).parameters(), {}, {}};
   };
   k.simulate = [](const Scenario& s, LogSink* sink) {
     const auto arm = arm_of(s);
-    const model::SerialRegressors family(arm, arm->drive_terms());
+    const model::SerialRegressors family(arm, arm->drive_terms(), compensated(s));
     return simulate_rigid(s, model::SerialArm(arm, s.disturbance), s.controller.feedforward ? &family : nullptr, sink);
   };
   k.report = [](const Scenario& s) {
@@ -193,14 +207,14 @@ PlantKind flexible_serial() {
   k.problems = serial_problems;
   k.regressors = [](const Scenario& s) -> std::unique_ptr<model::RegressorFamily> {
     const auto arm = arm_of(s);
-    return std::make_unique<model::SerialRegressors>(arm, model::FlexibleSerialArm::link_terms(*arm));
+    return std::make_unique<model::SerialRegressors>(arm, model::FlexibleSerialArm::link_terms(*arm), compensated(s));
   };
   k.parameters = [](const Scenario& s) {
     return flexible_parameters(s, model::FlexibleSerialArm(s.plant, arm_of(s), s.disturbance));
   };
   k.simulate = [](const Scenario& s, LogSink* sink) {
     const auto arm = arm_of(s);
-    const model::SerialRegressors family(arm, model::FlexibleSerialArm::link_terms(*arm));
+    const model::SerialRegressors family(arm, model::FlexibleSerialArm::link_terms(*arm), compensated(s));
     return simulate_flexible(s, model::FlexibleSerialArm(s.plant, arm, s.disturbance),
                              s.controller.feedforward ? &family : nullptr, sink);
   };

@@ -54,10 +54,12 @@ void resolve(Scenario& s) {
         for (int i = 0; i < m; ++i) scale[static_cast<std::size_t>(i)] += Wk.col(i).squaredNorm() / samples;
       }
       const auto P = ad->P.expand<model::ParamVec>(m);
+      const double top = *std::max_element(scale.begin(), scale.end());
       std::vector<double> Pn(static_cast<std::size_t>(m));
       for (int i = 0; i < m; ++i) {
+        // A column the reference does not excite (round-off against the largest): not adapted.
         const double si = scale[static_cast<std::size_t>(i)];
-        Pn[static_cast<std::size_t>(i)] = si > 0 ? P(i) / si : 0.0;  // a column the reference never excites: not adapted
+        Pn[static_cast<std::size_t>(i)] = si > 1e-12 * top ? P(i) / si : 0.0;
       }
       ad->P = Diag(Pn);
       ad->normalize.reset();  // the resolved scenario states the gains used
