@@ -10,6 +10,8 @@
 #include "racsim/io/hdf5_writer.h"
 #include "racsim/io/scenario_yaml.h"
 #include "racsim/model/rigid_arm.h"
+#include "racsim/model/serial_arm.h"
+#include "racsim/model/serial_regressors.h"
 #include "racsim/sim/integrator.h"
 #include "racsim/sim/simulation.h"
 
@@ -55,11 +57,66 @@ void BM_PlantStep(benchmark::State& st) {
 }
 BENCHMARK(BM_PlantStep)->Arg(static_cast<int>(sim::Method::rk45))->Arg(static_cast<int>(sim::Method::rk4));
 
+// The 6-DOF PUMA 560 of SPEC 9 (drives on), at a moving state.
+const sim::Scenario& puma() {
+  static const sim::Scenario s = io::load_scenario_file(RACSIM_SOURCE_DIR "/scenarios/serial/puma560_slotine_li.yaml");
+  return s;
+}
+
+void BM_SerialForwardDynamics(benchmark::State& st) {
+  const model::SerialArm arm(puma().plant.arm);
+  model::SerialArm::State x(12);
+  x << 0.1, 0.7, 2.9, -0.4, 0.9, 0.2, 1.0, -0.8, 1.2, 2.0, -1.5, 3.0;
+  JVec u(6);
+  u << 10, 30, 5, 1, 0.5, 0.2;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(x);
+    benchmark::DoNotOptimize(arm.derivatives(0.1, x, u));
+  }
+}
+BENCHMARK(BM_SerialForwardDynamics);
+
+void BM_SerialInverseDynamics(benchmark::State& st) {
+  const model::SerialArm arm(puma().plant.arm);
+  JVec q(6), qd(6), qdd(6);
+  q << 0.1, 0.7, 2.9, -0.4, 0.9, 0.2;
+  qd << 1.0, -0.8, 1.2, 2.0, -1.5, 3.0;
+  qdd << 3, -2, 1, 5, -4, 2;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(q);
+    benchmark::DoNotOptimize(arm.inverse_dynamics(q, qd, qdd));
+  }
+}
+BENCHMARK(BM_SerialInverseDynamics);
+
+// The Slotine–Li regressor Y(q, q', v, a): the standard one (84 columns) and the base one (58).
+void BM_SerialRegressor(benchmark::State& st) {
+  const auto& s = puma();
+  const model::SerialRegressors family(s.plant.arm, s.plant.arm->drive_terms());
+  const auto W = family.make(st.range(0) == 0 ? "standard" : "base");
+  JVec q(6), qd(6), v(6), a(6);
+  q << 0.1, 0.7, 2.9, -0.4, 0.9, 0.2;
+  qd << 1.0, -0.8, 1.2, 2.0, -1.5, 3.0;
+  v << 1.1, -0.7, 1.0, 2.2, -1.4, 2.9;
+  a << 3, -2, 1, 5, -4, 2;
+  model::RegressorMat Y;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(q);
+    W->evaluate(q, qd, v, a, Y);
+    benchmark::DoNotOptimize(Y.data());
+  }
+  st.SetLabel(std::string(W->name()) + ", " + std::to_string(W->size()) + " parameters");
+}
+BENCHMARK(BM_SerialRegressor)->Arg(0)->Arg(1);
+
 // A whole 10-s run, metrics only: cost per simulated second = time / 10.
 void BM_Run10s(benchmark::State& st, const char* file) {
   io::LoadOptions ten_seconds;
   ten_seconds.sets = {"duration=10", "expect={}"};
-  const sim::Scenario s = io::load_scenario_file(std::string(RACSIM_SOURCE_DIR "/scenarios/thesis/") + file, ten_seconds);
+  const std::string path = std::string(file).find('/') == std::string::npos
+                               ? std::string(RACSIM_SOURCE_DIR "/scenarios/thesis/") + file
+                               : std::string(RACSIM_SOURCE_DIR "/scenarios/") + file;
+  const sim::Scenario s = io::load_scenario_file(path, ten_seconds);
   sim::RunResult r;
   for (auto _ : st) benchmark::DoNotOptimize(r = sim::simulate(s, nullptr));
   st.counters["sim_s"] = s.duration;
@@ -78,6 +135,12 @@ BENCHMARK_CAPTURE(BM_Run10s, decentralized_noise, "ch5_present_noise.yaml")->Uni
 // (rtol 1e-8, atol 1e-10), three tasks (1 / 2 / 10 ms), the 11-parameter regressor.
 BENCHMARK_CAPTURE(BM_Run10s, flexible_case_a, "ch6_case_a_tuned.yaml")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Run10s, flexible_case_b, "ch6_case_b_tuned.yaml")->Unit(benchmark::kMillisecond);
+// Serial arms: the 6-DOF PUMA 560 under Slotine–Li (0.5 ms step, 1 ms control, base regressor, 58
+// parameters), the ch. 4 robust scheme (joint-wise regressor, 162 parameters, 5 ms feedforward), and
+// the thesis's two-link arm as a serial plant against its closed form (slotine_li_single above).
+BENCHMARK_CAPTURE(BM_Run10s, puma560_slotine_li, "serial/puma560_slotine_li.yaml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run10s, puma560_robust, "serial/puma560_robust.yaml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run10s, two_link_serial, "serial/two_link_thesis_slotine_li.yaml")->Unit(benchmark::kMillisecond);
 
 // The 10-s Slotine–Li case with the HDF5 file written (the target: < 30 ms).
 void BM_Run10sWithHdf5(benchmark::State& st) {

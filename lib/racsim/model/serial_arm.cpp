@@ -148,6 +148,8 @@ SerialArm::SerialArm(std::shared_ptr<const SerialDescription> d, const Disturban
       S_.col(i) << axis, axis.cross(l.RP.transpose() * l.pP);
     }
     mass_(i) = l.m;
+    dh_[i] = !l.prismatic && l.RA == Matrix3d::Identity() && l.pA.isZero(0) && l.RP(0, 0) == 1 && l.RP(0, 1) == 0 &&
+             l.RP(0, 2) == 0 && l.RP(1, 0) == 0 && l.RP(2, 0) == 0 && l.pP(1) == 0;
     armature_(i) = l.Jm * l.G * l.G;
     Fv_(i) = l.B * l.G * l.G + l.damping;
     Fcp_(i) = std::abs(l.G) * l.Tc_pos + l.friction;
@@ -185,7 +187,11 @@ void SerialArm::frames(const JVec& q, Frames& f) const {
   for (int i = 0; i < n_; ++i) {
     const SerialLink& l = d_->links[static_cast<std::size_t>(i)];
     const double x = q(i) + l.offset;
-    if (l.prismatic) {
+    if (dh_[i]) {  // standard DH: Rz(x) Tz(d) Tx(a) Rx(α) written out
+      const double c = std::cos(x), s = std::sin(x), ca = l.RP(1, 1), sa = l.RP(2, 1);
+      f.R[i] << c, -s * ca, s * sa, s, c * ca, -c * sa, 0, sa, ca;
+      f.p[i] << l.pP(0) * c, l.pP(0) * s, l.pP(2);
+    } else if (l.prismatic) {
       f.R[i] = l.RA * l.RP;
       f.p[i] = l.pA + l.RA * (l.pP + x * Vector3d::UnitZ());
     } else {
@@ -384,14 +390,33 @@ void SerialArm::regressor(const JVec& q, const JVec& qd_in, const JVec& v, const
     accr = to_child(fr.R[k], fr.p[k], accr) + S * a(k) + cross(velr, S * qd(k));
     for (int j = 0; j < k; ++j) axes[j] = to_child(fr.R[k], fr.p[k], axes[j]);
     axes[k] = S;
-    // Φ_c = K_c(a_r + ½ v x v_r) + ½ [v x* K_c(v_r) + v_r x* K_c(v)]: link k's wrench per parameter.
+    // Link k's wrench per parameter, Φ_c = K_c(ã) + ½ [v x* K_c(v_r) + v_r x* K_c(v)], ã = a_r + ½ v x v_r,
+    // K_c the c-th column of π -> I(π) x, written out per group with [a]x[b]x = b a^T − (a·b) 1:
+    //   m:  n = 0, f = ã_v + ½ (w x v_r + w_r x v)
+    //   h:  n = (−[ã_v]x + ½ (w v_r^T − v_r w^T + w_r v^T − v w_r^T)) e,
+    //       f = ([ã_w]x + ½ (w_r w^T + w w_r^T) − (w·w_r) 1) e
+    //   I:  n = L(ã_w) + ½ ([w]x L(w_r) + [w_r]x L(w)), f = 0   (L(ω) c = I(c) ω)
     const Motion at = accr + cross(vel, velr) * 0.5;
-    for (int c = 0; c < 10; ++c) {
-      Force phi = inertia_column(c, at);
-      const Force c1 = cross_star(vel, inertia_column(c, velr)), c2 = cross_star(velr, inertia_column(c, vel));
-      phi.n += 0.5 * (c1.n + c2.n);
-      phi.f += 0.5 * (c1.f + c2.f);
-      for (int j = 0; j <= k; ++j) Y(j, 10 * k + c) = dot(axes[j], phi);
+    const Vector3d &w = vel.w, &vv = vel.v, &wr = velr.w, &vr = velr.v;
+    const Vector3d fm = at.v + 0.5 * (w.cross(vr) + wr.cross(vv));
+    const Matrix3d Nh = -skew(at.v) + 0.5 * (w * vr.transpose() - vr * w.transpose() + wr * vv.transpose() - vv * wr.transpose());
+    Matrix3d Fh = skew(at.w) + 0.5 * (wr * w.transpose() + w * wr.transpose());
+    Fh.diagonal().array() -= w.dot(wr);
+    // L(ω) as 3 x 6 over (Ixx, Ixy, Ixz, Iyy, Iyz, Izz).
+    auto L = [](const Vector3d& o) {
+      Eigen::Matrix<double, 3, 6> m;
+      m << o(0), o(1), o(2), 0, 0, 0, 0, o(0), 0, o(1), o(2), 0, 0, 0, o(0), 0, o(1), o(2);
+      return m;
+    };
+    const Eigen::Matrix<double, 3, 6> NI = L(at.w) + 0.5 * (skew(w) * L(wr) + skew(wr) * L(w));
+    for (int j = 0; j <= k; ++j) {
+      const Vector3d& aw = axes[j].w;
+      const Vector3d& av = axes[j].v;
+      Y(j, 10 * k) = av.dot(fm);
+      const Vector3d yh = Nh.transpose() * aw + Fh.transpose() * av;
+      const Eigen::Matrix<double, 6, 1> yi = NI.transpose() * aw;
+      for (int c = 0; c < 3; ++c) Y(j, 10 * k + 1 + c) = yh(c);
+      for (int c = 0; c < 6; ++c) Y(j, 10 * k + 4 + c) = yi(c);
     }
   }
   int col = 10 * n_;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <sstream>
+#include <mutex>
 #include <stdexcept>
 
 #include <Eigen/QR>
@@ -263,8 +264,43 @@ class SerialRegressor final : public Regressor {
 
 }  // namespace
 
-SerialRegressors::SerialRegressors(std::shared_ptr<const SerialDescription> d, DriveTerms terms, ModelTerms compensate)
-    : shared_(std::make_shared<const Shared>(std::move(d), terms, compensate)) {}
+namespace {
+// The base set and the joint-wise split cost a few hundred regressor evaluations and a QR: a
+// scenario's loading, checks and run share them (one arm description, the same options).
+struct CacheKey {
+  std::weak_ptr<const SerialDescription> d;
+  const SerialDescription* raw;
+  DriveTerms terms;
+  ModelTerms compensate;
+  bool same(const std::shared_ptr<const SerialDescription>& o, const DriveTerms& t, const ModelTerms& c) const {
+    return raw == o.get() && !d.expired() && terms.armature == t.armature && terms.viscous == t.viscous &&
+           terms.coulomb == t.coulomb && compensate.inertia == c.inertia && compensate.coriolis == c.coriolis &&
+           compensate.gravity == c.gravity && compensate.friction == c.friction;
+  }
+};
+}  // namespace
+
+SerialRegressors::SerialRegressors(std::shared_ptr<const SerialDescription> d, DriveTerms terms, ModelTerms compensate) {
+  static std::mutex mu;
+  static std::vector<std::pair<CacheKey, std::weak_ptr<const Shared>>> cache;
+  std::lock_guard<std::mutex> lock(mu);
+  for (auto it = cache.begin(); it != cache.end();) {
+    if (it->second.expired() || it->first.d.expired()) {
+      it = cache.erase(it);
+      continue;
+    }
+    if (it->first.same(d, terms, compensate)) {
+      shared_ = it->second.lock();
+      return;
+    }
+    ++it;
+  }
+  auto fresh = std::make_shared<const Shared>(d, terms, compensate);
+  cache.push_back({CacheKey{d, d.get(), terms, compensate}, fresh});
+  static std::shared_ptr<const Shared> last;  // the latest stays alive between a load's phases and its run
+  last = fresh;
+  shared_ = std::move(fresh);
+}
 
 std::unique_ptr<Regressor> SerialRegressors::make(const std::string& name) const {
   if (name == "standard") return std::make_unique<SerialRegressor>(shared_, Kind::standard);
