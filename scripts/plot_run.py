@@ -94,15 +94,25 @@ def main(argv=None):
             ax[k].legend(loc="upper right", fontsize="small", ncol=3)
             ax[k].grid(alpha=0.3)
     else:
+        many = u.shape[1] > 3  # an arm of many joints: the applied inputs only
         for j in range(u.shape[1]):
-            line, = ax[1].plot(t, u[:, j], label="u%d applied" % (j + 1))
-            for k, p in parts.items():
+            line, = ax[1].plot(t, u[:, j], label="u%d applied" % (j + 1) if not many else "u%d" % (j + 1))
+            for k, p in ({} if many else parts).items():
                 ax[1].plot(t, p[:, j], ls=":", color=line.get_color(), alpha=0.7, label="u%d %s" % (j + 1, k))
         ax[1].set_ylabel("input [%s]" % text(f_units_u))
-        ax[1].legend(loc="upper right", fontsize="small", ncol=2)
+        ax[1].legend(loc="upper right", fontsize="small", ncol=u.shape[1] if many else 2)
         ax[1].grid(alpha=0.3)
 
-    if has_est:
+    if has_est and xb.shape[1] > 12:
+        # Too many estimates to tell apart (a serial arm's base set): how far they are from the truth.
+        ea = ax[-1]
+        rel = np.linalg.norm(xb - xt, axis=1) / np.maximum(np.linalg.norm(xt, axis=1), 1e-300)
+        ea.plot(t, rel, label="|x_bar - x_true| / |x_true| (%d parameters)" % xb.shape[1])
+        ea.set_ylabel("relative estimate error [1]")
+        ea.set_ylim(bottom=0)
+        ea.legend(loc="upper right", fontsize="small")
+        ea.grid(alpha=0.3)
+    elif has_est:
         ea = ax[-1]
         for i in range(xb.shape[1]):
             line, = ea.plot(t, xb[:, i], label=cols[i] if i < len(cols) else "x%d" % (i + 1))
