@@ -20,32 +20,55 @@ struct Force {  // moment about the frame origin, force
   Vector3d n = Vector3d::Zero(), f = Vector3d::Zero();
 };
 
-Motion operator+(const Motion& a, const Motion& b) { return {a.w + b.w, a.v + b.v}; }
-Motion operator*(const Motion& a, double s) { return {a.w * s, a.v * s}; }
+// The spatial operations written per component: 3-vectors do not fill SSE registers, and
+// the scalar form is about half the instructions of Eigen's expressions here.
+inline Vector3d crossv(const Vector3d& a, const Vector3d& b) {
+  return Vector3d(a(1) * b(2) - a(2) * b(1), a(2) * b(0) - a(0) * b(2), a(0) * b(1) - a(1) * b(0));
+}
+inline Vector3d mul(const Matrix3d& R, const Vector3d& x) {
+  return Vector3d(R(0, 0) * x(0) + R(0, 1) * x(1) + R(0, 2) * x(2), R(1, 0) * x(0) + R(1, 1) * x(1) + R(1, 2) * x(2),
+                  R(2, 0) * x(0) + R(2, 1) * x(1) + R(2, 2) * x(2));
+}
+inline Vector3d mul_t(const Matrix3d& R, const Vector3d& x) {  // R^T x
+  return Vector3d(R(0, 0) * x(0) + R(1, 0) * x(1) + R(2, 0) * x(2), R(0, 1) * x(0) + R(1, 1) * x(1) + R(2, 1) * x(2),
+                  R(0, 2) * x(0) + R(1, 2) * x(1) + R(2, 2) * x(2));
+}
+inline Vector3d add(const Vector3d& a, const Vector3d& b) { return Vector3d(a(0) + b(0), a(1) + b(1), a(2) + b(2)); }
+inline Vector3d scaled(const Vector3d& a, double s) { return Vector3d(a(0) * s, a(1) * s, a(2) * s); }
+
+Motion operator+(const Motion& a, const Motion& b) { return {add(a.w, b.w), add(a.v, b.v)}; }
+Motion operator*(const Motion& a, double s) { return {scaled(a.w, s), scaled(a.v, s)}; }
 Force& operator+=(Force& a, const Force& b) {
-  a.n += b.n;
-  a.f += b.f;
+  a.n = add(a.n, b.n);
+  a.f = add(a.f, b.f);
   return a;
 }
 // Motion cross motion: (w1, v1) x (w2, v2) = (w1 x w2, w1 x v2 + v1 x w2).
-Motion cross(const Motion& a, const Motion& b) { return {a.w.cross(b.w), a.w.cross(b.v) + a.v.cross(b.w)}; }
+Motion cross(const Motion& a, const Motion& b) {
+  return {crossv(a.w, b.w), add(crossv(a.w, b.v), crossv(a.v, b.w))};
+}
 // Motion cross force: (w, v) x* (n, f) = (w x n + v x f, w x f).
-Force cross_star(const Motion& a, const Force& b) { return {a.w.cross(b.n) + a.v.cross(b.f), a.w.cross(b.f)}; }
-double dot(const Motion& a, const Force& b) { return a.w.dot(b.n) + a.v.dot(b.f); }
+Force cross_star(const Motion& a, const Force& b) {
+  return {add(crossv(a.w, b.n), crossv(a.v, b.f)), crossv(a.w, b.f)};
+}
+double dot(const Motion& a, const Force& b) {
+  return a.w(0) * b.n(0) + a.w(1) * b.n(1) + a.w(2) * b.n(2) + a.v(0) * b.f(0) + a.v(1) * b.f(1) + a.v(2) * b.f(2);
+}
 
 // The spatial inertia (m, h = m c, I about the origin) applied to a motion.
 Force inertia_times(double m, const Vector3d& h, const Matrix3d& I, const Motion& x) {
-  return {I * x.w + h.cross(x.v), m * x.v - h.cross(x.w)};
+  const Vector3d hv = crossv(h, x.v), hw = crossv(h, x.w);
+  return {add(mul(I, x.w), hv), Vector3d(m * x.v(0) - hw(0), m * x.v(1) - hw(1), m * x.v(2) - hw(2))};
 }
 
 // Parent -> child for motions; child -> parent for forces. R: the child's axes in the
 // parent's coordinates; p: the child's origin in the parent's coordinates.
 Motion to_child(const Matrix3d& R, const Vector3d& p, const Motion& x) {
-  return {R.transpose() * x.w, R.transpose() * (x.v + x.w.cross(p))};
+  return {mul_t(R, x.w), mul_t(R, add(x.v, crossv(x.w, p)))};
 }
 Force to_parent(const Matrix3d& R, const Vector3d& p, const Force& x) {
-  const Vector3d f = R * x.f;
-  return {R * x.n + p.cross(f), f};
+  const Vector3d f = mul(R, x.f);
+  return {add(mul(R, x.n), crossv(p, f)), f};
 }
 
 Matrix3d skew(const Vector3d& a) {
@@ -84,12 +107,15 @@ Motion twist_of(const Eigen::Matrix<double, 6, kMaxJoints>& S, int i) {
 }
 
 // x = M⁻¹ b for a symmetric positive definite M, by Cholesky M = L L^T (small n: written out).
-JVec cholesky_solve(JMat M, const JVec& b) {
+void cholesky_solve(JMat& M, const JVec& b, JVec& x) {
   const int n = static_cast<int>(M.rows());
   for (int j = 0; j < n; ++j) {  // L in the lower triangle of M
     double d = M(j, j);
     for (int k = 0; k < j; ++k) d -= M(j, k) * M(j, k);
-    if (!(d > 0)) return JVec::Constant(n, std::numeric_limits<double>::quiet_NaN());  // not positive definite
+    if (!(d > 0)) {  // not positive definite
+      x.setConstant(n, std::numeric_limits<double>::quiet_NaN());
+      return;
+    }
     const double l = std::sqrt(d);
     M(j, j) = l;
     for (int i = j + 1; i < n; ++i) {
@@ -98,7 +124,7 @@ JVec cholesky_solve(JMat M, const JVec& b) {
       M(i, j) = s / l;
     }
   }
-  JVec x = b;
+  x = b;
   for (int i = 0; i < n; ++i) {  // L y = b
     for (int k = 0; k < i; ++k) x(i) -= M(i, k) * x(k);
     x(i) /= M(i, i);
@@ -107,7 +133,6 @@ JVec cholesky_solve(JMat M, const JVec& b) {
     for (int k = i + 1; k < n; ++k) x(i) -= M(k, i) * x(k);
     x(i) /= M(i, i);
   }
-  return x;
 }
 
 }  // namespace
@@ -348,7 +373,9 @@ SerialArm::State SerialArm::derivatives(double t, const State& x, const JVec& u)
   mass_matrix(fr, M);
   State out(2 * n_);
   out.head(n_) = qd;
-  out.tail(n_) = cholesky_solve(M, rhs);
+  JVec qdd;
+  cholesky_solve(M, rhs, qdd);
+  out.tail(n_) = qdd;
   return out;
 }
 
