@@ -183,8 +183,7 @@ int cmd_run(const std::vector<std::string>& args) {
 
   if (const std::string w = sim::stiffness_warning(s); !w.empty() && !quiet)
     std::cerr << "racsim: warning: " << w << "\n";
-  io::RunMetadata meta{version(), io::to_yaml(s), s.name, source, s.integrator.method, s.integrator.step,
-                       s.noise.seed};
+  const io::RunMetadata meta = io::run_metadata(s, source);
   sim::RunResult r;
   {
     io::Hdf5Writer writer(out, meta);

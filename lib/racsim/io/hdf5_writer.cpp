@@ -6,6 +6,11 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "racsim/core/version.h"
+#include "racsim/io/scenario_yaml.h"
 #include <stdexcept>
 
 namespace racsim::io {
@@ -18,6 +23,17 @@ void must(herr_t status, const char* what) {
 hid_t must_id(hid_t id, const char* what) { return h5_check(id, what); }
 
 }  // namespace
+
+RunMetadata run_metadata(const sim::Scenario& s, const std::string& source) {
+  RunMetadata m{version(), to_yaml(s), s.name, source, s.integrator.method, s.integrator.step, s.noise.seed, {}};
+  if (!s.plant.urdf.empty()) {
+    std::ifstream in(s.plant.urdf, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    m.plant_urdf = text.str();
+  }
+  return m;
+}
 
 Hdf5Writer::Hdf5Writer(std::string path, RunMetadata meta, std::size_t block_rows)
     : path_(std::move(path)), meta_(std::move(meta)), block_rows_(block_rows) {
@@ -180,6 +196,7 @@ void Hdf5Writer::end(const sim::RunResult& r) {
   h5_attr(file_, "scenario_name", meta_.scenario_name);
   h5_attr(file_, "scenario_source", meta_.source);
   h5_attr(file_, "scenario", meta_.scenario_yaml);
+  if (!meta_.plant_urdf.empty()) h5_attr(file_, "plant_urdf", meta_.plant_urdf);
   h5_attr(file_, "seed", meta_.seed);
   h5_attr(file_, "integrator", meta_.integrator);
   h5_attr(file_, "step", &meta_.step, 1);

@@ -34,7 +34,11 @@ struct RunMetadata {
   std::string integrator;
   double step = 0;
   std::uint64_t seed = 0;
+  std::string plant_urdf;     ///< the URDF file's text, when the plant came from one (the file stands alone)
 };
+
+/// The metadata of a run of the resolved scenario s read from `source`.
+RunMetadata run_metadata(const sim::Scenario& s, const std::string& source);
 
 class Hdf5Writer final : public sim::LogSink {
  public:

@@ -62,8 +62,7 @@ RunOutcome run_point(const SweepSpec& spec, std::size_t i) {
     r = sim::simulate(s, nullptr);
   } else {
     const std::string out = (std::filesystem::path(spec.keep_runs_dir) / ("run_" + std::to_string(i) + ".h5")).string();
-    io::RunMetadata meta{version(), io::to_yaml(s), s.name, spec.source, s.integrator.method, s.integrator.step,
-                         s.noise.seed};
+    const io::RunMetadata meta = io::run_metadata(s, spec.source);
     io::Hdf5Writer w(out, meta);
     r = sim::simulate(s, &w);
   }
