@@ -146,8 +146,7 @@ BENCHMARK_CAPTURE(BM_Run10s, two_link_serial, "serial/two_link_thesis_slotine_li
 void BM_Run10sWithHdf5(benchmark::State& st) {
   const sim::Scenario s = thesis("ch3_slotine_single_zero.yaml");
   const std::string out = "/tmp/racsim_bench_" + std::to_string(::getpid()) + ".h5";
-  const io::RunMetadata meta{version(), io::to_yaml(s), s.name, "bench", s.integrator.method, s.integrator.step,
-                             s.noise.seed};
+  const io::RunMetadata meta = io::run_metadata(s, "bench");
   for (auto _ : st) {
     io::Hdf5Writer w(out, meta);
     benchmark::DoNotOptimize(sim::simulate(s, &w));

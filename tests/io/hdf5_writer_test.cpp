@@ -57,7 +57,7 @@ std::vector<hsize_t> dims(hid_t f, const char* path) {
 
 sim::RunResult run_to(const std::string& yaml, const std::string& out, std::size_t block = 64) {
   const auto s = load_scenario_text(yaml, "test.yaml");
-  RunMetadata meta{"test-version", to_yaml(s), s.name, "test.yaml", s.integrator.method, s.integrator.step, s.noise.seed};
+  RunMetadata meta{"test-version", to_yaml(s), s.name, "test.yaml", s.integrator.method, s.integrator.step, s.noise.seed, {}};
   Hdf5Writer w(out, meta, block);
   return sim::simulate(s, &w);
 }
@@ -129,7 +129,7 @@ TEST(Hdf5Writer, AbandonedWriterLeavesNoFile) {
   TempDir tmp;
   const std::string out = (tmp.p / "gone.h5").string();
   {
-    RunMetadata meta{"v", "", "x", "x", "rk45", 0.0005, 1};
+    RunMetadata meta{"v", "", "x", "x", "rk45", 0.0005, 1, {}};
     Hdf5Writer w(out, meta);
     ChannelList c;
     double v = 1;
