@@ -108,6 +108,49 @@ TEST(SerialSimulation, TheFlexibleTwoLinkSerialPlantRunsAsTheClosedFormAndHasIts
   EXPECT_NEAR(r1.coupled_worst.spectral_radius, r2.coupled_worst.spectral_radius, 1e-9);
 }
 
+TEST(SerialSimulation, TheDesignReportOfAThreeJointFlexibleArmAgreesWithItsRuns) {
+  // A planar three-link arm with flexible joints (the thesis's actuators on every joint), the
+  // link-side PD and the compensator: the whole-loop verdict (3 joints, all tasks, ZOH and delays)
+  // against the nonlinear plant, on both sides of the boundary.
+  const std::string yaml = R"(name: three_link_flexible
+duration: 3
+plant:
+  type: flexible_serial
+  base: {rpy: [1.5707963267948966, 0, 0]}
+  dh: [[0, 0.432, 0], [0, 0.432, 0], [0, 0.2, 0]]
+  links: [{m: 15.91}, {m: 11.36}, {m: 3}]
+  drives: {B: [10.8, 3.2, 1]}
+  N: 100
+  Ja: 0.005
+  Ba: 0.02
+  Kc: 100
+  Fc: 50
+  kf: 50
+trajectory: [{cos: [{b: -1, omega: 3}]}, {cos: [{b: -1, omega: 2.5}]}, {cos: [{b: -0.5, omega: 2}]}]
+controller:
+  scheme: composite
+  prestart: true
+  lambda: 18
+  tasks: {feedback: {period: 0.002}, flexibility: {period: 0.001}}
+  feedback: {K1: [300, 120, 30]}
+  flexibility: {Kcv: 220, Kcp: 9000, P6: 300, Knc: 100}
+integrator: {step: 0.001}
+)";
+  // Worst radii along the reference: 0.995, 0.991 (stable); 1.17, 1.37 (unstable).
+  for (const auto& [K1, stable] : {std::pair{"[150, 60, 15]", true}, std::pair{"[300, 120, 30]", true},
+                                   std::pair{"[600, 240, 60]", false}, std::pair{"[1500, 600, 150]", false}}) {
+    io::LoadOptions o;
+    o.sets = {std::string("controller.feedback.K1=") + K1};
+    const Scenario s = io::load_scenario_text(yaml, "three.yaml", o);
+    const FlexReport r = flex_report(s);
+    ASSERT_EQ(r.held.size(), 3u);
+    EXPECT_TRUE(r.held[2].stable());
+    EXPECT_EQ(r.coupled_worst.stable(), stable) << K1 << ": radius " << r.coupled_worst.spectral_radius;
+    const RunResult run = simulate(s, nullptr);
+    EXPECT_EQ(run.status, stable ? Status::completed : Status::diverged) << K1 << ": " << run.reason;
+  }
+}
+
 TEST(SerialSimulation, EveryRigidSchemeRunsOnSixJoints) {
   const std::string k6 = "[100, 150, 50, 4, 4, 2]";
   const std::vector<std::vector<std::string>> controllers = {
