@@ -12,6 +12,7 @@
 
 #include <random>
 
+#include "racsim/io/scenario_yaml.h"
 #include "racsim/model/serial_arm.h"
 #include "racsim/model/serial_description.h"
 #include "serial_fixtures.h"
@@ -21,6 +22,21 @@ namespace {
 
 KDL::Chain kdl_chain(const PlantConfig& c) {
   KDL::Chain chain;
+  if (c.convention == "modified") {
+    // Craig: Rx(α_{i-1}) Tx(a_{i-1}) Rz(θ_i) Tz(d_i). KDL's segment is its joint, then a fixed tip:
+    // a fixed segment for Rx Tx, then the joint with Tz(d_i) as its tip, which is frame i.
+    for (std::size_t i = 0; i < c.dh.size(); ++i) {
+      const auto& row = c.dh[i];
+      const auto& l = c.links[i];
+      chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None),
+                                    KDL::Frame(KDL::Rotation::RotX(row[2]), KDL::Vector(0, 0, 0)) *
+                                        KDL::Frame(KDL::Vector(row[1], 0, 0))));
+      const KDL::RigidBodyInertia I(l.m, KDL::Vector(l.r[0], l.r[1], l.r[2]),
+                                    KDL::RotationalInertia(l.I[0], l.I[1], l.I[2], l.I[3], l.I[5], l.I[4]));
+      chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame(KDL::Vector(0, 0, row[0])), I));
+    }
+    return chain;
+  }
   for (std::size_t i = 0; i < c.dh.size(); ++i) {
     const auto& row = c.dh[i];
     const auto& l = c.links[i];
@@ -57,6 +73,15 @@ TEST(SerialKdl, RandomInertialDataOnThePumaKinematicsAgree) {
     }
     compare_with_kdl(cfg);
   }
+}
+
+TEST(SerialKdl, TheModifiedDhPumaOfArmstrongKhatibAndBurdickAgrees) {
+  // Craig's convention: the shipped puma560_akb scenario's table, drives off.
+  PlantConfig cfg = io::load_scenario_file(RACSIM_SOURCE_DIR "/scenarios/serial/puma560_akb_slotine_li.yaml").plant;
+  ASSERT_EQ(cfg.convention, "modified");
+  cfg.drives = DrivesConfig{};
+  cfg.arm.reset();  // rebuilt without the drives
+  compare_with_kdl(cfg);
 }
 
 void compare_with_kdl(const PlantConfig& cfg) {
