@@ -31,6 +31,7 @@ std::vector<std::string> rigid2_event_parameters(const PlantConfig& cfg);
 class RigidArm {
  public:
   static constexpr int kDof = 2;
+  static constexpr bool kInputAffine = false;  // a new input re-evaluates the first stage (the thesis runs' bits)
   using State = Eigen::Matrix<double, 4, 1>;  ///< (q1, q2, q1', q2'), rad and rad/s
 
   RigidArm(const PlantConfig& cfg, const DisturbanceConfig& dist);

@@ -22,51 +22,51 @@ struct Force {  // moment about the frame origin, force
 
 // The spatial operations written per component: 3-vectors do not fill SSE registers, and
 // the scalar form is about half the instructions of Eigen's expressions here.
-inline Vector3d crossv(const Vector3d& a, const Vector3d& b) {
+[[gnu::always_inline]] inline Vector3d crossv(const Vector3d& a, const Vector3d& b) {
   return Vector3d(a(1) * b(2) - a(2) * b(1), a(2) * b(0) - a(0) * b(2), a(0) * b(1) - a(1) * b(0));
 }
-inline Vector3d mul(const Matrix3d& R, const Vector3d& x) {
+[[gnu::always_inline]] inline Vector3d mul(const Matrix3d& R, const Vector3d& x) {
   return Vector3d(R(0, 0) * x(0) + R(0, 1) * x(1) + R(0, 2) * x(2), R(1, 0) * x(0) + R(1, 1) * x(1) + R(1, 2) * x(2),
                   R(2, 0) * x(0) + R(2, 1) * x(1) + R(2, 2) * x(2));
 }
-inline Vector3d mul_t(const Matrix3d& R, const Vector3d& x) {  // R^T x
+[[gnu::always_inline]] inline Vector3d mul_t(const Matrix3d& R, const Vector3d& x) {  // R^T x
   return Vector3d(R(0, 0) * x(0) + R(1, 0) * x(1) + R(2, 0) * x(2), R(0, 1) * x(0) + R(1, 1) * x(1) + R(2, 1) * x(2),
                   R(0, 2) * x(0) + R(1, 2) * x(1) + R(2, 2) * x(2));
 }
-inline Vector3d add(const Vector3d& a, const Vector3d& b) { return Vector3d(a(0) + b(0), a(1) + b(1), a(2) + b(2)); }
-inline Vector3d scaled(const Vector3d& a, double s) { return Vector3d(a(0) * s, a(1) * s, a(2) * s); }
+[[gnu::always_inline]] inline Vector3d add(const Vector3d& a, const Vector3d& b) { return Vector3d(a(0) + b(0), a(1) + b(1), a(2) + b(2)); }
+[[gnu::always_inline]] inline Vector3d scaled(const Vector3d& a, double s) { return Vector3d(a(0) * s, a(1) * s, a(2) * s); }
 
-Motion operator+(const Motion& a, const Motion& b) { return {add(a.w, b.w), add(a.v, b.v)}; }
-Motion operator*(const Motion& a, double s) { return {scaled(a.w, s), scaled(a.v, s)}; }
-Force& operator+=(Force& a, const Force& b) {
+[[gnu::always_inline]] inline Motion operator+(const Motion& a, const Motion& b) { return {add(a.w, b.w), add(a.v, b.v)}; }
+[[gnu::always_inline]] inline Motion operator*(const Motion& a, double s) { return {scaled(a.w, s), scaled(a.v, s)}; }
+[[gnu::always_inline]] inline Force& operator+=(Force& a, const Force& b) {
   a.n = add(a.n, b.n);
   a.f = add(a.f, b.f);
   return a;
 }
 // Motion cross motion: (w1, v1) x (w2, v2) = (w1 x w2, w1 x v2 + v1 x w2).
-Motion cross(const Motion& a, const Motion& b) {
+[[gnu::always_inline]] inline Motion cross(const Motion& a, const Motion& b) {
   return {crossv(a.w, b.w), add(crossv(a.w, b.v), crossv(a.v, b.w))};
 }
 // Motion cross force: (w, v) x* (n, f) = (w x n + v x f, w x f).
-Force cross_star(const Motion& a, const Force& b) {
+[[gnu::always_inline]] inline Force cross_star(const Motion& a, const Force& b) {
   return {add(crossv(a.w, b.n), crossv(a.v, b.f)), crossv(a.w, b.f)};
 }
-double dot(const Motion& a, const Force& b) {
+[[gnu::always_inline]] inline double dot(const Motion& a, const Force& b) {
   return a.w(0) * b.n(0) + a.w(1) * b.n(1) + a.w(2) * b.n(2) + a.v(0) * b.f(0) + a.v(1) * b.f(1) + a.v(2) * b.f(2);
 }
 
 // The spatial inertia (m, h = m c, I about the origin) applied to a motion.
-Force inertia_times(double m, const Vector3d& h, const Matrix3d& I, const Motion& x) {
+[[gnu::always_inline]] inline Force inertia_times(double m, const Vector3d& h, const Matrix3d& I, const Motion& x) {
   const Vector3d hv = crossv(h, x.v), hw = crossv(h, x.w);
   return {add(mul(I, x.w), hv), Vector3d(m * x.v(0) - hw(0), m * x.v(1) - hw(1), m * x.v(2) - hw(2))};
 }
 
 // Parent -> child for motions; child -> parent for forces. R: the child's axes in the
 // parent's coordinates; p: the child's origin in the parent's coordinates.
-Motion to_child(const Matrix3d& R, const Vector3d& p, const Motion& x) {
+[[gnu::always_inline]] inline Motion to_child(const Matrix3d& R, const Vector3d& p, const Motion& x) {
   return {mul_t(R, x.w), mul_t(R, add(x.v, crossv(x.w, p)))};
 }
-Force to_parent(const Matrix3d& R, const Vector3d& p, const Force& x) {
+[[gnu::always_inline]] inline Force to_parent(const Matrix3d& R, const Vector3d& p, const Force& x) {
   const Vector3d f = mul(R, x.f);
   return {add(mul(R, x.n), crossv(p, f)), f};
 }
@@ -77,32 +77,7 @@ Matrix3d skew(const Vector3d& a) {
   return s;
 }
 
-// Column c of K(w): the linear map π -> I(π) w for one link's 10 standard parameters
-// (m, hx, hy, hz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz).
-Force inertia_column(int c, const Motion& x) {
-  Force out;
-  if (c == 0) {  // m: f = m v
-    out.f = x.v;
-  } else if (c <= 3) {  // h: n = h x v, f = -h x w = w x h
-    Vector3d e = Vector3d::Zero();
-    e(c - 1) = 1;
-    out.n = e.cross(x.v);
-    out.f = x.w.cross(e);
-  } else {  // I about the origin: n = I w
-    const Vector3d& w = x.w;
-    switch (c) {
-      case 4: out.n = Vector3d(w(0), 0, 0); break;     // Ixx
-      case 5: out.n = Vector3d(w(1), w(0), 0); break;  // Ixy
-      case 6: out.n = Vector3d(w(2), 0, w(0)); break;  // Ixz
-      case 7: out.n = Vector3d(0, w(1), 0); break;     // Iyy
-      case 8: out.n = Vector3d(0, w(2), w(1)); break;  // Iyz
-      default: out.n = Vector3d(0, 0, w(2)); break;    // Izz
-    }
-  }
-  return out;
-}
-
-Motion twist_of(const Eigen::Matrix<double, 6, kMaxJoints>& S, int i) {
+[[gnu::always_inline]] inline Motion twist_of(const Eigen::Matrix<double, 6, kMaxJoints>& S, int i) {
   return {S.col(i).head<3>(), S.col(i).tail<3>()};
 }
 
@@ -376,7 +351,34 @@ SerialArm::State SerialArm::derivatives(double t, const State& x, const JVec& u)
   JVec qdd;
   cholesky_solve(M, rhs, qdd);
   out.tail(n_) = qdd;
+  last_.q = q;  // M's factor at q, for input_response
+  last_.L = M;
+  last_.valid = true;
   return out;
+}
+
+void SerialArm::input_response(const State& x, const JVec& du, State& dk) const {
+  const JVec q = x.head(n_);
+  if (!last_.valid || !(last_.q.array() == q.array()).all()) {  // the factor is not at x: compute it
+    Frames fr;
+    frames(q, fr);
+    mass_matrix(fr, last_.L);
+    JVec unused;
+    cholesky_solve(last_.L, du, unused);
+    last_.q = q;
+    last_.valid = true;
+  }
+  // M⁻¹ du with the factor L (M = L L^T in the lower triangle).
+  JVec y = du;
+  for (int i = 0; i < n_; ++i) {
+    for (int k = 0; k < i; ++k) y(i) -= last_.L(i, k) * y(k);
+    y(i) /= last_.L(i, i);
+  }
+  for (int i = n_ - 1; i >= 0; --i) {
+    for (int k = i + 1; k < n_; ++k) y(i) -= last_.L(k, i) * y(k);
+    y(i) /= last_.L(i, i);
+  }
+  for (int i = 0; i < n_; ++i) dk(n_ + i) += y(i);
 }
 
 double SerialArm::energy(const JVec& q, const JVec& qd) const {

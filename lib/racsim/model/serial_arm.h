@@ -103,6 +103,10 @@ class SerialArm {
 
   /// State derivative under the held input u.
   State derivatives(double t, const State& x, const JVec& u) const;
+  /// The derivative is affine in u: dk += (0, M(q)⁻¹ du), the change of f(t, x, u) for an input
+  /// change du (with the factor of M kept from the last derivatives() at this x).
+  static constexpr bool kInputAffine = true;
+  void input_response(const State& x, const JVec& du, State& dk) const;
 
   /// τ = M(q) q'' + C(q, q') q' + g(q) + f(q'): the torque that produces q''.
   JVec inverse_dynamics(const JVec& q, const JVec& qd, const JVec& qdd) const;
@@ -164,6 +168,13 @@ class SerialArm {
   Eigen::Vector3d h_[kMaxJoints];
   Eigen::Matrix3d I_[kMaxJoints];
   JVec mass_;  // logged
+  // The Cholesky factor of M at the last configuration derivatives() saw (a cache: not thread-safe).
+  struct Factor {
+    JVec q;
+    JMat L;
+    bool valid = false;
+  };
+  mutable Factor last_;
   JVec armature_, Fv_, Fcp_, Fcn_;  // link side, per joint
   ParamVec pi_;
 };

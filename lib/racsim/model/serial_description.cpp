@@ -14,7 +14,6 @@ using Eigen::Vector3d;
 
 namespace {
 Matrix3d rot_x(double a) { return Eigen::AngleAxisd(a, Vector3d::UnitX()).toRotationMatrix(); }
-Matrix3d rot_z(double a) { return Eigen::AngleAxisd(a, Vector3d::UnitZ()).toRotationMatrix(); }
 }  // namespace
 
 Matrix3d rpy_rotation(double roll, double pitch, double yaw) {

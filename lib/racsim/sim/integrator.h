@@ -41,6 +41,12 @@ class Stepper {
 
   /// Force the next step to evaluate its first stage afresh.
   void invalidate() { k1_valid_ = false; }
+  /// The right-hand side changed by a known amount at the state of the next first stage (an
+  /// input change on a plant affine in its input): g(k1) adds it to the stage kept (FSAL).
+  template <class G>
+  void adjust_first_stage(G&& g) {
+    if (k1_valid_) g(k1_);
+  }
 
   /// Advances x from t to t + h. Returns the local error estimate (0 for rk4).
   template <class F>

@@ -56,7 +56,7 @@ class RigidRun {
       x_(n_ + i) = s.initial.qd.at(static_cast<std::size_t>(i));
     }
     umax_ = s.saturation.expand<JV>(n_);
-    meas_q_ = meas_qd_ = u_ = sat_ = e_ = ed_ = y_ = r_ = rd_ = rdd_ = JV::Zero(n_);
+    meas_q_ = meas_qd_ = u_ = sat_ = e_ = ed_ = y_ = r_ = rd_ = rdd_ = u_last_ = JV::Zero(n_);
     ff_ = controller_->feedforward();
     if (ff_) x_true_.resize(ff_->regressor().size());
     parts_.resize(static_cast<std::size_t>(scheduler_.block_count()), JVec::Zero(n_));
@@ -93,6 +93,7 @@ class RigidRun {
     t_ = t;
     const bool changed = events_.apply_due(n, plant_);
     plant_changed_ = plant_changed_ || changed;
+    event_now_ = changed;
     return changed;
   }
   bool sample(long n, double t, RunResult& r) {
@@ -129,12 +130,28 @@ class RigidRun {
     if (e_.allFinite() && u_.allFinite()) metrics_.add(t, e_, u_, xbar_norm_, sat_.sum() > 0);  // a NaN would poison the RMS
   }
   void step(double t) {
+    // A new input on a plant affine in it: the kept first stage is corrected, not re-evaluated.
+    if constexpr (Arm::kInputAffine) {
+      if (input_changed_) {
+        const JVec du = u_ - u_last_;
+        stepper_.adjust_first_stage([&](State& k1) { plant_.input_response(x_, du, k1); });
+        input_changed_ = false;
+      }
+      u_last_ = u_;
+    }
     // x' = f(t, x) under the held input u_ (the integrator never sees the controller).
     auto f = [this](double tt, const State& x) { return plant_.derivatives(tt, x, u_); };
     step_err_ = stepper_.step(f, t, x_, h_);
     metrics_.add_integrator_error(step_err_);
   }
-  void invalidate() { stepper_.invalidate(); }
+  void invalidate() {
+    if constexpr (Arm::kInputAffine)
+      if (!event_now_) {  // only the input may change here: step() corrects the first stage
+        input_changed_ = true;
+        return;
+      }
+    stepper_.invalidate();
+  }
   long substeps() const { return stepper_.substeps(); }
   Metrics metrics() const { return metrics_.result(); }
   void refresh_logged() {
@@ -158,6 +175,9 @@ class RigidRun {
   const control::FeedforwardBlock* ff_ = nullptr;
   JV umax_;
   bool plant_changed_ = true;  // the true parameter vector is recomputed after events only
+  bool event_now_ = false;      // an event acted at this instant (the plant itself changed)
+  bool input_changed_ = false;  // a sample at this instant may have changed the input
+  JV u_last_;                   // the input of the last step
 
   // Current values, read by the log channels.
   double t_ = 0, step_err_ = 0, xbar_norm_ = 0;
