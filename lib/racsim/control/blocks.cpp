@@ -30,7 +30,9 @@ IntegralBlock::IntegralBlock(const JVec& K2, const JVec& P3, double T)
     : Block("integral"), K2_(K2), f_(K2, P3, T, JVec::Zero(K2.size())) {}
 
 const JVec& IntegralBlock::update(const Signals& s) {
-  out_ = K2_.cwiseProduct(f_.update(s.y));
+  const JVec& f = f_.update(s.y);
+  out_.resize(f.size());
+  for (Eigen::Index i = 0; i < f.size(); ++i) out_(i) = K2_(i) * f(i);
   return out_;
 }
 
@@ -47,8 +49,12 @@ AdaptiveFeedbackBlock::AdaptiveFeedbackBlock(int j, const JVec& cz, const JVec& 
 
 const JVec& AdaptiveFeedbackBlock::update(const Signals& s) {
   const JVec& z = z_.update(s.y);
-  const JVec& h = h_.update(s.y.cwiseProduct(z));
-  out_ = z.cwiseProduct(h);
+  const Eigen::Index n = z.size();
+  yz_.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) yz_(i) = s.y(i) * z(i);
+  const JVec& h = h_.update(yz_);
+  out_.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) out_(i) = z(i) * h(i);
   return out_;
 }
 

@@ -42,7 +42,8 @@ class FeedbackGainBlock final : public Block {
  public:
   explicit FeedbackGainBlock(const JVec& K1) : Block("feedback"), K1_(K1) {}
   const JVec& update(const Signals& s) override {
-    out_ = K1_.cwiseProduct(s.y);
+    out_.resize(K1_.size());
+    for (Eigen::Index i = 0; i < K1_.size(); ++i) out_(i) = K1_(i) * s.y(i);
     return out_;
   }
   void reset() override {}
@@ -91,7 +92,7 @@ class AdaptiveFeedbackBlock final : public Block {
 
  private:
   TustinFilter<JVec> z_, h_;
-  JVec out_;
+  JVec yz_, out_;
 };
 
 /// u = W_k Σ_j x̄_j,k with W = W(q, q', σ', σ'' + ρ y). The adaptation filters

@@ -22,10 +22,12 @@ class TustinFilter {
     g_ = (c * (T / 2)).cwiseQuotient(Vec::Ones(b.size()) + half_bT);
   }
 
-  /// One sample: consumes u_k, returns x_k.
+  /// One sample: consumes u_k, returns x_k (written per component: a few joints).
   const Vec& update(const Vec& u) {
-    x_ = a_.cwiseProduct(x_) + g_.cwiseProduct(u + u_prev_);
-    u_prev_ = u;
+    for (Eigen::Index i = 0; i < x_.size(); ++i) {
+      x_(i) = a_(i) * x_(i) + g_(i) * (u(i) + u_prev_(i));
+      u_prev_(i) = u(i);
+    }
     return x_;
   }
 

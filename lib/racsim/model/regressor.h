@@ -46,16 +46,26 @@ class Regressor {
 
 /// y = W x with the sum over columns in order (the order the results are pinned to).
 inline void regressor_times(const RegressorMat& W, const ParamVec& x, JVec& y) {
-  y.setZero(W.rows());
-  for (int j = 0; j < W.cols(); ++j)
-    for (int i = 0; i < W.rows(); ++i) y(i) += W(i, j) * x(j);
+  const Eigen::Index n = W.rows(), m = W.cols();
+  const double* w = W.data();  // column-major, n rows
+  const double* xv = x.data();
+  y.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double s = 0;
+    for (Eigen::Index j = 0; j < m; ++j) s += w[i + j * n] * xv[j];
+    y(i) = s;
+  }
 }
 /// g = W^T y with the sum over rows in order.
 inline void regressor_transpose_times(const RegressorMat& W, const JVec& y, ParamVec& g) {
-  g.resize(W.cols());
-  for (int j = 0; j < W.cols(); ++j) {
-    double s = W(0, j) * y(0);
-    for (int i = 1; i < W.rows(); ++i) s += W(i, j) * y(i);
+  const Eigen::Index n = W.rows(), m = W.cols();
+  const double* w = W.data();
+  const double* yv = y.data();
+  g.resize(m);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const double* col = w + j * n;
+    double s = col[0] * yv[0];
+    for (Eigen::Index i = 1; i < n; ++i) s += col[i] * yv[i];
     g(j) = s;
   }
 }
