@@ -183,6 +183,8 @@ int cmd_run(const std::vector<std::string>& args) {
 
   if (const std::string w = sim::stiffness_warning(s); !w.empty() && !quiet)
     std::cerr << "racsim: warning: " << w << "\n";
+  if (!quiet)
+    for (const auto& w : s.warnings) std::cerr << "racsim: warning: " << w << "\n";
   const io::RunMetadata meta = io::run_metadata(s, source);
   sim::RunResult r;
   {

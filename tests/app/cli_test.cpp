@@ -52,6 +52,29 @@ TEST_F(Cli, RunWithoutScenarioRunsTheEmbeddedDefaultAndSaysWhere) {
   EXPECT_TRUE(fs::exists(dir / "ch3_slotine_single_zero.h5"));
 }
 
+TEST_F(Cli, BadRobotDescriptionsExitTwoNamingTheFileAndTheElementAndLeaveNoFile) {
+  // A serial arm whose URDF link has no <inertial>, and one whose DH row has two numbers.
+  write("arm.urdf", "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n  <link name=\"base\"/>\n  <link name=\"a\"/>\n"
+                    "  <joint name=\"j\" type=\"continuous\"><parent link=\"base\"/><child link=\"a\"/></joint>\n"
+                    "</robot>\n");
+  write("u.yaml", "plant: {type: serial, urdf: arm.urdf}\n");
+  Out o = run("run u.yaml -o u.h5");
+  EXPECT_EQ(o.code, 2) << o.text;
+  EXPECT_NE(o.text.find("u.yaml:1:29: plant.urdf: arm.urdf:4: link 'a': missing <inertial>"), std::string::npos) << o.text;
+  write("d.yaml", "plant: {type: serial, dh: [[0, 0.4, 0], [0, 0.3]], links: [{m: 1}, {m: 1}]}\n");
+  o = run("run d.yaml -o d.h5");
+  EXPECT_EQ(o.code, 2) << o.text;
+  EXPECT_NE(o.text.find("d.yaml:1:41: plant.dh.1: expected a row [d, a, alpha]"), std::string::npos) << o.text;
+  // Physically odd but usable: a warning naming the link, and the run goes on.
+  write("z.yaml", "plant: {type: serial, dh: [[0, 0.4, 0]], links: [{m: 0, I: [0, 0, 0.2, 0, 0, 0]}]}\n"
+                  "controller: {scheme: pd, feedback: {K1: 10}}\nduration: 0.01\n");
+  o = run("run z.yaml -o z.h5");
+  EXPECT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("racsim: warning: link link1: zero mass"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("racsim: warning: link link1: its inertia breaks the triangle inequality"), std::string::npos);
+  EXPECT_EQ(files(), (std::vector<std::string>{"arm.urdf", "d.yaml", "u.yaml", "z.h5", "z.yaml"}));
+}
+
 TEST_F(Cli, BadInputExitsTwoWithLocationAndLeavesNoFile) {
   struct Case {
     std::string file, yaml, args, says;

@@ -114,6 +114,7 @@ std::vector<std::string> check_report(const Scenario& s, const std::string& sour
   out.push_back(source + ": valid");
   out.push_back("scenario    " + s.name + (s.description.empty() ? "" : " — " + s.description));
   for (auto& line : kind.report(s)) out.push_back(line);
+  for (const auto& w : s.warnings) out.push_back("  warning: " + w);
   if (kind.siso) return out;  // the chapter 2 report covers its controller and integrator
   const int n = kind.joints(s);
   const double h = s.integrator.step;
