@@ -18,28 +18,26 @@
 #include "racsim/control/controller.h"
 #include "racsim/control/tustin.h"
 #include "racsim/model/flexible_arm.h"
-#include "racsim/model/trajectory.h"
 #include "racsim/sim/delay_line.h"
-#include "racsim/sim/events.h"
 #include "racsim/sim/instant_loop.h"
-#include "racsim/sim/integrator.h"
 #include "racsim/sim/run_parts.h"
 #include "racsim/sim/scheduler.h"
-#include "racsim/sim/sensors.h"
 
 namespace racsim::sim {
 
 template <class Arm>
-class FlexRun {
+class FlexRun : public RunBase<typename Arm::State> {
+  using Base = RunBase<typename Arm::State>;
+
  public:
   using State = typename Arm::State;
 
   FlexRun(const Scenario& s, Arm plant, const model::RegressorFamily* family)
-      : s_(s), h_(s.integrator.step), plant_(std::move(plant)), n_(plant_.dof()), traj_(s.trajectory),
-        controller_(control::build_controller(s.controller, n_, family)), scheduler_(*controller_, h_),
-        stepper_(method_from_name(s.integrator.method), s.integrator.rtol, s.integrator.atol), sensors_(s.noise, n_),
-        metrics_(n_, s.metrics.settle_time, s.duration * (1.0 - s.metrics.drift_window)),
-        events_(s.events, s.integrator.step) {
+      : Base(s, plant.dof()),
+        plant_(std::move(plant)),
+        n_(plant_.dof()),
+        controller_(control::build_controller(s.controller, n_, family)),
+        scheduler_(*controller_, h_) {
     const auto& f = *s.controller.flexibility;
     const auto* tc = s.controller.tasks.find(f.task);
     if (!tc || !s.initial.q || !s.logging.period || f.Knt.empty())
@@ -74,8 +72,7 @@ class FlexRun {
 
   // ---- the hooks of run_instants (instant_loop.h), in their order ----
   bool events(long n, double t) {
-    t_ = t;
-    const bool changed = events_.apply_due(n, plant_);
+    const bool changed = apply_events(n, t, plant_);
     plant_changed_ = plant_changed_ || changed;
     return changed;
   }
@@ -114,14 +111,8 @@ class FlexRun {
     y_ = ed_ + controller_->lambda.cwiseProduct(e_);
     v_ = x_.segment(n_, n_).cwiseQuotient(plant_.N()) - x_.segment(0, n_);
   }
-  bool diverged(double t, RunResult& r) {
-    if (within_limits(x_, xbar_norm_, e_, s_.limits)) return false;
-    return mark_diverged(divergence_reason(x_.allFinite(), xbar_norm_, e_.data(), n_, s_.limits, "x_bar", " rad"), t,
-                         r);
-  }
-  void add_metrics(double t) {
-    if (e_.allFinite() && u_.allFinite()) metrics_.add(t, e_, u_, xbar_norm_, sat_.sum() > 0);
-  }
+  bool diverged(double t, RunResult& r) { return arm_diverged(x_, xbar_norm_, e_, s_.limits, t, r); }
+  void add_metrics(double t) { add_arm_metrics(t, e_, u_, xbar_norm_, sat_.sum() > 0); }
   void refresh_logged() {
     for (int b = 0; b < scheduler_.block_count(); ++b) parts_[static_cast<std::size_t>(b)] = scheduler_.held(b);
     if (ff_ && plant_changed_)
@@ -130,18 +121,13 @@ class FlexRun {
     plant_changed_ = false;
   }
   void step(double t) {
-    auto f = [this](double tt, const State& x) { return plant_.derivatives(tt, x, u_); };
-    step_err_ = stepper_.step(f, t, x_, h_);
-    metrics_.add_integrator_error(step_err_);
+    integrate([this](double tt, const State& x) { return plant_.derivatives(tt, x, u_); }, t, x_);
   }
-  void invalidate() { stepper_.invalidate(); }
-  long substeps() const { return stepper_.substeps(); }
-  Metrics metrics() const { return metrics_.result(); }
 
   ChannelList channels() {
     const int n = n_;
     ChannelList c;
-    c.push_back({"time", "s", "time of the row", 1, &t_, {}});
+    time_channel(c);
     c.push_back({"plant/q", "rad", "link positions ql (true)", n, x_.data(), {}});
     c.push_back({"plant/qd", "rad/s", "link velocities ql' (true)", n, x_.data() + 2 * n, {}});
     c.push_back({"plant/qa", "rad", "actuator positions qa (true)", n, x_.data() + n, {}});
@@ -163,23 +149,18 @@ class FlexRun {
     c.push_back({"input/uc", "N*m", "held flexibility compensation uc", n, uc_.data(), {}});
     controller_channels(c, scheduler_, *controller_, parts_, ff_, x_true_, "held link-side torque",
                         "true parameter vector of the regressor, with Je, Be (6.3.5)");
-    c.push_back({"integrator/error", "state units", "largest local error estimate of the step ending at this row", 1,
-                 &step_err_, {}});
+    integrator_channel(c, "largest local error estimate of the step ending at this row");
     return c;
   }
 
  private:
-  const Scenario& s_;
-  double h_;
+  using Base::apply_events, Base::integrate, Base::add_arm_metrics, Base::time_channel, Base::integrator_channel;
+  using Base::s_, Base::h_, Base::traj_, Base::sensors_;
+
   Arm plant_;
   int n_;
-  model::Trajectory traj_;
   std::unique_ptr<control::Controller> controller_;
   Scheduler scheduler_;
-  Stepper<State> stepper_;
-  Sensors sensors_;
-  MetricsAccumulator<> metrics_;
-  EventQueue events_;
   const control::FeedforwardBlock* ff_ = nullptr;
   long fperiod_ = 1;
   DelayLine<JVec> fline_;  // the compensator's outputs through its task's delay
@@ -187,7 +168,7 @@ class FlexRun {
   JVec kcv_, kcp_, gain_, umax_;
   bool plant_changed_ = true;
   // Current values, read by the log channels.
-  double t_ = 0, step_err_ = 0, xbar_norm_ = 0;
+  double xbar_norm_ = 0;
   State x_;
   JVec mql_, mqld_, mqa_, mqad_;
   model::Reference ref_;

@@ -16,13 +16,9 @@
 #include <vector>
 
 #include "racsim/control/controller.h"
-#include "racsim/model/trajectory.h"
-#include "racsim/sim/events.h"
 #include "racsim/sim/instant_loop.h"
-#include "racsim/sim/integrator.h"
 #include "racsim/sim/run_parts.h"
 #include "racsim/sim/scheduler.h"
-#include "racsim/sim/sensors.h"
 
 namespace racsim::sim {
 
@@ -31,24 +27,20 @@ template <class Arm>
 using JointVector = Eigen::Matrix<double, Arm::kDof, 1, 0, Arm::kDof == Eigen::Dynamic ? kMaxJoints : Arm::kDof, 1>;
 
 template <class Arm>
-class RigidRun {
+class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
+  using Base = RunBase<typename Arm::State, JointVector<Arm>>;
+
  public:
   using State = typename Arm::State;
   using JV = JointVector<Arm>;
 
   /// `family`: the arm's regressors (null if the controller has no feedforward).
   RigidRun(const Scenario& s, Arm plant, const model::RegressorFamily* family)
-      : s_(s),
-        h_(s.integrator.step),
+      : Base(s, plant.dof()),
         plant_(std::move(plant)),
         n_(plant_.dof()),
-        traj_(s.trajectory),
         controller_(control::build_controller(s.controller, n_, family)),
-        scheduler_(*controller_, h_),
-        stepper_(method_from_name(s.integrator.method), s.integrator.rtol, s.integrator.atol),
-        sensors_(s.noise, n_),
-        metrics_(n_, s.metrics.settle_time, s.duration * (1.0 - s.metrics.drift_window)),
-        events_(s.events, s.integrator.step) {
+        scheduler_(*controller_, h_) {
     if (!s.initial.q || !s.logging.period) throw std::invalid_argument("simulate: scenario is not resolved");
     x_ = State::Zero(2 * n_);
     for (int i = 0; i < n_; ++i) {
@@ -66,7 +58,7 @@ class RigidRun {
 
   ChannelList channels() {
     ChannelList c;
-    c.push_back({"time", "s", "time of the row", 1, &t_, {}});
+    time_channel(c);
     c.push_back({"plant/q", "rad", "joint positions (true)", n_, x_.data(), {}});
     c.push_back({"plant/qd", "rad/s", "joint velocities (true)", n_, x_.data() + n_, {}});
     plant_.channels(c);
@@ -83,15 +75,13 @@ class RigidRun {
     c.push_back({"input/saturated", "1", "1 where saturation clipped the input", n_, sat_.data(), {}});
     controller_channels(c, scheduler_, *controller_, parts_, ff_, x_true_, "held output",
                         "true parameter vector of the regressor (follows the events)");
-    c.push_back({"integrator/error", "state units", "local error estimate of the step ending at this row (rk45)", 1,
-                 &step_err_, {}});
+    integrator_channel(c, "local error estimate of the step ending at this row (rk45)");
     return c;
   }
 
   // ---- the hooks of run_instants (instant_loop.h), in their order ----
   bool events(long n, double t) {
-    t_ = t;
-    const bool changed = events_.apply_due(n, plant_);
+    const bool changed = apply_events(n, t, plant_);
     plant_changed_ = plant_changed_ || changed;
     event_now_ = changed;
     return changed;
@@ -121,14 +111,8 @@ class RigidRun {
     ed_ = rd_ - x_.template segment<K>(n_, n_);
     y_ = ed_ + lambda.cwiseProduct(e_);
   }
-  bool diverged(double t, RunResult& r) {
-    if (within_limits(x_, xbar_norm_, e_, s_.limits)) return false;
-    return mark_diverged(divergence_reason(x_.allFinite(), xbar_norm_, e_.data(), n_, s_.limits, "x_bar", " rad"), t,
-                         r);
-  }
-  void add_metrics(double t) {
-    if (e_.allFinite() && u_.allFinite()) metrics_.add(t, e_, u_, xbar_norm_, sat_.sum() > 0);  // a NaN would poison the RMS
-  }
+  bool diverged(double t, RunResult& r) { return arm_diverged(x_, xbar_norm_, e_, s_.limits, t, r); }
+  void add_metrics(double t) { add_arm_metrics(t, e_, u_, xbar_norm_, sat_.sum() > 0); }
   void step(double t) {
     // A new input on a plant affine in it: the kept first stage is corrected, not re-evaluated.
     if constexpr (Arm::kInputAffine) {
@@ -140,9 +124,7 @@ class RigidRun {
       u_last_ = u_;
     }
     // x' = f(t, x) under the held input u_ (the integrator never sees the controller).
-    auto f = [this](double tt, const State& x) { return plant_.derivatives(tt, x, u_); };
-    step_err_ = stepper_.step(f, t, x_, h_);
-    metrics_.add_integrator_error(step_err_);
+    integrate([this](double tt, const State& x) { return plant_.derivatives(tt, x, u_); }, t, x_);
   }
   void invalidate() {
     if constexpr (Arm::kInputAffine)
@@ -152,8 +134,6 @@ class RigidRun {
       }
     stepper_.invalidate();
   }
-  long substeps() const { return stepper_.substeps(); }
-  Metrics metrics() const { return metrics_.result(); }
   void refresh_logged() {
     for (int b = 0; b < scheduler_.block_count(); ++b) parts_[static_cast<std::size_t>(b)] = scheduler_.held(b);
     if (ff_ && plant_changed_) x_true_ = ff_->regressor().true_parameters({plant_.parameters(), {}, {}});
@@ -161,17 +141,13 @@ class RigidRun {
   }
 
  private:
-  const Scenario& s_;
-  double h_;
+  using Base::apply_events, Base::integrate, Base::add_arm_metrics, Base::time_channel, Base::integrator_channel;
+  using Base::s_, Base::h_, Base::traj_, Base::stepper_, Base::sensors_;
+
   Arm plant_;
   int n_;
-  model::Trajectory traj_;
   std::unique_ptr<control::Controller> controller_;
   Scheduler scheduler_;
-  Stepper<State> stepper_;
-  Sensors sensors_;
-  MetricsAccumulator<JV> metrics_;
-  EventQueue events_;
   const control::FeedforwardBlock* ff_ = nullptr;
   JV umax_;
   bool plant_changed_ = true;  // the true parameter vector is recomputed after events only
@@ -180,7 +156,7 @@ class RigidRun {
   JV u_last_;                   // the input of the last step
 
   // Current values, read by the log channels.
-  double t_ = 0, step_err_ = 0, xbar_norm_ = 0;
+  double xbar_norm_ = 0;
   State x_;
   JV meas_q_, meas_qd_;
   JV r_, rd_, rdd_;  // the reference at this instant

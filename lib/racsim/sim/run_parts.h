@@ -1,7 +1,7 @@
 #pragma once
-// Pieces every run shares (arm, flexible arm, mass-spring-damper): the
-// divergence test of SPEC 6/8 and the log channels of a blocks controller
-// (the sensors: sensors.h).
+// Pieces every run shares (arm, flexible arm, mass-spring-damper): what a
+// loop holds besides its plant and controller (RunBase), the divergence test
+// of SPEC 6/8 and the log channels of a blocks controller.
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,12 @@
 
 #include "racsim/control/controller.h"
 #include "racsim/core/strings.h"
+#include "racsim/model/trajectory.h"
+#include "racsim/sim/events.h"
+#include "racsim/sim/integrator.h"
+#include "racsim/sim/metrics.h"
 #include "racsim/sim/scheduler.h"
+#include "racsim/sim/sensors.h"
 #include "racsim/sim/simulation.h"
 
 namespace racsim::sim {
@@ -49,6 +54,70 @@ inline bool mark_diverged(const std::string& why, double t, RunResult& r) {
   r.diverged_time = t;
   r.reason = why;
   return true;
+}
+
+/// What every loop of run_instants (instant_loop.h) holds besides its plant
+/// and controller, built from the scenario for n measured signals: the
+/// reference, the integrator over State, the sensors, the metrics (over
+/// per-joint vectors V) and the events; and the hooks that are the same for
+/// all. A loop derives from it and adds its plant, its controller and its
+/// signals.
+template <class State, class V = JVec>
+class RunBase {
+ public:
+  void invalidate() { stepper_.invalidate(); }
+  long substeps() const { return stepper_.substeps(); }
+  Metrics metrics() const { return metrics_.result(); }
+
+ protected:
+  RunBase(const Scenario& s, int n)
+      : s_(s),
+        h_(s.integrator.step),
+        traj_(s.trajectory),
+        stepper_(method_from_name(s.integrator.method), s.integrator.rtol, s.integrator.atol),
+        sensors_(s.noise, n),
+        metrics_(n, s.metrics.settle_time, s.duration * (1.0 - s.metrics.drift_window)),
+        events_(s.events, s.integrator.step) {}
+
+  /// The events due at tick n act on `plant`; true if one did.
+  template <class Plant>
+  bool apply_events(long n, double t, Plant& plant) {
+    t_ = t;
+    return events_.apply_due(n, plant);
+  }
+  /// One step of h from t of x' = f(t, x); its error estimate is kept and logged.
+  template <class F>
+  void integrate(F&& f, double t, State& x) {
+    step_err_ = stepper_.step(f, t, x, h_);
+    metrics_.add_integrator_error(step_err_);
+  }
+  /// The error metrics of an arm's instant (a NaN would poison the RMS: such instants are left out).
+  template <class E, class U>
+  void add_arm_metrics(double t, const E& e, const U& u, double xbar_norm, bool saturated) {
+    if (e.allFinite() && u.allFinite()) metrics_.add(t, e, u, xbar_norm, saturated);
+  }
+  void time_channel(ChannelList& c) { c.push_back({"time", "s", "time of the row", 1, &t_, {}}); }
+  void integrator_channel(ChannelList& c, const char* what) {
+    c.push_back({"integrator/error", "state units", what, 1, &step_err_, {}});
+  }
+
+  const Scenario& s_;
+  double h_;
+  model::Trajectory traj_;
+  Stepper<State> stepper_;
+  Sensors sensors_;
+  MetricsAccumulator<V> metrics_;
+  EventQueue events_;
+  double t_ = 0, step_err_ = 0;  // the time of the row and the last step's error estimate (logged)
+};
+
+/// An arm's divergence test (SPEC 6): the quick test, and the reason only when one is met.
+template <class State, class E>
+bool arm_diverged(const State& x, double xbar_norm, const E& e, const LimitsConfig& lim, double t, RunResult& r) {
+  if (within_limits(x, xbar_norm, e, lim)) return false;
+  return mark_diverged(divergence_reason(x.allFinite(), xbar_norm, e.data(), static_cast<int>(e.size()), lim,
+                                         "x_bar", " rad"),
+                       t, r);
 }
 
 /// The channels of a blocks controller: each block's held output ("input/<block>",

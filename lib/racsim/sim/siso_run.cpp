@@ -10,12 +10,8 @@
 #include "racsim/control/siso.h"
 #include "racsim/core/strings.h"
 #include "racsim/model/msd.h"
-#include "racsim/model/trajectory.h"
-#include "racsim/sim/events.h"
-#include "racsim/sim/instant_loop.h"
-#include "racsim/sim/integrator.h"
 #include "racsim/sim/delay_line.h"
-#include "racsim/sim/sensors.h"
+#include "racsim/sim/instant_loop.h"
 #include "racsim/sim/run_parts.h"
 #include "racsim/sim/siso_run.h"
 
@@ -40,13 +36,9 @@ std::unique_ptr<control::SisoController> build(const control::ControllerConfig& 
                                                  Eigen::Vector3d(m.x0[0], m.x0[1], m.x0[2]), T);
 }
 
-class SisoRun {
+class SisoRun : public RunBase<State> {
  public:
-  explicit SisoRun(const Scenario& s)
-      : s_(s), h_(s.integrator.step), plant_(s.plant.m, s.plant.d, s.plant.k), traj_(s.trajectory),
-        stepper_(method_from_name(s.integrator.method), s.integrator.rtol, s.integrator.atol), sensors_(s.noise, 1),
-        metrics_(1, s.metrics.settle_time, s.duration * (1.0 - s.metrics.drift_window)),
-        events_(s.events, s.integrator.step) {
+  explicit SisoRun(const Scenario& s) : RunBase(s, 1), plant_(s.plant.m, s.plant.d, s.plant.k) {
     const std::string task = s.controller.str ? s.controller.str->task : s.controller.mrac->task;
     const auto* tc = s.controller.tasks.find(task);
     if (!tc || !s.initial.q || !s.logging.period) throw std::invalid_argument("simulate_siso: scenario not resolved");
@@ -60,10 +52,7 @@ class SisoRun {
   }
 
   // ---- the hooks of run_instants (instant_loop.h), in their order ----
-  bool events(long n, double t) {
-    t_ = t;
-    return events_.apply_due(n, plant_);
-  }
+  bool events(long n, double t) { return apply_events(n, t, plant_); }
   bool sample(long n, double t, RunResult& r) {
     ref_ = traj_.at(t);
     r_ = ref_.r(0);
@@ -100,17 +89,12 @@ class SisoRun {
   }
   void refresh_logged() { ctrl_->true_parameters(plant_.m(), plant_.d(), plant_.k(), x_true_.data()); }
   void step(double t) {
-    auto f = [this](double tt, const State& x) { return plant_.derivatives(tt, x, u_); };
-    step_err_ = stepper_.step(f, t, x_, h_);
-    metrics_.add_integrator_error(step_err_);
+    integrate([this](double tt, const State& x) { return plant_.derivatives(tt, x, u_); }, t, x_);
   }
-  void invalidate() { stepper_.invalidate(); }
-  long substeps() const { return stepper_.substeps(); }
-  Metrics metrics() const { return metrics_.result(); }
 
   ChannelList channels() {
     ChannelList c;
-    c.push_back({"time", "s", "time of the row", 1, &t_, {}});
+    time_channel(c);
     c.push_back({"plant/y", "m", "output y (true)", 1, x_.data(), {}});
     c.push_back({"plant/yd", "m/s", "output velocity y' (true)", 1, x_.data() + 1, {}});
     c.push_back({"measurement/y", "m", "measured y at the last sample", 1, &meas_y_, {}});
@@ -123,27 +107,20 @@ class SisoRun {
     c.push_back({std::string("controller/") + ctrl_->name() + "/true", "as the estimates",
                  "true values of the estimated parameters (follow the events)", ctrl_->parameter_count(),
                  x_true_.data(), {}});
-    c.push_back({"integrator/error", "state units", "local error estimate of the step ending at this row (rk45)", 1,
-                 &step_err_, {}});
+    integrator_channel(c, "local error estimate of the step ending at this row (rk45)");
     return c;
   }
 
  private:
-  const Scenario& s_;
-  double h_, T_ = 0;
+  double T_ = 0;
   long period_ = 1;
   model::MassSpringDamper plant_;
-  model::Trajectory traj_;
-  Stepper<State> stepper_;
-  Sensors sensors_;
-  MetricsAccumulator<> metrics_;
   std::unique_ptr<control::SisoController> ctrl_;
   DelayLine<double> line_;
-  EventQueue events_;
   model::Reference ref_;
   double umax_ = HUGE_VAL;
   // Current values, read by the log channels.
-  double t_ = 0, held_ = 0, u_ = 0, sat_ = 0, e_ = 0, ed_ = 0, r_ = 0, meas_y_ = 0, est_norm_ = 0, step_err_ = 0;
+  double held_ = 0, u_ = 0, sat_ = 0, e_ = 0, ed_ = 0, r_ = 0, meas_y_ = 0, est_norm_ = 0;
   State x_ = State::Zero();
   std::vector<double> x_true_;
 };
