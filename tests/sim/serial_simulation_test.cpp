@@ -54,6 +54,19 @@ TEST(SerialSimulation, EnergyDriftFallsAtTheIntegratorsOrder) {
   }
 }
 
+// Channel ch of two runs agrees to tol (1 + its largest magnitude), row by row, in the first `cols` columns.
+void expect_same_channel(testing::CaptureSink& a, testing::CaptureSink& b, const char* ch, double tol,
+                         std::size_t cols) {
+  const auto& x = a[ch];
+  const auto& y = b[ch];
+  ASSERT_EQ(x.size(), y.size()) << ch;
+  double worst = 0, scale = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (std::size_t j = 0; j < cols; ++j)
+      worst = std::max(worst, std::abs(x[i][j] - y[i][j])), scale = std::max(scale, std::abs(x[i][j]));
+  EXPECT_LT(worst, tol * (1 + scale)) << ch;
+}
+
 TEST(SerialSimulation, TheTwoLinkSerialPlantRunsAsTheClosedForm) {
   // The same controller on both: Slotine–Li with the true estimates held (P = 0), so W x̄ is the
   // exact M a + C v + D v + g for either regressor; and PD. The runs agree to round-off.
@@ -69,16 +82,7 @@ TEST(SerialSimulation, TheTwoLinkSerialPlantRunsAsTheClosedForm) {
     const RunResult ra = simulate(closed, &a), rb = simulate(serial, &b);
     ASSERT_EQ(ra.status, Status::completed);
     ASSERT_EQ(rb.status, Status::completed);
-    for (const char* ch : {"plant/q", "plant/qd", "input/u"}) {
-      const auto& x = a[ch];
-      const auto& y = b[ch];
-      ASSERT_EQ(x.size(), y.size()) << ch;
-      double worst = 0, scale = 0;
-      for (std::size_t i = 0; i < x.size(); ++i)
-        for (std::size_t j = 0; j < x[i].size(); ++j)
-          worst = std::max(worst, std::abs(x[i][j] - y[i][j])), scale = std::max(scale, std::abs(x[i][j]));
-      EXPECT_LT(worst, 1e-9 * (1 + scale)) << ch;
-    }
+    for (const char* ch : {"plant/q", "plant/qd", "input/u"}) expect_same_channel(a, b, ch, 1e-9, 2);
   }
 }
 
@@ -94,13 +98,7 @@ TEST(SerialSimulation, TheFlexibleTwoLinkSerialPlantRunsAsTheClosedFormAndHasIts
   const RunResult ra = simulate(closed, &a), rb = simulate(serial, &b);
   ASSERT_EQ(ra.status, Status::completed);
   ASSERT_EQ(rb.status, Status::completed);
-  for (const char* ch : {"plant/q", "plant/qa", "plant/v", "input/u"}) {
-    double worst = 0, scale = 0;
-    for (std::size_t i = 0; i < a[ch].size(); ++i)
-      for (std::size_t j = 0; j < 2; ++j)
-        worst = std::max(worst, std::abs(a[ch][i][j] - b[ch][i][j])), scale = std::max(scale, std::abs(a[ch][i][j]));
-    EXPECT_LT(worst, 1e-8 * (1 + scale)) << ch;
-  }
+  for (const char* ch : {"plant/q", "plant/qa", "plant/v", "input/u"}) expect_same_channel(a, b, ch, 1e-8, 2);
   const FlexReport r1 = flex_report(closed), r2 = flex_report(serial);
   ASSERT_EQ(r2.held.size(), 2u);
   EXPECT_NEAR(r1.held[0].spectral_radius, r2.held[0].spectral_radius, 1e-12);

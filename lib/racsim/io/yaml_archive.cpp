@@ -180,44 +180,37 @@ void read(const YAML::Node& n, control::InitialEstimate& v, const std::string& p
 
 // ---- cross-field checks --------------------------------------------------------------
 
-YAML::Node YamlReader::locate(const std::string& dotted) const {
-  YAML::Node cur = node_;
+// The deepest node along the dotted path (sequence indices as numbers); `found`: whether all of it exists.
+static YAML::Node walk(YAML::Node cur, const std::string& dotted, bool& found) {
   std::stringstream ss(dotted);
   std::string part;
+  found = false;
   while (std::getline(ss, part, '.')) {
     YAML::Node next;
     if (cur.IsSequence() && !part.empty() && std::all_of(part.begin(), part.end(), ::isdigit)) {
       const std::size_t i = std::stoul(part);
-      if (i >= cur.size()) break;
+      if (i >= cur.size()) return cur;
       next = cur[i];
     } else if (cur.IsMap() && cur[part]) {
       next = cur[part];
     } else {
-      break;
+      return cur;
     }
     cur.reset(next);
   }
+  found = true;
   return cur;
 }
 
+YAML::Node YamlReader::locate(const std::string& dotted) const {
+  bool found = false;
+  return walk(node_, dotted, found);
+}
+
 bool YamlReader::has_path(const std::string& dotted) const {
-  YAML::Node cur = node_;
-  std::stringstream ss(dotted);
-  std::string part;
-  while (std::getline(ss, part, '.')) {
-    YAML::Node next;
-    if (cur.IsSequence() && !part.empty() && std::all_of(part.begin(), part.end(), ::isdigit)) {
-      const std::size_t i = std::stoul(part);
-      if (i >= cur.size()) return false;
-      next = cur[i];
-    } else if (cur.IsMap() && cur[part]) {
-      next = cur[part];
-    } else {
-      return false;
-    }
-    cur.reset(next);
-  }
-  return true;
+  bool found = false;
+  walk(node_, dotted, found);
+  return found;
 }
 
 void YamlReader::check(bool ok, const std::string& key, const std::string& msg) const {

@@ -81,6 +81,15 @@ Matrix3d skew(const Vector3d& a) {
   return {S.col(i).head<3>(), S.col(i).tail<3>()};
 }
 
+// The two-velocity outward step to body i (joint twist S): its velocity v from q', its reference
+// velocity v_r from v, and the reference acceleration a_r = X a_r + S a_i + v_r x S q'_i.
+[[gnu::always_inline]] inline void outward(const Matrix3d& R, const Vector3d& p, const Motion& S, double qd,
+                                           double v, double a, Motion& vel, Motion& velr, Motion& accr) {
+  vel = to_child(R, p, vel) + S * qd;
+  velr = to_child(R, p, velr) + S * v;
+  accr = to_child(R, p, accr) + S * a + cross(velr, S * qd);
+}
+
 // x = M⁻¹ b for a symmetric positive definite M, by Cholesky M = L L^T (small n: written out).
 void cholesky_solve(JMat& M, const JVec& b, JVec& x) {
   const int n = static_cast<int>(M.rows());
@@ -213,9 +222,7 @@ void SerialArm::recursion(const Frames& fr, const JVec& qd, const JVec& v, const
   Force F[kMaxJoints];
   for (int i = 0; i < n_; ++i) {
     const Motion S = twist_of(S_, i);
-    vel = to_child(fr.R[i], fr.p[i], vel) + S * qd(i);
-    velr = to_child(fr.R[i], fr.p[i], velr) + S * v(i);
-    accr = to_child(fr.R[i], fr.p[i], accr) + S * a(i) + cross(velr, S * qd(i));
+    outward(fr.R[i], fr.p[i], S, qd(i), v(i), a(i), vel, velr, accr);
     // F = I a_r + ½ [v x* I v_r + I (v x v_r) + v_r x* I v]  (Christoffel-consistent)
     const Force Ivr = inertia_times(m_[i], h_[i], I_[i], velr), Iv = inertia_times(m_[i], h_[i], I_[i], vel);
     Force Fi = inertia_times(m_[i], h_[i], I_[i], accr + cross(vel, velr) * 0.5);
@@ -414,9 +421,7 @@ void SerialArm::regressor(const JVec& q, const JVec& qd_in, const JVec& v, const
   Motion axes[kMaxJoints];
   for (int k = 0; k < n_; ++k) {
     const Motion S = twist_of(S_, k);
-    vel = to_child(fr.R[k], fr.p[k], vel) + S * qd(k);
-    velr = to_child(fr.R[k], fr.p[k], velr) + S * v(k);
-    accr = to_child(fr.R[k], fr.p[k], accr) + S * a(k) + cross(velr, S * qd(k));
+    outward(fr.R[k], fr.p[k], S, qd(k), v(k), a(k), vel, velr, accr);
     for (int j = 0; j < k; ++j) axes[j] = to_child(fr.R[k], fr.p[k], axes[j]);
     axes[k] = S;
     // Link k's wrench per parameter, Φ_c = K_c(ã) + ½ [v x* K_c(v_r) + v_r x* K_c(v)], ã = a_r + ½ v x v_r,
