@@ -134,21 +134,26 @@ def figure(rows, path):
     for ax, noise in zip(axes, (False, True)):
         sel = [next(r for r in rows if r["variant"] == n and r["noise"] == noise) for n in names]
         for j in range(6):
-            vals = [min(r["max_abs_e"][j] * 1e3, 3141.6) for r in sel]
+            # A diverged run's error past the divergence limit (|e| > pi rad) is the burst, not a
+            # tracking error: its bar stops at the limit (the tables give the value).
+            vals = [min(r["max_abs_e"][j] * 1e3, 1e3 * np.pi) for r in sel]
             ax.bar(x + (j - 2.5) * width, vals, width, color=colors[j], label=f"joint {j + 1}",
                    hatch="//" if j >= 3 else None, edgecolor="white", linewidth=0.3)
         for i, r in enumerate(sel):
             if r["status"] != "completed":
-                ax.text(i, 6e3, f"diverged at {r['diverged_time']:.2g} s", ha="center", va="top", fontsize=7.5,
+                ax.text(i, 9e3, f"diverged at {r['diverged_time']:.2g} s", ha="center", va="top", fontsize=7.5,
                         bbox=dict(facecolor="white", edgecolor="none", pad=1.0))
         ax.set_yscale("log")
         ax.set_ylim(0.1, 1e4)
+        ax.axhline(1e3 * np.pi, color="0.4", linestyle=":", linewidth=0.8)
         ax.set_ylabel("max |e| [mrad]")
         ax.set_title("without sensor noise" if not noise else "with sensor noise (uniform, 5e-4 rad, rad/s)",
                      fontsize=10)
         ax.grid(axis="y", alpha=0.3)
     handles, leg = axes[0].get_legend_handles_labels()
-    fig.legend(handles, leg, ncol=6, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, 0.955))
+    handles.append(plt.Line2D([], [], color="0.4", linestyle=":", linewidth=0.8))
+    leg.append("divergence limit π rad (bars stop there)")
+    fig.legend(handles, leg, ncol=7, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, 0.962))
     axes[1].set_xticks(x)
     labels = {"full": "full scheme", "-adaptive_feedback": "without K3 Y_f h", "-rho": "without ρ M y",
               "-adaptation": "without adaptation", "-inertia": "without M a", "-coriolis": "without C v",
@@ -156,7 +161,7 @@ def figure(rows, path):
               "-feedback": "without K1 y"}
     axes[1].set_xticklabels([labels[n] for n in names], rotation=30, ha="right", fontsize=9)
     fig.suptitle("PUMA 560, chapter 4 present scheme: each block removed in turn (10 s, 2 kg payload on [2, 5) s)")
-    fig.tight_layout(rect=(0, 0, 1, 0.93))
+    fig.tight_layout(rect=(0, 0, 1, 0.945))
     os.makedirs(os.path.dirname(path), exist_ok=True)
     fig.savefig(path, dpi=110)
 

@@ -6,8 +6,8 @@
 # and 3 negated: AKB's ready pose is (0, -pi/2, pi/2, 0, 0, 0), the consensus
 # model's (0, pi/2, -pi/2, 0, 0, 0)), the same payload and controller.
 # KDL gives the same dynamics for this modified-DH table (tests/model/serial_kdl_test.cpp).
-# racsim finds: completed, max |e| = (0.50, 2.2, 1.3, 1.4, 1.6, 3.6) mrad, max |u| = (11, 52,
-# 14, 3.6, 3.0, 6.3) N*m; 40 base parameters of 66 (no friction columns).
+# racsim finds: completed, max |e| = (0.49, 2.2, 1.3, 1.2, 1.6, 3.7) mrad, max |u| = (11, 52,
+# 14, 3.6, 2.9, 6.3) N*m; 40 base parameters of 66 (no friction columns).
 # Command: racsim run scenarios/serial/puma560_akb_slotine_li.yaml
 name: puma560_akb_slotine_li
 description: PUMA 560 of Armstrong, Khatib & Burdick 1986 (modified DH), Slotine-Li, base regressor, 2 kg payload on [2, 5) s
@@ -60,5 +60,5 @@ controller:
 integrator: {method: rk45, step: 0.0005}
 expect:
   status: completed
-  max_abs_e: {below: 0.006}   # measured 0.5 to 3.6 mrad (the header)
+  max_abs_e: {below: 0.006}   # measured 0.49 to 3.7 mrad (the header)
   max_abs_u: {below: [97.6, 186.4, 89.4, 24.2, 20.1, 21.3]}  # the PUMA 560's peak joint torques

@@ -55,7 +55,7 @@ controller:
     - {Pf: 20, K3: [400, 600, 150, 30, 30, 30], P4: 0.5}
 # Fixed steps: the drives' Coulomb friction is discontinuous at q' = 0 (SPEC 9). A step that
 # straddles a reversal has a local error estimate of 4e-4 rad/s (run warns); rk45_adaptive
-# agrees to 1e-5 rad on max |e| but chatters while a joint sticks (1.6 M sub-steps, 36 s).
+# agrees to 2e-6 rad on max |e| but chatters while a joint sticks (4.4 M sub-steps, 141 s).
 integrator: {method: rk45, step: 0.0005}
 expect:
   status: completed

@@ -2,14 +2,14 @@
 # trajectory and 2 kg payload on [2, 5) s) under the thesis's chapter 4 present
 # scheme: W x_bar with sigma-modification (P2 = 0.005) and the model feedback
 # rho M y (rho = 15), K1 y, and the adaptive feedback block K3 Y_f h; the
-# joint-wise regressor (4.6.5) generalized per joint (162 parameters, each
+# joint-wise regressor (4.6.5) generalized per joint (161 parameters, each
 # joint its own copy of the base parameters acting on it); x_bar(0) = 1/2, 1/4,
 # ... of the true values; dual timing, feedback 1 ms, feedforward 5 ms.
 # The thesis's question 7.2, which of these compensators can be removed, is
 # answered on this scenario in docs/six_dof.md (scripts/six_dof_ablation.py).
-# racsim finds: completed, max |e| = (2.2, 2.1, 2.2, 1.4, 1.6, 2.9) mrad, max |u| =
-# (45, 59, 26, 6.0, 4.6, 6.3) N*m. At P = 500 the 5 ms feedforward diverges
-# (at 1 ms it is bounded: max |e| <= 1 mrad).
+# racsim finds: completed, max |e| = (2.4, 2.1, 2.3, 1.7, 1.6, 4.3) mrad, max |u| =
+# (47, 59, 26, 6.7, 4.6, 7.1) N*m. At P = 500 the 5 ms feedforward diverges
+# (at 1 ms it is bounded: max |e| <= 1.1 mrad).
 # Command: racsim run scenarios/serial/puma560_robust.yaml
 name: puma560_robust
 description: PUMA 560, 6 DOF, the ch. 4 robust scheme (sigma-mod), joint-wise regressor, dual timing, 2 kg payload on [2, 5) s
@@ -66,8 +66,9 @@ controller:
   adaptive_feedback:
     - {Pf: 20, K3: [400, 600, 150, 30, 30, 30], P4: 0.5}
 # Fixed steps: the drives' Coulomb friction is discontinuous at q' = 0 (SPEC 9). A step that
-# straddles a reversal has a local error estimate of 4e-4 rad/s (run warns); rk45_adaptive
-# agrees to 1e-5 rad on max |e| but chatters while a joint sticks (1.6 M sub-steps, 36 s).
+# straddles a reversal has a local error estimate of 4e-4 rad/s (run warns). rk45_adaptive
+# chatters while a joint sticks (3.6 M sub-steps, 116 s) and gives max |e| within 0.2 mrad
+# of this run's (joint 5: 1.45 against 1.62 mrad), max |u| on joint 1 60 against 47 N*m.
 integrator: {method: rk45, step: 0.0005}
 expect:
   status: completed

@@ -7,8 +7,8 @@
 # pi, 0, pi/4, 0), at rest at t = 0, peak speeds 1.2 to 4.8 rad/s (the PUMA's
 # wrist is its fast part). Payload: 2 kg lumped at link 6's centre of mass from
 # 2 s to 5 s (the PUMA 560 carries 2.5 kg). Single timing, 1 ms, one-sample delay.
-# racsim finds: completed, max |e| = (1.7, 2.2, 1.5, 3.5, 2.3, 1.9) mrad, max |u| =
-# (46, 58, 25, 11, 6.4, 8.2) N*m, within the PUMA's peak torques; the 58 base
+# racsim finds: completed, max |e| = (2.0, 2.2, 1.3, 2.9, 2.3, 1.9) mrad, max |u| =
+# (51, 58, 25, 9.3, 6.9, 8.2) N*m, within the PUMA's peak torques; the 58 base
 # parameters from x_bar(0) = 0. Adaptation gain P (normalized): bounded up to 2000,
 # diverges at 5000. Command: racsim run scenarios/serial/puma560_slotine_li.yaml
 name: puma560_slotine_li
@@ -64,9 +64,9 @@ controller:
     K1: [240, 400, 90, 12, 10, 12]
 # Fixed steps: the drives' Coulomb friction is discontinuous at q' = 0 (SPEC 9). A step that
 # straddles a reversal has a local error estimate of 4e-4 rad/s (run warns); rk45_adaptive
-# agrees to 1e-5 rad on max |e| but chatters while a joint sticks (1.6 M sub-steps, 36 s).
+# agrees to 1e-5 rad on max |e| but chatters while a joint sticks (1.5 M sub-steps, 21 s).
 integrator: {method: rk45, step: 0.0005}
 expect:
   status: completed
-  max_abs_e: {below: 0.006}   # measured 1.5 to 3.5 mrad (check the header)
+  max_abs_e: {below: 0.006}   # measured 1.3 to 2.9 mrad (check the header)
   max_abs_u: {below: [97.6, 186.4, 89.4, 24.2, 20.1, 21.3]}  # the PUMA 560's peak joint torques

@@ -83,8 +83,7 @@ TEST(Urdf, ThePublishedPumaLinkOneIsUsableWithWarnings) {
     EXPECT_NE(all.find("link link1: zero mass"), std::string::npos) << file << ": " << all;
     EXPECT_NE(all.find("link link1: its inertia breaks the triangle inequality"), std::string::npos) << all;
     // Link 3's published inertia breaks it too: 0.086 > 0.0125 + 0.066 (the consensus set's own).
-    if (std::string(file).find("urdf") == std::string::npos)
-      EXPECT_NE(all.find("link link3: its inertia breaks the triangle inequality"), std::string::npos) << all;
+    EXPECT_NE(all.find("link link3: its inertia breaks the triangle inequality"), std::string::npos) << all;
     EXPECT_EQ(all.find("link2"), std::string::npos) << all;
   }
 }

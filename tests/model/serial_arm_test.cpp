@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "racsim/model/rigid_arm.h"
@@ -148,6 +149,27 @@ TEST_F(Puma, BaseRegressorTimesBaseParametersIsTheFullProduct) {
     base->evaluate(q, qd, v, a, Yb);
     full->evaluate(q, qd, v, a, Y);
     EXPECT_LT(rel(JVec(Yb * pb), JVec(Y * arm_.parameters())), 1e-10);
+  }
+}
+
+TEST(SerialBase, TheColumnsKeptDoNotDependOnRoundOff) {
+  // The PUMA's regressor has columns of equal norm (symmetric links, zero offsets): which of
+  // them the pivoting keeps must not follow the last bits of the kinematics. Lengths and twists
+  // moved by a few ulps (as a reordered sum moves the regressor's entries) keep the same base
+  // columns and the same joint-wise split.
+  const PlantConfig nominal = puma560_dh();
+  const SerialDescription d0 = *serial_description(nominal);
+  const BaseParameters b0 = find_base_parameters(SerialArm(std::make_shared<SerialDescription>(d0)));
+  const int jointwise0 = SerialRegressors(std::make_shared<SerialDescription>(d0), d0.drive_terms())
+                             .make("jointwise")->size();
+  for (int ulps = 1; ulps <= 6; ++ulps) {
+    PlantConfig c = nominal;
+    for (auto& row : c.dh)
+      for (double& x : row) x = x * (1 + ulps * std::numeric_limits<double>::epsilon());
+    const auto d = serial_description(c);
+    const BaseParameters b = find_base_parameters(SerialArm(d));
+    EXPECT_EQ(b.kept, b0.kept) << ulps << " ulps";
+    EXPECT_EQ(SerialRegressors(d, d->drive_terms()).make("jointwise")->size(), jointwise0) << ulps << " ulps";
   }
 }
 

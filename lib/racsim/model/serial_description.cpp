@@ -92,10 +92,12 @@ void check_link_physics(const SerialLink& l, std::string* error, std::vector<std
   }
   if (l.m == 0) warnings->push_back("link " + l.name + ": zero mass");
   // Principal moments of a real body: each at most the sum of the other two.
-  if (ev(2) > (ev(0) + ev(1)) * (1 + 1e-9) + 1e-15 * scale)
+  if (ev(2) > (ev(0) + ev(1)) * (1 + 1e-9) + 1e-15 * scale) {
+    // A moment at round-off of the largest is printed as the 0 it stands for.
+    auto moment = [&](double x) { return format_short(std::abs(x) < 1e-12 * scale ? 0.0 : x, 4); };
     warnings->push_back("link " + l.name + ": its inertia breaks the triangle inequality (principal moments " +
-                        format_short(ev(0), 4) + ", " + format_short(ev(1), 4) + ", " + format_short(ev(2), 4) +
-                        " kg*m^2)");
+                        moment(ev(0)) + ", " + moment(ev(1)) + ", " + moment(ev(2)) + " kg*m^2)");
+  }
 }
 
 std::shared_ptr<const SerialDescription> serial_description(const PlantConfig& cfg) {

@@ -1,12 +1,13 @@
 #include "racsim/model/serial_regressors.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <sstream>
 #include <mutex>
 #include <stdexcept>
 
-#include <Eigen/QR>
+#include <Eigen/Householder>
 
 #include "racsim/core/strings.h"
 
@@ -48,6 +49,37 @@ State4 random_state(Uniform& u, int n) {
 
 int samples_for(int n, int p) { return std::max(30, (3 * p + n - 1) / n); }
 
+// Householder QR with column pivoting, A P = Q R (R returned, P as the original index of each
+// column). The pivot is the column of largest remaining norm; columns whose norms agree to
+// kTie (relative) are tied and the first in π's order wins. A library's pivoting breaks such
+// ties (the PUMA's has many: equal inertia columns of symmetric links) by round-off, so the
+// last bit of one regressor entry could change which columns are kept.
+constexpr double kTie = 1e-9;
+
+Eigen::MatrixXd pivoted_qr(Eigen::MatrixXd A, std::vector<int>& perm) {
+  const Eigen::Index m = A.rows(), p = A.cols(), steps = std::min(m, p);
+  perm.resize(static_cast<std::size_t>(p));
+  for (Eigen::Index j = 0; j < p; ++j) perm[static_cast<std::size_t>(j)] = static_cast<int>(j);
+  Eigen::VectorXd norms(p), essential, work(p);
+  for (Eigen::Index k = 0; k < steps; ++k) {
+    for (Eigen::Index j = k; j < p; ++j) norms(j) = A.col(j).tail(m - k).norm();
+    const double best = norms.tail(p - k).maxCoeff();
+    Eigen::Index pick = -1;
+    for (Eigen::Index j = k; j < p; ++j)
+      if (norms(j) >= best * (1 - kTie) && (pick < 0 || perm[static_cast<std::size_t>(j)] < perm[static_cast<std::size_t>(pick)]))
+        pick = j;
+    A.col(k).swap(A.col(pick));
+    std::swap(perm[static_cast<std::size_t>(k)], perm[static_cast<std::size_t>(pick)]);
+    double tau = 0, beta = 0;
+    essential.resize(m - k - 1);
+    A.col(k).tail(m - k).makeHouseholder(essential, tau, beta);
+    if (k + 1 < p) A.bottomRightCorner(m - k, p - k - 1).applyHouseholderOnTheLeft(essential, tau, work.data());
+    A(k, k) = beta;
+    A.col(k).tail(m - k - 1).setZero();
+  }
+  return A.topRows(steps).triangularView<Eigen::Upper>();
+}
+
 }  // namespace
 
 ParamVec BaseParameters::map(const ParamVec& pi) const {
@@ -72,14 +104,13 @@ BaseParameters find_base_parameters(const SerialArm& arm) {
     arm.regressor(s.q, s.qd, s.v, s.a, s.v, Y);
     W.block(k * n, 0, n, p) = Y;
   }
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(W);
-  const Eigen::MatrixXd R = qr.matrixR().topLeftCorner(std::min(W.rows(), W.cols()), p).template triangularView<Eigen::Upper>();
+  std::vector<int> perm;
+  const Eigen::MatrixXd R = pivoted_qr(std::move(W), perm);
   const double r00 = std::abs(R(0, 0));
   int rank = 0;
   while (rank < R.rows() && std::abs(R(rank, rank)) > out.tolerance * r00) ++rank;
-  const auto& perm = qr.colsPermutation().indices();
-  for (int k = 0; k < p; ++k) (k < rank ? out.kept : out.regrouped).push_back(perm(k));
-  // Y P = Q [R11 R12]: the regrouped columns are Y_kept R11⁻¹ R12.
+  for (int k = 0; k < p; ++k) (k < rank ? out.kept : out.regrouped).push_back(perm[static_cast<std::size_t>(k)]);
+  // W P = Q [R11 R12]: the regrouped columns are W_kept R11⁻¹ R12.
   out.beta = R.topLeftCorner(rank, rank).triangularView<Eigen::Upper>().solve(R.block(0, rank, rank, p - rank));
   for (Eigen::Index i = 0; i < out.beta.size(); ++i)
     if (std::abs(out.beta.data()[i]) < 1e-10) out.beta.data()[i] = 0;  // round-off of an exact zero

@@ -19,7 +19,8 @@
 namespace racsim::sim {
 
 struct Metrics {
-  explicit Metrics(int joints = 0)
+  Metrics() : Metrics(0) {}
+  explicit Metrics(int joints)
       : dof(joints), max_abs_e(JVec::Zero(joints)), rms_e(JVec::Zero(joints)), max_abs_u(JVec::Zero(joints)) {}
   int dof;          ///< entries of the per-joint metrics
   JVec max_abs_e;   ///< rad
