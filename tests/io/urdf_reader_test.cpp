@@ -13,6 +13,7 @@
 #include "racsim/io/scenario_yaml.h"
 #include "racsim/io/urdf_reader.h"
 #include "racsim/model/serial_arm.h"
+#include "racsim/model/serial_description.h"
 
 namespace racsim::io {
 namespace {
@@ -21,11 +22,22 @@ namespace fs = std::filesystem;
 
 const std::string kSerial = RACSIM_SOURCE_DIR "/scenarios/serial/";
 
-// A URDF file of its own in a fresh folder.
+// The test program's folder for its URDF files, removed when the program ends.
+const fs::path& scratch() {
+  static const struct Dir {
+    fs::path p = fs::temp_directory_path() / ("racsim_urdf_" + std::to_string(::getpid()));
+    Dir() { fs::create_directories(p); }
+    ~Dir() {
+      std::error_code ec;
+      fs::remove_all(p, ec);
+    }
+  } dir;
+  return dir.p;
+}
+
+// A URDF file of its own.
 std::string write_urdf(const std::string& name, const std::string& body) {
-  const fs::path dir = fs::temp_directory_path() / ("racsim_urdf_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const fs::path p = dir / (name + ".urdf");
+  const fs::path p = scratch() / (name + ".urdf");
   std::ofstream(p) << "<?xml version=\"1.0\"?>\n<robot name=\"" << name << "\">\n" << body << "</robot>\n";
   return p.string();
 }
@@ -110,6 +122,82 @@ TEST(Urdf, FixedJointsAreFoldedIntoTheChain) {
   EXPECT_NEAR(std::abs(arm.gravity_torque(q)(0)), 9.81 * 2.0 * std::sin(0.3), 1e-12);
 }
 
+TEST(Urdf, AFixedSubtreeLumpsWhole) {
+  // arm -fixed-> flange (0.5 kg) -fixed-> tool (2 kg): both lump into the arm. Each joint's origin is
+  // 0.5 up its parent's frame: the arm's centre of mass at 0.5 above j1, the flange's at 0.5, the
+  // tool's at 1.0 + 0.25; holding them at q from the vertical takes g0 (0.5 + 0.25 + 2.5) sin q.
+  const std::string p =
+      write_urdf("subtree", link("base", "") + link("arm", inertial(1, "0 0 0.5")) + link("flange", inertial(0.5)) +
+                                link("tool", inertial(2, "0 0 0.25")) + joint("j1", "continuous", "base", "arm") +
+                                joint("f", "fixed", "arm", "flange") + joint("t", "fixed", "flange", "tool"));
+  std::vector<std::string> w;
+  const auto d = std::make_shared<const model::SerialDescription>(read_urdf(p, &w));
+  ASSERT_EQ(d->dof(), 1);
+  EXPECT_DOUBLE_EQ(d->links[0].m, 3.5);
+  JVec q(1);
+  q << 0.3;
+  EXPECT_NEAR(std::abs(model::SerialArm(d).gravity_torque(q)(0)), 9.81 * 3.25 * std::sin(0.3), 1e-12);
+}
+
+TEST(Urdf, AMixedChainOfTiltedRevoluteAndPrismaticJointsOnATurnedBaseKeepsItsEnergyBalance) {
+  // Four joints, revolute and prismatic, axes and inertial frames tilted, a base pose: the recursive
+  // dynamics must agree with the arm's energy (kinetic from the link twists, potential from the
+  // link positions): dE/dt = q'^T u along the forward dynamics without friction, g = dV/dq, and
+  // M' − 2C skew.
+  auto body = [](const std::string& name, const std::string& m, const std::string& xyz, const std::string& rpy,
+                 const std::string& I) {
+    return "  <link name=\"" + name + "\"><inertial><origin xyz=\"" + xyz + "\" rpy=\"" + rpy + "\"/><mass value=\"" +
+           m + "\"/><inertia " + I + "/></inertial></link>\n";
+  };
+  auto moving = [](const std::string& name, const std::string& type, const std::string& parent,
+                   const std::string& child, const std::string& xyz, const std::string& rpy, const std::string& axis) {
+    return "  <joint name=\"" + name + "\" type=\"" + type + "\"><parent link=\"" + parent + "\"/><child link=\"" + child +
+           "\"/><origin xyz=\"" + xyz + "\" rpy=\"" + rpy + "\"/><axis xyz=\"" + axis +
+           "\"/><limit lower=\"-1\" upper=\"1\" effort=\"100\" velocity=\"1\"/></joint>\n";
+  };
+  const std::string I = "ixx=\"0.03\" iyy=\"0.02\" izz=\"0.04\" ixy=\"0.002\" iyz=\"-0.001\" ixz=\"0.003\"";
+  const std::string p = write_urdf(
+      "mixed", link("base", "") + body("l1", "2", "0.1 0 0.05", "0.3 0 0.2", I) +
+                   body("l2", "1.5", "0 0.05 0.1", "0 0.4 0", I) + body("l3", "1", "0.05 0.02 0", "0.2 0.1 0.3", I) +
+                   body("l4", "0.5", "0 0 0.04", "0 0 0", I) +
+                   moving("j1", "continuous", "base", "l1", "0 0 0.3", "0 0 0", "0 0 1") +
+                   moving("j2", "prismatic", "l1", "l2", "0.2 0 0.1", "0.1 0.2 0", "0.6 0 0.8") +
+                   moving("j3", "revolute", "l2", "l3", "0 0.1 0.2", "0 0.5 0", "1 0 0") +
+                   moving("j4", "prismatic", "l3", "l4", "0.1 0 0", "0.3 0 0.1", "0 1 0"));
+  std::vector<std::string> w;
+  model::SerialDescription d = read_urdf(p, &w);
+  model::PlantConfig cfg;
+  cfg.type = "serial";
+  cfg.base = model::BaseConfig{{0.1, -0.2, 0.3}, {0.2, -0.3, 0.4}};
+  model::apply_drives_and_base(cfg, d);
+  ASSERT_EQ(d.dof(), 4);
+  EXPECT_TRUE(d.links[1].prismatic && d.links[3].prismatic && !d.links[0].prismatic && !d.links[2].prismatic);
+  const model::SerialArm arm(std::make_shared<const model::SerialDescription>(d));
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-1, 1);
+  const double h = 1e-6;
+  for (int trial = 0; trial < 30; ++trial) {
+    JVec q(4), qd(4), u(4);
+    for (int i = 0; i < 4; ++i) q(i) = U(rng), qd(i) = U(rng), u(i) = 10 * U(rng);
+    model::SerialArm::State x(8), dx;
+    x << q, qd;
+    dx = arm.derivatives(0, x, u);
+    const JVec qdd = dx.tail(4);
+    const double dE = (arm.energy(q + h * qd, qd + h * qdd) - arm.energy(q - h * qd, qd - h * qdd)) / (2 * h);
+    EXPECT_NEAR(dE, qd.dot(u), 1e-6 * (1 + std::abs(qd.dot(u))));
+    const JVec g = arm.gravity_torque(q), zero = JVec::Zero(4);
+    for (int i = 0; i < 4; ++i) {
+      JVec e = zero;
+      e(i) = h;
+      EXPECT_NEAR((arm.energy(q + e, zero) - arm.energy(q - e, zero)) / (2 * h), g(i), 1e-6) << "joint " << i + 1;
+    }
+    const JMat Mdot = (arm.mass_matrix(q + h * qd) - arm.mass_matrix(q - h * qd)) / (2 * h);
+    const JMat N = Mdot - 2 * arm.coriolis(q, qd);
+    EXPECT_LT((N + N.transpose()).cwiseAbs().maxCoeff(), 1e-7 * (1 + Mdot.cwiseAbs().maxCoeff()));
+    EXPECT_LT((arm.inverse_dynamics(q, qd, qdd) - u).cwiseAbs().maxCoeff(), 1e-10 * (1 + u.cwiseAbs().maxCoeff()));
+  }
+}
+
 TEST(Urdf, PrismaticJointsAndDynamicsFriction) {
   // A vertical slide holding 4 kg: the force that holds it is m g; <dynamics> is link-side friction.
   const std::string p = write_urdf(
@@ -169,7 +257,23 @@ INSTANTIATE_TEST_SUITE_P(
                 "fixed); did you mean \"revolute\"?"},
         BadUrdf{"floating", link("base", "") + link("a") + joint("ja", "floating", "base", "a"),
                 "joint 'ja': type floating is not a joint of a serial arm"},
-        BadUrdf{"not_xml", "  <link name=\"a\">\n", "not valid XML"}));
+        BadUrdf{"not_xml", "  <link name=\"a\">\n", "not valid XML"},
+        // urdfdom logs a number it cannot read and goes on with 0: a massless link, silently.
+        BadUrdf{"comma_in_inertia",
+                link("base", "") +
+                    link("a", "    <inertial><mass value=\"1\"/><inertia ixx=\"0,05\" iyy=\"0.01\" izz=\"0.01\" ixy=\"0\" "
+                              "iyz=\"0\" ixz=\"0\"/></inertial>\n") +
+                    joint("ja", "continuous", "base", "a"),
+                ":6: link 'a': <inertia ixx=\"0,05\">: expected a finite number (kg*m^2)"},
+        BadUrdf{"nan_mass",
+                link("base", "") + link("a", "    <inertial><mass value=\"nan\"/></inertial>\n") +
+                    joint("ja", "continuous", "base", "a"),
+                ":6: link 'a': <mass value=\"nan\">: expected a finite number (kg)"},
+        BadUrdf{"short_origin",
+                link("base", "") + link("a") +
+                    "  <joint name=\"ja\" type=\"continuous\"><parent link=\"base\"/><child link=\"a\"/>"
+                    "<origin xyz=\"0 0.5\"/></joint>\n",
+                ":8: joint 'ja': <origin xyz=\"0 0.5\">: expected 3 finite numbers (m)"}));
 
 std::string load_error(const std::string& yaml) {
   try {
@@ -221,6 +325,30 @@ TEST(SerialScenario, BadDhTablesAndSizesAreLocated) {
                      "the default is the thesis's two-link value, give this key"),
             std::string::npos)
       << msg;
+  // Nine joints: racsim takes up to eight (a located error, before any arm is built).
+  bad = "plant:\n  type: serial\n  dh: [" ;
+  for (int i = 0; i < 9; ++i) bad += std::string(i ? ", " : "") + "[0, 0.1, 0]";
+  bad += "]\n  links: [";
+  for (int i = 0; i < 9; ++i) bad += std::string(i ? ", " : "") + "{m: 1}";
+  bad += "]\n";
+  msg = load_error(bad);
+  EXPECT_EQ(msg.rfind("s.yaml:3:", 0), 0u) << msg;
+  EXPECT_NE(msg.find("plant.dh: 9 joints; racsim takes 1 to 8"), std::string::npos) << msg;
+  // Drive lists of the wrong length, too long or too short.
+  for (const char* drives : {"{G: [10, 20, 30]}", "{Tc_pos: [0.1, 0.2, 0.3, 0.4]}"}) {
+    bad = y;
+    bad.replace(bad.find("trajectory:"), 0, std::string("  drives: ") + drives + "\n");
+    msg = load_error(bad);
+    EXPECT_EQ(msg.rfind("s.yaml:5:", 0), 0u) << msg;
+    EXPECT_NE(msg.find("expected a scalar or 2 values, one per joint (the arm has 2 joints), found"), std::string::npos)
+        << msg;
+  }
+  // Two links of one name: events could not tell them apart.
+  bad = y;
+  bad.replace(bad.find("{m: 2,"), 6, "{name: arm, m: 2,");
+  bad.replace(bad.find("{m: 1,"), 6, "{name: arm, m: 1,");
+  msg = load_error(bad);
+  EXPECT_NE(msg.find("plant.links.1.name: link 2 is named 'arm' as link 1 is"), std::string::npos) << msg;
   // An event on a link that is not there, with a did-you-mean.
   msg = load_error(y + "events: [{t: 1, param: link3.m, add: 1}]\n");
   EXPECT_NE(msg.find("events.0.param: expected one of link1.m, link2.m"), std::string::npos) << msg;

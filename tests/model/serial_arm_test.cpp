@@ -73,6 +73,37 @@ TEST(SerialTwoLink, BaseParametersAreThoseOfThePlanarTwoLinkArm) {
   EXPECT_EQ(b.rank(), 8);
 }
 
+TEST(SerialDrives, FrictionAndArmatureFollowTheGearRatiosSquareAndMagnitude) {
+  // SPEC 9: a gear G < 0 (the motor turns the other way) reflects Jm G², B G² and |G| Tc, so
+  // friction opposes the joint's velocity whatever the sign of G. Hand values for G = −50:
+  // B G² = 1e-3 · 2500 = 2.5, |G| Tc+ = 20, |G| Tc− = −15; M = 0.01 + 1 · 0.2² + 2e-4 · 2500.
+  PlantConfig c;
+  c.type = "serial";
+  c.dh = {{0, 0.4, 0}};
+  LinkConfig l;
+  l.m = 1;
+  l.r = {-0.2, 0, 0};
+  l.I = {0.01, 0.01, 0.01, 0, 0, 0};
+  c.links = {l};
+  c.drives.Jm = 2e-4;
+  c.drives.G = -50.0;
+  c.drives.B = 1e-3;
+  c.drives.Tc_pos = 0.4;
+  c.drives.Tc_neg = -0.3;
+  const SerialArm arm(serial_description(c));
+  JVec v(1), q(1);
+  v << 0.2;
+  q << 0.7;
+  EXPECT_NEAR(arm.friction(v)(0), 2.5 * 0.2 + 20, 1e-12);
+  EXPECT_NEAR(arm.friction(-v)(0), -2.5 * 0.2 - 15, 1e-12);
+  EXPECT_NEAR(arm.mass_matrix(q)(0, 0), 0.01 + 0.04 + 0.5, 1e-14);
+  // The same through the regressor's drive columns.
+  RegressorMat Y;
+  const JVec zero = JVec::Zero(1);
+  arm.regressor(q, zero, zero, zero, -v, Y);
+  EXPECT_NEAR(JVec(Y * arm.parameters())(0), -2.5 * 0.2 - 15, 1e-12);
+}
+
 class Puma : public ::testing::Test {
  protected:
   Puma() : d_(serial_description(puma560_dh())), arm_(d_) {}

@@ -87,9 +87,56 @@ void apply_set(YAML::Node& root, const std::string& assignment, Source& src) {
   src.overridden.insert(path);
 }
 
+// The node at a dotted path under root (list items by index), or an undefined node.
+YAML::Node node_at(const YAML::Node& root, std::initializer_list<std::string> path) {
+  YAML::Node cur = root;
+  for (const auto& part : path) {
+    YAML::Node next;
+    if (cur.IsMap() && cur[part]) next = cur[part];
+    else if (cur.IsSequence() && std::all_of(part.begin(), part.end(), ::isdigit) && std::stoul(part) < cur.size())
+      next = cur[std::stoul(part)];
+    else return YAML::Node();
+    cur.reset(next);
+  }
+  return cur;
+}
+
+// The checks that need the arm's joint count, before its drives are applied: at most
+// kMaxJoints joints, one drive value per joint (or one for all), link names unique (events
+// name them).
+void check_arm(const model::PlantConfig& p, const model::SerialDescription& d, const YAML::Node& root,
+               const Source& src) {
+  const bool urdf = !p.urdf.empty();
+  const int n = d.dof();
+  const YAML::Node plant = node_at(root, {"plant"});
+  if (n > kMaxJoints)
+    fail(node_at(plant, {urdf ? "urdf" : "dh"}), urdf ? "plant.urdf" : "plant.dh", src,
+         std::to_string(n) + " joints; racsim takes 1 to " + std::to_string(kMaxJoints));
+  const std::pair<const char*, const Diag*> drives[] = {{"Jm", &p.drives.Jm},
+                                                        {"G", &p.drives.G},
+                                                        {"B", &p.drives.B},
+                                                        {"Tc_pos", &p.drives.Tc_pos},
+                                                        {"Tc_neg", &p.drives.Tc_neg}};
+  for (const auto& [key, v] : drives)
+    if (!v->fits(n))
+      fail(node_at(plant, {"drives", key}), std::string("plant.drives.") + key, src,
+           "expected a scalar or " + std::to_string(n) + " values, one per joint (the arm has " + std::to_string(n) +
+               " joints), found " + std::to_string(v->values.size()));
+  for (std::size_t i = 0; i < d.links.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (d.links[i].name == d.links[j].name) {
+        const std::string key = "plant.links." + std::to_string(i) + ".name";
+        fail(urdf ? node_at(plant, {"urdf"}) : node_at(plant, {"links", std::to_string(i), "name"}),
+             urdf ? "plant.urdf" : key, src,
+             "link " + std::to_string(i + 1) + " is named '" + d.links[i].name + "' as link " +
+                 std::to_string(j + 1) + " is: events name the links, so their names must differ");
+      }
+}
+
 /// The serial arm of plant.urdf (read here, relative to the scenario's folder) or plant.dh.
 void attach_arm(sim::Scenario& s, const YAML::Node& root, const Source& src) {
   auto& p = s.plant;
+  model::SerialDescription d;
   if (!p.urdf.empty()) {
     namespace fs = std::filesystem;
     fs::path file(p.urdf);
@@ -97,17 +144,19 @@ void attach_arm(sim::Scenario& s, const YAML::Node& root, const Source& src) {
       file = fs::path(src.file).parent_path() / file;
     std::vector<std::string> warnings;
     try {
-      model::SerialDescription d = read_urdf(file.lexically_normal().string(), &warnings);
-      model::apply_drives_and_base(p, d);
-      p.arm = std::make_shared<const model::SerialDescription>(std::move(d));
+      d = read_urdf(file.lexically_normal().string(), &warnings);
     } catch (const InputError& e) {
-      const YAML::Node& r = root;
-      fail(r["plant"] && r["plant"]["urdf"] ? r["plant"]["urdf"] : root, "plant.urdf", src, e.what());
+      fail(node_at(root, {"plant", "urdf"}), "plant.urdf", src, e.what());
     }
     p.urdf = fs::absolute(file).lexically_normal().string();  // the resolved scenario names the file read
   } else if (!p.dh.empty()) {
-    p.arm = model::serial_description(p);
+    d = model::serial_from_dh(p);
+  } else {
+    return;
   }
+  check_arm(p, d, root, src);
+  model::apply_drives_and_base(p, d);
+  p.arm = std::make_shared<const model::SerialDescription>(std::move(d));
 }
 
 }  // namespace

@@ -4,7 +4,10 @@
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
+#include <locale>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -44,6 +47,54 @@ Lines element_lines(const TiXmlDocument& doc) {
     if (e->ValueStr() == "joint") l.joint[name] = e->Row();
   }
   return l;
+}
+
+// The numbers urdfdom reads, checked first with their lines: it logs a value it cannot read
+// ("0,05", "nan") and goes on with 0, which would make a link silently massless.
+void check_numbers(const TiXmlElement* robot, const std::string& path) {
+  auto check = [&](const TiXmlElement* owner, const char* what, const TiXmlElement* el, const char* attr, int count,
+                   const char* unit) {
+    const char* text = el ? el->Attribute(attr) : nullptr;
+    if (!text) return;
+    std::istringstream ss(text);
+    ss.imbue(std::locale::classic());
+    int found = 0;
+    bool ok = true;
+    std::string word;
+    while (ss >> word) {
+      char* end = nullptr;
+      const double x = std::strtod(word.c_str(), &end);
+      ok = ok && end == word.c_str() + word.size() && std::isfinite(x);
+      ++found;
+    }
+    if (ok && found == count) return;
+    const char* name = owner->Attribute("name");
+    throw InputError(path + ":" + std::to_string(el->Row()) + ": " + what + " '" + (name ? name : "?") + "': <" +
+                     el->ValueStr() + " " + attr + "=\"" + text + "\">: expected " +
+                     (count == 1 ? std::string("a finite number") : std::to_string(count) + " finite numbers") + " (" +
+                     unit + ")");
+  };
+  for (const TiXmlElement* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
+    const TiXmlElement* in = e->FirstChildElement("inertial");
+    if (!in) continue;
+    check(e, "link", in->FirstChildElement("mass"), "value", 1, "kg");
+    const TiXmlElement* I = in->FirstChildElement("inertia");
+    for (const char* c : {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}) check(e, "link", I, c, 1, "kg*m^2");
+    check(e, "link", in->FirstChildElement("origin"), "xyz", 3, "m");
+    check(e, "link", in->FirstChildElement("origin"), "rpy", 3, "rad");
+  }
+  for (const TiXmlElement* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
+    check(e, "joint", e->FirstChildElement("origin"), "xyz", 3, "m");
+    check(e, "joint", e->FirstChildElement("origin"), "rpy", 3, "rad");
+    check(e, "joint", e->FirstChildElement("axis"), "xyz", 3, "1");
+    const TiXmlElement* dyn = e->FirstChildElement("dynamics");
+    check(e, "joint", dyn, "damping", 1, "N*m*s/rad or N*s/m");
+    check(e, "joint", dyn, "friction", 1, "N*m or N");
+    const TiXmlElement* lim = e->FirstChildElement("limit");
+    for (const char* c : {"lower", "upper"}) check(e, "joint", lim, c, 1, "rad or m");
+    check(e, "joint", lim, "velocity", 1, "rad/s or m/s");
+    check(e, "joint", lim, "effort", 1, "N*m or N");
+  }
 }
 
 struct Rigid {  // a pose: R the frame's axes, p its origin, both in the parent's coordinates
@@ -110,6 +161,17 @@ const char* type_name(int t) {
   }
 }
 
+// The bodies of a fixed subtree (a tool, a flange and what hangs from it) into `lumped`: `T` is
+// the pose of `leaf`'s frame in the frame `lumped` is written in.
+void lump_fixed(const urdf::Link& leaf, const Rigid& T, Body& lumped) {
+  if (leaf.inertial) {
+    const Body b = moved(body_of(*leaf.inertial), T);
+    lumped.m += b.m, lumped.h += b.h, lumped.I += b.I;
+  }
+  for (std::size_t k = 0; k < leaf.child_joints.size(); ++k)
+    lump_fixed(*leaf.child_links[k], T * pose_of(leaf.child_joints[k]->parent_to_joint_origin_transform), lumped);
+}
+
 // True when the subtree below `link` has a movable joint.
 bool moves(const urdf::Link& link) {
   // child_joints and child_links are parallel (urdfdom fills them together).
@@ -156,6 +218,7 @@ model::SerialDescription read_urdf(const std::string& path, std::vector<std::str
       throw InputError(msg);
     }
   }
+  check_numbers(robot, path);
   // A link that is the child of two joints closes a loop: urdfdom keeps one of them silently.
   std::map<std::string, std::vector<std::string>> parents;
   for (const TiXmlElement* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
@@ -175,7 +238,8 @@ model::SerialDescription read_urdf(const std::string& path, std::vector<std::str
     console_bridge::useOutputHandler(&collect);
     model = urdf::parseURDF(xml);
     console_bridge::restorePreviousOutputHandler();
-    if (!model)
+    // urdfdom may log an error and still return a model (with the element it could not read zeroed).
+    if (!model || !collect.first_error.empty())
       throw InputError(path + ": not a valid URDF" + (collect.first_error.empty() ? "" : ": " + collect.first_error));
   }
   for (const auto& [name, j] : model->joints_)
@@ -203,14 +267,8 @@ model::SerialDescription read_urdf(const std::string& path, std::vector<std::str
     for (std::size_t k = 0; k < link->child_joints.size(); ++k) {
       const urdf::Joint& j = *link->child_joints[k];
       if (movable(j) || moves(*link->child_links[k])) onward.push_back(k);
-      else if (current) {  // a fixed leaf (a tool, a sensor): lumped into the current body
-        const urdf::Link& leaf = *link->child_links[k];
-        const Rigid T = to_current * pose_of(j.parent_to_joint_origin_transform);
-        if (leaf.inertial) {
-          const Body b = moved(body_of(*leaf.inertial), T);
-          lumped.m += b.m, lumped.h += b.h, lumped.I += b.I;
-        }
-      }
+      else if (current)  // a fixed subtree (a tool, a sensor): lumped into the current body
+        lump_fixed(*link->child_links[k], to_current * pose_of(j.parent_to_joint_origin_transform), lumped);
     }
     if (onward.empty()) break;
     if (onward.size() > 1) {
