@@ -24,7 +24,8 @@ import tempfile
 import h5py
 import numpy as np
 
-SCENARIO = "scenarios/serial/puma560_robust.yaml"
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # the repository, whatever the working folder
+SCENARIO = os.path.join(ROOT, "scenarios/serial/puma560_robust.yaml")
 ALL = ["inertia", "coriolis", "gravity", "friction"]
 
 VARIANTS = [  # (name, what is removed, --set overrides)
@@ -72,8 +73,9 @@ def decentralized_sets(sets):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--racsim", default="build/racsim")
-    ap.add_argument("--out", default="docs")
+    ap.add_argument("--racsim", default=os.path.join(ROOT, "build/racsim"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "docs"), help="folder for six_dof/ablation.csv and "
+                    "figures/six_dof_ablation.png (default: the repository's docs/)")
     a = ap.parse_args()
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
