@@ -343,6 +343,14 @@ TEST(SerialScenario, BadDhTablesAndSizesAreLocated) {
     EXPECT_NE(msg.find("expected a scalar or 2 values, one per joint (the arm has 2 joints), found"), std::string::npos)
         << msg;
   }
+  // A misspelt key: matched and listed among the serial plant's keys only.
+  bad = y;
+  bad.replace(bad.find("  links:"), 8, "  linkz:");
+  msg = load_error(bad);
+  EXPECT_NE(msg.find("plant.linkz: unknown key \"linkz\"; did you mean \"links\"? (known here: type, g0, urdf, "
+                     "convention, dh, links, drives, base)"),
+            std::string::npos)
+      << msg;
   // Two links of one name: events could not tell them apart.
   bad = y;
   bad.replace(bad.find("{m: 2,"), 6, "{name: arm, m: 2,");

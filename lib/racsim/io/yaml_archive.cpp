@@ -56,15 +56,16 @@ void fail(const YAML::Node& n, const std::string& path, const Source& src, const
 }
 
 void reject_unknown_keys(const YAML::Node& n, const std::vector<std::string>& known, const std::string& path,
-                         const Source& src) {
+                         const Source& src, const std::vector<std::string>& shown_keys) {
+  const std::vector<std::string>& shown = shown_keys.empty() ? known : shown_keys;
   for (auto it = n.begin(); it != n.end(); ++it) {
     if (!it->first.IsScalar()) fail(it->first, path, src, "expected a key name, found " + describe(it->first));
     const std::string key = it->first.Scalar();
     if (std::find(known.begin(), known.end(), key) != known.end()) continue;
     std::string msg = "unknown key \"" + key + "\"";
-    const std::string close = closest_match(key, known);
+    const std::string close = closest_match(key, shown);
     if (!close.empty()) msg += "; did you mean \"" + close + "\"?";
-    msg += " (known here: " + join(known, ", ") + ")";
+    msg += " (known here: " + join(shown, ", ") + ")";
     fail(it->first, path.empty() ? key : path + "." + key, src, msg);
   }
 }

@@ -125,9 +125,17 @@ void read(const YAML::Node& n, Diag& v, const std::string& path, const Source& s
 void read(const YAML::Node& n, control::InitialEstimate& v, const std::string& path, const Source& src,
           const Spec& spec);
 
-/// Unknown keys of map n (known = keys of the struct) are errors, with a did-you-mean.
+/// Unknown keys of map n (known = keys of the struct) are errors, with a did-you-mean among
+/// `shown` (the keys that apply here; all the known ones if empty), which the message lists.
 void reject_unknown_keys(const YAML::Node& n, const std::vector<std::string>& known, const std::string& path,
-                         const Source& src);
+                         const Source& src, const std::vector<std::string>& shown = {});
+
+/// A struct whose keys depend on the value of its `type` key offers
+/// static bool key_applies(const std::string& type, const std::string& key).
+template <class T, class = void>
+struct has_typed_keys : std::false_type {};
+template <class T>
+struct has_typed_keys<T, std::void_t<decltype(T::key_applies(std::string(), std::string()))>> : std::true_type {};
 
 template <class T>
 std::enable_if_t<has_visit<T>::value> read(const YAML::Node& n, T& v, const std::string& path, const Source& src,
@@ -198,7 +206,16 @@ template <class T>
 std::enable_if_t<has_visit<T>::value> read(const YAML::Node& n, T& v, const std::string& path, const Source& src,
                                             const Spec&) {
   if (!n.IsMap()) fail(n, path, src, "expected a mapping, found " + describe(n));
-  reject_unknown_keys(n, keys_of(v), path, src);
+  const std::vector<std::string> known = keys_of(v);
+  std::vector<std::string> shown;
+  if constexpr (has_typed_keys<T>::value) {  // suggest and list the keys of the type given
+    const YAML::Node type = n["type"];
+    if (type && type.IsScalar())
+      for (const auto& k : known)
+        if (T::key_applies(type.Scalar(), k)) shown.push_back(k);
+    if (shown.size() <= 1) shown.clear();  // an unknown type: every key
+  }
+  reject_unknown_keys(n, known, path, src, shown);
   YamlReader r(n, path, src);
   v.visit(r);
 }

@@ -175,6 +175,10 @@ struct PlantConfig {
   /// The arm described by urdf or dh, attached when the scenario is loaded (not a key).
   std::shared_ptr<const SerialDescription> arm;
 
+  /// The keys of plant type `t` (for messages: a misspelt key is matched among them).
+  static bool key_applies(const std::string& t, const std::string& key) {
+    return key == "type" || plant_type_has(t, key);
+  }
   template <class A>
   void visit(A& a) {
     a("type", type, Spec::one_of(plant_types()));
