@@ -67,10 +67,22 @@ def main(argv=None):
     fig, ax = plt.subplots(rows, 1, figsize=(9, 3.0 * rows), sharex=True)
     fig.suptitle("%s — %s" % (name, status))
 
-    for j in range(e.shape[1]):
-        ax[0].plot(t, scale * e[:, j], label="e%d" % (j + 1))
+    n = e.shape[1]
+    # Many joints: joints 4.. dashed (six colours alone are hard to tell apart), the legends in a
+    # row above their panel, off the data.
+    style = (lambda j: "--" if j >= 3 else "-") if n > 3 else (lambda j: "-")
+
+    def legend(axis, **kw):
+        if n > 3:
+            axis.legend(loc="lower right", bbox_to_anchor=(1.0, 1.0), ncol=n, fontsize="small", frameon=False,
+                        borderaxespad=0.2)
+        else:
+            axis.legend(loc="upper right", **kw)
+
+    for j in range(n):
+        ax[0].plot(t, scale * e[:, j], ls=style(j), label="e%d" % (j + 1))
     ax[0].set_ylabel("tracking error [%s]" % unit)
-    ax[0].legend(loc="upper right")
+    legend(ax[0])
     ax[0].grid(alpha=0.3)
 
     if flexible:
@@ -96,11 +108,11 @@ def main(argv=None):
     else:
         many = u.shape[1] > 3  # an arm of many joints: the applied inputs only
         for j in range(u.shape[1]):
-            line, = ax[1].plot(t, u[:, j], label="u%d applied" % (j + 1) if not many else "u%d" % (j + 1))
+            line, = ax[1].plot(t, u[:, j], ls=style(j), label="u%d applied" % (j + 1) if not many else "u%d" % (j + 1))
             for k, p in ({} if many else parts).items():
                 ax[1].plot(t, p[:, j], ls=":", color=line.get_color(), alpha=0.7, label="u%d %s" % (j + 1, k))
         ax[1].set_ylabel("input [%s]" % text(f_units_u))
-        ax[1].legend(loc="upper right", fontsize="small", ncol=u.shape[1] if many else 2)
+        legend(ax[1], fontsize="small", ncol=2)
         ax[1].grid(alpha=0.3)
 
     if has_est and xb.shape[1] > 12:
