@@ -41,6 +41,12 @@ add_test(NAME plot_run_script
           sh -c "cd \"$1\" && \"$2\" run \"$3\" --set duration=1 -q -o plot_test.h5 && /usr/bin/python3 \"$4\" plot_test.h5 -o plot_test.png && test -s plot_test.png"
           sh ${CMAKE_CURRENT_BINARY_DIR} $<TARGET_FILE:racsim>
           ${CMAKE_SOURCE_DIR}/scenarios/thesis/ch3_slotine_single_zero.yaml ${CMAKE_SOURCE_DIR}/scripts/plot_run.py)
+# The same on six joints (its own branch of the script: many joints, many parameters).
+add_test(NAME plot_run_script_six_joints
+  COMMAND ${CMAKE_COMMAND} -E env MPLBACKEND=Agg
+          sh -c "cd \"$1\" && \"$2\" run \"$3\" --set duration=0.2 --set 'expect={}' -q -o plot_test6.h5 && /usr/bin/python3 \"$4\" plot_test6.h5 --deg -o plot_test6.png && test -s plot_test6.png"
+          sh ${CMAKE_CURRENT_BINARY_DIR} $<TARGET_FILE:racsim>
+          ${CMAKE_SOURCE_DIR}/scenarios/serial/puma560_slotine_li.yaml ${CMAKE_SOURCE_DIR}/scripts/plot_run.py)
 
 # Every shipped scenario passes `racsim check`, and `racsim run` meets its own
 # expect: section (exit 0): the CI gate on the thesis reproductions.
