@@ -27,7 +27,10 @@ RunResult run_instants(Run& run, LogSink* sink, const Scenario& s, int dof) {
   RunResult r;
   r.seed = s.noise.seed;
   r.dof = dof;
-  if (sink) sink->begin(run.channels());
+  if (sink) {
+    sink->begin(run.channels());
+    if (sink->channels_only()) return r;
+  }
   double t = 0;
   for (long n = 0;; ++n) {
     t = static_cast<double>(n) * h;

@@ -9,15 +9,13 @@ namespace racsim::sim {
 
 namespace {
 
-struct Probed {};  // thrown by the probe once it has the channels
-
 class ChannelProbe final : public LogSink {
  public:
   int columns = 0;
   void begin(const ChannelList& channels) override {
     for (const auto& c : channels) columns += c.width;
-    throw Probed{};
   }
+  bool channels_only() const override { return true; }
   void row() override {}
   void end(const RunResult&) override {}
 };
@@ -32,10 +30,7 @@ RunSize estimate_run_size(const Scenario& s) {
   const double every = std::max(1.0, std::round(*s.logging.period / s.integrator.step));
   z.rows = std::floor(z.steps / every) + 1 + (std::fmod(z.steps, every) != 0 ? 1 : 0);
   ChannelProbe probe;
-  try {
-    simulate(s, &probe);
-  } catch (const Probed&) {
-  }
+  simulate(s, &probe);  // returns after begin(): no exception, whose first throw in a static executable sorts every unwind entry (~4 ms)
   z.columns = probe.columns;
   return z;
 }

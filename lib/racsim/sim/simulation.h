@@ -38,6 +38,9 @@ class LogSink {
  public:
   virtual ~LogSink() = default;
   virtual void begin(const ChannelList& channels) = 0;
+  /// True for a sink that only wants the channel list: the run returns right
+  /// after begin(), before its first instant, and end() is not called.
+  virtual bool channels_only() const { return false; }
   virtual void row() = 0;
   virtual void end(const RunResult& result) = 0;
 };
