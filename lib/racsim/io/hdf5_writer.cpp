@@ -99,13 +99,18 @@ void Hdf5Writer::begin(const ChannelList& channels) {
   H5Pset_create_intermediate_group(lcpl, 1);
   cols_.clear();
   cols_.reserve(channels_.size());
+  // Only deflate's work is worth a second thread: an uncompressed block goes to the file as it
+  // is in a few µs, while the thread, its arena and a second block are ~110 fresh pages, each
+  // first touch of which costs 10-20 µs on the project's virtual machine (docs/performance.md).
+  threaded_ = meta_.deflate;
   for (auto& b : blocks_) {
     b.data.clear();
     b.rows = 0;
   }
   for (const auto& ch : channels_) {
     Column col{&ch, -1};
-    for (auto& b : blocks_) b.data.emplace_back(block_rows_ * static_cast<std::size_t>(ch.width));
+    for (int k = 0; k < (threaded_ ? 2 : 1); ++k)
+      blocks_[k].data.emplace_back(block_rows_ * static_cast<std::size_t>(ch.width));
     const int rank = ch.width == 1 ? 1 : 2;
     const hsize_t dims[2] = {0, static_cast<hsize_t>(ch.width)};
     const hsize_t maxd[2] = {H5S_UNLIMITED, static_cast<hsize_t>(ch.width)};
@@ -141,7 +146,7 @@ void Hdf5Writer::begin(const ChannelList& channels) {
   written_ = extent_ = 0;
   filling_ = 0;
   pending_ = stop_ = false;
-  io_ = std::thread(&Hdf5Writer::io_loop, this);
+  if (threaded_) io_ = std::thread(&Hdf5Writer::io_loop, this);
 }
 
 void Hdf5Writer::row() {
@@ -161,6 +166,10 @@ void Hdf5Writer::wait_idle() {
 }
 
 void Hdf5Writer::hand_off() {
+  if (!threaded_) {
+    write_block(blocks_[filling_]);
+    return;
+  }
   wait_idle();  // the other block is free again
   {
     std::lock_guard<std::mutex> lock(mu_);

@@ -13,10 +13,11 @@
 // the writer is destroyed before end(), the temporary file is removed. A
 // failure the system reports (disk full) is an OutputError.
 //
-// Threading: row() fills one of two preallocated blocks; a full block is
-// handed to an I/O thread that extends, compresses and writes it while the
-// simulation fills the other. HDF5 is only ever called by one thread at a
+// Threading: with deflate, row() fills one of two preallocated blocks; a full
+// block is handed to an I/O thread that extends, compresses and writes it while
+// the simulation fills the other. HDF5 is only ever called by one thread at a
 // time: the caller's in begin() and end(), the I/O thread in between.
+// Uncompressed, one block is written by the caller as it fills.
 
 #include <condition_variable>
 #include <cstdint>
@@ -99,6 +100,7 @@ class Hdf5Writer final : public sim::LogSink {
   std::size_t written_ = 0;   // rows in the file
   std::size_t extent_ = 0;    // rows the datasets have room for (>= written_ until end())
   bool direct_ = false;       // full blocks are written as raw chunks (no filter)
+  bool threaded_ = false;     // an I/O thread writes (deflate); else the caller writes its one block
 
   std::thread io_;
   std::mutex mu_;
