@@ -17,6 +17,8 @@
 #include "racsim/core/error.h"
 #include "racsim/core/strings.h"
 #include "racsim/core/version.h"
+#include "racsim/design/ablate.h"
+#include "racsim/design/tune.h"
 #include "racsim/io/embedded.h"
 #include "racsim/io/hdf5_writer.h"
 #include "racsim/io/input_file.h"
@@ -46,6 +48,8 @@ commands:
   sweep SCENARIO   run a grid of variations in parallel; summary table (HDF5 + CSV)
   bound SCENARIO   find the critical value of one key (bounded -> diverged) by bisection
   merge SHARDS...  join the shards of a sweep
+  tune SCENARIO    minimize a performance index over chosen gains (CMA-ES, parallel runs)
+  ablate SCENARIO  remove each compensator block in turn, then eliminate greedily
 
   racsim <command> --help    options and examples of a command
   racsim --version           version
@@ -370,14 +374,19 @@ struct SweepArgs {
   std::string max_runs;
 };
 
-void add_sweep_options(po::options_description& d, SweepArgs& a, bool logs) {
-  add_limit_options(d, a.limits, logs ? "sweep" : nullptr);
-  d.add_options()("max-runs", po::value(&a.max_runs), "refuse a grid of more runs (default 1000000)")("grid", po::value(&a.grids)->composing(), "PATH=v1,v2,... | lin(a,b,n) | log(a,b,n) (repeatable)")(
-      "zip", po::value(&a.zips)->composing(), "PATH=values, paired with the other --zip axes")(
-      "jobs,j", po::value(&a.jobs), "parallel runs (default: all cores)")(
+/// -j, --timeout, -q, --set, --seed: the options of every command that runs on the pool.
+void add_pool_options(po::options_description& d, SweepArgs& a) {
+  d.add_options()("jobs,j", po::value(&a.jobs), "parallel runs (default: all cores)")(
       "timeout", po::value(&a.timeout), "seconds a run may take before it is killed (default: none)")(
       "quiet,q", po::bool_switch(&a.quiet), "no progress line");
   add_common(d, a.c);
+}
+
+void add_sweep_options(po::options_description& d, SweepArgs& a, bool logs) {
+  add_limit_options(d, a.limits, logs ? "sweep" : nullptr);
+  d.add_options()("max-runs", po::value(&a.max_runs), "refuse a grid of more runs (default 1000000)")("grid", po::value(&a.grids)->composing(), "PATH=v1,v2,... | lin(a,b,n) | log(a,b,n) (repeatable)")(
+      "zip", po::value(&a.zips)->composing(), "PATH=values, paired with the other --zip axes");
+  add_pool_options(d, a);
 }
 
 std::uint64_t base_seed_of(const sweep::SweepSpec& spec) {
@@ -662,6 +671,214 @@ int cmd_bound(const std::vector<std::string>& args) {
   }
   return kOk;
 }
+
+// ---- design: tune and ablate -------------------------------------------------------------
+
+const char* kTuneExamples = R"(
+examples:
+  racsim tune S.yaml --param 'controller.lambda=log(1,100)' --param 'controller.feedback.K1=log(10,1000)' \
+      --objective rms_e -o tuned.h5 --write-scenario tuned.yaml
+  racsim tune S.yaml --param ... --objective quadratic --Q 1 --R 1e-6 --saturated-max 0.01 \
+      --seeds 20 --aggregate worst -o tuned.h5
+  racsim tune S.yaml --param ... -o tuned.h5 --resume     # after an interruption: the same result
+
+Each point is evaluated by --seeds K runs, member k with seed splitmix64(seed + k)
+(the seeds of a sweep's runs 0..K-1); a point is feasible when its runs complete
+and meet --saturated-max and --drift-max (worst case or mean over the seeds,
+--aggregate). CMA-ES on the unit cube of the keys (log-scaled for log(a,b));
+each generation's points x seeds run in parallel. Objective terms: max_abs_e,
+rms_e, max_abs_u, rms_u, quadratic (sum of Q_i int e_i^2 dt + R_i int u_i^2 dt),
+weighted: '0.5*max_abs_e + rms_e'. docs/design.md.
+)";
+
+const char* kAblateExamples = R"(
+examples:
+  racsim ablate scenarios/thesis/ch4_present_P50.yaml -o ablate.csv
+  racsim ablate scenarios/serial/puma560_robust.yaml --objective max_abs_e --factor 1.5 -o six.csv
+
+Removes each block of the controller alone, then eliminates greedily: the removal
+that hurts least while the run completes and the objective stays within --factor
+of the full law's. The controller's time per control step is measured in this
+process (--repeats runs of each variant, one after another). docs/design.md.
+)";
+
+design::Objective objective_of(const std::string& text, const std::string& q, const std::string& r) {
+  design::Objective o = design::parse_objective(text);
+  if (!q.empty()) o.Q = design::parse_weights("--Q", q);
+  if (!r.empty()) o.R = design::parse_weights("--R", r);
+  return o;
+}
+
+/// The tune's progress line: runs of the generation, points, best so far, ETA.
+std::function<void(const design::TuneProgress&)> tune_progress_printer(bool quiet) {
+  if (quiet || !::isatty(2)) return {};
+  auto last = std::make_shared<double>(-1);
+  return [last](const design::TuneProgress& p) {
+    const bool batch_done = p.batch.done == p.batch.total;
+    if (p.elapsed - *last < 0.2 && !batch_done) return;
+    *last = p.elapsed;
+    const double per_point = p.evals_done ? p.elapsed / static_cast<double>(p.evals_done) : 0;
+    std::fprintf(stderr, "\rtune generation %d: %zu/%zu runs done, %zu running; %zu/%zu points, best %s, %.1f s, ETA <= %.0f s   ",
+                 p.generation, p.batch.done, p.batch.total, p.batch.running, p.evals_done, p.max_evals,
+                 std::isnan(p.best) ? "none yet" : format_short(p.best, 5).c_str(), p.elapsed,
+                 per_point * static_cast<double>(p.max_evals - std::min(p.max_evals, p.evals_done)));
+  };
+}
+
+int cmd_tune(const std::vector<std::string>& args) {
+  SweepArgs a;
+  design::TuneSpec t;
+  std::vector<std::string> params;
+  std::string out, write_scenario, objective = "rms_e", q, r, aggregate = "worst", start = "scenario";
+  double drift_max = NAN, saturated_max = NAN;
+  bool resume = false;
+  po::options_description desc("tune options");
+  desc.add_options()("param", po::value(&params)->composing(),
+                     "a tuned key and its range: PATH=lin(a,b) or PATH=log(a,b) (repeatable; required)")(
+      "objective", po::value(&objective), "the index minimized (default rms_e; see below)")(
+      "Q", po::value(&q), "quadratic: Q, diagonal (one value or one per joint; default 1)")(
+      "R", po::value(&r), "quadratic: R, diagonal (one value or one per joint; default 0)")(
+      "saturated-max", po::value(&saturated_max), "constraint: input clipped at most this fraction of the time")(
+      "drift-max", po::value(&drift_max), "constraint: drift metric at most this (|x_bar| per s)")(
+      "seeds", po::value(&t.seeds), "runs per point, seeds splitmix64(seed + k) (default 1)")(
+      "aggregate", po::value(&aggregate), "over the seeds: worst or mean (default worst)")(
+      "max-evals", po::value(&t.max_evals), "points evaluated at most (default 200)")(
+      "popsize", po::value(&t.popsize), "CMA-ES population per generation (default 4 + 3 ln d)")(
+      "sigma0", po::value(&t.sigma0), "CMA-ES initial step in the unit cube (default 0.3)")(
+      "xtol", po::value(&t.xtol), "stop when the search's standard deviations are below this (unit cube; 1e-3)")(
+      "opt-seed", po::value(&t.opt_seed), "CMA-ES's sampling seed (default 1)")(
+      "start", po::value(&start), "the first mean: scenario (its values of the keys) or centre (default scenario)")(
+      "output,o", po::value(&out), "HDF5 file of every evaluation and the best point (required)")(
+      "write-scenario", po::value(&write_scenario), "write the scenario with the best point's values as YAML")(
+      "resume", po::bool_switch(&resume), "replay the journal of an interrupted tune of -o, then go on");
+  add_limit_options(desc, a.limits, nullptr);
+  add_pool_options(desc, a);
+  if (!parse(args, desc, "tune SCENARIO --param PATH=log(a,b)... -o TUNE.h5 [options]", kTuneExamples, true, a.c))
+    return kOk;
+  if (out.empty()) throw InputError("tune: -o TUNE.h5 is required (see racsim tune --help)");
+  if (params.empty()) throw InputError("tune: give at least one --param PATH=lin(a,b) or PATH=log(a,b)");
+  refuse_stdout(out, "the tune's file");
+  if (t.seeds < 1 || t.seeds > 100000) throw InputError("tune: --seeds must be 1 to 100000");
+  if (t.max_evals < 1) throw InputError("tune: --max-evals must be >= 1");
+  if (t.popsize < 0 || t.popsize == 1) throw InputError("tune: --popsize must be >= 2 (or 0: the default)");
+  if (!(t.sigma0 > 0 && t.sigma0 <= 1)) throw InputError("tune: --sigma0 must be in (0, 1]");
+  if (!(t.xtol > 0)) throw InputError("tune: --xtol must be positive");
+  if (start != "scenario" && start != "centre" && start != "center")
+    throw InputError("tune: --start " + start + ": expected scenario or centre");
+  if (drift_max < 0) throw InputError("tune: --drift-max must be >= 0, found " + format_number(drift_max));
+  if (saturated_max < 0 || saturated_max > 1)
+    throw InputError("tune: --saturated-max is a fraction in [0, 1], found " + format_number(saturated_max));
+  if (!std::isnan(drift_max)) t.constraints.drift_max = drift_max;
+  if (!std::isnan(saturated_max)) t.constraints.saturated_max = saturated_max;
+  t.objective = objective_of(objective, q, r);
+  t.aggregate = design::parse_aggregate(aggregate);
+  for (const auto& p : params) t.params.push_back(design::parse_param(p));
+  t.base = make_spec(a);
+  t.base.limits = a.limits.limits(false);
+  if (start == "scenario") t.start = design::scenario_start(t);
+  const std::vector<std::string> inputs = inputs_of(t.base);
+  const std::string target = output_for("-o", out, inputs);
+  std::string yaml_target;
+  if (!write_scenario.empty()) {
+    refuse_stdout(write_scenario, "the tuned scenario");
+    yaml_target = output_for("--write-scenario", write_scenario, inputs);
+    io::check_distinct({{"-o " + out, target}, {"--write-scenario " + write_scenario, yaml_target}});
+  }
+  design::TuneOptions o;
+  o.out = target;
+  o.resume = resume;
+  o.pool.jobs = jobs_or_cores(a);
+  o.pool.timeout = a.timeout;
+  o.on_progress = tune_progress_printer(a.quiet);
+  o.on_warning = [](const std::string& w) { std::cerr << "racsim: warning: " << w << "\n"; };
+  const design::TuneResult res = design::tune(t, o);
+  if (o.on_progress) std::fprintf(stderr, "\n");
+  try {
+    design::write_tune_h5(target, t, res);
+    if (!yaml_target.empty()) io::write_file_atomically(yaml_target, design::tuned_scenario_yaml(t, res));
+  } catch (const OutputError& e) {
+    throw OutputError(std::string(e.what()) + " (the finished runs are kept in " + sweep::journal_path(target) +
+                      ": make room, then rerun with --resume)");
+  }
+  std::remove(sweep::journal_path(target).c_str());
+  const auto& best = res.evals.at(res.best);
+  std::size_t failed = 0;
+  for (const auto& e : res.evals)
+    for (const auto& m : e.members)
+      failed += m.status == sweep::RunStatus::failed || m.status == sweep::RunStatus::timed_out;
+  if (!a.quiet) {
+    std::cout << res.evals.size() << " points, " << res.runs_run + res.runs_replayed << " runs ("
+              << res.runs_replayed << " replayed from the journal), " << res.generations << " generations: "
+              << res.stop_reason << "\n";
+    std::cout << "best (point " << best.point << "): "
+              << (best.score.feasible ? "objective " + format_short(best.score.objective, 6)
+                                      : "infeasible (" + best.score.reason + ")")
+              << "  " << join(design::assignments(t, best.values), " ") << "  -> wrote " << out
+              << (yaml_target.empty() ? std::string() : " and " + write_scenario) << "\n";
+  }
+  if (!best.score.feasible) std::cerr << "racsim: warning: no evaluated point is feasible\n";
+  if (failed > 0) {
+    std::cerr << "racsim: " << failed << " run(s) failed or timed out (counted infeasible): exit status 5\n";
+    return kRunsFailed;
+  }
+  return kOk;
+}
+
+int cmd_ablate(const std::vector<std::string>& args) {
+  SweepArgs a;
+  design::AblateSpec spec;
+  std::string out, objective = "rms_e", q, r;
+  po::options_description desc("ablate options");
+  desc.add_options()("objective", po::value(&objective), "the index compared (default rms_e; terms as racsim tune's)")(
+      "Q", po::value(&q), "quadratic: Q, diagonal (default 1)")("R", po::value(&r), "quadratic: R, diagonal (default 0)")(
+      "factor", po::value(&spec.factor),
+      "the elimination removes a block while the index stays within this factor of the full law's (default 2)")(
+      "repeats", po::value(&spec.repeats), "timing runs per variant for the controller's time per step (default 5; 0: none)")(
+      "output,o", po::value(&out), "write the table as CSV");
+  add_limit_options(desc, a.limits, nullptr);
+  add_pool_options(desc, a);
+  if (!parse(args, desc, "ablate SCENARIO [options]", kAblateExamples, true, a.c)) return kOk;
+  if (a.c.scenario.empty()) throw InputError("ablate: expected a SCENARIO file (see racsim ablate --help)");
+  if (!(spec.factor >= 1)) throw InputError("ablate: --factor must be >= 1");
+  if (spec.repeats < 0 || spec.repeats > 1000) throw InputError("ablate: --repeats must be 0 to 1000");
+  spec.objective = objective_of(objective, q, r);
+  spec.base = make_spec(a);
+  spec.base.limits = a.limits.limits(false);
+  std::string target;
+  if (!out.empty()) target = output_for("-o", out, inputs_of(spec.base));
+  sweep::PoolOptions pool;
+  pool.jobs = jobs_or_cores(a);
+  pool.timeout = a.timeout;
+  pool.on_progress = progress_printer(a.quiet, "ablate");
+  const design::AblateResult res = design::ablate(spec, pool);
+  const std::string csv = design::ablate_csv(res);
+  if (!target.empty()) io::write_file_atomically(target, csv);
+  if (a.quiet) return kOk;
+  std::cout << "objective " << spec.objective.text() << "; full law " << format_short(res.full.objective, 5) << "\n";
+  auto row = [&](const design::Variant& v) {
+    std::string status = v.refused.empty() ? sweep::run_status_name(v.outcome.status) : "refused";
+    std::cout << "  " << v.label() << ": " << status;
+    if (!v.refused.empty()) std::cout << " (" << v.refused << ")";
+    else if (v.outcome.status == sweep::RunStatus::completed)
+      std::cout << "  objective " << format_short(v.objective, 5) << " (x" << format_short(v.objective / res.full.objective, 3)
+                << ")  max|e| " << format_vector(v.outcome.metrics.max_abs_e.data(), res.joints, 3) << "  RMS u "
+                << format_vector(v.outcome.metrics.rms_u.data(), res.joints, 3);
+    else std::cout << " at t = " << format_short(v.outcome.diverged_time, 4) << " s (" << v.outcome.reason << ")";
+    if (!std::isnan(v.time.median))
+      std::cout << "  controller " << format_short(v.time.median * 1e6, 3) << " us/step [" << format_short(v.time.min * 1e6, 3)
+                << ", " << format_short(v.time.max * 1e6, 3) << "]";
+    std::cout << "\n";
+  };
+  std::cout << "full law:\n";
+  row(res.full);
+  std::cout << "each block removed alone:\n";
+  for (const auto& v : res.single) row(v);
+  std::cout << "greedy elimination (factor " << format_number(spec.factor) << "):\n";
+  for (const auto& v : res.elimination) row(v);
+  std::cout << "  stop: " << res.stop_reason << "\n";
+  if (!out.empty()) std::cout << "-> wrote " << out << "\n";
+  return kOk;
+}
 }  // namespace
 
 int main_cli(int argc, char** argv) {
@@ -687,8 +904,10 @@ int main_cli(int argc, char** argv) {
     if (cmd == "sweep") return cmd_sweep(args);
     if (cmd == "bound") return cmd_bound(args);
     if (cmd == "merge") return cmd_merge(args);
+    if (cmd == "tune") return cmd_tune(args);
+    if (cmd == "ablate") return cmd_ablate(args);
     std::string msg = "unknown command \"" + cmd + "\"";
-    const std::string close = closest_match(cmd, {"run", "check", "sweep", "bound", "merge"});
+    const std::string close = closest_match(cmd, {"run", "check", "sweep", "bound", "merge", "tune", "ablate"});
     if (!close.empty()) msg += "; did you mean \"" + close + "\"?";
     throw InputError(msg + " (see racsim --help)");
   } catch (const InputError& e) {

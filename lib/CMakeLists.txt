@@ -44,6 +44,10 @@ add_library(racsim_lib STATIC
   racsim/sweep/sweep.cpp
   racsim/sweep/summary.cpp
   racsim/sweep/bound.cpp
+  racsim/design/objective.cpp
+  racsim/design/cmaes.cpp
+  racsim/design/tune.cpp
+  racsim/design/ablate.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp
 )

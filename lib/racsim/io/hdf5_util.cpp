@@ -108,4 +108,26 @@ std::uint64_t h5_attr_u64(hid_t obj, const char* name) {
   return v;
 }
 
+void h5_put(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n, hsize_t cols,
+            const char* units) {
+  const hsize_t dims[2] = {n, cols};
+  const hid_t sp = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
+  const hid_t d = h5_check(H5Dcreate2(g, name.c_str(), file_type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name);
+  if (n > 0 && H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) h5_fail("write " + name);
+  if (units) h5_attr(d, "units", std::string(units));
+  H5Dclose(d), H5Sclose(sp);
+}
+
+void h5_put_doubles(hid_t g, const std::string& name, const std::vector<double>& v, hsize_t cols, const char* units) {
+  h5_put(g, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data(), v.size() / cols, cols, units);
+}
+
+void h5_put_strings(hid_t g, const std::string& name, const std::vector<std::string>& v) {
+  std::vector<const char*> p;
+  for (const auto& s : v) p.push_back(s.c_str());
+  const hid_t t = h5_vlen_string();
+  h5_put(g, name, t, t, p.data(), v.size(), 1);
+  H5Tclose(t);
+}
+
 }  // namespace racsim::io

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace racsim::io {
 
@@ -34,6 +35,14 @@ void h5_attr(hid_t obj, const char* name, const std::string& value);
 void h5_attr(hid_t obj, const char* name, std::uint64_t value);
 /// n doubles (scalar for n = 1).
 void h5_attr(hid_t obj, const char* name, const double* values, hsize_t n);
+
+/// A dataset of n x cols values (1-D when cols = 1) under g, with a "units" attribute when given.
+void h5_put(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n, hsize_t cols,
+            const char* units = nullptr);
+/// v.size() / cols rows of doubles.
+void h5_put_doubles(hid_t g, const std::string& name, const std::vector<double>& v, hsize_t cols, const char* units);
+/// Variable-length UTF-8 strings.
+void h5_put_strings(hid_t g, const std::string& name, const std::vector<std::string>& v);
 
 std::string h5_attr_string(hid_t obj, const char* name);
 std::uint64_t h5_attr_u64(hid_t obj, const char* name);

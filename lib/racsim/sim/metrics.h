@@ -3,6 +3,13 @@
 // true state (never the measured one):
 //   max |e_i|, RMS e_i     over t ≥ settle_time, per joint
 //   max |u_i|              applied input (after saturation), whole run, per joint
+//   RMS u_i                applied input, whole run, per joint (over the instants)
+//   ∫ e_i² dt              over t ≥ settle_time, per joint: the trapezoid rule between
+//                          instants (e is continuous)
+//   ∫ u_i² dt              whole run, per joint: exact for the applied input, which is
+//                          held between instants (Σ u_k² (t_{k+1} − t_k))
+//                          (the thesis's quadratic index ∫ (eᵀQe + uᵀRu) dt for diagonal
+//                          Q, R is Σ_i Q_i ∫ e_i² dt + R_i ∫ u_i² dt: design/objective.h)
 //   peak ‖x̄‖               all estimates, whole run
 //   max integrator error   largest local error estimate of a step (rk45)
 //   drift                  least-squares slope of ‖x̄‖ (1/s) over the last
@@ -21,7 +28,13 @@ namespace racsim::sim {
 struct Metrics {
   Metrics() : Metrics(0) {}
   explicit Metrics(int joints)
-      : dof(joints), max_abs_e(JVec::Zero(joints)), rms_e(JVec::Zero(joints)), max_abs_u(JVec::Zero(joints)) {}
+      : dof(joints),
+        max_abs_e(JVec::Zero(joints)),
+        rms_e(JVec::Zero(joints)),
+        max_abs_u(JVec::Zero(joints)),
+        rms_u(JVec::Zero(joints)),
+        int_e2(JVec::Zero(joints)),
+        int_u2(JVec::Zero(joints)) {}
   int dof;          ///< entries of the per-joint metrics
   JVec max_abs_e;   ///< rad
   JVec rms_e;       ///< rad
@@ -30,6 +43,9 @@ struct Metrics {
   double max_integrator_error = 0;
   double drift = 0;  ///< ‖x̄‖ per second
   double saturated = 0;  ///< fraction of instants with an input clipped
+  JVec rms_u;       ///< N·m
+  JVec int_e2;      ///< rad²·s
+  JVec int_u2;      ///< (N·m)²·s
 };
 
 /// Every metric in its table order (the sweep's CSV columns, its HDF5 datasets,
@@ -45,10 +61,13 @@ void for_each_metric(M& m, F&& f) {
   f("max_integrator_error", 1, false, "rad, rad/s", &m.max_integrator_error);
   f("drift", 1, false, "|x_bar| per s", &m.drift);
   f("saturated", 1, false, "fraction of instants with an input clipped", &m.saturated);
+  f("rms_u", m.dof, true, "N*m", m.rms_u.data());
+  f("int_e2", m.dof, true, "rad^2*s", m.int_e2.data());
+  f("int_u2", m.dof, true, "(N*m)^2*s", m.int_u2.data());
 }
 
 /// How many numbers the metrics of n joints take (the sweep's pipe and CSV).
-inline int metric_values(int joints) { return 3 * joints + 4; }
+inline int metric_values(int joints) { return 6 * joints + 4; }
 
 /// Accumulates the metrics of `joints` joints; V is the run's per-joint vector type
 /// (fixed-size for a plant whose joint count is known at compile time).
@@ -57,20 +76,32 @@ class MetricsAccumulator {
  public:
   MetricsAccumulator(int joints, double settle_time, double drift_start)
       : n_(joints), settle_(settle_time), drift_start_(drift_start) {
-    max_e_ = sum_e2_ = max_u_ = V::Zero(joints);
+    max_e_ = sum_e2_ = max_u_ = sum_u2_ = int_e2_ = int_u2_ = last_e2_ = last_u2_ = V::Zero(joints);
   }
   void add(double t, const V& e, const V& u, double xbar_norm, bool clipped) {
     ++n_all_;
     n_clipped_ += clipped;
     const int n = V::RowsAtCompileTime == Eigen::Dynamic ? n_ : V::RowsAtCompileTime;
+    const double dt = n_all_ > 1 ? t - last_t_ : 0.0;  // since the previous instant
     if (t >= settle_) {
+      const bool first = n_e_ == 0;  // the integral of e² starts at the first instant after settle_time
       for (int i = 0; i < n; ++i) {
+        const double e2 = e(i) * e(i);
         max_e_(i) = std::max(max_e_(i), std::abs(e(i)));
-        sum_e2_(i) += e(i) * e(i);
+        sum_e2_(i) += e2;
+        if (!first) int_e2_(i) += 0.5 * (last_e2_(i) + e2) * dt;
+        last_e2_(i) = e2;
       }
       ++n_e_;
     }
-    for (int i = 0; i < n; ++i) max_u_(i) = std::max(max_u_(i), std::abs(u(i)));
+    for (int i = 0; i < n; ++i) {
+      const double u2 = u(i) * u(i);
+      max_u_(i) = std::max(max_u_(i), std::abs(u(i)));
+      sum_u2_(i) += u2;
+      int_u2_(i) += last_u2_(i) * dt;  // the previous input, held until now
+      last_u2_(i) = u2;
+    }
+    last_t_ = t;
     peak_ = std::max(peak_, xbar_norm);
     if (t >= drift_start_) {
       const double tt = t - drift_start_;  // centred for conditioning
@@ -92,6 +123,9 @@ class MetricsAccumulator {
     m.max_integrator_error = max_err_;
     if (n_all_ > 0) m.saturated = static_cast<double>(n_clipped_) / static_cast<double>(n_all_);
     if (n_e_ > 0) m.rms_e = (sum_e2_ / static_cast<double>(n_e_)).cwiseSqrt();
+    if (n_all_ > 0) m.rms_u = (sum_u2_ / static_cast<double>(n_all_)).cwiseSqrt();
+    m.int_e2 = int_e2_;
+    m.int_u2 = int_u2_;
     const double n = static_cast<double>(n_d_);
     const double den = n * stt_ - st_ * st_;
     m.drift = (n_d_ >= 2 && den > 0) ? (n * stx_ - st_ * sx_) / den : 0.0;
@@ -101,7 +135,9 @@ class MetricsAccumulator {
  private:
   int n_;
   double settle_, drift_start_;
-  V max_e_, sum_e2_, max_u_;
+  V max_e_, sum_e2_, max_u_, sum_u2_;
+  V int_e2_, int_u2_, last_e2_, last_u2_;  // ∫ e² dt, ∫ u² dt and the last instant's e², u²
+  double last_t_ = 0;
   double peak_ = 0, max_err_ = 0;
   long n_e_ = 0, n_all_ = 0, n_clipped_ = 0;
   // Σ for the least-squares slope of ‖x̄‖(t).

@@ -1,10 +1,16 @@
 #include "racsim/sim/scheduler.h"
 
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 namespace racsim::sim {
+
+ControllerClock& controller_clock() {
+  thread_local ControllerClock c;
+  return c;
+}
 
 Scheduler::Scheduler(control::Controller& controller, double tick) : controller_(controller) {
   const JVec zero = JVec::Zero(controller_.lambda.size());
@@ -33,6 +39,18 @@ bool Scheduler::due(long n) const {
 }
 
 void Scheduler::run(long n, const control::Signals& s) {
+  ControllerClock& clock = controller_clock();
+  if (clock.enabled) {
+    const auto t0 = std::chrono::steady_clock::now();
+    compute(n, s);
+    clock.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++clock.samples;
+    return;
+  }
+  compute(n, s);
+}
+
+void Scheduler::compute(long n, const control::Signals& s) {
   bool changed = false;
   for (auto& ts : tasks_) {
     if (n % ts.period != 0) continue;

@@ -21,6 +21,16 @@
 
 namespace racsim::sim {
 
+/// The controller's computation time, measured only when `enabled` (racsim ablate): every
+/// Scheduler::run adds its duration (the due tasks' blocks and the held sum) and counts one
+/// sample. Off, the default, a run reads no clock. One per thread.
+struct ControllerClock {
+  bool enabled = false;
+  double seconds = 0;  ///< s, summed
+  long samples = 0;    ///< Scheduler::run calls timed
+};
+ControllerClock& controller_clock();
+
 class Scheduler {
  public:
   /// `tick` must divide every task period (checked when the scenario is read);
@@ -49,6 +59,8 @@ class Scheduler {
     long period;              // ticks
     int first_block;          // index into held_ and lines_
   };
+  void compute(long n, const control::Signals& s);
+
   control::Controller& controller_;
   std::vector<TaskState> tasks_;
   std::vector<JVec> held_;

@@ -4,14 +4,17 @@
 
 namespace racsim::sweep {
 
-std::string unbounded_reason(const RunOutcome& o, const BoundSpec& spec) {
+std::string unbounded_reason(const RunOutcome& o, std::optional<double> drift_max, std::optional<double> saturated_max) {
   if (o.status != RunStatus::completed) return o.reason.empty() ? run_status_name(o.status) : o.reason;
-  if (spec.drift_max && !(o.metrics.drift <= *spec.drift_max))
-    return "drift " + format_short(o.metrics.drift, 3) + " > " + format_number(*spec.drift_max);
-  if (spec.saturated_max && !(o.metrics.saturated <= *spec.saturated_max))
-    return "input clipped " + format_short(o.metrics.saturated, 3) + " of the time > " +
-           format_number(*spec.saturated_max);
+  if (drift_max && !(o.metrics.drift <= *drift_max))
+    return "drift " + format_short(o.metrics.drift, 3) + " > " + format_number(*drift_max);
+  if (saturated_max && !(o.metrics.saturated <= *saturated_max))
+    return "input clipped " + format_short(o.metrics.saturated, 3) + " of the time > " + format_number(*saturated_max);
   return {};
+}
+
+std::string unbounded_reason(const RunOutcome& o, const BoundSpec& spec) {
+  return unbounded_reason(o, spec.drift_max, spec.saturated_max);
 }
 
 namespace {

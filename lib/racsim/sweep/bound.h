@@ -44,6 +44,8 @@ struct BoundRow {
 
 /// Why a run counts as unbounded under the spec's criteria; empty when it is bounded.
 std::string unbounded_reason(const RunOutcome& o, const BoundSpec& spec);
+/// The same criteria given one by one (racsim tune's constraints).
+std::string unbounded_reason(const RunOutcome& o, std::optional<double> drift_max, std::optional<double> saturated_max);
 
 std::vector<BoundRow> find_bounds(const BoundSpec& spec, const PoolOptions& pool);
 

@@ -37,7 +37,7 @@ struct Wire {
   int status;
   int joints;  // of the per-joint metrics
   double diverged_time;
-  double m[3 * kMaxJoints + 4 + 1];  // the metrics in their table order (sim::for_each_metric), wall time
+  double m[6 * kMaxJoints + 4 + 1];  // the metrics in their table order (sim::for_each_metric), wall time
   std::uint64_t seed;
   char reason[256];
 };

@@ -29,25 +29,15 @@ using io::h5_attr_u64;
 hid_t check(hid_t id, const std::string& what) { return io::h5_check(id, what); }
 hid_t vlen_string() { return io::h5_vlen_string(); }
 
+using io::h5_put;
 void put(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n, hsize_t cols,
          const char* units = nullptr) {
-  const hsize_t dims[2] = {n, cols};
-  const hid_t sp = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
-  const hid_t d = check(H5Dcreate2(g, name.c_str(), file_type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name);
-  if (n > 0 && H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) io::h5_fail("write " + name);
-  if (units) h5_attr(d, "units", std::string(units));
-  H5Dclose(d), H5Sclose(sp);
+  h5_put(g, name, file_type, mem_type, data, n, cols, units);
 }
 void put_doubles(hid_t g, const std::string& name, const std::vector<double>& v, hsize_t cols, const char* units) {
-  put(g, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data(), v.size() / cols, cols, units);
+  io::h5_put_doubles(g, name, v, cols, units);
 }
-void put_strings(hid_t g, const std::string& name, const std::vector<std::string>& v) {
-  std::vector<const char*> p;
-  for (const auto& s : v) p.push_back(s.c_str());
-  const hid_t t = vlen_string();
-  put(g, name, t, t, p.data(), v.size(), 1);
-  H5Tclose(t);
-}
+void put_strings(hid_t g, const std::string& name, const std::vector<std::string>& v) { io::h5_put_strings(g, name, v); }
 
 hid_t open_ds(hid_t g, const std::string& name) { return check(H5Dopen2(g, name.c_str(), H5P_DEFAULT), "dataset " + name); }
 /// The dataset, which must hold n x cols values (the reads fill buffers of that size).
@@ -207,23 +197,9 @@ void write_table_csv(const std::string& path, const SweepTable& t) {
   io::write_file_atomically(path, text);
 }
 
-void write_table_h5(const std::string& path, const SweepTable& t) {
-  io::h5_init();
-  io::AtomicFile out(path);
-  const std::string& tmp = out.temp_path();
-  const hid_t f = io::h5_create_private(tmp);
-  h5_attr(f, "kind", std::string("racsim sweep"));
-  h5_attr(f, "racsim_version", t.version);
-  h5_attr(f, "sweep_id", t.id);
-  h5_attr(f, "scenario", t.scenario_yaml);
-  h5_attr(f, "scenario_source", t.source);
-  h5_attr(f, "grid", t.grid_text);
-  h5_attr(f, "paths", join(t.paths, "\n"));
-  h5_attr(f, "total_runs", static_cast<std::uint64_t>(t.total));
-  h5_attr(f, "joints", static_cast<std::uint64_t>(t.joints));
-  h5_attr(f, "shard", t.shard);
-  h5_attr(f, "rows", static_cast<std::uint64_t>(t.rows.size()));
-  const hid_t g = check(H5Gcreate2(f, "runs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group runs");
+void write_rows_h5(std::int64_t parent, const char* name, const SweepTable& t) {
+  static_assert(sizeof(hid_t) == sizeof(std::int64_t), "hid_t is 64 bits (HDF5 >= 1.10)");
+  const hid_t g = check(H5Gcreate2(static_cast<hid_t>(parent), name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), std::string("group ") + name);
   const std::size_t n = t.rows.size();
   std::vector<std::uint64_t> index(n), seed(n);
   std::vector<std::string> status(n), reason(n);
@@ -279,6 +255,25 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
     }
   }
   H5Gclose(vg), H5Gclose(g);
+}
+
+void write_table_h5(const std::string& path, const SweepTable& t) {
+  io::h5_init();
+  io::AtomicFile out(path);
+  const std::string& tmp = out.temp_path();
+  const hid_t f = io::h5_create_private(tmp);
+  h5_attr(f, "kind", std::string("racsim sweep"));
+  h5_attr(f, "racsim_version", t.version);
+  h5_attr(f, "sweep_id", t.id);
+  h5_attr(f, "scenario", t.scenario_yaml);
+  h5_attr(f, "scenario_source", t.source);
+  h5_attr(f, "grid", t.grid_text);
+  h5_attr(f, "paths", join(t.paths, "\n"));
+  h5_attr(f, "total_runs", static_cast<std::uint64_t>(t.total));
+  h5_attr(f, "joints", static_cast<std::uint64_t>(t.joints));
+  h5_attr(f, "shard", t.shard);
+  h5_attr(f, "rows", static_cast<std::uint64_t>(t.rows.size()));
+  write_rows_h5(f, "runs", t);
   if (H5Fclose(f) < 0) io::h5_fail("close " + path);  // the metadata is written here
   out.commit();
 }

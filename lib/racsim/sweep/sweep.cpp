@@ -95,6 +95,24 @@ std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& indi
          first + ")";
 }
 
+namespace {
+RunOutcome outcome_of(const sim::RunResult& r, std::chrono::steady_clock::time_point t0) {
+  RunOutcome o;
+  o.status = r.status == sim::Status::completed ? RunStatus::completed : RunStatus::diverged;
+  o.diverged_time = r.diverged_time;
+  o.reason = r.reason;
+  o.metrics = r.metrics;
+  o.seed = r.seed;
+  o.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return o;
+}
+}  // namespace
+
+RunOutcome run_scenario(const sim::Scenario& s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  return outcome_of(sim::simulate(s, nullptr), t0);
+}
+
 RunOutcome run_point(const SweepSpec& spec, std::size_t i) {
   const auto t0 = std::chrono::steady_clock::now();
   const sim::Scenario s = scenario_of(spec, i);
@@ -109,14 +127,7 @@ RunOutcome run_point(const SweepSpec& spec, std::size_t i) {
     io::Hdf5Writer w(out, meta);
     r = sim::simulate(s, &w);
   }
-  RunOutcome o;
-  o.status = r.status == sim::Status::completed ? RunStatus::completed : RunStatus::diverged;
-  o.diverged_time = r.diverged_time;
-  o.reason = r.reason;
-  o.metrics = r.metrics;
-  o.seed = r.seed;
-  o.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return o;
+  return outcome_of(r, t0);
 }
 
 std::string sweep_id(const SweepSpec& spec) {
@@ -158,6 +169,33 @@ namespace racsim::sweep {
 
 std::string journal_path(const std::string& out) { return out + ".journal.csv"; }
 
+JournalAppender::JournalAppender(std::string path, const std::string& head,
+                                 std::function<void(const std::string&)> on_warning)
+    : path_(std::move(path)), on_warning_(std::move(on_warning)) {
+  io::write_file_atomically(path_, head);  // a failure keeps the old journal
+  fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd_ < 0) io::throw_output_error("cannot append to " + path_, errno);
+}
+
+JournalAppender::~JournalAppender() { ::close(fd_); }
+
+void JournalAppender::append(const std::string& row) {
+  const std::string line = row + "\n";
+  std::size_t done_bytes = 0;
+  while (errno_ == 0 && done_bytes < line.size()) {  // a short write goes on; an error stops
+    const ssize_t n = ::write(fd_, line.data() + done_bytes, line.size() - done_bytes);
+    if (n < 0 && errno == EINTR) continue;
+    if (n > 0) {
+      done_bytes += static_cast<std::size_t>(n);
+      continue;
+    }
+    errno_ = n < 0 ? errno : ENOSPC;
+    if (on_warning_)
+      on_warning_("cannot append to " + path_ + ": " + std::strerror(errno_) +
+                  "; the work goes on, but an interruption now loses what comes after this");
+  }
+}
+
 SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
   SweepTable t;
   t.id = sweep_id(spec);
@@ -198,46 +236,20 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
   for (auto i : mine)
     if (!done.count(i)) todo.push_back(i);
 
-  // The journal: the rows kept, replaced whole (a failure keeps the old one), then every
-  // finished row appended as it comes. A failed append (disk full) is not fatal: the rows
-  // are in memory for the summary; the caller hears of it once.
-  {
-    std::string head = csv_header(t.paths, t.joints) + "\n";
-    for (const auto& [i, r] : done) head += csv_line(r, t.joints) + "\n";
-    io::write_file_atomically(journal, head);
-  }
-  const int jfd = ::open(journal.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
-  if (jfd < 0) io::throw_output_error("cannot append to " + journal, errno);
-  int journal_errno = 0;
+  // The journal: the rows kept, then every finished row appended as it comes.
+  std::string head = csv_header(t.paths, t.joints) + "\n";
+  for (const auto& [i, r] : done) head += csv_line(r, t.joints) + "\n";
+  JournalAppender appender(journal, head, opt.on_warning);
   PoolOptions pool = opt.pool;
   auto user_done = pool.on_done;
   pool.on_done = [&](std::size_t i, const RunOutcome& o) {
     SweepRow r{i, spec.grid.values(i), o};
-    const std::string line = csv_line(r, t.joints) + "\n";
-    std::size_t done_bytes = 0;
-    while (journal_errno == 0 && done_bytes < line.size()) {  // a short write goes on; an error stops
-      const ssize_t n = ::write(jfd, line.data() + done_bytes, line.size() - done_bytes);
-      if (n < 0 && errno == EINTR) continue;
-      if (n > 0) {
-        done_bytes += static_cast<std::size_t>(n);
-        continue;
-      }
-      journal_errno = n < 0 ? errno : ENOSPC;
-      if (opt.on_warning)
-        opt.on_warning("cannot append to " + journal + ": " + std::strerror(journal_errno) +
-                       "; the sweep goes on, but an interruption now loses the runs after this one");
-    }
+    appender.append(csv_line(r, t.joints));
     done[i] = std::move(r);
     if (user_done) user_done(i, o);
   };
   const JobFn job = opt.job ? opt.job : JobFn([&spec](std::size_t i) { return run_point(spec, i); });
-  try {
-    run_pool(todo, job, pool);
-  } catch (...) {
-    ::close(jfd);
-    throw;
-  }
-  ::close(jfd);
+  run_pool(todo, job, pool);
   for (auto i : mine) t.rows.push_back(done.at(i));
   return t;
 }

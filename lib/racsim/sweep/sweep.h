@@ -34,6 +34,8 @@ sim::Scenario scenario_of(const SweepSpec& spec, std::size_t i);
 std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& indices, int threads = 1);
 /// Runs point i in this process (the pool calls it in a child).
 RunOutcome run_point(const SweepSpec& spec, std::size_t i);
+/// Runs a resolved scenario in this process, summary only.
+RunOutcome run_scenario(const sim::Scenario& s);
 /// Identifies the sweep: a hash of the scenario text, the --set overrides,
 /// the grid and the seed. Shards of one sweep share it.
 std::string sweep_id(const SweepSpec& spec);
@@ -54,6 +56,9 @@ struct SweepTable {
   std::vector<SweepRow> rows;      ///< sorted by index
 };
 
+/// The rows of t as the column datasets of a new group `name` under the HDF5 object `parent`
+/// (an hid_t): the layout of a sweep summary's /runs (docs/sweeps.md).
+void write_rows_h5(std::int64_t parent, const char* name, const SweepTable& t);
 /// HDF5 summary (layout in docs/sweeps.md), written to a temporary name and renamed.
 void write_table_h5(const std::string& path, const SweepTable& t);
 SweepTable read_table_h5(const std::string& path);
@@ -88,6 +93,26 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt);
 
 /// The journal file of a sweep written to `out`.
 std::string journal_path(const std::string& out);
+
+/// A journal being written: replaced whole by `head` first (a failure keeps the old file),
+/// then each line appended and flushed with one write as it comes. A failed append (disk
+/// full) is not fatal: on_warning hears of it once and the later lines are not written (the
+/// caller keeps its rows in memory).
+class JournalAppender {
+ public:
+  JournalAppender(std::string path, const std::string& head, std::function<void(const std::string&)> on_warning);
+  ~JournalAppender();
+  JournalAppender(const JournalAppender&) = delete;
+  JournalAppender& operator=(const JournalAppender&) = delete;
+  /// Appends `line` and a newline.
+  void append(const std::string& line);
+
+ private:
+  std::string path_;
+  std::function<void(const std::string&)> on_warning_;
+  int fd_ = -1;
+  int errno_ = 0;
+};
 
 /// Joins shards of one sweep: refuses different sweep ids and runs that appear
 /// twice with different results; `missing` gets the indices no shard has.
