@@ -28,6 +28,7 @@ racsim_test(alloc_test sim/alloc_test.cpp)
 racsim_test(io_test io/scenario_yaml_test.cpp io/hdf5_writer_test.cpp io/urdf_reader_test.cpp io/output_file_test.cpp)
 racsim_test(cli_test app/cli_test.cpp)
 racsim_test(sweep_test sweep/sweep_test.cpp)
+racsim_test(design_test design/design_test.cpp)
 
 # The thesis's claims on the thesis scenarios (ctest -L thesis).
 add_executable(thesis_test thesis/thesis_claims_test.cpp)
@@ -120,3 +121,8 @@ if(RACSIM_STATIC)
   add_test(NAME linkage_static_executable
            COMMAND sh -c "LC_ALL=C ldd \"$1\" 2>&1 | grep -q 'not a dynamic executable'" sh $<TARGET_FILE:racsim>)
 endif()
+
+add_test(NAME tune_resume_after_kill
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/design/tune_resume_kill.sh $<TARGET_FILE:racsim>
+                 ${CMAKE_SOURCE_DIR}/scenarios/design/pd_double_integrator.yaml)
+set_tests_properties(tune_resume_after_kill PROPERTIES TIMEOUT 300)

@@ -118,6 +118,26 @@ std::string without_blocks(const std::string& resolved_yaml, const std::vector<s
     if (keep.empty()) throw InputError("every part of W x_bar removed: that is the block feedforward");
     ctl["feedforward"]["compensate"] = keep;
   }
+  // The tasks that no longer run a block go too (a task given in the file must run one).
+  std::set<std::string> used;
+  auto use = [&](const YAML::Node& block, const char* key, const char* default_task) {
+    if (!block) return;
+    used.insert(block[key] ? block[key].as<std::string>() : std::string(default_task));
+  };
+  use(ctl["feedforward"], "task", "feedforward");
+  if (ctl["feedforward"] && ctl["feedforward"]["rho_task"]) use(ctl["feedforward"], "rho_task", "");
+  if (ctl["adaptation"] && ctl["adaptation"]["task"]) use(ctl["adaptation"], "task", "");
+  use(ctl["feedback"], "task", "feedback");
+  use(ctl["integral"], "task", "feedback");
+  use(ctl["flexibility"], "task", "flexibility");
+  if (ctl["adaptive_feedback"])
+    for (const auto& af : ctl["adaptive_feedback"]) use(af, "task", "feedback");
+  if (ctl["tasks"] && ctl["tasks"].IsMap()) {
+    std::vector<std::string> unused;
+    for (const auto& t : ctl["tasks"])
+      if (!used.count(t.first.as<std::string>())) unused.push_back(t.first.as<std::string>());
+    for (const auto& t : unused) ctl["tasks"].remove(t);
+  }
   YAML::Emitter e;
   e << root;
   return std::string(e.c_str()) + "\n";
