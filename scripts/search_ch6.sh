@@ -9,13 +9,7 @@ cd "$(dirname "$0")/.."
 jobs=${1:-$(nproc)}
 out=build/search_ch6
 mkdir -p "$out"
-grid=(--grid 'controller.flexibility.Kcp=6000,9000,12000'
-      --grid 'controller.flexibility.Kcv=180,220,260,300'
-      --grid 'controller.flexibility.P6=200,300,500'
-      --grid 'controller.feedback.K1=[300,120],[400,160]'
-      --grid 'controller.lambda=15,18,20'
-      --grid 'controller.adaptation.P=1,2,3'
-      --grid 'controller.adaptive_feedback=[{K3: 50, Pf: 20, P4: 0.5}],[{K3: 150, Pf: 20, P4: 0.5}]')
+source scripts/ch6_grid.sh
 for c in a b; do
   # Knc follows each case's stiffness (P_u = I); expect={} keeps the gates out of the search.
   build/racsim sweep "scenarios/thesis/ch6_case_${c}_tuned.yaml" --set 'expect={}' "${grid[@]}" \

@@ -126,3 +126,7 @@ add_test(NAME tune_resume_after_kill
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/design/tune_resume_kill.sh $<TARGET_FILE:racsim>
                  ${CMAKE_SOURCE_DIR}/scenarios/design/pd_double_integrator.yaml)
 set_tests_properties(tune_resume_after_kill PROPERTIES TIMEOUT 300)
+add_test(NAME tune_ch6_beats_the_grid_gains
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/design/tune_ch6_small.sh $<TARGET_FILE:racsim>
+                 ${CMAKE_SOURCE_DIR}/scenarios/thesis/ch6_case_b_tuned.yaml)
+set_tests_properties(tune_ch6_beats_the_grid_gains PROPERTIES TIMEOUT 300)
