@@ -168,9 +168,21 @@ std::string key_of(std::vector<std::string> removed) {
   return join(removed, ",");
 }
 
+/// The thread CPU time of one empty timed interval (two clock reads), the median of many.
+double clock_overhead() {
+  std::vector<double> d(2001);
+  for (auto& x : d) {
+    const double a = sim::thread_cpu_seconds();
+    x = sim::thread_cpu_seconds() - a;
+  }
+  std::nth_element(d.begin(), d.begin() + 1000, d.end());
+  return d[1000];
+}
+
 ControllerTime time_controller(const std::string& yaml, const std::string& source, int repeats) {
   ControllerTime t;
   if (repeats <= 0) return t;
+  t.clock_overhead = clock_overhead();
   const sim::Scenario s = io::load_scenario_text(yaml, source);
   std::vector<double> per_step;
   auto& clock = sim::controller_clock();
@@ -178,7 +190,7 @@ ControllerTime time_controller(const std::string& yaml, const std::string& sourc
     clock = sim::ControllerClock{true, 0, 0};
     sim::simulate(s, nullptr);
     t.samples = clock.samples;
-    if (clock.samples > 0) per_step.push_back(clock.seconds / static_cast<double>(clock.samples));
+    if (clock.samples > 0) per_step.push_back(clock.seconds / static_cast<double>(clock.samples) - t.clock_overhead);
   }
   clock = sim::ControllerClock{};
   if (per_step.empty()) return t;
@@ -313,7 +325,7 @@ std::string ablate_csv(const AblateResult& r) {
   s << "table,variant,removed,status,reason,objective,objective_ratio,max_abs_e,rms_e,rms_u";
   for (const char* m : {"max_abs_e", "rms_e", "rms_u"})
     for (int j = 1; j <= n; ++j) s << "," << m << "_" << j;
-  s << ",controller_s_per_step_median,controller_s_per_step_min,controller_s_per_step_max,control_steps\n";
+  s << ",controller_s_per_step_median,controller_s_per_step_min,controller_s_per_step_max,control_steps,clock_overhead_s\n";
   Objective emax, erms, urms;
   emax.terms = {{1, "max_abs_e"}};
   erms.terms = {{1, "rms_e"}};
@@ -334,7 +346,7 @@ std::string ablate_csv(const AblateResult& r) {
       << (have && done ? num(urms.value(m)) : "");
     for (const JVec* vec : {&m.max_abs_e, &m.rms_e, &m.rms_u})
       for (int j = 0; j < n; ++j) s << "," << (have && done ? num((*vec)(j)) : "");
-    s << "," << num(v.time.median) << "," << num(v.time.min) << "," << num(v.time.max) << "," << v.time.samples << "\n";
+    s << "," << num(v.time.median) << "," << num(v.time.min) << "," << num(v.time.max) << "," << v.time.samples << "," << num(v.time.clock_overhead) << "\n";
   };
   line("full", r.full);
   for (const auto& v : r.single) line("single", v);

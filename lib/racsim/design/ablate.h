@@ -24,10 +24,11 @@
 // within `factor` times the full law's; stop when no removal meets that.
 //
 // The controller's computation per control step is measured in this process
-// (sim::controller_clock: the time of every Scheduler::run, i.e. the due
-// tasks' blocks and the held sum, not the flexibility compensator's loop) by
-// `repeats` runs of each variant reported, one after another: the median and
-// the range of the per-step mean over the repeats.
+// (sim::controller_clock: the thread CPU time of every Scheduler::run, i.e. the
+// due tasks' blocks and the held sum, not the flexibility compensator's loop,
+// less the median cost of the two clock reads) by `repeats` runs of each
+// variant reported, one after another: the median and the range of the
+// per-step mean over the repeats.
 
 #include <string>
 #include <vector>
@@ -56,8 +57,9 @@ struct AblateSpec {
 };
 
 struct ControllerTime {
-  double median = NAN, min = NAN, max = NAN;  ///< s per control step (Scheduler::run), over the repeats
+  double median = NAN, min = NAN, max = NAN;  ///< s of CPU time per control step (Scheduler::run), over the repeats
   long samples = 0;                           ///< control steps per run
+  double clock_overhead = NAN;                ///< s, the two clock reads of a timed step (subtracted)
 };
 
 struct Variant {

@@ -1,6 +1,7 @@
 #include "racsim/sim/scheduler.h"
 
-#include <chrono>
+#include <time.h>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -10,6 +11,12 @@ namespace racsim::sim {
 ControllerClock& controller_clock() {
   thread_local ControllerClock c;
   return c;
+}
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 Scheduler::Scheduler(control::Controller& controller, double tick) : controller_(controller) {
@@ -41,9 +48,9 @@ bool Scheduler::due(long n) const {
 void Scheduler::run(long n, const control::Signals& s) {
   ControllerClock& clock = controller_clock();
   if (clock.enabled) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = thread_cpu_seconds();
     compute(n, s);
-    clock.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    clock.seconds += thread_cpu_seconds() - t0;
     ++clock.samples;
     return;
   }
