@@ -226,10 +226,10 @@ TEST(Tune, ResumeReplaysTheJournalToTheSameResult) {
   o.pool.jobs = 2;
   const TuneResult full = tune(t, o);
   const std::string journal = sweep::journal_path(o.out);
-  // Keep the header and the first 20 runs, and half a line (a write cut by a kill).
+  // Keep the tune's id line, the header and the first 20 runs, and half a line (a write cut by a kill).
   std::ifstream in(journal);
   std::string line, kept;
-  for (int i = 0; i < 21 && std::getline(in, line); ++i) kept += line + "\n";
+  for (int i = 0; i < 22 && std::getline(in, line); ++i) kept += line + "\n";
   std::getline(in, line);
   kept += line.substr(0, line.size() / 2);
   in.close();
@@ -244,9 +244,13 @@ TEST(Tune, ResumeReplaysTheJournalToTheSameResult) {
     EXPECT_EQ(resumed.evals[i].score.objective, full.evals[i].score.objective) << i;
   }
   EXPECT_EQ(resumed.best, full.best);
-  // A journal of another tune is refused.
+  // A journal of another tune is refused: other options, or another scenario with the same keys
+  // (whose first points are the same).
   TuneSpec other = t;
   other.opt_seed = 2;
+  EXPECT_THROW(tune(other, o), InputError);
+  other = t;
+  other.base.sets = {"duration=3"};
   EXPECT_THROW(tune(other, o), InputError);
 }
 

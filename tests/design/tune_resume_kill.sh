@@ -13,15 +13,15 @@ args=(tune "$scenario" --objective quadratic --R 1e-4 --param 'controller.feedba
 "$racsim" "${args[@]}" -q -o "$dir/cut.h5" &
 pid=$!
 journal="$dir/cut.h5.journal.csv"
-for _ in $(seq 1 600); do  # until 25 runs are journaled (at most 30 s)
-  if [[ -f $journal ]] && (( $(wc -l < "$journal") > 25 )); then break; fi
+for _ in $(seq 1 600); do  # until 25 runs are journaled after its two header lines (at most 30 s)
+  if [[ -f $journal ]] && (( $(wc -l < "$journal") >= 27 )); then break; fi
   sleep 0.05
 done
 kill -KILL "$pid" 2>/dev/null || { echo "the tune ended before it could be killed"; exit 1; }
 wait "$pid" 2>/dev/null || true
 [[ ! -f $dir/cut.h5 ]] || { echo "a killed tune left its output"; exit 1; }
 lines=$(wc -l < "$journal")
-(( lines > 25 && lines < 61 )) || { echo "journal has $lines lines"; exit 1; }
+(( lines >= 27 && lines < 62 )) || { echo "journal has $lines lines"; exit 1; }
 out=$("$racsim" "${args[@]}" -o "$dir/cut.h5" --resume)
 echo "$out"
 grep -q "replayed from the journal" <<<"$out"

@@ -188,11 +188,20 @@ TuneResult tune(const TuneSpec& spec, const TuneOptions& opt) {
   // Journaled runs (resume): index -> row.
   const std::string journal = sweep::journal_path(opt.out);
   std::map<std::size_t, sweep::SweepRow> journaled;
-  if (opt.resume)
+  // Its first line names the tune (the CSV reader skips it with the header line after it).
+  const std::string id_line = "# racsim tune " + res.id;
+  if (opt.resume && std::ifstream(journal).good()) {
+    std::ifstream in(journal);
+    std::string first;
+    std::getline(in, first);
+    if (first != id_line)
+      throw InputError("--resume: " + journal + " belongs to another tune (\"" + first.substr(0, 40) + "\", this one \"" +
+                       id_line + "\"); remove it or choose another -o");
     for (auto& r : sweep::read_csv_rows(journal, d, res.joints))
       if (r.outcome.status == sweep::RunStatus::completed || r.outcome.status == sweep::RunStatus::diverged)
         journaled[r.index] = std::move(r);
-  std::string head = sweep::csv_header(paths, res.joints) + "\n";
+  }
+  std::string head = id_line + "\n" + sweep::csv_header(paths, res.joints) + "\n";
   for (const auto& [i, r] : journaled) head += sweep::csv_line(r, res.joints) + "\n";
   sweep::JournalAppender appender(journal, head, opt.on_warning);
 
