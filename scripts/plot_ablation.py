@@ -5,7 +5,7 @@
 
 Left: max |e|, RMS e and RMS u of each variant relative to the full law (log
 scale; a variant that diverged or was refused is marked at the left edge).
-Right: the controller's computation per control step (median of the timing
+Right: the controller's CPU time per control step (median of the timing
 runs, the bar from the fastest to the slowest). Prints the table as Markdown.
 """
 import argparse
@@ -84,13 +84,13 @@ def main():
         lo_t, hi_t = number(r["controller_s_per_step_min"]), number(r["controller_s_per_step_max"])
         at.errorbar([1e6 * t], [yi], xerr=[[1e6 * (t - lo_t)], [1e6 * (hi_t - t)]], fmt="D", color="tab:purple",
                     ecolor="0.5", capsize=3, ms=5)
-    at.set_xlabel("controller computation per control step (µs)\nmedian, bar: fastest to slowest run")
+    at.set_xlabel("controller CPU time per control step (µs)\nmedian; bar: fastest to slowest run")
     at.set_xlim(left=0)
     at.grid(True, axis="x", alpha=0.3)
     if a.title:
         fig.suptitle(a.title, fontsize=10)
     fig.tight_layout()
-    fig.savefig(a.output, dpi=110)
+    fig.savefig(a.output, dpi=110, bbox_inches="tight")
 
 
 if __name__ == "__main__":
