@@ -314,3 +314,47 @@ TEST_F(Cli, HelpAndVersion) {
 }
 
 }  // namespace
+
+namespace {
+
+const std::string kPd = RACSIM_SOURCE_DIR "/scenarios/design/pd_double_integrator.yaml";
+
+TEST_F(Cli, TuneAndAblateRefuseBadInputWithExitTwoAndLeaveNoFile) {
+  struct Case {
+    std::string args, says;
+  };
+  const std::string k1 = " --param 'controller.feedback.K1=log(1,100)'";
+  const std::vector<Case> cases = {
+      {"tune " + kPd + " --param 'controller.lamda=log(1,10)' -o t.h5", "did you mean \"lambda\""},
+      {"tune " + kPd + " --param 'controller.lambda=log(0,10)' -o t.h5", "log(a,b) needs a > 0"},
+      {"tune " + kPd + " --param 'controller.lambda=log(1,10)'", "-o TUNE.h5 is required"},
+      {"tune " + kPd + " -o t.h5", "give at least one --param"},
+      {"tune " + kPd + k1 + " --objective rms_ee -o t.h5", "did you mean \"rms_e\""},
+      {"tune " + kPd + k1 + " --objective quadratic --Q 1,2 -o t.h5", "--Q: 2 values, the plant has 1 joints"},
+      {"tune " + kPd + k1 + " --aggregate best -o t.h5", "expected worst or mean"},
+      {"tune " + kPd + k1 + " --saturated-max 2 -o t.h5", "a fraction in [0, 1]"},
+      {"tune " + kPd + " --param 'controller.lambda=log(1,100)' --param 'controller.lambda=lin(1,2)' -o t.h5",
+       "tuned twice"},
+      {"ablate", "expected a SCENARIO"},
+      {"ablate " + kPd + " --factor 0.5", "--factor must be >= 1"},
+      {"ablate " + kPd + " --objective rms", "unknown term"},
+  };
+  for (const auto& c : cases) {
+    const Out o = run(c.args);
+    EXPECT_EQ(o.code, 2) << c.args << ": " << o.text;
+    EXPECT_NE(o.text.find(c.says), std::string::npos) << c.args << ": " << o.text;
+    for (const auto& f : files()) ADD_FAILURE() << "left behind: " << f;
+  }
+}
+
+TEST_F(Cli, TuneWritesItsFileAndAScenarioThatChecks) {
+  const Out o = run("tune " + kPd + " --objective quadratic --R 1e-4 --param 'controller.feedback.K1=log(1,1000)'"
+                    " --max-evals 12 -j 2 -o t.h5 --write-scenario tuned.yaml");
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("12 points, 12 runs"), std::string::npos) << o.text;
+  EXPECT_EQ(files(), (std::vector<std::string>{"t.h5", "tuned.yaml"}));  // the journal is gone
+  const Out c = run("check tuned.yaml");
+  EXPECT_EQ(c.code, 0) << c.text;
+}
+
+}  // namespace

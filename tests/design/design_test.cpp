@@ -8,13 +8,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "racsim/core/error.h"
 #include "racsim/design/ablate.h"
 #include "racsim/design/cmaes.h"
 #include "racsim/design/objective.h"
 #include "racsim/design/tune.h"
+#include "racsim/io/input_file.h"
 #include "racsim/io/scenario_yaml.h"
 #include "racsim/sim/simulation.h"
 
@@ -23,12 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_file(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string read_file(const std::string& p) { return io::read_text_file(p, io::kMaxScenarioBytes, "scenario"); }
 
 const std::string kPd = RACSIM_SOURCE_DIR "/scenarios/design/pd_double_integrator.yaml";
 const std::string kCh4 = RACSIM_SOURCE_DIR "/scenarios/thesis/ch4_present_P50.yaml";

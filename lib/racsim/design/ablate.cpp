@@ -215,6 +215,7 @@ AblateResult ablate(const AblateSpec& spec, const sweep::PoolOptions& pool) {
   res.scenario_yaml = io::to_yaml(base);
   res.joints = sim::joints(base);
   res.blocks = removable_blocks(base);
+  spec.objective.value(sim::Metrics(res.joints));  // --Q and --R fit the plant's joints (InputError)
   const std::string& source = spec.base.source;
 
   std::map<std::string, Variant> cache;  // by the sorted removed set

@@ -137,7 +137,8 @@ void validate(const TuneSpec& spec) {
   for (const auto& u : probes) {
     const auto v = values_at(spec, u);
     try {
-      member_scenario(spec, v, 0);
+      const sim::Scenario s = member_scenario(spec, v, 0);
+      spec.objective.value(sim::Metrics(sim::joints(s)));  // --Q and --R fit the plant's joints
     } catch (const InputError& e) {
       throw InputError("tune at " + join(assignments(spec, v), " ") + ": " + e.what());
     }
