@@ -315,7 +315,9 @@ SweepTable read_table_h5(const std::string& path) {
     std::vector<std::vector<double>> cols;  // per metric, rows x width, in table order
     const sim::Metrics shape(t.joints);
     sim::for_each_metric(shape, [&](const char* name, int width, bool, const char*, const double*) {
-      cols.push_back(get_doubles(g, name, n, static_cast<std::size_t>(width)));
+      const auto w = static_cast<std::size_t>(width);
+      if (H5Lexists(g, name, H5P_DEFAULT) > 0) cols.push_back(get_doubles(g, name, n, w));
+      else cols.emplace_back(n * w, NAN);  // a summary written before this metric existed (rms_u, int_e2, int_u2)
     });
     const hid_t vg = check(H5Gopen2(g, "values", H5P_DEFAULT), "group values");
     std::vector<std::vector<std::string>> vals;
