@@ -1,10 +1,23 @@
 #include "racsim/sim/scheduler.h"
 
+#include <time.h>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 namespace racsim::sim {
+
+ControllerClock& controller_clock() {
+  thread_local ControllerClock c;
+  return c;
+}
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 Scheduler::Scheduler(control::Controller& controller, double tick) : controller_(controller) {
   const JVec zero = JVec::Zero(controller_.lambda.size());
@@ -33,6 +46,18 @@ bool Scheduler::due(long n) const {
 }
 
 void Scheduler::run(long n, const control::Signals& s) {
+  ControllerClock& clock = controller_clock();
+  if (clock.enabled) {
+    const double t0 = thread_cpu_seconds();
+    compute(n, s);
+    clock.seconds += thread_cpu_seconds() - t0;
+    ++clock.samples;
+    return;
+  }
+  compute(n, s);
+}
+
+void Scheduler::compute(long n, const control::Signals& s) {
   bool changed = false;
   for (auto& ts : tasks_) {
     if (n % ts.period != 0) continue;
