@@ -64,10 +64,19 @@ examples:
   racsim run S.yaml --set controller.adaptation.P=40 --set duration=20 -o run.h5
   racsim run S.yaml --set 'controller.feedback.K1=[400, 150]' --json
   for P in 10 20 40; do racsim run S.yaml --set controller.adaptation.P=$P --json -o P$P.h5; done
+  racsim run scenarios/thesis/ch5_present_noise.yaml --seeds 100 -o ens.h5   # over 100 noise seeds
 
 The summary line gives status, max |e| per joint and max |u|. A scenario's
 expect: section is checked after the run; a failed expectation exits 3
 (--no-expect: reported, exit 0). --json gives "expect": {"passed": ..., "failed": [...]}.
+
+--seeds N runs the scenario with N noise seeds in parallel (member k's seed is
+splitmix64(seed + k): `racsim run S.yaml --seed <it>` re-runs it alone, bit for
+bit). It writes the ensemble's summary (one row per member, as a sweep's, and
+/points: P(diverged) with its Wilson 95 % interval, quantiles of every metric)
+and prints the statistics; members' time series only with --keep-runs DIR.
+The expect: statements then hold for every member, expect.ensemble for the
+ensemble.
 )";
 
 const char* kCheckExamples = R"(
@@ -223,10 +232,20 @@ std::string default_output(const sim::Scenario& s, const std::string& source) {
   return (stem.empty() ? std::string("run") : stem) + ".h5";
 }
 
+/// What `run --seeds N` takes besides the run's own options.
+struct EnsembleArgs {
+  std::string seeds, keep;
+  int jobs = 0;
+  double timeout = 0;
+};
+int run_ensemble(const Common& c, const EnsembleArgs& e, std::string out, const LimitArgs& lim, bool quiet, bool json,
+                 bool no_expect);
+
 int cmd_run(const std::vector<std::string>& args) {
   Common c;
   std::string out;
   bool quiet = false, json = false, no_expect = false;
+  EnsembleArgs ens;
   po::options_description desc("run options");
   desc.add_options()("output,o", po::value(&out), "output HDF5 file (default: <scenario>.h5 here)")(
       "quiet,q", po::bool_switch(&quiet), "print nothing but errors (and --json)")(
@@ -236,7 +255,18 @@ int cmd_run(const std::vector<std::string>& args) {
   LimitArgs lim;
   add_limit_options(desc, lim, "run");
   add_common(desc, c);
+  po::options_description ensemble("seed ensembles (docs/sweeps.md)");
+  ensemble.add_options()("seeds", po::value(&ens.seeds),
+                         "run N noise seeds (member k: seed splitmix64(seed + k)); -o gets the ensemble's summary "
+                         "(default <scenario>_seeds.h5 and .csv), the terminal its statistics")(
+      "keep-runs", po::value(&ens.keep), "with --seeds: write every member's HDF5 file into this folder")(
+      "jobs,j", po::value(&ens.jobs), "with --seeds: parallel runs (default: all cores)")(
+      "timeout", po::value(&ens.timeout), "with --seeds: seconds a member may take before it is killed");
+  desc.add(ensemble);
   if (!parse(args, desc, "run [SCENARIO] [options]", kRunExamples, true, c)) return kOk;
+  if (!ens.seeds.empty()) return run_ensemble(c, ens, out, lim, quiet, json, no_expect);
+  if (!ens.keep.empty() || ens.jobs != 0 || ens.timeout != 0)
+    throw InputError("--keep-runs, -j and --timeout go with --seeds N (one run is one process)");
 
   std::string source;
   sim::Scenario s = load(c, &source, lim.limits(true));
@@ -258,6 +288,9 @@ int cmd_run(const std::vector<std::string>& args) {
   }
   const auto& m = r.metrics;
   const std::vector<std::string> fails = s.expect ? sim::check_expectations(*s.expect, r) : std::vector<std::string>{};
+  if (s.expect && s.expect->ensemble && !quiet)
+    std::cerr << "racsim: note: expect.ensemble is about seeds: not checked on one run (racsim run --seeds "
+              << (s.expect->ensemble->seeds ? std::to_string(*s.expect->ensemble->seeds) : std::string("N")) << ")\n";
   if (json) {
     std::cout << "{\"status\":" << json_string(sim::status_name(r.status))
               << ",\"diverged_time\":" << (r.status == sim::Status::diverged ? json_number(r.diverged_time) : "null")
@@ -331,6 +364,10 @@ racsim run (summary only; --keep-runs DIR keeps each run's
 HDF5) with its own seed splitmix64(seed + index). The summary is SWEEP.h5 and
 SWEEP.csv: swept values, status (completed, diverged, failed, timed_out),
 divergence time and reason, metrics, seed, wall time.
+
+--seeds N runs every point with N seeds (run i: point i / N, member i mod N,
+seed splitmix64(seed + member), the same at every point); SWEEP.h5 then has
+/points: per point P(diverged), its Wilson 95 % interval, metric quantiles.
 )";
 
 const char* kBoundExamples = R"(
@@ -339,9 +376,13 @@ examples:
   racsim bound S.yaml --param controller.adaptation.P --lo 1 --hi 1000 --log \
       --grid controller.tasks.feedforward.period=0.002,0.004,0.01,0.02 -o crit.csv
   racsim bound S.yaml --param noise.q --param noise.qd --lo 1e-5 --hi 1e-1 --log --drift-max 0.05
+  racsim bound S.yaml --param noise.q --param noise.qd --lo 1e-5 --hi 1e-2 --log --seeds 100 --probability 0.1
 
 Bounded: the run completes (and its drift stays below --drift-max). The
-critical value is bracketed to --rtol (relative) by bisection.
+critical value is bracketed to --rtol (relative) by bisection. With --seeds N
+--probability p, every value runs the same N seeds and the search is for where
+the fraction unbounded crosses p, beside two more bisections on the ends of its
+Wilson 95 % interval: the critical value's interval (docs/bounds.md).
 )";
 
 /// The scenario's text: the file named, standard input for "-", or the embedded default.
@@ -368,7 +409,15 @@ struct SweepArgs {
   bool quiet = false;
   LimitArgs limits;
   std::string max_runs;
+  std::string seeds;  ///< --seeds N: an ensemble at every point ("" = none)
 };
+
+/// --seeds N: a whole count of at least 1.
+std::size_t parse_seeds(const std::string& s) {
+  const double n = parse_amount("--seeds", s, false);
+  if (n > 1e7) throw InputError("--seeds " + s + ": expected at most 1e7 members");
+  return static_cast<std::size_t>(n);
+}
 
 void add_sweep_options(po::options_description& d, SweepArgs& a, bool logs) {
   add_limit_options(d, a.limits, logs ? "sweep" : nullptr);
@@ -376,7 +425,9 @@ void add_sweep_options(po::options_description& d, SweepArgs& a, bool logs) {
       "zip", po::value(&a.zips)->composing(), "PATH=values, paired with the other --zip axes")(
       "jobs,j", po::value(&a.jobs), "parallel runs (default: all cores)")(
       "timeout", po::value(&a.timeout), "seconds a run may take before it is killed (default: none)")(
-      "quiet,q", po::bool_switch(&a.quiet), "no progress line");
+      "quiet,q", po::bool_switch(&a.quiet), "no progress line")(
+      "seeds", po::value(&a.seeds), "run every point with N noise seeds (member k: splitmix64(seed + k)); "
+                                   "statistics over them");
   add_common(d, a.c);
 }
 
@@ -397,6 +448,15 @@ sweep::SweepSpec make_spec(const SweepArgs& a) {
   for (const auto& g : a.grids) axes.push_back(sweep::parse_axis(g, false, runs_cap));
   for (const auto& z : a.zips) axes.push_back(sweep::parse_axis(z, true, runs_cap));
   spec.grid = sweep::Grid(axes, runs_cap);
+  if (!a.seeds.empty()) {
+    spec.seeds = parse_seeds(a.seeds);
+    for (const auto& ax : spec.grid.axes())
+      if (ax.path == "noise.seed")
+        throw InputError("--seeds with --grid noise.seed: the ensemble sets every run's seed; give one of them");
+    if (static_cast<double>(spec.grid.size()) * static_cast<double>(spec.seeds) > max_runs)
+      throw InputError("--seeds " + a.seeds + ": " + std::to_string(spec.grid.size()) + " points of " + a.seeds +
+                       " members are more than the " + format_number(max_runs) + " runs of --max-runs");
+  }
   // The base seed: --seed, else the scenario's own.
   spec.base_seed = !a.c.seed.empty() ? parse_seed(a.c.seed)
                                      : base_seed_of(spec);
@@ -480,6 +540,15 @@ int runs_failed(const sweep::SweepTable& t, const std::string& out) {
 void print_counts(const sweep::SweepTable& t, const std::string& out) {
   std::size_t n[4] = {0, 0, 0, 0};
   for (const auto& r : t.rows) ++n[static_cast<int>(r.outcome.status)];
+  if (t.seeds) {
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    const auto st = sweep::point_stats(t);
+    for (const auto& p : st)
+      if (!std::isnan(p.p_diverged)) lo = std::min(lo, p.p_diverged), hi = std::max(hi, p.p_diverged);
+    std::cout << st.size() << " points x " << t.seeds << " seeds: P(diverged) per point from "
+              << (lo <= hi ? format_short(lo, 3) + " to " + format_short(hi, 3) : std::string("n/a")) << " (/points of "
+              << out << ")\n";
+  }
   std::cout << t.rows.size() << " runs: " << n[0] << " completed, " << n[1] << " diverged, " << n[2] << " failed, "
             << n[3] << " timed out -> wrote " << out << " and " << csv_path_of(out) << "\n";
 }
@@ -510,9 +579,9 @@ int cmd_sweep(const std::vector<std::string>& args) {
   io::check_distinct({{"-o " + out, target}, {"its CSV " + csv_path_of(out), csv}});
   if (!keep.empty()) check_keep_runs(keep, target, csv);
   if (dry_run) {  // what execute() checks before its first run
-    const auto mine = sweep::shard_indices(spec.grid.size(), shard_i, shard_n);
+    const auto mine = sweep::shard_indices(sweep::run_count(spec), shard_i, shard_n);
     if (const std::string w = sweep::validate(spec, mine); !w.empty()) std::cerr << "racsim: warning: " << w << "\n";
-    if (!a.quiet) std::cout << mine.size() << " of " << spec.grid.size() << " runs checked: valid -> would write " << out << "\n";
+    if (!a.quiet) std::cout << mine.size() << " of " << sweep::run_count(spec) << " runs checked: valid -> would write " << out << "\n";
     return kOk;
   }
   if (!keep.empty()) {  // every check done: now the folder
@@ -586,11 +655,163 @@ int cmd_merge(const std::vector<std::string>& args) {
   return runs_failed(m, out);
 }
 
+/// The statistics of one ensemble as a table: P(diverged), then a row per metric entry.
+void print_ensemble(std::ostream& os, const sim::EnsembleStats& st, std::uint64_t base_seed, std::size_t seeds,
+                    bool siso) {
+  os << seeds << " seeds (member k: splitmix64(" << base_seed << " + k)): " << st.completed << " completed, "
+     << st.diverged << " diverged" << (st.failed ? ", " + std::to_string(st.failed) + " failed or timed out" : "")
+     << "\n";
+  os << "P(diverged) = " << (std::isnan(st.p_diverged) ? std::string("n/a") : format_short(st.p_diverged, 4))
+     << "   Wilson 95 % interval [" << format_short(st.p_interval.lo, 4) << ", " << format_short(st.p_interval.hi, 4)
+     << "]\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "%-26s", "completed members:");
+  os << line;
+  for (const char* q : sim::kQuantileNames) {
+    std::snprintf(line, sizeof line, "%12s", q);
+    os << line;
+  }
+  os << "\n";
+  auto row = [&](const std::string& label, auto value) {
+    std::snprintf(line, sizeof line, "%-26s", label.c_str());
+    os << line;
+    for (std::size_t q = 0; q < sim::kQuantileLevels.size(); ++q) {
+      std::snprintf(line, sizeof line, "%12s", format_short(value(q), 5).c_str());
+      os << line;
+    }
+    os << "\n";
+  };
+  std::size_t metric = 0;
+  sim::for_each_metric(st.quantile[0], [&](const char* name, int width, bool per_joint, const char*, const double*) {
+    const std::string n = name;
+    const char* unit = n == "max_abs_u" ? (siso ? "N" : "N m") : n == "max_abs_e" || n == "rms_e" ? (siso ? "m" : "rad")
+                       : n == "drift"                          ? "1/s"
+                                                               : "";
+    for (int j = 0; j < width; ++j) {
+      const std::string label = n + (per_joint && width > 1 ? "_" + std::to_string(j + 1) : "") +
+                                (*unit ? std::string(" (") + unit + ")" : "");
+      row(label, [&](std::size_t q) {
+        const double* v = nullptr;
+        std::size_t c = 0;
+        sim::for_each_metric(st.quantile[q], [&](const char*, int, bool, const char*, const double* x) {
+          if (c++ == metric) v = x;
+        });
+        return v[j];
+      });
+    }
+    ++metric;
+  });
+  if (st.diverged) row("diverged_time (s)", [&](std::size_t q) { return st.diverged_time[q]; });
+}
+
+int run_ensemble(const Common& c, const EnsembleArgs& e, std::string out, const LimitArgs& lim, bool quiet, bool json,
+                 bool no_expect) {
+  SweepArgs a;
+  a.c = c;
+  a.seeds = e.seeds;
+  a.jobs = e.jobs;
+  a.timeout = e.timeout;
+  a.limits = lim;
+  sweep::SweepSpec spec = make_spec(a);  // one point: the scenario
+  spec.keep_runs_dir = e.keep;
+  spec.limits = lim.limits(!e.keep.empty());
+  std::string source;
+  const sim::Scenario s = load(c, &source, lim.limits(true));
+  if (out.empty()) out = std::filesystem::path(default_output(s, source)).stem().string() + "_seeds.h5";
+  refuse_stdout(out, "an ensemble's summary (HDF5 and CSV)");
+  const std::vector<std::string> inputs = inputs_of(s, source);
+  const std::string target = output_for("-o", out, inputs), csv = output_for("-o", csv_path_of(out), inputs);
+  io::check_distinct({{"-o " + out, target}, {"its CSV " + csv_path_of(out), csv}});
+  if (!e.keep.empty()) {
+    check_keep_runs(e.keep, target, csv);
+    std::error_code ec;
+    std::filesystem::create_directories(e.keep, ec);
+    if (ec) throw OutputError("--keep-runs " + e.keep + ": cannot create the folder: " + ec.message());
+    io::remove_stale_temps(e.keep);
+  }
+  if (!quiet)
+    for (const auto& w : s.warnings) std::cerr << "racsim: warning: " << w << "\n";
+  sweep::ExecuteOptions eo;
+  eo.out = target;
+  eo.pool.jobs = jobs_or_cores(a);
+  eo.pool.timeout = a.timeout;
+  eo.pool.on_progress = progress_printer(quiet, "seeds");
+  eo.on_warning = [quiet](const std::string& w) {
+    if (!quiet) std::cerr << "racsim: warning: " << w << "\n";
+  };
+  const sweep::SweepTable t = sweep::execute(spec, eo);
+  if (!e.keep.empty()) io::remove_stale_temps(e.keep);
+  sweep::write_table_h5(target, t);
+  sweep::write_table_csv(csv, t);
+  std::remove(sweep::journal_path(target).c_str());
+  const sim::EnsembleStats st = sweep::point_stats(t).at(0);
+
+  // expect: every member meets the per-run statements; expect.ensemble is checked on the statistics.
+  std::vector<std::string> fails;
+  if (s.expect) {
+    std::size_t failing = 0;
+    std::string first;
+    for (const auto& r : t.rows) {
+      if (r.outcome.status == sweep::RunStatus::failed || r.outcome.status == sweep::RunStatus::timed_out) continue;
+      sim::RunResult rr;
+      rr.status = r.outcome.status == sweep::RunStatus::completed ? sim::Status::completed : sim::Status::diverged;
+      rr.diverged_time = r.outcome.diverged_time;
+      rr.reason = r.outcome.reason;
+      rr.metrics = r.outcome.metrics;
+      rr.dof = t.joints;
+      const auto f = sim::check_expectations(*s.expect, rr);
+      if (f.empty()) continue;
+      if (failing++ == 0) first = "seed " + std::to_string(r.outcome.seed) + ": " + join(f, "; ");
+    }
+    if (failing)
+      fails.push_back(std::to_string(failing) + " of " + std::to_string(st.members()) +
+                      " members fail the per-run statements (every member must meet them; first: " + first + ")");
+    if (s.expect->ensemble)
+      for (auto& f : sim::check_ensemble(*s.expect->ensemble, st)) fails.push_back(std::move(f));
+  }
+  if (json) {
+    std::cout << "{\"seeds\":" << spec.seeds << ",\"base_seed\":" << spec.base_seed << ",\"completed\":" << st.completed
+              << ",\"diverged\":" << st.diverged << ",\"failed\":" << st.failed
+              << ",\"p_diverged\":" << json_number(st.p_diverged) << ",\"p_diverged_interval\":["
+              << json_number(st.p_interval.lo) << "," << json_number(st.p_interval.hi) << "]";
+    for (std::size_t q = 0; q < sim::kQuantileLevels.size(); ++q) {
+      std::cout << ",\"" << sim::kQuantileNames[q] << "\":{";
+      bool comma = false;
+      sim::for_each_metric(st.quantile[q], [&](const char* name, int width, bool per_joint, const char*, const double* v) {
+        std::cout << (comma ? "," : "") << "\"" << name << "\":" << (per_joint ? json_vec(v, width) : json_number(*v));
+        comma = true;
+      });
+      std::cout << ",\"diverged_time\":" << json_number(st.diverged_time[q]) << "}";
+    }
+    std::cout << ",\"scenario\":" << json_string(s.name) << ",\"output\":" << json_string(out) << ",\"expect\":";
+    if (!s.expect) {
+      std::cout << "null";
+    } else {
+      std::cout << "{\"passed\":" << (fails.empty() ? "true" : "false") << ",\"failed\":[";
+      for (std::size_t i = 0; i < fails.size(); ++i) std::cout << (i ? "," : "") << json_string(fails[i]);
+      std::cout << "]}";
+    }
+    std::cout << "}\n";
+  } else if (!quiet) {
+    print_ensemble(std::cout, st, spec.base_seed, spec.seeds, t.joints == 1 && s.plant.type == "msd");
+    std::vector<std::string> diverged;
+    for (const auto& r : t.rows)
+      if (r.outcome.status == sweep::RunStatus::diverged && diverged.size() < 5) diverged.push_back(std::to_string(r.outcome.seed));
+    if (!diverged.empty())
+      std::cout << "diverged seeds: " << join(diverged, ", ") << (st.diverged > diverged.size() ? ", ..." : "")
+                << " (racsim run SCENARIO --seed S re-runs one)\n";
+    std::cout << "-> wrote " << out << " and " << csv_path_of(out) << "\n";
+  }
+  for (const auto& f : fails) std::cerr << "racsim: expectation failed: " << f << (no_expect ? " (--no-expect)" : "") << "\n";
+  if (const int rc = runs_failed(t, out); rc != kOk) return rc;
+  return fails.empty() || no_expect ? kOk : kExpectation;
+}
+
 int cmd_bound(const std::vector<std::string>& args) {
   SweepArgs a;
   sweep::BoundSpec b;
   std::string out;
-  double drift_max = NAN, saturated_max = NAN;  // NaN: not given
+  double drift_max = NAN, saturated_max = NAN, probability = NAN;  // NaN: not given
   po::options_description desc("bound options");
   desc.add_options()("param", po::value(&b.params)->composing(),
                      "the scenario key searched (required; repeat it to set several keys to the value)")(
@@ -600,6 +821,8 @@ int cmd_bound(const std::vector<std::string>& args) {
       "drift-max", po::value(&drift_max), "a run whose drift metric exceeds this counts as unbounded")(
       "saturated-max", po::value(&saturated_max),
       "a run whose input is clipped more than this fraction of the time counts as unbounded")(
+      "probability", po::value(&probability),
+      "with --seeds N: search where P(unbounded) over the N seeds crosses this, with its 95 % interval")(
       "output,o", po::value(&out), "write the result as CSV (- for standard output)");
   add_sweep_options(desc, a, false);
   if (!parse(args, desc, "bound SCENARIO --param PATH --lo A --hi B [options]", kBoundExamples, true, a.c)) return kOk;
@@ -614,10 +837,18 @@ int cmd_bound(const std::vector<std::string>& args) {
   if (drift_max < 0) throw InputError("bound: --drift-max must be >= 0, found " + format_number(drift_max));
   if (saturated_max < 0 || saturated_max > 1)
     throw InputError("bound: --saturated-max is a fraction in [0, 1], found " + format_number(saturated_max));
+  if (!std::isnan(probability) || b.sweep.seeds) {
+    if (!b.sweep.seeds) throw InputError("bound: --probability goes with --seeds N (the members it is measured over)");
+    if (std::isnan(probability))
+      throw InputError("bound: --seeds needs --probability p: the divergence probability whose crossing is searched");
+    if (!(probability > 0 && probability < 1))
+      throw InputError("bound: --probability is in (0, 1), found " + format_number(probability));
+    b.probability = probability;
+  }
   if (!std::isnan(drift_max)) b.drift_max = drift_max;
   if (!std::isnan(saturated_max)) b.saturated_max = saturated_max;
   b.sweep.limits = a.limits.limits(false);
-  if (const std::string w = sweep::validate(b.sweep, sweep::shard_indices(b.sweep.grid.size(), 1, 1)); !w.empty())
+  if (const std::string w = sweep::validate(b.sweep, sweep::shard_indices(sweep::run_count(b.sweep), 1, 1)); !w.empty())
     std::cerr << "racsim: warning: " << w << "\n";
   for (const double end : {b.lo, b.hi}) {  // the searched key must be valid at both ends
     sweep::SweepSpec ends = b.sweep;
@@ -631,7 +862,9 @@ int cmd_bound(const std::vector<std::string>& args) {
   std::ostringstream csv;
   csv << "index";
   for (const auto& ax : b.sweep.grid.axes()) csv << "," << ax.path;
-  csv << ",param,param_units,critical,bounded,unbounded,rising,runs,failed,note\n";
+  csv << ",param,param_units,critical,bounded,unbounded,rising,runs,failed,note";
+  if (b.probability) csv << ",probability,seeds,critical_lo,critical_hi";
+  csv << "\n";
   const std::string searched = join(b.params, ";"), searched_units = io::key_unit(b.params.front());
   for (const auto& r : rows) {
     csv << r.index;
@@ -641,10 +874,20 @@ int cmd_bound(const std::vector<std::string>& args) {
     for (char& ch : note)
       if (ch == ',' || ch == '"') ch = ';';
     csv << "," << searched << "," << searched_units << "," << n(r.critical) << "," << n(r.bounded) << "," << n(r.unbounded) << "," << (r.rising ? 1 : 0) << ","
-        << r.runs << "," << r.failed << "," << note << "\n";
+        << r.runs << "," << r.failed << "," << note;
+    if (b.probability)
+      csv << "," << format_number(*b.probability) << "," << b.sweep.seeds << "," << n(r.critical_lo) << "," << n(r.critical_hi);
+    csv << "\n";
     if (!a.quiet) {
+      const auto end = [](double x) { return std::isnan(x) ? std::string("beyond the range") : format_short(x, 6); };
+      const std::string over =
+          b.probability ? "P(unbounded) over " + std::to_string(b.sweep.seeds) + " seeds crosses " +
+                              format_number(*b.probability) + " at "
+                        : std::string();
       (to_stdout ? std::cerr : std::cout) << (r.values.empty() ? std::string() : join(r.values, " ") + ": ") << join(b.params, ", ") << " critical "
                 << (std::isnan(r.critical) ? std::string("none (") + r.note + ")"
+                    : b.probability ? over + format_short(r.critical, 6) + "  (95 % interval [" + end(r.critical_lo) +
+                                          ", " + end(r.critical_hi) + "], " + std::to_string(r.runs) + " runs)"
                                            : format_short(r.critical, 6) + "  (bounded at " + format_short(r.bounded, 6) +
                                                  ", unbounded at " + format_short(r.unbounded, 6) + ", " +
                                                  std::to_string(r.runs) + " runs)")

@@ -31,6 +31,7 @@ add_library(racsim_lib STATIC
   racsim/sim/run_size.cpp
   racsim/sim/check_report.cpp
   racsim/sim/expect.cpp
+  racsim/sim/ensemble.cpp
   racsim/io/input_file.cpp
   racsim/io/output_file.cpp
   racsim/io/yaml_guard.cpp

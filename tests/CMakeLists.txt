@@ -23,11 +23,11 @@ target_link_libraries(kdl_test PRIVATE ${orocos_kdl_LIBRARIES})
 racsim_test(control_test control/tustin_test.cpp control/blocks_test.cpp control/siso_test.cpp
             control/flex_loop_test.cpp control/coupled_loop_test.cpp)
 racsim_test(sim_test sim/integrator_test.cpp sim/noise_test.cpp sim/scheduler_test.cpp sim/simulation_test.cpp
-            sim/siso_simulation_test.cpp sim/flex_report_test.cpp sim/serial_simulation_test.cpp)
+            sim/siso_simulation_test.cpp sim/flex_report_test.cpp sim/serial_simulation_test.cpp sim/ensemble_test.cpp)
 racsim_test(alloc_test sim/alloc_test.cpp)
 racsim_test(io_test io/scenario_yaml_test.cpp io/hdf5_writer_test.cpp io/urdf_reader_test.cpp io/output_file_test.cpp)
 racsim_test(cli_test app/cli_test.cpp)
-racsim_test(sweep_test sweep/sweep_test.cpp)
+racsim_test(sweep_test sweep/sweep_test.cpp sweep/ensemble_sweep_test.cpp)
 
 # The thesis's claims on the thesis scenarios (ctest -L thesis).
 add_executable(thesis_test thesis/thesis_claims_test.cpp)
@@ -70,14 +70,25 @@ add_test(NAME fault_injection
 set_tests_properties(fault_injection PROPERTIES RUN_SERIAL TRUE TIMEOUT 300 SKIP_RETURN_CODE 77)
 
 # Every shipped scenario passes `racsim check`, and `racsim run` meets its own
-# expect: section (exit 0): the CI gate on the thesis reproductions.
+# expect: section (exit 0): the CI gate on the thesis reproductions. A scenario whose
+# expect: has an `ensemble:` section (its first key `seeds: N`) is a noisy claim: it is
+# run over its N seeds (`racsim run --seeds N`), every member meeting the per-run
+# statements and the ensemble its `ensemble:` statements.
 file(GLOB_RECURSE RACSIM_SCENARIOS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scenarios/*.yaml)
 foreach(scenario ${RACSIM_SCENARIOS})
   get_filename_component(stem ${scenario} NAME_WE)
   add_test(NAME scenario_check_${stem} COMMAND racsim check ${scenario})
+  file(READ ${scenario} text)
+  set(seeds "")
+  if(text MATCHES "\n  ensemble:[ \n]*{?[ ]*seeds: *([0-9]+)")
+    set(seeds --seeds ${CMAKE_MATCH_1} -j 2)
+  endif()
   add_test(NAME scenario_run_${stem}
-           COMMAND racsim run ${scenario} -q -o ${CMAKE_CURRENT_BINARY_DIR}/scenario_${stem}.h5)
+           COMMAND racsim run ${scenario} -q ${seeds} -o ${CMAKE_CURRENT_BINARY_DIR}/scenario_${stem}.h5)
   set_tests_properties(scenario_run_${stem} PROPERTIES LABELS thesis)
+  if(seeds)
+    set_tests_properties(scenario_run_${stem} PROPERTIES PROCESSORS 2)  # its own 2 workers
+  endif()
 endforeach()
 
 # Sharding through GNU parallel, merged, equals the unsharded sweep.

@@ -7,7 +7,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
+#include <sstream>
 
 namespace {
 
@@ -314,3 +316,105 @@ TEST_F(Cli, HelpAndVersion) {
 }
 
 }  // namespace
+
+namespace {
+/// Row `row` (0-based) of a CSV file, by its header's names.
+std::map<std::string, std::string> csv_row(const std::string& path, std::size_t row) {
+  std::ifstream in(path);
+  std::string header, line;
+  std::getline(in, header);
+  for (std::size_t i = 0; i <= row; ++i) std::getline(in, line);
+  std::map<std::string, std::string> out;
+  std::stringstream h(header), l(line);
+  for (std::string k, v; std::getline(h, k, ',') && std::getline(l, v, ',');) out[k] = v;
+  return out;
+}
+const std::string kNoisy = RACSIM_SOURCE_DIR "/scenarios/thesis/ch5_present_noise.yaml";
+}  // namespace
+
+TEST_F(Cli, EnsembleMemberReRunsAloneWithItsSeedBitForBit) {
+  const Out o = run("run " + kNoisy + " --set duration=1 --set 'expect={}' --seeds 4 -j 2 -o e.h5");
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("4 seeds (member k: splitmix64(1 + k)): 4 completed, 0 diverged"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("P(diverged) = 0   Wilson 95 % interval [0, 0.4899]"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("max_abs_u_2 (N m)"), std::string::npos) << o.text;
+  EXPECT_TRUE(fs::exists(dir / "e.csv"));
+  EXPECT_FALSE(fs::exists(dir / "e.h5.journal.csv"));
+  // Member 2, alone: the same numbers in their shortest exact form, so the same bits.
+  const auto m = csv_row((dir / "e.csv").string(), 2);
+  const Out alone = run("run " + kNoisy + " --set duration=1 --set 'expect={}' --seed " + m.at("seed") + " --json -o a.h5");
+  ASSERT_EQ(alone.code, 0) << alone.text;
+  for (const char* k : {"max_abs_e", "rms_e", "max_abs_u"})
+    EXPECT_NE(alone.text.find("\"" + std::string(k) + "\":[" + m.at(std::string(k) + "_1") + "," + m.at(std::string(k) + "_2") + "]"),
+              std::string::npos)
+        << k << " " << alone.text;
+  // The default output name, and --keep-runs keeps the members' files.
+  EXPECT_EQ(run("run " + kNoisy + " --set duration=0.2 --set 'expect={}' --seeds 2 -q --keep-runs runs").code, 0);
+  EXPECT_TRUE(fs::exists(dir / "ch5_present_noise_seeds.h5"));
+  EXPECT_TRUE(fs::exists(dir / "runs" / "run_1.h5"));
+  // Flags that need --seeds, and a bad count.
+  EXPECT_EQ(run("run " + kNoisy + " --set duration=0.2 -j 2 -o x.h5").code, 2);
+  const Out bad = run("run " + kNoisy + " --seeds 0 -o x.h5");
+  EXPECT_EQ(bad.code, 2) << bad.text;
+  EXPECT_NE(bad.text.find("--seeds 0"), std::string::npos) << bad.text;
+  EXPECT_EQ(run("sweep " + kNoisy + " --seeds 2 --grid noise.seed=1,2 -o s.h5").code, 2);
+}
+
+TEST_F(Cli, EnsembleExpectationsPassAndFailOnTheEnsemble) {
+  // A 1-s run diverges when |e| passes e_max: with e_max at 0 every member does, far above
+  // every member's error none does.
+  const std::string base = "run " + kNoisy + " --set duration=1 --seeds 20 -j 2 -o e.h5 ";
+  const std::string all = "--set divergence.e_max=1e-9 ", none = "--set divergence.e_max=1 ";
+  auto expect = [](const std::string& yaml) { return "--set 'expect={ensemble: " + yaml + "}' "; };
+  // 20 of 20 diverged: Wilson [0.839, 1]; 0 of 20: [0, 0.161].
+  EXPECT_EQ(run(base + all + expect("{seeds: 20, p_diverged: {above: 0.8}}")).code, 0);
+  Out o = run(base + all + expect("{p_diverged: {above: 0.9}}"));
+  EXPECT_EQ(o.code, 3) << o.text;
+  EXPECT_NE(o.text.find("expect.ensemble.p_diverged.above: measured 20 of 20 diverged"), std::string::npos) << o.text;
+  EXPECT_EQ(run(base + none + expect("{p_diverged: {below: 0.2}, max_abs_u: {q95: {below: 2000}, min: {above: 1}}}")).code, 0);
+  o = run(base + none + expect("{p_diverged: {below: 0.1}}"));
+  EXPECT_EQ(o.code, 3) << o.text;
+  o = run(base + none + expect("{seeds: 100}"));
+  EXPECT_EQ(o.code, 3) << o.text;
+  EXPECT_NE(o.text.find("at least 100 members, this ensemble has 20"), std::string::npos) << o.text;
+  // Per-run statements hold for every member: one completed member in 20 is not enough.
+  o = run(base + all + "--set 'expect={status: completed}'");
+  EXPECT_EQ(o.code, 3) << o.text;
+  EXPECT_NE(o.text.find("20 of 20 members fail the per-run statements"), std::string::npos) << o.text;
+  // A plain run says it does not check the ensemble's statements.
+  o = run("run " + kNoisy + " --set duration=0.2 " + expect("{p_diverged: {below: 0.2}}") + "-o one.h5");
+  EXPECT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("expect.ensemble is about seeds: not checked on one run"), std::string::npos) << o.text;
+  // Bad syntax: located, with did-you-mean, nothing written.
+  write("bad.yaml", "duration: 0.5\nexpect:\n  ensemble:\n    p_divergd: {below: 0.1}\n");
+  o = run("run bad.yaml --seeds 2 -o bad.h5");
+  EXPECT_EQ(o.code, 2) << o.text;
+  EXPECT_NE(o.text.find("bad.yaml:4:5"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("did you mean \"p_diverged\""), std::string::npos) << o.text;
+  write("bad2.yaml", "duration: 0.5\nexpect:\n  ensemble:\n    max_abs_u: {q90: {below: 1}}\n");
+  o = run("run bad2.yaml --seeds 2 -o bad.h5");
+  EXPECT_EQ(o.code, 2) << o.text;
+  EXPECT_NE(o.text.find("expect.ensemble.max_abs_u.q90"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("did you mean \"q95\""), std::string::npos) << o.text;
+  write("bad3.yaml", "duration: 0.5\nexpect:\n  ensemble:\n    p_diverged: {below: 5}\n");
+  o = run("check bad3.yaml");
+  EXPECT_EQ(o.code, 2) << o.text;
+  EXPECT_NE(o.text.find("expected one probability in [0, 1]"), std::string::npos) << o.text;
+  EXPECT_FALSE(fs::exists(dir / "bad.h5"));
+}
+
+TEST_F(Cli, SweepAndBoundOverSeeds) {
+  Out o = run("sweep " + kNoisy + " --set duration=0.5 --set 'expect={}' --grid controller.lambda=15,20 --seeds 3 -j 2 -q -o s.h5");
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("2 points x 3 seeds"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("6 runs: 6 completed"), std::string::npos) << o.text;
+  // bound: --probability and --seeds go together.
+  const std::string b = "bound " + kNoisy + " --set duration=0.5 --param divergence.e_max --lo 1e-4 --hi 1 --log ";
+  EXPECT_EQ(run(b + "--seeds 4").code, 2);
+  EXPECT_EQ(run(b + "--probability 0.5").code, 2);
+  EXPECT_EQ(run(b + "--seeds 4 --probability 1.5").code, 2);
+  o = run(b + "--seeds 8 --probability 0.5 --rtol 0.05 -j 2 -o - 2>/dev/null");
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find(",probability,seeds,critical_lo,critical_hi"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find(",0.5,8,"), std::string::npos) << o.text;
+}

@@ -102,6 +102,11 @@ std::vector<std::string> plant_checks(const Scenario& s, A& a) {
         a.check(!d || d->fits(n), std::string("expect.") + name + "." + which, diag);
       }
     }
+    if (const auto& x = s.expect->ensemble)
+      for (const auto& [name, q] : x->metrics())
+        for (const auto& [level, b] : q->given())
+          for (const auto* d : {&b->below, &b->above})
+            a.check(!*d || (*d)->fits(n), std::string("expect.ensemble.") + name + "." + level, diag);
   }
   return warnings;
 }

@@ -125,11 +125,81 @@ struct Bound {
   }
 };
 
+/// Bounds on the quantiles of one metric over a seed ensemble (sim/ensemble.h).
+struct QuantileBounds {
+  std::optional<Bound> min, q05, q50, q95, max;
+  template <class A>
+  void visit(A& a) {
+    a("min", min);
+    a("q05", q05);
+    a("q50", q50);
+    a("q95", q95);
+    a("max", max);
+  }
+  /// Each given bound, by its quantile's name.
+  std::vector<std::pair<const char*, const Bound*>> given() const {
+    std::vector<std::pair<const char*, const Bound*>> out;
+    const std::pair<const char*, const std::optional<Bound>*> all[] = {
+        {"min", &min}, {"q05", &q05}, {"q50", &q50}, {"q95", &q95}, {"max", &max}};
+    for (const auto& [name, b] : all)
+      if (*b) out.emplace_back(name, &**b);
+    return out;
+  }
+};
+
+/// Statements over a seed ensemble (`racsim run --seeds N`): checked on the ensemble's
+/// statistics, not on one run; a plain run does not check them.
+struct EnsembleExpect {
+  std::optional<std::uint64_t> seeds;  ///< the fewest members the statements are made over
+  std::optional<Bound> p_diverged;     ///< on the whole Wilson 95 % interval of P(diverged)
+  std::optional<QuantileBounds> max_abs_e, rms_e, max_abs_u, peak_xbar_norm, max_integrator_error, drift, saturated,
+      diverged_time;
+  template <class A>
+  void visit(A& a) {
+    a("seeds", seeds);
+    a("p_diverged", p_diverged);
+    a("max_abs_e", max_abs_e);
+    a("rms_e", rms_e);
+    a("max_abs_u", max_abs_u);
+    a("peak_xbar_norm", peak_xbar_norm);
+    a("max_integrator_error", max_integrator_error);
+    a("drift", drift);
+    a("saturated", saturated);
+    a("diverged_time", diverged_time);
+    a.check(!seeds || *seeds >= 1, "seeds", "expected at least 1");
+    if (p_diverged)
+      for (const auto* d : {&p_diverged->below, &p_diverged->above})
+        a.check(!*d || ((*d)->values.size() == 1 && (*d)->values[0] >= 0 && (*d)->values[0] <= 1), "p_diverged",
+                "expected one probability in [0, 1]");
+    const std::pair<const char*, const std::optional<QuantileBounds>*> scalars[] = {
+        {"peak_xbar_norm", &peak_xbar_norm}, {"max_integrator_error", &max_integrator_error}, {"drift", &drift},
+        {"saturated", &saturated}, {"diverged_time", &diverged_time}};
+    for (const auto& [name, q] : scalars) {
+      if (!*q) continue;
+      for (const auto& [level, b] : (*q)->given())
+        for (const auto* d : {&b->below, &b->above})
+          a.check(!*d || (*d)->values.size() == 1, std::string(name) + "." + level, "expected one value");
+    }
+  }
+  /// The quantile bounds of each metric given, by the metric's name (metrics.h's order).
+  std::vector<std::pair<const char*, const QuantileBounds*>> metrics() const {
+    std::vector<std::pair<const char*, const QuantileBounds*>> out;
+    const std::pair<const char*, const std::optional<QuantileBounds>*> all[] = {
+        {"max_abs_e", &max_abs_e}, {"rms_e", &rms_e}, {"max_abs_u", &max_abs_u}, {"peak_xbar_norm", &peak_xbar_norm},
+        {"max_integrator_error", &max_integrator_error}, {"drift", &drift}, {"saturated", &saturated},
+        {"diverged_time", &diverged_time}};
+    for (const auto& [name, q] : all)
+      if (*q) out.emplace_back(name, &**q);
+    return out;
+  }
+};
+
 /// Expectations checked after the run (`racsim run` exits 3 if one fails).
 struct ExpectConfig {
   std::optional<std::string> status;  ///< completed or diverged
   std::optional<Bound> max_abs_e, rms_e, max_abs_u, peak_xbar_norm, max_integrator_error, drift, saturated,
       diverged_time;
+  std::optional<EnsembleExpect> ensemble;  ///< over seeds: checked by `racsim run --seeds N`
   template <class A>
   void visit(A& a) {
     a("status", status, Spec::one_of({"completed", "diverged"}));
@@ -141,6 +211,7 @@ struct ExpectConfig {
     a("drift", drift);
     a("saturated", saturated);
     a("diverged_time", diverged_time);
+    a("ensemble", ensemble);
     // Scalar metrics take one value (per-joint ones 1 or n: Scenario::plant_checks).
     const std::pair<const char*, const std::optional<Bound>*> scalars[] = {
         {"peak_xbar_norm", &peak_xbar_norm}, {"max_integrator_error", &max_integrator_error}, {"drift", &drift},

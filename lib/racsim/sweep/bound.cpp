@@ -1,6 +1,11 @@
 #include "racsim/sweep/bound.h"
 
+#include <algorithm>
+#include <array>
+#include <map>
+
 #include "racsim/core/strings.h"
+#include "racsim/sim/ensemble.h"
 
 namespace racsim::sweep {
 
@@ -18,7 +23,115 @@ namespace {
 bool is_bounded(const RunOutcome& o, const BoundSpec& spec) { return unbounded_reason(o, spec).empty(); }
 }  // namespace
 
+namespace {
+
+/// The search over seeds (bound.h): three bisections per point, on k/N and on the two ends
+/// of its Wilson interval, every step's members of every search run in one batch.
+std::vector<BoundRow> find_probability_bounds(const BoundSpec& spec, const PoolOptions& pool) {
+  const SweepSpec& sw = spec.sweep;
+  const std::size_t n = sw.grid.size(), members = sw.seeds;
+  const double p = *spec.probability;
+  std::vector<BoundRow> rows(n);
+  for (std::size_t i = 0; i < n; ++i) rows[i].index = i, rows[i].values = sw.grid.values(i);
+  struct Eval {
+    std::size_t unbounded = 0;
+    std::string reason;  // of the last unbounded member
+  };
+  using Key = std::pair<std::size_t, double>;  // point, searched value
+  std::map<Key, Eval> memo;
+  auto evaluate = [&](const std::vector<Key>& wanted) {
+    std::vector<Key> todo;
+    for (const auto& w : wanted)
+      if (!memo.count(w) && std::find(todo.begin(), todo.end(), w) == todo.end()) todo.push_back(w);
+    std::vector<std::size_t> idx(todo.size() * members);
+    for (std::size_t k = 0; k < idx.size(); ++k) idx[k] = k;
+    const auto out = run_pool(
+        idx,
+        [&](std::size_t k) {
+          SweepSpec one = sw;
+          for (const auto& path : spec.params) one.sets.push_back(path + "=" + format_number(todo[k / members].second));
+          return run_point(one, todo[k / members].first * members + k % members);  // member k % N of the point
+        },
+        pool);
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      BoundRow& r = rows[todo[k / members].first];
+      ++r.runs;
+      r.failed += out[k].status == RunStatus::failed || out[k].status == RunStatus::timed_out;
+      Eval& e = memo[todo[k / members]];
+      if (std::string why = unbounded_reason(out[k], spec); !why.empty()) ++e.unbounded, e.reason = std::move(why);
+    }
+  };
+  // The statistic of search c: k/N, the Wilson interval's upper end, its lower end.
+  auto beyond = [&](int c, const Eval& e) {
+    if (c == 0) return static_cast<double>(e.unbounded) / static_cast<double>(members) > p;
+    const sim::Interval w = sim::wilson_interval(e.unbounded, members);
+    return (c == 1 ? w.hi : w.lo) > p;
+  };
+  struct Search {
+    double a = NAN, b = NAN;  // a: the statistic at most p; b: above p
+    bool done = true;
+  };
+  std::vector<std::array<Search, 3>> st(n);
+  std::vector<Key> ends;
+  for (std::size_t i = 0; i < n; ++i) ends.push_back({i, spec.lo}), ends.push_back({i, spec.hi});
+  evaluate(ends);
+  const std::string range = "[" + format_number(spec.lo) + ", " + format_number(spec.hi) + "]";
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eval &elo = memo.at({i, spec.lo}), &ehi = memo.at({i, spec.hi});
+    for (int c = 0; c < 3; ++c) {
+      const bool blo = beyond(c, elo), bhi = beyond(c, ehi);
+      if (blo == bhi) continue;
+      st[i][c] = {blo ? spec.hi : spec.lo, blo ? spec.lo : spec.hi, false};
+    }
+    rows[i].rising = !beyond(0, elo);
+    if (st[i][0].done)
+      rows[i].note = std::string("P(unbounded) ") + (beyond(0, elo) ? "> " : "<= ") + format_number(p) + " over " + range +
+                     ": no crossing";
+    else
+      rows[i].note = (beyond(0, elo) ? elo : ehi).reason;
+  }
+  auto middle = [&](double a, double b) { return spec.log ? std::sqrt(a * b) : (a + b) / 2; };
+  for (;;) {
+    std::vector<std::pair<Key, Search*>> steps;
+    for (std::size_t i = 0; i < n; ++i)
+      for (auto& s : st[i]) {
+        if (s.done) continue;
+        if (std::abs(s.b - s.a) <= spec.rtol * std::max(std::abs(s.a), std::abs(s.b))) {
+          s.done = true;
+          continue;
+        }
+        steps.push_back({{i, middle(s.a, s.b)}, &s});
+      }
+    if (steps.empty()) break;
+    std::vector<Key> wanted;
+    for (const auto& [k, s] : steps) wanted.push_back(k);
+    evaluate(wanted);
+    for (const auto& [k, s] : steps) {
+      const int c = static_cast<int>(s - st[k.first].data());
+      const Eval& e = memo.at(k);
+      (beyond(c, e) ? s->b : s->a) = k.second;
+      if (c == 0 && beyond(0, e)) rows[k.first].note = e.reason;
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    auto crossing = [&](const Search& s) { return std::isnan(s.a) ? NAN : middle(s.a, s.b); };
+    if (!std::isnan(st[i][0].a)) {
+      rows[i].bounded = st[i][0].a;
+      rows[i].unbounded = st[i][0].b;
+      rows[i].critical = crossing(st[i][0]);
+    }
+    const double x1 = crossing(st[i][1]), x2 = crossing(st[i][2]);
+    // The upper end crosses p on the stable side of the lower end's crossing.
+    rows[i].critical_lo = rows[i].rising ? x1 : x2;
+    rows[i].critical_hi = rows[i].rising ? x2 : x1;
+  }
+  return rows;
+}
+
+}  // namespace
+
 std::vector<BoundRow> find_bounds(const BoundSpec& spec, const PoolOptions& pool) {
+  if (spec.probability) return find_probability_bounds(spec, pool);
   const std::size_t n = spec.sweep.grid.size();
   struct State {
     double a = NAN, b = NAN;  // bracket: a the bounded side, b the unbounded side

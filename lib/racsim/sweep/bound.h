@@ -10,6 +10,14 @@
 // lo, unbounded at hi, or the reverse). Then it halves the bracket — in log
 // when `log` — until hi − lo <= rtol · |hi|. All points advance together, each
 // step's runs in parallel. A point keeps one noise seed across its steps.
+//
+// Over seeds (sweep.seeds = N and `probability` p): every value runs the same N members
+// (member k's seed derived_seed(base, k), as `racsim run --seeds N`), and the searched
+// transition is where P(unbounded) crosses p. Three bisections run side by side on each
+// point, each on its own statistic of the N members: the estimate k/N (the critical value),
+// and the upper and the lower end of its Wilson 95 % interval. Where the upper end crosses p,
+// P < p stops being established; where the lower end crosses, P > p starts to be: between
+// the two (critical_lo, critical_hi) the N seeds cannot tell P from p.
 
 #include <cmath>
 #include <optional>
@@ -28,6 +36,7 @@ struct BoundSpec {
   double rtol = 0.01;
   std::optional<double> drift_max;      ///< drift above this is unbounded too
   std::optional<double> saturated_max;  ///< a clipped fraction above this is unbounded too
+  std::optional<double> probability;    ///< with sweep.seeds: the P(unbounded) whose crossing is searched
 };
 
 struct BoundRow {
@@ -37,6 +46,8 @@ struct BoundRow {
   double bounded = NAN;              ///< the value of the bracket that stayed bounded
   double unbounded = NAN;            ///< the value of the bracket that did not
   bool rising = true;                ///< bounded below the transition (else above)
+  double critical_lo = NAN;          ///< over seeds: the 95 % interval of the crossing (NaN: that end not in [lo, hi])
+  double critical_hi = NAN;
   int runs = 0;
   int failed = 0;                    ///< runs that failed or timed out (counted unbounded: the value is suspect)
   std::string note;                  ///< "bounded over [lo, hi]", "unbounded over [lo, hi]", or the last unbounded run's reason

@@ -15,6 +15,7 @@
 #include "racsim/io/hdf5_util.h"
 #include "racsim/io/output_file.h"
 #include "racsim/io/scenario_yaml.h"
+#include "racsim/sim/ensemble.h"
 #include "racsim/sweep/sweep.h"
 
 namespace racsim::sweep {
@@ -30,16 +31,21 @@ hid_t check(hid_t id, const std::string& what) { return io::h5_check(id, what); 
 hid_t vlen_string() { return io::h5_vlen_string(); }
 
 void put(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n, hsize_t cols,
-         const char* units = nullptr) {
+         const char* units = nullptr, const char* description = nullptr) {
   const hsize_t dims[2] = {n, cols};
   const hid_t sp = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
   const hid_t d = check(H5Dcreate2(g, name.c_str(), file_type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name);
   if (n > 0 && H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) io::h5_fail("write " + name);
   if (units) h5_attr(d, "units", std::string(units));
+  if (description) h5_attr(d, "description", std::string(description));
   H5Dclose(d), H5Sclose(sp);
 }
-void put_doubles(hid_t g, const std::string& name, const std::vector<double>& v, hsize_t cols, const char* units) {
-  put(g, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data(), v.size() / cols, cols, units);
+void put_doubles(hid_t g, const std::string& name, const std::vector<double>& v, hsize_t cols, const char* units,
+                 const char* description = nullptr) {
+  put(g, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data(), v.size() / cols, cols, units, description);
+}
+void put_u64(hid_t g, const std::string& name, const std::vector<std::uint64_t>& v, const char* description = nullptr) {
+  put(g, name, H5T_STD_U64LE, H5T_NATIVE_UINT64, v.data(), v.size(), 1, nullptr, description);
 }
 void put_strings(hid_t g, const std::string& name, const std::vector<std::string>& v) {
   std::vector<const char*> p;
@@ -151,6 +157,25 @@ sim::Metrics metrics_of(const RunOutcome& o, int joints) {
 }
 }  // namespace
 
+std::vector<sim::EnsembleStats> point_stats(const SweepTable& t, std::vector<const SweepRow*>* first_rows) {
+  std::vector<std::vector<sim::Member>> members;
+  std::vector<const SweepRow*> firsts;
+  for (const auto& r : t.rows) {  // sorted by index: a point's members are together
+    if (firsts.empty() || point_of(t, *firsts.back()) != point_of(t, r)) members.emplace_back(), firsts.push_back(&r);
+    sim::Member m;
+    m.kind = r.outcome.status == RunStatus::completed  ? sim::Member::completed
+             : r.outcome.status == RunStatus::diverged ? sim::Member::diverged
+                                                       : sim::Member::failed;
+    m.metrics = metrics_of(r.outcome, t.joints);
+    m.diverged_time = r.outcome.diverged_time;
+    members.back().push_back(std::move(m));
+  }
+  std::vector<sim::EnsembleStats> st;
+  for (const auto& m : members) st.push_back(sim::ensemble_stats(m, t.joints));
+  if (first_rows) *first_rows = firsts;
+  return st;
+}
+
 std::string csv_line(const SweepRow& r, int joints) {
   const auto& o = r.outcome;
   const sim::Metrics m = metrics_of(o, joints);
@@ -207,6 +232,98 @@ void write_table_csv(const std::string& path, const SweepTable& t) {
   io::write_file_atomically(path, text);
 }
 
+namespace {
+
+/// The swept values of `rows` under g/values: numbers as doubles, anything else as strings.
+void put_values(hid_t g, const std::vector<std::string>& paths, const std::vector<const SweepRow*>& rows) {
+  const std::size_t n = rows.size();
+  const hid_t vg = check(H5Gcreate2(g, "values", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group values");
+  for (std::size_t p = 0; p < paths.size(); ++p) {
+    std::vector<std::string> sv(n);
+    bool all_num = true;
+    for (std::size_t i = 0; i < n; ++i) {
+      sv[i] = rows[i]->values.at(p);
+      all_num = all_num && numeric(sv[i]);
+    }
+    if (all_num) {
+      std::vector<double> dv(n);
+      for (std::size_t i = 0; i < n; ++i) dv[i] = std::strtod(sv[i].c_str(), nullptr);
+      const std::string unit = io::key_unit(paths[p]);  // the swept key's unit, from the schema
+      put_doubles(vg, paths[p], dv, 1, unit.empty() ? nullptr : unit.c_str());
+    } else {
+      put_strings(vg, paths[p], sv);
+    }
+  }
+  H5Gclose(vg);
+}
+
+/// A metric's unit as a units parser reads it, and what it is.
+std::pair<const char*, const char*> metric_meaning(const std::string& name) {
+  if (name == "max_abs_e") return {"rad", "largest |e_i| after metrics.settle_time, per joint"};
+  if (name == "rms_e") return {"rad", "RMS of e_i after metrics.settle_time, per joint"};
+  if (name == "max_abs_u") return {"N m", "largest applied |u_i| (after saturation), per joint"};
+  if (name == "peak_xbar_norm") return {"1", "peak norm of the estimate vector x_bar (its entries have mixed units)"};
+  if (name == "max_integrator_error") return {"1", "largest local error estimate of a step (rad and rad/s mixed)"};
+  if (name == "drift") return {"1/s", "least-squares slope of the norm of x_bar over the drift window"};
+  if (name == "saturated") return {"1", "fraction of the instants at which saturation clipped an input"};
+  return {"1", ""};
+}
+
+/// /points: one row per grid point present in the table, the statistics of its members.
+void write_points(hid_t f, const SweepTable& t) {
+  std::vector<const SweepRow*> firsts;
+  const std::vector<sim::EnsembleStats> st = point_stats(t, &firsts);
+  const std::size_t n = st.size();
+  const hid_t g = check(H5Gcreate2(f, "points", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group points");
+  h5_attr(g, "description",
+          std::string("Seed-ensemble statistics, one row per grid point: P(diverged) over the completed and "
+                      "diverged members with its Wilson 95 % score interval; quantiles (groups min, q05, q50, q95, "
+                      "max; Hyndman-Fan type 7, numpy's default) of each metric over the completed members and of "
+                      "the divergence time over all members (+inf: completed). NaN where no member enters."));
+  std::vector<std::uint64_t> index(n), done(n), div(n), failed(n);
+  std::vector<double> p(n), lo(n), hi(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    index[i] = point_of(t, *firsts[i]), done[i] = st[i].completed, div[i] = st[i].diverged, failed[i] = st[i].failed;
+    p[i] = st[i].p_diverged, lo[i] = st[i].p_interval.lo, hi[i] = st[i].p_interval.hi;
+    if (st[i].members() == 0) lo[i] = hi[i] = NAN;
+  }
+  put_u64(g, "index", index, "the grid point (/runs/point)");
+  put_u64(g, "completed", done, "members that completed");
+  put_u64(g, "diverged", div, "members that diverged");
+  put_u64(g, "failed", failed, "members that failed or timed out (not in the statistics)");
+  put_doubles(g, "p_diverged", p, 1, "1", "diverged / (completed + diverged)");
+  put_doubles(g, "p_diverged_lo", lo, 1, "1", "lower end of the Wilson 95 % score interval of P(diverged)");
+  put_doubles(g, "p_diverged_hi", hi, 1, "1", "upper end of the Wilson 95 % score interval of P(diverged)");
+  put_values(g, t.paths, firsts);
+  for (std::size_t q = 0; q < sim::kQuantileLevels.size(); ++q) {
+    const hid_t qg = check(H5Gcreate2(g, sim::kQuantileNames[q], H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group");
+    h5_attr(qg, "level", &sim::kQuantileLevels[q], 1);
+    std::size_t c = 0;
+    std::vector<std::vector<double>> cols;
+    for (const auto& s : st) {
+      c = 0;
+      sim::for_each_metric(s.quantile[q], [&](const char*, int width, bool, const char*, const double* v) {
+        if (c == cols.size()) cols.emplace_back();
+        auto& col = cols[c++];
+        col.insert(col.end(), v, v + width);
+      });
+    }
+    c = 0;
+    sim::for_each_metric(sim::Metrics(t.joints), [&](const char* name, int width, bool, const char*, const double*) {
+      const auto [units, what] = metric_meaning(name);
+      put_doubles(qg, name, c < cols.size() ? cols[c] : std::vector<double>{}, static_cast<hsize_t>(width), units, what);
+      ++c;
+    });
+    std::vector<double> td(n);
+    for (std::size_t i = 0; i < n; ++i) td[i] = st[i].diverged_time[q];
+    put_doubles(qg, "diverged_time", td, 1, "s", "divergence time over all members (+inf: the member completed)");
+    H5Gclose(qg);
+  }
+  H5Gclose(g);
+}
+
+}  // namespace
+
 void write_table_h5(const std::string& path, const SweepTable& t) {
   io::h5_init();
   io::AtomicFile out(path);
@@ -220,6 +337,7 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
   h5_attr(f, "grid", t.grid_text);
   h5_attr(f, "paths", join(t.paths, "\n"));
   h5_attr(f, "total_runs", static_cast<std::uint64_t>(t.total));
+  if (t.seeds) h5_attr(f, "seeds", static_cast<std::uint64_t>(t.seeds));
   h5_attr(f, "joints", static_cast<std::uint64_t>(t.joints));
   h5_attr(f, "shard", t.shard);
   h5_attr(f, "rows", static_cast<std::uint64_t>(t.rows.size()));
@@ -260,25 +378,19 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
     ++c;
   });
   put_doubles(g, "wall_time", wall, 1, "s");
-  // The swept values: numbers as doubles, anything else as strings.
-  const hid_t vg = check(H5Gcreate2(g, "values", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group values");
-  for (std::size_t p = 0; p < t.paths.size(); ++p) {
-    std::vector<std::string> sv(n);
-    bool all_num = true;
-    for (std::size_t i = 0; i < n; ++i) {
-      sv[i] = t.rows[i].values.at(p);
-      all_num = all_num && numeric(sv[i]);
-    }
-    if (all_num) {
-      std::vector<double> dv(n);
-      for (std::size_t i = 0; i < n; ++i) dv[i] = std::strtod(sv[i].c_str(), nullptr);
-      const std::string unit = io::key_unit(t.paths[p]);  // the swept key's unit, from the schema
-      put_doubles(vg, t.paths[p], dv, 1, unit.empty() ? nullptr : unit.c_str());
-    } else {
-      put_strings(vg, t.paths[p], sv);
-    }
+  std::vector<const SweepRow*> all;
+  for (const auto& r : t.rows) all.push_back(&r);
+  put_values(g, t.paths, all);
+  if (t.seeds) {
+    std::vector<std::uint64_t> point(n), member(n);
+    for (std::size_t i = 0; i < n; ++i) point[i] = point_of(t, t.rows[i]), member[i] = t.rows[i].index % t.seeds;
+    put_u64(g, "point", point, "the grid point of the run (a row of /points)");
+    put_u64(g, "member", member, "the run's member of its point's seed ensemble: its seed is splitmix64(base + member)");
+    H5Gclose(g);
+    write_points(f, t);
+  } else {
+    H5Gclose(g);
   }
-  H5Gclose(vg), H5Gclose(g);
   if (H5Fclose(f) < 0) io::h5_fail("close " + path);  // the metadata is written here
   out.commit();
 }
@@ -302,6 +414,7 @@ SweepTable read_table_h5(const std::string& path) {
     std::stringstream ps(paths);
     for (std::string p; std::getline(ps, p);) t.paths.push_back(p);
     t.total = h5_attr_u64(f, "total_runs");
+    t.seeds = H5Aexists(f, "seeds") > 0 ? h5_attr_u64(f, "seeds") : 0;
     t.joints = H5Aexists(f, "joints") > 0 ? static_cast<int>(h5_attr_u64(f, "joints")) : 2;  // files before n joints: 2
     t.shard = h5_attr_string(f, "shard");
     const std::size_t n = h5_attr_u64(f, "rows");

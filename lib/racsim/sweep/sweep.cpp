@@ -25,17 +25,28 @@ bool sweeps_seed(const Grid& g) {
 }
 }  // namespace
 
+std::size_t run_count(const SweepSpec& spec) { return spec.grid.size() * std::max<std::size_t>(spec.seeds, 1); }
+std::size_t point_of(const SweepSpec& spec, std::size_t i) { return spec.seeds ? i / spec.seeds : i; }
+std::uint64_t seed_of(const SweepSpec& spec, std::size_t i) {
+  if (sweeps_seed(spec.grid)) return 0;
+  return derived_seed(spec.base_seed, spec.seeds ? i % spec.seeds : i);
+}
+
 sim::Scenario scenario_of(const SweepSpec& spec, std::size_t i) {
   io::LoadOptions o;
   o.sets = spec.sets;
-  for (const auto& s : spec.grid.assignments(i)) o.sets.push_back(s);
-  if (!sweeps_seed(spec.grid)) o.seed = derived_seed(spec.base_seed, i);
+  for (const auto& s : spec.grid.assignments(point_of(spec, i))) o.sets.push_back(s);
+  if (!sweeps_seed(spec.grid)) o.seed = seed_of(spec, i);
   o.limits = spec.limits;
   if (spec.keep_runs_dir.empty()) o.limits->max_log_bytes = HUGE_VAL;  // nothing is logged
   return io::load_scenario_text(spec.scenario_text, spec.source, o);
 }
 
-std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& indices, int threads) {
+std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& all, int threads) {
+  // An ensemble's members differ in their seed only: one member per point is loaded.
+  std::vector<std::size_t> indices;
+  for (std::size_t k = 0; k < all.size(); ++k)
+    if (!spec.seeds || k == 0 || point_of(spec, all[k]) != point_of(spec, all[k - 1])) indices.push_back(all[k]);
   // Loading every point is most of a sweep's serial time (about 0.3 ms a point): the points are
   // loaded by `threads` threads at once, in stripes, then judged in order as one loop would.
   struct Check {
@@ -77,7 +88,7 @@ std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& indi
     const Check& c = checks[k];
     if (!c.done) continue;  // only after the first failure, which stops the loop first
     const std::size_t i = indices[k];
-    const std::string which = "run " + std::to_string(i) + " (" + join(spec.grid.assignments(i), " ") + ")";
+    const std::string which = "run " + std::to_string(i) + " (" + join(spec.grid.assignments(point_of(spec, i)), " ") + ")";
     try {
       if (c.error) std::rethrow_exception(c.error);
       if (joints >= 0 && c.joints != joints)
@@ -105,7 +116,8 @@ RunOutcome run_point(const SweepSpec& spec, std::size_t i) {
     const std::string out = (std::filesystem::path(spec.keep_runs_dir) / ("run_" + std::to_string(i) + ".h5")).string();
     io::RunMetadata meta = io::run_metadata(s, spec.source);
     for (const auto& set : spec.sets) meta.overrides.push_back("--set " + set);
-    for (const auto& a : spec.grid.assignments(i)) meta.overrides.push_back("--grid " + a);
+    for (const auto& a : spec.grid.assignments(point_of(spec, i))) meta.overrides.push_back("--grid " + a);
+    if (spec.seeds) meta.overrides.push_back("--seed " + std::to_string(s.noise.seed));  // re-runs it alone
     io::Hdf5Writer w(out, meta);
     r = sim::simulate(s, &w);
   }
@@ -134,6 +146,7 @@ std::string sweep_id(const SweepSpec& spec) {
   for (const auto& s : spec.sets) mix(s);
   mix(spec.grid.canonical());
   mix(std::to_string(spec.base_seed));
+  if (spec.seeds) mix("seeds " + std::to_string(spec.seeds));  // without an ensemble, the id of before
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
@@ -164,7 +177,8 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
   t.version = version();
   t.source = spec.source;
   t.grid_text = spec.grid.canonical();
-  t.total = spec.grid.size();
+  t.total = run_count(spec);
+  t.seeds = spec.seeds;
   t.shard = std::to_string(opt.shard_i) + "/" + std::to_string(opt.shard_n);
   for (const auto& a : spec.grid.axes()) t.paths.push_back(a.path);
   {
@@ -212,7 +226,7 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
   PoolOptions pool = opt.pool;
   auto user_done = pool.on_done;
   pool.on_done = [&](std::size_t i, const RunOutcome& o) {
-    SweepRow r{i, spec.grid.values(i), o};
+    SweepRow r{i, spec.grid.values(point_of(spec, i)), o};
     const std::string line = csv_line(r, t.joints) + "\n";
     std::size_t done_bytes = 0;
     while (journal_errno == 0 && done_bytes < line.size()) {  // a short write goes on; an error stops

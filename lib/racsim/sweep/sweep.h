@@ -8,6 +8,7 @@
 
 #include <functional>
 
+#include "racsim/sim/ensemble.h"
 #include "racsim/sim/run_size.h"
 #include "racsim/sim/scenario.h"
 #include "racsim/sweep/grid.h"
@@ -21,9 +22,20 @@ struct SweepSpec {
   std::vector<std::string> sets;   ///< fixed --set overrides, before the grid's
   Grid grid{{}};
   std::uint64_t base_seed = 1;     ///< runs get derived_seed(base_seed, i) unless the grid sweeps noise.seed
+  /// A seed ensemble at every grid point (0: none). Run i is member i mod seeds of point
+  /// i / seeds, and member k gets derived_seed(base_seed, k) at every point (the same N noise
+  /// realizations everywhere: points differ only in their values), as `racsim run --seeds`.
+  std::size_t seeds = 0;
   std::string keep_runs_dir;       ///< write run_<i>.h5 there ("" = summary only)
   sim::RunLimits limits;           ///< every run's (the logged bytes count only with keep_runs_dir)
 };
+
+/// Runs of the sweep: the grid's points times the seeds (1 without an ensemble).
+std::size_t run_count(const SweepSpec& spec);
+/// The grid point of run i.
+std::size_t point_of(const SweepSpec& spec, std::size_t i);
+/// Run i's noise seed when the sweep sets it (not when the grid sweeps noise.seed: 0 then).
+std::uint64_t seed_of(const SweepSpec& spec, std::size_t i);
 
 /// Run i's scenario, loaded and resolved (throws InputError).
 sim::Scenario scenario_of(const SweepSpec& spec, std::size_t i);
@@ -51,10 +63,19 @@ struct SweepTable {
   std::vector<std::string> paths;  ///< the swept keys
   int joints = 2;                  ///< of the plant: the per-joint metrics' width
   std::size_t total = 0;           ///< runs in the whole sweep
+  std::size_t seeds = 0;           ///< members per grid point (0: no ensemble); run i is of point i / seeds
   std::vector<SweepRow> rows;      ///< sorted by index
 };
 
+/// Row r's grid point.
+inline std::size_t point_of(const SweepTable& t, const SweepRow& r) { return t.seeds ? r.index / t.seeds : r.index; }
+
+/// The ensemble statistics of every grid point with rows in t (in index order); first_rows
+/// gets each point's first row (its values).
+std::vector<sim::EnsembleStats> point_stats(const SweepTable& t, std::vector<const SweepRow*>* first_rows = nullptr);
+
 /// HDF5 summary (layout in docs/sweeps.md), written to a temporary name and renamed.
+/// With seeds, /points holds one row of ensemble statistics per grid point in the table.
 void write_table_h5(const std::string& path, const SweepTable& t);
 SweepTable read_table_h5(const std::string& path);
 /// CSV summary: one header line, one line per row; numbers in shortest exact form.
