@@ -6,7 +6,10 @@
 #   near t = 100 s: inside the dead zone the law is the integrator law). Without noise the residual
 #   RMS error after 40 s is ~25 % below sigma-mod's, not zero (the sampling delay leaves one).
 #   Numbers in docs/thesis.md.
+# Over 100 seeds (docs/thesis.md): no member diverges (P(diverged) < 0.037 at 95 %); every member
+#   meets the bounds below. CI runs 25 seeds.
 # Command: racsim run scenarios/thesis/ch4_improved_abs.yaml -o ch4_improved_abs.h5
+#   over seeds (what CI checks): racsim run scenarios/thesis/ch4_improved_abs.yaml --seeds 25
 name: ch4_improved_abs
 description: "ch. 4 improved law (4.4.19), P1 = 50, x* = 1.5 nominal, noise, 200 s"
 duration: 200
@@ -34,7 +37,10 @@ controller:
     - {Pf: 20, K3: 400, P4: 0.5}
 logging: {period: 0.01}
 integrator: {method: rk45, step: 0.0005}
-expect:
+expect:                       # every member of the ensemble, and the ensemble:
   status: completed
   peak_xbar_norm: {below: 40}
   max_abs_e: {below: 0.006}
+  ensemble:
+    seeds: 25                  # 200-s runs: 25 in CI, 100 in docs/thesis.md
+    p_diverged: {below: 0.15}  # 0 of 25: Wilson [0, 0.133]; 0 of 100: [0, 0.037]

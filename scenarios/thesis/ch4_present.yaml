@@ -4,7 +4,9 @@
 # racsim finds (pinned semantics, SPEC 8): DIVERGES at t = 0.07 s: P1 = 800 is far beyond the
 #   stable range of the 10 ms adaptation (unstable above P1 ~ 50-100 here, even at 2 ms at 800).
 #   ch4_present_P50 (P1 = 50, P2 = 0.02, found by search) shows the claim.
+# Over 100 seeds (docs/thesis.md): every member diverges, at 0.07 s.
 # Command: racsim run scenarios/thesis/ch4_present.yaml -o ch4_present.h5
+#   over seeds (what CI checks): racsim run scenarios/thesis/ch4_present.yaml --seeds 100
 name: ch4_present
 description: "ch. 4 present scheme (sigma-mod), thesis gains P1 = 800, P2 = 0.005, noise"
 duration: 30
@@ -32,6 +34,9 @@ controller:
     - {Pf: 20, K3: 400, P4: 0.5}
 logging: {period: 0.01}
 integrator: {method: rk45, step: 0.0005}
-expect:
+expect:                       # every member of the ensemble, and the ensemble:
   status: diverged
   diverged_time: {below: 1}
+  ensemble:
+    seeds: 100
+    p_diverged: {above: 0.95}  # 100 of 100: Wilson [0.963, 1]

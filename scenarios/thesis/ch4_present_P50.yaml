@@ -3,7 +3,10 @@
 #   (ch4_previous_P50, same P1) drifts and diverges.
 # racsim finds: holds — bounded over 200 s (peak |x_bar| 18.7), max |e| (2.6, 3.3) mrad.
 #   (P2 = 0.005 at P1 = 50 only delays the divergence to t = 174 s.)
+# Over 100 seeds (docs/thesis.md): no member diverges (P(diverged) < 0.037 at 95 %); every member
+#   meets the bounds below. CI runs 25 seeds.
 # Command: racsim run scenarios/thesis/ch4_present_P50.yaml -o ch4_present_P50.h5
+#   over seeds (what CI checks): racsim run scenarios/thesis/ch4_present_P50.yaml --seeds 25
 name: ch4_present_P50
 description: "ch. 4 present scheme (sigma-mod) at searched gains P1 = 50, P2 = 0.02, noise, 200 s"
 duration: 200
@@ -31,7 +34,10 @@ controller:
     - {Pf: 20, K3: 400, P4: 0.5}
 logging: {period: 0.01}
 integrator: {method: rk45, step: 0.0005}
-expect:
+expect:                       # every member of the ensemble, and the ensemble:
   status: completed
   peak_xbar_norm: {below: 40}
   max_abs_e: {below: 0.006}
+  ensemble:
+    seeds: 25                  # 200-s runs: 25 in CI, 100 in docs/thesis.md
+    p_diverged: {below: 0.15}  # 0 of 25: Wilson [0, 0.133]; 0 of 100: [0, 0.037]

@@ -4,7 +4,9 @@
 # racsim finds (pinned semantics, SPEC 8): DIVERGES at t = 1.9 s, fast, not after a slow drift:
 #   the 10 ms adaptation at P1 = 100 is already unstable (without noise at 4.7 s).
 #   ch4_previous_P50 shows the drift-then-instability the thesis describes.
+# Over 100 seeds (docs/thesis.md): every member diverges, at 1.55-4.39 s (median 1.85 s).
 # Command: racsim run scenarios/thesis/ch4_previous.yaml -o ch4_previous.h5
+#   over seeds (what CI checks): racsim run scenarios/thesis/ch4_previous.yaml --seeds 100
 name: ch4_previous
 description: "ch. 4 previous scheme (integrator law), thesis gains P1 = 100, noise"
 duration: 30
@@ -32,6 +34,9 @@ controller:
     - {Pf: 20, K3: 400, P4: 0.5}
 logging: {period: 0.01}
 integrator: {method: rk45, step: 0.0005}
-expect:
+expect:                       # every member of the ensemble, and the ensemble:
   status: diverged
   diverged_time: {below: 5}
+  ensemble:
+    seeds: 100
+    p_diverged: {above: 0.95}  # 100 of 100: Wilson [0.963, 1]

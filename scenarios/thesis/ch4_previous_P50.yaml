@@ -1,7 +1,9 @@
 # Thesis chapter 4, previous scheme at a searched gain: P1 = 50 I, P2 = 0, noise 5e-4, 200 s.
 # Claim (thesis 4.6): the integrator law drifts and then goes unstable.
 # racsim finds: holds — the estimates drift and the run diverges at t = 78 s.
+# Over 100 seeds (docs/thesis.md): every member diverges, at 47.5-101 s (median 83 s); CI runs 25.
 # Command: racsim run scenarios/thesis/ch4_previous_P50.yaml -o ch4_previous_P50.h5
+#   over seeds (what CI checks): racsim run scenarios/thesis/ch4_previous_P50.yaml --seeds 25
 name: ch4_previous_P50
 description: "ch. 4 previous scheme (integrator law) at the searched gain P1 = 50, noise, 200 s"
 duration: 200
@@ -29,6 +31,9 @@ controller:
     - {Pf: 20, K3: 400, P4: 0.5}
 logging: {period: 0.01}
 integrator: {method: rk45, step: 0.0005}
-expect:
+expect:                       # every member of the ensemble, and the ensemble:
   status: diverged
   diverged_time: {above: 20, below: 200}
+  ensemble:
+    seeds: 25                  # 200-s runs: 25 in CI, 100 in docs/thesis.md
+    p_diverged: {above: 0.85}  # 25 of 25: Wilson [0.867, 1]; 100 of 100: [0.963, 1]

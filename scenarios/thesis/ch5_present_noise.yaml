@@ -1,7 +1,12 @@
 # Thesis chapter 5, Figures 5.5-5.6: the decentralized present scheme with sensor noise 5e-4.
 # Claim (thesis 5.5): no periodic spikes in the input (PD's has them, ch5_pd_noise).
-# racsim finds: holds — max |u| (431, 327) N*m, RMS of u minus its 50 ms moving average 18 N*m.
+# racsim finds: for the default seed, holds — max |u| (431, 327) N*m, RMS of u minus its 50 ms
+#   moving average 18 N*m. Over 100 seeds (docs/thesis.md) the claim holds only with a probability:
+#   14 members DIVERGE, all shortly after the 4-s payload step (4.22-4.65 s), P(diverged) = 0.14,
+#   Wilson 95 % [0.085, 0.221]; of the 86 that complete, 7 exceed the old single-seed gate
+#   max |u| < 600 (up to 741 N*m); the median member's max |u| is (447, 366) N*m against PD's (1183, 1009).
 # Command: racsim run scenarios/thesis/ch5_present_noise.yaml -o ch5_present_noise.h5
+#   over seeds (what CI checks): racsim run scenarios/thesis/ch5_present_noise.yaml --seeds 100
 name: ch5_present_noise
 description: "ch. 5 decentralized present scheme with sensor noise 5e-4"
 duration: 10
@@ -22,6 +27,9 @@ controller:
   adaptive_feedback:
     - {Pf: 20, K3: 400, P4: 0.5}
 integrator: {method: rk45, step: 0.0005}
-expect:
-  status: completed
-  max_abs_u: {below: 600}
+expect:                         # over the ensemble (a plain run checks nothing here):
+  ensemble:
+    seeds: 100
+    p_diverged: {above: 0.05, below: 0.25}   # 14 of 100: Wilson [0.085, 0.221]
+    diverged_time: {min: {above: 4}}         # no member diverges before the 4-s payload step
+    max_abs_u: {q50: {below: 600}, max: {above: 600}}  # median (447, 366) N*m; 7 of 86 completed above 600

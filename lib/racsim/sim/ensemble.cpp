@@ -21,7 +21,8 @@ double quantile_sorted(const std::vector<double>& x, double p) {
   const auto j = static_cast<std::size_t>(std::floor(h));
   if (j + 1 >= x.size()) return x.back();
   const double f = h - static_cast<double>(j);
-  return f == 0 ? x[j] : x[j] + f * (x[j + 1] - x[j]);
+  if (f == 0 || x[j] == x[j + 1]) return x[j];  // also +inf beside +inf (inf − inf would be NaN)
+  return x[j] + f * (x[j + 1] - x[j]);
 }
 
 EnsembleStats ensemble_stats(const std::vector<Member>& members, int joints) {

@@ -309,7 +309,8 @@ void write_points(hid_t f, const SweepTable& t) {
       });
     }
     c = 0;
-    sim::for_each_metric(sim::Metrics(t.joints), [&](const char* name, int width, bool, const char*, const double*) {
+    const sim::Metrics shape(t.joints);
+    sim::for_each_metric(shape, [&](const char* name, int width, bool, const char*, const double*) {
       const auto [units, what] = metric_meaning(name);
       put_doubles(qg, name, c < cols.size() ? cols[c] : std::vector<double>{}, static_cast<hsize_t>(width), units, what);
       ++c;
