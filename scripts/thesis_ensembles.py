@@ -18,6 +18,7 @@ import time
 import h5py
 import numpy as np
 import matplotlib
+import matplotlib.ticker
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -52,7 +53,9 @@ def run(racsim, scenario, seeds, out, sets, jobs):
 def members(path):
     with h5py.File(path) as f:
         status = np.array([s.decode() if isinstance(s, bytes) else s for s in f["runs/status"][:]])
-        return status, f["runs/max_abs_u"][:], f["runs/max_abs_e"][:], f["runs/diverged_time"][:]
+        p = {"p_diverged": float(f["points/p_diverged"][0]),
+             "p_diverged_interval": [float(f["points/p_diverged_lo"][0]), float(f["points/p_diverged_hi"][0])]}
+        return p, status, f["runs/max_abs_u"][:], f["runs/max_abs_e"][:], f["runs/diverged_time"][:]
 
 
 def fmt(x, d=3):
@@ -68,19 +71,34 @@ def main():
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 2)
     ap.add_argument("--runs", default="build/thesis_ensembles", help="folder of the ensemble summaries")
     ap.add_argument("-o", "--output", default="docs/figures/thesis_ensembles.png")
+    ap.add_argument("--extra", action="store_true", help="also the ch. 6 cases at noise 2e-3 (table only)")
+    ap.add_argument("--plot-only", action="store_true", help="draw from the summaries in --runs, run nothing")
     a = ap.parse_args()
     os.makedirs(a.runs, exist_ok=True)
     rows = []
-    for label, name, sets in CASES:
-        out = os.path.join(a.runs, name + "_seeds.h5")
+    cases = CASES + ([("ch6 case A searched, noise 2e-3", "ch6_case_a_tuned_noise", ["noise.q=2e-3", "noise.qd=2e-3"]),
+                      ("ch6 case B searched, noise 2e-3", "ch6_case_b_tuned_noise", ["noise.q=2e-3", "noise.qd=2e-3"])]
+                     if a.extra else [])
+    for label, name, sets in cases:
+        out = os.path.join(a.runs, name + ("_2e-3" if sets else "") + "_seeds.h5")
+        if a.plot_only:
+            p, status, u, e, td = members(out)
+            rows.append((label, name, p, status, u, e, td))
+            continue
         j, dt = run(a.racsim, f"scenarios/thesis/{name}.yaml", a.seeds, out, sets, a.jobs)
-        status, u, e, td = members(out)
+        _, status, u, e, td = members(out)
         rows.append((label, name, j, status, u, e, td))
         print(f"{name}: {j['diverged']}/{j['completed'] + j['diverged']} diverged, {dt:.1f} s", file=sys.stderr)
+    if not a.plot_only:
+        table(rows, a.seeds)
+    plot(rows, a.seeds, a.output)
 
-    print(f"| case ({a.seeds} seeds) | diverged | P(diverged), Wilson 95 % | divergence time min / median / max (s) "
-          "| max \\|u\\| q05 / q50 / q95 (N·m), completed | max \\|e\\| q50 / max (mrad), completed | expect |")
-    print("|---|---|---|---|---|---|---|")
+
+def table(rows, seeds):
+    print(f"| case ({seeds} seeds) | diverged | P(diverged), Wilson 95 % | divergence time min / median / max (s) "
+          "| max \\|u\\| q05 / q50 / q95 (N·m), completed | max \\|e\\| q50 / max (mrad), completed "
+          "| clipped q50 / max (%) | expect |")
+    print("|---|---|---|---|---|---|---|---|")
     for label, name, j, status, u, e, td in rows:
         n = j["completed"] + j["diverged"]
         div = td[status == "diverged"]
@@ -90,13 +108,18 @@ def main():
                             f"{fmt(j['q95']['max_abs_u'][k], 4)}" for k in range(2))
             eq = " ; ".join(f"{1e3 * j['q50']['max_abs_e'][k]:.3g} / {1e3 * j['max']['max_abs_e'][k]:.3g}"
                             for k in range(2))
+            sq = f"{100 * j['q50']['saturated']:.3g} / {100 * j['max']['saturated']:.3g}"
         else:
-            uq = eq = "–"
+            uq = eq = sq = "–"
         ok = "passes" if j["expect"] and j["expect"]["passed"] else ("fails" if j["expect"] else "–")
         print(f"| {label} (`{name}`) | {j['diverged']} of {n} | {fmt(j['p_diverged'])} "
-              f"[{j['p_diverged_interval'][0]:.3f}, {j['p_diverged_interval'][1]:.3f}] | {tdt} | {uq} | {eq} | {ok} |")
+              f"[{j['p_diverged_interval'][0]:.3f}, {j['p_diverged_interval'][1]:.3f}] | {tdt} | {uq} | {eq} | {sq} | {ok} |")
 
-    fig, ax = plt.subplots(1, 3, figsize=(15, 5.2), gridspec_kw={"width_ratios": [1.1, 1, 1]})
+
+
+def plot(rows, seeds, output):
+    rows = [r for r in rows if "2e-3" not in r[0]]  # the figure: the scenarios as shipped
+    fig, ax = plt.subplots(1, 3, figsize=(15, 5.6), gridspec_kw={"width_ratios": [1.1, 1, 1]})
     y = np.arange(len(rows))[::-1]
     for yi, (label, name, j, *_rest) in zip(y, rows):
         lo, hi = j["p_diverged_interval"]
@@ -105,11 +128,14 @@ def main():
     ax[0].set_yticks(y)
     ax[0].set_yticklabels([r[0] for r in rows], fontsize=8)
     ax[0].set_xlim(-0.02, 1.02)
-    ax[0].set_xlabel("P(diverged) (1): estimate (dot), Wilson 95 % interval (bar)")
-    ax[0].set_title(f"divergence over {a.seeds} seeds")
+    ax[0].set_xlabel("P(diverged) (1)\ndot: estimate, bar: Wilson 95 % interval")
+    ax[0].set_title(f"divergence over {seeds} seeds")
     ax[0].grid(axis="x", alpha=0.3)
     # max |u| and max |e| of the completed members, per joint (joint 1 circles, joint 2 crosses).
-    for col, (k, what, scale, unit) in enumerate([(4, "max |u|", 1, "N m"), (5, "max |e|", 1e3, "mrad")], start=1):
+    panels = [(4, "max |u|", 1, "N m", "ch. 6: actuator input ua, at its limit"),
+              (5, "max |e|", 1e3, "mrad", "after metrics.settle_time")]
+    for col, (k, what, scale, unit, note) in enumerate(panels, start=1):
+        labelled = False
         for yi, r in zip(y, rows):
             status, vals = r[3], r[k]
             done = vals[status == "completed"]
@@ -117,19 +143,26 @@ def main():
                 continue
             jit = (np.arange(done.shape[0]) % 9 - 4) * 0.025
             ax[col].plot(done[:, 0] * scale, yi + 0.15 + jit, "o", ms=2.5, mfc="none", color="tab:blue",
-                         label="joint 1" if yi == y[0] else None)
+                         label=None if labelled else "joint 1")
             ax[col].plot(done[:, 1] * scale, yi - 0.15 + jit, "x", ms=2.5, color="tab:red",
-                         label="joint 2" if yi == y[0] else None)
+                         label=None if labelled else "joint 2")
+            labelled = True
         ax[col].set_yticks(y)
         ax[col].set_yticklabels([])
         ax[col].set_xscale("log")
-        ax[col].set_xlabel(f"{what} ({unit}), completed members")
-        ax[col].set_title(f"{what} per member")
+        ax[col].set_xlabel(f"{what} ({unit}) of each completed member\n({note})")
+        ax[col].set_title(f"{what}: one mark per member")
+        lo, hi = ax[col].get_xlim()
+        ax[col].set_xticks([t for t in (1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000) if lo <= t <= hi])
+        ax[col].xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+        ax[col].xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax[col].grid(axis="x", which="both", alpha=0.3)
-        ax[col].legend(fontsize=8, loc="lower right")
+        ax[col].legend(fontsize=8, loc="upper right")
+    ax[1].text(0.03, 0.97, "rows without marks:\nevery member diverged", fontsize=8, va="top",
+               transform=ax[1].transAxes)
     fig.tight_layout()
-    fig.savefig(a.output, dpi=110)
-    print(f"wrote {a.output}", file=sys.stderr)
+    fig.savefig(output, dpi=110)
+    print(f"wrote {output}", file=sys.stderr)
 
 
 if __name__ == "__main__":

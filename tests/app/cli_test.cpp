@@ -364,7 +364,7 @@ TEST_F(Cli, EnsembleExpectationsPassAndFailOnTheEnsemble) {
   // A 1-s run diverges when |e| passes e_max: with e_max at 0 every member does, far above
   // every member's error none does.
   const std::string base = "run " + kNoisy + " --set duration=1 --seeds 20 -j 2 -o e.h5 ";
-  const std::string all = "--set divergence.e_max=1e-9 ", none = "--set divergence.e_max=1 ";
+  const std::string all = "--set limits.e_max=1e-9 ", none = "--set limits.e_max=1 ";
   auto expect = [](const std::string& yaml) { return "--set 'expect={ensemble: " + yaml + "}' "; };
   // 20 of 20 diverged: Wilson [0.839, 1]; 0 of 20: [0, 0.161].
   EXPECT_EQ(run(base + all + expect("{seeds: 20, p_diverged: {above: 0.8}}")).code, 0);
@@ -391,10 +391,10 @@ TEST_F(Cli, EnsembleExpectationsPassAndFailOnTheEnsemble) {
   EXPECT_EQ(o.code, 2) << o.text;
   EXPECT_NE(o.text.find("bad.yaml:4:5"), std::string::npos) << o.text;
   EXPECT_NE(o.text.find("did you mean \"p_diverged\""), std::string::npos) << o.text;
-  write("bad2.yaml", "duration: 0.5\nexpect:\n  ensemble:\n    max_abs_u: {q90: {below: 1}}\n");
+  write("bad2.yaml", "duration: 0.5\nexpect:\n  ensemble:\n    max_abs_u: {p95: {below: 1}}\n");
   o = run("run bad2.yaml --seeds 2 -o bad.h5");
   EXPECT_EQ(o.code, 2) << o.text;
-  EXPECT_NE(o.text.find("expect.ensemble.max_abs_u.q90"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("expect.ensemble.max_abs_u.p95"), std::string::npos) << o.text;
   EXPECT_NE(o.text.find("did you mean \"q95\""), std::string::npos) << o.text;
   write("bad3.yaml", "duration: 0.5\nexpect:\n  ensemble:\n    p_diverged: {below: 5}\n");
   o = run("check bad3.yaml");
@@ -404,12 +404,12 @@ TEST_F(Cli, EnsembleExpectationsPassAndFailOnTheEnsemble) {
 }
 
 TEST_F(Cli, SweepAndBoundOverSeeds) {
-  Out o = run("sweep " + kNoisy + " --set duration=0.5 --set 'expect={}' --grid controller.lambda=15,20 --seeds 3 -j 2 -q -o s.h5");
+  Out o = run("sweep " + kNoisy + " --set duration=0.5 --set 'expect={}' --grid controller.lambda=15,20 --seeds 3 -j 2 -o s.h5");
   ASSERT_EQ(o.code, 0) << o.text;
   EXPECT_NE(o.text.find("2 points x 3 seeds"), std::string::npos) << o.text;
   EXPECT_NE(o.text.find("6 runs: 6 completed"), std::string::npos) << o.text;
   // bound: --probability and --seeds go together.
-  const std::string b = "bound " + kNoisy + " --set duration=0.5 --param divergence.e_max --lo 1e-4 --hi 1 --log ";
+  const std::string b = "bound " + kNoisy + " --set duration=0.5 --param limits.e_max --lo 1e-4 --hi 1 --log ";
   EXPECT_EQ(run(b + "--seeds 4").code, 2);
   EXPECT_EQ(run(b + "--probability 0.5").code, 2);
   EXPECT_EQ(run(b + "--seeds 4 --probability 1.5").code, 2);

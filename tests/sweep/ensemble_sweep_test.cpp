@@ -136,13 +136,13 @@ TEST(Ensemble, AnInterruptedEnsembleResumesToTheSameTable) {
 }
 
 TEST(Bound, ProbabilityCrossingOfAThresholdKnownFromTheEnsemble) {
-  // A run diverges when some |e_i| exceeds divergence.e_max. With the limit out of reach,
+  // A run diverges when some |e_i| exceeds limits.e_max. With the limit out of reach,
   // member k's largest |e| over the run is M_k; with the limit at x it diverges exactly when
   // M_k > x (the run up to then is the same run). So P(diverged | x) over the N members is
   // #{M_k > x} / N, a known falling staircase, and its crossing of p is known.
   constexpr std::size_t N = 16;
   SweepSpec free = noisy({}, N);
-  free.sets.push_back("divergence.e_max=.inf");
+  free.sets.push_back("limits.e_max=.inf");
   ExecuteOptions o;
   o.pool.jobs = 2;
   o.out = temp("free.h5");
@@ -160,7 +160,7 @@ TEST(Bound, ProbabilityCrossingOfAThresholdKnownFromTheEnsemble) {
   };
   BoundSpec b;
   b.sweep = noisy({}, N);
-  b.params = {"divergence.e_max"};
+  b.params = {"limits.e_max"};
   b.lo = m.front() * 0.5;
   b.hi = m.back() * 2;
   b.log = true;
