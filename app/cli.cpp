@@ -712,11 +712,15 @@ int run_ensemble(const Common& c, const EnsembleArgs& e, std::string out, const 
   a.jobs = e.jobs;
   a.timeout = e.timeout;
   a.limits = lim;
-  sweep::SweepSpec spec = make_spec(a);  // one point: the scenario
+  sweep::SweepSpec spec = make_spec(a);  // one point: the scenario (its text read once: it may be stdin)
   spec.keep_runs_dir = e.keep;
   spec.limits = lim.limits(!e.keep.empty());
-  std::string source;
-  const sim::Scenario s = load(c, &source, lim.limits(true));
+  const std::string source = spec.source;
+  io::LoadOptions lo;
+  lo.sets = c.sets;
+  lo.limits = lim.limits(true);
+  if (!c.seed.empty()) lo.seed = parse_seed(c.seed);
+  const sim::Scenario s = io::load_scenario_text(spec.scenario_text, source, lo);
   if (out.empty()) out = std::filesystem::path(default_output(s, source)).stem().string() + "_seeds.h5";
   refuse_stdout(out, "an ensemble's summary (HDF5 and CSV)");
   const std::vector<std::string> inputs = inputs_of(s, source);
