@@ -106,6 +106,14 @@ std::string json_string(const std::string& s) {
   return o + "\"";
 }
 
+/// The "expect" value of a --json summary: null without an expect: section.
+std::string json_expect(bool has_expect, const std::vector<std::string>& fails) {
+  if (!has_expect) return "null";
+  std::string o = std::string("{\"passed\":") + (fails.empty() ? "true" : "false") + ",\"failed\":[";
+  for (std::size_t i = 0; i < fails.size(); ++i) o += (i ? "," : "") + json_string(fails[i]);
+  return o + "]}";
+}
+
 std::uint64_t parse_seed(const std::string& s) {
   if (s.empty() || s.size() > 20 || s.find_first_not_of("0123456789") != std::string::npos)
     throw InputError("--seed: expected a non-negative integer, found \"" + s + "\"");
@@ -300,13 +308,7 @@ int cmd_run(const std::vector<std::string>& args) {
     });
     std::cout << ",\"steps\":" << r.steps << ",\"substeps\":" << r.substeps << ",\"seed\":" << r.seed
               << ",\"scenario\":" << json_string(s.name) << ",\"output\":" << json_string(out) << ",\"expect\":";
-    if (!s.expect) {
-      std::cout << "null";
-    } else {
-      std::cout << "{\"passed\":" << (fails.empty() ? "true" : "false") << ",\"failed\":[";
-      for (std::size_t i = 0; i < fails.size(); ++i) std::cout << (i ? "," : "") << json_string(fails[i]);
-      std::cout << "]}";
-    }
+    std::cout << json_expect(s.expect.has_value(), fails);
     std::cout << "}\n";
   } else if (!quiet) {
     std::string status = sim::status_name(r.status);
@@ -788,13 +790,7 @@ int run_ensemble(const Common& c, const EnsembleArgs& e, std::string out, const 
       std::cout << ",\"diverged_time\":" << json_number(st.diverged_time[q]) << "}";
     }
     std::cout << ",\"scenario\":" << json_string(s.name) << ",\"output\":" << json_string(out) << ",\"expect\":";
-    if (!s.expect) {
-      std::cout << "null";
-    } else {
-      std::cout << "{\"passed\":" << (fails.empty() ? "true" : "false") << ",\"failed\":[";
-      for (std::size_t i = 0; i < fails.size(); ++i) std::cout << (i ? "," : "") << json_string(fails[i]);
-      std::cout << "]}";
-    }
+    std::cout << json_expect(s.expect.has_value(), fails);
     std::cout << "}\n";
   } else if (!quiet) {
     print_ensemble(std::cout, st, spec.base_seed, spec.seeds, t.joints == 1 && s.plant.type == "msd");

@@ -120,12 +120,14 @@ std::vector<std::string> check_ensemble(const EnsembleExpect& x, const EnsembleS
       fails.push_back("expect.ensemble.p_diverged.above:" + measured + ", expected the interval above " +
                       format_number(b->values[0]));
   }
-  for (const auto& [metric, qb] : x.metrics()) {
-    for (const auto& [level, b] : qb->given()) {
+  for (const auto& m : x.entries()) {
+    if (!*m.bounds) continue;
+    const std::string metric = m.name;
+    for (const auto& [level, b] : (*m.bounds)->given()) {
       std::size_t q = 0;
       while (std::string(kQuantileNames[q]) != level) ++q;
-      const std::string key = std::string("expect.ensemble.") + metric + "." + level;
-      if (std::string(metric) == "diverged_time") {
+      const std::string key = "expect.ensemble." + metric + "." + level;
+      if (metric == "diverged_time") {
         check_bound(key, *b, &s.diverged_time[q], 1, fails);
         continue;
       }

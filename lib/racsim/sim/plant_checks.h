@@ -93,20 +93,20 @@ std::vector<std::string> plant_checks(const Scenario& s, A& a) {
   }
   s.controller.size_checks(a, "controller.", n, m);
   if (s.expect) {
-    const std::pair<const char*, const std::optional<Bound>*> bounds[] = {
-        {"max_abs_e", &s.expect->max_abs_e}, {"rms_e", &s.expect->rms_e}, {"max_abs_u", &s.expect->max_abs_u}};
-    for (const auto& [name, b] : bounds) {
-      if (!*b) continue;
+    for (const auto& m : s.expect->entries()) {
+      if (!m.per_joint || !*m.bounds) continue;
       for (const char* which : {"below", "above"}) {
-        const auto& d = std::string(which) == "below" ? (*b)->below : (*b)->above;
-        a.check(!d || d->fits(n), std::string("expect.") + name + "." + which, diag);
+        const auto& d = std::string(which) == "below" ? (*m.bounds)->below : (*m.bounds)->above;
+        a.check(!d || d->fits(n), std::string("expect.") + m.name + "." + which, diag);
       }
     }
     if (const auto& x = s.expect->ensemble)
-      for (const auto& [name, q] : x->metrics())
-        for (const auto& [level, b] : q->given())
+      for (const auto& m : x->entries()) {
+        if (!m.per_joint || !*m.bounds) continue;
+        for (const auto& [level, b] : (*m.bounds)->given())
           for (const auto* d : {&b->below, &b->above})
-            a.check(!*d || (*d)->fits(n), std::string("expect.ensemble.") + name + "." + level, diag);
+            a.check(!*d || (*d)->fits(n), std::string("expect.ensemble.") + m.name + "." + level, diag);
+      }
   }
   return warnings;
 }

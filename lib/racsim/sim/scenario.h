@@ -4,6 +4,7 @@
 // writer (the resolved scenario stored in every output) and the key lister.
 // docs/scenario.md documents every key.
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -147,17 +148,30 @@ struct QuantileBounds {
   }
 };
 
-/// Statements over a seed ensemble (`racsim run --seeds N`): checked on the ensemble's
-/// statistics, not on one run; a plain run does not check them.
-struct EnsembleExpect {
-  std::optional<std::uint64_t> seeds;  ///< the fewest members the statements are made over
-  std::optional<Bound> p_diverged;     ///< on the whole Wilson 95 % interval of P(diverged)
-  std::optional<QuantileBounds> max_abs_e, rms_e, max_abs_u, peak_xbar_norm, max_integrator_error, drift, saturated,
-      diverged_time;
+/// The metrics an expectation bounds, each with bounds B: a Bound on one run, QuantileBounds
+/// over a seed ensemble. Per-joint metrics take 1 or n values (Scenario::plant_checks), the
+/// scalar ones one.
+template <class B>
+struct MetricBounds {
+  std::optional<B> max_abs_e, rms_e, max_abs_u, peak_xbar_norm, max_integrator_error, drift, saturated, diverged_time;
+  /// Every metric, by name, in metrics.h's order (the divergence time last), and whether it is per joint.
+  struct Entry {
+    const char* name;
+    const std::optional<B>* bounds;
+    bool per_joint;
+  };
+  std::array<Entry, 8> entries() const {
+    return {{{"max_abs_e", &max_abs_e, true},
+             {"rms_e", &rms_e, true},
+             {"max_abs_u", &max_abs_u, true},
+             {"peak_xbar_norm", &peak_xbar_norm, false},
+             {"max_integrator_error", &max_integrator_error, false},
+             {"drift", &drift, false},
+             {"saturated", &saturated, false},
+             {"diverged_time", &diverged_time, false}}};
+  }
   template <class A>
-  void visit(A& a) {
-    a("seeds", seeds);
-    a("p_diverged", p_diverged);
+  void visit_metrics(A& a) {
     a("max_abs_e", max_abs_e);
     a("rms_e", rms_e);
     a("max_abs_u", max_abs_u);
@@ -166,61 +180,47 @@ struct EnsembleExpect {
     a("drift", drift);
     a("saturated", saturated);
     a("diverged_time", diverged_time);
+  }
+};
+
+/// Statements over a seed ensemble (`racsim run --seeds N`): checked on the ensemble's
+/// statistics, not on one run; a plain run does not check them.
+struct EnsembleExpect : MetricBounds<QuantileBounds> {
+  std::optional<std::uint64_t> seeds;  ///< the fewest members the statements are made over
+  std::optional<Bound> p_diverged;     ///< on the whole Wilson 95 % interval of P(diverged)
+  template <class A>
+  void visit(A& a) {
+    a("seeds", seeds);
+    a("p_diverged", p_diverged);
+    visit_metrics(a);
     a.check(!seeds || *seeds >= 1, "seeds", "expected at least 1");
     if (p_diverged)
       for (const auto* d : {&p_diverged->below, &p_diverged->above})
         a.check(!*d || ((*d)->values.size() == 1 && (*d)->values[0] >= 0 && (*d)->values[0] <= 1), "p_diverged",
                 "expected one probability in [0, 1]");
-    const std::pair<const char*, const std::optional<QuantileBounds>*> scalars[] = {
-        {"peak_xbar_norm", &peak_xbar_norm}, {"max_integrator_error", &max_integrator_error}, {"drift", &drift},
-        {"saturated", &saturated}, {"diverged_time", &diverged_time}};
-    for (const auto& [name, q] : scalars) {
-      if (!*q) continue;
-      for (const auto& [level, b] : (*q)->given())
+    for (const auto& m : entries()) {
+      if (m.per_joint || !*m.bounds) continue;
+      for (const auto& [level, b] : (*m.bounds)->given())
         for (const auto* d : {&b->below, &b->above})
-          a.check(!*d || (*d)->values.size() == 1, std::string(name) + "." + level, "expected one value");
+          a.check(!*d || (*d)->values.size() == 1, std::string(m.name) + "." + level, "expected one value");
     }
-  }
-  /// The quantile bounds of each metric given, by the metric's name (metrics.h's order).
-  std::vector<std::pair<const char*, const QuantileBounds*>> metrics() const {
-    std::vector<std::pair<const char*, const QuantileBounds*>> out;
-    const std::pair<const char*, const std::optional<QuantileBounds>*> all[] = {
-        {"max_abs_e", &max_abs_e}, {"rms_e", &rms_e}, {"max_abs_u", &max_abs_u}, {"peak_xbar_norm", &peak_xbar_norm},
-        {"max_integrator_error", &max_integrator_error}, {"drift", &drift}, {"saturated", &saturated},
-        {"diverged_time", &diverged_time}};
-    for (const auto& [name, q] : all)
-      if (*q) out.emplace_back(name, &**q);
-    return out;
   }
 };
 
 /// Expectations checked after the run (`racsim run` exits 3 if one fails).
-struct ExpectConfig {
+struct ExpectConfig : MetricBounds<Bound> {
   std::optional<std::string> status;  ///< completed or diverged
-  std::optional<Bound> max_abs_e, rms_e, max_abs_u, peak_xbar_norm, max_integrator_error, drift, saturated,
-      diverged_time;
   std::optional<EnsembleExpect> ensemble;  ///< over seeds: checked by `racsim run --seeds N`
   template <class A>
   void visit(A& a) {
     a("status", status, Spec::one_of({"completed", "diverged"}));
-    a("max_abs_e", max_abs_e);
-    a("rms_e", rms_e);
-    a("max_abs_u", max_abs_u);
-    a("peak_xbar_norm", peak_xbar_norm);
-    a("max_integrator_error", max_integrator_error);
-    a("drift", drift);
-    a("saturated", saturated);
-    a("diverged_time", diverged_time);
+    visit_metrics(a);
     a("ensemble", ensemble);
-    // Scalar metrics take one value (per-joint ones 1 or n: Scenario::plant_checks).
-    const std::pair<const char*, const std::optional<Bound>*> scalars[] = {
-        {"peak_xbar_norm", &peak_xbar_norm}, {"max_integrator_error", &max_integrator_error}, {"drift", &drift},
-        {"saturated", &saturated}, {"diverged_time", &diverged_time}};
-    for (const auto& [name, b] : scalars) {
-      if (!*b) continue;
+    for (const auto& m : entries()) {
+      if (m.per_joint || !*m.bounds) continue;
       for (const char* which : {"below", "above"}) {
-        const auto& d = std::string(which) == "below" ? (*b)->below : (*b)->above;
-        a.check(!d || d->values.size() == 1, std::string(name) + "." + which, "expected one value");
+        const auto& d = std::string(which) == "below" ? (*m.bounds)->below : (*m.bounds)->above;
+        a.check(!d || d->values.size() == 1, std::string(m.name) + "." + which, "expected one value");
       }
     }
   }
