@@ -245,6 +245,7 @@ struct EnsembleArgs {
   std::string seeds, keep;
   int jobs = 0;
   double timeout = 0;
+  bool resume = false;
 };
 int run_ensemble(const Common& c, const EnsembleArgs& e, std::string out, const LimitArgs& lim, bool quiet, bool json,
                  bool no_expect);
@@ -269,12 +270,13 @@ int cmd_run(const std::vector<std::string>& args) {
                          "(default <scenario>_seeds.h5 and .csv), the terminal its statistics")(
       "keep-runs", po::value(&ens.keep), "with --seeds: write every member's HDF5 file into this folder")(
       "jobs,j", po::value(&ens.jobs), "with --seeds: parallel runs (default: all cores)")(
-      "timeout", po::value(&ens.timeout), "with --seeds: seconds a member may take before it is killed");
+      "timeout", po::value(&ens.timeout), "with --seeds: seconds a member may take before it is killed")(
+      "resume", po::bool_switch(&ens.resume), "with --seeds: keep the finished members of -o (or its journal)");
   desc.add(ensemble);
   if (!parse(args, desc, "run [SCENARIO] [options]", kRunExamples, true, c)) return kOk;
   if (!ens.seeds.empty()) return run_ensemble(c, ens, out, lim, quiet, json, no_expect);
-  if (!ens.keep.empty() || ens.jobs != 0 || ens.timeout != 0)
-    throw InputError("--keep-runs, -j and --timeout go with --seeds N (one run is one process)");
+  if (!ens.keep.empty() || ens.jobs != 0 || ens.timeout != 0 || ens.resume)
+    throw InputError("--keep-runs, -j, --timeout and --resume go with --seeds N (one run is one process)");
 
   std::string source;
   sim::Scenario s = load(c, &source, lim.limits(true));
@@ -539,6 +541,19 @@ int runs_failed(const sweep::SweepTable& t, const std::string& out) {
   return kRunsFailed;
 }
 
+/// Writes a sweep's (or an ensemble's) summary, then removes its journal; a failed write
+/// keeps the journal and says how to finish.
+void write_summary(const std::string& target, const std::string& csv, const sweep::SweepTable& t) {
+  try {
+    sweep::write_table_h5(target, t);
+    sweep::write_table_csv(csv, t);
+  } catch (const OutputError& e) {
+    throw OutputError(std::string(e.what()) + " (the finished runs are kept in " + sweep::journal_path(target) +
+                      ": make room, then rerun with --resume)");
+  }
+  std::remove(sweep::journal_path(target).c_str());
+}
+
 void print_counts(const sweep::SweepTable& t, const std::string& out) {
   std::size_t n[4] = {0, 0, 0, 0};
   for (const auto& r : t.rows) ++n[static_cast<int>(r.outcome.status)];
@@ -603,14 +618,7 @@ int cmd_sweep(const std::vector<std::string>& args) {
   eo.on_warning = [](const std::string& w) { std::cerr << "racsim: warning: " << w << "\n"; };
   const sweep::SweepTable t = sweep::execute(spec, eo);
   if (!keep.empty()) io::remove_stale_temps(keep);  // of runs killed for their timeout
-  try {
-    sweep::write_table_h5(target, t);
-    sweep::write_table_csv(csv, t);
-  } catch (const OutputError& e) {
-    throw OutputError(std::string(e.what()) + " (the finished runs are kept in " + sweep::journal_path(target) +
-                      ": make room, then rerun with --resume)");
-  }
-  std::remove(sweep::journal_path(target).c_str());
+  write_summary(target, csv, t);
   if (!a.quiet) print_counts(t, out);
   return runs_failed(t, out);
 }
@@ -739,6 +747,7 @@ int run_ensemble(const Common& c, const EnsembleArgs& e, std::string out, const 
     for (const auto& w : s.warnings) std::cerr << "racsim: warning: " << w << "\n";
   sweep::ExecuteOptions eo;
   eo.out = target;
+  eo.resume = e.resume;
   eo.pool.jobs = jobs_or_cores(a);
   eo.pool.timeout = a.timeout;
   eo.pool.on_progress = progress_printer(quiet, "seeds");
@@ -747,9 +756,7 @@ int run_ensemble(const Common& c, const EnsembleArgs& e, std::string out, const 
   };
   const sweep::SweepTable t = sweep::execute(spec, eo);
   if (!e.keep.empty()) io::remove_stale_temps(e.keep);
-  sweep::write_table_h5(target, t);
-  sweep::write_table_csv(csv, t);
-  std::remove(sweep::journal_path(target).c_str());
+  write_summary(target, csv, t);
   const sim::EnsembleStats st = sweep::point_stats(t).at(0);
 
   // expect: every member meets the per-run statements; expect.ensemble is checked on the statistics.

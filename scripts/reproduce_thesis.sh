@@ -70,4 +70,7 @@ cmp "$(r ch6_case_b_long 'case B, 200 s' -)" --signal controller/feedforward/x_b
     -o $figs/map_ch6_Kcv_lambda.png --title "ch. 6 case A, searched gains: max |e| over K_cv and lambda"
 "$py" scripts/plot_sweep.py "$runs/map_ch6.h5" --x controller.flexibility.Kcv --y controller.lambda --metric saturated \
     -o $figs/map_ch6_Kcv_lambda_saturated.png --title "ch. 6 case A: fraction of the time the input is clipped"
+# The noisy claims over 100 seeds (docs/thesis.md, "Noisy claims over seeds"): table on stdout, figure.
+"$py" scripts/thesis_ensembles.py --racsim "$racsim" --seeds 100 --extra --runs build/thesis_ensembles \
+    -o $figs/thesis_ensembles.png
 echo "done: $figs"
