@@ -408,6 +408,18 @@ TEST_F(Cli, SweepAndBoundOverSeeds) {
   ASSERT_EQ(o.code, 0) << o.text;
   EXPECT_NE(o.text.find("2 points x 3 seeds"), std::string::npos) << o.text;
   EXPECT_NE(o.text.find("6 runs: 6 completed"), std::string::npos) << o.text;
+  // Two shards merged: the same rows as the whole (all but the wall time), the same /points.
+  for (const char* sh : {"1/2", "2/2"})
+    ASSERT_EQ(run("sweep " + kNoisy + " --set duration=0.5 --set 'expect={}' --grid controller.lambda=15,20 --seeds 3 -j 2 "
+                  "-q --shard " + sh + " -o sh" + sh[0] + ".h5").code, 0);
+  o = run("merge sh1.h5 sh2.h5 -o m.h5");
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("2 points x 3 seeds"), std::string::npos) << o.text;
+  for (std::size_t r = 0; r < 6; ++r) {
+    auto a = csv_row((dir / "s.csv").string(), r), b = csv_row((dir / "m.csv").string(), r);
+    a.erase("wall_time"), b.erase("wall_time");
+    EXPECT_EQ(a, b) << r;
+  }
   // bound: --probability and --seeds go together.
   const std::string b = "bound " + kNoisy + " --set duration=0.5 --param limits.e_max --lo 1e-4 --hi 1 --log ";
   EXPECT_EQ(run(b + "--seeds 4").code, 2);
