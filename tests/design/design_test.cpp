@@ -322,8 +322,11 @@ TEST(Ablate, EliminationRemovesTheInertBlockFirstAndKeepsTheFeedback) {
     EXPECT_EQ(std::count(v.removed.begin(), v.removed.end(), "feedback"), 0);
     EXPECT_LE(v.objective, spec.factor * r.full.objective);
   }
-  for (const auto& v : r.single)
-    if (v.removed == std::vector<std::string>{"feedback"}) EXPECT_EQ(v.outcome.status, sweep::RunStatus::diverged);
+  for (const auto& v : r.single) {
+    if (v.removed == std::vector<std::string>{"feedback"}) {
+      EXPECT_EQ(v.outcome.status, sweep::RunStatus::diverged);
+    }
+  }
   EXPECT_GT(r.full.time.samples, 0);
   EXPECT_GT(r.full.time.median, 0);
 }
