@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libbenchmark-dev parallel
   slurm-wlm munge openssh-server rsync
   python3 python3-numpy python3-h5py python3-matplotlib python3-yaml
+  python3-xarray python3-h5netcdf python3-pint python3-pandas python3-pytest
 )
 missing=()
 for p in "${packages[@]}"; do
