@@ -22,7 +22,7 @@ if(RACSIM_STATIC)
 endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
-find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(HDF5 REQUIRED COMPONENTS C HL)  # HL: the dimension scales (H5DS) of the netCDF-4 layout
 find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(urdfdom_headers REQUIRED)  # header-only: the URDF model types
 include(lib/cmake/link_deps.cmake)
@@ -59,6 +59,10 @@ install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES README.md LICENSE CHANGELOG.md CITATION.cff DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(PROGRAMS scripts/plot_run.py scripts/plot_sweep.py scripts/plot_compare.py scripts/parallel_sweep.sh
                  scripts/slurm_sweep.sh DESTINATION ${CMAKE_INSTALL_DATADIR}/racsim/scripts)
+# The Python package (python/racsim) where Debian's python3 looks: <prefix>/lib/python3/dist-packages
+# (for another prefix, PYTHONPATH=<prefix>/lib/python3/dist-packages; the installed scripts find it).
+set(RACSIM_PYTHON_DIR "lib/python3/dist-packages" CACHE STRING "install folder of the Python package, under the prefix")
+install(DIRECTORY python/racsim DESTINATION ${RACSIM_PYTHON_DIR} FILES_MATCHING PATTERN "*.py")
 set(CPACK_PACKAGE_NAME racsim)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_PACKAGE_CONTACT "The racsim developers <racsim@localhost>")
@@ -67,6 +71,7 @@ set(CPACK_RESOURCE_FILE_LICENSE ${CMAKE_SOURCE_DIR}/LICENSE)
 set(CPACK_GENERATOR DEB)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3-h5py, python3-xarray, python3-pandas, python3-matplotlib")  # the package, the plots
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # Depends: from the binary's shared libraries (dpkg-shlibdeps)
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-h5py, python3-matplotlib, parallel")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)

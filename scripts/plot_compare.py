@@ -49,6 +49,9 @@ def main(argv=None):
                 sys.exit("%s: no dataset %s" % (path, a.signal))
             d = f[a.signal][:]
             unit = text(f[a.signal].attrs.get("units", ""))
+            mixed = "column_units" in f[a.signal].attrs  # columns in different units (x_bar)
+            if mixed and not a.norm:
+                sys.exit("%s: columns in different units; plot its --norm" % a.signal)
             status = text(f.attrs["status"])
             if status == "diverged":
                 label += " (diverged at %.3g s)" % f.attrs["diverged_time"]
@@ -71,7 +74,10 @@ def main(argv=None):
                 ax[j, 0].plot(t[keep][-1:], scale * d[keep, j][-1:], "x", color=line.get_color())
     name = a.signal.split("/")[-1]
     for j in range(ncol):
-        ax[j, 0].set_ylabel(("|%s|" % name if a.norm else "%s%d" % (name, j + 1)) + (" [%s]" % unit if unit else ""))
+        label = ("|%s|" % name if a.norm else "%s%d" % (name, j + 1)) + (" [%s]" % unit if unit else "")
+        if a.norm and mixed:  # the norm of numbers in their own (SI) units: a pure number
+            label = "|%s| [1]\n(norm of its SI numbers)" % name
+        ax[j, 0].set_ylabel(label)
         ax[j, 0].grid(alpha=0.3)
         if a.ylim:
             ax[j, 0].set_ylim(*(float(v) for v in a.ylim.split(",")))

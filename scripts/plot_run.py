@@ -6,22 +6,32 @@ names the command line's overrides.
 
 usage: /usr/bin/python3 scripts/plot_run.py RUN.h5 [-o RUN.png] [--deg]
 
-Needs Debian's python3-h5py and python3-matplotlib (scripts/bootstrap.sh
-installs them). The file layout is described in docs/output.md.
+Reads the file with the racsim Python package (python/racsim: racsim.read_run);
+needs Debian's python3-xarray, python3-h5py and python3-matplotlib
+(scripts/bootstrap.sh installs them). The file layout: docs/output.md.
 """
 import argparse
+import os
 import sys
 
-import h5py
-import matplotlib
+
+def _find_package():
+    """The racsim package: installed (Debian's python3 path, or PYTHONPATH), else beside this
+    script in the source tree (python/) or in an installed prefix (lib/python3/dist-packages)."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    for p in (os.path.join(here, "..", "python"), os.path.join(here, "..", "..", "..", "lib", "python3", "dist-packages")):
+        if os.path.isfile(os.path.join(p, "racsim", "__init__.py")):
+            sys.path.insert(0, os.path.normpath(p))
+            return
+
+
+_find_package()
+import racsim  # noqa: E402
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-
-
-def text(attr):
-    return attr.decode() if isinstance(attr, bytes) else str(attr)
 
 
 def main(argv=None):
@@ -35,35 +45,36 @@ def main(argv=None):
     def cols2(d):  # 1-DOF runs store vectors; plot them as one column
         return d[:, None] if d.ndim == 1 else d
 
-    with h5py.File(a.run, "r") as f:
-        t = f["time"][:]
-        e = cols2(f["error/e"][:])
-        u = cols2(f["input/u"][:])
-        parts = {k: cols2(f["input/" + k][:]) for k in f["input"] if k not in ("u", "saturated")}
-        # The flexible arm: ua = K_nt N^-1 u_ta + uc (actuator units) is drawn apart from the
-        # link-side torques u_ta (its blocks), and the deflection v beside them.
-        flexible = "uc" in parts
-        if flexible:
-            flex_parts = {k: parts.pop(k) for k in ("torque_part", "uc")}
-            v = f["plant/v"][:]
-        # Estimates against their true values: the arm's x_bar, the STR's theta, the MRAC's estimates.
-        pairs = (("controller/feedforward/x_bar", "controller/feedforward/x_true"),
-                 ("controller/str/theta", "controller/str/true"),
-                 ("controller/mrac/estimates", "controller/mrac/true"))
-        est = next(((p, q) for p, q in pairs if p in f), None)
-        has_est = est is not None
-        if has_est:
-            xb = cols2(f[est[0]][:])
-            xt = cols2(f[est[1]][:])
-            cols = text(f[est[0]].attrs.get("columns", "")).split(", ")
-        f_units_u = text(f["input/u"].attrs.get("units", "N*m"))
-        e_unit = text(f["error/e"].attrs.get("units", "rad"))
-        status = text(f.attrs["status"])
-        name = text(f.attrs["scenario_name"])
-        overrides = text(f.attrs["overrides"]).split("\n") if "overrides" in f.attrs else []
-        overrides = [o for o in overrides if o]
-        if status == "diverged":
-            status += " at t = %.4g s (%s)" % (f.attrs["diverged_time"], text(f.attrs["diverged_reason"]))
+    ds = racsim.read_run(a.run)
+    t = ds["time"].values
+    e = cols2(ds["error/e"].values)
+    u = cols2(ds["input/u"].values)
+    parts = {k.split("/", 1)[1]: cols2(ds[k].values) for k in ds.data_vars
+             if k.startswith("input/") and k not in ("input/u", "input/saturated")}
+    # The flexible arm: ua = K_nt N^-1 u_ta + uc (actuator units) is drawn apart from the
+    # link-side torques u_ta (its blocks), and the deflection v beside them.
+    flexible = "uc" in parts
+    if flexible:
+        flex_parts = {k: parts.pop(k) for k in ("torque_part", "uc")}
+        v = ds["plant/v"].values
+    # Estimates against their true values: the arm's x_bar, the STR's theta, the MRAC's estimates.
+    pairs = (("controller/feedforward/x_bar", "controller/feedforward/x_true"),
+             ("controller/str/theta", "controller/str/true"),
+             ("controller/mrac/estimates", "controller/mrac/true"))
+    est = next(((p, q) for p, q in pairs if p in ds), None)
+    has_est = est is not None
+    if has_est:
+        xb = cols2(ds[est[0]].values)
+        xt = cols2(ds[est[1]].values)
+        cols = ds[est[0]].attrs.get("columns", [])
+    f_units_u = ds["input/u"].attrs.get("units", "N*m")
+    e_unit = ds["error/e"].attrs.get("units", "rad")
+    status = ds.attrs["status"]
+    name = ds.attrs["scenario_name"]
+    overrides = ds.attrs.get("overrides", "")
+    overrides = [o for o in (overrides.split("\n") if isinstance(overrides, str) else overrides) if o]
+    if status == "diverged":
+        status += " at t = %.4g s (%s)" % (ds.attrs["diverged_time"], ds.attrs["diverged_reason"])
 
     scale, unit = (180 / np.pi, "deg") if a.deg and e_unit == "rad" else (1.0, e_unit)
     rows = (3 if has_est else 2) + (2 if flexible else 0)
@@ -104,7 +115,7 @@ def main(argv=None):
         # all three without clipping any.
         lim = max(np.abs(u).max(), 1e-9)
         ax[1].set_yscale("symlog", linthresh=lim, linscale=3)
-        ax[1].set_ylabel("actuator input [%s]\n(log beyond ±%.3g)" % (text(f_units_u), lim))
+        ax[1].set_ylabel("actuator input [%s]\n(log beyond ±%.3g)" % (f_units_u, lim))
         for j in range(u.shape[1]):
             line, = ax[2].plot(t, sum(p[:, j] for p in parts.values()), label="u_ta%d" % (j + 1))
             for m, (k, p) in enumerate(parts.items()):
@@ -124,7 +135,7 @@ def main(argv=None):
             for m, (k, p) in enumerate(({} if many else parts).items()):
                 ax[1].plot(t, p[:, j], ls=part_styles[m % len(part_styles)], color=line.get_color(), alpha=0.8,
                            label="u%d %s" % (j + 1, k))
-        ax[1].set_ylabel("input [%s]" % text(f_units_u))
+        ax[1].set_ylabel("input [%s]" % f_units_u)
         legend(ax[1], fontsize="small", ncol=2)
         ax[1].grid(alpha=0.3)
 

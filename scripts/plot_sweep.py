@@ -10,14 +10,28 @@ A map colours each run by the metric (log scale; the larger joint for per-joint
 metrics) and marks diverged runs (x), failed and timed-out runs (square).
 With one swept key it draws the metric against it. A critical curve plots the
 critical value against the outer grid's key; --loglog also fits and prints
-the slope. Needs Debian's python3-h5py and python3-matplotlib.
+the slope. Reads the summary with the racsim Python package (racsim.read_sweep);
+needs Debian's python3-pandas, python3-h5py and python3-matplotlib.
 """
 import argparse
 import csv
+import os
 import sys
 
-import h5py
-import matplotlib
+
+def _find_package():
+    """The racsim package: installed (Debian's python3 path, or PYTHONPATH), else beside this
+    script in the source tree (python/) or in an installed prefix (lib/python3/dist-packages)."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    for p in (os.path.join(here, "..", "python"), os.path.join(here, "..", "..", "..", "lib", "python3", "dist-packages")):
+        if os.path.isfile(os.path.join(p, "racsim", "__init__.py")):
+            sys.path.insert(0, os.path.normpath(p))
+            return
+
+
+_find_package()
+import racsim  # noqa: E402
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -25,26 +39,25 @@ import numpy as np  # noqa: E402
 from matplotlib.colors import LogNorm  # noqa: E402
 
 
-def text(v):
-    return v.decode() if isinstance(v, bytes) else str(v)
-
-
 def stability_map(a):
-    with h5py.File(a.sweep, "r") as f:
-        paths = [p for p in text(f.attrs["paths"]).split("\n") if p]
-        status = np.array([text(s) for s in f["runs/status"][:]])
-        metric = f["runs/" + a.metric][:]
-        unit = text(f["runs/" + a.metric].attrs.get("units", ""))
-        vals, label = {}, {}
-        for p in paths:
-            d = f["runs/values/" + p][:]
-            if d.dtype.kind in "OSU":
-                sys.exit("%s is not numeric: cannot be an axis" % p)
-            vals[p] = d
-            u = text(f["runs/values/" + p].attrs.get("units", ""))
-            label[p] = "%s [%s]" % (p, u) if u else p  # a key without a unit (a gain) is shown as is
-    if metric.ndim == 2:
-        metric = metric.max(axis=1)
+    df = racsim.read_sweep(a.sweep)
+    units = df.attrs["units"]
+    paths = df.attrs["paths"]
+    status = df["status"].to_numpy()
+    per_joint = [c for c in df.columns if c.startswith(a.metric + "_") and c[len(a.metric) + 1:].isdigit()]
+    if a.metric in df.columns:
+        metric, unit = df[a.metric].to_numpy(dtype=float), units.get(a.metric, "")
+    elif per_joint:  # a per-joint metric: the larger joint
+        metric, unit = df[per_joint].to_numpy(dtype=float).max(axis=1), units.get(per_joint[0], "")
+    else:
+        sys.exit("no metric %s in %s" % (a.metric, a.sweep))
+    vals, label = {}, {}
+    for p in paths:
+        if df[p].dtype.kind not in "fiu":
+            sys.exit("%s is not numeric: cannot be an axis" % p)
+        vals[p] = df[p].to_numpy()
+        u = units.get(p, "")
+        label[p] = "%s [%s]" % (p, u) if u else p  # a key without a unit (a gain) is shown as is
     x = a.x or paths[0]
     y = a.y or (paths[1] if len(paths) > 1 else None)
     ok = (status == "completed") & np.isfinite(metric) & (metric > 0)

@@ -120,3 +120,11 @@ if(RACSIM_STATIC)
   add_test(NAME linkage_static_executable
            COMMAND sh -c "LC_ALL=C ldd \"$1\" 2>&1 | grep -q 'not a dynamic executable'" sh $<TARGET_FILE:racsim>)
 endif()
+
+# The Python side (issue 11): the netCDF-4 layout as xarray (h5netcdf), pandas and pint read it,
+# and the package python/racsim, imported from the source tree. pytest and the readers come
+# from scripts/bootstrap.sh; a missing module is a failure, not a skip.
+add_test(NAME python_readers_and_package
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set_tests_properties(python_readers_and_package PROPERTIES TIMEOUT 300
+  ENVIRONMENT "RACSIM=$<TARGET_FILE:racsim>;RACSIM_SOURCE=${CMAKE_SOURCE_DIR};PYTHONPATH=${CMAKE_SOURCE_DIR}/python")

@@ -3,7 +3,8 @@
 # Debian's libhdf5_serial.so pulls in 35 shared libraries (curl, gnutls, krb5,
 # ldap for its ROS3 driver) and the loader's relocations and page faults cost a
 # `racsim --version` 26 ms of a 30-ms process. With RACSIM_STATIC (the default)
-# HDF5 and its filters (szip/libaec, zlib), yaml-cpp and Boost.Program_options
+# HDF5 (with its high-level library libhdf5_hl for the dimension scales) and its
+# filters (szip/libaec, zlib), yaml-cpp and Boost.Program_options
 # are linked from the static archives that their -dev packages ship. Nothing
 # racsim calls reaches HDF5's ROS3 or HDFS drivers, so their objects (and the
 # curl and libcrypto references in them) stay out of the link: the extra
@@ -33,19 +34,21 @@ if(RACSIM_STATIC)
   endif()
   get_filename_component(_hdf5_dir "${_hdf5_so}" DIRECTORY)
   find_library(RACSIM_HDF5_A NAMES libhdf5.a HINTS "${_hdf5_dir}" NO_DEFAULT_PATH)
+  find_library(RACSIM_HDF5_HL_A NAMES libhdf5_hl.a HINTS "${_hdf5_dir}" NO_DEFAULT_PATH)
   find_library(RACSIM_SZ_A NAMES libsz.a)
   find_library(RACSIM_AEC_A NAMES libaec.a)
   find_library(RACSIM_Z_A NAMES libz.a)
   find_library(RACSIM_YAML_CPP_A NAMES libyaml-cpp.a)
   find_library(RACSIM_TINYXML_A NAMES libtinyxml.a)
-  foreach(a RACSIM_HDF5_A RACSIM_SZ_A RACSIM_AEC_A RACSIM_Z_A RACSIM_YAML_CPP_A RACSIM_TINYXML_A)
+  foreach(a RACSIM_HDF5_HL_A RACSIM_HDF5_A RACSIM_SZ_A RACSIM_AEC_A RACSIM_Z_A RACSIM_YAML_CPP_A RACSIM_TINYXML_A)
     if(NOT ${a})
       message(FATAL_ERROR "RACSIM_STATIC: ${a} not found (libhdf5-dev, libaec-dev, zlib1g-dev, libyaml-cpp-dev, "
                           "libtinyxml-dev ship these archives); configure with -DRACSIM_STATIC=OFF to link the shared libraries")
     endif()
   endforeach()
   find_package(Threads REQUIRED)
-  target_link_libraries(racsim_hdf5 INTERFACE ${RACSIM_HDF5_A} ${RACSIM_SZ_A} ${RACSIM_AEC_A} ${RACSIM_Z_A}
+  # libhdf5_hl before libhdf5: the static linker resolves left to right.
+  target_link_libraries(racsim_hdf5 INTERFACE ${RACSIM_HDF5_HL_A} ${RACSIM_HDF5_A} ${RACSIM_SZ_A} ${RACSIM_AEC_A} ${RACSIM_Z_A}
                                               Threads::Threads ${CMAKE_DL_LIBS} m)
   get_target_property(_yaml_inc yaml-cpp INTERFACE_INCLUDE_DIRECTORIES)
   if(_yaml_inc)
@@ -54,7 +57,7 @@ if(RACSIM_STATIC)
   target_link_libraries(racsim_yaml_cpp INTERFACE ${RACSIM_YAML_CPP_A})
   target_link_libraries(racsim_tinyxml INTERFACE ${RACSIM_TINYXML_A})
 else()
-  target_link_libraries(racsim_hdf5 INTERFACE ${HDF5_C_LIBRARIES})
+  target_link_libraries(racsim_hdf5 INTERFACE ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES})
   target_link_libraries(racsim_yaml_cpp INTERFACE yaml-cpp)
   target_link_libraries(racsim_tinyxml INTERFACE tinyxml)
 endif()

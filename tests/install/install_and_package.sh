@@ -14,13 +14,28 @@ for f in bin/racsim lib/libracsim.a include/racsim/sim/simulation.h include/racs
          lib/cmake/racsim/racsimConfig.cmake lib/cmake/racsim/racsimConfigVersion.cmake \
          lib/cmake/racsim/racsimTargets.cmake share/racsim/scenarios/thesis/ch3_slotine_single_zero.yaml \
          share/racsim/scenarios/serial/puma560.urdf share/doc/racsim/README.md share/doc/racsim/LICENSE \
-         share/doc/racsim/reliability.md share/racsim/scripts/plot_run.py; do
+         share/doc/racsim/reliability.md share/racsim/scripts/plot_run.py lib/python3/dist-packages/racsim/__init__.py; do
   [ -e "$prefix/$f" ] || { echo "not installed: $f"; exit 1; }
 done
 S=$prefix/share/racsim/scenarios/thesis/ch3_slotine_single_zero.yaml
 # The installed executable runs an installed scenario; its max |e| per joint, 17 digits.
 "$prefix/bin/racsim" run "$S" --set duration=1 --json -o "$tmp/run.h5" |
   /usr/bin/python3 -c 'import json,sys; [print("%.17g" % x) for x in json.load(sys.stdin)["max_abs_e"]]' > "$tmp/cli.txt"
+# The installed Python package, imported from the prefix (not the source tree), runs the installed
+# racsim beside it (not $RACSIM, not PATH) on the default scenario: the same max |e| as the CLI's.
+(cd "$tmp" && env -u RACSIM PATH=/usr/bin:/bin PYTHONPATH="$prefix/lib/python3/dist-packages" /usr/bin/python3 -c '
+import os, sys, racsim
+assert racsim.__file__.startswith(sys.argv[1]), racsim.__file__
+assert racsim.executable() == os.path.join(sys.argv[1], "bin", "racsim"), racsim.executable()
+ds = racsim.run(sys.argv[2], set={"duration": 1})
+assert ds["error/e"].dims == ("time", "joint")
+d = racsim.run(set={"duration": 0.5})
+assert d.attrs["scenario_source"] == "<embedded default>" and d.attrs["status"] == "completed"
+[print("%.17g" % x) for x in ds["metrics/max_abs_e"].values]' "$prefix" "$S") > "$tmp/py.txt"
+diff "$tmp/cli.txt" "$tmp/py.txt"
+# The installed plot script draws through the installed package.
+/usr/bin/python3 "$prefix/share/racsim/scripts/plot_run.py" "$tmp/run.h5" -o "$tmp/run.png" > /dev/null
+[ -s "$tmp/run.png" ]
 # Someone else's project: find_package(racsim), link racsim::racsim, simulate.
 cmake -S "$src/tests/install/consumer" -B "$tmp/consumer" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build "$tmp/consumer" -j2 > /dev/null

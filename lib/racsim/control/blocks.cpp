@@ -37,7 +37,7 @@ const JVec& IntegralBlock::update(const Signals& s) {
 }
 
 void IntegralBlock::channels(ChannelList& out) const {
-  out.push_back({"controller/integral/f", "sqrt(N*m*rad)*s^-1", "integral state f, f' + P3 f = K2 y",
+  out.push_back({"controller/integral/f", "(N*m*rad)^0.5/s", "integral state f, f' + P3 f = K2 y",
                  static_cast<int>(K2_.size()), f_.state().data(), {}});
 }
 
@@ -61,9 +61,9 @@ const JVec& AdaptiveFeedbackBlock::update(const Signals& s) {
 void AdaptiveFeedbackBlock::channels(ChannelList& out) const {
   const std::string base = "controller/" + name() + "/";
   const int n = static_cast<int>(z_.state().size());
-  out.push_back({base + "z", "rad/s (times the F-check DC gain)", "z = F_check[y] (ch. 4-6: Y_f)", n,
+  out.push_back({base + "z", "rad/s", "z = F_check[y] (ch. 4-6: Y_f), F_check taken as a pure number (its DC gain scales y)", n,
                  z_.state().data(), {}});
-  out.push_back({base + "h", "N*m/(rad/s)", "h_hat = F_hat[y z] (ch. 4-6: K3 h); the output is z h_hat", n,
+  out.push_back({base + "h", "N*m*s/rad", "h_hat = F_hat[y z] (ch. 4-6: K3 h); the output is z h_hat", n,
                  h_.state().data(), {}});
 }
 
@@ -143,13 +143,13 @@ void FeedforwardBlock::channels(ChannelList& out) const {
   const std::string reg = " (regressor " + std::string(W_->name()) + ")";
   for (std::size_t j = 0; j < filters_.size(); ++j) {
     const std::string suffix = j == 0 ? "" : "_" + std::to_string(j + 1);
-    out.push_back({"controller/feedforward/x_bar" + suffix, "parameter units (see columns)",
+    out.push_back({"controller/feedforward/x_bar" + suffix, "",
                    "parameter estimate x_bar_" + std::to_string(j + 1) + reg, W_->size(), filters_[j].state().data(),
                    cols});
   }
   if (filters_.size() > 1)
-    out.push_back({"controller/feedforward/x_bar_sum", "parameter units (see columns)",
-                   "sum of the estimates, the vector W multiplies" + reg, W_->size(), sum_.data(), cols});
+    out.push_back({"controller/feedforward/x_bar_sum", "", "sum of the estimates, the vector W multiplies" + reg,
+                   W_->size(), sum_.data(), cols});
 }
 
 }  // namespace racsim::control

@@ -55,8 +55,8 @@ std::array<double, 4> SelfTuningRegulator::closed_loop_poles(const Eigen::Vector
 }
 
 void SelfTuningRegulator::channels(ChannelList& out) const {
-  out.push_back({"controller/str/theta", "1, 1, m/N, m/N", "RLS estimate (alpha1, alpha2, alpha3, alpha4) of (2.2.2)", 4,
-                 rls_.theta().data(), {"alpha1", "alpha2", "alpha3", "alpha4"}});
+  out.push_back({"controller/str/theta", "", "RLS estimate (alpha1, alpha2, alpha3, alpha4) of (2.2.2)", 4,
+                 rls_.theta().data(), {"alpha1 [1]", "alpha2 [1]", "alpha3 [m/N]", "alpha4 [m/N]"}});
   out.push_back({"controller/str/poles", "1", "closed-loop poles (2.2.24) from the estimates: re1, im1, re2, im2", 4,
                  poles_.data(), {"re1", "im1", "re2", "im2"}});
 }
@@ -88,8 +88,8 @@ double MracLyapunov::update(const SisoSample& s) {
 }
 
 void MracLyapunov::channels(ChannelList& out) const {
-  out.push_back({"controller/mrac/estimates", "kg, N*s/m, N/m", "(m_e, d_e, k_e), tending to (m - k_a, d, k)", 3,
-                 est_.state().data(), {"m_e", "d_e", "k_e"}});
+  out.push_back({"controller/mrac/estimates", "", "(m_e, d_e, k_e), tending to (m - k_a, d, k)", 3,
+                 est_.state().data(), {"m_e [kg]", "d_e [N*s/m]", "k_e [N/m]"}});
   out.push_back({"controller/mrac/z", "1/s", "z = (p2 e + p3 e')/k_a", 1, &z_, {}});
 }
 

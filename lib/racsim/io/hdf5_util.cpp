@@ -1,5 +1,9 @@
 #include "racsim/io/hdf5_util.h"
 
+#include <hdf5_hl.h>
+
+#include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "racsim/core/error.h"
@@ -98,6 +102,99 @@ std::string h5_attr_string(hid_t obj, const char* name) {
   H5free_memory(p);
   H5Tclose(t), H5Aclose(a);
   return s;
+}
+
+void h5_attr(hid_t obj, const char* name, const std::vector<std::string>& values) {
+  std::vector<const char*> p;
+  for (const auto& v : values) p.push_back(v.c_str());
+  if (p.empty()) p.push_back("");
+  const hsize_t n = p.size();
+  const hid_t t = h5_vlen_string(), sp = H5Screate_simple(1, &n, nullptr);
+  const hid_t a = h5_check(H5Acreate2(obj, name, t, sp, H5P_DEFAULT, H5P_DEFAULT), name);
+  const herr_t ok = H5Awrite(a, t, p.data());
+  const std::string reason = ok < 0 ? h5_system_error() : std::string();
+  H5Aclose(a), H5Sclose(sp), H5Tclose(t);
+  if (ok < 0) h5_fail(name, reason);
+}
+
+std::vector<std::string> h5_attr_strings(hid_t obj, const char* name) {
+  const hid_t a = h5_check(H5Aopen(obj, name, H5P_DEFAULT), std::string("attribute ") + name);
+  const hid_t sp = H5Aget_space(a);
+  const hssize_t n = H5Sget_simple_extent_npoints(sp);
+  const bool scalar = H5Sget_simple_extent_type(sp) == H5S_SCALAR;
+  H5Sclose(sp);
+  const hid_t t = h5_vlen_string();
+  std::vector<char*> p(static_cast<std::size_t>(std::max<hssize_t>(n, 0)), nullptr);
+  const herr_t ok = p.empty() ? 0 : H5Aread(a, t, p.data());
+  std::vector<std::string> out;
+  for (char* c : p) {
+    out.emplace_back(c ? c : "");
+    H5free_memory(c);
+  }
+  H5Tclose(t), H5Aclose(a);
+  if (ok < 0) h5_fail(std::string("read attribute ") + name);
+  if (scalar) {  // the older layout: one string, a line each
+    std::vector<std::string> lines;
+    std::stringstream ss(out.empty() ? std::string() : out[0]);
+    for (std::string l; std::getline(ss, l);) lines.push_back(l);
+    return lines;
+  }
+  if (out.size() == 1 && out[0].empty()) out.clear();  // the empty list (see h5_attr)
+  return out;
+}
+
+void h5_make_dimension(hid_t ds, const char* name) {
+  if (H5DSset_scale(ds, name) < 0) h5_fail(std::string("dimension ") + name);
+}
+
+void h5_attach_dimension(hid_t ds, hid_t scale, unsigned axis) {
+  if (H5DSattach_scale(ds, scale, axis) < 0) h5_fail("attach a dimension");
+}
+
+namespace {
+hid_t dimension_dataset(hid_t loc, const std::string& name, hid_t file_type, hid_t mem_type, const void* data,
+                        hsize_t n, const std::string& long_name) {
+  const hid_t sp = H5Screate_simple(1, &n, nullptr);
+  const hid_t d = H5Dcreate2(loc, name.c_str(), file_type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  H5Sclose(sp);
+  h5_check(d, "dataset " + name);
+  if (n > 0 && H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
+    H5Dclose(d);
+    h5_fail("write " + name);
+  }
+  const auto slash = name.rfind('/');  // the dimension's name is the dataset's own
+  h5_make_dimension(d, slash == std::string::npos ? name.c_str() : name.c_str() + slash + 1);
+  h5_attr(d, "long_name", long_name);
+  return d;
+}
+}  // namespace
+
+hid_t h5_string_dimension(hid_t loc, const std::string& name, const std::vector<std::string>& values,
+                          const std::string& long_name) {
+  std::vector<const char*> p;
+  for (const auto& v : values) p.push_back(v.c_str());
+  const hid_t t = h5_vlen_string();
+  const hid_t d = dimension_dataset(loc, name, t, t, p.data(), p.size(), long_name);
+  H5Tclose(t);
+  return d;
+}
+
+hid_t h5_number_dimension(hid_t loc, const std::string& name, std::size_t count, const std::string& long_name) {
+  std::vector<std::int32_t> v(count);
+  for (std::size_t i = 0; i < count; ++i) v[i] = static_cast<std::int32_t>(i + 1);
+  const hid_t d = dimension_dataset(loc, name, H5T_STD_I32LE, H5T_NATIVE_INT32, v.data(), count, long_name);
+  h5_attr(d, "units", std::string("1"));
+  return d;
+}
+
+void h5_nan_fill(hid_t dcpl) {
+  const double nan = std::nan("");
+  H5Pset_fill_value(dcpl, H5T_NATIVE_DOUBLE, &nan);
+}
+
+void h5_nan_fill_attr(hid_t ds) {
+  const double nan = std::nan("");
+  h5_attr(ds, "_FillValue", &nan, 1);
 }
 
 std::uint64_t h5_attr_u64(hid_t obj, const char* name) {

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace racsim::io {
 
@@ -35,7 +36,31 @@ void h5_attr(hid_t obj, const char* name, std::uint64_t value);
 /// n doubles (scalar for n = 1).
 void h5_attr(hid_t obj, const char* name, const double* values, hsize_t n);
 
+/// A 1-D array of variable-length UTF-8 strings (netCDF-4's string attribute); an empty list is
+/// stored as one empty string (HDF5 has no empty array attribute that every reader takes).
+void h5_attr(hid_t obj, const char* name, const std::vector<std::string>& values);
+
 std::string h5_attr_string(hid_t obj, const char* name);
+/// A string-array attribute, or (files before 0.x) a scalar string of lines split at '\n'.
+std::vector<std::string> h5_attr_strings(hid_t obj, const char* name);
 std::uint64_t h5_attr_u64(hid_t obj, const char* name);
+
+// ---- netCDF-4 dimensions (docs/output.md, "Dimensions") -----------------------------------
+// racsim's files follow the conventions netCDF-C and h5netcdf read: a dimension is a 1-D
+// HDF5 dimension scale named after its dataset (the coordinate variable), visible in its
+// group and every group below it; a dataset's axes list their scales (DIMENSION_LIST).
+
+/// Makes the 1-D dataset `ds` the dimension scale of the dimension `name` (its own name).
+void h5_make_dimension(hid_t ds, const char* name);
+/// Attaches the dimension scale `scale` to axis `axis` of `ds`.
+void h5_attach_dimension(hid_t ds, hid_t scale, unsigned axis);
+/// A coordinate variable `name` (a path below `loc`, named by its last component): a dimension of the given strings (column names) or
+/// of the numbers 1..n (`count`, e.g. joints); returns the open dataset (close it with H5Dclose).
+hid_t h5_string_dimension(hid_t loc, const std::string& name, const std::vector<std::string>& values,
+                          const std::string& long_name);
+hid_t h5_number_dimension(hid_t loc, const std::string& name, std::size_t count, const std::string& long_name);
+/// A double dataset's fill value, NaN: its `_FillValue` attribute (netCDF, CF) and HDF5's own.
+void h5_nan_fill(hid_t dcpl);
+void h5_nan_fill_attr(hid_t ds);
 
 }  // namespace racsim::io

@@ -46,6 +46,41 @@ hid_t file_access() {
   return fapl;
 }
 
+// A column label "x1 [kg*m^2]": its name and unit ("re1": no unit).
+struct Label {
+  std::string name, unit;
+};
+Label split_label(const std::string& l) {
+  const auto open = l.rfind(" [");
+  if (l.size() > 3 && l.back() == ']' && open != std::string::npos)
+    return {l.substr(0, open), l.substr(open + 2, l.size() - open - 3)};
+  return {l, ""};
+}
+std::vector<std::string> column_names(const Channel& ch) {
+  std::vector<std::string> names;
+  for (const auto& l : ch.columns) names.push_back(split_label(l).name);
+  return names;
+}
+
+// A channel's attributes: `units` (one parsable unit string) or, for columns in different
+// units, `column_units` (one per column); `description` (prose); `columns` (their names).
+void describe(hid_t ds, const Channel& ch) {
+  if (!ch.unit.empty()) h5_attr(ds, "units", ch.unit);
+  h5_attr(ds, "description", ch.description);
+  if (ch.columns.empty()) {
+    if (ch.unit.empty()) throw std::logic_error("channel " + ch.path + " has no unit");
+    return;
+  }
+  h5_attr(ds, "columns", column_names(ch));
+  if (!ch.unit.empty()) return;
+  std::vector<std::string> units;
+  for (const auto& l : ch.columns) {
+    units.push_back(split_label(l).unit);
+    if (units.back().empty()) throw std::logic_error("channel " + ch.path + ": column " + l + " has no unit");
+  }
+  h5_attr(ds, "column_units", units);
+}
+
 }  // namespace
 
 RunMetadata run_metadata(const sim::Scenario& s, const std::string& source) {
@@ -130,16 +165,11 @@ void Hdf5Writer::begin(const ChannelList& channels) {
     H5Pclose(dapl);
     H5Pclose(dcpl);
     H5Sclose(space);
-    h5_attr(col.dset, "units", ch.unit);
-    h5_attr(col.dset, "description", ch.description);
-    if (!ch.columns.empty()) {
-      std::string labels;
-      for (std::size_t i = 0; i < ch.columns.size(); ++i) labels += (i ? ", " : "") + ch.columns[i];
-      h5_attr(col.dset, "columns", labels);
-    }
+    describe(col.dset, ch);
     cols_.push_back(std::move(col));
   }
   H5Pclose(lcpl);
+  attach_dimensions();
   // A full block is one whole chunk: uncompressed, its bytes are the chunk's and go to the file
   // as they are (H5Dwrite_chunk), past HDF5's selection and conversion machinery.
   direct_ = !meta_.deflate && H5Tequal(H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE) > 0;
@@ -147,6 +177,58 @@ void Hdf5Writer::begin(const ChannelList& channels) {
   filling_ = 0;
   pending_ = stop_ = false;
   if (threaded_) io_ = std::thread(&Hdf5Writer::io_loop, this);
+}
+
+// The netCDF-4 dimensions (docs/output.md, "Dimensions"): `time` (the dataset /time itself) on
+// every series' rows; the columns of an unlabelled multi-column series (one per joint) on the
+// root's `joint` (1..n); labelled columns on a string coordinate of their names in the series'
+// group, `<name>_column`, which the later series of that group with the same labels share
+// (x_bar, x_bar_2, x_true on x_bar_column).
+void Hdf5Writer::attach_dimensions() {
+  const auto time = std::find_if(cols_.begin(), cols_.end(), [](const Column& c) { return c.ch->path == "time"; });
+  if (time == cols_.end()) throw std::logic_error("run without a time channel");
+  h5_make_dimension(time->dset, "time");
+  struct Dim {
+    std::string path;
+    std::vector<std::string> names;
+    hid_t ds;
+  };
+  std::vector<Dim> dims;
+  hid_t joint = -1;
+  int joints = 0;
+  auto dimension = [&](const std::string& path, std::vector<std::string> names, const std::string& long_name) {
+    const std::string group = path.substr(0, path.rfind('/') + 1);
+    for (const Dim& d : dims)
+      if (d.names == names && d.path.compare(0, d.path.rfind('/') + 1, group) == 0) return d.ds;  // same group, labels
+    dims.push_back({path, names, h5_string_dimension(file_, path, names, long_name)});
+    return dims.back().ds;
+  };
+  try {
+    for (const Column& c : cols_) {
+      const Channel& ch = *c.ch;
+      if (c.dset != time->dset) h5_attach_dimension(c.dset, time->dset, 0);
+      if (ch.width == 1) continue;
+      const auto slash = ch.path.rfind('/');
+      const std::string group = slash == std::string::npos ? "" : ch.path.substr(0, slash + 1);
+      const std::string leaf = ch.path.substr(group.size());
+      if (ch.columns.empty() && (joint < 0 || ch.width == joints)) {
+        if (joint < 0) joint = h5_number_dimension(file_, "joint", static_cast<std::size_t>(joints = ch.width), "joint number");
+        h5_attach_dimension(c.dset, joint, 1);
+      } else if (ch.columns.empty()) {  // not one per joint: numbered columns of its own
+        std::vector<std::string> numbers;
+        for (int j = 1; j <= ch.width; ++j) numbers.push_back(std::to_string(j));
+        h5_attach_dimension(c.dset, dimension(group + leaf + "_column", numbers, "column of " + ch.path), 1);
+      } else {
+        h5_attach_dimension(c.dset, dimension(group + leaf + "_column", column_names(ch), "columns of " + ch.path), 1);
+      }
+    }
+  } catch (...) {
+    for (const Dim& d : dims) H5Dclose(d.ds);
+    if (joint >= 0) H5Dclose(joint);
+    throw;
+  }
+  for (const Dim& d : dims) H5Dclose(d.ds);
+  if (joint >= 0) H5Dclose(joint);
 }
 
 void Hdf5Writer::row() {
@@ -273,13 +355,11 @@ void Hdf5Writer::end(const sim::RunResult& r) {
   const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
   const hid_t g = must_id(H5Gcreate2(file_, "metrics", lcpl, H5P_DEFAULT, H5P_DEFAULT), "metrics group");
   H5Pclose(lcpl);
-  sim::for_each_metric(r.metrics, [&](const char* name, int width, bool, const char*, const double* v) {
+  // Each metric's unit beside it (an attribute has no attributes of its own): <name>_units.
+  sim::for_each_metric(r.metrics, [&](const char* name, int width, bool, const char* units, const double* v) {
     h5_attr(g, name, v, static_cast<hsize_t>(width));
+    h5_attr(g, (std::string(name) + "_units").c_str(), std::string(units));
   });
-  h5_attr(g, "units",
-              "max_abs_e: rad; rms_e: rad; max_abs_u: N*m; peak_xbar_norm: parameter units; "
-              "max_integrator_error: state units (rad, rad/s); drift: |x_bar| per s; "
-              "saturated: fraction of instants with an input clipped");
   H5Gclose(g);
   for (auto& c : cols_) {
     const herr_t ok = H5Dclose(c.dset);

@@ -65,8 +65,8 @@ class RigidArm {
   JVec viscous() const { return Vec2(x_(3), x_(4)); }
   /// Its logged quantities: x1..x7 after the events (the run keeps the arm in place).
   void channels(ChannelList& c) const {
-    c.push_back({"plant/x", "x1..x3 kg*m^2, x4..x5 N*m*s/rad, x6..x7 N*m",
-                 "physical parameters x1..x7 (3.6.3), after events", 7, x_.data(), {}});
+    c.push_back({"plant/x", "", "physical parameters x1..x7 (3.6.3), after events", 7, x_.data(),
+                 {"x1 [kg*m^2]", "x2 [kg*m^2]", "x3 [kg*m^2]", "x4 [N*m*s/rad]", "x5 [N*m*s/rad]", "x6 [N*m]", "x7 [N*m]"}});
   }
 
   /// Event: parameter `name` (see event_parameters) := value, *= value or += value.

@@ -41,10 +41,13 @@ void for_each_metric(M& m, F&& f) {
   f("max_abs_e", m.dof, true, "rad", m.max_abs_e.data());
   f("rms_e", m.dof, true, "rad", m.rms_e.data());
   f("max_abs_u", m.dof, true, "N*m", m.max_abs_u.data());
-  f("peak_xbar_norm", 1, false, "parameter units", &m.peak_xbar_norm);
-  f("max_integrator_error", 1, false, "rad, rad/s", &m.max_integrator_error);
-  f("drift", 1, false, "|x_bar| per s", &m.drift);
-  f("saturated", 1, false, "fraction of instants with an input clipped", &m.saturated);
+  // Units are parsable unit strings (UDUNITS, pint). ‖x̄‖ is the norm of the estimates' numbers,
+  // each in its parameter's unit (a pure number, "1"), the integrator error likewise of the
+  // state's numbers; saturated is a fraction of instants (docs/output.md).
+  f("peak_xbar_norm", 1, false, "1", &m.peak_xbar_norm);
+  f("max_integrator_error", 1, false, "1", &m.max_integrator_error);
+  f("drift", 1, false, "1/s", &m.drift);
+  f("saturated", 1, false, "1", &m.saturated);
 }
 
 /// How many numbers the metrics of n joints take (the sweep's pipe and CSV).

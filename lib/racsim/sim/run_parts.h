@@ -98,7 +98,8 @@ class RunBase {
   }
   void time_channel(ChannelList& c) { c.push_back({"time", "s", "time of the row", 1, &t_, {}}); }
   void integrator_channel(ChannelList& c, const char* what) {
-    c.push_back({"integrator/error", "state units", what, 1, &step_err_, {}});
+    // A number: the estimate mixes the state's components in their own units (rad and rad/s, or m and m/s).
+    c.push_back({"integrator/error", "1", what, 1, &step_err_, {}});
   }
 
   const Scenario& s_;
@@ -137,8 +138,8 @@ inline void controller_channels(ChannelList& c, const Scheduler& sch, const cont
   for (const auto& t : ctl.tasks)
     for (const auto& b : t.blocks) b->channels(c);
   if (ff)
-    c.push_back({"controller/feedforward/x_true", "parameter units (see columns)", true_what, ff->regressor().size(),
-                 x_true.data(), ff->regressor().parameter_names()});
+    c.push_back({"controller/feedforward/x_true", "", true_what, ff->regressor().size(), x_true.data(),
+                 ff->regressor().parameter_names()});
 }
 
 }  // namespace racsim::sim

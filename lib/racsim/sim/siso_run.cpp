@@ -103,10 +103,11 @@ class SisoRun : public RunBase<State> {
     c.push_back({"error/ed", "m/s", "e' = r' - y' (true)", 1, &ed_, {}});
     c.push_back({"input/u", "N", "applied input (held, after saturation)", 1, &u_, {}});
     c.push_back({"input/saturated", "1", "1 where saturation clipped the input", 1, &sat_, {}});
+    const std::size_t estimates = c.size();  // the controller's first channel: its estimates
     ctrl_->channels(c);
-    c.push_back({std::string("controller/") + ctrl_->name() + "/true", "as the estimates",
+    c.push_back({std::string("controller/") + ctrl_->name() + "/true", c[estimates].unit,
                  "true values of the estimated parameters (follow the events)", ctrl_->parameter_count(),
-                 x_true_.data(), {}});
+                 x_true_.data(), c[estimates].columns});
     integrator_channel(c, "local error estimate of the step ending at this row (rk45)");
     return c;
   }

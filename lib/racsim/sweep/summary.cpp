@@ -29,24 +29,59 @@ using io::h5_attr_u64;
 hid_t check(hid_t id, const std::string& what) { return io::h5_check(id, what); }
 hid_t vlen_string() { return io::h5_vlen_string(); }
 
-void put(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n, hsize_t cols,
-         const char* units = nullptr) {
-  const hsize_t dims[2] = {n, cols};
-  const hid_t sp = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
-  const hid_t d = check(H5Dcreate2(g, name.c_str(), file_type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name);
+// The dimensions every per-run dataset is on (docs/sweeps.md): `run` (/runs/run, the runs'
+// indices in the grid) on its rows, the root's `joint` on a per-joint metric's columns.
+struct Dims {
+  hid_t run = -1, joint = -1;
+};
+
+struct Meta {
+  const char* units = nullptr;  // a parsable unit string, or none
+  std::string description;
+  bool nan_fill = false;        // doubles: NaN where undefined (_FillValue)
+};
+
+/// A dataset n x cols in g, on the run dimension (and the joints for cols > 1); returns it open.
+hid_t put_open(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n,
+               hsize_t cols, const Meta& meta, const Dims& dims) {
+  const hsize_t dimsz[2] = {n, cols};
+  const hid_t sp = H5Screate_simple(cols == 1 ? 1 : 2, dimsz, nullptr);
+  const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  if (meta.nan_fill) io::h5_nan_fill(dcpl);
+  const hid_t d = check(H5Dcreate2(g, name.c_str(), file_type, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT), name);
+  H5Pclose(dcpl), H5Sclose(sp);
   if (n > 0 && H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) io::h5_fail("write " + name);
-  if (units) h5_attr(d, "units", std::string(units));
-  H5Dclose(d), H5Sclose(sp);
+  if (meta.units) h5_attr(d, "units", std::string(meta.units));
+  if (!meta.description.empty()) h5_attr(d, "description", meta.description);
+  if (meta.nan_fill) io::h5_nan_fill_attr(d);
+  if (dims.run >= 0) io::h5_attach_dimension(d, dims.run, 0);
+  if (cols > 1 && dims.joint >= 0) io::h5_attach_dimension(d, dims.joint, 1);
+  return d;
 }
-void put_doubles(hid_t g, const std::string& name, const std::vector<double>& v, hsize_t cols, const char* units) {
-  put(g, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data(), v.size() / cols, cols, units);
+void put(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n, hsize_t cols,
+         const Meta& meta, const Dims& dims) {
+  H5Dclose(put_open(g, name, file_type, mem_type, data, n, cols, meta, dims));
 }
-void put_strings(hid_t g, const std::string& name, const std::vector<std::string>& v) {
+void put_doubles(hid_t g, const std::string& name, const std::vector<double>& v, hsize_t cols, const Meta& meta,
+                 const Dims& dims) {
+  put(g, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data(), v.size() / cols, cols, meta, dims);
+}
+void put_strings(hid_t g, const std::string& name, const std::vector<std::string>& v, const Meta& meta,
+                 const Dims& dims) {
   std::vector<const char*> p;
   for (const auto& s : v) p.push_back(s.c_str());
   const hid_t t = vlen_string();
-  put(g, name, t, t, p.data(), v.size(), 1);
+  put(g, name, t, t, p.data(), v.size(), 1, meta, dims);
   H5Tclose(t);
+}
+
+/// The unit of a swept key's value as a parsable unit string, or "" when the schema's is prose
+/// (a list's units, "parameter units"): the description then holds it.
+std::string swept_unit(const std::string& path) {
+  const std::string u = io::key_unit(path);
+  if (u == "samples") return "1";  // a count
+  if (u.find_first_of(", ") != std::string::npos || u.find("units") != std::string::npos) return "";
+  return u;
 }
 
 hid_t open_ds(hid_t g, const std::string& name) { return check(H5Dopen2(g, name.c_str(), H5P_DEFAULT), "dataset " + name); }
@@ -139,14 +174,14 @@ std::string csv_header(const std::vector<std::string>& paths, int joints) {
 }
 
 namespace {
-// The row's metrics with `joints` per-joint entries (a failed run has none: zeros).
+// The row's metrics with `joints` per-joint entries. A run that failed or timed out has none:
+// NaN (the HDF5 datasets' _FillValue, an empty CSV field).
 sim::Metrics metrics_of(const RunOutcome& o, int joints) {
-  if (o.metrics.dof == joints) return o.metrics;
+  if (o.metrics.dof == joints && o.status != RunStatus::failed && o.status != RunStatus::timed_out) return o.metrics;
   sim::Metrics m(joints);
-  m.peak_xbar_norm = o.metrics.peak_xbar_norm;
-  m.max_integrator_error = o.metrics.max_integrator_error;
-  m.drift = o.metrics.drift;
-  m.saturated = o.metrics.saturated;
+  sim::for_each_metric(m, [](const char*, int width, bool, const char*, double* v) {
+    for (int j = 0; j < width; ++j) v[j] = std::nan("");
+  });
   return m;
 }
 }  // namespace
@@ -218,7 +253,7 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
   h5_attr(f, "scenario", t.scenario_yaml);
   h5_attr(f, "scenario_source", t.source);
   h5_attr(f, "grid", t.grid_text);
-  h5_attr(f, "paths", join(t.paths, "\n"));
+  h5_attr(f, "paths", t.paths);
   h5_attr(f, "total_runs", static_cast<std::uint64_t>(t.total));
   h5_attr(f, "joints", static_cast<std::uint64_t>(t.joints));
   h5_attr(f, "shard", t.shard);
@@ -237,11 +272,17 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
     dt[i] = r.outcome.status == RunStatus::diverged ? r.outcome.diverged_time : NAN;
     wall[i] = r.outcome.wall_time;
   }
-  put(g, "index", H5T_STD_U64LE, H5T_NATIVE_UINT64, index.data(), n, 1);
-  put(g, "seed", H5T_STD_U64LE, H5T_NATIVE_UINT64, seed.data(), n, 1);
-  put_strings(g, "status", status);
-  put_strings(g, "reason", reason);
-  put_doubles(g, "diverged_time", dt, 1, "s (NaN unless diverged)");
+  // The run dimension: /runs/run, each row's index in the grid (rows of a shard or of a merge
+  // need not be 0..n-1); every dataset below /runs (its group's and /runs/values') is on it.
+  Dims dims;
+  dims.run = put_open(g, "run", H5T_STD_U64LE, H5T_NATIVE_UINT64, index.data(), n, 1,
+                      {nullptr, "index of the run in the grid (row-major, the last --grid key fastest)", false}, {});
+  io::h5_make_dimension(dims.run, "run");
+  dims.joint = io::h5_number_dimension(f, "joint", static_cast<std::size_t>(t.joints), "joint number");
+  put(g, "seed", H5T_STD_U64LE, H5T_NATIVE_UINT64, seed.data(), n, 1, {nullptr, "the run's noise seed", false}, dims);
+  put_strings(g, "status", status, {nullptr, "completed, diverged, failed or timed_out", false}, dims);
+  put_strings(g, "reason", reason, {nullptr, "why the run diverged or failed (empty otherwise)", false}, dims);
+  put_doubles(g, "diverged_time", dt, 1, {"s", "when the run diverged (NaN unless diverged)", true}, dims);
   // One dataset per metric, rows x width, in the metrics' table order.
   std::vector<std::vector<double>> cols;
   for (const auto& r : t.rows) {
@@ -256,10 +297,12 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
   std::size_t c = 0;
   const sim::Metrics shape(t.joints);
   sim::for_each_metric(shape, [&](const char* name, int width, bool, const char* units, const double*) {
-    put_doubles(g, name, c < cols.size() ? cols[c] : std::vector<double>{}, static_cast<hsize_t>(width), units);
+    put_doubles(g, name, c < cols.size() ? cols[c] : std::vector<double>{}, static_cast<hsize_t>(width),
+                {units, std::string("run metric ") + name + " (docs/output.md; NaN for a run that failed or timed out)", true},
+                dims);
     ++c;
   });
-  put_doubles(g, "wall_time", wall, 1, "s");
+  put_doubles(g, "wall_time", wall, 1, {"s", "the run's wall-clock time", false}, dims);
   // The swept values: numbers as doubles, anything else as strings.
   const hid_t vg = check(H5Gcreate2(g, "values", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group values");
   for (std::size_t p = 0; p < t.paths.size(); ++p) {
@@ -269,15 +312,21 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
       sv[i] = t.rows[i].values.at(p);
       all_num = all_num && numeric(sv[i]);
     }
+    const std::string what = "the value of " + t.paths[p] + " in the run";
     if (all_num) {
       std::vector<double> dv(n);
       for (std::size_t i = 0; i < n; ++i) dv[i] = std::strtod(sv[i].c_str(), nullptr);
-      const std::string unit = io::key_unit(t.paths[p]);  // the swept key's unit, from the schema
-      put_doubles(vg, t.paths[p], dv, 1, unit.empty() ? nullptr : unit.c_str());
+      const std::string unit = swept_unit(t.paths[p]);  // the swept key's unit, from the schema
+      const std::string prose = io::key_unit(t.paths[p]);
+      put_doubles(vg, t.paths[p], dv, 1,
+                  {unit.empty() ? nullptr : unit.c_str(), unit.empty() && !prose.empty() ? what + " (" + prose + ")" : what,
+                   false},
+                  dims);
     } else {
-      put_strings(vg, t.paths[p], sv);
+      put_strings(vg, t.paths[p], sv, {nullptr, what, false}, dims);
     }
   }
+  H5Dclose(dims.run), H5Dclose(dims.joint);
   H5Gclose(vg), H5Gclose(g);
   if (H5Fclose(f) < 0) io::h5_fail("close " + path);  // the metadata is written here
   out.commit();
@@ -298,9 +347,7 @@ SweepTable read_table_h5(const std::string& path) {
     t.scenario_yaml = h5_attr_string(f, "scenario");
     t.source = h5_attr_string(f, "scenario_source");
     t.grid_text = h5_attr_string(f, "grid");
-    const std::string paths = h5_attr_string(f, "paths");
-    std::stringstream ps(paths);
-    for (std::string p; std::getline(ps, p);) t.paths.push_back(p);
+    t.paths = io::h5_attr_strings(f, "paths");  // an array, or (older files) one string of lines
     t.total = h5_attr_u64(f, "total_runs");
     t.joints = H5Aexists(f, "joints") > 0 ? static_cast<int>(h5_attr_u64(f, "joints")) : 2;  // files before n joints: 2
     t.shard = h5_attr_string(f, "shard");
@@ -313,7 +360,7 @@ SweepTable read_table_h5(const std::string& path) {
       if (n > 0) H5Dread(d, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
       H5Dclose(d);
     };
-    read_u64("index", index);
+    read_u64(H5Lexists(g, "run", H5P_DEFAULT) > 0 ? "run" : "index", index);  // "index" before the run dimension
     read_u64("seed", seed);
     const auto status = get_strings(g, "status", n), reason = get_strings(g, "reason", n);
     const auto dt = get_doubles(g, "diverged_time", n, 1), wall = get_doubles(g, "wall_time", n, 1);

@@ -1,0 +1,185 @@
+"""The run and sweep files as netCDF-4 readers see them (issue 11, item 1; docs/output.md,
+"Dimensions"): opened with xarray's h5netcdf engine and with pandas, `time` the coordinate of
+every time series, the sweep's `run` dimension shared by every per-run dataset, and every
+units attribute parsed by pint. Each check walks every dataset with h5py, so a series added
+later without its dimension or with a prose unit fails here."""
+import h5py
+import numpy as np
+import pandas as pd
+import pint
+import pytest
+import xarray as xr
+
+# pint's default registry knows every unit racsim writes (rad, N, m, kg, s, "1"); nothing is
+# defined here, so a unit it cannot parse is a failure, not a gap in the test.
+UREG = pint.UnitRegistry()
+
+
+def datasets(f):
+    out = []
+    f.visititems(lambda n, o: out.append(o) if isinstance(o, h5py.Dataset) else None)
+    assert out, "no datasets"
+    return out
+
+
+def groups(f):
+    out = ["/"]
+    f.visititems(lambda n, o: out.append("/" + n) if isinstance(o, h5py.Group) else None)
+    return out
+
+
+def text(v):
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def unit_attributes(f):
+    """Every units attribute of the file: `units`, `<name>_units` and the per-column `column_units`."""
+    found = []
+
+    def add(where, obj):
+        for k, v in obj.attrs.items():
+            if k == "units" or k.endswith("_units"):
+                vals = [text(x) for x in np.ravel(v)] if isinstance(v, np.ndarray) else [text(v)]
+                found += [(where + "@" + k, u) for u in vals]
+
+    add("/", f)
+    f.visititems(lambda n, o: add("/" + n, o))
+    return found
+
+
+def parse_all(f):
+    units = unit_attributes(f)
+    assert units, "no units attributes at all"
+    bad = []
+    for where, u in units:
+        try:
+            UREG.parse_expression(u) if u == "1" else UREG.parse_units(u)
+        except Exception as e:  # noqa: BLE001 (pint raises several kinds)
+            bad.append("%s = %r (%s)" % (where, u, e))
+    assert not bad, "units that pint cannot parse:\n" + "\n".join(bad)
+    return units
+
+
+def dims_of(d):
+    return [dim[-1].name if len(dim) else None for dim in d.dims]
+
+
+@pytest.mark.parametrize("kind", ["default", "ch4", "ch6", "puma", "str", "mrac"])
+def test_run_file_time_is_the_coordinate_of_every_series(run_files, kind):
+    with h5py.File(run_files[kind], "r") as f:
+        rows = f["time"].shape[0]
+        assert h5py.h5ds.is_scale(f["time"].id) and text(f["time"].attrs["NAME"]) == "time"
+        for d in datasets(f):
+            if h5py.h5ds.is_scale(d.id):  # a coordinate: one dimension, itself
+                continue
+            dims = dims_of(d)
+            assert None not in dims, "%s: an axis without a dimension scale" % d.name
+            assert dims[0] == "/time" and d.shape[0] == rows, "%s is not on /time" % d.name
+            for axis, scale in enumerate(dims):
+                s = f[scale]
+                assert s.shape == (d.shape[axis],), "%s axis %d: scale %s of %s" % (d.name, axis, scale, s.shape)
+                # netCDF-4: a dimension is visible in its group and below (h5netcdf and netCDF-C resolve it so).
+                group = scale.rsplit("/", 1)[0] + "/"
+                assert d.name.startswith(group), "%s uses %s, not visible from its group" % (d.name, scale)
+            if "columns" in d.attrs:
+                names = [text(x) for x in d.attrs["columns"]]
+                assert isinstance(d.attrs["columns"], np.ndarray) and len(names) == d.shape[1], d.name
+                assert [text(x) for x in f[dims[1]][()]] == names, "%s: coordinate != columns" % d.name
+            assert ("units" in d.attrs) != ("column_units" in d.attrs), "%s: units xor column_units" % d.name
+            if "column_units" in d.attrs:
+                assert len(d.attrs["column_units"]) == d.shape[1], d.name
+
+
+@pytest.mark.parametrize("kind", ["default", "ch4", "ch6", "puma", "str", "mrac"])
+def test_run_file_opens_in_xarray_h5netcdf_with_time_coordinate(run_files, kind):
+    path = run_files[kind]
+    with h5py.File(path, "r") as f:
+        gs = groups(f)
+        series = {d.name for d in datasets(f) if not h5py.h5ds.is_scale(d.id)}
+        rows = f["time"].shape[0]
+    root = xr.open_dataset(path, engine="h5netcdf")
+    assert "time" in root.coords and root.sizes["time"] == rows
+    seen = set()
+    for g in gs:
+        ds = xr.open_dataset(path, engine="h5netcdf", group=g)  # raises on a dataset without dimensions
+        for name, v in ds.data_vars.items():
+            seen.add(g.rstrip("/") + "/" + name)
+            assert v.dims[0] == "time", "%s/%s: dims %s" % (g, name, v.dims)
+        # Joined with the root's coordinates (a child group sees its parent's dimensions).
+        merged = xr.merge([root.coords.to_dataset(), ds])
+        for name, v in ds.data_vars.items():
+            np.testing.assert_array_equal(merged[name]["time"].values, root["time"].values)
+        ds.close()
+    assert seen >= series, "series xarray did not see: %s" % sorted(series - seen)
+    root.close()
+
+
+@pytest.mark.parametrize("kind", ["default", "ch6", "str"])
+def test_run_file_units_parse_with_pint(run_files, kind):
+    with h5py.File(run_files[kind], "r") as f:
+        units = dict(parse_all(f))
+        assert units["/error/e@units"] == ("m" if kind == "str" else "rad")
+        assert UREG.parse_units(units["/input/u@units"]).dimensionality == UREG.parse_units(
+            "N" if kind == "str" else "N*m").dimensionality
+        if kind != "str":  # the estimates' columns in their own units, one each
+            cu = [text(x) for x in f["controller/feedforward/x_bar"].attrs["column_units"]]
+            assert UREG.parse_units(cu[0]).dimensionality == UREG.parse_units("kg*m^2").dimensionality
+        assert "metrics@max_abs_e_units" in " ".join(units), sorted(units)
+
+
+def test_every_run_file_units_parse(run_files):
+    for path in run_files.values():
+        with h5py.File(path, "r") as f:
+            parse_all(f)
+
+
+def test_time_series_to_pandas(run_files):
+    ds = xr.open_dataset(run_files["default"], engine="h5netcdf", group="error")
+    df = ds["e"].to_pandas()  # time x joint
+    assert isinstance(df, pd.DataFrame) and df.index.name == "time" and df.columns.name == "joint"
+    assert list(df.columns) == [1, 2]
+
+
+def test_sweep_file_run_dimension_shared_by_every_per_run_dataset(sweep_file):
+    with h5py.File(sweep_file, "r") as f:
+        n = int(f.attrs["rows"])
+        assert n == 6
+        run = f["runs/run"]
+        assert h5py.h5ds.is_scale(run.id) and text(run.attrs["NAME"]) == "run"
+        per_run = [d for d in datasets(f) if d.name.startswith("/runs/") and d.name != "/runs/run"]
+        assert any(d.name.startswith("/runs/values/") for d in per_run)
+        for d in per_run:
+            dims = dims_of(d)
+            assert dims[0] == "/runs/run", "%s is not on the run dimension (%s)" % (d.name, dims)
+            if d.ndim == 2:
+                assert dims[1] == "/joint" and d.shape[1] == int(f.attrs["joints"]), d.name
+        paths = f.attrs["paths"]
+        assert isinstance(paths, np.ndarray) and [text(p) for p in paths] == [
+            "controller.adaptation.P", "integrator.method", "metrics.settle_time"]
+        assert np.isnan(f["runs/diverged_time"].attrs["_FillValue"])
+        parse_all(f)
+        assert text(f["runs/values/metrics.settle_time"].attrs["units"]) == "s"
+        assert "units" not in f["runs/values/controller.adaptation.P"].attrs  # a gain: no unit of its own
+
+
+def test_sweep_file_in_xarray_and_pandas(sweep_file):
+    runs = xr.open_dataset(sweep_file, engine="h5netcdf", group="runs")
+    values = xr.open_dataset(sweep_file, engine="h5netcdf", group="runs/values")
+    assert "run" in runs.coords and runs.sizes["run"] == 6
+    for v in list(runs.data_vars.values()) + list(values.data_vars.values()):
+        assert v.dims[0] == "run", v.name
+    both = xr.merge([runs, values])  # one table: the values beside the metrics, on the same runs
+    df = both.drop_dims("joint").to_dataframe()
+    assert df.index.name == "run" and len(df) == 6
+    assert set(df["integrator.method"]) == {"rk4", "rk45"}
+    assert (df["status"] == "completed").all()
+
+
+def test_timed_out_runs_have_nan_metrics(timed_out_sweep):
+    runs = xr.open_dataset(timed_out_sweep, engine="h5netcdf", group="runs")
+    assert list(runs["status"].values) == ["timed_out", "timed_out"]
+    for name in ("max_abs_e", "rms_e", "peak_xbar_norm", "drift", "diverged_time"):
+        assert np.isnan(runs[name].values).all(), name
+    with h5py.File(timed_out_sweep, "r") as f:
+        assert np.isnan(f["runs/max_abs_e"].attrs["_FillValue"])
+        parse_all(f)
