@@ -631,8 +631,13 @@ int cmd_bound(const std::vector<std::string>& args) {
   std::ostringstream csv;
   csv << "index";
   for (const auto& ax : b.sweep.grid.axes()) csv << "," << ax.path;
-  csv << ",param,param_units,critical,bounded,unbounded,rising,runs,failed,note\n";
+  csv << ",grid_units,param,param_units,critical,bounded,unbounded,rising,runs,failed,note\n";
   const std::string searched = join(b.params, ";"), searched_units = io::key_unit(b.params.front());
+  std::vector<std::string> axis_units;  // the grid keys' units, as the schema has them ("" for a gain)
+  for (const auto& ax : b.sweep.grid.axes()) axis_units.push_back(io::key_unit(ax.path));
+  std::string grid_units = join(axis_units, ";");
+  for (char& ch : grid_units)
+    if (ch == ',') ch = ';';
   for (const auto& r : rows) {
     csv << r.index;
     for (const auto& v : r.values) csv << "," << v;
@@ -640,7 +645,7 @@ int cmd_bound(const std::vector<std::string>& args) {
     std::string note = r.note;
     for (char& ch : note)
       if (ch == ',' || ch == '"') ch = ';';
-    csv << "," << searched << "," << searched_units << "," << n(r.critical) << "," << n(r.bounded) << "," << n(r.unbounded) << "," << (r.rising ? 1 : 0) << ","
+    csv << "," << grid_units << "," << searched << "," << searched_units << "," << n(r.critical) << "," << n(r.bounded) << "," << n(r.unbounded) << "," << (r.rising ? 1 : 0) << ","
         << r.runs << "," << r.failed << "," << note << "\n";
     if (!a.quiet) {
       (to_stdout ? std::cerr : std::cout) << (r.values.empty() ? std::string() : join(r.values, " ") + ": ") << join(b.params, ", ") << " critical "

@@ -99,7 +99,7 @@ def critical_curves(a):
         path, _, label = spec.partition(":")
         rows = list(csv.DictReader(open(path)))
         keys = [k for k in rows[0].keys() if k not in
-                ("index", "param", "param_units", "critical", "bounded", "unbounded", "rising", "runs", "failed",
+                ("index", "grid_units", "param", "param_units", "critical", "bounded", "unbounded", "rising", "runs", "failed",
                  "note")]
         searched = rows[0].get("param", "")
         searched_units = rows[0].get("param_units", "")
@@ -116,7 +116,9 @@ def critical_curves(a):
                 slope, icpt = np.polyfit(np.log(xs[good]), np.log(cs[good]), 1)
                 print("%s: log-log slope %.3f" % (label or path, slope))
                 line.set_label("%s (slope %.2f)" % (label or path, slope))
-        ax.set_xlabel(xk or "")
+        # The outer key with its unit (the CSV's grid_units; files from before it: --xunits).
+        xunit = a.xunits or (rows[0].get("grid_units") or "").split(";")[0]
+        ax.set_xlabel((xk or "") + (" [%s]" % xunit if xunit else ""))
     if a.loglog:
         ax.set_xscale("log")
         ax.set_yscale("log")
@@ -142,6 +144,7 @@ def main(argv=None):
     ap.add_argument("--logy", action="store_true")
     ap.add_argument("--loglog", action="store_true")
     ap.add_argument("--title", default="")
+    ap.add_argument("--xunits", default="", help="--bound: the outer key's unit, for a CSV without grid_units")
     a = ap.parse_args(argv)
     if a.bound:
         critical_curves(a)

@@ -44,7 +44,8 @@ ax.plot(np.roots([1, -a1, -a2]).real, np.roots([1, -a1, -a2]).imag, "k+", ms=12,
 ax.set_aspect("equal"); ax.grid(alpha=0.3); ax.legend(loc="lower left", fontsize="small")
 sm = plt.cm.ScalarMappable(cmap="viridis", norm=matplotlib.colors.Normalize(-12, -4))
 fig.colorbar(sm, ax=ax, label="log10 lambda", shrink=0.8)
-ax.set_title("STR closed-loop poles (2.2.24), m = 1, d = 0.5, k = 2, T = 10 ms")
+ax.set_xlabel("Re z [1]"); ax.set_ylabel("Im z [1]")
+ax.set_title("STR closed-loop poles (2.2.24) against lambda\nm = 1 kg, d = 0.5 N s/m, k = 2 N/m, T = 10 ms", fontsize="medium")
 fig.tight_layout(); fig.savefig(sys.argv[1], dpi=100); print("wrote", sys.argv[1])
 PY
 echo "done: $figs"

@@ -140,15 +140,15 @@ TEST_F(Cli, SweepAndBoundExitFiveWhenARunTimesOut) {
   EXPECT_TRUE(fs::exists(dir / "t.csv"));
   EXPECT_EQ(run("sweep " + kThesis + " --set duration=0.2 --grid controller.adaptation.P=1,2 -q -o ok.h5").code, 0);
   const Out b = run("bound " + kThesis + " --set duration=200 --param controller.adaptation.P --lo 1 --hi 2 "
-                    "--timeout 0.001 -q -o b.csv");
+                    "--grid controller.tasks.feedforward.period=0.002 --timeout 0.001 -q -o b.csv");
   EXPECT_EQ(b.code, 5) << b.text;
   std::ifstream csv(dir / "b.csv");
   std::string header, row;
   std::getline(csv, header);
   std::getline(csv, row);
-  EXPECT_NE(header.find(",param,param_units,critical,"), std::string::npos) << header;
+  EXPECT_NE(header.find(",grid_units,param,param_units,critical,"), std::string::npos) << header;
   EXPECT_NE(header.find(",runs,failed,note"), std::string::npos) << header;
-  EXPECT_NE(row.find(",controller.adaptation.P,,"), std::string::npos) << row;  // P: a gain, no unit
+  EXPECT_NE(row.find(",0.002,s,controller.adaptation.P,,"), std::string::npos) << row;  // the period in s; P: a gain
   EXPECT_NE(row.find(",2,2,"), std::string::npos) << row;  // 2 runs, both timed out
 }
 
@@ -168,7 +168,7 @@ TEST_F(Cli, AScenarioFromStandardInputAndBoundsToStandardOutput) {
   const Out b = run("bound - --set duration=0.3 --param controller.adaptation.P --lo 1 --hi 1e6 --log --rtol 0.5 "
                     "-o - 2>/dev/null < '" + kThesis + "'");
   EXPECT_EQ(b.code, 0) << b.text;
-  EXPECT_NE(b.text.find("index,param,param_units,critical,bounded,unbounded,rising,runs,failed,note\n0,"),
+  EXPECT_NE(b.text.find("index,grid_units,param,param_units,critical,bounded,unbounded,rising,runs,failed,note\n0,"),
             std::string::npos) << b.text;
   EXPECT_EQ(files(), std::vector<std::string>{"in.h5"});  // nothing else written
 }

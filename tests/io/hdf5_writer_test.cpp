@@ -2,6 +2,7 @@
 // a diverged run is a complete file; a failed run leaves no file.
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <hdf5_hl.h>
 #include <unistd.h>
 
 #include <cstring>
@@ -94,6 +95,13 @@ TEST(Hdf5Writer, RoundTripThroughTheHdf5Api) {
   const hid_t q = H5Dopen2(f, "plant/q", H5P_DEFAULT);
   EXPECT_EQ(read_string_attr(q, "units"), "rad");
   EXPECT_FALSE(read_string_attr(q, "description").empty());
+  // netCDF-4 dimensions: time on the rows, the joints on the columns (tests/python check every dataset).
+  const hid_t time = H5Dopen2(f, "time", H5P_DEFAULT), joint = H5Dopen2(f, "joint", H5P_DEFAULT);
+  EXPECT_GT(H5DSis_scale(time), 0);
+  EXPECT_GT(H5DSis_attached(q, time, 0), 0);
+  EXPECT_GT(H5DSis_attached(q, joint, 1), 0);
+  EXPECT_EQ(H5DSis_attached(q, time, 1), 0);
+  H5Dclose(time), H5Dclose(joint);
   H5Dclose(q);
   // Time values: exactly k · 2 ms.
   const hid_t td = H5Dopen2(f, "time", H5P_DEFAULT);
@@ -113,6 +121,8 @@ TEST(Hdf5Writer, RoundTripThroughTheHdf5Api) {
   const hid_t g = H5Gopen2(f, "metrics", H5P_DEFAULT);
   EXPECT_EQ(read_double_attr(g, "max_abs_e"), (std::vector<double>{r.metrics.max_abs_e(0), r.metrics.max_abs_e(1)}));
   EXPECT_EQ(read_double_attr(g, "peak_xbar_norm"), std::vector<double>{r.metrics.peak_xbar_norm});
+  EXPECT_EQ(read_string_attr(g, "max_abs_e_units"), "rad");
+  EXPECT_EQ(read_string_attr(g, "drift_units"), "1/s");
   H5Gclose(g);
   H5Fclose(f);
 }
@@ -133,6 +143,10 @@ Contents contents(const std::string& path) {
         if (info->type != H5O_TYPE_DATASET) return 0;
         auto& c = *static_cast<Contents*>(data);
         const hid_t d = H5Dopen2(root, name, H5P_DEFAULT);
+        if (H5DSis_scale(d) > 0 && std::string(name) != "time") {  // a coordinate (joint, x_bar_column), not a series
+          H5Dclose(d);
+          return 0;
+        }
         const hid_t dcpl = H5Dget_create_plist(d);
         for (int k = 0; k < H5Pget_nfilters(dcpl); ++k) {
           unsigned flags = 0;

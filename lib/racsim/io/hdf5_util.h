@@ -41,7 +41,7 @@ void h5_attr(hid_t obj, const char* name, const double* values, hsize_t n);
 void h5_attr(hid_t obj, const char* name, const std::vector<std::string>& values);
 
 std::string h5_attr_string(hid_t obj, const char* name);
-/// A string-array attribute, or (files before 0.x) a scalar string of lines split at '\n'.
+/// A string-array attribute, or (racsim 0.1.0's files) a scalar string of lines split at '\n'.
 std::vector<std::string> h5_attr_strings(hid_t obj, const char* name);
 std::uint64_t h5_attr_u64(hid_t obj, const char* name);
 
