@@ -28,8 +28,8 @@ RUNS = {
     "ch4": [scenario("thesis/ch4_present.yaml"), "--set", "duration=0.2"],
     "ch6": [scenario("thesis/ch6_case_a.yaml"), "--set", "duration=0.2"],
     "puma": [scenario("serial/puma560_slotine_li.yaml"), "--set", "duration=0.05"],
-    "str": [scenario("thesis/ch2_str.yaml"), "--set", "duration=1"],
-    "mrac": [scenario("thesis/ch2_mrac_auxiliary.yaml"), "--set", "duration=1"],
+    "str": [scenario("thesis/ch2_str.yaml"), "--set", "duration=1", "--set", "metrics.settle_time=0.5"],
+    "mrac": [scenario("thesis/ch2_mrac_auxiliary.yaml"), "--set", "duration=1", "--set", "metrics.settle_time=0.5"],
 }
 
 
@@ -56,8 +56,8 @@ def sweep(out, *args, code=0):
 def sweep_file(tmp_path_factory):
     """A 3 x 2 grid: a gain without a unit, a string key, a key with a unit (a task period)."""
     d = tmp_path_factory.mktemp("sweep")
-    return sweep(str(d / "sweep.h5"), "--grid", "controller.adaptation.P=5,10,40", "--grid",
-                 "integrator.method=rk4,rk45", "--zip", "metrics.settle_time=0.1,0.2,0.25", "--set", "duration=0.3")
+    return sweep(str(d / "sweep.h5"), "--zip", "controller.adaptation.P=5,10,40", "--zip",
+                 "metrics.settle_time=0.1,0.2,0.25", "--grid", "integrator.method=rk4,rk45", "--set", "duration=0.3")
 
 
 @pytest.fixture(scope="session")

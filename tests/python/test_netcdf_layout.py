@@ -40,7 +40,7 @@ def unit_attributes(f):
         for k, v in obj.attrs.items():
             if k == "units" or k.endswith("_units"):
                 vals = [text(x) for x in np.ravel(v)] if isinstance(v, np.ndarray) else [text(v)]
-                found += [(where + "@" + k, u) for u in vals]
+                found.extend((where + "@" + k, u) for u in vals)
 
     add("/", f)
     f.visititems(lambda n, o: add("/" + n, o))
@@ -134,8 +134,10 @@ def test_every_run_file_units_parse(run_files):
 
 
 def test_time_series_to_pandas(run_files):
+    root = xr.open_dataset(run_files["default"], engine="h5netcdf")
     ds = xr.open_dataset(run_files["default"], engine="h5netcdf", group="error")
-    df = ds["e"].to_pandas()  # time x joint
+    df = xr.merge([root.coords.to_dataset(), ds])["e"].to_pandas()  # time x joint, with the root's coordinates
+    np.testing.assert_array_equal(df.index.values, root["time"].values)
     assert isinstance(df, pd.DataFrame) and df.index.name == "time" and df.columns.name == "joint"
     assert list(df.columns) == [1, 2]
 
@@ -154,7 +156,7 @@ def test_sweep_file_run_dimension_shared_by_every_per_run_dataset(sweep_file):
             if d.ndim == 2:
                 assert dims[1] == "/joint" and d.shape[1] == int(f.attrs["joints"]), d.name
         paths = f.attrs["paths"]
-        assert isinstance(paths, np.ndarray) and [text(p) for p in paths] == [
+        assert isinstance(paths, np.ndarray) and sorted(text(p) for p in paths) == [
             "controller.adaptation.P", "integrator.method", "metrics.settle_time"]
         assert np.isnan(f["runs/diverged_time"].attrs["_FillValue"])
         parse_all(f)

@@ -62,10 +62,11 @@ def test_read_sweep_parameters_metrics_units(sweep_file):
     u = df.attrs["units"]
     assert u["max_abs_e_1"] == "rad" and u["max_abs_u_2"] == "N*m" and u["metrics.settle_time"] == "s"
     assert u["diverged_time"] == "s" and "controller.adaptation.P" not in u and "status" not in u
-    assert df.attrs["paths"] == ["controller.adaptation.P", "integrator.method", "metrics.settle_time"]
+    assert sorted(df.attrs["paths"]) == ["controller.adaptation.P", "integrator.method", "metrics.settle_time"]
+    assert list(df.columns[:3]) == df.attrs["paths"]
     assert "scenario" in df.attrs and df.attrs["kind"] == "racsim sweep"
     # The CSV beside it holds the same table.
-    csv = pd.read_csv(sweep_file[:-3] + ".csv", index_col="index")
+    csv = pd.read_csv(sweep_file[:-3] + ".csv", index_col="index", float_precision="round_trip")  # exact digits
     np.testing.assert_array_equal(csv["max_abs_e_1"].values, df["max_abs_e_1"].values)
 
 

@@ -46,15 +46,16 @@ hid_t file_access() {
   return fapl;
 }
 
-// A column label "x1 [kg*m^2]": its name and unit ("re1": no unit).
+// A column label "x1 [kg*m^2]" or "link5.mcz [kg*m] (+ 1 regrouped)": its name (the label
+// without " [unit]") and unit ("re1": no unit).
 struct Label {
   std::string name, unit;
 };
 Label split_label(const std::string& l) {
-  const auto open = l.rfind(" [");
-  if (l.size() > 3 && l.back() == ']' && open != std::string::npos)
-    return {l.substr(0, open), l.substr(open + 2, l.size() - open - 3)};
-  return {l, ""};
+  const auto open = l.find(" [");
+  const auto close = open == std::string::npos ? open : l.find(']', open);
+  if (close == std::string::npos) return {l, ""};
+  return {l.substr(0, open) + l.substr(close + 1), l.substr(open + 2, close - open - 2)};
 }
 std::vector<std::string> column_names(const Channel& ch) {
   std::vector<std::string> names;
@@ -355,10 +356,16 @@ void Hdf5Writer::end(const sim::RunResult& r) {
   const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
   const hid_t g = must_id(H5Gcreate2(file_, "metrics", lcpl, H5P_DEFAULT, H5P_DEFAULT), "metrics group");
   H5Pclose(lcpl);
-  // Each metric's unit beside it (an attribute has no attributes of its own): <name>_units.
+  // Each metric's unit beside it (an attribute has no attributes of its own): <name>_units, the
+  // errors' and inputs' those of error/e and input/u.
+  std::string e_unit = "rad", u_unit = "N*m";
+  for (const auto& c : channels_) {
+    if (c.path == "error/e") e_unit = c.unit;
+    if (c.path == "input/u") u_unit = c.unit;
+  }
   sim::for_each_metric(r.metrics, [&](const char* name, int width, bool, const char* units, const double* v) {
     h5_attr(g, name, v, static_cast<hsize_t>(width));
-    h5_attr(g, (std::string(name) + "_units").c_str(), std::string(units));
+    h5_attr(g, (std::string(name) + "_units").c_str(), sim::metric_unit(units, e_unit, u_unit));
   });
   H5Gclose(g);
   for (auto& c : cols_) {

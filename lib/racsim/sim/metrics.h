@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "racsim/core/types.h"
 
@@ -48,6 +49,13 @@ void for_each_metric(M& m, F&& f) {
   f("max_integrator_error", 1, false, "1", &m.max_integrator_error);
   f("drift", 1, false, "1/s", &m.drift);
   f("saturated", 1, false, "1", &m.saturated);
+}
+
+/// A metric's unit for a plant whose errors are in e_unit and inputs in u_unit (the units
+/// for_each_metric gives are an arm's: rad and N*m; the mass-spring-damper's are m and N).
+inline std::string metric_unit(const char* arm_unit, const std::string& e_unit, const std::string& u_unit) {
+  const std::string u = arm_unit;
+  return u == "rad" ? e_unit : u == "N*m" ? u_unit : u;
 }
 
 /// How many numbers the metrics of n joints take (the sweep's pipe and CSV).

@@ -296,9 +296,10 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
   }
   std::size_t c = 0;
   const sim::Metrics shape(t.joints);
-  sim::for_each_metric(shape, [&](const char* name, int width, bool, const char* units, const double*) {
+  sim::for_each_metric(shape, [&](const char* name, int width, bool, const char* arm_units, const double*) {
+    const std::string units = sim::metric_unit(arm_units, t.e_unit, t.u_unit);
     put_doubles(g, name, c < cols.size() ? cols[c] : std::vector<double>{}, static_cast<hsize_t>(width),
-                {units, std::string("run metric ") + name + " (docs/output.md; NaN for a run that failed or timed out)", true},
+                {units.c_str(), std::string("run metric ") + name + " (docs/output.md; NaN for a run that failed or timed out)", true},
                 dims);
     ++c;
   });
@@ -353,6 +354,11 @@ SweepTable read_table_h5(const std::string& path) {
     t.shard = h5_attr_string(f, "shard");
     const std::size_t n = h5_attr_u64(f, "rows");
     const hid_t g = check(H5Gopen2(f, "runs", H5P_DEFAULT), "group runs");
+    for (auto [name, unit] : {std::pair{"max_abs_e", &t.e_unit}, std::pair{"max_abs_u", &t.u_unit}}) {
+      const hid_t d = open_ds(g, name);
+      if (H5Aexists(d, "units") > 0) *unit = h5_attr_string(d, "units");
+      H5Dclose(d);
+    }
     std::vector<std::uint64_t> index, seed;
     auto read_u64 = [&](const char* name, std::vector<std::uint64_t>& v) {
       const hid_t d = open_ds(g, name, n, 1);

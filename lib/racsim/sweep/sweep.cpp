@@ -13,6 +13,7 @@
 #include "racsim/core/version.h"
 #include "racsim/io/hdf5_writer.h"
 #include "racsim/io/scenario_yaml.h"
+#include "racsim/sim/plants.h"
 #include "racsim/sim/simulation.h"
 
 namespace racsim::sweep {
@@ -174,6 +175,7 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
     const sim::Scenario base = io::load_scenario_text(spec.scenario_text, spec.source, o);
     t.scenario_yaml = io::to_yaml(base);
     t.joints = sim::joints(base);
+    if (sim::plant_kind(base.plant.type).siso) t.e_unit = "m", t.u_unit = "N";  // the mass-spring-damper's y, u
   }
   const auto mine = shard_indices(t.total, opt.shard_i, opt.shard_n);
   if (const std::string w = validate(spec, mine, opt.pool.jobs); !w.empty() && opt.on_warning) opt.on_warning(w);

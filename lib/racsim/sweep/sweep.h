@@ -50,6 +50,7 @@ struct SweepTable {
   std::string id, version, scenario_yaml, source, grid_text, shard = "1/1";
   std::vector<std::string> paths;  ///< the swept keys
   int joints = 2;                  ///< of the plant: the per-joint metrics' width
+  std::string e_unit = "rad", u_unit = "N*m";  ///< the plant's errors' and inputs' (metric units)
   std::size_t total = 0;           ///< runs in the whole sweep
   std::vector<SweepRow> rows;      ///< sorted by index
 };
