@@ -59,6 +59,7 @@ install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES README.md LICENSE CHANGELOG.md CITATION.cff DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(PROGRAMS scripts/plot_run.py scripts/plot_sweep.py scripts/plot_compare.py scripts/parallel_sweep.sh
                  scripts/slurm_sweep.sh DESTINATION ${CMAKE_INSTALL_DATADIR}/racsim/scripts)
+install(FILES scripts/_racsim_path.py DESTINATION ${CMAKE_INSTALL_DATADIR}/racsim/scripts)
 # The Python package (python/racsim) where Debian's python3 looks: <prefix>/lib/python3/dist-packages
 # (for another prefix, PYTHONPATH=<prefix>/lib/python3/dist-packages; the installed scripts find it).
 set(RACSIM_PYTHON_DIR "lib/python3/dist-packages" CACHE STRING "install folder of the Python package, under the prefix")

@@ -18,18 +18,7 @@ import csv
 import os
 import sys
 
-
-def _find_package():
-    """The racsim package: installed (Debian's python3 path, or PYTHONPATH), else beside this
-    script in the source tree (python/) or in an installed prefix (lib/python3/dist-packages)."""
-    here = os.path.dirname(os.path.abspath(__file__))
-    for p in (os.path.join(here, "..", "python"), os.path.join(here, "..", "..", "..", "lib", "python3", "dist-packages")):
-        if os.path.isfile(os.path.join(p, "racsim", "__init__.py")):
-            sys.path.insert(0, os.path.normpath(p))
-            return
-
-
-_find_package()
+import _racsim_path  # noqa: E402,F401 (the racsim package: installed, else the source tree's python/)
 import racsim  # noqa: E402
 import matplotlib  # noqa: E402
 
