@@ -2,6 +2,7 @@
 
 #include <hdf5_hl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -63,6 +64,12 @@ hid_t h5_vlen_string() {
   H5Tset_size(t, H5T_VARIABLE);
   H5Tset_cset(t, H5T_CSET_UTF8);
   return t;
+}
+
+hid_t h5_string_xfer() {
+  const hid_t dxpl = h5_check(H5Pcreate(H5P_DATASET_XFER), "transfer properties");
+  H5Pset_buffer(dxpl, 64 << 10, nullptr, nullptr);
+  return dxpl;
 }
 
 void h5_attr(hid_t obj, const char* name, const std::string& value) {
@@ -151,14 +158,79 @@ void h5_attach_dimension(hid_t ds, hid_t scale, unsigned axis) {
   if (H5DSattach_scale(ds, scale, axis) < 0) h5_fail("attach a dimension");
 }
 
+void DimensionLinks::attach(hid_t ds, int rank, hid_t scale, unsigned axis) {
+  auto d = std::find_if(datasets_.begin(), datasets_.end(), [&](const Axes& a) { return a.ds == ds; });
+  if (d == datasets_.end()) d = datasets_.insert(d, Axes{ds, std::vector<hid_t>(static_cast<std::size_t>(rank), -1)});
+  d->scales.at(axis) = scale;
+  auto s = std::find_if(scales_.begin(), scales_.end(), [&](const Users& u) { return u.scale == scale; });
+  if (s == scales_.end()) s = scales_.insert(s, Users{scale, {}});
+  s->datasets.emplace_back(ds, axis);
+}
+
+namespace {
+hobj_ref_t reference(hid_t obj) {
+  hobj_ref_t r{};
+  if (H5Rcreate(&r, obj, ".", H5R_OBJECT, -1) < 0) h5_fail("reference to a dimension");
+  return r;
+}
+void write_attribute(hid_t obj, const char* name, hid_t type, hsize_t n, const void* data) {
+  const hid_t sp = H5Screate_simple(1, &n, nullptr);
+  const hid_t a = H5Acreate2(obj, name, type, sp, H5P_DEFAULT, H5P_DEFAULT);
+  const herr_t ok = a < 0 ? -1 : H5Awrite(a, type, data);
+  const std::string reason = ok < 0 ? h5_system_error() : std::string();
+  if (a >= 0) H5Aclose(a);
+  H5Sclose(sp);
+  if (ok < 0) h5_fail(name, reason);
+}
+}  // namespace
+
+void DimensionLinks::write() {
+  // DIMENSION_LIST: per axis a variable-length list of references to its scales (here one or none).
+  const hid_t list = h5_check(H5Tvlen_create(H5T_STD_REF_OBJ), "DIMENSION_LIST type");
+  try {
+    for (const Axes& d : datasets_) {
+      std::vector<hobj_ref_t> refs(d.scales.size());
+      std::vector<hvl_t> axes(d.scales.size(), hvl_t{0, nullptr});
+      for (std::size_t k = 0; k < d.scales.size(); ++k)
+        if (d.scales[k] >= 0) refs[k] = reference(d.scales[k]), axes[k] = hvl_t{1, &refs[k]};
+      write_attribute(d.ds, "DIMENSION_LIST", list, axes.size(), axes.data());
+    }
+  } catch (...) {
+    H5Tclose(list);
+    throw;
+  }
+  H5Tclose(list);
+  // REFERENCE_LIST: the (dataset, axis) pairs a scale serves, the compound H5DS defines.
+  struct Entry {
+    hobj_ref_t ref;
+    int dim_idx;
+  };
+  const hid_t entry = h5_check(H5Tcreate(H5T_COMPOUND, sizeof(Entry)), "REFERENCE_LIST type");
+  H5Tinsert(entry, "dataset", HOFFSET(Entry, ref), H5T_STD_REF_OBJ);
+  H5Tinsert(entry, "dimension", HOFFSET(Entry, dim_idx), H5T_NATIVE_INT);
+  try {
+    for (const Users& s : scales_) {
+      std::vector<Entry> e;
+      for (const auto& [ds, axis] : s.datasets) e.push_back({reference(ds), static_cast<int>(axis)});
+      write_attribute(s.scale, "REFERENCE_LIST", entry, e.size(), e.data());
+    }
+  } catch (...) {
+    H5Tclose(entry);
+    throw;
+  }
+  H5Tclose(entry);
+  datasets_.clear();
+  scales_.clear();
+}
+
 namespace {
 hid_t dimension_dataset(hid_t loc, const std::string& name, hid_t file_type, hid_t mem_type, const void* data,
-                        hsize_t n, const std::string& long_name) {
+                        hsize_t n, const std::string& long_name, hid_t xfer = H5P_DEFAULT) {
   const hid_t sp = H5Screate_simple(1, &n, nullptr);
   const hid_t d = H5Dcreate2(loc, name.c_str(), file_type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   H5Sclose(sp);
   h5_check(d, "dataset " + name);
-  if (n > 0 && H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
+  if (n > 0 && H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, xfer, data) < 0) {
     H5Dclose(d);
     h5_fail("write " + name);
   }
@@ -173,9 +245,9 @@ hid_t h5_string_dimension(hid_t loc, const std::string& name, const std::vector<
                           const std::string& long_name) {
   std::vector<const char*> p;
   for (const auto& v : values) p.push_back(v.c_str());
-  const hid_t t = h5_vlen_string();
-  const hid_t d = dimension_dataset(loc, name, t, t, p.data(), p.size(), long_name);
-  H5Tclose(t);
+  const hid_t t = h5_vlen_string(), xfer = h5_string_xfer();
+  const hid_t d = dimension_dataset(loc, name, t, t, p.data(), p.size(), long_name, xfer);
+  H5Tclose(t), H5Pclose(xfer);
   return d;
 }
 

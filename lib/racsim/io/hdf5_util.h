@@ -30,6 +30,11 @@ hid_t h5_create_private(const std::string& path, hid_t access = H5P_DEFAULT);
 hid_t h5_check(hid_t id, const std::string& what);
 /// A variable-length UTF-8 string type (close it with H5Tclose).
 hid_t h5_vlen_string();
+/// Transfer properties for writing variable-length strings (close with H5Pclose): a 64 KiB type
+/// conversion buffer instead of HDF5's 1 MiB, which it allocates zeroed for every such write
+/// (256 fresh pages, some 4 ms of page faults on the project's virtual machine for a handful of
+/// column names).
+hid_t h5_string_xfer();
 
 void h5_attr(hid_t obj, const char* name, const std::string& value);
 void h5_attr(hid_t obj, const char* name, std::uint64_t value);
@@ -52,8 +57,32 @@ std::uint64_t h5_attr_u64(hid_t obj, const char* name);
 
 /// Makes the 1-D dataset `ds` the dimension scale of the dimension `name` (its own name).
 void h5_make_dimension(hid_t ds, const char* name);
-/// Attaches the dimension scale `scale` to axis `axis` of `ds`.
+/// Attaches the dimension scale `scale` to axis `axis` of `ds` (H5DSattach_scale).
 void h5_attach_dimension(hid_t ds, hid_t scale, unsigned axis);
+
+/// Many attachments written at once by write(): each dataset's DIMENSION_LIST and each scale's
+/// REFERENCE_LIST, in the layout H5DSattach_scale gives them (the HDF5 dimension scale
+/// specification; H5DSis_attached, h5py and h5netcdf read them back in the tests), without its
+/// read-modify-write of both attributes at every attachment: the run file's ~70 attachments
+/// cost 6 million instructions through H5DSattach_scale, ~1 through this (docs/performance.md).
+/// The ids stay the caller's and must stay open until write().
+class DimensionLinks {
+ public:
+  void attach(hid_t ds, int rank, hid_t scale, unsigned axis);
+  void write();
+
+ private:
+  struct Axes {
+    hid_t ds;
+    std::vector<hid_t> scales;  // per axis, -1 for none
+  };
+  struct Users {
+    hid_t scale;
+    std::vector<std::pair<hid_t, unsigned>> datasets;  // (dataset, axis)
+  };
+  std::vector<Axes> datasets_;
+  std::vector<Users> scales_;
+};
 /// A coordinate variable `name` (a path below `loc`, named by its last component): a dimension of the given strings (column names) or
 /// of the numbers 1..n (`count`, e.g. joints); returns the open dataset (close it with H5Dclose).
 hid_t h5_string_dimension(hid_t loc, const std::string& name, const std::vector<std::string>& values,

@@ -195,6 +195,7 @@ void Hdf5Writer::attach_dimensions() {
     hid_t ds;
   };
   std::vector<Dim> dims;
+  DimensionLinks links;  // written at once below
   hid_t joint = -1;
   int joints = 0;
   auto dimension = [&](const std::string& path, std::vector<std::string> names, const std::string& long_name) {
@@ -207,22 +208,24 @@ void Hdf5Writer::attach_dimensions() {
   try {
     for (const Column& c : cols_) {
       const Channel& ch = *c.ch;
-      if (c.dset != time->dset) h5_attach_dimension(c.dset, time->dset, 0);
+      const int rank = ch.width == 1 ? 1 : 2;
+      if (c.dset != time->dset) links.attach(c.dset, rank, time->dset, 0);
       if (ch.width == 1) continue;
       const auto slash = ch.path.rfind('/');
       const std::string group = slash == std::string::npos ? "" : ch.path.substr(0, slash + 1);
       const std::string leaf = ch.path.substr(group.size());
       if (ch.columns.empty() && (joint < 0 || ch.width == joints)) {
         if (joint < 0) joint = h5_number_dimension(file_, "joint", static_cast<std::size_t>(joints = ch.width), "joint number");
-        h5_attach_dimension(c.dset, joint, 1);
+        links.attach(c.dset, rank, joint, 1);
       } else if (ch.columns.empty()) {  // not one per joint: numbered columns of its own
         std::vector<std::string> numbers;
         for (int j = 1; j <= ch.width; ++j) numbers.push_back(std::to_string(j));
-        h5_attach_dimension(c.dset, dimension(group + leaf + "_column", numbers, "column of " + ch.path), 1);
+        links.attach(c.dset, rank, dimension(group + leaf + "_column", numbers, "column of " + ch.path), 1);
       } else {
-        h5_attach_dimension(c.dset, dimension(group + leaf + "_column", column_names(ch), "columns of " + ch.path), 1);
+        links.attach(c.dset, rank, dimension(group + leaf + "_column", column_names(ch), "columns of " + ch.path), 1);
       }
     }
+    links.write();
   } catch (...) {
     for (const Dim& d : dims) H5Dclose(d.ds);
     if (joint >= 0) H5Dclose(joint);

@@ -2,7 +2,9 @@
 // HDF5 output of one run (SPEC 6; layout in docs/output.md).
 //
 // Every channel becomes a chunked, row-extensible dataset (rows x width, or
-// rows for width 1) with "units" and "description" attributes, uncompressed
+// rows for width 1) with "units" (or per-column "column_units") and
+// "description" attributes, on netCDF-4 dimensions (time, joint, its named
+// columns: HDF5 dimension scales, attached in begin()), uncompressed
 // by default, shuffled and deflate-compressed with logging.compression:
 // deflate (docs/performance.md: the cost per row of each). Rows are buffered
 // and appended in blocks. Root attributes hold

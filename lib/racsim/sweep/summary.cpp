@@ -43,14 +43,14 @@ struct Meta {
 
 /// A dataset n x cols in g, on the run dimension (and the joints for cols > 1); returns it open.
 hid_t put_open(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n,
-               hsize_t cols, const Meta& meta, const Dims& dims) {
+               hsize_t cols, const Meta& meta, const Dims& dims, hid_t xfer = H5P_DEFAULT) {
   const hsize_t dimsz[2] = {n, cols};
   const hid_t sp = H5Screate_simple(cols == 1 ? 1 : 2, dimsz, nullptr);
   const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
   if (meta.nan_fill) io::h5_nan_fill(dcpl);
   const hid_t d = check(H5Dcreate2(g, name.c_str(), file_type, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT), name);
   H5Pclose(dcpl), H5Sclose(sp);
-  if (n > 0 && H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) io::h5_fail("write " + name);
+  if (n > 0 && H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, xfer, data) < 0) io::h5_fail("write " + name);
   if (meta.units) h5_attr(d, "units", std::string(meta.units));
   if (!meta.description.empty()) h5_attr(d, "description", meta.description);
   if (meta.nan_fill) io::h5_nan_fill_attr(d);
@@ -59,8 +59,8 @@ hid_t put_open(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type
   return d;
 }
 void put(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n, hsize_t cols,
-         const Meta& meta, const Dims& dims) {
-  H5Dclose(put_open(g, name, file_type, mem_type, data, n, cols, meta, dims));
+         const Meta& meta, const Dims& dims, hid_t xfer = H5P_DEFAULT) {
+  H5Dclose(put_open(g, name, file_type, mem_type, data, n, cols, meta, dims, xfer));
 }
 void put_doubles(hid_t g, const std::string& name, const std::vector<double>& v, hsize_t cols, const Meta& meta,
                  const Dims& dims) {
@@ -70,9 +70,9 @@ void put_strings(hid_t g, const std::string& name, const std::vector<std::string
                  const Dims& dims) {
   std::vector<const char*> p;
   for (const auto& s : v) p.push_back(s.c_str());
-  const hid_t t = vlen_string();
-  put(g, name, t, t, p.data(), v.size(), 1, meta, dims);
-  H5Tclose(t);
+  const hid_t t = vlen_string(), xfer = io::h5_string_xfer();
+  put(g, name, t, t, p.data(), v.size(), 1, meta, dims, xfer);
+  H5Tclose(t), H5Pclose(xfer);
 }
 
 /// The unit of a swept key's value as a parsable unit string, or "" when the schema's is prose
