@@ -66,9 +66,9 @@ hid_t h5_vlen_string() {
   return t;
 }
 
-hid_t h5_string_xfer() {
+hid_t h5_string_xfer(std::size_t n) {
   const hid_t dxpl = h5_check(H5Pcreate(H5P_DATASET_XFER), "transfer properties");
-  H5Pset_buffer(dxpl, 64 << 10, nullptr, nullptr);
+  H5Pset_buffer(dxpl, std::clamp<std::size_t>(n * sizeof(char*), 1 << 10, 1 << 20), nullptr, nullptr);
   return dxpl;
 }
 
@@ -245,7 +245,7 @@ hid_t h5_string_dimension(hid_t loc, const std::string& name, const std::vector<
                           const std::string& long_name) {
   std::vector<const char*> p;
   for (const auto& v : values) p.push_back(v.c_str());
-  const hid_t t = h5_vlen_string(), xfer = h5_string_xfer();
+  const hid_t t = h5_vlen_string(), xfer = h5_string_xfer(p.size());
   const hid_t d = dimension_dataset(loc, name, t, t, p.data(), p.size(), long_name, xfer);
   H5Tclose(t), H5Pclose(xfer);
   return d;

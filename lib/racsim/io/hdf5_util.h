@@ -30,11 +30,11 @@ hid_t h5_create_private(const std::string& path, hid_t access = H5P_DEFAULT);
 hid_t h5_check(hid_t id, const std::string& what);
 /// A variable-length UTF-8 string type (close it with H5Tclose).
 hid_t h5_vlen_string();
-/// Transfer properties for writing variable-length strings (close with H5Pclose): a 64 KiB type
-/// conversion buffer instead of HDF5's 1 MiB, which it allocates zeroed for every such write
-/// (256 fresh pages, some 4 ms of page faults on the project's virtual machine for a handful of
-/// column names).
-hid_t h5_string_xfer();
+/// Transfer properties for writing n variable-length strings (close with H5Pclose): a type
+/// conversion buffer of their size (at least 1 KiB, at most HDF5's default 1 MiB), not the 1 MiB
+/// HDF5 allocates zeroed for every such write (256 fresh pages, some 4 ms of page faults on the
+/// project's virtual machine for a handful of column names).
+hid_t h5_string_xfer(std::size_t n);
 
 void h5_attr(hid_t obj, const char* name, const std::string& value);
 void h5_attr(hid_t obj, const char* name, std::uint64_t value);

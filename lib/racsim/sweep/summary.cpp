@@ -70,7 +70,7 @@ void put_strings(hid_t g, const std::string& name, const std::vector<std::string
                  const Dims& dims) {
   std::vector<const char*> p;
   for (const auto& s : v) p.push_back(s.c_str());
-  const hid_t t = vlen_string(), xfer = io::h5_string_xfer();
+  const hid_t t = vlen_string(), xfer = io::h5_string_xfer(p.size());
   put(g, name, t, t, p.data(), v.size(), 1, meta, dims, xfer);
   H5Tclose(t), H5Pclose(xfer);
 }
