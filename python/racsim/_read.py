@@ -123,9 +123,12 @@ def read_sweep(path):
 
         for p in paths:
             add(p, g["values"][p])
-        for k in g:
-            if k in ("run", "index", "values") or not isinstance(g[k], h5py.Dataset):
-                continue
+        # The CSV's order: the run's outcome, its metrics in their table order, seed, wall time.
+        first = ["status", "diverged_time", "reason", "max_abs_e", "rms_e", "max_abs_u", "peak_xbar_norm",
+                 "max_integrator_error", "drift", "saturated", "seed", "wall_time"]
+        rest = sorted(k for k in g if k not in first and k not in ("run", "index", "values") and
+                      isinstance(g[k], h5py.Dataset))
+        for k in [k for k in first if k in g] + rest:
             add(k, g[k])
     df = pd.DataFrame(cols, index=pd.Index(index, name="run"))
     df.attrs.update(attrs)

@@ -45,8 +45,8 @@ def run_files(tmp_path_factory):
     return out
 
 
-def sweep(out, *args, code=0):
-    p = subprocess.run([RACSIM, "sweep", scenario("thesis/ch3_slotine_single_zero.yaml"), *args, "--set", "expect={}",
+def sweep(out, *args, code=0, of="thesis/ch3_slotine_single_zero.yaml"):
+    p = subprocess.run([RACSIM, "sweep", scenario(of), *args, "--set", "expect={}",
                         "-j", "2", "-q", "-o", out], capture_output=True, text=True)
     assert p.returncode == code, "racsim sweep: exit %d, not %d\n%s" % (p.returncode, code, p.stderr)
     return out

@@ -76,6 +76,20 @@ def test_read_sweep_nan_for_undefined(timed_out_sweep):
     assert df[["max_abs_e_1", "rms_e_2", "peak_xbar_norm", "diverged_time"]].isna().all().all()
 
 
+def test_read_sweep_one_joint_as_the_csv(tmp_path):
+    """The mass-spring-damper: one joint, the per-joint metrics as <name>_1 (the CSV's names) in m, N."""
+    from conftest import sweep
+    out = sweep(str(tmp_path / "msd.h5"), "--grid", "controller.str.lambda=0,1e-9", "--set", "duration=2",
+                of="thesis/ch2_str.yaml")
+    df = racsim.read_sweep(out)
+    csv = pd.read_csv(out[:-3] + ".csv", index_col="index", float_precision="round_trip")
+    assert list(df.columns) == list(csv.columns)  # the same columns in the same order
+    np.testing.assert_array_equal(df["rms_e_1"].values, csv["rms_e_1"].values)
+    assert df.attrs["units"]["max_abs_e_1"] == "m" and df.attrs["units"]["max_abs_u_1"] == "N"
+    with h5py.File(out, "r") as f:
+        assert f["runs/max_abs_e"].shape == (2, 1) and f["runs/max_abs_e"].dims[1][0].name == "/joint"
+
+
 def test_readers_refuse_the_other_kind(run_files, sweep_file):
     with pytest.raises(ValueError, match="sweep"):
         racsim.read_run(sweep_file)

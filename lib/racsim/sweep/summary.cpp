@@ -2,6 +2,7 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -41,11 +42,12 @@ struct Meta {
   bool nan_fill = false;        // doubles: NaN where undefined (_FillValue)
 };
 
-/// A dataset n x cols in g, on the run dimension (and the joints for cols > 1); returns it open.
+/// A dataset n x cols in g (n for cols = 0), on the run dimension and, for cols > 0, the joints;
+/// returns it open.
 hid_t put_open(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n,
                hsize_t cols, const Meta& meta, const Dims& dims, hid_t xfer = H5P_DEFAULT) {
   const hsize_t dimsz[2] = {n, cols};
-  const hid_t sp = H5Screate_simple(cols == 1 ? 1 : 2, dimsz, nullptr);
+  const hid_t sp = H5Screate_simple(cols == 0 ? 1 : 2, dimsz, nullptr);
   const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
   if (meta.nan_fill) io::h5_nan_fill(dcpl);
   const hid_t d = check(H5Dcreate2(g, name.c_str(), file_type, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT), name);
@@ -55,7 +57,7 @@ hid_t put_open(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type
   if (!meta.description.empty()) h5_attr(d, "description", meta.description);
   if (meta.nan_fill) io::h5_nan_fill_attr(d);
   if (dims.run >= 0) io::h5_attach_dimension(d, dims.run, 0);
-  if (cols > 1 && dims.joint >= 0) io::h5_attach_dimension(d, dims.joint, 1);
+  if (cols > 0 && dims.joint >= 0) io::h5_attach_dimension(d, dims.joint, 1);
   return d;
 }
 void put(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n, hsize_t cols,
@@ -64,14 +66,14 @@ void put(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, cons
 }
 void put_doubles(hid_t g, const std::string& name, const std::vector<double>& v, hsize_t cols, const Meta& meta,
                  const Dims& dims) {
-  put(g, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data(), v.size() / cols, cols, meta, dims);
+  put(g, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data(), v.size() / std::max<hsize_t>(cols, 1), cols, meta, dims);
 }
 void put_strings(hid_t g, const std::string& name, const std::vector<std::string>& v, const Meta& meta,
                  const Dims& dims) {
   std::vector<const char*> p;
   for (const auto& s : v) p.push_back(s.c_str());
   const hid_t t = vlen_string(), xfer = io::h5_string_xfer(p.size());
-  put(g, name, t, t, p.data(), v.size(), 1, meta, dims, xfer);
+  put(g, name, t, t, p.data(), v.size(), 0, meta, dims, xfer);
   H5Tclose(t), H5Pclose(xfer);
 }
 
@@ -275,14 +277,14 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
   // The run dimension: /runs/run, each row's index in the grid (rows of a shard or of a merge
   // need not be 0..n-1); every dataset below /runs (its group's and /runs/values') is on it.
   Dims dims;
-  dims.run = put_open(g, "run", H5T_STD_U64LE, H5T_NATIVE_UINT64, index.data(), n, 1,
+  dims.run = put_open(g, "run", H5T_STD_U64LE, H5T_NATIVE_UINT64, index.data(), n, 0,
                       {nullptr, "index of the run in the grid (row-major, the last --grid key fastest)", false}, {});
   io::h5_make_dimension(dims.run, "run");
   dims.joint = io::h5_number_dimension(f, "joint", static_cast<std::size_t>(t.joints), "joint number");
-  put(g, "seed", H5T_STD_U64LE, H5T_NATIVE_UINT64, seed.data(), n, 1, {nullptr, "the run's noise seed", false}, dims);
+  put(g, "seed", H5T_STD_U64LE, H5T_NATIVE_UINT64, seed.data(), n, 0, {nullptr, "the run's noise seed", false}, dims);
   put_strings(g, "status", status, {nullptr, "completed, diverged, failed or timed_out", false}, dims);
   put_strings(g, "reason", reason, {nullptr, "why the run diverged or failed (empty otherwise)", false}, dims);
-  put_doubles(g, "diverged_time", dt, 1, {"s", "when the run diverged (NaN unless diverged)", true}, dims);
+  put_doubles(g, "diverged_time", dt, 0, {"s", "when the run diverged (NaN unless diverged)", true}, dims);
   // One dataset per metric, rows x width, in the metrics' table order.
   std::vector<std::vector<double>> cols;
   for (const auto& r : t.rows) {
@@ -296,14 +298,15 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
   }
   std::size_t c = 0;
   const sim::Metrics shape(t.joints);
-  sim::for_each_metric(shape, [&](const char* name, int width, bool, const char* arm_units, const double*) {
+  // A per-joint metric is rows x joints (on run, joint) for any number of joints, a scalar one rows.
+  sim::for_each_metric(shape, [&](const char* name, int width, bool per_joint, const char* arm_units, const double*) {
     const std::string units = sim::metric_unit(arm_units, t.e_unit, t.u_unit);
-    put_doubles(g, name, c < cols.size() ? cols[c] : std::vector<double>{}, static_cast<hsize_t>(width),
+    put_doubles(g, name, c < cols.size() ? cols[c] : std::vector<double>{}, per_joint ? static_cast<hsize_t>(width) : 0,
                 {units.c_str(), std::string("run metric ") + name + " (docs/output.md; NaN for a run that failed or timed out)", true},
                 dims);
     ++c;
   });
-  put_doubles(g, "wall_time", wall, 1, {"s", "the run's wall-clock time", false}, dims);
+  put_doubles(g, "wall_time", wall, 0, {"s", "the run's wall-clock time", false}, dims);
   // The swept values: numbers as doubles, anything else as strings.
   const hid_t vg = check(H5Gcreate2(g, "values", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group values");
   for (std::size_t p = 0; p < t.paths.size(); ++p) {
@@ -319,7 +322,7 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
       for (std::size_t i = 0; i < n; ++i) dv[i] = std::strtod(sv[i].c_str(), nullptr);
       const std::string unit = swept_unit(t.paths[p]);  // the swept key's unit, from the schema
       const std::string prose = io::key_unit(t.paths[p]);
-      put_doubles(vg, t.paths[p], dv, 1,
+      put_doubles(vg, t.paths[p], dv, 0,
                   {unit.empty() ? nullptr : unit.c_str(), unit.empty() && !prose.empty() ? what + " (" + prose + ")" : what,
                    false},
                   dims);

@@ -63,7 +63,7 @@ void write_table_csv(const std::string& path, const SweepTable& t);
 /// Journal: the CSV lines of finished runs, appended and flushed one by one,
 /// so an interrupted sweep can be resumed.
 std::string csv_header(const std::vector<std::string>& paths, int joints);
-/// A row's line; its per-joint metrics take `joints` columns (a failed run's are 0).
+/// A row's line; its per-joint metrics take `joints` columns (a failed or timed-out run's are empty).
 std::string csv_line(const SweepRow& r, int joints);
 /// Rows of a CSV summary or journal (lines that do not parse are skipped: an interrupted write).
 std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths, int joints);
