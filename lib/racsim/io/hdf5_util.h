@@ -83,8 +83,9 @@ class DimensionLinks {
   std::vector<Axes> datasets_;
   std::vector<Users> scales_;
 };
-/// A coordinate variable `name` (a path below `loc`, named by its last component): a dimension of the given strings (column names) or
-/// of the numbers 1..n (`count`, e.g. joints); returns the open dataset (close it with H5Dclose).
+/// A coordinate variable `name` (a path below `loc`; the dimension is named by its last
+/// component): a dimension of the given strings (column names) or of the numbers 1..n
+/// (`count`, e.g. joints); returns the open dataset (close it with H5Dclose).
 hid_t h5_string_dimension(hid_t loc, const std::string& name, const std::vector<std::string>& values,
                           const std::string& long_name);
 hid_t h5_number_dimension(hid_t loc, const std::string& name, std::size_t count, const std::string& long_name);

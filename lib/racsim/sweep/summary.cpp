@@ -278,7 +278,7 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
   // need not be 0..n-1); every dataset below /runs (its group's and /runs/values') is on it.
   Dims dims;
   dims.run = put_open(g, "run", H5T_STD_U64LE, H5T_NATIVE_UINT64, index.data(), n, 0,
-                      {nullptr, "index of the run in the grid (row-major, the last --grid key fastest)", false}, {});
+                      {nullptr, "index of the run in the grid (the last axis varies fastest, docs/sweeps.md)", false}, {});
   io::h5_make_dimension(dims.run, "run");
   dims.joint = io::h5_number_dimension(f, "joint", static_cast<std::size_t>(t.joints), "joint number");
   put(g, "seed", H5T_STD_U64LE, H5T_NATIVE_UINT64, seed.data(), n, 0, {nullptr, "the run's noise seed", false}, dims);
