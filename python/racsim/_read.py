@@ -35,11 +35,15 @@ def _dim_name(scale):
     return scale.name.lstrip("/")
 
 
-def _dims(d):
-    """The dimensions of dataset d (from its DIMENSION_LIST), or phony names if it has none."""
+def _dims(d, rows):
+    """The dimensions of dataset d (from its DIMENSION_LIST). An axis without one (racsim
+    0.1.0's files): `time` for the rows of a series, else a name of its own."""
     names = []
     for axis, dim in enumerate(d.dims):
-        names.append(_dim_name(dim[-1]) if len(dim) else "%s_dim%d" % (d.name.lstrip("/"), axis))
+        if len(dim):
+            names.append(_dim_name(dim[-1]))
+        else:
+            names.append("time" if axis == 0 and d.shape[0] == rows else "%s_dim%d" % (d.name.lstrip("/"), axis))
     return names
 
 
@@ -59,14 +63,15 @@ def read_run(path):
             raise ValueError("%s is a sweep summary: read it with read_sweep" % path)
         attrs = _attrs(f)
         scales = []
+        rows = f["time"].shape[0] if "time" in f else -1
 
         def visit(name, obj):
             if not isinstance(obj, h5py.Dataset):
                 return
-            if h5py.h5ds.is_scale(obj.id):
+            if h5py.h5ds.is_scale(obj.id) or (name == "time" and rows >= 0):
                 scales.append(obj)
             else:
-                data[name] = xr.Variable(_dims(obj), _values(obj), _attrs(obj))
+                data[name] = xr.Variable(_dims(obj, rows), _values(obj), _attrs(obj))
 
         f.visititems(visit)
         for s in scales:
@@ -88,8 +93,8 @@ def read_sweep(path):
     """The sweep summary `path` as a pandas.DataFrame, one row per run, indexed by `run` (the
     run's index in the grid).
 
-    Columns: the swept keys by their paths ("controller.adaptation.P"), then status, reason,
-    diverged_time, the metrics (a per-joint metric as <name>_1 .. <name>_n, as in the CSV),
+    Columns, as in the CSV beside it: the swept keys by their paths ("controller.adaptation.P"),
+    status, diverged_time, reason, the metrics (a per-joint metric as <name>_1 .. <name>_n, as in the CSV),
     seed and wall_time. Units: df.attrs["units"] maps a column to its unit string (columns
     without a unit, e.g. status or a gain without one, are absent); df.attrs also holds the
     file's root attributes (scenario, grid, paths, sweep_id, racsim_version). NaN marks a

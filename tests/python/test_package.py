@@ -90,6 +90,26 @@ def test_read_sweep_one_joint_as_the_csv(tmp_path):
         assert f["runs/max_abs_e"].shape == (2, 1) and f["runs/max_abs_e"].dims[1][0].name == "/joint"
 
 
+def test_read_run_of_a_file_without_dimensions(run_files, tmp_path):
+    """A file as racsim 0.1.0 wrote it (no dimension scales): still read, its series on time."""
+    old = str(tmp_path / "old.h5")
+    with h5py.File(run_files["default"], "r") as f, h5py.File(old, "w") as g:
+        for k, v in f.attrs.items():
+            g.attrs[k] = v
+        def copy(n, o):  # the series and time, no coordinates, no dimension attributes
+            if isinstance(o, h5py.Dataset) and (not h5py.h5ds.is_scale(o.id) or n == "time"):
+                g.create_dataset(n, data=o[()])
+
+        f.visititems(copy)
+        g.create_group("metrics").attrs["max_abs_e"] = f["metrics"].attrs["max_abs_e"]
+    assert not h5py.h5ds.is_scale(h5py.File(old, "r")["time"].id)
+    ds = racsim.read_run(old)
+    ref = racsim.read_run(run_files["default"])
+    assert ds["error/e"].dims[0] == "time"
+    np.testing.assert_array_equal(ds["error/e"].values, ref["error/e"].values)
+    np.testing.assert_array_equal(ds["time"].values, ref["time"].values)
+
+
 def test_readers_refuse_the_other_kind(run_files, sweep_file):
     with pytest.raises(ValueError, match="sweep"):
         racsim.read_run(sweep_file)
