@@ -10,14 +10,17 @@ A map colours each run by the metric (log scale; the larger joint for per-joint
 metrics) and marks diverged runs (x), failed and timed-out runs (square).
 With one swept key it draws the metric against it. A critical curve plots the
 critical value against the outer grid's key; --loglog also fits and prints
-the slope. Needs Debian's python3-h5py and python3-matplotlib.
+the slope. Reads the summary with the racsim Python package (racsim.read_sweep);
+needs Debian's python3-pandas, python3-h5py and python3-matplotlib.
 """
 import argparse
 import csv
+import os
 import sys
 
-import h5py
-import matplotlib
+import _racsim_path  # noqa: E402,F401 (the racsim package: installed, else the source tree's python/)
+import racsim  # noqa: E402
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -25,26 +28,25 @@ import numpy as np  # noqa: E402
 from matplotlib.colors import LogNorm  # noqa: E402
 
 
-def text(v):
-    return v.decode() if isinstance(v, bytes) else str(v)
-
-
 def stability_map(a):
-    with h5py.File(a.sweep, "r") as f:
-        paths = [p for p in text(f.attrs["paths"]).split("\n") if p]
-        status = np.array([text(s) for s in f["runs/status"][:]])
-        metric = f["runs/" + a.metric][:]
-        unit = text(f["runs/" + a.metric].attrs.get("units", ""))
-        vals, label = {}, {}
-        for p in paths:
-            d = f["runs/values/" + p][:]
-            if d.dtype.kind in "OSU":
-                sys.exit("%s is not numeric: cannot be an axis" % p)
-            vals[p] = d
-            u = text(f["runs/values/" + p].attrs.get("units", ""))
-            label[p] = "%s [%s]" % (p, u) if u else p  # a key without a unit (a gain) is shown as is
-    if metric.ndim == 2:
-        metric = metric.max(axis=1)
+    df = racsim.read_sweep(a.sweep)
+    units = df.attrs["units"]
+    paths = df.attrs["paths"]
+    status = df["status"].to_numpy()
+    per_joint = [c for c in df.columns if c.startswith(a.metric + "_") and c[len(a.metric) + 1:].isdigit()]
+    if a.metric in df.columns:
+        metric, unit = df[a.metric].to_numpy(dtype=float), units.get(a.metric, "")
+    elif per_joint:  # a per-joint metric: the larger joint
+        metric, unit = df[per_joint].to_numpy(dtype=float).max(axis=1), units.get(per_joint[0], "")
+    else:
+        sys.exit("no metric %s in %s" % (a.metric, a.sweep))
+    vals, label = {}, {}
+    for p in paths:
+        if df[p].dtype.kind not in "fiu":
+            sys.exit("%s is not numeric: cannot be an axis" % p)
+        vals[p] = df[p].to_numpy()
+        u = units.get(p, "")
+        label[p] = "%s [%s]" % (p, u) if u else p  # a key without a unit (a gain) is shown as is
     x = a.x or paths[0]
     y = a.y or (paths[1] if len(paths) > 1 else None)
     ok = (status == "completed") & np.isfinite(metric) & (metric > 0)
@@ -86,7 +88,7 @@ def critical_curves(a):
         path, _, label = spec.partition(":")
         rows = list(csv.DictReader(open(path)))
         keys = [k for k in rows[0].keys() if k not in
-                ("index", "param", "param_units", "critical", "bounded", "unbounded", "rising", "runs", "failed",
+                ("index", "grid_units", "param", "param_units", "critical", "bounded", "unbounded", "rising", "runs", "failed",
                  "note")]
         searched = rows[0].get("param", "")
         searched_units = rows[0].get("param_units", "")
@@ -103,7 +105,9 @@ def critical_curves(a):
                 slope, icpt = np.polyfit(np.log(xs[good]), np.log(cs[good]), 1)
                 print("%s: log-log slope %.3f" % (label or path, slope))
                 line.set_label("%s (slope %.2f)" % (label or path, slope))
-        ax.set_xlabel(xk or "")
+        # The outer key with its unit (the CSV's grid_units; files from before it: --xunits).
+        xunit = a.xunits or (rows[0].get("grid_units") or "").split(";")[0]
+        ax.set_xlabel((xk or "") + (" [%s]" % xunit if xunit else ""))
     if a.loglog:
         ax.set_xscale("log")
         ax.set_yscale("log")
@@ -129,6 +133,7 @@ def main(argv=None):
     ap.add_argument("--logy", action="store_true")
     ap.add_argument("--loglog", action="store_true")
     ap.add_argument("--title", default="")
+    ap.add_argument("--xunits", default="", help="--bound: the outer key's unit, for a CSV without grid_units")
     a = ap.parse_args(argv)
     if a.bound:
         critical_curves(a)

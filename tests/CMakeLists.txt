@@ -141,3 +141,10 @@ add_test(NAME tune_ch6_beats_the_grid_gains
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/design/tune_ch6_small.sh $<TARGET_FILE:racsim>
                  ${CMAKE_SOURCE_DIR}/scenarios/thesis/ch6_case_b_tuned.yaml)
 set_tests_properties(tune_ch6_beats_the_grid_gains PROPERTIES TIMEOUT 300)
+# The Python side (issue 11): the netCDF-4 layout as xarray (h5netcdf), pandas and pint read it,
+# and the package python/racsim, imported from the source tree. pytest and the readers come
+# from scripts/bootstrap.sh; a missing module is a failure, not a skip.
+add_test(NAME python_readers_and_package
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set_tests_properties(python_readers_and_package PROPERTIES TIMEOUT 300
+  ENVIRONMENT "RACSIM=$<TARGET_FILE:racsim>;RACSIM_SOURCE=${CMAKE_SOURCE_DIR};PYTHONPATH=${CMAKE_SOURCE_DIR}/python")

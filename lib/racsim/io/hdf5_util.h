@@ -30,6 +30,11 @@ hid_t h5_create_private(const std::string& path, hid_t access = H5P_DEFAULT);
 hid_t h5_check(hid_t id, const std::string& what);
 /// A variable-length UTF-8 string type (close it with H5Tclose).
 hid_t h5_vlen_string();
+/// Transfer properties for writing n variable-length strings (close with H5Pclose): a type
+/// conversion buffer of their size (at least 1 KiB, at most HDF5's default 1 MiB), not the 1 MiB
+/// HDF5 allocates zeroed for every such write (256 fresh pages, some 4 ms of page faults on the
+/// project's virtual machine for a handful of column names).
+hid_t h5_string_xfer(std::size_t n);
 
 void h5_attr(hid_t obj, const char* name, const std::string& value);
 void h5_attr(hid_t obj, const char* name, std::uint64_t value);
@@ -44,8 +49,56 @@ void h5_put_doubles(hid_t g, const std::string& name, const std::vector<double>&
                     const char* description = nullptr);
 /// Variable-length UTF-8 strings.
 void h5_put_strings(hid_t g, const std::string& name, const std::vector<std::string>& v);
+/// A 1-D array of variable-length UTF-8 strings (netCDF-4's string attribute); an empty list is
+/// stored as one empty string (HDF5 has no empty array attribute that every reader takes).
+void h5_attr(hid_t obj, const char* name, const std::vector<std::string>& values);
 
 std::string h5_attr_string(hid_t obj, const char* name);
+/// A string-array attribute, or (racsim 0.1.0's files) a scalar string of lines split at '\n'.
+std::vector<std::string> h5_attr_strings(hid_t obj, const char* name);
 std::uint64_t h5_attr_u64(hid_t obj, const char* name);
+
+// ---- netCDF-4 dimensions (docs/output.md, "Dimensions") -----------------------------------
+// racsim's files follow the conventions netCDF-C and h5netcdf read: a dimension is a 1-D
+// HDF5 dimension scale named after its dataset (the coordinate variable), visible in its
+// group and every group below it; a dataset's axes list their scales (DIMENSION_LIST).
+
+/// Makes the 1-D dataset `ds` the dimension scale of the dimension `name` (its own name).
+void h5_make_dimension(hid_t ds, const char* name);
+/// Attaches the dimension scale `scale` to axis `axis` of `ds` (H5DSattach_scale).
+void h5_attach_dimension(hid_t ds, hid_t scale, unsigned axis);
+
+/// Many attachments written at once by write(): each dataset's DIMENSION_LIST and each scale's
+/// REFERENCE_LIST, in the layout H5DSattach_scale gives them (the HDF5 dimension scale
+/// specification; H5DSis_attached, h5py and h5netcdf read them back in the tests), without its
+/// read-modify-write of both attributes at every attachment: the run file's ~70 attachments
+/// cost 6 million instructions through H5DSattach_scale, ~1 through this (docs/performance.md).
+/// The ids stay the caller's and must stay open until write().
+class DimensionLinks {
+ public:
+  void attach(hid_t ds, int rank, hid_t scale, unsigned axis);
+  void write();
+
+ private:
+  struct Axes {
+    hid_t ds;
+    std::vector<hid_t> scales;  // per axis, -1 for none
+  };
+  struct Users {
+    hid_t scale;
+    std::vector<std::pair<hid_t, unsigned>> datasets;  // (dataset, axis)
+  };
+  std::vector<Axes> datasets_;
+  std::vector<Users> scales_;
+};
+/// A coordinate variable `name` (a path below `loc`; the dimension is named by its last
+/// component): a dimension of the given strings (column names) or of the numbers 1..n
+/// (`count`, e.g. joints); returns the open dataset (close it with H5Dclose).
+hid_t h5_string_dimension(hid_t loc, const std::string& name, const std::vector<std::string>& values,
+                          const std::string& long_name);
+hid_t h5_number_dimension(hid_t loc, const std::string& name, std::size_t count, const std::string& long_name);
+/// A double dataset's fill value, NaN: its `_FillValue` attribute (netCDF, CF) and HDF5's own.
+void h5_nan_fill(hid_t dcpl);
+void h5_nan_fill_attr(hid_t ds);
 
 }  // namespace racsim::io

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "racsim/core/types.h"
 
@@ -57,13 +58,25 @@ void for_each_metric(M& m, F&& f) {
   f("max_abs_e", m.dof, true, "rad", m.max_abs_e.data());
   f("rms_e", m.dof, true, "rad", m.rms_e.data());
   f("max_abs_u", m.dof, true, "N*m", m.max_abs_u.data());
-  f("peak_xbar_norm", 1, false, "parameter units", &m.peak_xbar_norm);
-  f("max_integrator_error", 1, false, "rad, rad/s", &m.max_integrator_error);
-  f("drift", 1, false, "|x_bar| per s", &m.drift);
-  f("saturated", 1, false, "fraction of instants with an input clipped", &m.saturated);
+  // Units are parsable unit strings (UDUNITS, pint). ‖x̄‖ is the norm of the estimates' numbers,
+  // each in its parameter's unit (a pure number, "1"), the integrator error likewise of the
+  // state's numbers; saturated is a fraction of instants (docs/output.md).
+  f("peak_xbar_norm", 1, false, "1", &m.peak_xbar_norm);
+  f("max_integrator_error", 1, false, "1", &m.max_integrator_error);
+  f("drift", 1, false, "1/s", &m.drift);
+  f("saturated", 1, false, "1", &m.saturated);
   f("rms_u", m.dof, true, "N*m", m.rms_u.data());
   f("int_e2", m.dof, true, "rad^2*s", m.int_e2.data());
   f("int_u2", m.dof, true, "(N*m)^2*s", m.int_u2.data());
+}
+
+/// A metric's unit for a plant whose errors are in e_unit and inputs in u_unit (the units
+/// for_each_metric gives are an arm's: rad and N*m; the mass-spring-damper's are m and N).
+inline std::string metric_unit(const char* arm_unit, const std::string& e_unit, const std::string& u_unit) {
+  const std::string u = arm_unit;
+  if (u == "rad^2*s") return "(" + e_unit + ")^2*s";
+  if (u == "(N*m)^2*s") return "(" + u_unit + ")^2*s";
+  return u == "rad" ? e_unit : u == "N*m" ? u_unit : u;
 }
 
 /// How many numbers the metrics of n joints take (the sweep's pipe and CSV).

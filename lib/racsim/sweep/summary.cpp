@@ -2,6 +2,7 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -30,19 +31,61 @@ using io::h5_attr_u64;
 hid_t check(hid_t id, const std::string& what) { return io::h5_check(id, what); }
 hid_t vlen_string() { return io::h5_vlen_string(); }
 
-using io::h5_put;
+// The dimensions every per-run dataset is on (docs/sweeps.md): `run` (/runs/run, the runs'
+// indices in the grid) on its rows, the root's `joint` on a per-joint metric's columns.
+struct Dims {
+  hid_t run = -1, joint = -1;
+};
+
+struct Meta {
+  const char* units = nullptr;  // a parsable unit string, or none
+  std::string description;
+  bool nan_fill = false;        // doubles: NaN where undefined (_FillValue)
+};
+
+/// A dataset n x cols in g (n for cols = 0), on the run dimension and, for cols > 0, the joints;
+/// returns it open.
+hid_t put_open(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n,
+               hsize_t cols, const Meta& meta, const Dims& dims, hid_t xfer = H5P_DEFAULT) {
+  const hsize_t dimsz[2] = {n, cols};
+  const hid_t sp = H5Screate_simple(cols == 0 ? 1 : 2, dimsz, nullptr);
+  const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  if (meta.nan_fill) io::h5_nan_fill(dcpl);
+  const hid_t d = check(H5Dcreate2(g, name.c_str(), file_type, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT), name);
+  H5Pclose(dcpl), H5Sclose(sp);
+  if (n > 0 && H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, xfer, data) < 0) io::h5_fail("write " + name);
+  if (meta.units) h5_attr(d, "units", std::string(meta.units));
+  if (!meta.description.empty()) h5_attr(d, "description", meta.description);
+  if (meta.nan_fill) io::h5_nan_fill_attr(d);
+  if (dims.run >= 0) io::h5_attach_dimension(d, dims.run, 0);
+  if (cols > 0 && dims.joint >= 0) io::h5_attach_dimension(d, dims.joint, 1);
+  return d;
+}
 void put(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n, hsize_t cols,
-         const char* units = nullptr, const char* description = nullptr) {
-  h5_put(g, name, file_type, mem_type, data, n, cols, units, description);
+         const Meta& meta, const Dims& dims, hid_t xfer = H5P_DEFAULT) {
+  H5Dclose(put_open(g, name, file_type, mem_type, data, n, cols, meta, dims, xfer));
 }
-void put_doubles(hid_t g, const std::string& name, const std::vector<double>& v, hsize_t cols, const char* units,
-                 const char* description = nullptr) {
-  io::h5_put_doubles(g, name, v, cols, units, description);
+void put_doubles(hid_t g, const std::string& name, const std::vector<double>& v, hsize_t cols, const Meta& meta,
+                 const Dims& dims) {
+  put(g, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data(), v.size() / std::max<hsize_t>(cols, 1), cols, meta, dims);
 }
-void put_u64(hid_t g, const std::string& name, const std::vector<std::uint64_t>& v, const char* description = nullptr) {
-  put(g, name, H5T_STD_U64LE, H5T_NATIVE_UINT64, v.data(), v.size(), 1, nullptr, description);
+void put_strings(hid_t g, const std::string& name, const std::vector<std::string>& v, const Meta& meta,
+                 const Dims& dims) {
+  std::vector<const char*> p;
+  for (const auto& s : v) p.push_back(s.c_str());
+  const hid_t t = vlen_string(), xfer = io::h5_string_xfer(p.size());
+  put(g, name, t, t, p.data(), v.size(), 0, meta, dims, xfer);
+  H5Tclose(t), H5Pclose(xfer);
 }
-void put_strings(hid_t g, const std::string& name, const std::vector<std::string>& v) { io::h5_put_strings(g, name, v); }
+
+/// The unit of a swept key's value as a parsable unit string, or "" when the schema's is prose
+/// (a list's units, "parameter units"): the description then holds it.
+std::string swept_unit(const std::string& path) {
+  const std::string u = io::key_unit(path);
+  if (u == "samples") return "1";  // a count
+  if (u.find_first_of(", ") != std::string::npos || u.find("units") != std::string::npos) return "";
+  return u;
+}
 
 hid_t open_ds(hid_t g, const std::string& name) { return check(H5Dopen2(g, name.c_str(), H5P_DEFAULT), "dataset " + name); }
 /// The dataset, which must hold n x cols values (the reads fill buffers of that size).
@@ -134,36 +177,17 @@ std::string csv_header(const std::vector<std::string>& paths, int joints) {
 }
 
 namespace {
-// The row's metrics with `joints` per-joint entries (a failed run has none: zeros).
+// The row's metrics with `joints` per-joint entries. A run that failed or timed out has none:
+// NaN (the HDF5 datasets' _FillValue, an empty CSV field).
 sim::Metrics metrics_of(const RunOutcome& o, int joints) {
-  if (o.metrics.dof == joints) return o.metrics;
+  if (o.metrics.dof == joints && o.status != RunStatus::failed && o.status != RunStatus::timed_out) return o.metrics;
   sim::Metrics m(joints);
-  m.peak_xbar_norm = o.metrics.peak_xbar_norm;
-  m.max_integrator_error = o.metrics.max_integrator_error;
-  m.drift = o.metrics.drift;
-  m.saturated = o.metrics.saturated;
+  sim::for_each_metric(m, [](const char*, int width, bool, const char*, double* v) {
+    for (int j = 0; j < width; ++j) v[j] = std::nan("");
+  });
   return m;
 }
 }  // namespace
-
-std::vector<sim::EnsembleStats> point_stats(const SweepTable& t, std::vector<const SweepRow*>* first_rows) {
-  std::vector<std::vector<sim::Member>> members;
-  std::vector<const SweepRow*> firsts;
-  for (const auto& r : t.rows) {  // sorted by index: a point's members are together
-    if (firsts.empty() || point_of(t, *firsts.back()) != point_of(t, r)) members.emplace_back(), firsts.push_back(&r);
-    sim::Member m;
-    m.kind = r.outcome.status == RunStatus::completed  ? sim::Member::completed
-             : r.outcome.status == RunStatus::diverged ? sim::Member::diverged
-                                                       : sim::Member::failed;
-    m.metrics = metrics_of(r.outcome, t.joints);
-    m.diverged_time = r.outcome.diverged_time;
-    members.back().push_back(std::move(m));
-  }
-  std::vector<sim::EnsembleStats> st;
-  for (const auto& m : members) st.push_back(sim::ensemble_stats(m, t.joints));
-  if (first_rows) *first_rows = firsts;
-  return st;
-}
 
 std::string csv_line(const SweepRow& r, int joints) {
   const auto& o = r.outcome;
@@ -215,6 +239,25 @@ std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths
   return rows;
 }
 
+std::vector<sim::EnsembleStats> point_stats(const SweepTable& t, std::vector<const SweepRow*>* first_rows) {
+  std::vector<std::vector<sim::Member>> members;
+  std::vector<const SweepRow*> firsts;
+  for (const auto& r : t.rows) {  // sorted by index: a point's members are together
+    if (firsts.empty() || point_of(t, *firsts.back()) != point_of(t, r)) members.emplace_back(), firsts.push_back(&r);
+    sim::Member m;
+    m.kind = r.outcome.status == RunStatus::completed  ? sim::Member::completed
+             : r.outcome.status == RunStatus::diverged ? sim::Member::diverged
+                                                       : sim::Member::failed;
+    m.metrics = metrics_of(r.outcome, t.joints);
+    m.diverged_time = r.outcome.diverged_time;
+    members.back().push_back(std::move(m));
+  }
+  std::vector<sim::EnsembleStats> st;
+  for (const auto& m : members) st.push_back(sim::ensemble_stats(m, t.joints));
+  if (first_rows) *first_rows = firsts;
+  return st;
+}
+
 void write_table_csv(const std::string& path, const SweepTable& t) {
   std::string text = csv_header(t.paths, t.joints) + "\n";
   for (const auto& r : t.rows) text += csv_line(r, t.joints) + "\n";
@@ -223,8 +266,10 @@ void write_table_csv(const std::string& path, const SweepTable& t) {
 
 namespace {
 
-/// The swept values of `rows` under g/values: numbers as doubles, anything else as strings.
-void put_values(hid_t g, const std::vector<std::string>& paths, const std::vector<const SweepRow*>& rows) {
+/// The swept values of `rows` under g/values, on the dimensions `dims`: numbers as doubles,
+/// anything else as strings.
+void put_values(hid_t g, const std::vector<std::string>& paths, const std::vector<const SweepRow*>& rows,
+                const Dims& dims) {
   const std::size_t n = rows.size();
   const hid_t vg = check(H5Gcreate2(g, "values", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group values");
   for (std::size_t p = 0; p < paths.size(); ++p) {
@@ -234,31 +279,54 @@ void put_values(hid_t g, const std::vector<std::string>& paths, const std::vecto
       sv[i] = rows[i]->values.at(p);
       all_num = all_num && numeric(sv[i]);
     }
+    const std::string what = "the value of " + paths[p];
     if (all_num) {
       std::vector<double> dv(n);
       for (std::size_t i = 0; i < n; ++i) dv[i] = std::strtod(sv[i].c_str(), nullptr);
-      const std::string unit = io::key_unit(paths[p]);  // the swept key's unit, from the schema
-      put_doubles(vg, paths[p], dv, 1, unit.empty() ? nullptr : unit.c_str());
+      const std::string unit = swept_unit(paths[p]);  // the swept key's unit, from the schema
+      const std::string prose = io::key_unit(paths[p]);
+      put_doubles(vg, paths[p], dv, 0,
+                  {unit.empty() ? nullptr : unit.c_str(), unit.empty() && !prose.empty() ? what + " (" + prose + ")" : what,
+                   false},
+                  dims);
     } else {
-      put_strings(vg, paths[p], sv);
+      put_strings(vg, paths[p], sv, {nullptr, what, false}, dims);
     }
   }
   H5Gclose(vg);
 }
 
-/// A metric's unit as a units parser reads it, and what it is.
-std::pair<const char*, const char*> metric_meaning(const std::string& name) {
-  if (name == "max_abs_e") return {"rad", "largest |e_i| after metrics.settle_time, per joint"};
-  if (name == "rms_e") return {"rad", "RMS of e_i after metrics.settle_time, per joint"};
-  if (name == "max_abs_u") return {"N m", "largest applied |u_i| (after saturation), per joint"};
-  if (name == "peak_xbar_norm") return {"1", "peak norm of the estimate vector x_bar (its entries have mixed units)"};
-  if (name == "max_integrator_error") return {"1", "largest local error estimate of a step (rad and rad/s mixed)"};
-  if (name == "drift") return {"1/s", "least-squares slope of the norm of x_bar over the drift window"};
-  if (name == "saturated") return {"1", "fraction of the instants at which saturation clipped an input"};
-  return {"1", ""};
+/// The `joint` dimension (1..joints) under `parent`: made by the first table written there.
+hid_t joint_dimension(hid_t parent, int joints) {
+  if (H5Lexists(parent, "joint", H5P_DEFAULT) > 0) return check(H5Dopen2(parent, "joint", H5P_DEFAULT), "dataset joint");
+  return io::h5_number_dimension(parent, "joint", static_cast<std::size_t>(joints), "joint number");
 }
 
-/// /points: one row per grid point present in the table, the statistics of its members.
+/// One dataset per metric, rows x joints for a per-joint one (on `dims`' row dimension and
+/// joint), a scalar one rows, in the metrics' table order; row i's metrics are rows_metrics[i].
+void put_metrics(hid_t g, const std::vector<sim::Metrics>& rows_metrics, const SweepTable& t, const Dims& dims,
+                 const std::string& what, const std::string& nan_note) {
+  std::vector<std::vector<double>> cols;
+  for (const auto& m : rows_metrics) {
+    std::size_t c = 0;
+    sim::for_each_metric(m, [&](const char*, int width, bool, const char*, const double* v) {
+      if (c == cols.size()) cols.emplace_back();
+      auto& col = cols[c++];
+      col.insert(col.end(), v, v + width);
+    });
+  }
+  std::size_t c = 0;
+  const sim::Metrics shape(t.joints);
+  sim::for_each_metric(shape, [&](const char* name, int width, bool per_joint, const char* arm_units, const double*) {
+    const std::string units = sim::metric_unit(arm_units, t.e_unit, t.u_unit);
+    put_doubles(g, name, c < cols.size() ? cols[c] : std::vector<double>{}, per_joint ? static_cast<hsize_t>(width) : 0,
+                {units.c_str(), what + name + " (docs/output.md; NaN " + nan_note + ")", true}, dims);
+    ++c;
+  });
+}
+
+/// /points: one row per grid point present in the table, the statistics of its members, on the
+/// dimension `point` (/points/point, the grid point's index).
 void write_points(hid_t f, const SweepTable& t) {
   std::vector<const SweepRow*> firsts;
   const std::vector<sim::EnsembleStats> st = point_stats(t, &firsts);
@@ -276,51 +344,50 @@ void write_points(hid_t f, const SweepTable& t) {
     p[i] = st[i].p_diverged, lo[i] = st[i].p_interval.lo, hi[i] = st[i].p_interval.hi;
     if (st[i].members() == 0) lo[i] = hi[i] = NAN;
   }
-  put_u64(g, "index", index, "the grid point (/runs/point)");
-  put_u64(g, "completed", done, "members that completed");
-  put_u64(g, "diverged", div, "members that diverged");
-  put_u64(g, "failed", failed, "members that failed or timed out (not in the statistics)");
-  put_doubles(g, "p_diverged", p, 1, "1", "diverged / (completed + diverged)");
-  put_doubles(g, "p_diverged_lo", lo, 1, "1", "lower end of the Wilson 95 % score interval of P(diverged)");
-  put_doubles(g, "p_diverged_hi", hi, 1, "1", "upper end of the Wilson 95 % score interval of P(diverged)");
-  put_values(g, t.paths, firsts);
+  Dims dims;
+  dims.run = put_open(g, "point", H5T_STD_U64LE, H5T_NATIVE_UINT64, index.data(), n, 0,
+                      {nullptr, "the grid point (/runs/point)", false}, {});
+  io::h5_make_dimension(dims.run, "point");
+  dims.joint = joint_dimension(f, t.joints);
+  const auto u64 = [&](const char* name, const std::vector<std::uint64_t>& v, const char* what) {
+    put(g, name, H5T_STD_U64LE, H5T_NATIVE_UINT64, v.data(), n, 0, {nullptr, what, false}, dims);
+  };
+  u64("completed", done, "members that completed");
+  u64("diverged", div, "members that diverged");
+  u64("failed", failed, "members that failed or timed out (not in the statistics)");
+  put_doubles(g, "p_diverged", p, 0, {"1", "diverged / (completed + diverged)", true}, dims);
+  put_doubles(g, "p_diverged_lo", lo, 0, {"1", "lower end of the Wilson 95 % score interval of P(diverged)", true}, dims);
+  put_doubles(g, "p_diverged_hi", hi, 0, {"1", "upper end of the Wilson 95 % score interval of P(diverged)", true}, dims);
+  put_values(g, t.paths, firsts, dims);
   for (std::size_t q = 0; q < sim::kQuantileLevels.size(); ++q) {
     const hid_t qg = check(H5Gcreate2(g, sim::kQuantileNames[q], H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group");
     h5_attr(qg, "level", &sim::kQuantileLevels[q], 1);
-    std::size_t c = 0;
-    std::vector<std::vector<double>> cols;
-    for (const auto& s : st) {
-      c = 0;
-      sim::for_each_metric(s.quantile[q], [&](const char*, int width, bool, const char*, const double* v) {
-        if (c == cols.size()) cols.emplace_back();
-        auto& col = cols[c++];
-        col.insert(col.end(), v, v + width);
-      });
-    }
-    c = 0;
-    const sim::Metrics shape(t.joints);
-    sim::for_each_metric(shape, [&](const char* name, int width, bool, const char*, const double*) {
-      const auto [units, what] = metric_meaning(name);
-      put_doubles(qg, name, c < cols.size() ? cols[c] : std::vector<double>{}, static_cast<hsize_t>(width), units, what);
-      ++c;
-    });
+    std::vector<sim::Metrics> qm;
+    for (const auto& s : st) qm.push_back(s.quantile[q]);
+    put_metrics(qg, qm, t, dims,
+                std::string("quantile ") + sim::kQuantileNames[q] + " over the completed members of the run metric ",
+                "where no member completed");
     std::vector<double> td(n);
     for (std::size_t i = 0; i < n; ++i) td[i] = st[i].diverged_time[q];
-    put_doubles(qg, "diverged_time", td, 1, "s", "divergence time over all members (+inf: the member completed)");
+    put_doubles(qg, "diverged_time", td, 0,
+                {"s", "divergence time over all members (+inf: the member completed)", true}, dims);
     H5Gclose(qg);
   }
+  H5Dclose(dims.run), H5Dclose(dims.joint);
   H5Gclose(g);
 }
 
 }  // namespace
 
-void write_rows_h5(std::int64_t parent, const char* name, const SweepTable& t) {
+void write_rows_h5(std::int64_t parent_id, const char* name, const SweepTable& t) {
   static_assert(sizeof(hid_t) == sizeof(std::int64_t), "hid_t is 64 bits (HDF5 >= 1.10)");
-  const hid_t g = check(H5Gcreate2(static_cast<hid_t>(parent), name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), std::string("group ") + name);
+  const auto parent = static_cast<hid_t>(parent_id);
+  const hid_t g = check(H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), std::string("group ") + name);
   const std::size_t n = t.rows.size();
   std::vector<std::uint64_t> index(n), seed(n);
   std::vector<std::string> status(n), reason(n);
   std::vector<double> dt(n), wall(n);
+  std::vector<sim::Metrics> metrics;
   for (std::size_t i = 0; i < n; ++i) {
     const auto& r = t.rows[i];
     index[i] = r.index;
@@ -329,39 +396,33 @@ void write_rows_h5(std::int64_t parent, const char* name, const SweepTable& t) {
     reason[i] = r.outcome.reason;
     dt[i] = r.outcome.status == RunStatus::diverged ? r.outcome.diverged_time : NAN;
     wall[i] = r.outcome.wall_time;
+    metrics.push_back(metrics_of(r.outcome, t.joints));
   }
-  put(g, "index", H5T_STD_U64LE, H5T_NATIVE_UINT64, index.data(), n, 1);
-  put(g, "seed", H5T_STD_U64LE, H5T_NATIVE_UINT64, seed.data(), n, 1);
-  put_strings(g, "status", status);
-  put_strings(g, "reason", reason);
-  put_doubles(g, "diverged_time", dt, 1, "s (NaN unless diverged)");
-  // One dataset per metric, rows x width, in the metrics' table order.
-  std::vector<std::vector<double>> cols;
-  for (const auto& r : t.rows) {
-    std::size_t c = 0;
-    const sim::Metrics m = metrics_of(r.outcome, t.joints);
-    sim::for_each_metric(m, [&](const char*, int width, bool, const char*, const double* v) {
-      if (c == cols.size()) cols.emplace_back();
-      auto& col = cols[c++];
-      col.insert(col.end(), v, v + width);
-    });
-  }
-  std::size_t c = 0;
-  const sim::Metrics shape(t.joints);
-  sim::for_each_metric(shape, [&](const char* name, int width, bool, const char* units, const double*) {
-    put_doubles(g, name, c < cols.size() ? cols[c] : std::vector<double>{}, static_cast<hsize_t>(width), units);
-    ++c;
-  });
-  put_doubles(g, "wall_time", wall, 1, "s");
+  // The run dimension: <name>/run, each row's index in the grid (rows of a shard or of a merge
+  // need not be 0..n-1); every dataset below the group (its own and values') is on it.
+  Dims dims;
+  dims.run = put_open(g, "run", H5T_STD_U64LE, H5T_NATIVE_UINT64, index.data(), n, 0,
+                      {nullptr, "index of the run in the grid (the last axis varies fastest, docs/sweeps.md)", false}, {});
+  io::h5_make_dimension(dims.run, "run");
+  dims.joint = joint_dimension(parent, t.joints);
+  put(g, "seed", H5T_STD_U64LE, H5T_NATIVE_UINT64, seed.data(), n, 0, {nullptr, "the run's noise seed", false}, dims);
+  put_strings(g, "status", status, {nullptr, "completed, diverged, failed or timed_out", false}, dims);
+  put_strings(g, "reason", reason, {nullptr, "why the run diverged or failed (empty otherwise)", false}, dims);
+  put_doubles(g, "diverged_time", dt, 0, {"s", "when the run diverged (NaN unless diverged)", true}, dims);
+  put_metrics(g, metrics, t, dims, "run metric ", "for a run that failed or timed out");
+  put_doubles(g, "wall_time", wall, 0, {"s", "the run's wall-clock time", false}, dims);
   std::vector<const SweepRow*> all;
   for (const auto& r : t.rows) all.push_back(&r);
-  put_values(g, t.paths, all);
+  put_values(g, t.paths, all, dims);
   if (t.seeds) {
     std::vector<std::uint64_t> point(n), member(n);
     for (std::size_t i = 0; i < n; ++i) point[i] = point_of(t, t.rows[i]), member[i] = t.rows[i].index % t.seeds;
-    put_u64(g, "point", point, "the grid point of the run (a row of /points)");
-    put_u64(g, "member", member, "the run's member of its point's seed ensemble: its seed is splitmix64(base + member)");
+    put(g, "point", H5T_STD_U64LE, H5T_NATIVE_UINT64, point.data(), n, 0,
+        {nullptr, "the grid point of the run (a row of /points)", false}, dims);
+    put(g, "member", H5T_STD_U64LE, H5T_NATIVE_UINT64, member.data(), n, 0,
+        {nullptr, "the run's member of its point's seed ensemble: its seed is splitmix64(base + member)", false}, dims);
   }
+  H5Dclose(dims.run), H5Dclose(dims.joint);
   H5Gclose(g);
 }
 
@@ -376,7 +437,7 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
   h5_attr(f, "scenario", t.scenario_yaml);
   h5_attr(f, "scenario_source", t.source);
   h5_attr(f, "grid", t.grid_text);
-  h5_attr(f, "paths", join(t.paths, "\n"));
+  h5_attr(f, "paths", t.paths);
   h5_attr(f, "total_runs", static_cast<std::uint64_t>(t.total));
   if (t.seeds) h5_attr(f, "seeds", static_cast<std::uint64_t>(t.seeds));
   h5_attr(f, "joints", static_cast<std::uint64_t>(t.joints));
@@ -403,15 +464,18 @@ SweepTable read_table_h5(const std::string& path) {
     t.scenario_yaml = h5_attr_string(f, "scenario");
     t.source = h5_attr_string(f, "scenario_source");
     t.grid_text = h5_attr_string(f, "grid");
-    const std::string paths = h5_attr_string(f, "paths");
-    std::stringstream ps(paths);
-    for (std::string p; std::getline(ps, p);) t.paths.push_back(p);
-    t.total = h5_attr_u64(f, "total_runs");
+    t.paths = io::h5_attr_strings(f, "paths");  // an array, or (older files) one string of lines
     t.seeds = H5Aexists(f, "seeds") > 0 ? h5_attr_u64(f, "seeds") : 0;
+    t.total = h5_attr_u64(f, "total_runs");
     t.joints = H5Aexists(f, "joints") > 0 ? static_cast<int>(h5_attr_u64(f, "joints")) : 2;  // files before n joints: 2
     t.shard = h5_attr_string(f, "shard");
     const std::size_t n = h5_attr_u64(f, "rows");
     const hid_t g = check(H5Gopen2(f, "runs", H5P_DEFAULT), "group runs");
+    for (auto [name, unit] : {std::pair{"max_abs_e", &t.e_unit}, std::pair{"max_abs_u", &t.u_unit}}) {
+      const hid_t d = open_ds(g, name);
+      if (H5Aexists(d, "units") > 0) *unit = h5_attr_string(d, "units");
+      H5Dclose(d);
+    }
     std::vector<std::uint64_t> index, seed;
     auto read_u64 = [&](const char* name, std::vector<std::uint64_t>& v) {
       const hid_t d = open_ds(g, name, n, 1);
@@ -419,7 +483,7 @@ SweepTable read_table_h5(const std::string& path) {
       if (n > 0) H5Dread(d, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
       H5Dclose(d);
     };
-    read_u64("index", index);
+    read_u64(H5Lexists(g, "run", H5P_DEFAULT) > 0 ? "run" : "index", index);  // "index" before the run dimension
     read_u64("seed", seed);
     const auto status = get_strings(g, "status", n), reason = get_strings(g, "reason", n);
     const auto dt = get_doubles(g, "diverged_time", n, 1), wall = get_doubles(g, "wall_time", n, 1);
