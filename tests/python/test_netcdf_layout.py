@@ -142,19 +142,25 @@ def test_time_series_to_pandas(run_files):
     assert list(df.columns) == [1, 2]
 
 
+def assert_group_on_dimension(f, group, dim, some):
+    """Every dataset below /group is on the dimension /group/dim (rows) and, when 2-D, the
+    root's joint; `some` is a subgroup that must hold some of them."""
+    scale = f[group + "/" + dim]
+    assert h5py.h5ds.is_scale(scale.id) and text(scale.attrs["NAME"]) == dim
+    below = [d for d in datasets(f) if d.name.startswith("/%s/" % group) and d.name != scale.name]
+    assert any(d.name.startswith("/%s/%s/" % (group, some)) for d in below)
+    for d in below:
+        dims = dims_of(d)
+        assert dims[0] == scale.name, "%s is not on the %s dimension (%s)" % (d.name, dim, dims)
+        if d.ndim == 2:
+            assert dims[1] == "/joint" and d.shape[1] == int(f.attrs["joints"]), d.name
+
+
 def test_sweep_file_run_dimension_shared_by_every_per_run_dataset(sweep_file):
     with h5py.File(sweep_file, "r") as f:
         n = int(f.attrs["rows"])
         assert n == 6
-        run = f["runs/run"]
-        assert h5py.h5ds.is_scale(run.id) and text(run.attrs["NAME"]) == "run"
-        per_run = [d for d in datasets(f) if d.name.startswith("/runs/") and d.name != "/runs/run"]
-        assert any(d.name.startswith("/runs/values/") for d in per_run)
-        for d in per_run:
-            dims = dims_of(d)
-            assert dims[0] == "/runs/run", "%s is not on the run dimension (%s)" % (d.name, dims)
-            if d.ndim == 2:
-                assert dims[1] == "/joint" and d.shape[1] == int(f.attrs["joints"]), d.name
+        assert_group_on_dimension(f, "runs", "run", "values")
         paths = f.attrs["paths"]
         assert isinstance(paths, np.ndarray) and sorted(text(p) for p in paths) == [
             "controller.adaptation.P", "integrator.method", "metrics.settle_time"]
@@ -190,16 +196,8 @@ def test_timed_out_runs_have_nan_metrics(timed_out_sweep):
 def test_ensemble_points_on_the_point_dimension(ensemble_file):
     with h5py.File(ensemble_file, "r") as f:
         assert int(f.attrs["seeds"]) == 3
-        point = f["points/point"]
-        assert h5py.h5ds.is_scale(point.id) and text(point.attrs["NAME"]) == "point"
-        assert list(point[()]) == [0, 1]
-        per_point = [d for d in datasets(f) if d.name.startswith("/points/") and d.name != "/points/point"]
-        assert any(d.name.startswith("/points/q95/") for d in per_point)
-        for d in per_point:
-            dims = dims_of(d)
-            assert dims[0] == "/points/point", "%s is not on the point dimension (%s)" % (d.name, dims)
-            if d.ndim == 2:
-                assert dims[1] == "/joint" and d.shape[1] == int(f.attrs["joints"]), d.name
+        assert list(f["points/point"][()]) == [0, 1]
+        assert_group_on_dimension(f, "points", "point", "q95")
         assert list(f["runs/point"][()]) == [0, 0, 0, 1, 1, 1]
         assert list(f["runs/member"][()]) == [0, 1, 2, 0, 1, 2]
         parse_all(f)  # every units of /runs and /points
