@@ -7,7 +7,7 @@
 #   joints holds for 92 of 100 members (joint 2 stays below 800 for 8): restated over the ensemble
 #   as the median member's max |u| above 800 on both joints.
 # Command: racsim run scenarios/thesis/ch5_pd_noise.yaml -o ch5_pd_noise.h5
-#   over seeds (what CI checks): racsim run scenarios/thesis/ch5_pd_noise.yaml --seeds 607
+#   over seeds (what CI checks): racsim run scenarios/thesis/ch5_pd_noise.yaml --seeds 100
 name: ch5_pd_noise
 description: "ch. 5 PD, K1 = diag(600, 225), with sensor noise 5e-4"
 duration: 10
