@@ -74,7 +74,7 @@ CONF
 mkdir -p "$tmp/state" "$tmp/spool"
 slurmctld || fail "slurmctld did not start"
 slurmd || fail "slurmd did not start"
-for _ in $(seq 60); do
+for _ in $(seq 240); do
   state=$(sinfo -h -o %t 2> /dev/null || true)
   [ "$state" = idle ] && break
   sleep 0.5
