@@ -198,24 +198,31 @@ void check_size(const sim::Scenario& s, const YamlReader& top, const LoadOptions
 
 }  // namespace
 
-sim::Scenario load_scenario_text(const std::string& text, const std::string& source, const LoadOptions& opts) {
-  Source src{source, {}};
-  guard_yaml(text, [&](const YAML::Mark& m) { return file_where(source, m); }, {kMaxScenarioBytes});
+namespace {
+
+/// The text's tree: guarded (yaml_guard.h), parsed, a mapping, without duplicate keys.
+YAML::Node parse_root(const std::string& text, const Source& src) {
+  guard_yaml(text, [&](const YAML::Mark& m) { return file_where(src.file, m); }, {kMaxScenarioBytes});
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw InputError(source + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+    throw InputError(src.file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
                      ": not valid YAML: " + e.msg);
   }
   if (!root.IsMap()) fail(root, "", src, "expected a mapping of scenario keys, found " + describe(root));
   reject_duplicates(root, "", src);
+  return root;
+}
+
+/// The scenario of a parsed tree (which the --sets edit).
+sim::Scenario load_root(YAML::Node root, Source src, const LoadOptions& opts) {
   for (const auto& s : opts.sets) apply_set(root, s, src);
   sim::Scenario s;
   try {
     read(root, s, "", src, Spec{});
   } catch (const YAML::Exception& e) {  // a conversion the reader did not foresee: still bad input
-    throw InputError(source + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) + ": " +
+    throw InputError(src.file + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) + ": " +
                      e.msg);
   }
   if (opts.seed) s.noise.seed = *opts.seed;
@@ -226,6 +233,21 @@ sim::Scenario load_scenario_text(const std::string& text, const std::string& sou
   sim::resolve(s);
   check_size(s, top, opts);
   return s;
+}
+
+}  // namespace
+
+sim::Scenario load_scenario_text(const std::string& text, const std::string& source, const LoadOptions& opts) {
+  const Source src{source, {}};
+  return load_root(parse_root(text, src), src, opts);
+}
+
+ParsedScenario::ParsedScenario(std::string text, std::string source) : text_(std::move(text)), source_(std::move(source)) {
+  root_ = std::make_shared<const YAML::Node>(parse_root(text_, Source{source_, {}}));
+}
+
+sim::Scenario ParsedScenario::load(const LoadOptions& opts) const {
+  return load_root(YAML::Clone(*root_), Source{source_, {}}, opts);
 }
 
 sim::Scenario load_scenario_file(const std::string& path, const LoadOptions& opts) {

@@ -4,6 +4,7 @@
 // back as YAML (stored in every output file).
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,6 +27,24 @@ struct LoadOptions {
 sim::Scenario load_scenario_file(const std::string& path, const LoadOptions& opts = {});
 /// The same from text; `source` names it in messages.
 sim::Scenario load_scenario_text(const std::string& text, const std::string& source, const LoadOptions& opts = {});
+
+/// A scenario text parsed once (guarded, YAML, no duplicate keys) for many loads with different
+/// options, each from a copy of the tree: load(opts) is load_scenario_text(text, source, opts),
+/// the same scenario, without parsing the text again (a tenth of a sweep's time,
+/// docs/performance.md). The copy keeps no line and column, so an error found by load() has
+/// none: use it for loads already checked with load_scenario_text (a sweep's runs after
+/// sweep::validate), and the text's own errors are found, located, by the constructor.
+class ParsedScenario {
+ public:
+  ParsedScenario(std::string text, std::string source);  ///< throws InputError
+  const std::string& text() const { return text_; }
+  const std::string& source() const { return source_; }
+  sim::Scenario load(const LoadOptions& opts) const;
+
+ private:
+  std::string text_, source_;
+  std::shared_ptr<const YAML::Node> root_;
+};
 
 /// The scenario as YAML (every key explicit once resolved).
 std::string to_yaml(const sim::Scenario& s);

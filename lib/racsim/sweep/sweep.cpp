@@ -33,14 +33,29 @@ std::uint64_t seed_of(const SweepSpec& spec, std::size_t i) {
   return derived_seed(spec.base_seed, spec.seeds ? i % spec.seeds : i);
 }
 
-sim::Scenario scenario_of(const SweepSpec& spec, std::size_t i) {
+namespace {
+io::LoadOptions options_of(const SweepSpec& spec, std::size_t i) {
   io::LoadOptions o;
   o.sets = spec.sets;
   for (const auto& s : spec.grid.assignments(point_of(spec, i))) o.sets.push_back(s);
   if (!sweeps_seed(spec.grid)) o.seed = seed_of(spec, i);
   o.limits = spec.limits;
   if (spec.keep_runs_dir.empty()) o.limits->max_log_bytes = HUGE_VAL;  // nothing is logged
-  return io::load_scenario_text(spec.scenario_text, spec.source, o);
+  return o;
+}
+
+/// Run i's scenario from the text parsed once per thread (io::ParsedScenario): the points were
+/// loaded from the text itself, with their errors located, by validate() before any run.
+sim::Scenario validated_scenario_of(const SweepSpec& spec, std::size_t i) {
+  thread_local std::unique_ptr<io::ParsedScenario> parsed;
+  if (!parsed || parsed->text() != spec.scenario_text || parsed->source() != spec.source)
+    parsed = std::make_unique<io::ParsedScenario>(spec.scenario_text, spec.source);
+  return parsed->load(options_of(spec, i));
+}
+}  // namespace
+
+sim::Scenario scenario_of(const SweepSpec& spec, std::size_t i) {
+  return io::load_scenario_text(spec.scenario_text, spec.source, options_of(spec, i));
 }
 
 std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& all, int threads) {
@@ -127,7 +142,7 @@ RunOutcome run_scenario(const sim::Scenario& s) {
 
 RunOutcome run_point(const SweepSpec& spec, std::size_t i) {
   const auto t0 = std::chrono::steady_clock::now();
-  const sim::Scenario s = scenario_of(spec, i);
+  const sim::Scenario s = validated_scenario_of(spec, i);
   sim::RunResult r;
   if (spec.keep_runs_dir.empty()) {
     r = sim::simulate(s, nullptr);
