@@ -881,7 +881,9 @@ int cmd_bound(const std::vector<std::string>& args) {
   csv << ",grid_units,param,param_units,critical,bounded,unbounded,rising,runs,failed,note";
   if (b.probability) csv << ",probability,seeds,critical_lo,critical_hi";
   csv << "\n";
-  const std::string searched = join(b.params, ";"), searched_units = io::key_unit(b.params.front());
+  std::vector<std::string> param_units;  // one per searched key (noise.q rad, noise.qd rad/s)
+  for (const auto& k : b.params) param_units.push_back(io::key_unit(k));
+  const std::string searched = join(b.params, ";"), searched_units = join(param_units, ";");
   std::vector<std::string> axis_units;  // the grid keys' units, as the schema has them ("" for a gain)
   for (const auto& ax : b.sweep.grid.axes()) axis_units.push_back(io::key_unit(ax.path));
   std::string grid_units = join(axis_units, ";");

@@ -7,7 +7,7 @@ racsim=$1 scenario=$2
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 args=(tune "$scenario" --objective quadratic --R 1e-4 --param 'controller.feedback.K1=log(1,1000)'
-      --param 'controller.lambda=log(0.1,100)' --max-evals 60 -j 2)
+      --param 'controller.lambda=log(0.1,100)' --max-evals 240 -j 2)  # ~4 s here: long enough that a poll every 50 ms lands mid-tune on a faster machine
 "$racsim" "${args[@]}" -q -o "$dir/whole.h5"
 
 "$racsim" "${args[@]}" -q -o "$dir/cut.h5" &
@@ -21,7 +21,7 @@ kill -KILL "$pid" 2>/dev/null || { echo "the tune ended before it could be kille
 wait "$pid" 2>/dev/null || true
 [[ ! -f $dir/cut.h5 ]] || { echo "a killed tune left its output"; exit 1; }
 lines=$(wc -l < "$journal")
-(( lines >= 27 && lines < 62 )) || { echo "journal has $lines lines"; exit 1; }
+(( lines >= 27 && lines < 242 )) || { echo "journal has $lines lines"; exit 1; }
 out=$("$racsim" "${args[@]}" -o "$dir/cut.h5" --resume)
 echo "$out"
 grep -q "replayed from the journal" <<<"$out"

@@ -86,7 +86,15 @@ std::vector<BoundRow> find_probability_bounds(const BoundSpec& spec, const PoolO
       if (blo == bhi) continue;
       st[i][c] = {blo ? spec.hi : spec.lo, blo ? spec.lo : spec.hi, false};
     }
+    // The direction from the first search whose ends bracket p: the estimate's when it crosses,
+    // else an interval end's (the estimate may stay above p over the whole range while the
+    // lower end crosses; P(unbounded) is taken monotone in the parameter, as the bisection is).
     rows[i].rising = !beyond(0, elo);
+    for (int c = 0; c < 3; ++c)
+      if (beyond(c, elo) != beyond(c, ehi)) {
+        rows[i].rising = !beyond(c, elo);
+        break;
+      }
     if (st[i][0].done)
       rows[i].note = std::string("P(unbounded) ") + (beyond(0, elo) ? "> " : "<= ") + format_number(p) + " over " + range +
                      ": no crossing";
