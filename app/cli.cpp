@@ -270,7 +270,7 @@ int cmd_run(const std::vector<std::string>& args) {
   add_common(desc, c);
   po::options_description ensemble("seed ensembles (docs/sweeps.md)");
   ensemble.add_options()("seeds", po::value(&ens.seeds),
-                         "run N noise seeds (member k: seed splitmix64(seed + k)); -o gets the ensemble's summary "
+                         "run N noise seeds (member k: seed splitmix64(seed + k); N = expect: the scenario's expect.ensemble.seeds); -o gets the ensemble's summary "
                          "(default <scenario>_seeds.h5 and .csv), the terminal its statistics")(
       "keep-runs", po::value(&ens.keep), "with --seeds: write every member's HDF5 file into this folder")(
       "jobs,j", po::value(&ens.jobs), "with --seeds: parallel runs (default: all cores)")(
@@ -462,7 +462,16 @@ sweep::SweepSpec make_spec(const SweepArgs& a) {
   for (const auto& z : a.zips) axes.push_back(sweep::parse_axis(z, true, runs_cap));
   spec.grid = sweep::Grid(axes, runs_cap);
   if (!a.seeds.empty()) {
-    spec.seeds = parse_seeds(a.seeds);
+    std::string n = a.seeds;
+    if (n == "expect") {  // the count the scenario's expect.ensemble states (CI runs every noisy claim so)
+      io::LoadOptions o;
+      o.sets = spec.sets;
+      const sim::Scenario s = io::load_scenario_text(spec.scenario_text, spec.source, o);
+      if (!s.expect || !s.expect->ensemble || !s.expect->ensemble->seeds)
+        throw InputError("--seeds expect: " + spec.source + " states no expect.ensemble.seeds");
+      n = std::to_string(*s.expect->ensemble->seeds);
+    }
+    spec.seeds = parse_seeds(n);
     for (const auto& ax : spec.grid.axes())
       if (ax.path == "noise.seed")
         throw InputError("--seeds with --grid noise.seed: the ensemble sets every run's seed; give one of them");
@@ -473,6 +482,19 @@ sweep::SweepSpec make_spec(const SweepArgs& a) {
   // The base seed: --seed, else the scenario's own.
   spec.base_seed = !a.c.seed.empty() ? parse_seed(a.c.seed)
                                      : base_seed_of(spec);
+  if (spec.seeds) {  // an ensemble of a noiseless scenario is N copies of one run, not N trials
+    bool varied = false;
+    for (const auto& ax : spec.grid.axes()) varied = varied || ax.path.rfind("noise.", 0) == 0;
+    io::LoadOptions o;
+    o.sets = spec.sets;
+    const sim::Scenario s = io::load_scenario_text(spec.scenario_text, spec.source, o);
+    auto zero = [](const Diag& d) {
+      return std::all_of(d.values.begin(), d.values.end(), [](double v) { return v == 0; });
+    };
+    if (!varied && zero(s.noise.q) && zero(s.noise.qd))
+      std::cerr << "racsim: warning: --seeds " << spec.seeds << " on a scenario without noise (noise.q = noise.qd = 0): "
+                << "every member is the same run, and the Wilson interval takes them for independent trials\n";
+  }
   return spec;
 }
 

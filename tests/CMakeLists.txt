@@ -72,17 +72,18 @@ set_tests_properties(fault_injection PROPERTIES RUN_SERIAL TRUE TIMEOUT 300 SKIP
 
 # Every shipped scenario passes `racsim check`, and `racsim run` meets its own
 # expect: section (exit 0): the CI gate on the thesis reproductions. A scenario whose
-# expect: has an `ensemble:` section (its first key `seeds: N`) is a noisy claim: it is
-# run over its N seeds (`racsim run --seeds N`), every member meeting the per-run
-# statements and the ensemble its `ensemble:` statements.
+# expect: has an `ensemble:` section is a noisy claim: it is run over the seeds that section
+# states (`racsim run --seeds expect`, which fails when the scenario states none: a
+# scenario that mentions `ensemble:` is never run on one seed alone), every member meeting
+# the per-run statements and the ensemble its `ensemble:` statements.
 file(GLOB_RECURSE RACSIM_SCENARIOS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scenarios/*.yaml)
 foreach(scenario ${RACSIM_SCENARIOS})
   get_filename_component(stem ${scenario} NAME_WE)
   add_test(NAME scenario_check_${stem} COMMAND racsim check ${scenario})
   file(READ ${scenario} text)
   set(seeds "")
-  if(text MATCHES "\n  ensemble:[ \n]*{?[ ]*seeds: *([0-9]+)")
-    set(seeds --seeds ${CMAKE_MATCH_1} -j 2)
+  if(text MATCHES "ensemble:")
+    set(seeds --seeds expect -j 2)
   endif()
   add_test(NAME scenario_run_${stem}
            COMMAND racsim run ${scenario} -q ${seeds} -o ${CMAKE_CURRENT_BINARY_DIR}/scenario_${stem}.h5)

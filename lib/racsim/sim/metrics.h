@@ -74,8 +74,11 @@ void for_each_metric(M& m, F&& f) {
 /// for_each_metric gives are an arm's: rad and N*m; the mass-spring-damper's are m and N).
 inline std::string metric_unit(const char* arm_unit, const std::string& e_unit, const std::string& u_unit) {
   const std::string u = arm_unit;
-  if (u == "rad^2*s") return "(" + e_unit + ")^2*s";
-  if (u == "(N*m)^2*s") return "(" + u_unit + ")^2*s";
+  auto squared = [](const std::string& x) {  // "rad" -> "rad^2", "N*m" -> "(N*m)^2"
+    return x.find_first_of("*/ ") == std::string::npos ? x + "^2" : "(" + x + ")^2";
+  };
+  if (u == "rad^2*s") return squared(e_unit) + "*s";
+  if (u == "(N*m)^2*s") return squared(u_unit) + "*s";
   return u == "rad" ? e_unit : u == "N*m" ? u_unit : u;
 }
 

@@ -444,7 +444,9 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
   h5_attr(f, "shard", t.shard);
   h5_attr(f, "rows", static_cast<std::uint64_t>(t.rows.size()));
   write_rows_h5(f, "runs", t);
-  if (t.seeds) write_points(f, t);
+  // /points only over every member of every point: a shard's file has part of each point's members,
+  // whose statistics would read as the point's (the merge of the shards writes them).
+  if (t.seeds && t.rows.size() == t.total) write_points(f, t);
   if (H5Fclose(f) < 0) io::h5_fail("close " + path);  // the metadata is written here
   out.commit();
 }
