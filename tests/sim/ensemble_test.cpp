@@ -7,6 +7,7 @@
 #include <random>
 
 #include "racsim/sim/ensemble.h"
+#include "racsim/sim/metrics.h"
 
 namespace racsim::sim {
 namespace {
@@ -153,3 +154,17 @@ TEST(Ensemble, ExpectationsOnTheIntervalAndTheQuantiles) {
 
 }  // namespace
 }  // namespace racsim::sim
+
+// The quadratic index's two integrals share one window, t >= settle_time: a constant error and
+// input at unit instants (the input held between them) integrate to their squares times the
+// window's length (e² from the first instant after settle_time, u² from settle_time itself).
+TEST(MetricsWindow, BothIntegralsStartAtTheSettleTime) {
+  racsim::sim::MetricsAccumulator<Eigen::Vector2d> acc(2, 2.5, 0.0);
+  for (int k = 0; k <= 10; ++k) acc.add(k, Eigen::Vector2d(1.0, -3.0), Eigen::Vector2d(2.0, 0.5), 0.0, false);
+  const racsim::sim::Metrics m = acc.result();
+  EXPECT_DOUBLE_EQ(m.int_e2(0), 1.0 * (10 - 3));
+  EXPECT_DOUBLE_EQ(m.int_e2(1), 9.0 * (10 - 3));
+  EXPECT_DOUBLE_EQ(m.int_u2(0), 4.0 * (10 - 2.5));
+  EXPECT_DOUBLE_EQ(m.int_u2(1), 0.25 * (10 - 2.5));
+  EXPECT_DOUBLE_EQ(m.rms_u(0), 2.0);  // RMS u stays over the whole run
+}

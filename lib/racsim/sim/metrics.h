@@ -114,7 +114,8 @@ class MetricsAccumulator {
       const double u2 = u(i) * u(i);
       max_u_(i) = std::max(max_u_(i), std::abs(u(i)));
       sum_u2_(i) += u2;
-      int_u2_(i) += last_u2_(i) * dt;  // the previous input, held until now
+      if (t > settle_)  // the previous input, held until now, over t >= settle_time (the window of int_e2)
+        int_u2_(i) += last_u2_(i) * (t - std::max(last_t_, settle_));
       last_u2_(i) = u2;
     }
     last_t_ = t;
