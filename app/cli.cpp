@@ -118,13 +118,13 @@ std::string json_expect(bool has_expect, const std::vector<std::string>& fails) 
   return o + "]}";
 }
 
-std::uint64_t parse_seed(const std::string& s) {
+std::uint64_t parse_seed(const std::string& s, const std::string& flag = "--seed") {
   if (s.empty() || s.size() > 20 || s.find_first_not_of("0123456789") != std::string::npos)
-    throw InputError("--seed: expected a non-negative integer, found \"" + s + "\"");
+    throw InputError(flag + ": expected a non-negative integer, found \"" + s + "\"");
   try {
     return std::stoull(s);
   } catch (const std::exception&) {
-    throw InputError("--seed: out of range: " + s);
+    throw InputError(flag + ": out of range: " + s);
   }
 }
 
@@ -983,6 +983,8 @@ process (--repeats runs of each variant, one after another). docs/design.md.
 
 design::Objective objective_of(const std::string& text, const std::string& q, const std::string& r) {
   design::Objective o = design::parse_objective(text);
+  if ((!q.empty() || !r.empty()) && text.find("quadratic") == std::string::npos)
+    throw InputError("--Q and --R weigh the quadratic index: the objective \"" + text + "\" has no quadratic term");
   if (!q.empty()) o.Q = design::parse_weights("--Q", q);
   if (!r.empty()) o.R = design::parse_weights("--R", r);
   return o;
@@ -1008,8 +1010,8 @@ int cmd_tune(const std::vector<std::string>& args) {
   SweepArgs a;
   design::TuneSpec t;
   std::vector<std::string> params;
-  std::string out, write_scenario, objective = "rms_e", q, r, aggregate = "worst", start = "scenario";
-  double drift_max = NAN, saturated_max = NAN;
+  std::string out, write_scenario, objective = "rms_e", q, r, aggregate = "worst", start = "scenario", opt_seed;
+  double drift_max = HUGE_VAL, saturated_max = HUGE_VAL;  // infinite: no constraint
   bool resume = false;
   po::options_description desc("tune options");
   desc.add_options()("param", po::value(&params)->composing(),
@@ -1021,11 +1023,11 @@ int cmd_tune(const std::vector<std::string>& args) {
       "drift-max", po::value(&drift_max), "constraint: drift metric at most this (|x_bar| per s)")(
       "seeds", po::value(&t.seeds), "runs per point, seeds splitmix64(seed + k) (default 1)")(
       "aggregate", po::value(&aggregate), "over the seeds: worst or mean (default worst)")(
-      "max-evals", po::value(&t.max_evals), "points evaluated at most (default 200)")(
+      "max-evals", po::value(&t.max_evals), "points evaluated, rounded up to whole generations (default 200)")(
       "popsize", po::value(&t.popsize), "CMA-ES population per generation (default 4 + 3 ln d)")(
       "sigma0", po::value(&t.sigma0), "CMA-ES initial step in the unit cube (default 0.3)")(
       "xtol", po::value(&t.xtol), "stop when the search's standard deviations are below this (unit cube; 1e-3)")(
-      "opt-seed", po::value(&t.opt_seed), "CMA-ES's sampling seed (default 1)")(
+      "opt-seed", po::value(&opt_seed), "CMA-ES's sampling seed (default 1)")(
       "start", po::value(&start), "the first mean: scenario (its values of the keys) or centre (default scenario)")(
       "output,o", po::value(&out), "HDF5 file of every evaluation and the best point (required)")(
       "write-scenario", po::value(&write_scenario), "write the scenario with the best point's values as YAML")(
@@ -1044,11 +1046,12 @@ int cmd_tune(const std::vector<std::string>& args) {
   if (!(t.xtol > 0)) throw InputError("tune: --xtol must be positive");
   if (start != "scenario" && start != "centre" && start != "center")
     throw InputError("tune: --start " + start + ": expected scenario or centre");
-  if (drift_max < 0) throw InputError("tune: --drift-max must be >= 0, found " + format_number(drift_max));
-  if (saturated_max < 0 || saturated_max > 1)
+  if (!(drift_max >= 0)) throw InputError("tune: --drift-max must be >= 0, found " + format_number(drift_max));
+  if (!(saturated_max >= 0 && (saturated_max <= 1 || std::isinf(saturated_max))))
     throw InputError("tune: --saturated-max is a fraction in [0, 1], found " + format_number(saturated_max));
-  if (!std::isnan(drift_max)) t.constraints.drift_max = drift_max;
-  if (!std::isnan(saturated_max)) t.constraints.saturated_max = saturated_max;
+  if (std::isfinite(drift_max)) t.constraints.drift_max = drift_max;
+  if (std::isfinite(saturated_max)) t.constraints.saturated_max = saturated_max;
+  if (!opt_seed.empty()) t.opt_seed = parse_seed(opt_seed, "--opt-seed");
   t.objective = objective_of(objective, q, r);
   t.aggregate = design::parse_aggregate(aggregate);
   for (const auto& p : params) t.params.push_back(design::parse_param(p));
