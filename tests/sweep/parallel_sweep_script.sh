@@ -18,12 +18,13 @@ RACSIM=$racsim "$script" 3 out.h5 in/s.yaml "${args[@]}" > /dev/null
 diff <(strip ref.csv) <(strip out.csv)
 [ ! -e out.shards ]                   # removed after a good merge
 # Killed midway (the whole process group, workers too): the shards stay; rerun completes.
-long=(--set duration=30 --grid 'controller.adaptation.P=log(1,100,6)')
+long=(--set duration=3000 --grid 'controller.adaptation.P=log(1,100,6)')  # ~2 s a completed run: killed long before the end
 "$racsim" sweep in/s.yaml "${long[@]}" -q -o ref2.h5
 set +e
 setsid env RACSIM="$racsim" "$script" 2 out2.h5 in/s.yaml "${long[@]}" > /dev/null 2>&1 &
 pid=$!
-sleep 0.6
+for _ in $(seq 100); do [ -d out2.shards ] && break; sleep 0.05; done  # the shards' folder exists: it has begun
+sleep 0.3
 kill -KILL -- "-$pid"
 wait "$pid" 2> /dev/null
 set -e

@@ -43,6 +43,9 @@ std::vector<std::string> check_expectations(const ExpectConfig& x, const RunResu
   check_bound("max_integrator_error", x.max_integrator_error, &m.max_integrator_error, 1, fails);
   check_bound("drift", x.drift, &m.drift, 1, fails);
   check_bound("saturated", x.saturated, &m.saturated, 1, fails);
+  check_bound("rms_u", x.rms_u, m.rms_u.data(), r.dof, fails);
+  check_bound("int_e2", x.int_e2, m.int_e2.data(), r.dof, fails);
+  check_bound("int_u2", x.int_u2, m.int_u2.data(), r.dof, fails);
   // A completed run never diverged: its divergence time is +inf.
   const double td = r.status == Status::diverged ? r.diverged_time : HUGE_VAL;
   check_bound("diverged_time", x.diverged_time, &td, 1, fails);

@@ -123,6 +123,14 @@ struct Bound {
   void visit(A& a) {
     a("below", below, Spec::any().inf_allowed());
     a("above", above, Spec::any().inf_allowed());
+    if (below && above && !below->values.empty() && !above->values.empty()) {  // x > above and x < below: no value can meet both when above >= below
+      bool possible = true;
+      const std::size_t n = std::max(below->values.size(), above->values.size());
+      for (std::size_t i = 0; i < n; ++i)
+        possible = possible && above->values[std::min(i, above->values.size() - 1)] <
+                                   below->values[std::min(i, below->values.size() - 1)];
+      a.check(possible, "above", "expected below the bound `below` (no value is above and below them)");
+    }
   }
 };
 
@@ -153,14 +161,15 @@ struct QuantileBounds {
 /// scalar ones one.
 template <class B>
 struct MetricBounds {
-  std::optional<B> max_abs_e, rms_e, max_abs_u, peak_xbar_norm, max_integrator_error, drift, saturated, diverged_time;
+  std::optional<B> max_abs_e, rms_e, max_abs_u, peak_xbar_norm, max_integrator_error, drift, saturated, rms_u, int_e2,
+      int_u2, diverged_time;
   /// Every metric, by name, in metrics.h's order (the divergence time last), and whether it is per joint.
   struct Entry {
     const char* name;
     const std::optional<B>* bounds;
     bool per_joint;
   };
-  std::array<Entry, 8> entries() const {
+  std::array<Entry, 11> entries() const {
     return {{{"max_abs_e", &max_abs_e, true},
              {"rms_e", &rms_e, true},
              {"max_abs_u", &max_abs_u, true},
@@ -168,6 +177,9 @@ struct MetricBounds {
              {"max_integrator_error", &max_integrator_error, false},
              {"drift", &drift, false},
              {"saturated", &saturated, false},
+             {"rms_u", &rms_u, true},
+             {"int_e2", &int_e2, true},
+             {"int_u2", &int_u2, true},
              {"diverged_time", &diverged_time, false}}};
   }
   template <class A>
@@ -179,6 +191,9 @@ struct MetricBounds {
     a("max_integrator_error", max_integrator_error);
     a("drift", drift);
     a("saturated", saturated);
+    a("rms_u", rms_u);
+    a("int_e2", int_e2);
+    a("int_u2", int_u2);
     a("diverged_time", diverged_time);
   }
 };
