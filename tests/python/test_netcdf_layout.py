@@ -10,6 +10,8 @@ import pint
 import pytest
 import xarray as xr
 
+from conftest import racsim, scenario
+
 # pint's default registry knows every unit racsim writes (rad, N, m, kg, s, "1"); nothing is
 # defined here, so a unit it cannot parse is a failure, not a gap in the test.
 UREG = pint.UnitRegistry()
@@ -205,3 +207,20 @@ def test_ensemble_points_on_the_point_dimension(ensemble_file):
     assert points.sizes["point"] == 2 and "p_diverged" in points
     q = xr.open_dataset(ensemble_file, engine="h5netcdf", group="points/q95")
     assert q["max_abs_u"].dims == ("point", "joint")
+
+
+def test_tune_file_points_on_the_point_dimension(tmp_path):
+    out = str(tmp_path / "tune.h5")
+    racsim("tune", scenario("design/pd_double_integrator.yaml"), "--param", "controller.lambda=log(0.1,100)",
+           "--param", "controller.feedback.K1=log(1,1000)", "--max-evals", "6", "-j", "2", "-q", "-o", out)
+    with h5py.File(out, "r") as f:
+        below = [d for d in datasets(f) if d.name.startswith("/points/") and d.name not in ("/points/point", "/points/param")]
+        assert any(d.name.startswith("/points/values/") for d in below)
+        for d in below:
+            dims = dims_of(d)
+            assert dims[0] == "/points/point", "%s is not on the point dimension (%s)" % (d.name, dims)
+        assert dims_of(f["points/unit"])[1] == "/points/param"
+        assert [text(k) for k in f["points/param"][()]] == ["controller.lambda", "controller.feedback.K1"]
+        parse_all(f)  # every units of /points and /runs
+    points = xr.open_dataset(out, engine="h5netcdf", group="points")
+    assert points["unit"].dims == ("point", "param") and points.sizes["point"] >= 6
