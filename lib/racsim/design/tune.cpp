@@ -374,7 +374,7 @@ void write_tune_h5(const std::string& path, const TuneSpec& spec, const TuneResu
     for (const char* name : {"generation", "feasible", "objective", "violation", "reason", "unit"}) {
       const hid_t ds = io::h5_check(H5Dopen2(g, name, H5P_DEFAULT), name);
       io::h5_attach_dimension(ds, pt, 0);
-      if (std::string(name) == "unit") io::h5_attach_dimension(ds, param, 1);
+      if (std::string(name) == "unit" && d > 1) io::h5_attach_dimension(ds, param, 1);  // 1-D for one key
       H5Dclose(ds);
     }
     for (const auto& k : keys) {
