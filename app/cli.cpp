@@ -723,14 +723,14 @@ void print_ensemble(std::ostream& os, const sim::EnsembleStats& st, std::uint64_
     os << "\n";
   };
   std::size_t metric = 0;
-  sim::for_each_metric(st.quantile[0], [&](const char* name, int width, bool per_joint, const char*, const double*) {
+  sim::for_each_metric(st.quantile[0], [&](const char* name, int width, bool per_joint, const char* arm_unit,
+                                            const double*) {
     const std::string n = name;
-    const char* unit = n == "max_abs_u" ? (siso ? "N" : "N m") : n == "max_abs_e" || n == "rms_e" ? (siso ? "m" : "rad")
-                       : n == "drift"                          ? "1/s"
-                                                               : "";
+    // The metric's unit for this plant, as the files state it (sim::metric_unit); none for a pure number.
+    const std::string unit = sim::metric_unit(arm_unit, siso ? "m" : "rad", siso ? "N" : "N*m");
     for (int j = 0; j < width; ++j) {
       const std::string label = n + (per_joint && width > 1 ? "_" + std::to_string(j + 1) : "") +
-                                (*unit ? std::string(" (") + unit + ")" : "");
+                                (unit != "1" ? " (" + unit + ")" : "");
       row(label, [&](std::size_t q) {
         const double* v = nullptr;
         std::size_t c = 0;

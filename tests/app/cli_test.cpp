@@ -390,7 +390,7 @@ TEST_F(Cli, EnsembleMemberReRunsAloneWithItsSeedBitForBit) {
   ASSERT_EQ(o.code, 0) << o.text;
   EXPECT_NE(o.text.find("4 seeds (member k: splitmix64(1 + k)): 4 completed, 0 diverged"), std::string::npos) << o.text;
   EXPECT_NE(o.text.find("P(diverged) = 0   Wilson 95 % interval [0, 0.4899]"), std::string::npos) << o.text;
-  EXPECT_NE(o.text.find("max_abs_u_2 (N m)"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("max_abs_u_2 (N*m)"), std::string::npos) << o.text;
   EXPECT_TRUE(fs::exists(dir / "e.csv"));
   EXPECT_FALSE(fs::exists(dir / "e.h5.journal.csv"));
   // Member 2, alone: the same numbers in their shortest exact form, so the same bits.
