@@ -346,44 +346,38 @@ void write_tune_h5(const std::string& path, const TuneSpec& spec, const TuneResu
   const hid_t g = io::h5_check(H5Gcreate2(f, "points", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group points");
   // On the netCDF dimensions `point` (/points/point) and, for the unit-cube coordinates, `param`
   // (the tuned keys), as the sweep's /runs is on `run` (docs/output.md, "Dimensions").
-  io::h5_put(g, "point", H5T_STD_U64LE, H5T_NATIVE_UINT64, point.data(), n, 1, nullptr, "the point's index, in evaluation order");
-  io::h5_put(g, "generation", H5T_STD_U64LE, H5T_NATIVE_UINT64, gen.data(), n, 1, nullptr, "CMA-ES generation of the point");
-  io::h5_put(g, "feasible", H5T_STD_U64LE, H5T_NATIVE_UINT64, feasible.data(), n, 1, nullptr,
-             "1 when every member met the constraints (docs/design.md)");
-  io::h5_put_doubles(g, "objective", obj, 1, nullptr,
-                     "the objective index over the members, in the units of its terms (docs/design.md); NaN when a "
-                     "member did not complete");
-  io::h5_put_doubles(g, "violation", viol, 1, "1", "how far the point is from feasible (0: feasible; docs/design.md)");
-  io::h5_put_strings(g, "reason", reason);
-  io::h5_put_doubles(g, "unit", unit, static_cast<hsize_t>(d), "1", "the point in the search's unit cube, per tuned key");
-  const hid_t vg = io::h5_check(H5Gcreate2(g, "values", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group values");
   std::vector<std::string> keys;
+  for (const auto& p : spec.params) keys.push_back(p.path);
+  io::H5Dims dims;
+  dims.rows = io::h5_put_open(g, "point", H5T_STD_U64LE, H5T_NATIVE_UINT64, point.data(), n, 0,
+                              {nullptr, "the point's index, in evaluation order"});
+  io::h5_make_dimension(dims.rows, "point");
+  dims.cols = io::h5_string_dimension(g, "param", keys, "tuned key");
+  io::h5_put(g, "generation", H5T_STD_U64LE, H5T_NATIVE_UINT64, gen.data(), n, 0,
+             {nullptr, "CMA-ES generation of the point"}, dims);
+  io::h5_put(g, "feasible", H5T_STD_U64LE, H5T_NATIVE_UINT64, feasible.data(), n, 0,
+             {nullptr, "1 when every member met the constraints (docs/design.md)"}, dims);
+  io::h5_put_doubles(g, "objective", obj, 0,
+                     {nullptr, "the objective index over the members, in the units of its terms (docs/design.md); NaN "
+                               "when a member did not complete"},
+                     dims);
+  io::h5_put_doubles(g, "violation", viol, 0, {"1", "how far the point is from feasible (0: feasible; docs/design.md)"},
+                     dims);
+  io::h5_put_strings(g, "reason", reason, {nullptr, "why the point is infeasible (empty when feasible)"}, dims);
+  io::h5_put_doubles(g, "unit", unit, static_cast<hsize_t>(d), {"1", "the point in the search's unit cube, per tuned key"},
+                     dims);
+  const hid_t vg = io::h5_check(H5Gcreate2(g, "values", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group values");
   for (std::size_t p = 0; p < d; ++p) {
     std::vector<double> v(n);
     for (std::size_t i = 0; i < n; ++i) v[i] = r.evals[i].values[p];
-    const std::string unit_text = io::key_unit(spec.params[p].path);
+    const std::string unit_text = io::key_unit(keys[p]);
     const bool parsable = !unit_text.empty() && unit_text.find_first_of(", ") == std::string::npos;  // not prose
-    io::h5_put_doubles(vg, spec.params[p].path, v, 1, parsable ? unit_text.c_str() : nullptr,
-                       ("the value of " + spec.params[p].path + (parsable || unit_text.empty() ? "" : " (" + unit_text + ")")).c_str());
-    keys.push_back(spec.params[p].path);
+    io::h5_put_doubles(vg, keys[p], v, 0,
+                       {parsable ? unit_text.c_str() : nullptr,
+                        "the value of " + keys[p] + (parsable || unit_text.empty() ? "" : " (" + unit_text + ")")},
+                       dims);
   }
-  {
-    const hid_t pt = io::h5_check(H5Dopen2(g, "point", H5P_DEFAULT), "dataset point");
-    io::h5_make_dimension(pt, "point");
-    const hid_t param = io::h5_string_dimension(g, "param", keys, "tuned key");
-    for (const char* name : {"generation", "feasible", "objective", "violation", "reason", "unit"}) {
-      const hid_t ds = io::h5_check(H5Dopen2(g, name, H5P_DEFAULT), name);
-      io::h5_attach_dimension(ds, pt, 0);
-      if (std::string(name) == "unit" && d > 1) io::h5_attach_dimension(ds, param, 1);  // 1-D for one key
-      H5Dclose(ds);
-    }
-    for (const auto& k : keys) {
-      const hid_t ds = io::h5_check(H5Dopen2(vg, k.c_str(), H5P_DEFAULT), k);
-      io::h5_attach_dimension(ds, pt, 0);
-      H5Dclose(ds);
-    }
-    H5Dclose(param), H5Dclose(pt);
-  }
+  H5Dclose(dims.rows), H5Dclose(dims.cols);
   H5Gclose(vg), H5Gclose(g);
 
   // /runs: every member run, as a sweep's rows (index = point * seeds + member).

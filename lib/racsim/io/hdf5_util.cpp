@@ -277,28 +277,40 @@ std::uint64_t h5_attr_u64(hid_t obj, const char* name) {
   return v;
 }
 
+hid_t h5_put_open(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n,
+                  hsize_t cols, const H5Meta& meta, const H5Dims& dims, hid_t xfer) {
+  const hsize_t extent[2] = {n, cols};
+  const hid_t sp = H5Screate_simple(cols == 0 ? 1 : 2, extent, nullptr);
+  const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  if (meta.nan_fill) h5_nan_fill(dcpl);
+  const hid_t d = h5_check(H5Dcreate2(g, name.c_str(), file_type, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT), name);
+  H5Pclose(dcpl), H5Sclose(sp);
+  if (n > 0 && H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, xfer, data) < 0) h5_fail("write " + name);
+  if (meta.units) h5_attr(d, "units", std::string(meta.units));
+  if (!meta.description.empty()) h5_attr(d, "description", meta.description);
+  if (meta.nan_fill) h5_nan_fill_attr(d);
+  if (dims.rows >= 0) h5_attach_dimension(d, dims.rows, 0);
+  if (cols > 0 && dims.cols >= 0) h5_attach_dimension(d, dims.cols, 1);
+  return d;
+}
+
 void h5_put(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n, hsize_t cols,
-            const char* units, const char* description) {
-  const hsize_t dims[2] = {n, cols};
-  const hid_t sp = H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr);
-  const hid_t d = h5_check(H5Dcreate2(g, name.c_str(), file_type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name);
-  if (n > 0 && H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) h5_fail("write " + name);
-  if (units) h5_attr(d, "units", std::string(units));
-  if (description) h5_attr(d, "description", std::string(description));
-  H5Dclose(d), H5Sclose(sp);
+            const H5Meta& meta, const H5Dims& dims, hid_t xfer) {
+  H5Dclose(h5_put_open(g, name, file_type, mem_type, data, n, cols, meta, dims, xfer));
 }
 
-void h5_put_doubles(hid_t g, const std::string& name, const std::vector<double>& v, hsize_t cols, const char* units,
-                    const char* description) {
-  h5_put(g, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data(), v.size() / cols, cols, units, description);
+void h5_put_doubles(hid_t g, const std::string& name, const std::vector<double>& v, hsize_t cols, const H5Meta& meta,
+                    const H5Dims& dims) {
+  h5_put(g, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data(), v.size() / std::max<hsize_t>(cols, 1), cols, meta, dims);
 }
 
-void h5_put_strings(hid_t g, const std::string& name, const std::vector<std::string>& v) {
+void h5_put_strings(hid_t g, const std::string& name, const std::vector<std::string>& v, const H5Meta& meta,
+                    const H5Dims& dims) {
   std::vector<const char*> p;
   for (const auto& s : v) p.push_back(s.c_str());
-  const hid_t t = h5_vlen_string();
-  h5_put(g, name, t, t, p.data(), v.size(), 1);
-  H5Tclose(t);
+  const hid_t t = h5_vlen_string(), xfer = h5_string_xfer(p.size());
+  h5_put(g, name, t, t, p.data(), v.size(), 0, meta, dims, xfer);
+  H5Tclose(t), H5Pclose(xfer);
 }
 
 }  // namespace racsim::io

@@ -41,14 +41,31 @@ void h5_attr(hid_t obj, const char* name, std::uint64_t value);
 /// n doubles (scalar for n = 1).
 void h5_attr(hid_t obj, const char* name, const double* values, hsize_t n);
 
-/// A dataset of n x cols values (1-D when cols = 1) under g, with a "units" attribute when given.
+/// The netCDF dimensions (dimension scales) a dataset's rows and, when it is 2-D, its columns
+/// are on; -1: none.
+struct H5Dims {
+  hid_t rows = -1, cols = -1;
+};
+/// What a dataset says of itself: `units` (a parsable unit string, or none), `description`
+/// (prose), and for doubles NaN where undefined (_FillValue).
+struct H5Meta {
+  const char* units = nullptr;
+  std::string description;
+  bool nan_fill = false;
+};
+/// A dataset of n x cols values under g (n values, 1-D, for cols = 0), with its meta, on the
+/// dimensions `dims`; returned open.
+hid_t h5_put_open(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n,
+                  hsize_t cols, const H5Meta& meta, const H5Dims& dims = {}, hid_t xfer = H5P_DEFAULT);
+/// The same, closed.
 void h5_put(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n, hsize_t cols,
-            const char* units = nullptr, const char* description = nullptr);
-/// v.size() / cols rows of doubles.
-void h5_put_doubles(hid_t g, const std::string& name, const std::vector<double>& v, hsize_t cols, const char* units,
-                    const char* description = nullptr);
-/// Variable-length UTF-8 strings.
-void h5_put_strings(hid_t g, const std::string& name, const std::vector<std::string>& v);
+            const H5Meta& meta, const H5Dims& dims = {}, hid_t xfer = H5P_DEFAULT);
+/// v.size() / cols rows of doubles (cols = 0: v.size() values, 1-D).
+void h5_put_doubles(hid_t g, const std::string& name, const std::vector<double>& v, hsize_t cols, const H5Meta& meta,
+                    const H5Dims& dims = {});
+/// Variable-length UTF-8 strings, 1-D (the conversion buffer sized to them: h5_string_xfer).
+void h5_put_strings(hid_t g, const std::string& name, const std::vector<std::string>& v, const H5Meta& meta,
+                    const H5Dims& dims = {});
 /// A 1-D array of variable-length UTF-8 strings (netCDF-4's string attribute); an empty list is
 /// stored as one empty string (HDF5 has no empty array attribute that every reader takes).
 void h5_attr(hid_t obj, const char* name, const std::vector<std::string>& values);

@@ -32,51 +32,13 @@ hid_t check(hid_t id, const std::string& what) { return io::h5_check(id, what); 
 hid_t vlen_string() { return io::h5_vlen_string(); }
 
 // The dimensions every per-run dataset is on (docs/sweeps.md): `run` (/runs/run, the runs'
-// indices in the grid) on its rows, the root's `joint` on a per-joint metric's columns.
-struct Dims {
-  hid_t run = -1, joint = -1;
-};
-
-struct Meta {
-  const char* units = nullptr;  // a parsable unit string, or none
-  std::string description;
-  bool nan_fill = false;        // doubles: NaN where undefined (_FillValue)
-};
-
-/// A dataset n x cols in g (n for cols = 0), on the run dimension and, for cols > 0, the joints;
-/// returns it open.
-hid_t put_open(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n,
-               hsize_t cols, const Meta& meta, const Dims& dims, hid_t xfer = H5P_DEFAULT) {
-  const hsize_t dimsz[2] = {n, cols};
-  const hid_t sp = H5Screate_simple(cols == 0 ? 1 : 2, dimsz, nullptr);
-  const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
-  if (meta.nan_fill) io::h5_nan_fill(dcpl);
-  const hid_t d = check(H5Dcreate2(g, name.c_str(), file_type, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT), name);
-  H5Pclose(dcpl), H5Sclose(sp);
-  if (n > 0 && H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, xfer, data) < 0) io::h5_fail("write " + name);
-  if (meta.units) h5_attr(d, "units", std::string(meta.units));
-  if (!meta.description.empty()) h5_attr(d, "description", meta.description);
-  if (meta.nan_fill) io::h5_nan_fill_attr(d);
-  if (dims.run >= 0) io::h5_attach_dimension(d, dims.run, 0);
-  if (cols > 0 && dims.joint >= 0) io::h5_attach_dimension(d, dims.joint, 1);
-  return d;
-}
-void put(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n, hsize_t cols,
-         const Meta& meta, const Dims& dims, hid_t xfer = H5P_DEFAULT) {
-  H5Dclose(put_open(g, name, file_type, mem_type, data, n, cols, meta, dims, xfer));
-}
-void put_doubles(hid_t g, const std::string& name, const std::vector<double>& v, hsize_t cols, const Meta& meta,
-                 const Dims& dims) {
-  put(g, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data(), v.size() / std::max<hsize_t>(cols, 1), cols, meta, dims);
-}
-void put_strings(hid_t g, const std::string& name, const std::vector<std::string>& v, const Meta& meta,
-                 const Dims& dims) {
-  std::vector<const char*> p;
-  for (const auto& s : v) p.push_back(s.c_str());
-  const hid_t t = vlen_string(), xfer = io::h5_string_xfer(p.size());
-  put(g, name, t, t, p.data(), v.size(), 0, meta, dims, xfer);
-  H5Tclose(t), H5Pclose(xfer);
-}
+// indices in the grid; /points/point for /points) on its rows, the root's `joint` on a
+// per-joint metric's columns.
+using Dims = io::H5Dims;
+using io::h5_put;
+using io::h5_put_doubles;
+using io::h5_put_open;
+using io::h5_put_strings;
 
 /// The unit of a swept key's value as a parsable unit string, or "" when the schema's is prose
 /// (a list's units, "parameter units"): the description then holds it.
@@ -285,12 +247,12 @@ void put_values(hid_t g, const std::vector<std::string>& paths, const std::vecto
       for (std::size_t i = 0; i < n; ++i) dv[i] = std::strtod(sv[i].c_str(), nullptr);
       const std::string unit = swept_unit(paths[p]);  // the swept key's unit, from the schema
       const std::string prose = io::key_unit(paths[p]);
-      put_doubles(vg, paths[p], dv, 0,
+      h5_put_doubles(vg, paths[p], dv, 0,
                   {unit.empty() ? nullptr : unit.c_str(), unit.empty() && !prose.empty() ? what + " (" + prose + ")" : what,
                    false},
                   dims);
     } else {
-      put_strings(vg, paths[p], sv, {nullptr, what, false}, dims);
+      h5_put_strings(vg, paths[p], sv, {nullptr, what, false}, dims);
     }
   }
   H5Gclose(vg);
@@ -319,7 +281,7 @@ void put_metrics(hid_t g, const std::vector<sim::Metrics>& rows_metrics, const S
   const sim::Metrics shape(t.joints);
   sim::for_each_metric(shape, [&](const char* name, int width, bool per_joint, const char* arm_units, const double*) {
     const std::string units = sim::metric_unit(arm_units, t.e_unit, t.u_unit);
-    put_doubles(g, name, c < cols.size() ? cols[c] : std::vector<double>{}, per_joint ? static_cast<hsize_t>(width) : 0,
+    h5_put_doubles(g, name, c < cols.size() ? cols[c] : std::vector<double>{}, per_joint ? static_cast<hsize_t>(width) : 0,
                 {units.c_str(), what + name + " (docs/output.md; NaN " + nan_note + ")", true}, dims);
     ++c;
   });
@@ -345,19 +307,19 @@ void write_points(hid_t f, const SweepTable& t) {
     if (st[i].members() == 0) lo[i] = hi[i] = NAN;
   }
   Dims dims;
-  dims.run = put_open(g, "point", H5T_STD_U64LE, H5T_NATIVE_UINT64, index.data(), n, 0,
+  dims.rows = h5_put_open(g, "point", H5T_STD_U64LE, H5T_NATIVE_UINT64, index.data(), n, 0,
                       {nullptr, "the grid point (/runs/point)", false}, {});
-  io::h5_make_dimension(dims.run, "point");
-  dims.joint = joint_dimension(f, t.joints);
+  io::h5_make_dimension(dims.rows, "point");
+  dims.cols = joint_dimension(f, t.joints);
   const auto u64 = [&](const char* name, const std::vector<std::uint64_t>& v, const char* what) {
-    put(g, name, H5T_STD_U64LE, H5T_NATIVE_UINT64, v.data(), n, 0, {nullptr, what, false}, dims);
+    h5_put(g, name, H5T_STD_U64LE, H5T_NATIVE_UINT64, v.data(), n, 0, {nullptr, what, false}, dims);
   };
   u64("completed", done, "members that completed");
   u64("diverged", div, "members that diverged");
   u64("failed", failed, "members that failed or timed out (not in the statistics)");
-  put_doubles(g, "p_diverged", p, 0, {"1", "diverged / (completed + diverged)", true}, dims);
-  put_doubles(g, "p_diverged_lo", lo, 0, {"1", "lower end of the Wilson 95 % score interval of P(diverged)", true}, dims);
-  put_doubles(g, "p_diverged_hi", hi, 0, {"1", "upper end of the Wilson 95 % score interval of P(diverged)", true}, dims);
+  h5_put_doubles(g, "p_diverged", p, 0, {"1", "diverged / (completed + diverged)", true}, dims);
+  h5_put_doubles(g, "p_diverged_lo", lo, 0, {"1", "lower end of the Wilson 95 % score interval of P(diverged)", true}, dims);
+  h5_put_doubles(g, "p_diverged_hi", hi, 0, {"1", "upper end of the Wilson 95 % score interval of P(diverged)", true}, dims);
   put_values(g, t.paths, firsts, dims);
   for (std::size_t q = 0; q < sim::kQuantileLevels.size(); ++q) {
     const hid_t qg = check(H5Gcreate2(g, sim::kQuantileNames[q], H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group");
@@ -369,11 +331,11 @@ void write_points(hid_t f, const SweepTable& t) {
                 "where no member completed");
     std::vector<double> td(n);
     for (std::size_t i = 0; i < n; ++i) td[i] = st[i].diverged_time[q];
-    put_doubles(qg, "diverged_time", td, 0,
+    h5_put_doubles(qg, "diverged_time", td, 0,
                 {"s", "divergence time over all members (+inf: the member completed)", true}, dims);
     H5Gclose(qg);
   }
-  H5Dclose(dims.run), H5Dclose(dims.joint);
+  H5Dclose(dims.rows), H5Dclose(dims.cols);
   H5Gclose(g);
 }
 
@@ -401,28 +363,28 @@ void write_rows_h5(std::int64_t parent_id, const char* name, const SweepTable& t
   // The run dimension: <name>/run, each row's index in the grid (rows of a shard or of a merge
   // need not be 0..n-1); every dataset below the group (its own and values') is on it.
   Dims dims;
-  dims.run = put_open(g, "run", H5T_STD_U64LE, H5T_NATIVE_UINT64, index.data(), n, 0,
+  dims.rows = h5_put_open(g, "run", H5T_STD_U64LE, H5T_NATIVE_UINT64, index.data(), n, 0,
                       {nullptr, "index of the run in the grid (the last axis varies fastest, docs/sweeps.md)", false}, {});
-  io::h5_make_dimension(dims.run, "run");
-  dims.joint = joint_dimension(parent, t.joints);
-  put(g, "seed", H5T_STD_U64LE, H5T_NATIVE_UINT64, seed.data(), n, 0, {nullptr, "the run's noise seed", false}, dims);
-  put_strings(g, "status", status, {nullptr, "completed, diverged, failed or timed_out", false}, dims);
-  put_strings(g, "reason", reason, {nullptr, "why the run diverged or failed (empty otherwise)", false}, dims);
-  put_doubles(g, "diverged_time", dt, 0, {"s", "when the run diverged (NaN unless diverged)", true}, dims);
+  io::h5_make_dimension(dims.rows, "run");
+  dims.cols = joint_dimension(parent, t.joints);
+  h5_put(g, "seed", H5T_STD_U64LE, H5T_NATIVE_UINT64, seed.data(), n, 0, {nullptr, "the run's noise seed", false}, dims);
+  h5_put_strings(g, "status", status, {nullptr, "completed, diverged, failed or timed_out", false}, dims);
+  h5_put_strings(g, "reason", reason, {nullptr, "why the run diverged or failed (empty otherwise)", false}, dims);
+  h5_put_doubles(g, "diverged_time", dt, 0, {"s", "when the run diverged (NaN unless diverged)", true}, dims);
   put_metrics(g, metrics, t, dims, "run metric ", "for a run that failed or timed out");
-  put_doubles(g, "wall_time", wall, 0, {"s", "the run's wall-clock time", false}, dims);
+  h5_put_doubles(g, "wall_time", wall, 0, {"s", "the run's wall-clock time", false}, dims);
   std::vector<const SweepRow*> all;
   for (const auto& r : t.rows) all.push_back(&r);
   put_values(g, t.paths, all, dims);
   if (t.seeds) {
     std::vector<std::uint64_t> point(n), member(n);
     for (std::size_t i = 0; i < n; ++i) point[i] = point_of(t, t.rows[i]), member[i] = t.rows[i].index % t.seeds;
-    put(g, "point", H5T_STD_U64LE, H5T_NATIVE_UINT64, point.data(), n, 0,
+    h5_put(g, "point", H5T_STD_U64LE, H5T_NATIVE_UINT64, point.data(), n, 0,
         {nullptr, "the grid point of the run (a row of /points)", false}, dims);
-    put(g, "member", H5T_STD_U64LE, H5T_NATIVE_UINT64, member.data(), n, 0,
+    h5_put(g, "member", H5T_STD_U64LE, H5T_NATIVE_UINT64, member.data(), n, 0,
         {nullptr, "the run's member of its point's seed ensemble: its seed is splitmix64(base + member)", false}, dims);
   }
-  H5Dclose(dims.run), H5Dclose(dims.joint);
+  H5Dclose(dims.rows), H5Dclose(dims.cols);
   H5Gclose(g);
 }
 
