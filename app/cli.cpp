@@ -444,12 +444,6 @@ void add_sweep_options(po::options_description& d, SweepArgs& a, bool logs) {
   add_pool_options(d, a);
 }
 
-std::uint64_t base_seed_of(const sweep::SweepSpec& spec) {
-  io::LoadOptions o;
-  o.sets = spec.sets;
-  return io::load_scenario_text(spec.scenario_text, spec.source, o).noise.seed;
-}
-
 sweep::SweepSpec make_spec(const SweepArgs& a) {
   sweep::SweepSpec spec;
   spec.scenario_text = scenario_text(a.c, &spec.source);
@@ -461,15 +455,16 @@ sweep::SweepSpec make_spec(const SweepArgs& a) {
   for (const auto& g : a.grids) axes.push_back(sweep::parse_axis(g, false, runs_cap));
   for (const auto& z : a.zips) axes.push_back(sweep::parse_axis(z, true, runs_cap));
   spec.grid = sweep::Grid(axes, runs_cap);
+  // The base scenario (with the --sets), loaded once: its seed, its ensemble's size, its noise.
+  io::LoadOptions o;
+  o.sets = spec.sets;
+  const sim::Scenario base = io::load_scenario_text(spec.scenario_text, spec.source, o);
   if (!a.seeds.empty()) {
     std::string n = a.seeds;
     if (n == "expect") {  // the count the scenario's expect.ensemble states (CI runs every noisy claim so)
-      io::LoadOptions o;
-      o.sets = spec.sets;
-      const sim::Scenario s = io::load_scenario_text(spec.scenario_text, spec.source, o);
-      if (!s.expect || !s.expect->ensemble || !s.expect->ensemble->seeds)
+      if (!base.expect || !base.expect->ensemble || !base.expect->ensemble->seeds)
         throw InputError("--seeds expect: " + spec.source + " states no expect.ensemble.seeds");
-      n = std::to_string(*s.expect->ensemble->seeds);
+      n = std::to_string(*base.expect->ensemble->seeds);
     }
     spec.seeds = parse_seeds(n);
     for (const auto& ax : spec.grid.axes())
@@ -480,18 +475,14 @@ sweep::SweepSpec make_spec(const SweepArgs& a) {
                        " members are more than the " + format_number(max_runs) + " runs of --max-runs");
   }
   // The base seed: --seed, else the scenario's own.
-  spec.base_seed = !a.c.seed.empty() ? parse_seed(a.c.seed)
-                                     : base_seed_of(spec);
+  spec.base_seed = !a.c.seed.empty() ? parse_seed(a.c.seed) : base.noise.seed;
   if (spec.seeds) {  // an ensemble of a noiseless scenario is N copies of one run, not N trials
     bool varied = false;
     for (const auto& ax : spec.grid.axes()) varied = varied || ax.path.rfind("noise.", 0) == 0;
-    io::LoadOptions o;
-    o.sets = spec.sets;
-    const sim::Scenario s = io::load_scenario_text(spec.scenario_text, spec.source, o);
     auto zero = [](const Diag& d) {
       return std::all_of(d.values.begin(), d.values.end(), [](double v) { return v == 0; });
     };
-    if (!varied && zero(s.noise.q) && zero(s.noise.qd))
+    if (!varied && zero(base.noise.q) && zero(base.noise.qd))
       std::cerr << "racsim: warning: --seeds " << spec.seeds << " on a scenario without noise (noise.q = noise.qd = 0): "
                 << "every member is the same run, and the Wilson interval takes them for independent trials\n";
   }
