@@ -4,6 +4,7 @@
 
 #include <boost/program_options.hpp>
 #include <cctype>
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <cstdio>
@@ -14,6 +15,8 @@
 #include <iostream>
 #include <sstream>
 
+#include "racsim/analysis/analyze.h"
+#include "racsim/analysis/report.h"
 #include "racsim/core/error.h"
 #include "racsim/core/strings.h"
 #include "racsim/core/version.h"
@@ -28,6 +31,7 @@
 #include "racsim/sim/expect.h"
 #include "racsim/sim/simulation.h"
 #include "racsim/sweep/bound.h"
+#include "racsim/sweep/predict.h"
 #include "racsim/sweep/sweep.h"
 
 namespace racsim::app {
@@ -50,6 +54,8 @@ commands:
   merge SHARDS...  join the shards of a sweep
   tune SCENARIO    minimize a performance index over chosen gains (CMA-ES, parallel runs)
   ablate SCENARIO  remove each compensator block in turn, then eliminate greedily
+  analyze [SCENARIO]  the loop's stability along its run: Lyapunov exponents, frozen-time
+                   spectral radius, neutral directions, Floquet multipliers (docs/analysis.md)
 
   racsim <command> --help    options and examples of a command
   racsim --version           version
@@ -355,6 +361,75 @@ int cmd_check(const std::vector<std::string>& args) {
   return kOk;
 }
 
+
+// ---- analysis ----------------------------------------------------------------------------
+
+const char* kAnalyzeExamples = R"(
+examples:
+  racsim analyze scenarios/thesis/ch5_pd.yaml --set controller.tasks.feedback.period=0.004
+  racsim analyze S.yaml --from 2 --to 4 --json -o S_analysis.h5
+  racsim analyze S.yaml --period 2 --from 0 --to 4      # Floquet multipliers of a 2-s periodic reference
+
+The loop (plant, controller states, held outputs, delay lines) is linearized
+along its nominal run, one base period (the gcd of the task periods) at a time,
+by central differences of the simulated map. Reported: the Lyapunov spectrum
+over the window, its largest non-neutral exponent (the verdict: stable with
+margin -lambda* 1/s, or not), the frozen-time spectral radius of every
+hyperperiod's map, the neutral directions of the adaptation, and with --period
+the Floquet multipliers. Sensor noise is left out (docs/analysis.md).
+)";
+
+double parse_time_flag(const std::string& flag, const std::string& v) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || end != v.c_str() + v.size() || !std::isfinite(x))
+    throw InputError(flag + " " + v + ": expected a finite number of seconds");
+  return x;
+}
+
+int cmd_analyze(const std::vector<std::string>& args) {
+  Common c;
+  std::string out, from, to, period;
+  bool quiet = false, json = false;
+  analysis::AnalyzeOptions opt;
+  po::options_description desc("analyze options");
+  desc.add_options()("output,o", po::value(&out), "write the analysis as HDF5 (default: <scenario>_analysis.h5 here)")(
+      "from", po::value(&from), "window start, s (default 0; rounded up to a hyperperiod)")(
+      "to", po::value(&to), "window end, s (default: the run's end)")(
+      "period", po::value(&period), "the reference's period, s: Floquet multipliers over [from, from + period]")(
+      "neutral-tol", po::value(&opt.neutral_tol), "|exponent| (1/s) under which an estimate direction is neutral (default 0.02)")(
+      "no-frozen", "skip the frozen-time eigenvalues (the Lyapunov spectrum only)")(
+      "quiet,q", po::bool_switch(&quiet), "print nothing but errors (and --json)")(
+      "json", po::bool_switch(&json), "print the result as one line of JSON");
+  add_common(desc, c);
+  if (!parse(args, desc, "analyze [SCENARIO] [options]", kAnalyzeExamples, true, c)) return kOk;
+  if (!from.empty()) opt.from = parse_time_flag("--from", from);
+  if (!to.empty()) opt.to = parse_time_flag("--to", to);
+  if (!period.empty()) opt.period = parse_time_flag("--period", period);
+  if (!(opt.neutral_tol >= 0) || !std::isfinite(opt.neutral_tol))
+    throw InputError("--neutral-tol: expected a finite number >= 0 (1/s)");
+  opt.frozen = std::find(args.begin(), args.end(), "--no-frozen") == args.end();
+  std::string source;
+  const sim::Scenario s = load(c, &source);
+  if (out.empty()) {
+    out = default_output(s, source);
+    out = out.substr(0, out.size() - 3) + "_analysis.h5";
+  }
+  refuse_stdout(out, "the analysis's HDF5 file");
+  const std::string target = io::resolve_output("-o", out, inputs_of(s, source));
+  io::probe_writable(target);
+  const analysis::Analysis a = analysis::analyze(s, opt);
+  analysis::AnalysisSource src{source, {}};
+  for (const auto& set : c.sets) src.overrides.push_back("--set " + set);
+  if (!c.seed.empty()) src.overrides.push_back("--seed " + c.seed);
+  analysis::write_analysis_h5(target, a, src);
+  if (json) std::cout << analysis::report_json(a, out) << "\n";
+  else if (!quiet) {
+    for (const auto& line : analysis::report_lines(a)) std::cout << line << "\n";
+    std::cout << "-> wrote " << out << "\n";
+  }
+  return kOk;
+}
 
 // ---- sweeps ------------------------------------------------------------------------------
 
@@ -853,8 +928,25 @@ int cmd_bound(const std::vector<std::string>& args) {
       "probability", po::value(&probability),
       "with --seeds N: search where P(unbounded) over the N seeds crosses this, with its 95 % interval")(
       "output,o", po::value(&out), "write the result as CSV (- for standard output)");
+  std::string predict;
+  bool predict_only = false;
+  po::options_description pred("predicted critical values (docs/analysis.md)");
+  pred.add_options()("predict", po::value(&predict)->implicit_value("lyapunov"),
+                     "also search the value by the loop's stability analysis: lyapunov (the largest non-neutral "
+                     "exponent crosses 0; the default) or frozen (the frozen-time spectral radius first reaches 1)")(
+      "predict-only", po::bool_switch(&predict_only), "the predicted value only (no nonlinear bisection)");
+  desc.add(pred);
   add_sweep_options(desc, a, false);
   if (!parse(args, desc, "bound SCENARIO --param PATH --lo A --hi B [options]", kBoundExamples, true, a.c)) return kOk;
+  if (predict_only && predict.empty()) predict = "lyapunov";
+  std::optional<sweep::PredictCriterion> criterion;
+  if (!predict.empty()) {
+    try {
+      criterion = sweep::predict_criterion(predict);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(std::string("bound: --predict: ") + e.what());
+    }
+  }
   if (b.params.empty()) throw InputError("bound: --param PATH is required");
   if (!(b.hi > b.lo)) throw InputError("bound: expected --hi > --lo");
   if (b.log && !(b.lo > 0)) throw InputError("bound: --log needs --lo > 0");
@@ -887,12 +979,25 @@ int cmd_bound(const std::vector<std::string>& args) {
   sweep::PoolOptions pool;
   pool.jobs = jobs_or_cores(a);
   pool.timeout = a.timeout;
-  const auto rows = sweep::find_bounds(b, pool);
+  if (criterion && b.probability) throw InputError("bound: --predict analyses the noise-free loop: it does not go with --seeds");
+  std::vector<sweep::BoundRow> rows;
+  if (!predict_only) rows = sweep::find_bounds(b, pool);
+  else
+    for (std::size_t i = 0; i < b.sweep.grid.size(); ++i) {
+      sweep::BoundRow r;
+      r.index = i;
+      r.values = b.sweep.grid.values(i);
+      r.note = "not measured (--predict-only)";
+      rows.push_back(r);
+    }
+  std::vector<sweep::PredictRow> predicted;
+  if (criterion) predicted = sweep::predict_bounds(b, *criterion, analysis::AnalyzeOptions{}, pool.jobs);
   std::ostringstream csv;
   csv << "index";
   for (const auto& ax : b.sweep.grid.axes()) csv << "," << ax.path;
   csv << ",grid_units,param,param_units,critical,bounded,unbounded,rising,runs,failed,note";
   if (b.probability) csv << ",probability,seeds,critical_lo,critical_hi";
+  if (criterion) csv << ",predict_criterion,predicted,predicted_stable,predicted_unstable,predicted_margin_lo,predicted_margin_hi,predicted_analyses,predicted_plant_steps";
   csv << "\n";
   std::vector<std::string> param_units;  // one per searched key (noise.q rad, noise.qd rad/s)
   for (const auto& k : b.params) param_units.push_back(io::key_unit(k));
@@ -913,8 +1018,25 @@ int cmd_bound(const std::vector<std::string>& args) {
         << r.runs << "," << r.failed << "," << note;
     if (b.probability)
       csv << "," << format_number(*b.probability) << "," << b.sweep.seeds << "," << n(r.critical_lo) << "," << n(r.critical_hi);
+    const sweep::PredictRow* pr = criterion ? &predicted[r.index] : nullptr;
+    if (pr)
+      csv << "," << sweep::predict_criterion_name(*criterion) << "," << n(pr->critical) << "," << n(pr->stable) << ","
+          << n(pr->unstable) << "," << n(pr->margin_lo) << "," << n(pr->margin_hi) << "," << pr->analyses << ","
+          << pr->plant_steps;
     csv << "\n";
-    if (!a.quiet) {
+    if (!a.quiet && pr)
+      (to_stdout ? std::cerr : std::cout) << (r.values.empty() ? std::string() : join(r.values, " ") + ": ")
+                                           << join(b.params, ", ") << " predicted ("
+                                           << sweep::predict_criterion_name(*criterion) << ") "
+                                           << (std::isnan(pr->critical)
+                                                   ? std::string("none (") + pr->note + ")"
+                                                   : format_short(pr->critical, 6) + "  (stable at " +
+                                                         format_short(pr->stable, 6) + ", unstable at " +
+                                                         format_short(pr->unstable, 6) + ", " +
+                                                         std::to_string(pr->analyses) + " analyses, " +
+                                                         std::to_string(pr->plant_steps) + " plant steps)")
+                                           << "\n";
+    if (!a.quiet && !predict_only) {
       const auto end = [](double x) { return std::isnan(x) ? std::string("beyond the range") : format_short(x, 6); };
       const std::string over =
           b.probability ? "P(unbounded) over " + std::to_string(b.sweep.seeds) + " seeds crosses " +
@@ -1179,8 +1301,9 @@ int main_cli(int argc, char** argv) {
     if (cmd == "merge") return cmd_merge(args);
     if (cmd == "tune") return cmd_tune(args);
     if (cmd == "ablate") return cmd_ablate(args);
+    if (cmd == "analyze") return cmd_analyze(args);
     std::string msg = "unknown command \"" + cmd + "\"";
-    const std::string close = closest_match(cmd, {"run", "check", "sweep", "bound", "merge", "tune", "ablate"});
+    const std::string close = closest_match(cmd, {"run", "check", "sweep", "bound", "merge", "tune", "ablate", "analyze"});
     if (!close.empty()) msg += "; did you mean \"" + close + "\"?";
     throw InputError(msg + " (see racsim --help)");
   } catch (const InputError& e) {

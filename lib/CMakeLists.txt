@@ -32,6 +32,10 @@ add_library(racsim_lib STATIC
   racsim/sim/check_report.cpp
   racsim/sim/expect.cpp
   racsim/sim/ensemble.cpp
+  racsim/analysis/linearize.cpp
+  racsim/analysis/spectrum.cpp
+  racsim/analysis/analyze.cpp
+  racsim/analysis/report.cpp
   racsim/io/input_file.cpp
   racsim/io/output_file.cpp
   racsim/io/yaml_guard.cpp
@@ -45,6 +49,7 @@ add_library(racsim_lib STATIC
   racsim/sweep/sweep.cpp
   racsim/sweep/summary.cpp
   racsim/sweep/bound.cpp
+  racsim/sweep/predict.cpp
   racsim/design/objective.cpp
   racsim/design/cmaes.cpp
   racsim/design/tune.cpp

@@ -29,6 +29,7 @@ racsim_test(io_test io/scenario_yaml_test.cpp io/hdf5_writer_test.cpp io/urdf_re
 racsim_test(cli_test app/cli_test.cpp)
 racsim_test(sweep_test sweep/sweep_test.cpp sweep/ensemble_sweep_test.cpp)
 racsim_test(design_test design/design_test.cpp)
+racsim_test(analysis_test analysis/analysis_test.cpp)
 
 # The thesis's claims on the thesis scenarios (ctest -L thesis).
 add_executable(thesis_test thesis/thesis_claims_test.cpp)

@@ -7,6 +7,9 @@
 // b_k = P2 (law sigma), or the switched leaks of (4.4.19)/(4.4.20) evaluated
 // on x̄_{k−1}. Started at rest: g_{−1} = 0, x̄_{−1} = x0.
 
+#include <string_view>
+
+#include "racsim/core/state_visitor.h"
 #include "racsim/model/regressor.h"
 
 namespace racsim::control {
@@ -23,6 +26,11 @@ class AdaptationFilter {
   const ParamVec& update(const ParamVec& g);
   const ParamVec& state() const { return x_; }
   void reset();
+  /// Its state: x̄_{k-1} (as `field`) and g_{k-1} (as `field_in`).
+  void visit_state(StateVisitor& v, std::string_view owner, std::string_view field, std::string_view field_in) {
+    v(owner, field, x_.data(), static_cast<int>(x_.size()), StateKind::estimate);
+    v(owner, field_in, g_prev_.data(), static_cast<int>(g_prev_.size()), StateKind::other);
+  }
 
   /// The leak p2 the law gives for estimate x (per parameter).
   ParamVec leak(const ParamVec& x) const;

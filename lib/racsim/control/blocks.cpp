@@ -79,7 +79,19 @@ FeedforwardBlock::FeedforwardBlock(std::unique_ptr<model::Regressor> W, double r
       sum_(ParamVec::Zero(W_->size())),
       g_(ParamVec::Zero(W_->size())),
       out_(JVec::Zero(W_->dof())) {
+  for (std::size_t j = 0; j < filters_.size(); ++j) {
+    const std::string suffix = j == 0 ? "" : "_" + std::to_string(j + 1);
+    state_names_.push_back("x_bar" + suffix);
+    state_names_.push_back("g_prev" + suffix);
+  }
   reset();
+}
+
+void FeedforwardBlock::visit_state(StateVisitor& v) {
+  for (std::size_t j = 0; j < filters_.size(); ++j) filters_[j].visit_state(v, name(), state_names_[2 * j], state_names_[2 * j + 1]);
+  // The sum W multiplies follows the estimates (the order of adapt(): the same bits).
+  sum_.setZero();
+  for (const auto& f : filters_) sum_ += f.state();
 }
 
 void FeedforwardBlock::reset() {

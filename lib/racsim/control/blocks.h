@@ -32,6 +32,9 @@ class Block {
   virtual double estimate_norm2() const { return 0.0; }
   /// False for blocks that only update state shared with another block.
   virtual bool has_output() const { return true; }
+  /// Hands every array of state it keeps from one sample to the next to v (core/state_visitor.h),
+  /// always in the same order; a visitor that writes leaves the block as if it had that state.
+  virtual void visit_state(StateVisitor& /*v*/) {}
 
  private:
   std::string name_;
@@ -59,6 +62,7 @@ class FeedbackFilterBlock final : public Block {
   FeedbackFilterBlock(const JVec& K1, const JVec& beta, const JVec& gamma, const JVec& delta, double T);
   const JVec& update(const Signals& s) override { return O_.update(s.y); }
   void reset() override { O_.reset(); }
+  void visit_state(StateVisitor& v) override { O_.visit_state(v, name()); }
 
  private:
   TustinBiquad<JVec> O_;
@@ -71,6 +75,7 @@ class IntegralBlock final : public Block {
   const JVec& update(const Signals& s) override;
   void reset() override { f_.reset(); }
   void channels(ChannelList& out) const override;
+  void visit_state(StateVisitor& v) override { f_.visit_state(v, name(), "f", "f.y_prev"); }
 
  private:
   JVec K2_, out_;
@@ -89,6 +94,10 @@ class AdaptiveFeedbackBlock final : public Block {
     h_.reset();
   }
   void channels(ChannelList& out) const override;
+  void visit_state(StateVisitor& v) override {
+    z_.visit_state(v, name(), "z", "z.y_prev");
+    h_.visit_state(v, name(), "h", "h.yz_prev");
+  }
 
  private:
   TustinFilter<JVec> z_, h_;
@@ -110,6 +119,7 @@ class FeedforwardBlock final : public Block {
   void reset() override;
   void channels(ChannelList& out) const override;
   double estimate_norm2() const override;
+  void visit_state(StateVisitor& v) override;
 
   /// Updates every x̄_j from the sample s (W evaluated at s).
   void adapt(const Signals& s);
@@ -122,6 +132,7 @@ class FeedforwardBlock final : public Block {
   std::unique_ptr<model::Regressor> W_;
   double rho_;
   std::vector<AdaptationFilter> filters_;
+  std::vector<std::string> state_names_;  // x_bar, g_prev, x_bar_2, g_prev_2, ... (visit_state)
   bool adapts_here_, rho_elsewhere_;
   model::RegressorMat Wk_;  // workspace
   ParamVec sum_, g_;

@@ -30,6 +30,11 @@ class Controller {
   double estimate_norm() const;
   /// The first feedforward block, or nullptr.
   const FeedforwardBlock* feedforward() const;
+  /// Every block's state (Block::visit_state), in task and block order.
+  void visit_state(StateVisitor& v) {
+    for (auto& t : tasks)
+      for (auto& b : t.blocks) b->visit_state(v);
+  }
 };
 
 /// Builds the controller of an arm of n joints, whose regressors come from `family`

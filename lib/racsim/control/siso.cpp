@@ -43,6 +43,14 @@ double SelfTuningRegulator::update(const SisoSample& s) {
   return u;
 }
 
+void SelfTuningRegulator::visit_state(StateVisitor& v) {
+  rls_.visit_state(v, "str");
+  v("str", "y_1", &y1_, 1, StateKind::other);
+  v("str", "y_2", &y2_, 1, StateKind::other);
+  v("str", "outputs", outputs_.data(), static_cast<int>(outputs_.size()), StateKind::other);
+  poles_ = closed_loop_poles(rls_.theta(), lambda_);
+}
+
 std::array<double, 4> SelfTuningRegulator::closed_loop_poles(const Eigen::Vector4d& th, double lambda) {
   // (α3 + λ/α3) z² + (α4 − λ α1/α3) z − λ α2/α3 = 0.
   const double a3 = th(2);

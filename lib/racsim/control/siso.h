@@ -29,6 +29,7 @@
 
 #include "racsim/control/tustin.h"
 #include "racsim/core/channel.h"
+#include "racsim/core/state_visitor.h"
 
 namespace racsim::control {
 
@@ -53,6 +54,10 @@ class SisoController {
   virtual int parameter_count() const = 0;
   virtual void true_parameters(double m, double d, double k, double* out) const = 0;
   virtual const char* name() const = 0;
+  /// Hands its state from sample to sample to v (core/state_visitor.h).
+  virtual void visit_state(StateVisitor& v) = 0;
+  /// Becomes a copy of o, a controller of the same kind and configuration (its sample count too).
+  virtual void copy_from(const SisoController& o) = 0;
 };
 
 /// Recursive least squares (2.2.12)-(2.2.13) for y_i = φ_{i−1}ᵀ θ:
@@ -68,6 +73,10 @@ class RecursiveLeastSquares {
     Psi_ -= Pphi * Pphi.transpose() / den;
   }
   const Eigen::Vector4d& theta() const { return theta_; }
+  void visit_state(StateVisitor& v, std::string_view owner) {
+    v(owner, "theta", theta_.data(), 4, StateKind::estimate);
+    v(owner, "Psi", Psi_.data(), 16, StateKind::other);
+  }
 
  private:
   Eigen::Vector4d theta_;
@@ -85,6 +94,8 @@ class SelfTuningRegulator final : public SisoController {
   int parameter_count() const override { return 4; }
   void true_parameters(double m, double d, double k, double* out) const override;
   const char* name() const override { return "str"; }
+  void visit_state(StateVisitor& v) override;
+  void copy_from(const SisoController& o) override { *this = dynamic_cast<const SelfTuningRegulator&>(o); }
   /// Roots of (2.2.24) for θ and λ: (re1, im1, re2, im2).
   static std::array<double, 4> closed_loop_poles(const Eigen::Vector4d& theta, double lambda);
 
@@ -110,6 +121,8 @@ class MracLyapunov final : public SisoController {
   int parameter_count() const override { return 3; }
   void true_parameters(double m, double d, double k, double* out) const override;
   const char* name() const override { return "mrac"; }
+  void visit_state(StateVisitor& v) override { est_.visit_state(v, "mrac", "estimates", "estimates.in_prev", StateKind::estimate); }
+  void copy_from(const SisoController& o) override { *this = dynamic_cast<const MracLyapunov&>(o); }
   const Eigen::Matrix2d& P() const { return P_; }
 
  private:

@@ -6,7 +6,11 @@
 //
 // started at rest: u_{−1} = 0, x_{−1} = x0. b = 0 is the trapezoid integrator.
 
+#include <string_view>
+
 #include <Eigen/Dense>
+
+#include "racsim/core/state_visitor.h"
 
 namespace racsim::control {
 
@@ -41,6 +45,12 @@ class TustinFilter {
   void reset() {
     x_ = x0_;
     u_prev_.setZero();
+  }
+  /// Its state: x_{k-1} (as `field`) and u_{k-1} (as `field`_in).
+  void visit_state(StateVisitor& v, std::string_view owner, std::string_view field, std::string_view field_in,
+                   StateKind kind = StateKind::joints) {
+    v(owner, field, x_.data(), static_cast<int>(x_.size()), kind);
+    v(owner, field_in, u_prev_.data(), static_cast<int>(u_prev_.size()), kind == StateKind::joints ? kind : StateKind::other);
   }
 
  private:
@@ -104,6 +114,14 @@ class TustinBiquad {
   const Vec& output() const { return y1_; }
   void reset() {
     u1_ = u2_ = y1_ = y2_ = Vec::Zero(B0_.size());
+  }
+  /// Its state: the last two inputs and outputs.
+  void visit_state(StateVisitor& v, std::string_view owner) {
+    const int n = static_cast<int>(u1_.size());
+    v(owner, "u_1", u1_.data(), n, StateKind::joints);
+    v(owner, "u_2", u2_.data(), n, StateKind::joints);
+    v(owner, "y_1", y1_.data(), n, StateKind::joints);
+    v(owner, "y_2", y2_.data(), n, StateKind::joints);
   }
 
  private:

@@ -37,6 +37,35 @@ class MassSpringDamper {
   double m_, d_, k_;
 };
 
+/// The mass-spring-damper as a one-joint arm of sim/rigid_run.h, for the blocks schemes
+/// without a feedforward (pd, pid, decentralized): y is q, u is the joint's input (N).
+class MsdJoint {
+ public:
+  static constexpr int kDof = 1;
+  static constexpr bool kInputAffine = false;
+  static constexpr bool kLinear = true;  // m, m/s, N
+  using State = Eigen::Vector2d;
+  MsdJoint(double m, double d, double k) : p_(m, d, k) {}
+  int dof() const { return 1; }
+  template <class U>
+  State derivatives(double t, const State& s, const U& u) const { return p_.derivatives(t, s, u(0)); }
+  void apply(const std::string& name, ParamOp op, double value) {
+    p_.apply(name, op, value);
+    mdk_ = {p_.m(), p_.d(), p_.k()};
+  }
+  /// No regressor: nothing to compare estimates with.
+  const Eigen::VectorXd& parameters() const { return none_; }
+  template <class Channels>
+  void channels(Channels& c) const {
+    c.push_back({"plant/mdk", "", "m, d, k after events", 3, mdk_.data(), {"m [kg]", "d [N*s/m]", "k [N/m]"}});
+  }
+
+ private:
+  MassSpringDamper p_;
+  std::array<double, 3> mdk_{p_.m(), p_.d(), p_.k()};
+  Eigen::VectorXd none_;
+};
+
 /// Exact ZOH sampling of m y'' + d y' + k y = u at period T: (y, y')_{k+1} =
 /// Φ (y, y')_k + Γ u_k with Φ = e^{AT}, Γ = ∫_0^T e^{As} ds B.
 void zoh_discretize(double m, double d, double k, double T, Eigen::Matrix2d* Phi, Eigen::Vector2d* Gamma);

@@ -7,7 +7,11 @@
 // controllers, which sit outside the blocks, keep their own.
 
 #include <cstddef>
+#include <string_view>
+#include <type_traits>
 #include <vector>
+
+#include "racsim/core/state_visitor.h"
 
 namespace racsim::sim {
 
@@ -22,9 +26,24 @@ class DelayLine {
   /// Stores the output of sample k (k = 0, 1, 2, ... in order); returns the value held from now on.
   const T& push(long k, const T& out) {
     const std::size_t slots = ring_.size();
+    last_ = k;
     ring_[static_cast<std::size_t>(k) % slots] = out;
     if (k >= delay_) return ring_[static_cast<std::size_t>(k - delay_) % slots];
     return prestart_ ? ring_[0] : zero_;
+  }
+
+  /// Its state (core/state_visitor.h): the d outputs waiting to take effect, newest first
+  /// ("u_k-1", ..., "u_k-d" for the next sample k); the slot the next sample overwrites is
+  /// not state. T is a double or an Eigen vector.
+  void visit_state(StateVisitor& v, std::string_view owner) {
+    static constexpr const char* kAges[] = {"u_k-1", "u_k-2", "u_k-3", "u_k-4", "u_k-5", "u_k-6", "u_k-7", "u_k-8"};
+    const long slots = static_cast<long>(ring_.size());
+    for (long i = 0; i < delay_; ++i) {
+      const auto at = static_cast<std::size_t>((((last_ - i) % slots) + slots) % slots);
+      const std::string_view f = i < 8 ? std::string_view(kAges[i]) : std::string_view("u_k-older");
+      if constexpr (std::is_arithmetic_v<T>) v(owner, f, &ring_[at], 1, StateKind::other);
+      else v(owner, f, ring_[at].data(), static_cast<int>(ring_[at].size()), StateKind::joints);
+    }
   }
 
  private:
@@ -32,6 +51,7 @@ class DelayLine {
   T zero_{};
   int delay_ = 0;
   bool prestart_ = false;
+  long last_ = -1;  // the last sample stored
 };
 
 }  // namespace racsim::sim

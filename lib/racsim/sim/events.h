@@ -34,6 +34,10 @@ class EventQueue {
     }
     return any;
   }
+  /// How many events have acted: two queues of one scenario at the same cursor left their
+  /// plants alike.
+  std::size_t cursor() const { return next_; }
+  void set_cursor(std::size_t c) { next_ = c; }
 
  private:
   struct Item {

@@ -124,6 +124,39 @@ class FlexRun : public RunBase<typename Arm::State> {
     integrate([this](double tt, const State& x) { return plant_.derivatives(tt, x, u_); }, t, x_);
   }
 
+  // ---- the loop's state (sim/loop.h) ----
+  void visit_state(StateVisitor& v) {
+    v("plant", "ql", x_.data(), n_, StateKind::joints);
+    v("plant", "qa", x_.data() + n_, n_, StateKind::joints);
+    v("plant", "qld", x_.data() + 2 * n_, n_, StateKind::joints);
+    v("plant", "qad", x_.data() + 3 * n_, n_, StateKind::joints);
+    controller_->visit_state(v);
+    scheduler_.visit_state(v);
+    h2_.visit_state(v, "flexibility", "H2", "H2.in_prev");
+    v("held/flexibility", "uc", uc_.data(), n_, StateKind::joints);
+    fline_.visit_state(v, "delay/flexibility");
+  }
+  void after_state_set() {
+    xbar_norm_ = controller_->estimate_norm();
+    stepper_.invalidate();
+  }
+  long startup_ticks() const {
+    return std::max(scheduler_.startup_ticks(), fperiod_ * s_.controller.tasks.find(s_.controller.flexibility->task)->delay_samples);
+  }
+  std::vector<long> task_periods() const {
+    auto p = scheduler_.periods();
+    p.push_back(fperiod_);
+    return p;
+  }
+  void assign_from(const FlexRun& o, std::vector<double>& buffer) {
+    scheduler_.copy_from(o.scheduler_);
+    fline_ = o.fline_;
+    copy_visited(const_cast<FlexRun&>(o), *this, buffer);
+    Base::copy_base_from(o, plant_, o.plant_);
+    plant_changed_ = o.plant_changed_;
+    xbar_norm_ = o.xbar_norm_;
+  }
+
   ChannelList channels() {
     const int n = n_;
     ChannelList c;
@@ -155,7 +188,7 @@ class FlexRun : public RunBase<typename Arm::State> {
 
  private:
   using Base::apply_events, Base::integrate, Base::add_arm_metrics, Base::time_channel, Base::integrator_channel;
-  using Base::s_, Base::h_, Base::traj_, Base::sensors_;
+  using Base::s_, Base::h_, Base::traj_, Base::sensors_, Base::stepper_;
 
   Arm plant_;
   int n_;

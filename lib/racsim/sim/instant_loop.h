@@ -19,6 +19,18 @@
 
 namespace racsim::sim {
 
+/// Steps 1-3 of tick n at t = n h: true when the run diverged there (recorded in r).
+template <class Run>
+bool run_instant(Run& run, long n, double t, RunResult& r) {
+  bool changed = run.events(n, t);           // 1.
+  changed = run.sample(n, t, r) || changed;  // 2.
+  if (changed) run.invalidate();
+  run.input_and_errors(t);                   // 3.
+  const bool diverged = run.diverged(t, r);
+  run.add_metrics(t);
+  return diverged;
+}
+
 /// Runs the resolved scenario s on `run` (its plant has `dof` degrees of freedom).
 template <class Run>
 RunResult run_instants(Run& run, LogSink* sink, const Scenario& s, int dof) {
@@ -34,12 +46,7 @@ RunResult run_instants(Run& run, LogSink* sink, const Scenario& s, int dof) {
   double t = 0;
   for (long n = 0;; ++n) {
     t = static_cast<double>(n) * h;
-    bool changed = run.events(n, t);        // 1.
-    changed = run.sample(n, t, r) || changed;  // 2.
-    if (changed) run.invalidate();
-    run.input_and_errors(t);                // 3.
-    const bool diverged = run.diverged(t, r);
-    run.add_metrics(t);
+    const bool diverged = run_instant(run, n, t, r);  // 1.-3.
     if (sink && (n % log_every == 0 || diverged || n == n_end)) {  // 4.
       run.refresh_logged();
       sink->row();

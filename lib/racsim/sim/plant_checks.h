@@ -37,8 +37,10 @@ std::vector<std::string> plant_checks(const Scenario& s, A& a) {
   a.check(!s.initial.q || s.initial.q->size() == un, "initial.q", per_joint);
   a.check(s.initial.qd.empty() || s.initial.qd.size() == un, "initial.qd", per_joint);
   const bool siso_scheme = control::is_siso_scheme(s.controller.scheme);
-  a.check(siso_scheme == kind.siso, "controller.scheme",
-          kind.siso ? "plant type " + s.plant.type + " takes scheme str or mrac"
+  // The msd takes chapter 2's schemes and the blocks schemes that need no regressor.
+  a.check(siso_scheme ? kind.siso : !(kind.siso && s.controller.feedforward), "controller.scheme",
+          kind.siso ? "plant type " + s.plant.type +
+                          " takes scheme str or mrac, or a scheme without a feedforward (pd, pid, decentralized)"
                     : "schemes str and mrac are for plant type msd");
   const bool comp = s.controller.flexibility.has_value();
   a.check(kind.flexible == comp, kind.flexible ? "controller.scheme" : "controller.flexibility",

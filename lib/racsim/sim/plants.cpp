@@ -6,7 +6,9 @@
 #include <stdexcept>
 
 #include "racsim/core/strings.h"
+#include "racsim/control/config.h"
 #include "racsim/model/flexible_arm.h"
+#include "racsim/model/msd.h"
 #include "racsim/model/flexible_serial_arm.h"
 #include "racsim/model/rigid_arm.h"
 #include "racsim/model/serial_description.h"
@@ -47,6 +49,12 @@ PlantKind rigid2() {
   k.simulate = [](const Scenario& s, LogSink* sink) {
     const model::TwoLinkRegressors family;
     return simulate_rigid(s, model::RigidArm(s.plant, s.disturbance), &family, sink);
+  };
+  k.loop = [](const Scenario& s) {
+    auto family = std::make_shared<const model::TwoLinkRegressors>();
+    return make_run_loop<RigidRun<model::RigidArm>>(s, 2, [family](const Scenario& sc) {
+      return std::make_unique<RigidRun<model::RigidArm>>(sc, model::RigidArm(sc.plant, sc.disturbance), family.get());
+    });
   };
   k.report = [](const Scenario& s) {
     const model::RigidArm arm(s.plant, s.disturbance);
@@ -93,6 +101,12 @@ PlantKind flexible2() {
     const model::TwoLinkRegressors family;
     return simulate_flexible(s, model::FlexibleArm(s.plant, s.disturbance), &family, sink);
   };
+  k.loop = [](const Scenario& s) {
+    auto family = std::make_shared<const model::TwoLinkRegressors>();
+    return make_run_loop<FlexRun<model::FlexibleArm>>(s, 2, [family](const Scenario& sc) {
+      return std::make_unique<FlexRun<model::FlexibleArm>>(sc, model::FlexibleArm(sc.plant, sc.disturbance), family.get());
+    });
+  };
   k.design_report = [](const Scenario& s) { return flex_report(s, model::FlexibleArm(s.plant, s.disturbance)); };
   k.report = [](const Scenario& s) {
     const model::FlexibleArm arm(s.plant, s.disturbance);
@@ -119,7 +133,18 @@ PlantKind msd() {
     return std::vector<std::pair<std::string, double>>{{"m", s.plant.m}};
   };
   k.parameters = [](const Scenario&) { return model::PlantParameters{}; };
-  k.simulate = simulate_siso;
+  // Chapter 2's schemes on their own loop; the blocks schemes without a feedforward (pd, pid,
+  // decentralized) on the arm's loop with the mass-spring-damper as its one joint.
+  k.simulate = [](const Scenario& s, LogSink* sink) {
+    if (control::is_siso_scheme(s.controller.scheme)) return simulate_siso(s, sink);
+    return simulate_rigid(s, model::MsdJoint(s.plant.m, s.plant.d, s.plant.k), nullptr, sink);
+  };
+  k.loop = [](const Scenario& s) {
+    if (control::is_siso_scheme(s.controller.scheme)) return siso_loop(s);
+    return make_run_loop<RigidRun<model::MsdJoint>>(s, 1, [](const Scenario& sc) {
+      return std::make_unique<RigidRun<model::MsdJoint>>(sc, model::MsdJoint(sc.plant.m, sc.plant.d, sc.plant.k), nullptr);
+    });
+  };
   k.report = siso_report_lines;
   return k;
 }
@@ -200,6 +225,14 @@ PlantKind serial() {
     const model::SerialRegressors family(arm, arm->drive_terms(), compensated(s));
     return simulate_rigid(s, model::SerialArm(arm, s.disturbance), s.controller.feedforward ? &family : nullptr, sink);
   };
+  k.loop = [](const Scenario& s) {
+    const auto arm = arm_of(s);
+    auto family = std::make_shared<const model::SerialRegressors>(arm, arm->drive_terms(), compensated(s));
+    return make_run_loop<RigidRun<model::SerialArm>>(s, arm->dof(), [arm, family](const Scenario& sc) {
+      return std::make_unique<RigidRun<model::SerialArm>>(sc, model::SerialArm(arm, sc.disturbance),
+                                                          sc.controller.feedforward ? family.get() : nullptr);
+    });
+  };
   k.report = [](const Scenario& s) {
     const model::SerialArm arm(arm_of(s), s.disturbance);
     return std::vector<std::string>{"plant       serial, " + serial_summary(s, arm),
@@ -234,6 +267,15 @@ PlantKind flexible_serial() {
     return simulate_flexible(s, model::FlexibleSerialArm(s.plant, arm, s.disturbance),
                              s.controller.feedforward ? &family : nullptr, sink);
   };
+  k.loop = [](const Scenario& s) {
+    const auto arm = arm_of(s);
+    auto family = std::make_shared<const model::SerialRegressors>(arm, model::FlexibleSerialArm::link_terms(*arm),
+                                                                  compensated(s));
+    return make_run_loop<FlexRun<model::FlexibleSerialArm>>(s, arm->dof(), [arm, family](const Scenario& sc) {
+      return std::make_unique<FlexRun<model::FlexibleSerialArm>>(sc, model::FlexibleSerialArm(sc.plant, arm, sc.disturbance),
+                                                                 sc.controller.feedforward ? family.get() : nullptr);
+    });
+  };
   k.design_report = [](const Scenario& s) {
     return flex_report(s, model::FlexibleSerialArm(s.plant, arm_of(s), s.disturbance));
   };
@@ -267,6 +309,8 @@ FlexReport flex_report(const Scenario& s) {
   if (!kind.design_report) throw std::invalid_argument("plant type " + s.plant.type + " has no flexible joints");
   return kind.design_report(s);
 }
+
+std::unique_ptr<Loop> make_loop(const Scenario& s) { return plant_kind(s.plant.type).loop(s); }
 
 RunResult simulate(const Scenario& scenario, LogSink* sink) {
   return plant_kind(scenario.plant.type).simulate(scenario, sink);

@@ -11,6 +11,7 @@
 
 #include "racsim/model/regressor.h"
 #include "racsim/sim/flex_report.h"
+#include "racsim/sim/loop.h"
 #include "racsim/sim/simulation.h"
 
 namespace racsim::sim {
@@ -26,7 +27,7 @@ struct PlantProblem {
 struct PlantKind {
   std::string type;     ///< plant.type
   std::string summary;  ///< one line for people
-  bool siso = false;      ///< takes chapter 2's single-input schemes (str, mrac) only
+  bool siso = false;      ///< takes chapter 2's single-input schemes (str, mrac), and blocks schemes without a feedforward
   bool flexible = false;  ///< needs the flexibility compensator (controller.flexibility)
   /// integrator.method `auto` resolves to this.
   std::string default_method = "rk45";
@@ -43,6 +44,8 @@ struct PlantKind {
   model::PlantParameters (*parameters)(const Scenario&) = nullptr;
   /// Runs a resolved scenario.
   RunResult (*simulate)(const Scenario&, LogSink*) = nullptr;
+  /// The same run as a loop to step, read and set (sim/loop.h, for analysis/).
+  std::unique_ptr<Loop> (*loop)(const Scenario&) = nullptr;
   /// racsim check's lines on the plant, and its design report where it has one.
   std::vector<std::string> (*report)(const Scenario&) = nullptr;
   /// The flexible-joint design report (flex_report.h) of the scenario's plant; null when rigid.

@@ -12,6 +12,7 @@
 // controller, which runs at the samples, works on JVec.
 
 #include <memory>
+#include <type_traits>
 #include <stdexcept>
 #include <vector>
 
@@ -21,6 +22,20 @@
 #include "racsim/sim/scheduler.h"
 
 namespace racsim::sim {
+
+/// The units of an arm's joint quantities: rad, rad/s, rad/s², N·m unless the Arm says it
+/// is linear (kLinear: the mass-spring-damper's m, m/s, m/s², N).
+struct JointUnits {
+  const char *q, *qd, *qdd, *u;
+};
+template <class Arm, class = void>
+struct ArmUnits {
+  static constexpr JointUnits value{"rad", "rad/s", "rad/s^2", "N*m"};
+};
+template <class Arm>
+struct ArmUnits<Arm, std::enable_if_t<Arm::kLinear>> {
+  static constexpr JointUnits value{"m", "m/s", "m/s^2", "N"};
+};
 
 /// The per-joint vector of a run on Arm: fixed-size when the arm's joint count is.
 template <class Arm>
@@ -57,24 +72,25 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   int dof() const { return n_; }
 
   ChannelList channels() {
+    constexpr JointUnits U = ArmUnits<Arm>::value;
     ChannelList c;
     time_channel(c);
-    c.push_back({"plant/q", "rad", "joint positions (true)", n_, x_.data(), {}});
-    c.push_back({"plant/qd", "rad/s", "joint velocities (true)", n_, x_.data() + n_, {}});
+    c.push_back({"plant/q", U.q, "joint positions (true)", n_, x_.data(), {}});
+    c.push_back({"plant/qd", U.qd, "joint velocities (true)", n_, x_.data() + n_, {}});
     plant_.channels(c);
-    c.push_back({"measurement/q", "rad", "measured positions at the last sample (noise, quantization)", n_,
+    c.push_back({"measurement/q", U.q, "measured positions at the last sample (noise, quantization)", n_,
                  meas_q_.data(), {}});
-    c.push_back({"measurement/qd", "rad/s", "measured velocities at the last sample", n_, meas_qd_.data(), {}});
-    c.push_back({"reference/r", "rad", "desired positions r", n_, r_.data(), {}});
-    c.push_back({"reference/rd", "rad/s", "desired velocities r'", n_, rd_.data(), {}});
-    c.push_back({"reference/rdd", "rad/s^2", "desired accelerations r''", n_, rdd_.data(), {}});
-    c.push_back({"error/e", "rad", "tracking error e = r - q (true q)", n_, e_.data(), {}});
-    c.push_back({"error/ed", "rad/s", "velocity error e' = r' - q' (true)", n_, ed_.data(), {}});
-    c.push_back({"error/y", "rad/s", "filtered error y = e' + Lambda e (true)", n_, y_.data(), {}});
-    c.push_back({"input/u", "N*m", "applied torque (held sum, after saturation)", n_, u_.data(), {}});
+    c.push_back({"measurement/qd", U.qd, "measured velocities at the last sample", n_, meas_qd_.data(), {}});
+    c.push_back({"reference/r", U.q, "desired positions r", n_, r_.data(), {}});
+    c.push_back({"reference/rd", U.qd, "desired velocities r'", n_, rd_.data(), {}});
+    c.push_back({"reference/rdd", U.qdd, "desired accelerations r''", n_, rdd_.data(), {}});
+    c.push_back({"error/e", U.q, "tracking error e = r - q (true q)", n_, e_.data(), {}});
+    c.push_back({"error/ed", U.qd, "velocity error e' = r' - q' (true)", n_, ed_.data(), {}});
+    c.push_back({"error/y", U.qd, "filtered error y = e' + Lambda e (true)", n_, y_.data(), {}});
+    c.push_back({"input/u", U.u, "applied torque (held sum, after saturation)", n_, u_.data(), {}});
     c.push_back({"input/saturated", "1", "1 where saturation clipped the input", n_, sat_.data(), {}});
     controller_channels(c, scheduler_, *controller_, parts_, ff_, x_true_, "held output",
-                        "true parameter vector of the regressor (follows the events)");
+                        "true parameter vector of the regressor (follows the events)", U.u);
     integrator_channel(c, "local error estimate of the step ending at this row (rk45)");
     return c;
   }
@@ -138,6 +154,34 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     for (int b = 0; b < scheduler_.block_count(); ++b) parts_[static_cast<std::size_t>(b)] = scheduler_.held(b);
     if (ff_ && plant_changed_) x_true_ = ff_->regressor().true_parameters({plant_.parameters(), {}, {}});
     plant_changed_ = false;
+  }
+
+  // ---- the loop's state (sim/loop.h): what the analysis layer perturbs ----
+  /// The plant's q, q', every block's state, the held outputs and delay lines.
+  void visit_state(StateVisitor& v) {
+    v("plant", "q", x_.data(), n_, StateKind::joints);
+    v("plant", "qd", x_.data() + n_, n_, StateKind::joints);
+    controller_->visit_state(v);
+    scheduler_.visit_state(v);
+  }
+  std::vector<long> task_periods() const { return scheduler_.periods(); }
+  long startup_ticks() const { return scheduler_.startup_ticks(); }
+  /// After a visitor wrote the state: what follows from it is recomputed.
+  void after_state_set() {
+    xbar_norm_ = controller_->estimate_norm();
+    stepper_.invalidate();
+    input_changed_ = false;
+  }
+  /// Every state of o, a loop of the same scenario (its visited state and the rest).
+  void assign_from(const RigidRun& o, std::vector<double>& buffer) {
+    scheduler_.copy_from(o.scheduler_);
+    copy_visited(const_cast<RigidRun&>(o), *this, buffer);
+    Base::copy_base_from(o, plant_, o.plant_);
+    plant_changed_ = o.plant_changed_;
+    event_now_ = o.event_now_;
+    input_changed_ = o.input_changed_;
+    u_last_ = o.u_last_;
+    xbar_norm_ = o.xbar_norm_;
   }
 
  private:

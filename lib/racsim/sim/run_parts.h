@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "racsim/control/controller.h"
+#include "racsim/core/state_visitor.h"
 #include "racsim/core/strings.h"
 #include "racsim/model/trajectory.h"
 #include "racsim/sim/events.h"
@@ -56,6 +57,27 @@ inline bool mark_diverged(const std::string& why, double t, RunResult& r) {
   return true;
 }
 
+/// Copies the visited state of `from` into `to` (two loops of one scenario) through `buffer`.
+template <class Run>
+void copy_visited(Run& from, Run& to, std::vector<double>& buffer) {
+  struct Gather final : StateVisitor {
+    std::vector<double>* b;
+    void operator()(std::string_view, std::string_view, double* p, int n, StateKind) override { b->insert(b->end(), p, p + n); }
+  } gather;
+  struct Scatter final : StateVisitor {
+    const double* at;
+    void operator()(std::string_view, std::string_view, double* p, int n, StateKind) override {
+      std::copy(at, at + n, p);
+      at += n;
+    }
+  } scatter;
+  buffer.clear();
+  gather.b = &buffer;
+  from.visit_state(gather);
+  scatter.at = buffer.data();
+  to.visit_state(scatter);
+}
+
 /// What every loop of run_instants (instant_loop.h) holds besides its plant
 /// and controller, built from the scenario for n measured signals: the
 /// reference, the integrator over State, the sensors, the metrics (over
@@ -78,6 +100,20 @@ class RunBase {
         sensors_(s.noise, n),
         metrics_(n, s.metrics.settle_time, s.duration * (1.0 - s.metrics.drift_window)),
         events_(s.events, s.integrator.step, s.duration) {}
+
+  /// A copy of o's state that is not visited (analysis/: the loop's probes): the integrator's
+  /// kept stages and step size, the noise stream, the events' cursor (and the plant with them).
+  template <class Plant>
+  void copy_base_from(const RunBase& o, Plant& plant, const Plant& o_plant) {
+    stepper_ = o.stepper_;
+    sensors_ = o.sensors_;
+    if (events_.cursor() != o.events_.cursor()) {
+      plant = o_plant;  // the plant changes through events only
+      events_.set_cursor(o.events_.cursor());
+    }
+    t_ = o.t_;
+    step_err_ = o.step_err_;
+  }
 
   /// The events due at tick n act on `plant`; true if one did.
   template <class Plant>
@@ -127,12 +163,12 @@ bool arm_diverged(const State& x, double xbar_norm, const E& e, const LimitsConf
 inline void controller_channels(ChannelList& c, const Scheduler& sch, const control::Controller& ctl,
                                 const std::vector<JVec>& parts, const control::FeedforwardBlock* ff,
                                 const model::ParamVec& x_true, const std::string& held_what,
-                                const std::string& true_what) {
+                                const std::string& true_what, const char* u_unit = "N*m") {
   const int n = static_cast<int>(ctl.lambda.size());
   for (int b = 0; b < sch.block_count(); ++b) {
     const auto& blk = sch.block(b);
     if (!blk.has_output()) continue;
-    c.push_back({"input/" + blk.name(), "N*m", held_what + " of the " + blk.name() + " block", n,
+    c.push_back({"input/" + blk.name(), u_unit, held_what + " of the " + blk.name() + " block", n,
                  parts[static_cast<std::size_t>(b)].data(), {}});
   }
   for (const auto& t : ctl.tasks)

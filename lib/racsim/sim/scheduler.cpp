@@ -2,6 +2,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -32,11 +33,38 @@ Scheduler::Scheduler(control::Controller& controller, double tick) : controller_
     for (const auto& b : t.blocks) {
       blocks_.push_back(b.get());
       lines_.emplace_back(t.delay_samples, controller_.prestart, zero);
+      held_names_.push_back("held/" + b->name());
+      line_names_.push_back("delay/" + b->name());
     }
     first += nb;
   }
   held_.assign(static_cast<std::size_t>(first), zero);
   sum_ = zero;
+}
+
+std::vector<long> Scheduler::periods() const {
+  std::vector<long> p;
+  for (const auto& t : tasks_) p.push_back(t.period);
+  return p;
+}
+
+long Scheduler::startup_ticks() const {
+  long n = 0;
+  for (const auto& t : tasks_) n = std::max(n, t.period * t.task->delay_samples);
+  return n;
+}
+
+void Scheduler::visit_state(StateVisitor& v) {
+  for (std::size_t i = 0; i < held_.size(); ++i) {
+    v(held_names_[i], "u", held_[i].data(), static_cast<int>(held_[i].size()), StateKind::joints);
+    lines_[i].visit_state(v, line_names_[i]);
+  }
+  // The held sum, as compute() forms it.
+  for (Eigen::Index i = 0; i < sum_.size(); ++i) {
+    double s = 0;
+    for (const auto& h : held_) s += h(i);
+    sum_(i) = s;
+  }
 }
 
 bool Scheduler::due(long n) const {

@@ -14,6 +14,7 @@
 // Σ_i held_i. Held outputs are kept per block, so the logged input parts
 // (feedforward, feedback, integral) are exactly what the plant receives.
 
+#include <string>
 #include <vector>
 
 #include "racsim/control/controller.h"
@@ -55,6 +56,20 @@ class Scheduler {
 
   /// Period of task i in ticks.
   long period_ticks(int i) const { return tasks_[i].period; }
+  /// The tasks' periods in ticks, in order.
+  std::vector<long> periods() const;
+  /// The first tick from which every task's held output is one it computed (max period × delay).
+  long startup_ticks() const;
+
+  /// Its state (core/state_visitor.h): each block's held output ("held/<block>") and the
+  /// slots of its delay line ("delay/<block>"); the held sum follows.
+  void visit_state(StateVisitor& v);
+  /// The held outputs and delay lines of o, a scheduler of the same controller configuration.
+  void copy_from(const Scheduler& o) {
+    held_ = o.held_;
+    lines_ = o.lines_;
+    sum_ = o.sum_;
+  }
 
  private:
   struct TaskState {
@@ -69,6 +84,7 @@ class Scheduler {
   std::vector<JVec> held_;
   std::vector<DelayLine<JVec>> lines_;  // per block
   std::vector<const control::Block*> blocks_;
+  std::vector<std::string> held_names_, line_names_;  // "held/<block>", "delay/<block>"
   JVec sum_;
 };
 

@@ -12,6 +12,7 @@
 #include "racsim/model/msd.h"
 #include "racsim/sim/delay_line.h"
 #include "racsim/sim/instant_loop.h"
+#include "racsim/sim/loop.h"
 #include "racsim/sim/run_parts.h"
 #include "racsim/sim/siso_run.h"
 
@@ -46,6 +47,7 @@ class SisoRun : public RunBase<State> {
     period_ = ticks(T_, h_);
     ctrl_ = build(s.controller, T_, tc->delay_samples);
     line_ = DelayLine<double>(tc->delay_samples, s.controller.prestart, 0.0);
+    delay_ = tc->delay_samples;
     x_ << s.initial.q->at(0), s.initial.qd.at(0);
     umax_ = s.saturation.values.at(0);
     x_true_.assign(static_cast<std::size_t>(ctrl_->parameter_count()), 0.0);
@@ -92,6 +94,30 @@ class SisoRun : public RunBase<State> {
     integrate([this](double tt, const State& x) { return plant_.derivatives(tt, x, u_); }, t, x_);
   }
 
+  // ---- the loop's state (sim/loop.h) ----
+  void visit_state(StateVisitor& v) {
+    v("plant", "y", x_.data(), 1, StateKind::joints);
+    v("plant", "yd", x_.data() + 1, 1, StateKind::joints);
+    ctrl_->visit_state(v);
+    v("held/control", "u", &held_, 1, StateKind::joints);
+    line_.visit_state(v, "delay/control");
+  }
+  void after_state_set() {
+    est_norm_ = ctrl_->estimate_norm();
+    u_ = std::clamp(held_, -umax_, umax_);  // the input held since the last instant (the sample's y'' uses it)
+    stepper_.invalidate();
+  }
+  std::vector<long> task_periods() const { return {period_}; }
+  long startup_ticks() const { return period_ * delay_; }
+  void assign_from(const SisoRun& o, std::vector<double>& buffer) {
+    line_ = o.line_;
+    ctrl_->copy_from(*o.ctrl_);
+    copy_visited(const_cast<SisoRun&>(o), *this, buffer);
+    copy_base_from(o, plant_, o.plant_);
+    est_norm_ = o.est_norm_;
+    u_ = o.u_;
+  }
+
   ChannelList channels() {
     ChannelList c;
     time_channel(c);
@@ -115,6 +141,7 @@ class SisoRun : public RunBase<State> {
  private:
   double T_ = 0;
   long period_ = 1;
+  int delay_ = 1;
   model::MassSpringDamper plant_;
   std::unique_ptr<control::SisoController> ctrl_;
   DelayLine<double> line_;
@@ -131,6 +158,10 @@ class SisoRun : public RunBase<State> {
 RunResult simulate_siso(const Scenario& scenario, LogSink* sink) {
   SisoRun run(scenario);
   return run_instants(run, sink, scenario, 1);
+}
+
+std::unique_ptr<Loop> siso_loop(const Scenario& scenario) {
+  return make_run_loop<SisoRun>(scenario, 1, [](const Scenario& s) { return std::make_unique<SisoRun>(s); });
 }
 
 }  // namespace racsim::sim

@@ -1,0 +1,221 @@
+#include "racsim/analysis/analyze.h"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "racsim/analysis/linearize.h"
+#include "racsim/core/error.h"
+#include "racsim/core/strings.h"
+
+namespace racsim::analysis {
+
+namespace {
+
+bool any_nonzero(const Diag& d) {
+  return std::any_of(d.values.begin(), d.values.end(), [](double v) { return v != 0; });
+}
+
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// 1 where the state vector holds a parameter estimate.
+Eigen::VectorXd estimate_mask(const std::vector<sim::StateEntry>& layout, int n) {
+  Eigen::VectorXd m = Eigen::VectorXd::Zero(n);
+  for (const auto& e : layout)
+    if (e.kind == StateKind::estimate) m.segment(e.offset, e.size).setOnes();
+  return m;
+}
+
+// The modes of a map spanning `seconds`, neutral ones marked; where() for the first
+// `detailed` non-neutral ones (largest first), the estimates' share for every one.
+std::vector<Mode> modes_of(const Eigen::MatrixXd& Phi, double seconds, const Linearization& lin,
+                           const AnalyzeOptions& opt, const Eigen::VectorXd& mask, int detailed) {
+  const EigenSystem es = eigen_sorted(Phi);
+  std::vector<Mode> out;
+  for (Eigen::Index k = 0; k < es.values.size(); ++k) {
+    Mode m;
+    m.value = es.values(k);
+    m.rate = std::log(std::abs(m.value)) / seconds;
+    const Eigen::VectorXd v2 = es.vectors.col(k).cwiseAbs2();
+    m.where.estimate = v2.dot(mask) / v2.sum();
+    m.neutral = std::abs(m.rate) <= opt.neutral_tol && m.where.estimate >= opt.neutral_share;
+    if (!m.neutral && detailed > 0) {
+      m.where = where(Eigen::VectorXcd(es.vectors.col(k)), lin.layout(), lin.dof());
+      --detailed;
+    }
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+int main_joint(const Where& w) {
+  if (w.joints.empty()) return 0;
+  const auto j = std::max_element(w.joints.begin(), w.joints.end());
+  return *j > 0 ? static_cast<int>(j - w.joints.begin()) + 1 : 0;
+}
+
+}  // namespace
+
+sim::Scenario without_noise(const sim::Scenario& s, bool* removed) {
+  sim::Scenario out = s;
+  const auto& n = s.noise;
+  *removed = any_nonzero(n.q) || any_nonzero(n.qd) || any_nonzero(n.quantization.q) || any_nonzero(n.quantization.qd);
+  out.noise.q = Diag(0.0);
+  out.noise.qd = Diag(0.0);
+  out.noise.quantization.q = Diag(0.0);
+  out.noise.quantization.qd = Diag(0.0);
+  return out;
+}
+
+Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
+  const double cpu0 = cpu_seconds();
+  Analysis a;
+  a.scenario = without_noise(resolved, &a.noise_removed);
+  Linearization lin(a.scenario);
+  lin.relative_step = opt.relative_step;
+  const double h = lin.tick();
+  a.tick = h;
+  a.base = static_cast<double>(lin.base()) * h;
+  a.hyperperiod = static_cast<double>(lin.hyper()) * h;
+  a.states = lin.size();
+  a.layout = lin.layout();
+
+  // The window, on the hyperperiod grid: from rounded up, to rounded down.
+  const double dur = resolved.duration;
+  const double from = opt.from.value_or(0.0), to = opt.to.value_or(dur);
+  if (!(from >= 0 && from <= dur)) throw InputError("--from " + format_number(from) + ": outside the run [0, " + format_number(dur) + "] s");
+  if (!(to >= 0 && to <= dur)) throw InputError("--to " + format_number(to) + ": outside the run [0, " + format_number(dur) + "] s");
+  const long H = lin.hyper();
+  const long n_from = ((sim::ticks(from, h) + H - 1) / H) * H;
+  const long n_to = n_from + ((sim::ticks(to, h) - n_from) / H) * H;
+  if (!(to > from) || n_to <= n_from)
+    throw InputError("--from " + format_number(from) + " --to " + format_number(to) +
+                     ": an empty window (it must hold at least one hyperperiod, " + format_number(a.hyperperiod) + " s)");
+  a.from = static_cast<double>(n_from) * h;
+  a.to = static_cast<double>(n_to) * h;
+  long n_period = 0;
+  if (opt.period) {
+    const double P = *opt.period;
+    n_period = sim::ticks(P, h);
+    if (!(P > 0) || n_period % H != 0 || std::abs(static_cast<double>(n_period) * h - P) > 1e-9 * P)
+      throw InputError("--period " + format_number(P) + ": expected a multiple of the hyperperiod " +
+                       format_number(a.hyperperiod) + " s");
+    if (n_from + n_period > n_to)
+      throw InputError("--period " + format_number(P) + ": longer than the window [" + format_number(a.from) + ", " +
+                       format_number(a.to) + "] s");
+    for (const auto& e : resolved.events) {
+      const long ne = sim::ticks(e.t, h);
+      if (ne >= n_from && ne < n_from + n_period)
+        throw InputError("--period " + format_number(P) + ": the event at t = " + format_number(e.t) + " s (" + e.param +
+                         ") falls in the period from " + format_number(a.from) +
+                         " s: Floquet multipliers need an event-free window (move --from)");
+    }
+    a.floquet_period = static_cast<double>(n_period) * h;
+  }
+
+  bool alive = lin.skip(n_from);
+  const int n = lin.size();
+  Benettin ben(n);
+  const Eigen::VectorXd mask = estimate_mask(lin.layout(), n);
+  Eigen::MatrixXd J, Phi, Mono = Eigen::MatrixXd::Identity(n, n);
+  a.rho_max = 0;
+  while (alive && lin.now() < n_to) {
+    const double t0 = static_cast<double>(lin.now()) * h;
+    Phi = Eigen::MatrixXd::Identity(n, n);
+    long done = 0;
+    for (; done < H && alive; done += lin.base()) {
+      alive = lin.step(J);
+      Phi = J * Phi;
+    }
+    const double span = static_cast<double>(done) * h;
+    ben.push(Phi, span);
+    if (n_period > 0 && lin.now() - n_from <= n_period) {
+      Mono = Phi * Mono;
+      if (lin.now() - n_from == n_period) a.floquet = modes_of(Mono, a.floquet_period, lin, opt, mask, n);
+    }
+    // Frozen time, once the loop is closed (before, some held outputs are still the initial 0).
+    if (opt.frozen && done == H && static_cast<long>(std::lround(t0 / h)) >= lin.startup()) {
+      const auto modes = modes_of(Phi, span, lin, opt, mask, 1);
+      FrozenPoint fp;
+      fp.t = t0;
+      bool found = false;
+      for (const auto& m : modes) {  // largest first: the first non-neutral one sets rho
+        if (m.neutral) {
+          ++fp.neutral;
+          continue;
+        }
+        if (found) continue;
+        found = true;
+        fp.rho = std::abs(m.value);
+        fp.owner = m.where.owners.empty() ? "" : m.where.owners.front().first;
+        fp.joint = main_joint(m.where);
+      }
+      fp.rate = std::log(fp.rho) / span;
+      if (fp.rho >= 1 && !a.rho_first_unstable) a.rho_first_unstable = t0;
+      if (fp.rho > a.rho_max || a.frozen.empty()) {
+        a.rho_max = fp.rho;
+        a.rho_max_t = t0;
+        for (const auto& m : modes)
+          if (!m.neutral) {
+            a.rho_max_mode = m;
+            break;
+          }
+      }
+      a.frozen.push_back(std::move(fp));
+    }
+  }
+  a.diverged = !alive;
+  a.nominal = lin.result();
+  a.to = std::min(a.to, static_cast<double>(lin.now()) * h);
+
+  const Eigen::VectorXd ex = ben.exponents();
+  a.largest = -std::numeric_limits<double>::infinity();
+  a.largest_non_neutral = -std::numeric_limits<double>::infinity();
+  for (int j = 0; j < n; ++j) {
+    Exponent e;
+    e.value = ex(j);
+    e.where = where(Eigen::VectorXd(ben.directions().col(j)), lin.layout(), lin.dof());  // once per exponent
+    e.neutral = std::abs(e.value) <= opt.neutral_tol && e.where.estimate >= opt.neutral_share;
+    if (e.neutral) ++a.neutral;
+    else a.largest_non_neutral = std::max(a.largest_non_neutral, e.value);
+    a.largest = std::max(a.largest, e.value);
+    a.exponents.push_back(std::move(e));
+  }
+  std::stable_sort(a.exponents.begin(), a.exponents.end(),
+                   [](const Exponent& x, const Exponent& y) { return x.value > y.value; });
+  a.plant_steps = lin.plant_steps();
+  a.seconds = cpu_seconds() - cpu0;
+  return a;
+}
+
+std::string Analysis::verdict() const {
+  const Exponent* top = nullptr;
+  for (const auto& e : exponents)
+    if (!e.neutral) {
+      top = &e;
+      break;
+    }
+  std::string where_s = top ? " (" + top->where.summary() + ")" : "";
+  std::string v;
+  if (diverged)
+    v = "unstable: the nominal run diverged at t = " + format_short(nominal.diverged_time, 4) + " s (" + nominal.reason +
+        "); lambda* = " + format_short(largest_non_neutral, 4) + " 1/s before it" + where_s;
+  else if (largest_non_neutral >= 0)
+    v = "unstable: lambda* = +" + format_short(largest_non_neutral, 4) + " 1/s" + where_s;
+  else
+    v = "stable: margin " + format_short(-largest_non_neutral, 4) + " 1/s (lambda* = " + format_short(largest_non_neutral, 4) +
+        " 1/s" + where_s + ")";
+  if (!frozen.empty()) {
+    v += "; frozen-time rho max " + format_short(rho_max, 5) + " at t = " + format_short(rho_max_t, 4) + " s";
+    if (rho_first_unstable) v += ", rho >= 1 first at t = " + format_short(*rho_first_unstable, 4) + " s";
+  }
+  return v;
+}
+
+}  // namespace racsim::analysis

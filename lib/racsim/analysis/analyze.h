@@ -1,0 +1,103 @@
+#pragma once
+// racsim analyze: the stability of the sampled-data loop along its nominal run
+// (docs/analysis.md). From the Jacobians J_k of linearize.h:
+//
+// - frozen time: the eigenvalues of the hyperperiod map Φ(t) = J_{k+H−1} ⋯ J_k (H base
+//   periods: every task runs in it) at every hyperperiod of the window; ρ(t) is the
+//   largest non-neutral |μ|, and its mode says which block and joint set it. Where
+//   the reference moves little in a hyperperiod this is the loop frozen at t (the
+//   plant linearized there, W frozen); ρ(t) ≥ 1 is a local loss of stability, where
+//   bursts start.
+// - the Lyapunov spectrum of the product over the window (spectrum.h): its largest
+//   non-neutral exponent λ* decides the loop's stability along the run (λ* < 0:
+//   stable with margin −λ* 1/s).
+// - neutral directions (spectrum.h), reported apart.
+// - Floquet multipliers, given a period of the reference over an event-free window:
+//   the eigenvalues of the period's map.
+//
+// The analysis runs the scenario without its sensor noise and quantization (the
+// nominal run), and says so.
+
+#include <complex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "racsim/analysis/spectrum.h"
+#include "racsim/sim/scenario.h"
+#include "racsim/sim/simulation.h"
+
+namespace racsim::analysis {
+
+struct AnalyzeOptions {
+  std::optional<double> from, to;  ///< the window, s (default: the whole run)
+  std::optional<double> period;    ///< the reference's period, s, for Floquet multipliers
+  double neutral_tol = 0.02;       ///< 1/s: |λ| below it, in the estimates, is neutral
+  double neutral_share = 0.5;      ///< the estimates' least share of a neutral direction
+  bool frozen = true;              ///< the frozen-time analysis (an eigenproblem per hyperperiod)
+  double relative_step = 1e-4;     ///< the central differences' δ
+};
+
+/// One eigenvalue of a map, with where its mode lives.
+struct Mode {
+  std::complex<double> value;
+  double rate = 0;  ///< ln|μ| / (the map's span), 1/s
+  bool neutral = false;
+  Where where;
+};
+
+struct FrozenPoint {
+  double t = 0;       ///< s, the start of the hyperperiod
+  double rho = 0;     ///< the largest non-neutral |μ|
+  double rate = 0;    ///< ln ρ / T_H, 1/s
+  int neutral = 0;    ///< neutral eigenvalues left out
+  std::string owner;  ///< the block the dominant mode lives in most
+  int joint = 0;      ///< its joint (1-based; 0 when none)
+};
+
+struct Exponent {
+  double value = 0;  ///< 1/s (−inf: annihilated, e.g. a delay slot overwritten every sample)
+  bool neutral = false;
+  Where where;       ///< of its Gram–Schmidt direction at the window's end
+};
+
+struct Analysis {
+  sim::Scenario scenario;  ///< as analysed (resolved, without noise)
+  bool noise_removed = false;
+  double tick = 0, base = 0, hyperperiod = 0;  ///< s
+  double from = 0, to = 0;                     ///< the window actually analysed, s
+  int states = 0;
+  std::vector<sim::StateEntry> layout;
+  sim::RunResult nominal;  ///< the nominal run up to the window's end (or its divergence)
+  bool diverged = false;
+
+  std::vector<Exponent> exponents;  ///< largest first
+  double largest = 0;               ///< of all exponents
+  double largest_non_neutral = 0;   ///< λ*, 1/s (−inf when every direction is neutral or annihilated)
+  int neutral = 0;
+
+  std::vector<FrozenPoint> frozen;
+  double rho_max = 0, rho_max_t = 0;  ///< the largest frozen ρ and when
+  Mode rho_max_mode;
+  std::optional<double> rho_first_unstable;  ///< the first t with ρ ≥ 1
+
+  std::vector<Mode> floquet;  ///< with a period: the multipliers, largest first
+  double floquet_period = 0;
+
+  long plant_steps = 0;  ///< integrator steps the analysis took (nominal and perturbed)
+  double seconds = 0;    ///< its CPU time
+
+  bool stable() const { return !diverged && largest_non_neutral < 0; }
+  std::string verdict() const;  ///< one line: stable or not, the margin, what sets it
+};
+
+/// The analysis of a resolved scenario. Throws InputError for a window outside the run, an
+/// empty window (less than one hyperperiod) or a Floquet period that does not fit.
+Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt);
+
+/// The scenario without sensor noise and quantization; `removed` says whether it had some.
+sim::Scenario without_noise(const sim::Scenario& s, bool* removed);
+
+}  // namespace racsim::analysis

@@ -1,0 +1,79 @@
+#include "racsim/analysis/linearize.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace racsim::analysis {
+
+Linearization::Linearization(const sim::Scenario& s) : nominal_(sim::make_loop(s)), h_(s.integrator.step) {
+  probe_ = nominal_->twin();
+  const auto periods = nominal_->task_periods();
+  if (periods.empty()) throw std::invalid_argument("analysis: the controller has no task");
+  base_ = periods[0];
+  hyper_ = periods[0];
+  for (long p : periods) {
+    base_ = std::gcd(base_, p);
+    hyper_ = std::lcm(hyper_, p);
+  }
+  n_end_ = sim::ticks(s.duration, h_);
+  const int n = nominal_->size();
+  x_.resize(n), xp_.resize(n), yp_.resize(n), ym_.resize(n);
+}
+
+bool Linearization::skip(long ticks) {
+  const long count = std::min(ticks, n_end_ - n_);
+  const bool ok = nominal_->advance(n_, count, true);
+  n_ += count;
+  steps_ += count;
+  return ok;
+}
+
+Eigen::VectorXd Linearization::state() {
+  nominal_->get(x_.data());
+  return x_;
+}
+
+Eigen::VectorXd Linearization::propagate(const Eigen::VectorXd& dx, int periods) {
+  nominal_->get(x_.data());
+  probe_->assign(*nominal_);
+  xp_ = x_ + dx;
+  probe_->set(xp_.data());
+  probe_->advance(n_, base_ * periods, false);
+  steps_ += base_ * periods;
+  probe_->get(yp_.data());
+  return yp_;
+}
+
+Eigen::VectorXd Linearization::scales(const Eigen::VectorXd& x) const {
+  Eigen::VectorXd s(x.size());
+  for (const auto& e : layout()) {
+    const double big = x.segment(e.offset, e.size).cwiseAbs().maxCoeff();
+    for (int i = 0; i < e.size; ++i) s(e.offset + i) = std::max({std::abs(x(e.offset + i)), 1e-2 * big, 1e-3});
+  }
+  return s;
+}
+
+bool Linearization::step(Eigen::MatrixXd& J) {
+  const int n = size();
+  J.resize(n, n);
+  nominal_->get(x_.data());
+  const Eigen::VectorXd sigma = scales(x_);
+  for (int j = 0; j < n; ++j) {
+    const double eps = relative_step * sigma(j);
+    for (int side = 0; side < 2; ++side) {
+      probe_->assign(*nominal_);
+      xp_ = x_;
+      xp_(j) += side == 0 ? eps : -eps;
+      probe_->set(xp_.data());
+      probe_->advance(n_, base_, false);
+      probe_->get(side == 0 ? yp_.data() : ym_.data());
+    }
+    J.col(j) = (yp_ - ym_) / (2 * eps);
+  }
+  steps_ += 2L * n * base_;
+  return skip(base_);
+}
+
+}  // namespace racsim::analysis

@@ -1,0 +1,71 @@
+#pragma once
+// The exact linearization of the whole sampled-data loop along its nominal run
+// (issue 19, docs/analysis.md). The loop's state x_k at base tick k (the gcd of
+// the task periods) is the plant state, every controller state (estimates,
+// filters, integrals, adaptive feedback, flexibility compensator), the held
+// outputs and every delay line (sim/loop.h). One base period maps x_k to
+// x_{k+1} = F_k(x_k): the instants of SPEC 8 in order, the plant integrated
+// under the held input by the scenario's own integrator. J_k = ∂F_k/∂x is taken
+// by central differences of F_k itself, column by column:
+//
+//   J_k e_j = (F_k(x_k + ε_j e_j) − F_k(x_k − ε_j e_j)) / (2 ε_j),  ε_j = δ σ_j,
+//
+// σ_j = max(|x_kj|, 1e-2 max_i |x_ki|, 1e-3), the max over the array x_kj belongs to (an
+// estimate of 5e-5 among estimates of 2 is stepped on its own scale, a torque of 600 N·m on
+// its own).
+// Why central differences (docs/analysis.md): they differentiate exactly the code
+// that simulates (every plant type, scheme, integrator and event), with no second
+// templated copy of the dynamics to keep in step; their error is O(ε²) against
+// round-off O(u/ε), about 1e-8 and 1e-11 relative at δ = 1e-4; the cost, 2 n_x base periods
+// per base period, is within the issue's budget for the loops racsim has.
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "racsim/sim/loop.h"
+#include "racsim/sim/scenario.h"
+
+namespace racsim::analysis {
+
+class Linearization {
+ public:
+  /// The loop of a resolved scenario, at t = 0.
+  explicit Linearization(const sim::Scenario& resolved);
+
+  double tick() const { return h_; }          ///< s, the integrator step (the instants' spacing)
+  long base() const { return base_; }         ///< ticks per base period
+  long hyper() const { return hyper_; }       ///< ticks per hyperperiod (lcm of the task periods)
+  long now() const { return n_; }             ///< the nominal's tick
+  long end() const { return n_end_; }         ///< the run's last tick
+  int size() const { return nominal_->size(); }
+  const std::vector<sim::StateEntry>& layout() const { return nominal_->layout(); }
+  int dof() const { return nominal_->dof(); }
+  long startup() const { return nominal_->startup_ticks(); }  ///< ticks before the loop is closed
+
+  /// Advances the nominal run by `ticks` without linearizing; false when it diverged.
+  bool skip(long ticks);
+  /// J over the next base period (x_n → x_{n+base}), then the nominal advances; false when
+  /// the nominal diverged in that period (J is then still the period's).
+  bool step(Eigen::MatrixXd& J);
+  /// The nominal state now.
+  Eigen::VectorXd state();
+  /// σ of the state x (the step of each column is δ σ_j).
+  Eigen::VectorXd scales(const Eigen::VectorXd& x) const;
+  /// F over `periods` base periods from the nominal's state now plus dx (the nominal stays).
+  Eigen::VectorXd propagate(const Eigen::VectorXd& dx, int periods = 1);
+  sim::RunResult result() const { return nominal_->result(); }
+  /// Plant steps taken so far, nominal and perturbed.
+  long plant_steps() const { return steps_; }
+
+  double relative_step = 1e-4;  ///< δ of ε_j
+
+ private:
+  std::unique_ptr<sim::Loop> nominal_, probe_;
+  double h_ = 0;
+  long base_ = 1, hyper_ = 1, n_ = 0, n_end_ = 0, steps_ = 0;
+  Eigen::VectorXd x_, xp_, yp_, ym_;
+};
+
+}  // namespace racsim::analysis

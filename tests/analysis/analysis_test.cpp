@@ -1,0 +1,271 @@
+// The analysis layer against independent facts: the Jacobian of the loop's
+// base-period map is the map's derivative (error of J·δ against two nonlinear
+// runs is second order in δ) on every plant type; on a linear time-invariant
+// loop (the mass-spring-damper under sampled PD with ZOH and a one-sample delay,
+// solved here in closed form) the frozen-time eigenvalues and the Lyapunov
+// exponents are the logs of the discrete loop's eigenvalues; the two-link arm's
+// plant block equals its analytic Jacobian propagated through the stages of the
+// integrator; noise is left out; bad windows are input errors.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <complex>
+#include <random>
+
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "racsim/analysis/analyze.h"
+#include "racsim/analysis/linearize.h"
+#include "racsim/core/error.h"
+#include "racsim/io/scenario_yaml.h"
+#include "racsim/model/rigid_arm.h"
+#include "racsim/sweep/predict.h"
+
+namespace racsim::analysis {
+namespace {
+
+std::string path(const char* rel) { return std::string(RACSIM_SOURCE_DIR) + "/" + rel; }
+
+sim::Scenario load(const std::string& file, std::vector<std::string> sets = {}) {
+  io::LoadOptions o;
+  o.sets = std::move(sets);
+  return io::load_scenario_file(file, o);
+}
+
+sim::Scenario msd_pd(double m, double d, double k, double K1, double lambda, double T, double duration) {
+  const std::string text = "name: msd_pd\nduration: " + std::to_string(duration) +
+                           "\nplant: {type: msd, m: " + std::to_string(m) + ", d: " + std::to_string(d) +
+                           ", k: " + std::to_string(k) +
+                           "}\ntrajectory:\n  - cos: [{b: 0.5, omega: 1}]\ncontroller:\n  scheme: pd\n  lambda: " +
+                           std::to_string(lambda) + "\n  tasks:\n    feedback: {period: " + std::to_string(T) +
+                           ", delay_samples: 1}\n  feedback: {K1: " + std::to_string(K1) +
+                           "}\nintegrator: {method: rk45, step: 0.0005}\nlogging: {period: 0.01}\n";
+  return io::load_scenario_text(text, "<test>");
+}
+
+// The closed loop of the mass-spring-damper under u_k = -K1 (y'_k + lambda y_k), applied one
+// sample later and held: z = (y, y', u_{k-1}), z_{k+1} = A z_k, with the exact ZOH (Phi, Gamma).
+Eigen::Matrix3d msd_pd_loop(double m, double d, double k, double K1, double lambda, double T) {
+  Eigen::Matrix2d Ac;
+  Ac << 0, 1, -k / m, -d / m;
+  Eigen::Matrix3d aug = Eigen::Matrix3d::Zero();  // exp([[A, B], [0, 0]] T) = [[Phi, Gamma], [0, 1]]
+  aug.topLeftCorner<2, 2>() = Ac * T;
+  aug(1, 2) = T / m;
+  const Eigen::Matrix3d E = aug.exp();
+  Eigen::Matrix3d L = Eigen::Matrix3d::Zero();
+  L.topLeftCorner<2, 2>() = E.topLeftCorner<2, 2>();
+  L.block<2, 1>(0, 2) = E.block<2, 1>(0, 2);
+  L(2, 0) = -K1 * lambda;
+  L(2, 1) = -K1;
+  return L;
+}
+
+std::vector<double> sorted_moduli(const Eigen::VectorXcd& ev) {
+  std::vector<double> v;
+  for (int i = 0; i < ev.size(); ++i) v.push_back(std::abs(ev(i)));
+  std::sort(v.rbegin(), v.rend());
+  return v;
+}
+
+// |F(x + s d) - F(x) - J s d| for s and s/2: the ratio is ~4 when J is F's derivative.
+void expect_second_order(const sim::Scenario& s, double t, double s0) {
+  Linearization lin(s);
+  ASSERT_TRUE(lin.skip(sim::ticks(t, s.integrator.step) / lin.base() * lin.base()));
+  const Eigen::VectorXd x = lin.state();
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> g;
+  Eigen::VectorXd dir(x.size());
+  const Eigen::VectorXd sigma = lin.scales(x);
+  for (int i = 0; i < x.size(); ++i) dir(i) = g(rng) * sigma(i);
+  const Eigen::VectorXd f0 = lin.propagate(Eigen::VectorXd::Zero(x.size()));
+  Eigen::MatrixXd J;
+  // J at the same state: a copy of the linearization (step() advances it).
+  Linearization lin2(s);
+  ASSERT_TRUE(lin2.skip(lin.now()));
+  lin2.step(J);
+  double err[2];
+  for (int i = 0; i < 2; ++i) {
+    const double sc = s0 / (1 << i);
+    const Eigen::VectorXd f1 = lin.propagate(sc * dir);
+    err[i] = (f1 - f0 - J * (sc * dir)).norm();
+    if (i == 0) EXPECT_LT(err[0], 1e-2 * (J * (sc * dir)).norm()) << s.name;
+  }
+  // Second order: halving the step quarters the error (allow 3..5.5, or both at round-off).
+  if (err[0] > 1e-9 * (J * dir).norm() * s0) {
+    EXPECT_GT(err[0] / err[1], 3.0) << s.name << " errors " << err[0] << ", " << err[1];
+    EXPECT_LT(err[0] / err[1], 5.5) << s.name << " errors " << err[0] << ", " << err[1];
+  } else {
+    EXPECT_LT(err[1], 1e-9 * (J * dir).norm() * s0) << s.name;
+  }
+}
+
+TEST(Linearization, SecondOrderOnEveryPlantKind) {
+  expect_second_order(load(path("scenarios/thesis/ch3_slotine_single_zero.yaml")), 1.0, 1e-3);     // rigid2
+  expect_second_order(load(path("scenarios/thesis/ch4_present_P50.yaml")), 2.5, 1e-3);             // rigid2, dual timing, after the mass step
+  expect_second_order(load(path("scenarios/thesis/ch6_case_a_tuned.yaml"), {"duration=1"}), 0.5, 1e-4);  // flexible2
+  expect_second_order(load(path("scenarios/thesis/ch2_mrac_acceleration.yaml"), {"duration=2", "metrics.settle_time=1"}), 1.0,
+                      1e-3);  // msd, mrac
+  expect_second_order(load(path("scenarios/thesis/ch2_str.yaml")), 1.0, 1e-6);  // msd, str (a3 ~ 5e-5: strongly curved)
+  expect_second_order(load(path("scenarios/serial/puma560_slotine_li.yaml"), {"duration=0.5"}), 0.2, 1e-3);  // serial
+}
+
+TEST(Linearization, LinearLoopIsExact) {
+  // Linear: F is affine, so J δ is F(x + δ) - F(x) to round-off.
+  const auto s = msd_pd(1, 0.5, 2, 20, 5, 0.01, 1);
+  Linearization lin(s);
+  ASSERT_TRUE(lin.skip(lin.base() * 10));
+  Eigen::MatrixXd J;
+  Linearization copy(s);
+  ASSERT_TRUE(copy.skip(lin.now()));
+  copy.step(J);
+  const Eigen::VectorXd d = Eigen::VectorXd::LinSpaced(lin.size(), 0.3, 1.1);
+  const Eigen::VectorXd f0 = lin.propagate(Eigen::VectorXd::Zero(lin.size())), f1 = lin.propagate(d);
+  EXPECT_LT((f1 - f0 - J * d).norm(), 1e-9 * (J * d).norm());
+}
+
+TEST(Linearization, LtiJacobianIsTheClosedFormLoop) {
+  // State (y, y', held u, u_{k-1} waiting in the delay line); at each sample the held input
+  // becomes u_{k-1} and the new output waits: the closed form's z with the held slot added.
+  const double m = 1, d = 0.5, k = 2, K1 = 20, lambda = 5, T = 0.01;
+  const auto s = msd_pd(m, d, k, K1, lambda, T, 1);
+  Linearization lin(s);
+  ASSERT_EQ(lin.size(), 4);
+  ASSERT_TRUE(lin.skip(lin.base() * 7));
+  Eigen::MatrixXd J;
+  lin.step(J);
+  const Eigen::Matrix3d L = msd_pd_loop(m, d, k, K1, lambda, T);
+  Eigen::Matrix4d E = Eigen::Matrix4d::Zero();
+  E.topLeftCorner<2, 2>() = L.topLeftCorner<2, 2>();
+  E.block<2, 1>(0, 3) = L.block<2, 1>(0, 2);
+  E(2, 3) = 1;  // held <- u_{k-1}
+  E(3, 0) = L(2, 0);
+  E(3, 1) = L(2, 1);
+  EXPECT_LT((J - E).cwiseAbs().maxCoeff(), 1e-9 * E.cwiseAbs().maxCoeff()) << "J =\n" << J << "\nexpected\n" << E;
+}
+
+TEST(Analysis, LtiLoopExponentsAreLogsOfItsEigenvalues) {
+  const double m = 1, d = 0.5, k = 2, K1 = 20, lambda = 5, T = 0.01;
+  const double window = 200;
+  const auto s = msd_pd(m, d, k, K1, lambda, T, window);
+  AnalyzeOptions opt;
+  const Analysis a = analyze(s, opt);
+  const Eigen::Matrix3d L = msd_pd_loop(m, d, k, K1, lambda, T);
+  const auto mu = sorted_moduli(L.eigenvalues());
+  // The eigenvalue's condition number: a Jacobian error E moves it by up to kappa |E|.
+  Eigen::EigenSolver<Eigen::Matrix3d> es(L);
+  const Eigen::Matrix3cd V = es.eigenvectors(), W = V.inverse();
+  double kappa = 0;
+  for (int i = 0; i < 3; ++i) kappa = std::max(kappa, V.col(i).norm() * W.row(i).norm());
+  const double tol = 10 * kappa * 1e-9 * L.cwiseAbs().maxCoeff();
+  ASSERT_LT(tol, 1e-3);
+  // Frozen time: every hyperperiod after the first sample's start-up has rho = |mu_1|, within
+  // what J's error (1e-9 of its largest entry: LtiJacobianIsTheClosedFormLoop) can move it.
+  ASSERT_GT(a.frozen.size(), 10u);
+  for (std::size_t i = 2; i < a.frozen.size(); ++i) ASSERT_NEAR(a.frozen[i].rho, mu[0], tol) << a.frozen[i].t;
+  // Lyapunov: the finite exponents are ln|mu_i| / T, to the finite window's bias: Benettin's
+  // iteration starts from the identity, which the eigenvectors' skew (cond V) turns into an
+  // error of up to ln(cond V) / window in each exponent.
+  const double bias = std::log(V.norm() * W.norm()) / window;
+  ASSERT_LT(bias, 0.05);
+  std::vector<double> finite;
+  for (const auto& e : a.exponents)
+    if (std::isfinite(e.value)) finite.push_back(e.value);
+  ASSERT_GE(finite.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) EXPECT_NEAR(finite[i], std::log(mu[i]) / T, bias) << i;
+  EXPECT_NEAR(a.largest_non_neutral, std::log(mu[0]) / T, bias);
+  EXPECT_TRUE(a.stable());
+  EXPECT_EQ(a.neutral, 0);
+}
+
+TEST(Analysis, UnstableLtiLoopHasAPositiveExponent) {
+  // A gain far past the one-sample-delay limit: the loop diverges and the analysis says why.
+  const double m = 1, d = 0.5, k = 2, K1 = 400, lambda = 5, T = 0.01;
+  const auto s = msd_pd(m, d, k, K1, lambda, T, 2);
+  const Analysis a = analyze(s, AnalyzeOptions{});
+  const auto mu = sorted_moduli(msd_pd_loop(m, d, k, K1, lambda, T).eigenvalues());
+  ASSERT_GT(mu[0], 1.0);
+  EXPECT_FALSE(a.stable());
+  EXPECT_GT(a.largest_non_neutral, 0.0);
+  EXPECT_NEAR(a.frozen.at(3).rho, mu[0], 1e-6 * mu[0]);
+}
+
+TEST(Analysis, NoiseIsLeftOutAndSaid) {
+  auto s = load(path("scenarios/thesis/ch5_pd_noise.yaml"), {"duration=0.5"});
+  const Analysis a = analyze(s, AnalyzeOptions{});
+  EXPECT_TRUE(a.noise_removed);
+  auto quiet = load(path("scenarios/thesis/ch5_pd.yaml"), {"duration=0.5"});
+  const Analysis b = analyze(quiet, AnalyzeOptions{});
+  EXPECT_FALSE(b.noise_removed);
+  // Along the same noise-free run: the same exponents.
+  ASSERT_EQ(a.exponents.size(), b.exponents.size());
+  for (std::size_t i = 0; i < a.exponents.size(); ++i)
+    if (std::isfinite(b.exponents[i].value)) EXPECT_DOUBLE_EQ(a.exponents[i].value, b.exponents[i].value);
+}
+
+TEST(Analysis, BadWindowsAreInputErrors) {
+  const auto s = msd_pd(1, 0.5, 2, 20, 5, 0.01, 1);
+  AnalyzeOptions o;
+  o.from = 2;
+  EXPECT_THROW(analyze(s, o), InputError);
+  o.from = 0.5;
+  o.to = 0.5;
+  EXPECT_THROW(analyze(s, o), InputError);
+  o.to = 0.505;  // less than a hyperperiod (10 ms) once rounded to it
+  EXPECT_THROW(analyze(s, o), InputError);
+  o.from.reset();
+  o.to.reset();
+  o.period = 0.015;  // not a multiple of the hyperperiod
+  EXPECT_THROW(analyze(s, o), InputError);
+}
+
+TEST(Analysis, FloquetMultipliersOfAnLtiLoopAreItsEigenvaluesToThePeriod) {
+  const double m = 1, d = 0.5, k = 2, K1 = 20, lambda = 5, T = 0.01;
+  const auto s = msd_pd(m, d, k, K1, lambda, T, 2);
+  AnalyzeOptions o;
+  o.from = 0.1;
+  o.period = 0.05;  // 5 samples
+  const Analysis a = analyze(s, o);
+  const auto mu = sorted_moduli(msd_pd_loop(m, d, k, K1, lambda, T).eigenvalues());
+  ASSERT_FALSE(a.floquet.empty());
+  EXPECT_NEAR(std::abs(a.floquet[0].value), std::pow(mu[0], 5), 1e-7);
+  EXPECT_NEAR(std::abs(a.floquet[1].value), std::pow(mu[1], 5), 1e-7);
+}
+
+double spectral_radius(const Eigen::Matrix3d& L) { return sorted_moduli(L.eigenvalues())[0]; }
+
+TEST(Predict, DoubleIntegratorCriticalGainUnderOneSampleDelay) {
+  // m q'' = u, u_k = K1 (e'_k + lambda e_k) applied one sample late and held: the loop is
+  // z_{k+1} = L(K1) z_k (closed form), stable while rho(L) < 1. The critical K1 by bisection
+  // on the closed form, to round-off.
+  const double lambda = 5, T = 0.01;
+  double lo = 1, hi = 1e4;
+  ASSERT_LT(spectral_radius(msd_pd_loop(1, 0, 0, lo, lambda, T)), 1.0);
+  ASSERT_GT(spectral_radius(msd_pd_loop(1, 0, 0, hi, lambda, T)), 1.0);
+  while (hi - lo > 1e-13 * hi) {
+    const double mid = 0.5 * (lo + hi);
+    (spectral_radius(msd_pd_loop(1, 0, 0, mid, lambda, T)) < 1 ? lo : hi) = mid;
+  }
+  const double analytic = 0.5 * (lo + hi);
+  // racsim bound --predict frozen on the scenario.
+  const sim::Scenario base = msd_pd(1, 0, 0, 10, lambda, T, 0.2);
+  sweep::BoundSpec b;
+  b.sweep.scenario_text = io::to_yaml(base);
+  b.sweep.source = "<test>";
+  b.params = {"controller.feedback.K1"};
+  b.lo = 10;
+  b.hi = 1000;
+  b.rtol = 1e-10;
+  const auto rows = sweep::predict_bounds(b, sweep::PredictCriterion::frozen, AnalyzeOptions{}, 1);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_NEAR(rows[0].critical, analytic, 1e-6 * analytic) << "analytic " << analytic;
+  EXPECT_GT(rows[0].margin_lo, 0);
+  EXPECT_LT(rows[0].margin_hi, 0);
+  // The Lyapunov criterion finds the same crossing over a 20-s window, to its bias (above).
+  b.sweep.sets = {"duration=20"};
+  b.rtol = 1e-4;
+  const auto ly = sweep::predict_bounds(b, sweep::PredictCriterion::lyapunov, AnalyzeOptions{}, 1);
+  EXPECT_NEAR(ly[0].critical, analytic, 0.05 * analytic) << ly[0].note;
+}
+
+}  // namespace
+}  // namespace racsim::analysis
