@@ -1,5 +1,6 @@
 #include "cli.h"
 
+#include <malloc.h>
 #include <unistd.h>
 
 #include <boost/program_options.hpp>
@@ -389,7 +390,7 @@ double parse_time_flag(const std::string& flag, const std::string& v) {
 
 int cmd_analyze(const std::vector<std::string>& args) {
   Common c;
-  std::string out, from, to, period;
+  std::string out, from, to, period, differences;
   bool quiet = false, json = false;
   analysis::AnalyzeOptions opt;
   po::options_description desc("analyze options");
@@ -399,6 +400,8 @@ int cmd_analyze(const std::vector<std::string>& args) {
       "period", po::value(&period), "the reference's period, s: Floquet multipliers over [from, from + period]")(
       "neutral-tol", po::value(&opt.neutral_tol), "|exponent| (1/s) under which an estimate direction is neutral (default 0.02)")(
       "no-frozen", "skip the frozen-time eigenvalues (the Lyapunov spectrum only)")(
+      "differences", po::value(&differences), "central or forward (default: central up to 64 states, forward above)")(
+      "exponents", po::value(&opt.exponents), "the largest exponents computed (default: all up to 64 states, else 32)")(
       "quiet,q", po::bool_switch(&quiet), "print nothing but errors (and --json)")(
       "json", po::bool_switch(&json), "print the result as one line of JSON");
   add_common(desc, c);
@@ -409,6 +412,10 @@ int cmd_analyze(const std::vector<std::string>& args) {
   if (!(opt.neutral_tol >= 0) || !std::isfinite(opt.neutral_tol))
     throw InputError("--neutral-tol: expected a finite number >= 0 (1/s)");
   opt.frozen = std::find(args.begin(), args.end(), "--no-frozen") == args.end();
+  if (differences == "central") opt.differences = analysis::AnalyzeOptions::Differences::central;
+  else if (differences == "forward") opt.differences = analysis::AnalyzeOptions::Differences::forward;
+  else if (!differences.empty())
+    throw InputError("--differences " + differences + ": expected central or forward");
   std::string source;
   const sim::Scenario s = load(c, &source);
   if (out.empty()) {
@@ -418,6 +425,9 @@ int cmd_analyze(const std::vector<std::string>& args) {
   refuse_stdout(out, "the analysis's HDF5 file");
   const std::string target = io::resolve_output("-o", out, inputs_of(s, source));
   io::probe_writable(target);
+  // Its n x n matrices (185 KB at 152 states) would each be mmapped and unmapped: main()'s
+  // M_TRIM_THRESHOLD turns glibc's adaptive mmap threshold off.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
   const analysis::Analysis a = analysis::analyze(s, opt);
   analysis::AnalysisSource src{source, {}};
   for (const auto& set : c.sets) src.overrides.push_back("--set " + set);
@@ -930,6 +940,13 @@ int cmd_bound(const std::vector<std::string>& args) {
       "output,o", po::value(&out), "write the result as CSV (- for standard output)");
   std::string predict;
   bool predict_only = false;
+  double u_max = NAN, u_ratio = NAN;
+  po::options_description onset("onset of instability (docs/analysis.md)");
+  onset.add_options()("u-max", po::value(&u_max), "a run whose max |u_i| exceeds this (N*m) counts as unbounded")(
+      "u-ratio", po::value(&u_ratio),
+      "a run whose max |u_i| exceeds this many times that of the point's run at --lo (the stable end) counts as "
+      "unbounded: the onset of bursts, not the runaway");
+  desc.add(onset);
   po::options_description pred("predicted critical values (docs/analysis.md)");
   pred.add_options()("predict", po::value(&predict)->implicit_value("lyapunov"),
                      "also search the value by the loop's stability analysis: lyapunov (the largest non-neutral "
@@ -968,6 +985,15 @@ int cmd_bound(const std::vector<std::string>& args) {
   }
   if (!std::isnan(drift_max)) b.drift_max = drift_max;
   if (!std::isnan(saturated_max)) b.saturated_max = saturated_max;
+  if (!std::isnan(u_max) || !std::isnan(u_ratio)) {
+    if (!std::isnan(u_max) && !(u_max > 0 && std::isfinite(u_max)))
+      throw InputError("bound: --u-max must be a finite number > 0 (N*m), found " + format_number(u_max));
+    if (!std::isnan(u_ratio) && !(u_ratio > 1 && std::isfinite(u_ratio)))
+      throw InputError("bound: --u-ratio must be a finite number > 1, found " + format_number(u_ratio));
+    if (b.probability) throw InputError("bound: --u-max and --u-ratio do not go with --seeds (yet)");
+    if (!std::isnan(u_max)) b.u_max = u_max;
+    if (!std::isnan(u_ratio)) b.u_ratio = u_ratio;
+  }
   b.sweep.limits = a.limits.limits(false);
   if (const std::string w = sweep::validate(b.sweep, sweep::shard_indices(sweep::run_count(b.sweep), 1, 1)); !w.empty())
     std::cerr << "racsim: warning: " << w << "\n";

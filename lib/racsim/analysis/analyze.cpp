@@ -79,6 +79,9 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
   a.scenario = without_noise(resolved, &a.noise_removed);
   Linearization lin(a.scenario);
   lin.relative_step = opt.relative_step;
+  lin.forward = opt.differences == AnalyzeOptions::Differences::forward ||
+                (opt.differences == AnalyzeOptions::Differences::automatic && lin.size() > 64);
+  a.forward = lin.forward;
   const double h = lin.tick();
   a.tick = h;
   a.base = static_cast<double>(lin.base()) * h;
@@ -119,28 +122,61 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
     a.floquet_period = static_cast<double>(n_period) * h;
   }
 
+  // The exponents are taken in coordinates scaled by each state's RMS over the window: in the
+  // raw ones (rad beside 600 N*m) a finite window's exponents carry a bias up to
+  // ln(max scale / min scale) / window (docs/analysis.md).
+  const Eigen::VectorXd D = lin.rms_scales(n_from, n_to);
+  const Eigen::VectorXd Dinv = D.cwiseInverse();
+  a.scales = D;
   bool alive = lin.skip(n_from);
   const int n = lin.size();
-  Benettin ben(n);
+  const long periods = (n_to - n_from) / H;
+  const long frozen_points = opt.frozen_points > 0 ? opt.frozen_points : (n <= 64 ? 2500 : 200);
+  const long frozen_stride = std::max(1L, (periods + frozen_points - 1) / frozen_points);
+  long period_index = 0;
+  Eigen::MatrixXd Acc = Eigen::MatrixXd::Identity(n, n);  // the product since Benettin's last QR
+  double acc_span = 0;
+  int acc_count = 0;
+  const int k_exp = opt.exponents > 0 ? std::min(opt.exponents, n) : (n <= 64 ? n : 32);
+  Benettin ben(n, k_exp);
   const Eigen::VectorXd mask = estimate_mask(lin.layout(), n);
-  Eigen::MatrixXd J, Phi, Mono = Eigen::MatrixXd::Identity(n, n);
+  Eigen::MatrixXd J(n, n), Phi(n, n), Mono = Eigen::MatrixXd::Identity(n, n);
   a.rho_max = 0;
+  Eigen::MatrixXd tmp(n, n);
   while (alive && lin.now() < n_to) {
     const double t0 = static_cast<double>(lin.now()) * h;
-    Phi = Eigen::MatrixXd::Identity(n, n);
     long done = 0;
     for (; done < H && alive; done += lin.base()) {
       alive = lin.step(J);
-      Phi = J * Phi;
+      if (done == 0) Phi = J;
+      else {
+        tmp.noalias() = J * Phi;
+        Phi.swap(tmp);
+      }
     }
     const double span = static_cast<double>(done) * h;
-    ben.push(Phi, span);
+    // The map in scaled coordinates, D^-1 Phi D.
+    Phi.array().colwise() *= Dinv.array();
+    Phi.array().rowwise() *= D.transpose().array();
+    if (acc_count == 0) Acc = Phi;
+    else {
+      tmp.noalias() = Phi * Acc;
+      Acc.swap(tmp);
+    }
+    acc_span += span;
+    if (++acc_count >= opt.qr_every || !alive || lin.now() >= n_to) {
+      ben.push(Acc, acc_span);
+      acc_span = 0;
+      acc_count = 0;
+    }
     if (n_period > 0 && lin.now() - n_from <= n_period) {
-      Mono = Phi * Mono;
+      tmp.noalias() = Phi * Mono;
+      Mono.swap(tmp);
       if (lin.now() - n_from == n_period) a.floquet = modes_of(Mono, a.floquet_period, lin, opt, mask, n);
     }
     // Frozen time, once the loop is closed (before, some held outputs are still the initial 0).
-    if (opt.frozen && done == H && static_cast<long>(std::lround(t0 / h)) >= lin.startup()) {
+    const bool frozen_here = period_index++ % frozen_stride == 0;
+    if (opt.frozen && frozen_here && done == H && static_cast<long>(std::lround(t0 / h)) >= lin.startup()) {
       const auto modes = modes_of(Phi, span, lin, opt, mask, 1);
       FrozenPoint fp;
       fp.t = t0;
@@ -177,7 +213,7 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
   const Eigen::VectorXd ex = ben.exponents();
   a.largest = -std::numeric_limits<double>::infinity();
   a.largest_non_neutral = -std::numeric_limits<double>::infinity();
-  for (int j = 0; j < n; ++j) {
+  for (int j = 0; j < k_exp; ++j) {
     Exponent e;
     e.value = ex(j);
     e.where = where(Eigen::VectorXd(ben.directions().col(j)), lin.layout(), lin.dof());  // once per exponent

@@ -15,7 +15,8 @@
 // - Floquet multipliers, given a period of the reference over an event-free window:
 //   the eigenvalues of the period's map.
 //
-// The analysis runs the scenario without its sensor noise and quantization (the
+// Every map is taken in coordinates scaled by each state's RMS over the window
+// (Where shares are of the scaled state). The analysis runs the scenario without its sensor noise and quantization (the
 // nominal run), and says so.
 
 #include <complex>
@@ -38,6 +39,17 @@ struct AnalyzeOptions {
   double neutral_share = 0.5;      ///< the estimates' least share of a neutral direction
   bool frozen = true;              ///< the frozen-time analysis (an eigenproblem per hyperperiod)
   double relative_step = 1e-4;     ///< the central differences' δ
+  /// Differences: central (2 n_x base periods per base period) or forward (n_x + 1); by default
+  /// central up to 64 states, forward above (the 6-DOF arm's 152).
+  enum class Differences { automatic, central, forward } differences = Differences::automatic;
+  /// Frozen-time points: every hyperperiod up to this many in the window, else evenly spaced
+  /// hyperperiods (an eigenproblem each); 0: 2500 up to 64 states, 200 above.
+  int frozen_points = 0;
+  /// The largest exponents computed (Benettin's Q is n_x x k); 0: all up to 64 states, else 32.
+  int exponents = 0;
+  /// Benettin's QR once per this many hyperperiods at most (the product in between); more
+  /// often when the product's columns spread by more than 1e6.
+  int qr_every = 1;
 };
 
 /// One eigenvalue of a map, with where its mode lives.
@@ -66,10 +78,12 @@ struct Exponent {
 struct Analysis {
   sim::Scenario scenario;  ///< as analysed (resolved, without noise)
   bool noise_removed = false;
+  bool forward = false;  ///< forward differences (else central)
   double tick = 0, base = 0, hyperperiod = 0;  ///< s
   double from = 0, to = 0;                     ///< the window actually analysed, s
   int states = 0;
   std::vector<sim::StateEntry> layout;
+  Eigen::VectorXd scales;  ///< each state's RMS over the window: the coordinates' units
   sim::RunResult nominal;  ///< the nominal run up to the window's end (or its divergence)
   bool diverged = false;
 

@@ -46,6 +46,26 @@ Eigen::VectorXd Linearization::propagate(const Eigen::VectorXd& dx, int periods)
   return yp_;
 }
 
+Eigen::VectorXd Linearization::rms_scales(long n_from, long n_to) const {
+  auto run = nominal_->twin();
+  const int n = size();
+  Eigen::VectorXd x(n), sum2 = Eigen::VectorXd::Zero(n);
+  long count = 0;
+  bool alive = run->advance(0, n_from, true);
+  for (long t = n_from; alive && t < n_to; t += base_) {
+    run->get(x.data());
+    sum2 += x.cwiseAbs2();
+    ++count;
+    alive = run->advance(t, base_, true);
+  }
+  Eigen::VectorXd rms = count > 0 ? Eigen::VectorXd((sum2 / static_cast<double>(count)).cwiseSqrt()) : Eigen::VectorXd::Ones(n);
+  for (const auto& e : layout()) {
+    const double big = rms.segment(e.offset, e.size).maxCoeff();
+    for (int i = 0; i < e.size; ++i) rms(e.offset + i) = std::max({rms(e.offset + i), 1e-3 * big, 1e-12});
+  }
+  return rms;
+}
+
 Eigen::VectorXd Linearization::scales(const Eigen::VectorXd& x) const {
   Eigen::VectorXd s(x.size());
   for (const auto& e : layout()) {
@@ -60,19 +80,31 @@ bool Linearization::step(Eigen::MatrixXd& J) {
   J.resize(n, n);
   nominal_->get(x_.data());
   const Eigen::VectorXd sigma = scales(x_);
-  for (int j = 0; j < n; ++j) {
-    const double eps = relative_step * sigma(j);
-    for (int side = 0; side < 2; ++side) {
-      probe_->assign(*nominal_);
-      xp_ = x_;
-      xp_(j) += side == 0 ? eps : -eps;
-      probe_->set(xp_.data());
-      probe_->advance(n_, base_, false);
-      probe_->get(side == 0 ? yp_.data() : ym_.data());
+  auto probe = [&](int j, double eps, Eigen::VectorXd& y) {
+    probe_->assign(*nominal_);
+    xp_ = x_;
+    if (j >= 0) xp_(j) += eps;
+    probe_->set(xp_.data());
+    probe_->advance(n_, base_, false);
+    probe_->get(y.data());
+  };
+  if (forward) {
+    probe(-1, 0, ym_);  // F(x) through the same set() as the columns
+    for (int j = 0; j < n; ++j) {
+      const double eps = 1e-6 * sigma(j);
+      probe(j, eps, yp_);
+      J.col(j) = (yp_ - ym_) / eps;
     }
-    J.col(j) = (yp_ - ym_) / (2 * eps);
+    steps_ += (n + 1L) * base_;
+  } else {
+    for (int j = 0; j < n; ++j) {
+      const double eps = relative_step * sigma(j);
+      probe(j, eps, yp_);
+      probe(j, -eps, ym_);
+      J.col(j) = (yp_ - ym_) / (2 * eps);
+    }
+    steps_ += 2L * n * base_;
   }
-  steps_ += 2L * n * base_;
   return skip(base_);
 }
 

@@ -51,6 +51,10 @@ class Linearization {
   bool step(Eigen::MatrixXd& J);
   /// The nominal state now.
   Eigen::VectorXd state();
+  /// Each state's RMS over the nominal run's base ticks in [n_from, n_to) (a twin runs it; this
+  /// one stays), floored at 1e-3 of its array's largest and at 1e-12: the scale of each
+  /// coordinate in which the exponents are taken (analyze.h).
+  Eigen::VectorXd rms_scales(long n_from, long n_to) const;
   /// σ of the state x (the step of each column is δ σ_j).
   Eigen::VectorXd scales(const Eigen::VectorXd& x) const;
   /// F over `periods` base periods from the nominal's state now plus dx (the nominal stays).
@@ -59,7 +63,10 @@ class Linearization {
   /// Plant steps taken so far, nominal and perturbed.
   long plant_steps() const { return steps_; }
 
-  double relative_step = 1e-4;  ///< δ of ε_j
+  double relative_step = 1e-4;  ///< δ of ε_j (central differences)
+  /// Forward differences, J e_j = (F(x + ε_j e_j) − F(x)) / ε_j with δ = 1e-6 (error about 1e-6
+  /// relative): n_x + 1 base periods per base period, half the central differences' cost (large loops).
+  bool forward = false;
 
  private:
   std::unique_ptr<sim::Loop> nominal_, probe_;

@@ -68,16 +68,17 @@ std::string Where::summary() const {
 }
 
 void Benettin::push(const Eigen::MatrixXd& Phi, double seconds) {
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr(Phi * Q_);
-  const Eigen::MatrixXd R = qr.matrixQR().triangularView<Eigen::Upper>();
-  Eigen::MatrixXd Q = qr.householderQ();
+  work_.noalias() = Phi * Q_;
+  qr_.compute(work_);
+  const Eigen::MatrixXd& R = qr_.matrixQR();  // R on and above the diagonal
+  Q_.setIdentity();  // the thin Q: the first k columns of the Householder product
+  qr_.householderQ().applyThisOnTheLeft(Q_);
   // Signs: make R's diagonal positive, so that Q's columns follow the directions continuously.
-  for (Eigen::Index j = 0; j < R.rows(); ++j) {
+  for (Eigen::Index j = 0; j < Q_.cols(); ++j) {
     const double r = R(j, j);
-    if (r < 0) Q.col(j) = -Q.col(j);
+    if (r < 0) Q_.col(j) = -Q_.col(j);
     sums_(j) += std::log(std::abs(r));  // −inf for an annihilated direction
   }
-  Q_ = Q;
   T_ += seconds;
 }
 

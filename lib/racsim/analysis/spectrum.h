@@ -36,10 +36,15 @@ Where where(const Eigen::VectorXd& v2, const std::vector<sim::StateEntry>& layou
 /// The same for a complex vector (|v_i|²).
 Where where(const Eigen::VectorXcd& v, const std::vector<sim::StateEntry>& layout, int dof);
 
-/// Benettin's QR iteration over maps pushed in time order.
+/// Benettin's QR iteration over maps pushed in time order, for the k largest exponents of
+/// n (Q is n x k: the k leading directions).
 class Benettin {
  public:
-  explicit Benettin(int n) : Q_(Eigen::MatrixXd::Identity(n, n)), sums_(Eigen::VectorXd::Zero(n)) {}
+  explicit Benettin(int n, int k = -1)
+      : Q_(Eigen::MatrixXd::Identity(n, k < 0 ? n : k)),
+        work_(n, k < 0 ? n : k),
+        sums_(Eigen::VectorXd::Zero(k < 0 ? n : k)),
+        qr_(n, k < 0 ? n : k) {}
   /// One more map Φ (x ← Φ x) after those before; `seconds` of time it spans.
   void push(const Eigen::MatrixXd& Phi, double seconds);
   /// λ_j in 1/s (−inf for a direction the maps annihilate), in the order of the iteration
@@ -50,8 +55,9 @@ class Benettin {
   double seconds() const { return T_; }
 
  private:
-  Eigen::MatrixXd Q_;
+  Eigen::MatrixXd Q_, work_;  // work_: Φ Q, then its R
   Eigen::VectorXd sums_;
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr_;
   double T_ = 0;
 };
 

@@ -111,7 +111,7 @@ class FlexRun : public RunBase<typename Arm::State> {
     y_ = ed_ + controller_->lambda.cwiseProduct(e_);
     v_ = x_.segment(n_, n_).cwiseQuotient(plant_.N()) - x_.segment(0, n_);
   }
-  bool diverged(double t, RunResult& r) { return arm_diverged(x_, xbar_norm_, e_, s_.limits, t, r); }
+  bool diverged(double t, RunResult& r) { return arm_diverged(x_, xbar_norm_, e_, u_, s_.limits, t, r); }
   void add_metrics(double t) { add_arm_metrics(t, e_, u_, xbar_norm_, sat_.sum() > 0); }
   void refresh_logged() {
     for (int b = 0; b < scheduler_.block_count(); ++b) parts_[static_cast<std::size_t>(b)] = scheduler_.held(b);

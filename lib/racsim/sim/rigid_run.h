@@ -127,7 +127,10 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     ed_ = rd_ - x_.template segment<K>(n_, n_);
     y_ = ed_ + lambda.cwiseProduct(e_);
   }
-  bool diverged(double t, RunResult& r) { return arm_diverged(x_, xbar_norm_, e_, s_.limits, t, r); }
+  bool diverged(double t, RunResult& r) {
+    constexpr JointUnits U = ArmUnits<Arm>::value;
+    return arm_diverged(x_, xbar_norm_, e_, u_, s_.limits, t, r, U.q[0] == 'm' ? " m" : " rad", U.u[0] == 'N' && U.u[1] == 0 ? " N" : " N*m");
+  }
   void add_metrics(double t) { add_arm_metrics(t, e_, u_, xbar_norm_, sat_.sum() > 0); }
   void step(double t) {
     // A new input on a plant affine in it: the kept first stage is corrected, not re-evaluated.

@@ -99,10 +99,14 @@ struct LoggingConfig {
 struct LimitsConfig {
   double e_max = 3.141592653589793;          ///< rad: |e_i| beyond this is divergence
   double xbar_norm_max = 1e4;    ///< ‖x̄‖ beyond this is divergence
+  /// N·m (N for the mass-spring-damper): an applied |u_i| beyond this is divergence (the
+  /// onset of bursts, where the runaway limits above come much later; none by default)
+  double u_max = HUGE_VAL;
   template <class A>
   void visit(A& a) {
     a("e_max", e_max, Spec::positive("rad").inf_allowed());
     a("xbar_norm_max", xbar_norm_max, Spec::positive().inf_allowed());
+    a("u_max", u_max, Spec::positive("N*m").inf_allowed());
   }
 };
 

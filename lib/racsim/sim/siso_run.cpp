@@ -83,7 +83,7 @@ class SisoRun : public RunBase<State> {
     ed_ = ref_.rd(0) - x_(1);
   }
   bool diverged(double t, RunResult& r) {
-    return mark_diverged(divergence_reason(x_.allFinite(), est_norm_, &e_, 1, s_.limits, "estimates", ""), t, r);
+    return mark_diverged(divergence_reason(x_.allFinite(), est_norm_, &e_, 1, s_.limits, "estimates", "", &u_, " N"), t, r);
   }
   void add_metrics(double t) {
     if (std::isfinite(e_) && std::isfinite(u_))

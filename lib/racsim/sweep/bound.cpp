@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <map>
 
 #include "racsim/core/strings.h"
@@ -19,7 +20,16 @@ std::string unbounded_reason(const RunOutcome& o, std::optional<double> drift_ma
 }
 
 std::string unbounded_reason(const RunOutcome& o, const BoundSpec& spec) {
-  return unbounded_reason(o, spec.drift_max, spec.saturated_max);
+  return unbounded_reason(o, spec, spec.u_max.value_or(HUGE_VAL));
+}
+
+std::string unbounded_reason(const RunOutcome& o, const BoundSpec& spec, double u_bound) {
+  std::string why = unbounded_reason(o, spec.drift_max, spec.saturated_max);
+  if (!why.empty() || !(u_bound < HUGE_VAL)) return why;
+  const int n = o.metrics.dof;
+  const double u = n > 0 ? o.metrics.max_abs_u.head(n).maxCoeff() : 0.0;
+  if (!(u <= u_bound)) return "max |u| " + format_short(u, 4) + " > " + format_short(u_bound, 4);
+  return {};
 }
 
 namespace {
@@ -187,8 +197,22 @@ std::vector<BoundRow> find_bounds(const BoundSpec& spec, const PoolOptions& pool
     jobs.push_back({p, spec.hi});
   }
   auto out = run_jobs();
+  // The input bound of each point: u_max, and u_ratio times the max |u| of its run at lo.
+  std::vector<double> u_bound(n, spec.u_max.value_or(HUGE_VAL));
+  if (spec.u_ratio)
+    for (std::size_t p = 0; p < n; ++p) {
+      const auto& m = out[2 * p].metrics;
+      const double ref = m.dof > 0 ? m.max_abs_u.head(m.dof).maxCoeff() : NAN;
+      u_bound[p] = out[2 * p].status == RunStatus::completed && ref > 0 ? std::min(u_bound[p], *spec.u_ratio * ref) : NAN;
+    }
+  auto bounded_at = [&](const RunOutcome& o, std::size_t p) { return unbounded_reason(o, spec, u_bound[p]).empty(); };
   for (std::size_t p = 0; p < n; ++p) {
-    const bool blo = is_bounded(out[2 * p], spec), bhi = is_bounded(out[2 * p + 1], spec);
+    if (std::isnan(u_bound[p])) {
+      st[p].done = true;
+      rows[p].note = "--u-ratio: the run at lo did not complete, so it gives no reference input";
+      continue;
+    }
+    const bool blo = bounded_at(out[2 * p], p), bhi = bounded_at(out[2 * p + 1], p);
     const std::string range = "[" + format_number(spec.lo) + ", " + format_number(spec.hi) + "]";
     if (blo == bhi) {
       st[p].done = true;
@@ -199,7 +223,7 @@ std::vector<BoundRow> find_bounds(const BoundSpec& spec, const PoolOptions& pool
     st[p].a = blo ? spec.lo : spec.hi;
     st[p].b = blo ? spec.hi : spec.lo;
     st[p].bracketed = true;
-    rows[p].note = unbounded_reason(blo ? out[2 * p + 1] : out[2 * p], spec);
+    rows[p].note = unbounded_reason(blo ? out[2 * p + 1] : out[2 * p], spec, u_bound[p]);
   }
   // Bisection, all points in step.
   for (;;) {
@@ -217,11 +241,11 @@ std::vector<BoundRow> find_bounds(const BoundSpec& spec, const PoolOptions& pool
     out = run_jobs();
     for (std::size_t k = 0; k < jobs.size(); ++k) {
       auto& s = st[jobs[k].point];
-      if (is_bounded(out[k], spec)) {
+      if (bounded_at(out[k], jobs[k].point)) {
         s.a = jobs[k].value;
       } else {
         s.b = jobs[k].value;
-        rows[jobs[k].point].note = unbounded_reason(out[k], spec);
+        rows[jobs[k].point].note = unbounded_reason(out[k], spec, u_bound[jobs[k].point]);
       }
     }
   }

@@ -37,6 +37,9 @@ struct BoundSpec {
   std::optional<double> drift_max;      ///< drift above this is unbounded too
   std::optional<double> saturated_max;  ///< a clipped fraction above this is unbounded too
   std::optional<double> probability;    ///< with sweep.seeds: the P(unbounded) whose crossing is searched
+  /// The onset of instability, not only the runaway: a run whose max |u_i| exceeds u_max, or
+  /// u_ratio times the max |u_i| of the point's run at lo (the stable end), is unbounded too.
+  std::optional<double> u_max, u_ratio;
 };
 
 struct BoundRow {
@@ -55,6 +58,8 @@ struct BoundRow {
 
 /// Why a run counts as unbounded under the spec's criteria; empty when it is bounded.
 std::string unbounded_reason(const RunOutcome& o, const BoundSpec& spec);
+/// The same with an input bound (max over joints of max |u_i| above it is unbounded).
+std::string unbounded_reason(const RunOutcome& o, const BoundSpec& spec, double u_bound);
 /// The same criteria given one by one (racsim tune's constraints).
 std::string unbounded_reason(const RunOutcome& o, std::optional<double> drift_max, std::optional<double> saturated_max);
 
