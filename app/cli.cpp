@@ -398,7 +398,7 @@ int cmd_analyze(const std::vector<std::string>& args) {
       "from", po::value(&from), "window start, s (default 0; rounded up to a hyperperiod)")(
       "to", po::value(&to), "window end, s (default: the run's end)")(
       "period", po::value(&period), "the reference's period, s: Floquet multipliers over [from, from + period]")(
-      "neutral-tol", po::value(&opt.neutral_tol), "|exponent| (1/s) under which an estimate direction is neutral (default 0.02)")(
+      "neutral-tol", po::value(&opt.neutral_tol), "|exponent| (1/s) under which an estimate direction is neutral (default 0.2)")(
       "no-frozen", "skip the frozen-time eigenvalues (the Lyapunov spectrum only)")(
       "differences", po::value(&differences), "central or forward (default: central up to 64 states, forward above)")(
       "exponents", po::value(&opt.exponents), "the largest exponents computed (default: all up to 64 states, else 32)")(
@@ -940,6 +940,7 @@ int cmd_bound(const std::vector<std::string>& args) {
       "output,o", po::value(&out), "write the result as CSV (- for standard output)");
   std::string predict;
   bool predict_only = false;
+  analysis::AnalyzeOptions predict_opt;
   double u_max = NAN, u_ratio = NAN;
   po::options_description onset("onset of instability (docs/analysis.md)");
   onset.add_options()("u-max", po::value(&u_max), "a run whose max |u_i| exceeds this (N*m) counts as unbounded")(
@@ -951,7 +952,9 @@ int cmd_bound(const std::vector<std::string>& args) {
   pred.add_options()("predict", po::value(&predict)->implicit_value("lyapunov"),
                      "also search the value by the loop's stability analysis: lyapunov (the largest non-neutral "
                      "exponent crosses 0; the default) or frozen (the frozen-time spectral radius first reaches 1)")(
-      "predict-only", po::bool_switch(&predict_only), "the predicted value only (no nonlinear bisection)");
+      "predict-only", po::bool_switch(&predict_only), "the predicted value only (no nonlinear bisection)")(
+      "neutral-tol", po::value(&predict_opt.neutral_tol),
+      "with --predict: |exponent| (1/s) under which an estimate direction is neutral (default 0.2)");
   desc.add(pred);
   add_sweep_options(desc, a, false);
   if (!parse(args, desc, "bound SCENARIO --param PATH --lo A --hi B [options]", kBoundExamples, true, a.c)) return kOk;
@@ -1017,7 +1020,9 @@ int cmd_bound(const std::vector<std::string>& args) {
       rows.push_back(r);
     }
   std::vector<sweep::PredictRow> predicted;
-  if (criterion) predicted = sweep::predict_bounds(b, *criterion, analysis::AnalyzeOptions{}, pool.jobs);
+  if (!(predict_opt.neutral_tol >= 0) || !std::isfinite(predict_opt.neutral_tol))
+    throw InputError("bound: --neutral-tol: expected a finite number >= 0 (1/s)");
+  if (criterion) predicted = sweep::predict_bounds(b, *criterion, predict_opt, pool.jobs);
   std::ostringstream csv;
   csv << "index";
   for (const auto& ax : b.sweep.grid.axes()) csv << "," << ax.path;
@@ -1045,9 +1050,10 @@ int cmd_bound(const std::vector<std::string>& args) {
     if (b.probability)
       csv << "," << format_number(*b.probability) << "," << b.sweep.seeds << "," << n(r.critical_lo) << "," << n(r.critical_hi);
     const sweep::PredictRow* pr = criterion ? &predicted[r.index] : nullptr;
+    auto m = [&](double x) { return std::isinf(x) ? std::string(x > 0 ? "inf" : "-inf") : n(x); };
     if (pr)
       csv << "," << sweep::predict_criterion_name(*criterion) << "," << n(pr->critical) << "," << n(pr->stable) << ","
-          << n(pr->unstable) << "," << n(pr->margin_lo) << "," << n(pr->margin_hi) << "," << pr->analyses << ","
+          << n(pr->unstable) << "," << m(pr->margin_lo) << "," << m(pr->margin_hi) << "," << pr->analyses << ","
           << pr->plant_steps;
     csv << "\n";
     if (!a.quiet && pr)

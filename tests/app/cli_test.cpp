@@ -483,3 +483,100 @@ TEST_F(Cli, SweepAndBoundOverSeeds) {
   EXPECT_NE(o.text.find(",probability,seeds,critical_lo,critical_hi"), std::string::npos) << o.text;
   EXPECT_NE(o.text.find(",0.5,8,"), std::string::npos) << o.text;
 }
+
+namespace {
+
+const std::string kLti = RACSIM_SOURCE_DIR "/scenarios/analysis/msd_pd_delay.yaml";
+
+TEST_F(Cli, AnalyzePrintsAVerdictAndWritesItsFile) {
+  const Out o = run("analyze " + kLti + " --set duration=2 -o a.h5");
+  EXPECT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("verdict      stable"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("frozen time  rho max 0.9292"), std::string::npos) << o.text;
+  EXPECT_TRUE(fs::exists(dir / "a.h5"));
+  const Out j = run("analyze " + kLti + " --set duration=2 --set controller.feedback.K1=400 --json -o b.h5");
+  EXPECT_EQ(j.code, 0) << j.text;  // an unstable loop is a result, not an error
+  EXPECT_EQ(j.text.rfind("{\"stable\":false,", 0), 0u) << j.text;
+  EXPECT_NE(j.text.find("\"diverged\":true"), std::string::npos) << j.text;
+  const Out d = run("analyze " + kLti + " --set duration=2 -q");  // the default file name
+  EXPECT_EQ(d.code, 0) << d.text;
+  EXPECT_TRUE(fs::exists(dir / "msd_pd_delay_analysis.h5"));
+}
+
+TEST_F(Cli, AnalyzeSaysItLeavesTheNoiseOut) {
+  const Out o = run("analyze " RACSIM_SOURCE_DIR "/scenarios/thesis/ch5_pd_noise.yaml --set duration=0.3 -o n.h5");
+  EXPECT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("analysed along the noise-free run"), std::string::npos) << o.text;
+}
+
+TEST_F(Cli, AnalyzeRefusesBadWindowsWithExitTwoAndWritesNothing) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--from 20", "--from 20: outside the run [0, 2] s"},
+      {"--to -1", "--to -1: outside the run"},
+      {"--from 1 --to 1", "an empty window"},
+      {"--from 1 --to 1.005", "an empty window"},
+      {"--from abc", "--from abc: expected a finite number of seconds"},
+      {"--period 0.015", "--period 0.015: expected a multiple of the hyperperiod 0.01 s"},
+      {"--period 5", "--period 5: longer than the window"},
+      {"--differences backward", "--differences backward: expected central or forward"},
+  };
+  for (const auto& [flags, says] : cases) {
+    const Out o = run("analyze " + kLti + " --set duration=2 " + flags + " -o x.h5");
+    EXPECT_EQ(o.code, 2) << flags << ": " << o.text;
+    EXPECT_NE(o.text.find(says), std::string::npos) << flags << ": " << o.text;
+    EXPECT_FALSE(fs::exists(dir / "x.h5")) << flags;
+  }
+  const Out e = run("analyze " RACSIM_SOURCE_DIR "/scenarios/thesis/ch3_slotine_single_zero.yaml --period 1 --from 1.5 -o x.h5");
+  EXPECT_EQ(e.code, 2) << e.text;  // the mass step at 2 s falls in [1.5, 2.5)
+  EXPECT_NE(e.text.find("the event at t = 2 s"), std::string::npos) << e.text;
+}
+
+TEST_F(Cli, BoundPredictsTheOnsetOfTheChapter5PdBurstsWithinItsStatedTolerance) {
+  // Chapter 5 PD, K1 = k I, 2 ms: the frozen-time prediction (the first gain at which some
+  // hyperperiod's map has rho >= 1) against the measured onset of bursts (the first gain whose
+  // run's max |u| exceeds 2000 N*m, four times the smooth runs' peak). The prediction is the
+  // loop's first local loss of stability; a burst must then grow over the unstable episode to
+  // reach 2000 N*m, so the measured onset lies above it, within 1.5 times (docs/analysis.md:
+  // 1.13 to 1.42 from 1 to 6 ms).
+  const Out o = run("bound " RACSIM_SOURCE_DIR "/scenarios/thesis/ch5_pd.yaml --set 'expect={}' "
+                    "--param controller.feedback.K1 --lo 50 --hi 100000 --log --rtol 0.01 --predict frozen "
+                    "--u-max 2000 -o b.csv");
+  ASSERT_EQ(o.code, 0) << o.text;
+  std::ifstream in(dir / "b.csv");
+  std::string header, line;
+  std::getline(in, header);
+  std::getline(in, line);
+  auto column = [&](const std::string& name) {
+    std::vector<std::string> h, v;
+    std::stringstream hs(header), vs(line);
+    for (std::string c; std::getline(hs, c, ',');) h.push_back(c);
+    for (std::string c; std::getline(vs, c, ',');) v.push_back(c);
+    const auto at = std::find(h.begin(), h.end(), name) - h.begin();
+    return std::stod(v.at(static_cast<std::size_t>(at)));
+  };
+  const double measured = column("critical"), predicted = column("predicted");
+  EXPECT_GT(measured, predicted) << o.text;
+  EXPECT_LT(measured, 1.5 * predicted) << o.text;
+  EXPECT_NE(o.text.find("predicted (frozen)"), std::string::npos) << o.text;
+}
+
+TEST_F(Cli, BoundPredictOnlyRunsNoBisectionAndRefusesAnUnknownCriterion) {
+  const Out o = run("bound " + kLti + " --set duration=2 --param controller.feedback.K1 --lo 10 --hi 1000 --log "
+                    "--predict-only --rtol 0.001 -o p.csv");
+  EXPECT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("predicted (lyapunov)"), std::string::npos) << o.text;
+  EXPECT_EQ(o.text.find(" critical "), std::string::npos) << o.text;
+  const Out bad = run("bound " + kLti + " --param controller.feedback.K1 --lo 10 --hi 1000 --predict eigen -o q.csv");
+  EXPECT_EQ(bad.code, 2) << bad.text;
+  EXPECT_NE(bad.text.find("--predict: expected lyapunov or frozen, found \"eigen\""), std::string::npos) << bad.text;
+  EXPECT_FALSE(fs::exists(dir / "q.csv"));
+}
+
+TEST_F(Cli, LimitsUMaxEndsARunAsDivergedAndSaysWhy) {
+  const Out o = run("run " + kLti + " --set limits.u_max=0.3 -o u.h5");
+  EXPECT_EQ(o.code, 3) << o.text;  // the scenario expects completed
+  EXPECT_NE(o.text.find("diverged at t = "), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("(|u| > 0.3 N)"), std::string::npos) << o.text;
+}
+
+}  // namespace

@@ -35,7 +35,7 @@ namespace racsim::analysis {
 struct AnalyzeOptions {
   std::optional<double> from, to;  ///< the window, s (default: the whole run)
   std::optional<double> period;    ///< the reference's period, s, for Floquet multipliers
-  double neutral_tol = 0.02;       ///< 1/s: |λ| below it, in the estimates, is neutral
+  double neutral_tol = 0.2;        ///< 1/s: |λ| below it, in the estimates, is neutral (docs/analysis.md)
   double neutral_share = 0.5;      ///< the estimates' least share of a neutral direction
   bool frozen = true;              ///< the frozen-time analysis (an eigenproblem per hyperperiod)
   double relative_step = 1e-4;     ///< the central differences' δ

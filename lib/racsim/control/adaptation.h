@@ -29,7 +29,7 @@ class AdaptationFilter {
   /// Its state: x̄_{k-1} (as `field`) and g_{k-1} (as `field_in`).
   void visit_state(StateVisitor& v, std::string_view owner, std::string_view field, std::string_view field_in) {
     v(owner, field, x_.data(), static_cast<int>(x_.size()), StateKind::estimate);
-    v(owner, field_in, g_prev_.data(), static_cast<int>(g_prev_.size()), StateKind::other);
+    v(owner, field_in, g_prev_.data(), static_cast<int>(g_prev_.size()), StateKind::estimate);  // the adaptation's own
   }
 
   /// The leak p2 the law gives for estimate x (per parameter).

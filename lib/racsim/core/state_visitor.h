@@ -13,8 +13,9 @@
 
 namespace racsim {
 
-/// What an array is: a per-joint vector (entry i belongs to joint i), a parameter estimate
-/// (the adaptation's: its neutral directions are told apart, analysis/), or anything else.
+/// What an array is: a per-joint vector (entry i belongs to joint i), a parameter estimate or
+/// the adaptation filter's own memory (its neutral directions are told apart, analysis/), or
+/// anything else.
 enum class StateKind { joints, estimate, other };
 
 class StateVisitor {
