@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The studies of docs/analysis.md: predicted critical values (racsim bound --predict,
 # racsim analyze) beside the measured ones.
-#   scripts/analysis_studies.sh [OUTDIR]     (default build/analysis; ~10 minutes on 2 cores)
+#   scripts/analysis_studies.sh [OUTDIR]     (default build/analysis; ~8 minutes on 2 cores)
 set -u
 cd "$(dirname "$0")/.."
 R=build/racsim
@@ -33,6 +33,8 @@ $R bound $T/ch4_present_P50.yaml $Q --set 'events=[]' --param controller.adaptat
 for s in ch6_case_a ch6_case_b ch6_case_a_tuned ch6_case_b_tuned; do
   $R analyze $T/$s.yaml --json -q -o $o/$s.analysis.h5 > $o/$s.json
 done
-# 5. The 6-DOF PUMA 560 under Slotine-Li: the whole run.
+# 5. The 6-DOF PUMA 560 under Slotine-Li: the whole run, and the critical adaptation gain over 3 s.
 $R analyze scenarios/serial/puma560_slotine_li.yaml --json -q -o $o/puma560_slotine_li.analysis.h5 > $o/puma560_slotine_li.json
+$R bound scenarios/serial/puma560_slotine_li.yaml --set duration=3 --set 'expect={}' --param controller.adaptation.P \
+  --lo 50 --hi 1e6 --log --rtol 0.05 --predict lyapunov -q -o $o/puma_P.csv
 echo "studies in $o"

@@ -213,6 +213,7 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
   const Eigen::VectorXd ex = ben.exponents();
   a.largest = -std::numeric_limits<double>::infinity();
   a.largest_non_neutral = -std::numeric_limits<double>::infinity();
+  a.largest_loop = -std::numeric_limits<double>::infinity();
   for (int j = 0; j < k_exp; ++j) {
     Exponent e;
     e.value = ex(j);
@@ -221,10 +222,13 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
     if (e.neutral) ++a.neutral;
     else a.largest_non_neutral = std::max(a.largest_non_neutral, e.value);
     a.largest = std::max(a.largest, e.value);
+    if (e.where.estimate < opt.neutral_share) a.largest_loop = std::max(a.largest_loop, e.value);
     a.exponents.push_back(std::move(e));
   }
   std::stable_sort(a.exponents.begin(), a.exponents.end(),
                    [](const Exponent& x, const Exponent& y) { return x.value > y.value; });
+  const double window = a.to - a.from;
+  a.resolution = window > 0 ? std::log(D.maxCoeff() / D.minCoeff()) / window : HUGE_VAL;
   a.plant_steps = lin.plant_steps();
   a.seconds = cpu_seconds() - cpu0;
   return a;
@@ -242,6 +246,10 @@ std::string Analysis::verdict() const {
   if (diverged)
     v = "unstable: the nominal run diverged at t = " + format_short(nominal.diverged_time, 4) + " s (" + nominal.reason +
         "); lambda* = " + format_short(largest_non_neutral, 4) + " 1/s before it" + where_s;
+  else if (undecided())
+    v = "undecided: lambda* = " + format_short(largest_non_neutral, 4) + " 1/s" + where_s +
+        " is within the window's resolution +-" + format_short(resolution, 3) +
+        " 1/s (a longer window resolves it); outside the estimates " + format_short(largest_loop, 4) + " 1/s";
   else if (largest_non_neutral >= 0)
     v = "unstable: lambda* = +" + format_short(largest_non_neutral, 4) + " 1/s" + where_s;
   else

@@ -19,6 +19,7 @@
 // (Where shares are of the scaled state). The analysis runs the scenario without its sensor noise and quantization (the
 // nominal run), and says so.
 
+#include <cmath>
 #include <complex>
 #include <optional>
 #include <string>
@@ -90,6 +91,10 @@ struct Analysis {
   std::vector<Exponent> exponents;  ///< largest first
   double largest = 0;               ///< of all exponents
   double largest_non_neutral = 0;   ///< λ*, 1/s (−inf when every direction is neutral or annihilated)
+  double largest_loop = 0;          ///< the largest exponent whose direction lies mostly outside the estimates
+  /// 1/s: ln(largest scale / smallest) / window, the most a finite window's exponent can move under a
+  /// change of the states' units (the scaling's); an |exponent| below it is not resolved
+  double resolution = 0;
   int neutral = 0;
 
   std::vector<FrozenPoint> frozen;
@@ -104,6 +109,8 @@ struct Analysis {
   double seconds = 0;    ///< its CPU time
 
   bool stable() const { return !diverged && largest_non_neutral < 0; }
+  /// λ* is within the window's resolution (and the nominal did not diverge): undecided.
+  bool undecided() const { return !diverged && std::abs(largest_non_neutral) < resolution; }
   std::string verdict() const;  ///< one line: stable or not, the margin, what sets it
 };
 

@@ -41,7 +41,9 @@ std::vector<std::string> report_lines(const Analysis& a) {
   L.push_back("loop         " + std::to_string(a.states) + " states; base period " + num(a.base) + " s, hyperperiod " +
               num(a.hyperperiod) + " s, window [" + num(a.from) + ", " + num(a.to) + "] s");
   L.push_back("lyapunov     lambda* = " + num(a.largest_non_neutral) + " 1/s (largest non-neutral), largest " + num(a.largest) +
-              " 1/s; " + std::to_string(a.neutral) + " neutral direction" + (a.neutral == 1 ? "" : "s") + " (estimates)");
+              " 1/s; " + std::to_string(a.neutral) + " neutral direction" + (a.neutral == 1 ? "" : "s") +
+              " (estimates); outside the estimates " + num(a.largest_loop) + " 1/s; resolution " + num(a.resolution) +
+              " 1/s");
   int shown = 0;
   for (const auto& e : a.exponents) {
     if (shown == 6) break;
@@ -73,7 +75,8 @@ std::string report_json(const Analysis& a, const std::string& output) {
   std::ostringstream o;
   o << "{\"stable\":" << (a.stable() ? "true" : "false") << ",\"verdict\":" << jstr(a.verdict())
     << ",\"margin\":" << jnum(-a.largest_non_neutral) << ",\"lambda_star\":" << jnum(a.largest_non_neutral)
-    << ",\"lambda_max\":" << jnum(a.largest) << ",\"neutral\":" << a.neutral << ",\"diverged\":" << (a.diverged ? "true" : "false")
+    << ",\"lambda_max\":" << jnum(a.largest) << ",\"lambda_loop\":" << jnum(a.largest_loop) << ",\"resolution\":" << jnum(a.resolution)
+    << ",\"undecided\":" << (a.undecided() ? "true" : "false") << ",\"neutral\":" << a.neutral << ",\"diverged\":" << (a.diverged ? "true" : "false")
     << ",\"rho_max\":" << jnum(a.rho_max) << ",\"rho_max_t\":" << jnum(a.rho_max_t)
     << ",\"rho_first_unstable\":" << (a.rho_first_unstable ? jnum(*a.rho_first_unstable) : "null")
     << ",\"noise_removed\":" << (a.noise_removed ? "true" : "false") << ",\"states\":" << a.states
@@ -108,6 +111,8 @@ void write_analysis_h5(const std::string& path, const Analysis& a, const Analysi
   h5_attr(f, "base_period", &a.base, 1);
   h5_attr(f, "lambda_star", &a.largest_non_neutral, 1);
   h5_attr(f, "lambda_max", &a.largest, 1);
+  h5_attr(f, "lambda_loop", &a.largest_loop, 1);
+  h5_attr(f, "resolution", &a.resolution, 1);
   h5_attr(f, "rho_max", &a.rho_max, 1);
   h5_attr(f, "rho_max_t", &a.rho_max_t, 1);
   h5_attr(f, "neutral", static_cast<std::uint64_t>(a.neutral));
