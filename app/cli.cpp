@@ -941,9 +941,12 @@ int cmd_bound(const std::vector<std::string>& args) {
   std::string predict;
   bool predict_only = false;
   analysis::AnalyzeOptions predict_opt;
-  double u_max = NAN, u_ratio = NAN;
+  double u_max = NAN, u_ratio = NAN, du_max = NAN;
   po::options_description onset("onset of instability (docs/analysis.md)");
   onset.add_options()("u-max", po::value(&u_max), "a run whose max |u_i| exceeds this (N*m) counts as unbounded")(
+      "du-max", po::value(&du_max),
+      "a run whose applied u_i changes by more than this (N*m) from one instant to the next counts as unbounded "
+      "(limits.du_max: the input's high-frequency content)")(
       "u-ratio", po::value(&u_ratio),
       "a run whose max |u_i| exceeds this many times that of the point's run at --lo (the stable end) counts as "
       "unbounded: the onset of bursts, not the runaway");
@@ -997,6 +1000,13 @@ int cmd_bound(const std::vector<std::string>& args) {
     if (!std::isnan(u_max)) b.u_max = u_max;
     if (!std::isnan(u_ratio)) b.u_ratio = u_ratio;
   }
+  // --du-max acts on the measured runs only (a limit would stop the analysis's nominal run).
+  sweep::BoundSpec measured = b;
+  if (!std::isnan(du_max)) {
+    if (!(du_max > 0 && std::isfinite(du_max)))
+      throw InputError("bound: --du-max must be a finite number > 0 (N*m), found " + format_number(du_max));
+    measured.sweep.sets.push_back("limits.du_max=" + format_number(du_max));
+  }
   b.sweep.limits = a.limits.limits(false);
   if (const std::string w = sweep::validate(b.sweep, sweep::shard_indices(sweep::run_count(b.sweep), 1, 1)); !w.empty())
     std::cerr << "racsim: warning: " << w << "\n";
@@ -1010,7 +1020,7 @@ int cmd_bound(const std::vector<std::string>& args) {
   pool.timeout = a.timeout;
   if (criterion && b.probability) throw InputError("bound: --predict analyses the noise-free loop: it does not go with --seeds");
   std::vector<sweep::BoundRow> rows;
-  if (!predict_only) rows = sweep::find_bounds(b, pool);
+  if (!predict_only) rows = sweep::find_bounds(measured, pool);
   else
     for (std::size_t i = 0; i < b.sweep.grid.size(); ++i) {
       sweep::BoundRow r;

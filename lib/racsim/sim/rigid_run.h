@@ -129,9 +129,13 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   }
   bool diverged(double t, RunResult& r) {
     constexpr JointUnits U = ArmUnits<Arm>::value;
-    return arm_diverged(x_, xbar_norm_, e_, u_, s_.limits, t, r, U.q[0] == 'm' ? " m" : " rad", U.u[0] == 'N' && U.u[1] == 0 ? " N" : " N*m");
+    return arm_diverged(x_, xbar_norm_, e_, u_, s_.limits, t, r, U.q[0] == 'm' ? " m" : " rad",
+                        U.u[0] == 'N' && U.u[1] == 0 ? " N" : " N*m", have_u_prev_ ? &u_prev_ : nullptr);
   }
-  void add_metrics(double t) { add_arm_metrics(t, e_, u_, xbar_norm_, sat_.sum() > 0); }
+  void add_metrics(double t) {
+    add_arm_metrics(t, e_, u_, xbar_norm_, sat_.sum() > 0);
+    if (s_.limits.du_max < HUGE_VAL) u_prev_ = u_, have_u_prev_ = true;  // limits.du_max compares the next instant's
+  }
   void step(double t) {
     // A new input on a plant affine in it: the kept first stage is corrected, not re-evaluated.
     if constexpr (Arm::kInputAffine) {
@@ -184,6 +188,8 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     event_now_ = o.event_now_;
     input_changed_ = o.input_changed_;
     u_last_ = o.u_last_;
+    u_prev_ = o.u_prev_;
+    have_u_prev_ = o.have_u_prev_;
     xbar_norm_ = o.xbar_norm_;
   }
 
@@ -201,6 +207,8 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   bool event_now_ = false;      // an event acted at this instant (the plant itself changed)
   bool input_changed_ = false;  // a sample at this instant may have changed the input
   JV u_last_;                   // the input of the last step
+  JV u_prev_;                   // the last instant's input (with limits.du_max)
+  bool have_u_prev_ = false;
 
   // Current values, read by the log channels.
   double xbar_norm_ = 0;

@@ -27,7 +27,8 @@ namespace racsim::sim {
 /// limit (" rad"); one error is written |e|, several |e1|, |e2|, ...
 inline std::string divergence_reason(bool state_finite, double est_norm, const double* e, int n,
                                      const LimitsConfig& lim, const char* est, const char* unit,
-                                     const double* u = nullptr, const char* u_unit = " N*m") {
+                                     const double* u = nullptr, const char* u_unit = " N*m",
+                                     const double* u_prev = nullptr) {
   if (!state_finite) return "non-finite plant state";
   if (!std::isfinite(est_norm)) return "non-finite parameter estimate";
   if (est_norm > lim.xbar_norm_max) return std::string("|") + est + "| > " + format_short(lim.xbar_norm_max);
@@ -35,21 +36,28 @@ inline std::string divergence_reason(bool state_finite, double est_norm, const d
     if (std::abs(e[i]) > lim.e_max)
       return "|e" + (n > 1 ? std::to_string(i + 1) : std::string()) + "| > " + format_short(lim.e_max) + unit;
   if (u)
-    for (int i = 0; i < n; ++i)
-      if (std::abs(u[i]) > lim.u_max)
-        return "|u" + (n > 1 ? std::to_string(i + 1) : std::string()) + "| > " + format_short(lim.u_max) + u_unit;
+    for (int i = 0; i < n; ++i) {
+      const std::string j = n > 1 ? std::to_string(i + 1) : std::string();
+      if (std::abs(u[i]) > lim.u_max) return "|u" + j + "| > " + format_short(lim.u_max) + u_unit;
+      if (u_prev && std::abs(u[i] - u_prev[i]) > lim.du_max)
+        return "|u" + j + " - its last value| > " + format_short(lim.du_max) + u_unit + " in one instant";
+    }
   return "";
 }
 
 /// The quick test of every step: no divergence criterion is met (divergence_reason() would be "").
 template <class State, class E>
-bool within_limits(const State& x, double est_norm, const E& e, const E& u, const LimitsConfig& lim) {
+bool within_limits(const State& x, double est_norm, const E& e, const E& u, const LimitsConfig& lim,
+                   const E* u_prev = nullptr) {
   if (!x.allFinite() || !std::isfinite(est_norm) || est_norm > lim.xbar_norm_max) return false;
   for (int i = 0; i < e.size(); ++i)
     if (std::abs(e(i)) > lim.e_max) return false;
   if (lim.u_max < HUGE_VAL)
     for (int i = 0; i < u.size(); ++i)
       if (std::abs(u(i)) > lim.u_max) return false;
+  if (u_prev)
+    for (int i = 0; i < u.size(); ++i)
+      if (std::abs(u(i) - (*u_prev)(i)) > lim.du_max) return false;
   return true;
 }
 
@@ -159,10 +167,10 @@ class RunBase {
 /// An arm's divergence test (SPEC 6): the quick test, and the reason only when one is met.
 template <class State, class E>
 bool arm_diverged(const State& x, double xbar_norm, const E& e, const E& u, const LimitsConfig& lim, double t,
-                  RunResult& r, const char* e_unit = " rad", const char* u_unit = " N*m") {
-  if (within_limits(x, xbar_norm, e, u, lim)) return false;
+                  RunResult& r, const char* e_unit = " rad", const char* u_unit = " N*m", const E* u_prev = nullptr) {
+  if (within_limits(x, xbar_norm, e, u, lim, u_prev)) return false;
   return mark_diverged(divergence_reason(x.allFinite(), xbar_norm, e.data(), static_cast<int>(e.size()), lim,
-                                         "x_bar", e_unit, u.data(), u_unit),
+                                         "x_bar", e_unit, u.data(), u_unit, u_prev ? u_prev->data() : nullptr),
                        t, r);
 }
 

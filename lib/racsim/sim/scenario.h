@@ -102,11 +102,16 @@ struct LimitsConfig {
   /// N·m (N for the mass-spring-damper): an applied |u_i| beyond this is divergence (the
   /// onset of bursts, where the runaway limits above come much later; none by default)
   double u_max = HUGE_VAL;
+  /// N·m (N): an applied input that changes by more than this from one instant to the next is
+  /// divergence: a bound on the input's high-frequency content (a smooth input changes by a few
+  /// N·m per sample, a burst by its whole swing; none by default)
+  double du_max = HUGE_VAL;
   template <class A>
   void visit(A& a) {
     a("e_max", e_max, Spec::positive("rad").inf_allowed());
     a("xbar_norm_max", xbar_norm_max, Spec::positive().inf_allowed());
     a("u_max", u_max, Spec::positive("N*m").inf_allowed());
+    a("du_max", du_max, Spec::positive("N*m").inf_allowed());
   }
 };
 
