@@ -411,6 +411,7 @@ int cmd_analyze(const std::vector<std::string>& args) {
   if (!period.empty()) opt.period = parse_time_flag("--period", period);
   if (!(opt.neutral_tol >= 0) || !std::isfinite(opt.neutral_tol))
     throw InputError("--neutral-tol: expected a finite number >= 0 (1/s)");
+  if (opt.exponents < 0) throw InputError("--exponents: expected a count >= 1 (or 0: the default)");
   opt.frozen = std::find(args.begin(), args.end(), "--no-frozen") == args.end();
   if (differences == "central") opt.differences = analysis::AnalyzeOptions::Differences::central;
   else if (differences == "forward") opt.differences = analysis::AnalyzeOptions::Differences::forward;
@@ -970,6 +971,8 @@ int cmd_bound(const std::vector<std::string>& args) {
       throw InputError(std::string("bound: --predict: ") + e.what());
     }
   }
+  if (!(predict_opt.neutral_tol >= 0) || !std::isfinite(predict_opt.neutral_tol))
+    throw InputError("bound: --neutral-tol: expected a finite number >= 0 (1/s)");
   if (b.params.empty()) throw InputError("bound: --param PATH is required");
   if (!(b.hi > b.lo)) throw InputError("bound: expected --hi > --lo");
   if (b.log && !(b.lo > 0)) throw InputError("bound: --log needs --lo > 0");
@@ -1030,9 +1033,10 @@ int cmd_bound(const std::vector<std::string>& args) {
       rows.push_back(r);
     }
   std::vector<sweep::PredictRow> predicted;
-  if (!(predict_opt.neutral_tol >= 0) || !std::isfinite(predict_opt.neutral_tol))
-    throw InputError("bound: --neutral-tol: expected a finite number >= 0 (1/s)");
-  if (criterion) predicted = sweep::predict_bounds(b, *criterion, predict_opt, pool.jobs);
+  if (criterion) {
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);  // as analyze: the analyses' n x n matrices on the heap
+    predicted = sweep::predict_bounds(b, *criterion, predict_opt, pool.jobs);
+  }
   std::ostringstream csv;
   csv << "index";
   for (const auto& ax : b.sweep.grid.axes()) csv << "," << ax.path;

@@ -19,6 +19,7 @@
 #include "racsim/core/error.h"
 #include "racsim/io/scenario_yaml.h"
 #include "racsim/model/rigid_arm.h"
+#include "racsim/sim/plants.h"
 #include "racsim/sweep/predict.h"
 
 namespace racsim::analysis {
@@ -99,6 +100,42 @@ void expect_second_order(const sim::Scenario& s, double t, double s0) {
   }
 }
 
+// Every state the loop carries is in its state vector: a loop started elsewhere (initial q off
+// by 0.01 rad), brought to the same tick and set to the nominal's state by set() alone, takes
+// the nominal's next base period to round-off. A state left out of visit_state keeps the
+// other start's value and shows here.
+void expect_state_is_complete(const sim::Scenario& s, double t) {
+  auto a = sim::make_loop(s);
+  sim::Scenario off = s;
+  for (auto& q : *off.initial.q) q += 0.01;
+  auto b = sim::make_loop(off);
+  const long n = sim::ticks(t, s.integrator.step) / 10 * 10;
+  ASSERT_TRUE(a->advance(0, n, true)) << s.name;
+  b->advance(0, n, false);
+  Eigen::VectorXd xa(a->size()), xb(a->size());
+  a->get(xa.data());
+  b->get(xb.data());
+  ASSERT_GT((xa - xb).norm(), 1e-6) << s.name << ": the other start left no trace";
+  b->set(xa.data());
+  a->advance(n, 10, false);
+  b->advance(n, 10, false);
+  a->get(xa.data());
+  b->get(xb.data());
+  EXPECT_LT((xa - xb).cwiseAbs().maxCoeff(), 1e-9 * (1 + xa.cwiseAbs().maxCoeff())) << s.name;
+}
+
+TEST(Linearization, TheStateVectorIsTheWholeStateOnEveryPlantKind) {
+  expect_state_is_complete(load(path("scenarios/thesis/ch3_slotine_single_zero.yaml")), 1.0);
+  expect_state_is_complete(load(path("scenarios/thesis/ch4_present_P50.yaml")), 2.5);
+  expect_state_is_complete(load(path("scenarios/thesis/ch3_two_norm_dual_zero_P5_rhofb.yaml"), {"duration=1.5"}), 1.0);
+  expect_state_is_complete(load(path("scenarios/thesis/ch6_case_a_tuned.yaml"), {"duration=1"}), 0.5);
+  expect_state_is_complete(load(path("scenarios/thesis/ch2_mrac_acceleration.yaml"), {"duration=2", "metrics.settle_time=1"}), 1.0);
+  expect_state_is_complete(load(path("scenarios/thesis/ch2_str.yaml")), 1.0);
+  expect_state_is_complete(load(path("scenarios/analysis/msd_pd_delay.yaml")), 1.0);
+  expect_state_is_complete(load(path("scenarios/serial/puma560_slotine_li.yaml"), {"duration=0.5"}), 0.2);
+  expect_state_is_complete(load(path("scenarios/serial/two_link_flexible.yaml"), {"duration=0.5"}), 0.2);
+}
+
 TEST(Linearization, SecondOrderOnEveryPlantKind) {
   expect_second_order(load(path("scenarios/thesis/ch3_slotine_single_zero.yaml")), 1.0, 1e-3);     // rigid2
   expect_second_order(load(path("scenarios/thesis/ch4_present_P50.yaml")), 2.5, 1e-3);             // rigid2, dual timing, after the mass step
@@ -107,6 +144,82 @@ TEST(Linearization, SecondOrderOnEveryPlantKind) {
                       1e-3);  // msd, mrac
   expect_second_order(load(path("scenarios/thesis/ch2_str.yaml")), 1.0, 1e-6);  // msd, str (a3 ~ 5e-5: strongly curved)
   expect_second_order(load(path("scenarios/serial/puma560_slotine_li.yaml"), {"duration=0.5"}), 0.2, 1e-3);  // serial
+  expect_second_order(load(path("scenarios/serial/two_link_flexible.yaml"), {"duration=0.5"}), 0.2, 1e-4);  // flexible_serial
+}
+
+// The closed-form two-link arm's ∂f/∂x, by hand from (3.6.1)-(3.6.3) (no Coulomb term):
+// f = (q', M⁻¹ b), b = u − C q' − D q' − g, M and g as model/rigid_arm.h.
+Eigen::Matrix4d two_link_dfdx(const model::ArmX& x, const Eigen::Vector4d& s, const Eigen::Vector2d& u) {
+  const double q1 = s(0), q2 = s(1), w1 = s(2), w2 = s(3);
+  const double c1 = std::cos(q1), s1 = std::sin(q1), c2 = std::cos(q2), s2 = std::sin(q2), s12 = std::sin(q1 + q2),
+               c12 = std::cos(q1 + q2);
+  Eigen::Matrix2d M, dM2;
+  M << x(0) + 2 * x(1) * c2 + x(2), x(0) + x(1) * c2, x(0) + x(1) * c2, x(0);
+  dM2 << -2 * x(1) * s2, -x(1) * s2, -x(1) * s2, 0;
+  const double h = x(1) * s2;
+  const Eigen::Vector2d b(u(0) + h * (2 * w1 * w2 + w2 * w2) - x(3) * w1 - x(5) * c12 - x(6) * c1,
+                          u(1) - h * w1 * w1 - x(4) * w2 - x(5) * c12);
+  const Eigen::Matrix2d Mi = M.inverse();
+  const Eigen::Vector2d acc = Mi * b;
+  Eigen::Vector2d db_q1(x(5) * s12 + x(6) * s1, x(5) * s12);
+  Eigen::Vector2d db_q2(x(1) * c2 * (2 * w1 * w2 + w2 * w2) + x(5) * s12, -x(1) * c2 * w1 * w1 + x(5) * s12);
+  Eigen::Vector2d db_w1(2 * h * w2 - x(3), -2 * h * w1), db_w2(2 * h * (w1 + w2), -x(4));
+  Eigen::Matrix4d A = Eigen::Matrix4d::Zero();
+  A(0, 2) = A(1, 3) = 1;
+  A.block<2, 1>(2, 0) = Mi * db_q1;
+  A.block<2, 1>(2, 1) = Mi * (db_q2 - dM2 * acc);
+  A.block<2, 1>(2, 2) = Mi * db_w1;
+  A.block<2, 1>(2, 3) = Mi * db_w2;
+  return A;
+}
+
+TEST(Linearization, TwoLinkPlantBlockIsItsAnalyticJacobianThroughTheIntegrator) {
+  // Over one base period the held input does not depend on the plant state (one-sample
+  // delay): the plant block of J is the Dormand-Prince steps' derivative, each
+  // I + h Σ b_i dK_i with dK_i = A(X_i)(I + h Σ_j a_ij dK_j) at the stages X_i, A analytic.
+  const auto s = load(path("scenarios/thesis/ch3_slotine_single_zero.yaml"));
+  const model::RigidArm arm(s.plant, s.disturbance);
+  ASSERT_EQ(arm.friction(Eigen::Vector2d(0.3, -0.2)), Eigen::Vector2d(arm.x()(3) * 0.3, arm.x()(4) * -0.2));
+  Linearization lin(s);
+  ASSERT_TRUE(lin.skip(lin.base() * 500));  // t = 1 s
+  const Eigen::VectorXd x = lin.state();
+  Eigen::Vector2d u = Eigen::Vector2d::Zero();  // the outputs waiting one sample: held from this instant
+  for (const auto& e : lin.layout())
+    if (e.owner.rfind("delay/", 0) == 0 && e.field == "u_k-1") u += x.segment(e.offset, 2);
+  Eigen::MatrixXd J;
+  lin.step(J);
+  // Dormand & Prince (1980), the 5th-order weights.
+  const double a[7][6] = {{0},
+                          {1.0 / 5},
+                          {3.0 / 40, 9.0 / 40},
+                          {44.0 / 45, -56.0 / 15, 32.0 / 9},
+                          {19372.0 / 6561, -25360.0 / 2187, 64448.0 / 6561, -212.0 / 729},
+                          {9017.0 / 3168, -355.0 / 33, 46732.0 / 5247, 49.0 / 176, -5103.0 / 18656},
+                          {35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84}};
+  const double c[7] = {0, 1.0 / 5, 3.0 / 10, 4.0 / 5, 8.0 / 9, 1, 1};
+  const double h = s.integrator.step;
+  Eigen::Vector4d xs = x.head<4>();
+  Eigen::Matrix4d P = Eigen::Matrix4d::Identity();
+  const double t0 = static_cast<double>(lin.now() - lin.base()) * h;
+  for (long step = 0; step < lin.base(); ++step) {
+    const double t = t0 + static_cast<double>(step) * h;
+    Eigen::Vector4d k[6];
+    Eigen::Matrix4d dk[6];
+    for (int i = 0; i < 6; ++i) {
+      Eigen::Vector4d Xi = xs;
+      Eigen::Matrix4d dXi = Eigen::Matrix4d::Identity();
+      for (int j = 0; j < i; ++j) Xi += h * a[i][j] * k[j], dXi += h * a[i][j] * dk[j];
+      k[i] = arm.derivatives(t + c[i] * h, Xi, u);
+      dk[i] = two_link_dfdx(arm.x(), Xi, u) * dXi;
+    }
+    Eigen::Matrix4d step_J = Eigen::Matrix4d::Identity();
+    for (int i = 0; i < 6; ++i) xs += h * a[6][i] * k[i], step_J += h * a[6][i] * dk[i];
+    P = step_J * P;
+  }
+  const Eigen::Matrix4d Jp = J.topLeftCorner<4, 4>();
+  EXPECT_LT((Jp - P).cwiseAbs().maxCoeff(), 1e-7 * P.cwiseAbs().maxCoeff()) << "J =\n" << Jp << "\nanalytic\n" << P;
+  // And the plant state the loop reached is the stepped one (the same held input).
+  EXPECT_LT((lin.state().head<4>() - xs).cwiseAbs().maxCoeff(), 1e-12);
 }
 
 TEST(Linearization, LinearLoopIsExact) {
@@ -170,8 +283,11 @@ TEST(Analysis, LtiLoopExponentsAreLogsOfItsEigenvalues) {
   std::vector<double> finite;
   for (const auto& e : a.exponents)
     if (std::isfinite(e.value)) finite.push_back(e.value);
-  ASSERT_GE(finite.size(), 2u);
-  for (std::size_t i = 0; i < 2; ++i) EXPECT_NEAR(finite[i], std::log(mu[i]) / T, bias) << i;
+  ASSERT_EQ(finite.size(), 3u);  // the loop's three; the held output, overwritten every sample, is −inf
+  // The third, 20 times faster than the first, converges more slowly in Benettin's
+  // iteration: to 2e-3 of itself (0.135 1/s of 134.8 over the 200 s).
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_NEAR(finite[i], std::log(mu[i]) / T, std::max(bias, 2e-3 * std::abs(std::log(mu[i]) / T))) << i;
   EXPECT_NEAR(a.largest_non_neutral, std::log(mu[0]) / T, bias);
   EXPECT_TRUE(a.stable());
   EXPECT_EQ(a.neutral, 0);

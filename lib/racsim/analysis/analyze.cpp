@@ -143,8 +143,14 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
   Eigen::MatrixXd J(n, n), Phi(n, n), Mono = Eigen::MatrixXd::Identity(n, n);
   a.rho_max = 0;
   Eigen::MatrixXd tmp(n, n);
+  const long n_mid = n_from + ((n_to - n_from) / H / 2) * H;
+  bool marked = false;
   while (alive && lin.now() < n_to) {
     const double t0 = static_cast<double>(lin.now()) * h;
+    if (!marked && lin.now() >= n_mid && acc_count == 0) {
+      ben.mark();
+      marked = true;
+    }
     long done = 0;
     for (; done < H && alive; done += lin.base()) {
       alive = lin.step(J);
@@ -210,7 +216,7 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
   a.nominal = lin.result();
   a.to = std::min(a.to, static_cast<double>(lin.now()) * h);
 
-  const Eigen::VectorXd ex = ben.exponents();
+  const Eigen::VectorXd ex = ben.exponents(), ex2 = ben.second_half();
   a.largest = -std::numeric_limits<double>::infinity();
   a.largest_non_neutral = -std::numeric_limits<double>::infinity();
   a.largest_loop = -std::numeric_limits<double>::infinity();
@@ -227,8 +233,21 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
   }
   std::stable_sort(a.exponents.begin(), a.exponents.end(),
                    [](const Exponent& x, const Exponent& y) { return x.value > y.value; });
+  // The resolution: what a change of the states' units can move a finite window's exponent,
+  // and how far λ* still moves between the whole window and its second half.
   const double window = a.to - a.from;
   a.resolution = window > 0 ? std::log(D.maxCoeff() / D.minCoeff()) / window : HUGE_VAL;
+  a.largest_neutral = -std::numeric_limits<double>::infinity();
+  for (const auto& e : a.exponents)
+    if (e.neutral) a.largest_neutral = std::max(a.largest_neutral, e.value);
+  if (std::isfinite(a.largest_non_neutral))
+    for (int j = 0; j < k_exp; ++j)
+      if (ex(j) == a.largest_non_neutral && std::isfinite(ex2(j))) {
+        a.convergence = std::abs(ex(j) - ex2(j));
+        a.resolution = std::max(a.resolution, a.convergence);
+      }
+  // Every computed exponent neutral, with more not computed: λ* is not known.
+  a.all_neutral_of_k = k_exp < n && a.neutral == k_exp;
   a.plant_steps = lin.plant_steps();
   a.seconds = cpu_seconds() - cpu0;
   return a;
@@ -243,7 +262,10 @@ std::string Analysis::verdict() const {
     }
   std::string where_s = top ? " (" + top->where.summary() + ")" : "";
   std::string v;
-  if (diverged)
+  if (!diverged && all_neutral_of_k)
+    v = "undecided: the " + std::to_string(exponents.size()) +
+        " exponents computed are all neutral (--exponents more)";
+  else if (diverged)
     v = "unstable: the nominal run diverged at t = " + format_short(nominal.diverged_time, 4) + " s (" + nominal.reason +
         "); lambda* = " + format_short(largest_non_neutral, 4) + " 1/s before it" + where_s;
   else if (undecided())
@@ -255,6 +277,8 @@ std::string Analysis::verdict() const {
   else
     v = "stable: margin " + format_short(-largest_non_neutral, 4) + " 1/s (lambda* = " + format_short(largest_non_neutral, 4) +
         " 1/s" + where_s + ")";
+  if (neutral > 0 && largest_neutral > 0)
+    v += "; neutral estimate directions up to +" + format_short(largest_neutral, 3) + " 1/s";
   if (!frozen.empty()) {
     v += "; frozen-time rho max " + format_short(rho_max, 5) + " at t = " + format_short(rho_max_t, 4) + " s";
     if (rho_first_unstable) v += ", rho >= 1 first at t = " + format_short(*rho_first_unstable, 4) + " s";

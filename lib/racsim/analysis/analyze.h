@@ -48,8 +48,7 @@ struct AnalyzeOptions {
   int frozen_points = 0;
   /// The largest exponents computed (Benettin's Q is n_x x k); 0: all up to 64 states, else 32.
   int exponents = 0;
-  /// Benettin's QR once per this many hyperperiods at most (the product in between); more
-  /// often when the product's columns spread by more than 1e6.
+  /// Benettin's QR once per this many hyperperiods (the product in between).
   int qr_every = 1;
 };
 
@@ -95,6 +94,9 @@ struct Analysis {
   /// 1/s: ln(largest scale / smallest) / window, the most a finite window's exponent can move under a
   /// change of the states' units (the scaling's); an |exponent| below it is not resolved
   double resolution = 0;
+  double convergence = 0;       ///< |λ* over the window − λ* over its second half|, 1/s (in the resolution)
+  double largest_neutral = 0;   ///< the largest neutral exponent (−inf: none), reported apart
+  bool all_neutral_of_k = false;  ///< every computed exponent neutral, more not computed
   int neutral = 0;
 
   std::vector<FrozenPoint> frozen;
@@ -108,9 +110,11 @@ struct Analysis {
   long plant_steps = 0;  ///< integrator steps the analysis took (nominal and perturbed)
   double seconds = 0;    ///< its CPU time
 
-  bool stable() const { return !diverged && largest_non_neutral < 0; }
+  bool stable() const { return !diverged && !all_neutral_of_k && largest_non_neutral < 0; }
   /// λ* is within the window's resolution (and the nominal did not diverge): undecided.
-  bool undecided() const { return !diverged && std::abs(largest_non_neutral) < resolution; }
+  bool undecided() const {
+    return !diverged && (all_neutral_of_k || !(std::abs(largest_non_neutral) >= resolution));
+  }
   std::string verdict() const;  ///< one line: stable or not, the margin, what sets it
 };
 

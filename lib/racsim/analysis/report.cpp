@@ -76,6 +76,7 @@ std::string report_json(const Analysis& a, const std::string& output) {
   o << "{\"stable\":" << (a.stable() ? "true" : "false") << ",\"verdict\":" << jstr(a.verdict())
     << ",\"margin\":" << jnum(-a.largest_non_neutral) << ",\"lambda_star\":" << jnum(a.largest_non_neutral)
     << ",\"lambda_max\":" << jnum(a.largest) << ",\"lambda_loop\":" << jnum(a.largest_loop) << ",\"resolution\":" << jnum(a.resolution)
+    << ",\"convergence\":" << jnum(a.convergence) << ",\"lambda_neutral\":" << jnum(a.largest_neutral)
     << ",\"undecided\":" << (a.undecided() ? "true" : "false") << ",\"neutral\":" << a.neutral << ",\"diverged\":" << (a.diverged ? "true" : "false")
     << ",\"rho_max\":" << jnum(a.rho_max) << ",\"rho_max_t\":" << jnum(a.rho_max_t)
     << ",\"rho_first_unstable\":" << (a.rho_first_unstable ? jnum(*a.rho_first_unstable) : "null")
@@ -113,6 +114,8 @@ void write_analysis_h5(const std::string& path, const Analysis& a, const Analysi
   h5_attr(f, "lambda_max", &a.largest, 1);
   h5_attr(f, "lambda_loop", &a.largest_loop, 1);
   h5_attr(f, "resolution", &a.resolution, 1);
+  h5_attr(f, "convergence", &a.convergence, 1);
+  h5_attr(f, "lambda_neutral", &a.largest_neutral, 1);
   h5_attr(f, "rho_max", &a.rho_max, 1);
   h5_attr(f, "rho_max_t", &a.rho_max_t, 1);
   h5_attr(f, "neutral", static_cast<std::uint64_t>(a.neutral));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <cstdint>
 #include <numeric>
 
 #include "racsim/core/strings.h"
@@ -65,6 +66,33 @@ std::string Where::summary() const {
                                             format_short(100 * *j, 2) + " %)";
   }
   return out;
+}
+
+Benettin::Benettin(int n, int k) {
+  if (k < 0) k = n;
+  // A fixed pseudo-random start (splitmix64 of the index: the same bits with any compiler).
+  Eigen::MatrixXd G(n, k);
+  std::uint64_t z = 0x9e3779b97f4a7c15ULL;
+  for (Eigen::Index j = 0; j < G.cols(); ++j)
+    for (Eigen::Index i = 0; i < G.rows(); ++i) {
+      z += 0x9e3779b97f4a7c15ULL;
+      std::uint64_t x = z;
+      x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+      x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+      x ^= x >> 31;
+      G(i, j) = static_cast<double>(x >> 11) * 0x1.0p-53 - 0.5;
+    }
+  Eigen::HouseholderQR<Eigen::MatrixXd> qr(G);
+  Q_ = Eigen::MatrixXd::Identity(n, k);
+  qr.householderQ().applyThisOnTheLeft(Q_);
+  work_.resize(n, k);
+  sums_ = mark_sums_ = Eigen::VectorXd::Zero(k);
+  qr_ = Eigen::HouseholderQR<Eigen::MatrixXd>(n, k);
+}
+
+Eigen::VectorXd Benettin::second_half() const {
+  if (!(T_ > mark_T_)) return Eigen::VectorXd::Constant(sums_.size(), std::numeric_limits<double>::quiet_NaN());
+  return (sums_ - mark_sums_) / (T_ - mark_T_);
 }
 
 void Benettin::push(const Eigen::MatrixXd& Phi, double seconds) {

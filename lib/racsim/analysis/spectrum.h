@@ -37,14 +37,12 @@ Where where(const Eigen::VectorXd& v2, const std::vector<sim::StateEntry>& layou
 Where where(const Eigen::VectorXcd& v, const std::vector<sim::StateEntry>& layout, int dof);
 
 /// Benettin's QR iteration over maps pushed in time order, for the k largest exponents of
-/// n (Q is n x k: the k leading directions).
+/// n (Q is n x k: the k leading directions). Q starts as a fixed pseudo-random orthonormal
+/// basis (not the identity: a coordinate the maps annihilate, an overwritten held output,
+/// would hold a column at −inf for good and lose the exponent it should have found).
 class Benettin {
  public:
-  explicit Benettin(int n, int k = -1)
-      : Q_(Eigen::MatrixXd::Identity(n, k < 0 ? n : k)),
-        work_(n, k < 0 ? n : k),
-        sums_(Eigen::VectorXd::Zero(k < 0 ? n : k)),
-        qr_(n, k < 0 ? n : k) {}
+  explicit Benettin(int n, int k = -1);
   /// One more map Φ (x ← Φ x) after those before; `seconds` of time it spans.
   void push(const Eigen::MatrixXd& Phi, double seconds);
   /// λ_j in 1/s (−inf for a direction the maps annihilate), in the order of the iteration
@@ -53,12 +51,17 @@ class Benettin {
   /// The orthonormal directions now (column j: the Gram–Schmidt vector of λ_j).
   const Eigen::MatrixXd& directions() const { return Q_; }
   double seconds() const { return T_; }
+  /// Marks now as the middle of the window: second_half() gives the exponents since.
+  void mark() { mark_sums_ = sums_, mark_T_ = T_; }
+  /// λ_j over the time since mark() (its start-up alignment gone): with exponents(), a
+  /// measure of their convergence.
+  Eigen::VectorXd second_half() const;
 
  private:
   Eigen::MatrixXd Q_, work_;  // work_: Φ Q, then its R
-  Eigen::VectorXd sums_;
+  Eigen::VectorXd sums_, mark_sums_;
   Eigen::HouseholderQR<Eigen::MatrixXd> qr_;
-  double T_ = 0;
+  double T_ = 0, mark_T_ = 0;
 };
 
 /// Eigenvalues and eigenvectors of A after balancing (the state mixes rad, N*m and

@@ -73,9 +73,18 @@ class RecursiveLeastSquares {
     Psi_ -= Pphi * Pphi.transpose() / den;
   }
   const Eigen::Vector4d& theta() const { return theta_; }
+  /// θ and Ψ's upper triangle (Ψ is symmetric: its 16 entries are 10 states; written back
+  /// symmetric).
   void visit_state(StateVisitor& v, std::string_view owner) {
     v(owner, "theta", theta_.data(), 4, StateKind::estimate);
-    v(owner, "Psi", Psi_.data(), 16, StateKind::other);
+    double up[10];
+    int k = 0;
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i <= j; ++i) up[k++] = Psi_(i, j);
+    v(owner, "Psi", up, 10, StateKind::estimate);
+    k = 0;
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i <= j; ++i) Psi_(i, j) = Psi_(j, i) = up[k++];
   }
 
  private:
@@ -121,7 +130,7 @@ class MracLyapunov final : public SisoController {
   int parameter_count() const override { return 3; }
   void true_parameters(double m, double d, double k, double* out) const override;
   const char* name() const override { return "mrac"; }
-  void visit_state(StateVisitor& v) override { est_.visit_state(v, "mrac", "estimates", "estimates.in_prev", StateKind::estimate); }
+  void visit_state(StateVisitor& v) override { est_.visit_state(v, "mrac", "estimates", "estimates.in_prev", StateKind::estimate, true); }
   void copy_from(const SisoController& o) override { *this = dynamic_cast<const MracLyapunov&>(o); }
   const Eigen::Matrix2d& P() const { return P_; }
 

@@ -47,10 +47,11 @@ class TustinFilter {
     u_prev_.setZero();
   }
   /// Its state: x_{k-1} (as `field`) and u_{k-1} (as `field`_in).
+  /// `input_too`: its last input is of the same kind (an adaptation's memory), else per joint or other.
   void visit_state(StateVisitor& v, std::string_view owner, std::string_view field, std::string_view field_in,
-                   StateKind kind = StateKind::joints) {
+                   StateKind kind = StateKind::joints, bool input_too = false) {
     v(owner, field, x_.data(), static_cast<int>(x_.size()), kind);
-    v(owner, field_in, u_prev_.data(), static_cast<int>(u_prev_.size()), kind == StateKind::joints ? kind : StateKind::other);
+    v(owner, field_in, u_prev_.data(), static_cast<int>(u_prev_.size()), kind == StateKind::joints || input_too ? kind : StateKind::other);
   }
 
  private:

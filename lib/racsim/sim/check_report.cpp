@@ -1,5 +1,7 @@
 #include "racsim/sim/check_report.h"
 
+#include "racsim/control/config.h"
+
 #include "racsim/sim/run_size.h"
 
 #include <cmath>
@@ -72,6 +74,11 @@ std::vector<std::string> flex_report_lines(const Scenario& s, const FlexReport& 
 std::vector<std::string> siso_report_lines(const Scenario& s) {
   std::vector<std::string> out;
   const auto& c = s.controller;
+  if (!c.str && !c.mrac) {  // a blocks scheme on the mass-spring-damper: the general report follows
+    out.push_back("plant       mass-spring-damper m = " + format_number(s.plant.m) + " kg, d = " +
+                  format_number(s.plant.d) + " N*s/m, k = " + format_number(s.plant.k) + " N/m, as a one-joint arm");
+    return out;
+  }
   const std::string task = c.str ? c.str->task : c.mrac->task;
   const auto* t = c.tasks.find(task);
   const double T = t->period;
@@ -136,7 +143,8 @@ std::vector<std::string> report_lines(const Scenario& s, const std::string& sour
   out.push_back("scenario    " + s.name + (s.description.empty() ? "" : " — " + s.description));
   for (auto& line : kind.report(s)) out.push_back(line);
   for (const auto& w : s.warnings) out.push_back("  warning: " + w);
-  if (kind.siso) return out;  // the chapter 2 report covers its controller and integrator
+  // The chapter 2 report covers its controller and integrator.
+  if (kind.siso && control::is_siso_scheme(s.controller.scheme)) return out;
   const int n = kind.joints(s);
   const double h = s.integrator.step;
   const auto& ctl = s.controller;

@@ -18,8 +18,14 @@ PredictCriterion predict_criterion(const std::string& name) {
 const char* predict_criterion_name(PredictCriterion c) { return c == PredictCriterion::lyapunov ? "lyapunov" : "frozen"; }
 
 double predicted_margin(const analysis::Analysis& a, PredictCriterion c) {
-  if (c == PredictCriterion::frozen) return a.frozen.empty() ? NAN : 1.0 - a.rho_max;
-  if (a.diverged) return -HUGE_VAL;
+  if (a.diverged) return -HUGE_VAL;  // a nominal run that diverged is unstable by either criterion
+  if (c == PredictCriterion::frozen) {
+    if (a.frozen.empty()) return -HUGE_VAL;  // nothing analysed: not shown stable
+    for (const auto& p : a.frozen)
+      if (std::isnan(p.rho)) return -HUGE_VAL;
+    return 1.0 - a.rho_max;
+  }
+  if (a.all_neutral_of_k) return -HUGE_VAL;
   return -a.largest_non_neutral;
 }
 
@@ -33,7 +39,10 @@ PredictRow predict_point(const BoundSpec& spec, std::size_t point, PredictCriter
     one.seeds = 0;
     for (const auto& p : spec.params) one.sets.push_back(p + "=" + format_number(v));
     const sim::Scenario s = scenario_of(one, point);
-    const analysis::Analysis a = analysis::analyze(s, opt);
+    analysis::AnalyzeOptions o = opt;
+    if (c == PredictCriterion::frozen) o.frozen_points = 1 << 30;  // every hyperperiod: an episode is not missed
+    else o.frozen = false;
+    const analysis::Analysis a = analysis::analyze(s, o);
     ++row.analyses;
     row.plant_steps += a.plant_steps;
     return predicted_margin(a, c);
