@@ -7,9 +7,10 @@ outer grid's key, log-log.
       --series 'ONSET.csv:critical:measured onset (max |u| > 2000 N*m)' ... \\
       [--title T] [--xscale 1e3] [--xlabel 'feedback period (ms)'] [--ylabel ...] [--dpi 120]
 
-COLUMN is `critical` (the bisection over runs) or `predicted` (bound --predict). Series are
-drawn in order: odd ones dashed with filled markers (predictions, by convention: give them
-first), even ones solid with open markers, colours in pairs. Needs Debian's python3-matplotlib.
+COLUMN is `critical` (the bisection over runs) or `predicted` (bound --predict). Predicted
+series are dashed with filled markers, measured ones solid with open markers; colours go in
+pairs in the order given (predicted, then its measurement). --legend outside puts the legend
+beside the axes. Needs Debian's python3-matplotlib.
 """
 import argparse
 import csv
@@ -49,23 +50,33 @@ def main():
     ap.add_argument("--legend", default="lower left")
     ap.add_argument("--dpi", type=int, default=120)
     a = ap.parse_args()
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    outside = a.legend == "outside"
+    fig, ax = plt.subplots(figsize=(9.2, 4.4) if outside else (6.4, 4.4))
     colours = ["tab:blue", "tab:red", "tab:green", "tab:purple"]
     ylabel = a.ylabel
     for i, spec in enumerate(a.series):
         path, column, label = spec.split(":", 2)
         _, param, units, x, y = read(path, column)
         c = colours[(i // 2) % len(colours)]
-        style = dict(color=c, ls="--", marker="o" if i % 4 < 2 else "s") if i % 2 == 0 else \
-            dict(color=c, ls="-", marker="o" if i % 4 < 2 else "s", mfc="white")
+        marker = "os^D"[(i // 2) % 4]
+        style = dict(color=c, ls="--", marker=marker) if column == "predicted" else \
+            dict(color=c, ls="-", marker=marker, mfc="white")
         ax.loglog([v * a.xscale for v in x], y, label=label.replace("N*m", "N·m"), **style)
         if not ylabel:
             ylabel = f"critical {param.split('.')[-1]}" + (f" ({units.replace('*', '·')})" if units else "")
+    xticks = sorted({v * a.xscale for spec in a.series for v in read(spec.split(":", 2)[0], "critical")[3]
+                     if math.isfinite(v)})
+    ax.set_xticks(xticks)
+    ax.set_xticklabels([f"{v:g}" for v in xticks])
+    ax.minorticks_off()
     ax.set_xlabel(a.xlabel)
     ax.set_ylabel(ylabel)
     ax.grid(True, which="both", alpha=0.3)
     ax.set_title(a.title, fontsize=10)
-    ax.legend(fontsize=8, loc=a.legend, framealpha=0.9)
+    if outside:
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0), framealpha=0.9)
+    else:
+        ax.legend(fontsize=8, loc=a.legend, framealpha=0.9)
     fig.tight_layout()
     fig.savefig(a.output, dpi=a.dpi)
     print("wrote", a.output)

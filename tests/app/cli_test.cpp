@@ -537,7 +537,7 @@ TEST_F(Cli, BoundPredictsTheOnsetOfTheChapter5PdBurstsWithinItsStatedTolerance) 
   // run's max |u| exceeds 2000 N*m, four times the smooth runs' peak). The prediction is the
   // loop's first local loss of stability; a burst must then grow over the unstable episode to
   // reach 2000 N*m, so the measured onset lies above it, within 1.5 times (docs/analysis.md:
-  // 1.13 to 1.42 from 1 to 6 ms).
+  // 1.12 to 1.41 from 1 to 6 ms).
   const Out o = run("bound " RACSIM_SOURCE_DIR "/scenarios/thesis/ch5_pd.yaml --set 'expect={}' "
                     "--param controller.feedback.K1 --lo 50 --hi 100000 --log --rtol 0.01 --predict frozen "
                     "--u-max 2000 -o b.csv");
