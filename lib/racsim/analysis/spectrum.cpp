@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <numeric>
 
+#include "racsim/control/balance.h"
 #include "racsim/core/strings.h"
 
 namespace racsim::analysis {
@@ -115,39 +116,9 @@ Eigen::VectorXd Benettin::exponents() const {
   return sums_ / T_;
 }
 
-namespace {
-// Osborne's balancing by powers of 2 (exact: no rounding), as LAPACK's xGEBAL without
-// permutations: D^-1 A D with rows and columns of comparable norms; returns D's diagonal.
-Eigen::VectorXd balance(Eigen::MatrixXd& A) {
-  const Eigen::Index n = A.rows();
-  Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
-  for (int sweep = 0; sweep < 100; ++sweep) {
-    bool done = true;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      double c = 0, r = 0;
-      for (Eigen::Index j = 0; j < n; ++j)
-        if (j != i) c += std::abs(A(j, i)), r += std::abs(A(i, j));
-      if (c == 0 || r == 0) continue;
-      const double s = c + r;
-      double f = 1;
-      for (const double g = r / 2; c < g; c *= 4) f *= 2;
-      for (const double g = r * 2; c > g; c /= 4) f /= 2;
-      if ((c + r) / f < 0.95 * s) {
-        done = false;
-        A.row(i) /= f;
-        A.col(i) *= f;
-        d(i) *= f;
-      }
-    }
-    if (done) break;
-  }
-  return d;
-}
-}  // namespace
-
 EigenSystem eigen_sorted(const Eigen::MatrixXd& A0) {
   Eigen::MatrixXd A = A0;
-  const Eigen::VectorXd d = balance(A);
+  const Eigen::VectorXd d = control::balance(A);
   Eigen::EigenSolver<Eigen::MatrixXd> es(A, true);
   EigenSystem out;
   const Eigen::Index n = A.rows();

@@ -1,5 +1,7 @@
 #include "racsim/control/coupled_loop.h"
 
+#include "racsim/control/balance.h"
+
 #include <cmath>
 #include <numeric>
 
@@ -68,31 +70,6 @@ VectorXd push(VectorXd& z, int line, int delay, const VectorXd& out) {
   for (int k = delay; k >= 1; --k) z.segment(line + n * k, n) = z.segment(line + n * (k - 1), n);
   z.segment(line, n) = out;
   return z.segment(line + n * delay, n);
-}
-
-// Diagonal similarity scaling by powers of two (Parlett and Reinsch 1969) until every
-// row and column have norms of one order: the loop's states mix radians and torques of
-// 1e4 N*m, and without it the eigenvalues of the monodromy lose most of their digits.
-void balance(MatrixXd& A) {
-  const Eigen::Index n = A.rows();
-  for (bool done = false; !done;) {
-    done = true;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      double c = 0, r = 0;
-      for (Eigen::Index j = 0; j < n; ++j)
-        if (j != i) c += std::abs(A(j, i)), r += std::abs(A(i, j));
-      if (c == 0 || r == 0) continue;
-      const double s = c + r;
-      double f = 1;
-      for (const double g = r / 2; c < g; c *= 4) f *= 2;
-      for (const double g = r * 2; c > g; c /= 4) f /= 2;
-      if ((c + r) / f < 0.95 * s) {
-        done = false;
-        A.row(i) /= f;
-        A.col(i) *= f;
-      }
-    }
-  }
 }
 
 }  // namespace

@@ -9,7 +9,9 @@
 // Names: `owner` is the block or part ("plant", "feedforward", "held/feedback"),
 // `field` the array ("x_bar", "u_prev"). Views only: visiting allocates nothing.
 
+#include <algorithm>
 #include <string_view>
+#include <vector>
 
 namespace racsim {
 
@@ -23,6 +25,29 @@ class StateVisitor {
   virtual ~StateVisitor() = default;
   /// n doubles at p, of the given kind.
   virtual void operator()(std::string_view owner, std::string_view field, double* p, int n, StateKind kind) = 0;
+};
+
+/// Copies the state out to `at`, advancing it.
+struct StateCopyOut final : StateVisitor {
+  double* at = nullptr;
+  void operator()(std::string_view, std::string_view, double* p, int n, StateKind) override {
+    at = std::copy(p, p + n, at);
+  }
+};
+/// Writes the state from `at`, advancing it.
+struct StateCopyIn final : StateVisitor {
+  const double* at = nullptr;
+  void operator()(std::string_view, std::string_view, double* p, int n, StateKind) override {
+    std::copy(at, at + n, p);
+    at += n;
+  }
+};
+/// Appends the state to `out`.
+struct StateAppend final : StateVisitor {
+  std::vector<double>* out = nullptr;
+  void operator()(std::string_view, std::string_view, double* p, int n, StateKind) override {
+    out->insert(out->end(), p, p + n);
+  }
 };
 
 }  // namespace racsim

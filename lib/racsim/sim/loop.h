@@ -90,24 +90,12 @@ class RunLoop final : public Loop {
     size_ = lay.at;
   }
   void get(double* x) override {
-    struct G final : StateVisitor {
-      double* at;
-      void operator()(std::string_view, std::string_view, double* p, int n, StateKind) override {
-        std::copy(p, p + n, at);
-        at += n;
-      }
-    } g;
+    StateCopyOut g;
     g.at = x;
     run_->visit_state(g);
   }
   void set(const double* x) override {
-    struct S final : StateVisitor {
-      const double* at;
-      void operator()(std::string_view, std::string_view, double* p, int n, StateKind) override {
-        std::copy(at, at + n, p);
-        at += n;
-      }
-    } st;
+    StateCopyIn st;
     st.at = x;
     run_->visit_state(st);
     run_->after_state_set();

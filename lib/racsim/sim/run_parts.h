@@ -76,20 +76,11 @@ inline bool mark_diverged(const std::string& why, double t, RunResult& r) {
 /// Copies the visited state of `from` into `to` (two loops of one scenario) through `buffer`.
 template <class Run>
 void copy_visited(Run& from, Run& to, std::vector<double>& buffer) {
-  struct Gather final : StateVisitor {
-    std::vector<double>* b;
-    void operator()(std::string_view, std::string_view, double* p, int n, StateKind) override { b->insert(b->end(), p, p + n); }
-  } gather;
-  struct Scatter final : StateVisitor {
-    const double* at;
-    void operator()(std::string_view, std::string_view, double* p, int n, StateKind) override {
-      std::copy(at, at + n, p);
-      at += n;
-    }
-  } scatter;
   buffer.clear();
-  gather.b = &buffer;
+  StateAppend gather;
+  gather.out = &buffer;
   from.visit_state(gather);
+  StateCopyIn scatter;
   scatter.at = buffer.data();
   to.visit_state(scatter);
 }
