@@ -38,6 +38,7 @@ add_library(racsim_lib STATIC
   racsim/io/yaml_archive.cpp
   racsim/io/scenario_yaml.cpp
   racsim/io/hdf5_util.cpp
+  racsim/io/hdf5_reader.cpp
   racsim/io/hdf5_writer.cpp
   racsim/io/urdf_reader.cpp
   racsim/sweep/grid.cpp

@@ -25,7 +25,8 @@ racsim_test(control_test control/tustin_test.cpp control/blocks_test.cpp control
 racsim_test(sim_test sim/integrator_test.cpp sim/noise_test.cpp sim/scheduler_test.cpp sim/simulation_test.cpp
             sim/siso_simulation_test.cpp sim/flex_report_test.cpp sim/serial_simulation_test.cpp sim/ensemble_test.cpp)
 racsim_test(alloc_test sim/alloc_test.cpp)
-racsim_test(io_test io/scenario_yaml_test.cpp io/hdf5_writer_test.cpp io/urdf_reader_test.cpp io/output_file_test.cpp)
+racsim_test(io_test io/scenario_yaml_test.cpp io/hdf5_writer_test.cpp io/urdf_reader_test.cpp io/output_file_test.cpp
+                   io/hdf5_reader_test.cpp)
 racsim_test(cli_test app/cli_test.cpp)
 racsim_test(sweep_test sweep/sweep_test.cpp sweep/ensemble_sweep_test.cpp)
 racsim_test(design_test design/design_test.cpp)

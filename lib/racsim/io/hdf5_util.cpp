@@ -100,17 +100,6 @@ void h5_attr(hid_t obj, const char* name, const double* values, hsize_t n) {
   if (ok < 0) h5_fail(name, reason);
 }
 
-std::string h5_attr_string(hid_t obj, const char* name) {
-  const hid_t a = h5_check(H5Aopen(obj, name, H5P_DEFAULT), std::string("attribute ") + name);
-  const hid_t t = h5_vlen_string();
-  char* p = nullptr;
-  H5Aread(a, t, &p);
-  std::string s = p ? p : "";
-  H5free_memory(p);
-  H5Tclose(t), H5Aclose(a);
-  return s;
-}
-
 void h5_attr(hid_t obj, const char* name, const std::vector<std::string>& values) {
   std::vector<const char*> p;
   for (const auto& v : values) p.push_back(v.c_str());
@@ -122,32 +111,6 @@ void h5_attr(hid_t obj, const char* name, const std::vector<std::string>& values
   const std::string reason = ok < 0 ? h5_system_error() : std::string();
   H5Aclose(a), H5Sclose(sp), H5Tclose(t);
   if (ok < 0) h5_fail(name, reason);
-}
-
-std::vector<std::string> h5_attr_strings(hid_t obj, const char* name) {
-  const hid_t a = h5_check(H5Aopen(obj, name, H5P_DEFAULT), std::string("attribute ") + name);
-  const hid_t sp = H5Aget_space(a);
-  const hssize_t n = H5Sget_simple_extent_npoints(sp);
-  const bool scalar = H5Sget_simple_extent_type(sp) == H5S_SCALAR;
-  H5Sclose(sp);
-  const hid_t t = h5_vlen_string();
-  std::vector<char*> p(static_cast<std::size_t>(std::max<hssize_t>(n, 0)), nullptr);
-  const herr_t ok = p.empty() ? 0 : H5Aread(a, t, p.data());
-  std::vector<std::string> out;
-  for (char* c : p) {
-    out.emplace_back(c ? c : "");
-    H5free_memory(c);
-  }
-  H5Tclose(t), H5Aclose(a);
-  if (ok < 0) h5_fail(std::string("read attribute ") + name);
-  if (scalar) {  // the older layout: one string, a line each
-    std::vector<std::string> lines;
-    std::stringstream ss(out.empty() ? std::string() : out[0]);
-    for (std::string l; std::getline(ss, l);) lines.push_back(l);
-    return lines;
-  }
-  if (out.size() == 1 && out[0].empty()) out.clear();  // the empty list (see h5_attr)
-  return out;
 }
 
 void h5_make_dimension(hid_t ds, const char* name) {
@@ -267,14 +230,6 @@ void h5_nan_fill(hid_t dcpl) {
 void h5_nan_fill_attr(hid_t ds) {
   const double nan = std::nan("");
   h5_attr(ds, "_FillValue", &nan, 1);
-}
-
-std::uint64_t h5_attr_u64(hid_t obj, const char* name) {
-  const hid_t a = h5_check(H5Aopen(obj, name, H5P_DEFAULT), std::string("attribute ") + name);
-  std::uint64_t v = 0;
-  H5Aread(a, H5T_NATIVE_UINT64, &v);
-  H5Aclose(a);
-  return v;
 }
 
 hid_t h5_put_open(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n,

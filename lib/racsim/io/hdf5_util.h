@@ -70,10 +70,7 @@ void h5_put_strings(hid_t g, const std::string& name, const std::vector<std::str
 /// stored as one empty string (HDF5 has no empty array attribute that every reader takes).
 void h5_attr(hid_t obj, const char* name, const std::vector<std::string>& values);
 
-std::string h5_attr_string(hid_t obj, const char* name);
-/// A string-array attribute, or (racsim 0.1.0's files) a scalar string of lines split at '\n'.
-std::vector<std::string> h5_attr_strings(hid_t obj, const char* name);
-std::uint64_t h5_attr_u64(hid_t obj, const char* name);
+// Reading: io::H5Reader (hdf5_reader.h), which checks every object before it reads it.
 
 // ---- netCDF-4 dimensions (docs/output.md, "Dimensions") -----------------------------------
 // racsim's files follow the conventions netCDF-C and h5netcdf read: a dimension is a 1-D

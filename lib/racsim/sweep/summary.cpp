@@ -13,6 +13,7 @@
 
 #include "racsim/core/error.h"
 #include "racsim/core/strings.h"
+#include "racsim/io/hdf5_reader.h"
 #include "racsim/io/hdf5_util.h"
 #include "racsim/io/output_file.h"
 #include "racsim/io/scenario_yaml.h"
@@ -26,8 +27,6 @@ namespace {
 // ---- HDF5 helpers --------------------------------------------------------------------
 
 using io::h5_attr;
-using io::h5_attr_string;
-using io::h5_attr_u64;
 hid_t check(hid_t id, const std::string& what) { return io::h5_check(id, what); }
 hid_t vlen_string() { return io::h5_vlen_string(); }
 
@@ -42,46 +41,14 @@ using io::h5_put_strings;
 
 /// The unit of a swept key's value as a parsable unit string, or "" when the schema's is prose
 /// (a list's units, "parameter units"): the description then holds it.
+/// The most swept keys a summary may list (a grid of more axes is not a grid people sweep).
+constexpr std::size_t kMaxSweptKeys = 1000;
+
 std::string swept_unit(const std::string& path) {
   const std::string u = io::key_unit(path);
   if (u == "samples") return "1";  // a count
   if (u.find_first_of(", ") != std::string::npos || u.find("units") != std::string::npos) return "";
   return u;
-}
-
-hid_t open_ds(hid_t g, const std::string& name) { return check(H5Dopen2(g, name.c_str(), H5P_DEFAULT), "dataset " + name); }
-/// The dataset, which must hold n x cols values (the reads fill buffers of that size).
-hid_t open_ds(hid_t g, const std::string& name, std::size_t n, std::size_t cols) {
-  const hid_t d = open_ds(g, name);
-  const hid_t sp = H5Dget_space(d);
-  const hssize_t points = H5Sget_simple_extent_npoints(sp);
-  H5Sclose(sp);
-  if (points < 0 || static_cast<std::size_t>(points) != n * cols) {
-    H5Dclose(d);
-    throw std::runtime_error("dataset " + name + " holds " + std::to_string(points) + " values, not the " +
-                             std::to_string(n * cols) + " of its rows attribute");
-  }
-  return d;
-}
-std::vector<double> get_doubles(hid_t g, const std::string& name, std::size_t n, std::size_t cols) {
-  const hid_t d = open_ds(g, name, n, cols);
-  std::vector<double> v(n * cols);
-  if (n > 0) H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-  H5Dclose(d);
-  return v;
-}
-std::vector<std::string> get_strings(hid_t g, const std::string& name, std::size_t n) {
-  const hid_t d = open_ds(g, name, n, 1);
-  std::vector<char*> p(n, nullptr);
-  const hid_t t = vlen_string();
-  if (n > 0) H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data());
-  std::vector<std::string> out;
-  for (char* s : p) {
-    out.emplace_back(s ? s : "");
-    H5free_memory(s);
-  }
-  H5Tclose(t), H5Dclose(d);
-  return out;
 }
 
 bool numeric(const std::string& s) {
@@ -413,93 +380,91 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
   out.commit();
 }
 
-SweepTable read_table_h5(const std::string& path) {
-  io::h5_init();
-  if (::access(path.c_str(), R_OK) != 0) throw InputError(path + ": cannot open: " + std::strerror(errno));
-  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0) throw InputError(path + ": cannot open as HDF5");
+SweepTable read_table_h5(const std::string& path, std::size_t max_runs) {
+  // Every object checked for class, rank, shape and range before it is read (io::H5Reader):
+  // a shard may come from anywhere, and a forged one is bad input, never a crash.
+  const io::H5Reader h(path);
+  if (!h.has_attr("/", "kind"))
+    throw InputError(path + ": not a racsim sweep summary" +
+                     (h.has_attr("/", "racsim_version") ? std::string(" (it is the file of one racsim run)") : ""));
   SweepTable t;
-  try {
-    if (H5Aexists(f, "kind") <= 0 || h5_attr_string(f, "kind") != "racsim sweep")
-      throw InputError(path + ": not a racsim sweep summary" +
-                       (H5Aexists(f, "racsim_version") > 0 ? std::string(" (it is the file of one racsim run)") : ""));
-    t.version = h5_attr_string(f, "racsim_version");
-    t.id = h5_attr_string(f, "sweep_id");
-    t.scenario_yaml = h5_attr_string(f, "scenario");
-    t.source = h5_attr_string(f, "scenario_source");
-    t.grid_text = h5_attr_string(f, "grid");
-    t.paths = io::h5_attr_strings(f, "paths");  // an array, or (older files) one string of lines
-    t.seeds = H5Aexists(f, "seeds") > 0 ? h5_attr_u64(f, "seeds") : 0;
-    t.total = h5_attr_u64(f, "total_runs");
-    t.joints = H5Aexists(f, "joints") > 0 ? static_cast<int>(h5_attr_u64(f, "joints")) : 2;  // files before n joints: 2
-    t.shard = h5_attr_string(f, "shard");
-    const std::size_t n = h5_attr_u64(f, "rows");
-    const hid_t g = check(H5Gopen2(f, "runs", H5P_DEFAULT), "group runs");
-    for (auto [name, unit] : {std::pair{"max_abs_e", &t.e_unit}, std::pair{"max_abs_u", &t.u_unit}}) {
-      const hid_t d = open_ds(g, name);
-      if (H5Aexists(d, "units") > 0) *unit = h5_attr_string(d, "units");
-      H5Dclose(d);
-    }
-    std::vector<std::uint64_t> index, seed;
-    auto read_u64 = [&](const char* name, std::vector<std::uint64_t>& v) {
-      const hid_t d = open_ds(g, name, n, 1);
-      v.resize(n);
-      if (n > 0) H5Dread(d, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-      H5Dclose(d);
-    };
-    read_u64(H5Lexists(g, "run", H5P_DEFAULT) > 0 ? "run" : "index", index);  // "index" before the run dimension
-    read_u64("seed", seed);
-    const auto status = get_strings(g, "status", n), reason = get_strings(g, "reason", n);
-    const auto dt = get_doubles(g, "diverged_time", n, 1), wall = get_doubles(g, "wall_time", n, 1);
-    std::vector<std::vector<double>> cols;  // per metric, rows x width, in table order
-    const sim::Metrics shape(t.joints);
-    sim::for_each_metric(shape, [&](const char* name, int width, bool, const char*, const double*) {
-      const auto w = static_cast<std::size_t>(width);
-      if (H5Lexists(g, name, H5P_DEFAULT) > 0) cols.push_back(get_doubles(g, name, n, w));
-      else cols.emplace_back(n * w, NAN);  // a summary written before this metric existed (rms_u, int_e2, int_u2)
-    });
-    const hid_t vg = check(H5Gopen2(g, "values", H5P_DEFAULT), "group values");
-    std::vector<std::vector<std::string>> vals;
-    for (const auto& p : t.paths) {
-      const hid_t d = open_ds(vg, p);
-      const hid_t ty = H5Dget_type(d);
-      const bool str = H5Tget_class(ty) == H5T_STRING;
-      H5Tclose(ty), H5Dclose(d);
-      if (str) {
-        vals.push_back(get_strings(vg, p, n));
-      } else {
-        std::vector<std::string> sv;
-        for (double x : get_doubles(vg, p, n, 1)) sv.push_back(format_number(x));
-        vals.push_back(sv);
-      }
-    }
-    H5Gclose(vg), H5Gclose(g);
-    for (std::size_t i = 0; i < n; ++i) {
-      SweepRow r;
-      r.index = index[i];
-      for (auto& v : vals) r.values.push_back(v[i]);
-      auto& o = r.outcome;
-      o.status = run_status_from_name(status[i]);
-      o.reason = reason[i];
-      o.diverged_time = std::isnan(dt[i]) ? 0 : dt[i];
-      std::size_t c = 0;
-      o.metrics = sim::Metrics(t.joints);
-      sim::for_each_metric(o.metrics, [&](const char*, int width, bool, const char*, double* v) {
-        for (int j = 0; j < width; ++j) v[j] = cols[c][i * static_cast<std::size_t>(width) + static_cast<std::size_t>(j)];
-        ++c;
-      });
-      o.seed = seed[i];
-      o.wall_time = wall[i];
-      t.rows.push_back(std::move(r));
-    }
-  } catch (const InputError&) {
-    H5Fclose(f);
-    throw;
-  } catch (const std::exception& e) {  // a damaged or foreign file: bad input, not a failure of racsim
-    H5Fclose(f);
-    throw InputError(path + ": not a readable racsim sweep summary (" + e.what() + ")");
+  if (h.attr_string("/", "kind", 64) != "racsim sweep") throw InputError(path + ": not a racsim sweep summary (its kind is not \"racsim sweep\")");
+  t.version = h.attr_string("/", "racsim_version", 256);
+  t.id = h.attr_string("/", "sweep_id", 256);
+  t.scenario_yaml = h.attr_string("/", "scenario");
+  t.source = h.attr_string("/", "scenario_source", 4096);
+  t.grid_text = h.attr_string("/", "grid");
+  t.paths = h.attr_strings("/", "paths", kMaxSweptKeys);  // an array, or (older files) one string of lines
+  for (std::size_t k = 0; k < t.paths.size(); ++k) {
+    const std::string& p = t.paths[k];
+    if (p.empty() || p.find('/') != std::string::npos || p.front() == '.' || p.size() > 256)
+      h.refuse("attribute paths of /", "entry " + std::to_string(k) + " \"" + p + "\" is not a scenario key path");
+    for (std::size_t j = 0; j < k; ++j)
+      if (t.paths[j] == p) h.refuse("attribute paths of /", "the key " + p + " is listed twice");
   }
-  H5Fclose(f);
+  t.total = h.attr_u64("/", "total_runs", 0, max_runs);
+  t.seeds = h.has_attr("/", "seeds") ? h.attr_u64("/", "seeds", 1, std::max<std::size_t>(t.total, 1)) : 0;
+  if (t.seeds && t.total % t.seeds != 0)
+    h.refuse("attribute seeds of /", std::to_string(t.seeds) + " members per point do not divide total_runs " +
+                                      std::to_string(t.total));
+  // files before n joints: 2
+  t.joints = h.has_attr("/", "joints") ? static_cast<int>(h.attr_u64("/", "joints", 1, kMaxJoints)) : 2;
+  t.shard = h.attr_string("/", "shard", 64);
+  const std::size_t n = h.attr_u64("/", "rows", 0, t.total);
+  if (!h.has("/", "runs")) h.refuse("/runs", "missing (the group of the runs' rows)");
+  for (auto [name, unit] : {std::pair{"max_abs_e", &t.e_unit}, std::pair{"max_abs_u", &t.u_unit}})
+    if (h.has_attr(std::string("/runs/") + name, "units")) *unit = h.attr_string(std::string("/runs/") + name, "units", 64);
+  const std::vector<std::uint64_t> index = h.u64s("/runs", h.has("/runs", "run") ? "run" : "index", n);  // "index" before the run dimension
+  const std::vector<std::uint64_t> seed = h.u64s("/runs", "seed", n);
+  const auto status = h.strings("/runs", "status", n), reason = h.strings("/runs", "reason", n);
+  const auto dt = h.doubles("/runs", "diverged_time", n), wall = h.doubles("/runs", "wall_time", n);
+  std::vector<std::vector<double>> cols;  // per metric, rows x width, in table order
+  const sim::Metrics shape(t.joints);
+  sim::for_each_metric(shape, [&](const char* name, int width, bool per_joint, const char*, const double*) {
+    const auto w = static_cast<std::size_t>(width);
+    if (h.has("/runs", name)) cols.push_back(h.doubles("/runs", name, n, per_joint ? w : 0));
+    else cols.emplace_back(n * w, NAN);  // a summary written before this metric existed (rms_u, int_e2, int_u2)
+  });
+  std::vector<std::vector<std::string>> vals;
+  for (const auto& p : t.paths) {
+    if (h.dataset_class("/runs/values", p) == H5T_STRING) {
+      vals.push_back(h.strings("/runs/values", p, n));
+    } else {
+      std::vector<std::string> sv;
+      for (double x : h.doubles("/runs/values", p, n)) sv.push_back(format_number(x));
+      vals.push_back(sv);
+    }
+  }
+  std::vector<bool> seen(t.total, false);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (index[i] >= t.total)
+      h.refuse("/runs/run", "row " + std::to_string(i) + " is run " + std::to_string(index[i]) + ", beyond total_runs " +
+                                std::to_string(t.total));
+    if (seen[index[i]]) h.refuse("/runs/run", "run " + std::to_string(index[i]) + " appears twice");
+    seen[index[i]] = true;
+    SweepRow r;
+    r.index = index[i];
+    for (auto& v : vals) r.values.push_back(v[i]);
+    auto& o = r.outcome;
+    try {
+      o.status = run_status_from_name(status[i]);
+    } catch (const std::invalid_argument&) {
+      h.refuse("/runs/status", "row " + std::to_string(i) + ": expected completed, diverged, failed or timed_out, found \"" +
+                                   status[i].substr(0, 40) + "\"");
+    }
+    o.reason = reason[i];
+    o.diverged_time = std::isnan(dt[i]) ? 0 : dt[i];
+    std::size_t c = 0;
+    o.metrics = sim::Metrics(t.joints);
+    sim::for_each_metric(o.metrics, [&](const char*, int width, bool, const char*, double* v) {
+      for (int j = 0; j < width; ++j) v[j] = cols[c][i * static_cast<std::size_t>(width) + static_cast<std::size_t>(j)];
+      ++c;
+    });
+    o.seed = seed[i];
+    o.wall_time = wall[i];
+    t.rows.push_back(std::move(r));
+  }
+  std::sort(t.rows.begin(), t.rows.end(), [](const SweepRow& a, const SweepRow& b) { return a.index < b.index; });
   return t;
 }
 

@@ -253,14 +253,17 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
   if (opt.resume) {
     std::vector<SweepRow> prior;
     if (std::ifstream(opt.out).good()) {
-      const SweepTable old = read_table_h5(opt.out);
+      const SweepTable old = read_table_h5(opt.out, t.total);
       if (old.id != t.id)
         throw InputError("--resume: " + opt.out + " holds another sweep (id " + old.id + ", this one " + t.id + ")");
+      if (old.total != t.total || old.joints != t.joints || old.paths != t.paths || old.seeds != t.seeds)
+        throw InputError("--resume: " + opt.out + ": its total_runs, joints, paths or seeds are not this sweep's "
+                         "(a file of this sweep's id that was not written by it)");
       prior = old.rows;
     }
     for (auto& r : read_csv_rows(journal, t.paths.size(), t.joints)) prior.push_back(std::move(r));
     for (auto& r : prior)
-      if (r.outcome.status == RunStatus::completed || r.outcome.status == RunStatus::diverged)
+      if (r.index < t.total && (r.outcome.status == RunStatus::completed || r.outcome.status == RunStatus::diverged))
         done[r.index] = std::move(r);
   }
   std::vector<std::size_t> todo;
@@ -294,6 +297,9 @@ SweepTable merge_tables(const std::vector<SweepTable>& shards, std::vector<std::
   for (const auto& s : shards) {
     if (s.id != m.id)
       throw InputError("merge: shard " + s.shard + " belongs to another sweep (id " + s.id + ", the first is " + m.id + ")");
+    if (s.total != m.total || s.joints != m.joints || s.paths != m.paths || s.seeds != m.seeds)
+      throw InputError("merge: shard " + s.shard + " has the sweep's id but not its total_runs, joints, paths or seeds "
+                       "(a file that racsim did not write so)");
     for (const auto& r : s.rows) {
       auto [it, fresh] = rows.emplace(r.index, r);
       if (!fresh && csv_line(it->second, m.joints) != csv_line(r, m.joints))

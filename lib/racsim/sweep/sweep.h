@@ -84,7 +84,10 @@ std::vector<sim::EnsembleStats> point_stats(const SweepTable& t, std::vector<con
 /// HDF5 summary (layout in docs/sweeps.md), written to a temporary name and renamed.
 /// With seeds, /points holds one row of ensemble statistics per grid point in the table.
 void write_table_h5(const std::string& path, const SweepTable& t);
-SweepTable read_table_h5(const std::string& path);
+/// Reads a summary (or a shard) written by write_table_h5, as hostile data: every object checked
+/// before it is read (io::H5Reader); total_runs at most max_runs. InputError names the file and
+/// the object.
+SweepTable read_table_h5(const std::string& path, std::size_t max_runs = kDefaultMaxRuns);
 /// CSV summary: one header line, one line per row; numbers in shortest exact form.
 void write_table_csv(const std::string& path, const SweepTable& t);
 /// Journal: the CSV lines of finished runs, appended and flushed one by one,
