@@ -5,6 +5,8 @@
 // and the element or table row; physically odd data are warnings naming the link.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -243,9 +245,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadUrdf{"loop",
                 link("base", "") + link("a") + link("b") + joint("ja", "continuous", "base", "a") +
                     joint("jb", "continuous", "a", "b") + joint("jback", "continuous", "b", "a"),
-                ":5: link 'a': not a chain: it is the child of 2 joints (ja, jback), a loop"},
+                ":5:3: link 'a': not a chain: it is the child of 2 joints (ja, jback), a loop"},
         BadUrdf{"missing_inertial", link("base", "") + link("a", "") + joint("ja", "continuous", "base", "a"),
-                ":5: link 'a': missing <inertial>"},
+                ":5:3: link 'a': missing <inertial>"},
         BadUrdf{"negative_mass", link("base", "") + link("a", inertial(-2)) + joint("ja", "continuous", "base", "a"),
                 "link 'a': a negative mass"},
         BadUrdf{"negative_eigenvalue",
@@ -253,7 +255,7 @@ INSTANTIATE_TEST_SUITE_P(
                     joint("ja", "continuous", "base", "a"),
                 "link 'a': an inertia tensor with a negative eigenvalue"},
         BadUrdf{"unknown_joint_type", link("base", "") + link("a") + joint("ja", "revolut", "base", "a"),
-                ":8: joint 'ja': unknown joint type \"revolut\" (a serial arm takes revolute, continuous, prismatic, "
+                ":8:3: joint 'ja': unknown joint type \"revolut\" (a serial arm takes revolute, continuous, prismatic, "
                 "fixed); did you mean \"revolute\"?"},
         BadUrdf{"floating", link("base", "") + link("a") + joint("ja", "floating", "base", "a"),
                 "joint 'ja': type floating is not a joint of a serial arm"},
@@ -264,30 +266,121 @@ INSTANTIATE_TEST_SUITE_P(
                     link("a", "    <inertial><mass value=\"1\"/><inertia ixx=\"0,05\" iyy=\"0.01\" izz=\"0.01\" ixy=\"0\" "
                               "iyz=\"0\" ixz=\"0\"/></inertial>\n") +
                     joint("ja", "continuous", "base", "a"),
-                ":6: link 'a': <inertia ixx=\"0,05\">: expected a finite number (kg*m^2)"},
+                ":6:32: link 'a': <inertia ixx=\"0,05\">: expected a finite decimal number (kg*m^2)"},
         BadUrdf{"nan_mass",
                 link("base", "") + link("a", "    <inertial><mass value=\"nan\"/></inertial>\n") +
                     joint("ja", "continuous", "base", "a"),
-                ":6: link 'a': <mass value=\"nan\">: expected a finite number (kg)"},
+                ":6:15: link 'a': <mass value=\"nan\">: expected a finite decimal number (kg)"},
         // What the reader itself requires of the tree (urdfdom's parser required the same).
         BadUrdf{"revolute_without_limit", link("base", "") + link("a") + joint("ja", "revolute", "base", "a"),
-                ":8: joint 'ja': a revolute joint needs <limit>"},
+                ":8:3: joint 'ja': a revolute joint needs <limit>"},
         BadUrdf{"missing_child_link", link("base", "") + link("a") + joint("ja", "continuous", "base", "b"),
-                ":8: joint 'ja': its child link 'b' is not in the file"},
+                ":8:3: joint 'ja': its child link 'b' is not in the file"},
         BadUrdf{"two_roots",
                 link("base", "") + link("a") + link("other", "") + joint("ja", "continuous", "base", "a"),
                 "two root links, 'base' and 'other'"},
         BadUrdf{"duplicate_link", link("base", "") + link("a") + link("a") + joint("ja", "continuous", "base", "a"),
-                ":8: link 'a': a second link of this name"},
+                ":8:3: link 'a': a second link of this name"},
         BadUrdf{"inertia_incomplete",
                 link("base", "") + link("a", "    <inertial><mass value=\"1\"/><inertia ixx=\"0.1\"/></inertial>\n") +
                     joint("ja", "continuous", "base", "a"),
-                ":5: link 'a': <inertial> without <inertia ixy>"},
+                ":5:3: link 'a': <inertial> without <inertia ixy>"},
         BadUrdf{"short_origin",
                 link("base", "") + link("a") +
                     "  <joint name=\"ja\" type=\"continuous\"><parent link=\"base\"/><child link=\"a\"/>"
                     "<origin xyz=\"0 0.5\"/></joint>\n",
-                ":8: joint 'ja': <origin xyz=\"0 0.5\">: expected 3 finite numbers (m)"}));
+                ":8:76: joint 'ja': <origin xyz=\"0 0.5\">: expected 3 finite decimal numbers (m)"},
+        // Issue 20: the joint data checked as the DH table's, numbers decimal only, derived quantities finite.
+        BadUrdf{"hex_mass",
+                link("base", "") + link("a", "    <inertial><mass value=\"0x10\"/></inertial>\n") +
+                    joint("ja", "continuous", "base", "a"),
+                ":6:15: link 'a': <mass value=\"0x10\">: expected a finite decimal number (kg)"},
+        BadUrdf{"limits_reversed", link("base", "") + link("a") +
+                                       joint("ja", "revolute", "base", "a", "<limit lower=\"1\" upper=\"-1\" effort=\"1\" velocity=\"1\"/>"),
+                "joint 'ja': <limit lower=\"1\" upper=\"-1\">: expected lower <= upper"},
+        BadUrdf{"negative_effort", link("base", "") + link("a") +
+                                       joint("ja", "revolute", "base", "a", "<limit lower=\"-1\" upper=\"1\" effort=\"-1\" velocity=\"1\"/>"),
+                "joint 'ja': <limit effort=\"-1\">: expected a number >= 0 (N*m or N), found -1"},
+        BadUrdf{"negative_velocity", link("base", "") + link("a") +
+                                         joint("ja", "revolute", "base", "a", "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"-2\"/>"),
+                "<limit velocity=\"-2\">: expected a number >= 0"},
+        BadUrdf{"negative_damping", link("base", "") + link("a") + joint("ja", "continuous", "base", "a", "<dynamics damping=\"-1\"/>"),
+                "<dynamics damping=\"-1\">: expected a number >= 0"},
+        BadUrdf{"negative_friction", link("base", "") + link("a") + joint("ja", "continuous", "base", "a", "<dynamics friction=\"-1\"/>"),
+                "<dynamics friction=\"-1\">: expected a number >= 0"},
+        BadUrdf{"overflowing_parallel_axis",
+                link("base", "") + link("a", "    <inertial><origin xyz=\"1e10 0 0\"/><mass value=\"1e300\"/><inertia ixx=\"1\" "
+                                             "iyy=\"1\" izz=\"1\" ixy=\"0\" iyz=\"0\" ixz=\"0\"/></inertial>\n") +
+                    joint("ja", "continuous", "base", "a"),
+                ":5:3: link 'a': its mass, centre of mass and inertia (with the fixed links lumped into it) are not finite"}));
+
+// The text around and inside <robot>, checked before TinyXML parses it.
+TEST(Urdf, OneRobotElementAndNothingAfterIt) {
+  const std::string arm = link("base", "") + link("a") + joint("ja", "continuous", "base", "a");
+  auto raw = [&](const std::string& name, const std::string& text) {
+    const fs::path p = scratch() / (name + ".urdf");
+    std::ofstream(p) << text;
+    return error_of(p.string());
+  };
+  const std::string robot = "<robot name=\"r\">\n" + arm + "</robot>\n";
+  EXPECT_NE(raw("second", robot + "<robot name=\"s\"/>\n").find(":9:1: a second top-level element <robot>"), std::string::npos);
+  EXPECT_NE(raw("text_after", robot + "words\n").find(":9:1: text after </robot>"), std::string::npos);
+  EXPECT_NE(raw("control", robot + "\x01").find(":9:1: a control character (0x01)"), std::string::npos);
+  EXPECT_NE(raw("not_robot", "<rob/>\n").find(":1:1: not a URDF file: the top element is <rob>"), std::string::npos);
+  std::string deep = "<robot name=\"r\">";
+  for (int k = 0; k < 30000; ++k) deep += "<a>";
+  EXPECT_NE(raw("deep", deep).find(":1:206: XML nested more than 64 levels deep"), std::string::npos);  // the 64th <a>
+  std::string many = "<robot name=\"r\">";
+  for (std::size_t k = 0; k < kMaxUrdfLinks + 1; ++k) many += "<link name=\"l" + std::to_string(k) + "\"/>";
+  EXPECT_NE(raw("many", many + "</robot>").find("more than 10000 links (the limit)"), std::string::npos);
+  // Comments, a declaration and whitespace around the element are XML, and fine.
+  std::vector<std::string> w;
+  const fs::path ok = scratch() / "ok.urdf";
+  std::ofstream(ok) << "<?xml version=\"1.0\"?>\n<!-- a comment -->\n" << robot << "<!-- after -->\n\n";
+  EXPECT_EQ(read_urdf(ok.string(), &w).dof(), 1);
+}
+
+// An axis of huge or tiny components keeps its direction (it was z, or "a zero axis").
+TEST(Urdf, AxisDirectionOfHugeAndTinyComponents) {
+  std::vector<std::string> w;
+  for (const char* axis : {"1e200 1e200 0", "1e-200 1e-200 0", "1 1 0"}) {
+    const std::string body = link("base", "") + link("a") +
+                             "  <joint name=\"ja\" type=\"continuous\"><parent link=\"base\"/><child link=\"a\"/><axis xyz=\"" +
+                             axis + "\"/></joint>\n";
+    const model::SerialDescription d = read_urdf(write_urdf("axis", body), &w);
+    // The joint's z axis, in the parent's frame: RA z.
+    const Eigen::Vector3d z = d.links[0].RA * Eigen::Vector3d::UnitZ();
+    EXPECT_NEAR(z.x(), std::sqrt(0.5), 1e-12) << axis;
+    EXPECT_NEAR(z.y(), std::sqrt(0.5), 1e-12) << axis;
+    EXPECT_NEAR(z.z(), 0, 1e-12) << axis;
+  }
+}
+
+// Long chains of fixed links, after the last joint (lumped: once a recursion that overflowed the
+// stack at 30 000) and before the first (folded: once quadratic), read in linear time.
+TEST(Urdf, LongFixedChainsAreLumpedAndFolded) {
+  const int n = 9000;
+  std::string after = link("base", "") + link("l0") + joint("j", "continuous", "base", "l0");
+  std::string before = link("base", "");
+  for (int k = 1; k <= n; ++k) {
+    after += link("l" + std::to_string(k), inertial(0.5)) +
+             joint("f" + std::to_string(k), "fixed", "l" + std::to_string(k - 1), "l" + std::to_string(k));
+    before += link("b" + std::to_string(k), "") +
+              joint("g" + std::to_string(k), "fixed", k == 1 ? "base" : "b" + std::to_string(k - 1), "b" + std::to_string(k));
+  }
+  before += link("tip") + joint("j", "continuous", "b" + std::to_string(n), "tip");
+  std::vector<std::string> w;
+  const auto t0 = std::chrono::steady_clock::now();
+  const model::SerialDescription a = read_urdf(write_urdf("after", after), &w);
+  const model::SerialDescription b = read_urdf(write_urdf("before", before), &w);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(a.dof(), 1);
+  ASSERT_EQ(b.dof(), 1);
+  EXPECT_NEAR(a.links[0].m, 1 + 0.5 * n, 1e-9);  // the joint's link and every fixed link below it
+  EXPECT_NEAR(a.links[0].c.z(), 0.5 * 0.5 * (n * (n + 1) / 2.0) / (1 + 0.5 * n), 1e-6);  // each 0.5 m further up
+  EXPECT_NEAR(b.links[0].pA.z(), 0.5 * (n + 1), 1e-6);  // the fixed origins folded into the joint's
+  EXPECT_LT(took, 5.0);
+}
 
 std::string load_error(const std::string& yaml) {
   try {
@@ -378,7 +471,7 @@ TEST(SerialScenario, BadDhTablesAndSizesAreLocated) {
   const std::string p = write_urdf("scen", link("base", "") + link("a", "") + joint("ja", "continuous", "base", "a"));
   msg = load_error("plant: {type: serial, urdf: " + p + "}\n");
   EXPECT_EQ(msg.rfind("s.yaml:1:", 0), 0u) << msg;
-  EXPECT_NE(msg.find("plant.urdf: " + p + ":5: link 'a': missing <inertial>"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("plant.urdf: " + p + ":5:3: link 'a': missing <inertial>"), std::string::npos) << msg;
   // The two-link table itself loads, and the resolved scenario reads back to itself.
   const sim::Scenario s = load_scenario_text(y, "s.yaml");
   EXPECT_EQ(sim::joints(s), 2);

@@ -12,6 +12,7 @@
 #include "racsim/io/input_file.h"
 #include "racsim/io/urdf_reader.h"
 #include "racsim/io/yaml_guard.h"
+#include "racsim/model/serial_arm.h"
 #include "racsim/model/serial_description.h"
 #include "racsim/sim/plant_checks.h"
 
@@ -142,12 +143,41 @@ void check_arm(const model::PlantConfig& p, const model::SerialDescription& d, c
   for (std::size_t i = 0; i < d.links.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (d.links[i].name == d.links[j].name) {
-        const std::string key = "plant.links." + std::to_string(i) + ".name";
-        fail(urdf ? node_at(plant, {"urdf"}) : node_at(plant, {"links", std::to_string(i), "name"}),
-             urdf ? "plant.urdf" : key, src,
-             "link " + std::to_string(i + 1) + " is named '" + d.links[i].name + "' as link " +
-                 std::to_string(j + 1) + " is: events name the links, so their names must differ");
+        const std::string what = "link " + std::to_string(i + 1) + " is named '" + d.links[i].name + "' as link " +
+                                 std::to_string(j + 1) + " is: events name the links, so their names must differ";
+        if (urdf) fail(node_at(plant, {"urdf"}), "plant.urdf", src, what);
+        // At a name the user wrote (the other is the default link<i>), else at the link itself.
+        for (const std::size_t k : {i, j})
+          if (const YAML::Node n = node_at(plant, {"links", std::to_string(k), "name"}); n && n.Mark().line >= 0)
+            fail(n, "plant.links." + std::to_string(k) + ".name", src, what);
+        fail(node_at(plant, {"links", std::to_string(i)}), "plant.links." + std::to_string(i), src,
+             what + " (the default name link" + std::to_string(i + 1) + ")");
       }
+}
+
+// Every derived quantity of the arm finite: each link's parallel-axis terms (m c, m |c|^2), the
+// joint frames' offsets, and the mass matrix and gravity load at q = 0 (inputs finite one by one
+// can still overflow: m = 1e300 at 1e10 m).
+void check_arm_finite(const model::PlantConfig& p, const YAML::Node& root, const Source& src) {
+  const bool urdf = !p.urdf.empty();
+  const YAML::Node plant = node_at(root, {"plant"});
+  const auto& d = *p.arm;
+  auto refuse = [&](const std::string& what) {
+    const YAML::Node at = node_at(plant, {urdf ? "urdf" : "dh"});
+    fail(at ? at : plant, urdf ? "plant.urdf" : "plant.dh", src,
+         what + ": not finite in double precision (an input too large for the arm's dynamics)");
+  };
+  for (std::size_t i = 0; i < d.links.size(); ++i) {
+    const auto& l = d.links[i];
+    const double parallel = l.m * l.c.squaredNorm();
+    if (!std::isfinite(parallel) || !(l.m * l.c).allFinite() || !l.Ic.allFinite() || !l.pA.allFinite() ||
+        !l.pP.allFinite() || !l.RA.allFinite() || !l.RP.allFinite())
+      refuse("link " + l.name + ": its mass, centre of mass, inertia or frame offsets");
+  }
+  const model::SerialArm arm(p.arm);
+  const JVec q0 = JVec::Zero(d.dof());
+  if (!arm.mass_matrix(q0).allFinite()) refuse("the mass matrix at q = 0");
+  if (!arm.gravity_torque(q0).allFinite()) refuse("the gravity load at q = 0");
 }
 
 /// The serial arm of plant.urdf (read here, relative to the scenario's folder) or plant.dh.
@@ -174,6 +204,7 @@ void attach_arm(sim::Scenario& s, const YAML::Node& root, const Source& src) {
   check_arm(p, d, root, src);
   model::apply_drives_and_base(p, d);
   p.arm = std::make_shared<const model::SerialDescription>(std::move(d));
+  check_arm_finite(p, root, src);
 }
 
 // The run's size, reported at the key that sets it: duration (or integrator.step when only

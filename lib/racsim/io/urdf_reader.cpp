@@ -5,12 +5,16 @@
 #include <tinyxml.h>
 #include <urdf_model/model.h>
 
+#include <cctype>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <fstream>
 #include <locale>
 #include <map>
 #include <memory>
+#include <set>
 #include <sstream>
 
 #include "racsim/core/error.h"
@@ -26,8 +30,20 @@ namespace {
 
 // Where each <link> and <joint> starts, by name (for the messages).
 struct Lines {
-  std::map<std::string, int> link, joint;
+  std::map<std::string, std::string> link, joint;  // ":line:column"
 };
+
+// "<path>:<line>:<column>: ", where an element starts.
+std::string at_element(const std::string& path, const TiXmlElement* el) {
+  return path + ":" + std::to_string(el->Row()) + ":" + std::to_string(el->Column()) + ": ";
+}
+
+// "<path>:<line>:<column>: link 'name': " (the line and column when the element is known).
+std::string located(const std::string& path, const std::map<std::string, std::string>& where, const char* what,
+                    const std::string& name) {
+  const auto it = where.find(name);
+  return path + (it != where.end() ? it->second : std::string()) + ": " + what + " '" + name + "': ";
+}
 
 Lines element_lines(const TiXmlDocument& doc) {
   Lines l;
@@ -35,37 +51,173 @@ Lines element_lines(const TiXmlDocument& doc) {
   for (const TiXmlElement* e = robot ? robot->FirstChildElement() : nullptr; e; e = e->NextSiblingElement()) {
     const char* name = e->Attribute("name");
     if (!name) continue;
-    if (e->ValueStr() == "link") l.link[name] = e->Row();
-    if (e->ValueStr() == "joint") l.joint[name] = e->Row();
+    const std::string at = ":" + std::to_string(e->Row()) + ":" + std::to_string(e->Column());
+    if (e->ValueStr() == "link") l.link[name] = at;
+    if (e->ValueStr() == "joint") l.joint[name] = at;
   }
   return l;
 }
 
+// The text before TinyXML sees it (TinyXML parses nesting recursively and keeps no trace of
+// what follows the root element): control characters, nesting depth, element and link counts,
+// one <robot> element and nothing but comments and whitespace around it. Linear in the text.
+void check_xml_shape(const std::string& xml, const std::string& path) {
+  int line = 1, col = 1;
+  std::size_t i = 0;
+  auto where = [&]() { return path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": "; };
+  auto advance = [&](std::size_t to) {
+    for (; i < to && i < xml.size(); ++i) {
+      if (xml[i] == '\n') ++line, col = 1;
+      else ++col;
+    }
+  };
+  auto skip_past = [&](const char* end, const char* what) {
+    const std::size_t at = xml.find(end, i);
+    if (at == std::string::npos) throw InputError(where() + "not valid XML: " + what + " never ends");
+    advance(at + std::strlen(end));
+  };
+  for (std::size_t k = 0; k < xml.size(); ++k) {  // XML 1.0 has no other control characters
+    const auto c = static_cast<unsigned char>(xml[k]);
+    if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f) {
+      advance(k);
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02x", c);
+      throw InputError(where() + "a control character (" + hex + ") in the file: not XML text");
+    }
+  }
+  int depth = 0;
+  std::size_t elements = 0, links = 0;
+  bool root_seen = false, root_closed = false;
+  while (i < xml.size()) {
+    const char c = xml[i];
+    if (c != '<') {
+      if (depth == 0 && !std::isspace(static_cast<unsigned char>(c)))
+        throw InputError(where() + (root_closed ? "text after </robot>: a URDF file is one <robot> element"
+                                                : "text before <robot>: a URDF file is one <robot> element"));
+      advance(i + 1);
+      continue;
+    }
+    if (xml.compare(i, 4, "<!--") == 0) {
+      skip_past("-->", "a comment");
+      continue;
+    }
+    if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      skip_past("]]>", "a CDATA section");
+      continue;
+    }
+    if (xml.compare(i, 2, "<?") == 0) {
+      skip_past("?>", "a processing instruction");
+      continue;
+    }
+    if (xml.compare(i, 2, "<!") == 0) {
+      if (root_seen) throw InputError(where() + "a <!...> declaration inside or after <robot>");
+      skip_past(">", "a declaration");
+      continue;
+    }
+    const bool closing = xml.compare(i, 2, "</") == 0;
+    const int tag_line = line, tag_col = col;
+    const std::size_t name_at = i + (closing ? 2 : 1);
+    std::size_t name_end = name_at;
+    while (name_end < xml.size() && !std::isspace(static_cast<unsigned char>(xml[name_end])) && xml[name_end] != '>' &&
+           xml[name_end] != '/')
+      ++name_end;
+    const std::string name = xml.substr(name_at, std::min<std::size_t>(name_end - name_at, 64));
+    // To the tag's end, past quoted attribute values.
+    std::size_t k = name_end;
+    char quote = 0;
+    for (; k < xml.size(); ++k) {
+      if (quote) {
+        if (xml[k] == quote) quote = 0;
+      } else if (xml[k] == '"' || xml[k] == '\'') {
+        quote = xml[k];
+      } else if (xml[k] == '>') {
+        break;
+      }
+    }
+    if (k >= xml.size()) throw InputError(where() + "not valid XML: the tag <" + name + " never ends");
+    const bool empty = !closing && k > name_end && xml[k - 1] == '/';
+    auto at_tag = [&]() { return path + ":" + std::to_string(tag_line) + ":" + std::to_string(tag_col) + ": "; };
+    if (closing) {
+      if (--depth == 0) root_closed = true;
+    } else {
+      if (depth == 0) {
+        if (root_seen)
+          throw InputError(at_tag() + "a second top-level element <" + name + ">: a URDF file is one <robot> element");
+        if (name != "robot") throw InputError(at_tag() + "not a URDF file: the top element is <" + name + ">, not <robot>");
+        root_seen = true;
+      }
+      if (++elements > kMaxUrdfElements)
+        throw InputError(at_tag() + "more than " + std::to_string(kMaxUrdfElements) + " XML elements (the limit)");
+      if (depth == 1 && name == "link" && ++links > kMaxUrdfLinks)
+        throw InputError(at_tag() + "more than " + std::to_string(kMaxUrdfLinks) + " links (the limit)");
+      if (!empty && ++depth > kMaxUrdfDepth)
+        throw InputError(at_tag() + "XML nested more than " + std::to_string(kMaxUrdfDepth) + " levels deep (the limit)");
+      if (empty && depth == 0) root_closed = true;
+    }
+    advance(k + 1);
+  }
+}
+
 // The numbers the model is read from, checked first with their lines (a value such as "0,05"
 // or "nan" is an error, never a 0 that would make a link silently massless).
+
+// A decimal number as XML Schema's xs:double writes it, without its special values: an optional
+// sign, digits with an optional point, an optional exponent (not 0x10, which strtod takes for 16).
+bool decimal(const std::string& w) {
+  std::size_t k = 0;
+  auto digits = [&]() {
+    std::size_t n = 0;
+    while (k < w.size() && std::isdigit(static_cast<unsigned char>(w[k]))) ++k, ++n;
+    return n;
+  };
+  if (k < w.size() && (w[k] == '+' || w[k] == '-')) ++k;
+  std::size_t n = digits();
+  if (k < w.size() && w[k] == '.') ++k, n += digits();
+  if (n == 0) return false;
+  if (k < w.size() && (w[k] == 'e' || w[k] == 'E')) {
+    ++k;
+    if (k < w.size() && (w[k] == '+' || w[k] == '-')) ++k;
+    if (digits() == 0) return false;
+  }
+  return k == w.size();
+}
+
+// The numbers of an attribute (none when it is absent), each decimal and finite; an InputError
+// at the element otherwise.
+std::vector<double> numbers_of(const TiXmlElement* owner, const char* what, const TiXmlElement* el, const char* attr,
+                               int count, const char* unit, const std::string& path) {
+  const char* text = el ? el->Attribute(attr) : nullptr;
+  if (!text) return {};
+  std::istringstream ss(text);
+  ss.imbue(std::locale::classic());
+  std::vector<double> v;
+  bool ok = true;
+  for (std::string word; ss >> word;) {
+    double x = NAN;
+    if (decimal(word)) {
+      std::istringstream ws(word);
+      ws.imbue(std::locale::classic());
+      if (!(ws >> x)) x = NAN;  // beyond double's range
+    }
+    ok = ok && std::isfinite(x);
+    v.push_back(x);
+  }
+  if (ok && static_cast<int>(v.size()) == count) return v;
+  const char* name = owner->Attribute("name");
+  throw InputError(at_element(path, el) + what + " '" + (name ? name : "?") + "': <" + el->ValueStr() + " " + attr +
+                   "=\"" + text + "\">: expected " +
+                   (count == 1 ? std::string("a finite decimal number") : std::to_string(count) + " finite decimal numbers") +
+                   " (" + unit + ")");
+}
+
+// The numbers the model is read from, checked first with their lines and columns (a value such
+// as "0,05", "nan" or "0x10" is an error, never a value that would make a link silently
+// massless), and the joints' <limit>, <dynamics> and <axis> as the DH table's drives are
+// checked: limits ordered, effort, velocity, damping and friction not negative, an axis with a
+// direction.
 void check_numbers(const TiXmlElement* robot, const std::string& path) {
   auto check = [&](const TiXmlElement* owner, const char* what, const TiXmlElement* el, const char* attr, int count,
-                   const char* unit) {
-    const char* text = el ? el->Attribute(attr) : nullptr;
-    if (!text) return;
-    std::istringstream ss(text);
-    ss.imbue(std::locale::classic());
-    int found = 0;
-    bool ok = true;
-    std::string word;
-    while (ss >> word) {
-      char* end = nullptr;
-      const double x = std::strtod(word.c_str(), &end);
-      ok = ok && end == word.c_str() + word.size() && std::isfinite(x);
-      ++found;
-    }
-    if (ok && found == count) return;
-    const char* name = owner->Attribute("name");
-    throw InputError(path + ":" + std::to_string(el->Row()) + ": " + what + " '" + (name ? name : "?") + "': <" +
-                     el->ValueStr() + " " + attr + "=\"" + text + "\">: expected " +
-                     (count == 1 ? std::string("a finite number") : std::to_string(count) + " finite numbers") + " (" +
-                     unit + ")");
-  };
+                   const char* unit) { return numbers_of(owner, what, el, attr, count, unit, path); };
   for (const TiXmlElement* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
     const TiXmlElement* in = e->FirstChildElement("inertial");
     if (!in) continue;
@@ -76,16 +228,32 @@ void check_numbers(const TiXmlElement* robot, const std::string& path) {
     check(e, "link", in->FirstChildElement("origin"), "rpy", 3, "rad");
   }
   for (const TiXmlElement* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
+    const char* jn = e->Attribute("name");
+    const std::string joint = std::string("joint '") + (jn ? jn : "?") + "': ";
     check(e, "joint", e->FirstChildElement("origin"), "xyz", 3, "m");
     check(e, "joint", e->FirstChildElement("origin"), "rpy", 3, "rad");
-    check(e, "joint", e->FirstChildElement("axis"), "xyz", 3, "1");
+    const TiXmlElement* axis = e->FirstChildElement("axis");
+    const std::vector<double> a = check(e, "joint", axis, "xyz", 3, "1");
+    if (!a.empty() && a[0] == 0 && a[1] == 0 && a[2] == 0)
+      throw InputError(at_element(path, axis) + joint + "<axis xyz=\"" + axis->Attribute("xyz") +
+                       "\">: expected a direction, found the zero vector");
+    // A value that must not be negative, as the DH table's drives (B, Tc) and limits.
+    const auto not_negative = [&](const TiXmlElement* el, const char* attr, const char* unit) {
+      const std::vector<double> v = check(e, "joint", el, attr, 1, unit);
+      if (!v.empty() && v[0] < 0)
+        throw InputError(at_element(path, el) + joint + "<" + el->ValueStr() + " " + attr + "=\"" + el->Attribute(attr) +
+                         "\">: expected a number >= 0 (" + unit + "), found " + format_number(v[0]));
+    };
     const TiXmlElement* dyn = e->FirstChildElement("dynamics");
-    check(e, "joint", dyn, "damping", 1, "N*m*s/rad or N*s/m");
-    check(e, "joint", dyn, "friction", 1, "N*m or N");
+    not_negative(dyn, "damping", "N*m*s/rad or N*s/m");
+    not_negative(dyn, "friction", "N*m or N");
     const TiXmlElement* lim = e->FirstChildElement("limit");
-    for (const char* c : {"lower", "upper"}) check(e, "joint", lim, c, 1, "rad or m");
-    check(e, "joint", lim, "velocity", 1, "rad/s or m/s");
-    check(e, "joint", lim, "effort", 1, "N*m or N");
+    const auto lower = check(e, "joint", lim, "lower", 1, "rad or m"), upper = check(e, "joint", lim, "upper", 1, "rad or m");
+    if (!lower.empty() && !upper.empty() && lower[0] > upper[0])
+      throw InputError(at_element(path, lim) + joint + "<limit lower=\"" + lim->Attribute("lower") + "\" upper=\"" +
+                       lim->Attribute("upper") + "\">: expected lower <= upper");
+    not_negative(lim, "velocity", "rad/s or m/s");
+    not_negative(lim, "effort", "N*m or N");
   }
 }
 
@@ -104,6 +272,7 @@ Rigid pose_of(const urdf::Pose& P) {
 
 // A rotation Q with Q z = a (unit): the joint frame turned so that its axis is z.
 Matrix3d align_z(Vector3d a) {
+  a /= a.cwiseAbs().maxCoeff();  // first to the order of 1: 1e200 or 1e-200 components keep their direction
   a.normalize();
   return Eigen::Quaterniond::FromTwoVectors(Vector3d::UnitZ(), a).toRotationMatrix();
 }
@@ -154,22 +323,38 @@ const char* type_name(int t) {
 }
 
 // The bodies of a fixed subtree (a tool, a flange and what hangs from it) into `lumped`: `T` is
-// the pose of `leaf`'s frame in the frame `lumped` is written in.
+// the pose of `leaf`'s frame in the frame `lumped` is written in. Iterative: a chain of many
+// fixed links does not grow the stack.
 void lump_fixed(const urdf::Link& leaf, const Rigid& T, Body& lumped) {
-  if (leaf.inertial) {
-    const Body b = moved(body_of(*leaf.inertial), T);
-    lumped.m += b.m, lumped.h += b.h, lumped.I += b.I;
+  std::vector<std::pair<const urdf::Link*, Rigid>> todo{{&leaf, T}};
+  while (!todo.empty()) {
+    const auto [link, pose] = todo.back();
+    todo.pop_back();
+    if (link->inertial) {
+      const Body b = moved(body_of(*link->inertial), pose);
+      lumped.m += b.m, lumped.h += b.h, lumped.I += b.I;
+    }
+    for (std::size_t k = 0; k < link->child_joints.size(); ++k)
+      todo.emplace_back(link->child_links[k].get(), pose * pose_of(link->child_joints[k]->parent_to_joint_origin_transform));
   }
-  for (std::size_t k = 0; k < leaf.child_joints.size(); ++k)
-    lump_fixed(*leaf.child_links[k], T * pose_of(leaf.child_joints[k]->parent_to_joint_origin_transform), lumped);
 }
 
-// True when the subtree below `link` has a movable joint.
-bool moves(const urdf::Link& link) {
-  // child_joints and child_links are parallel (read_model fills them together).
-  for (std::size_t k = 0; k < link.child_joints.size(); ++k)
-    if (movable(*link.child_joints[k]) || moves(*link.child_links[k])) return true;
-  return false;
+// The links whose subtree has a movable joint: one pass over the tree from the root (children
+// after their parents, then in reverse), so that the chain walk asks in constant time.
+std::set<const urdf::Link*> moving_subtrees(const urdf::Link& root) {
+  std::vector<const urdf::Link*> order{&root};
+  for (std::size_t k = 0; k < order.size(); ++k)
+    for (const auto& c : order[k]->child_links) order.push_back(c.get());
+  std::set<const urdf::Link*> moving;
+  for (std::size_t k = order.size(); k-- > 0;) {
+    const urdf::Link& l = *order[k];
+    for (std::size_t c = 0; c < l.child_joints.size(); ++c)
+      if (movable(*l.child_joints[c]) || moving.count(l.child_links[c].get())) {
+        moving.insert(&l);
+        break;
+      }
+  }
+  return moving;
 }
 
 // The URDF's kinematic tree in urdfdom_headers' types (header-only: urdf_model/), read from the
@@ -180,13 +365,8 @@ bool moves(const urdf::Link& link) {
 // yaw to a quaternion), as urdfdom's parser converts them. The tree is built as urdfdom builds
 // it: children in the order of the joints' names, one root.
 std::shared_ptr<urdf::ModelInterface> read_model(const TiXmlElement* robot, const std::string& path, const Lines& lines) {
-  auto located = [&](const std::map<std::string, int>& where, const char* what, const std::string& name) {
-    const auto it = where.find(name);
-    return path + (it != where.end() ? ":" + std::to_string(it->second) : std::string()) + ": " + what + " '" + name +
-           "': ";
-  };
-  auto at_link = [&](const std::string& name) { return located(lines.link, "link", name); };
-  auto at_joint = [&](const std::string& name) { return located(lines.joint, "joint", name); };
+  auto at_link = [&](const std::string& name) { return located(path, lines.link, "link", name); };
+  auto at_joint = [&](const std::string& name) { return located(path, lines.joint, "joint", name); };
   auto number = [](const TiXmlElement* el, const char* attr, double fallback) {
     const char* text = el ? el->Attribute(attr) : nullptr;
     return text ? urdf::strToDouble(text) : fallback;
@@ -202,7 +382,7 @@ std::shared_ptr<urdf::ModelInterface> read_model(const TiXmlElement* robot, cons
   if (const char* name = robot->Attribute("name")) model->name_ = name;
   for (const TiXmlElement* e = robot->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
     auto link = std::make_shared<urdf::Link>();
-    if (!e->Attribute("name")) throw InputError(path + ":" + std::to_string(e->Row()) + ": a <link> without a name");
+    if (!e->Attribute("name")) throw InputError(at_element(path, e) + "a <link> without a name");
     link->name = e->Attribute("name");
     if (const TiXmlElement* in = e->FirstChildElement("inertial")) {
       auto inertial = std::make_shared<urdf::Inertial>();
@@ -227,7 +407,7 @@ std::shared_ptr<urdf::ModelInterface> read_model(const TiXmlElement* robot, cons
       {"floating", urdf::Joint::FLOATING}, {"planar", urdf::Joint::PLANAR}};
   for (const TiXmlElement* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
     auto j = std::make_shared<urdf::Joint>();
-    if (!e->Attribute("name")) throw InputError(path + ":" + std::to_string(e->Row()) + ": a <joint> without a name");
+    if (!e->Attribute("name")) throw InputError(at_element(path, e) + "a <joint> without a name");
     j->name = e->Attribute("name");
     j->type = types.at(e->Attribute("type"));  // known: checked before
     j->parent_to_joint_origin_transform = pose(e->FirstChildElement("origin"));
@@ -281,6 +461,7 @@ std::shared_ptr<urdf::ModelInterface> read_model(const TiXmlElement* robot, cons
 
 model::SerialDescription read_urdf(const std::string& path, std::vector<std::string>* warnings) {
   const std::string xml = read_text_file(path, kMaxUrdfBytes, "URDF file");
+  check_xml_shape(xml, path);
   TiXmlDocument doc;
   doc.Parse(xml.c_str());
   if (doc.Error())
@@ -288,15 +469,8 @@ model::SerialDescription read_urdf(const std::string& path, std::vector<std::str
                      ": not valid XML: " + doc.ErrorDesc());
   if (!doc.FirstChildElement("robot")) throw InputError(path + ": not a URDF file (no <robot> element)");
   const Lines lines = element_lines(doc);
-  auto at_link = [&](const std::string& name) {
-    const auto it = lines.link.find(name);
-    return path + (it != lines.link.end() ? ":" + std::to_string(it->second) : std::string()) + ": link '" + name + "': ";
-  };
-  auto at_joint = [&](const std::string& name) {
-    const auto it = lines.joint.find(name);
-    return path + (it != lines.joint.end() ? ":" + std::to_string(it->second) : std::string()) + ": joint '" + name +
-           "': ";
-  };
+  auto at_link = [&](const std::string& name) { return located(path, lines.link, "link", name); };
+  auto at_joint = [&](const std::string& name) { return located(path, lines.joint, "joint", name); };
   // Every <joint> element's type first.
   const TiXmlElement* robot = doc.FirstChildElement("robot");
   for (const TiXmlElement* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
@@ -304,7 +478,7 @@ model::SerialDescription read_urdf(const std::string& path, std::vector<std::str
     const std::string type = e->Attribute("type") ? e->Attribute("type") : "";
     const std::vector<std::string> known = {"revolute", "continuous", "prismatic", "fixed", "floating", "planar"};
     if (std::find(known.begin(), known.end(), type) == known.end()) {
-      std::string msg = path + ":" + std::to_string(e->Row()) + ": joint '" + (name ? name : "?") +
+      std::string msg = at_element(path, e) + "joint '" + (name ? name : "?") +
                         "': unknown joint type \"" + type + "\" (a serial arm takes revolute, continuous, prismatic, fixed)";
       const std::string close = closest_match(type, known);
       if (!close.empty()) msg += "; did you mean \"" + close + "\"?";
@@ -340,6 +514,7 @@ model::SerialDescription read_urdf(const std::string& path, std::vector<std::str
   d.source = path;
   const urdf::Link* link = model->getRoot().get();
   if (!link) throw InputError(path + ": the URDF has no root link");
+  const std::set<const urdf::Link*> moving = moving_subtrees(*link);
   Rigid to_next;               // from the current body frame to where the next joint hangs
   model::SerialLink* current = nullptr;  // the movable link being built
   Body lumped;                 // its body in its frame, with the fixed links hanging from it
@@ -349,13 +524,18 @@ model::SerialDescription read_urdf(const std::string& path, std::vector<std::str
     current->m = lumped.m;
     current->c = lumped.m > 0 ? Vector3d(lumped.h / lumped.m) : Vector3d::Zero();
     current->Ic = lumped.I - lumped.m * (current->c.squaredNorm() * Matrix3d::Identity() - current->c * current->c.transpose());
+    // The parallel-axis terms of inputs finite one by one can overflow (m = 1e300 at 1e10 m).
+    if (!std::isfinite(lumped.m) || !lumped.h.allFinite() || !lumped.I.allFinite() || !current->c.allFinite() ||
+        !current->Ic.allFinite())
+      throw InputError(at_link(current->name) + "its mass, centre of mass and inertia (with the fixed links lumped "
+                       "into it) are not finite in double precision: inputs too large for the dynamics");
   };
   for (;;) {
     // The joints that lead further: movable ones, or fixed ones with movable joints below.
     std::vector<std::size_t> onward;
     for (std::size_t k = 0; k < link->child_joints.size(); ++k) {
       const urdf::Joint& j = *link->child_joints[k];
-      if (movable(j) || moves(*link->child_links[k])) onward.push_back(k);
+      if (movable(j) || moving.count(link->child_links[k].get())) onward.push_back(k);
       else if (current)  // a fixed subtree (a tool, a sensor): lumped into the current body
         lump_fixed(*link->child_links[k], to_current * pose_of(j.parent_to_joint_origin_transform), lumped);
     }
@@ -391,7 +571,7 @@ model::SerialDescription read_urdf(const std::string& path, std::vector<std::str
     l.name = child.name;
     l.prismatic = j.type == urdf::Joint::PRISMATIC;
     const Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
-    if (!(axis.norm() > 0)) throw InputError(at_joint(j.name) + "a zero axis");
+    if (!(axis.cwiseAbs().maxCoeff() > 0)) throw InputError(at_joint(j.name) + "a zero axis");
     const Matrix3d Q = align_z(axis);
     const Rigid A = (current ? to_current : to_next) * origin;
     // From the previous body frame: for the first joint, from the root (the world).
