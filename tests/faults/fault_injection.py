@@ -6,12 +6,14 @@
               a byte budget (a dynamically linked racsim only; with neither, the part
               is skipped and the test reports skipped): run, sweep and bound exit 4 with the system's reason and
               leave nothing (a sweep keeps its journal of finished runs, and says so);
-  read-only   a read-only tmpfs, else the preload's EROFS, else a mode-555 folder:
+  read-only   a read-only tmpfs, else the preload's EROFS, else a mode-555 folder (as -o, and as a
+              sweep's --keep-runs folder):
               run, sweep, bound and merge exit 4 before any work and leave nothing;
   SIGKILL     `run` killed at random instants leaves no output file, only temporary
               files that the next run in the folder removes; `sweep` (with --keep-runs)
               killed at random instants and resumed gives the uninterrupted sweep's
-              summary, with no temporary or journal file left.
+              summary, with no temporary or journal file left; the workers of a sweep whose
+              parent alone is killed, and of a tune sent SIGTERM, end with it.
 
     /usr/bin/python3 tests/faults/fault_injection.py --racsim build/racsim \
         --preload build/tests/libfault_inject.so --scenario scenarios/thesis/ch3_slotine_single_zero.yaml
@@ -145,6 +147,11 @@ def read_only(racsim, preload, S, work):
         p = run(racsim, ["sweep", S, "-q", "--set", "duration=0.2", "--grid", "controller.adaptation.P=1,2", "-o", shard])
         check(p.returncode == 0, "read-only: a shard to merge is written elsewhere")
         cmds["merge"] = ["merge", shard, "-o", f"{R}/m.h5"]
+        # The summary elsewhere, the runs' files into the read-only folder: refused up front (issue 20:
+        # it ran every point and exited 5).
+        kept = os.path.join(work, "kept.h5")
+        cmds["sweep --keep-runs"] = ["sweep", S, "-q", "--set", "duration=0.2", "--grid", "controller.adaptation.P=1,2",
+                                     "--keep-runs", R, "-o", kept]
         for name, args in cmds.items():
             p = run(racsim, args, env)
             check(p.returncode == 4, f"read-only ({how}): {name} exits 4 (got {p.returncode})")
@@ -152,6 +159,8 @@ def read_only(racsim, preload, S, work):
             check("completed" not in p.stdout and "critical" not in p.stdout,
                   f"read-only: {name} refuses before any work")
             check(listing(R) == [], f"read-only: {name} leaves nothing ({listing(R)})")
+            check(not os.path.exists(kept) and not os.path.exists(kept + ".journal.csv"),
+                  f"read-only: {name} writes no summary or journal elsewhere")
     finally:
         if mounted:
             umount(R)
@@ -199,6 +208,55 @@ def interrupt_sweep(racsim, S, work):
     time.sleep(0.3)
     check(temps(f"{K}/runs") == [] and temps(K) == [], f"SIGINT: an interrupted sweep leaves no temporary file "
                                                       f"({temps(f'{K}/runs') + temps(K)})")
+
+
+def live_in_group(pgid):
+    """The processes of group pgid that are not zombies (a reaped-late zombie runs nothing)."""
+    live = []
+    for d in os.listdir("/proc"):
+        if not d.isdigit():
+            continue
+        try:
+            text = open(f"/proc/{d}/stat").read()
+        except OSError:
+            continue
+        fields = text[text.rfind(")") + 2:].split()
+        if int(fields[2]) == pgid and fields[0] not in "ZX":
+            live.append(int(d))
+    return live
+
+
+def orphaned_workers(racsim, S, work):
+    """SIGKILL of a sweep's parent alone, SIGTERM of a tune: the workers die with it (issue 20: they
+    ran 0.5 to 2.5 s more and wrote files), and leave no temporary file."""
+    K = os.path.join(work, "orphans")
+    os.makedirs(K)
+    long_runs = ["--set", "duration=2000", "--set", "expect={}"]
+    jobs = {
+        "sweep (SIGKILL of the parent)": ([racsim, "sweep", S, "-q", *long_runs, "--grid", "controller.adaptation.P=1,2",
+                                           "-j", "2", "--keep-runs", f"{K}/runs", "-o", f"{K}/sw.h5"], signal.SIGKILL),
+        "tune (SIGTERM)": ([racsim, "tune", S, "-q", *long_runs, "--param", "controller.adaptation.P=log(1,40)",
+                            "--popsize", "2", "--max-evals", "2", "-j", "2", "-o", f"{K}/t.h5"], signal.SIGTERM),
+    }
+    for name, (cmd, sig) in jobs.items():
+        p = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        deadline = time.monotonic() + 10
+        while len(live_in_group(p.pid)) < 3 and time.monotonic() < deadline:  # the parent and its 2 workers
+            time.sleep(0.05)
+        check(len(live_in_group(p.pid)) >= 3, f"orphans: {name} started its workers")
+        p.send_signal(sig)  # the parent alone, not the group
+        p.wait()
+        t0 = time.monotonic()
+        while live_in_group(p.pid) and time.monotonic() - t0 < 2:
+            time.sleep(0.02)
+        left = live_in_group(p.pid)
+        check(left == [], f"orphans: {name}: the workers end with their parent ({len(left)} still running "
+                          f"after {time.monotonic() - t0:.2f} s)")
+        for pid in left:
+            os.kill(pid, signal.SIGKILL)
+        time.sleep(0.1)
+        check(temps(K) == [] and (not os.path.isdir(f"{K}/runs") or temps(f"{K}/runs") == []),
+              f"orphans: {name}: no temporary file of a worker is left")
 
 
 def table(path):
@@ -253,6 +311,7 @@ def main():
         read_only(racsim, os.path.abspath(a.preload), S, work)
         kill_runs(racsim, S, work, a.run_kills, rng)
         interrupt_sweep(racsim, S, work)
+        orphaned_workers(racsim, S, work)
         kill_sweeps(racsim, S, work, a.sweep_kills, rng)
     finally:
         shutil.rmtree(work, ignore_errors=True)

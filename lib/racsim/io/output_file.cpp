@@ -12,6 +12,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <filesystem>
 #include <set>
 
@@ -183,6 +184,21 @@ void write_file_atomically(const std::string& target, const std::string& bytes) 
 
 void probe_writable(const std::string& target) { AtomicFile probe(target); }
 
+namespace {
+// True when process `pid` runs here: it exists and is not a zombie (a worker killed with its
+// sweep stays a zombie until its parent, or init, reaps it; its files are stale already).
+bool running_here(pid_t pid) {
+  if (::kill(pid, 0) != 0 && errno == ESRCH) return false;
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string text;
+  std::getline(stat, text);
+  const auto paren = text.rfind(')');  // "pid (comm) S ...": the comm may hold spaces and parentheses
+  if (paren == std::string::npos || paren + 2 >= text.size()) return true;  // no /proc: take it as alive
+  const char state = text[paren + 2];
+  return state != 'Z' && state != 'X';
+}
+}  // namespace
+
 std::size_t remove_stale_temps(const std::string& folder) {
   cleaned().insert(folder);
   DIR* d = ::opendir(folder.c_str());
@@ -202,7 +218,7 @@ std::size_t remove_stale_temps(const std::string& folder) {
     if (pid_text.empty() || pid_text.size() > 9 || pid_text.find_first_not_of("0123456789") != std::string::npos)
       continue;
     const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
-    if (pid <= 0 || pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;  // alive here: keep
+    if (pid <= 0 || pid == ::getpid() || running_here(pid)) continue;  // alive here: keep
     // The pid is gone here, but its process may live in another pid namespace: only an
     // unlocked file is stale. Taken by its descriptor, so a file swapped in meanwhile is kept.
     const std::string path = folder + "/" + name;

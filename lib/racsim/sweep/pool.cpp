@@ -2,6 +2,7 @@
 
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -130,9 +131,14 @@ std::vector<RunOutcome> run_pool(const std::vector<std::size_t>& indices, const 
     int to_child[2], from_child[2];
     if (::pipe(to_child) != 0 || ::pipe(from_child) != 0) throw std::runtime_error("sweep: pipe failed");
     std::fflush(nullptr);  // nothing buffered may be written twice
+    const pid_t parent = ::getpid();
     const pid_t pid = ::fork();
     if (pid < 0) throw std::runtime_error("sweep: fork failed");
     if (pid == 0) {
+      // The worker dies with its parent (a SIGKILL of the sweep leaves no worker writing): SIGTERM,
+      // whose handler removes the worker's temporary files; and at once if the parent is gone already.
+      ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+      if (::getppid() != parent) ::_exit(1);
       ::close(to_child[1]);
       ::close(from_child[0]);
       for (const auto& w : workers) ::close(w.in), ::close(w.out);
