@@ -26,6 +26,7 @@
 #include "racsim/io/scenario_yaml.h"
 #include "racsim/sim/check_report.h"
 #include "racsim/sim/expect.h"
+#include "racsim/sim/plants.h"
 #include "racsim/sim/simulation.h"
 #include "racsim/sweep/bound.h"
 #include "racsim/sweep/sweep.h"
@@ -195,6 +196,38 @@ sim::Scenario load(const Common& c, std::string* source, std::optional<sim::RunL
   return io::load_scenario_text(text, *source, opts);
 }
 
+/// A number of a flag as the user spells it: nan, inf and -inf as themselves.
+std::string flag_number(double x) { return std::isnan(x) ? "nan" : std::isinf(x) ? (x > 0 ? "inf" : "-inf") : format_number(x); }
+
+/// Every value given on the command line, checked once for all commands: an empty value is an
+/// error (never "not given": `-o ''` must not write the default file), and so is a number that
+/// is not finite where the option takes a number (NaN and infinities in every spelling).
+void check_given_values(const po::variables_map& vm, const po::options_description& options) {
+  for (const auto& [name, v] : vm) {
+    if (v.defaulted() || name == "scenario" || name == "shards") continue;  // positionals: their own messages
+    // As the user may have typed it: -o for --output.
+    std::string flag = options.find(name, false).canonical_display_name(po::command_line_style::allow_dash_for_short);
+    if (flag.size() != 2 || flag[0] != '-') flag = "--" + name;
+    if (const auto* text = boost::any_cast<std::string>(&v.value()); text && text->empty())
+      throw InputError(flag + ": an empty value (give one, or leave the option out)");
+    if (const auto* list = boost::any_cast<std::vector<std::string>>(&v.value()))
+      for (const auto& item : *list)
+        if (item.empty()) throw InputError(flag + ": an empty value (give one, or leave the option out)");
+    // (--timeout says what it takes itself: seconds >= 0.)
+    if (const auto* x = boost::any_cast<double>(&v.value()); x && !std::isfinite(*x) && name != "timeout")
+      throw InputError(flag + " " + flag_number(*x) + ": expected a finite number");
+  }
+}
+
+/// A key given twice to a flag that takes each key once (bound's --param, tune's --param PATH=...).
+void refuse_twice(const char* flag, const std::vector<std::string>& args) {
+  for (std::size_t i = 0; i < args.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      const std::string a = args[i].substr(0, args[i].find('=')), b = args[j].substr(0, args[j].find('='));
+      if (a == b) throw InputError(std::string(flag) + " " + a + ": given twice (give each key once)");
+    }
+}
+
 /// Parses a subcommand's options; returns false (after printing help) on --help.
 bool parse(const std::vector<std::string>& args, po::options_description& desc, const char* usage,
            const char* examples, bool scenario_positional, Common& c) {
@@ -212,6 +245,7 @@ bool parse(const std::vector<std::string>& args, po::options_description& desc, 
   } catch (const po::error& e) {
     throw InputError(std::string(e.what()) + " (see racsim " + usage + " --help)");
   }
+  check_given_values(vm, all);
   c.scenario_given = vm.count("scenario") > 0;
   if (help) {
     std::cout << "usage: racsim " << usage << "\n\n" << desc << examples;
@@ -220,7 +254,8 @@ bool parse(const std::vector<std::string>& args, po::options_description& desc, 
   return true;
 }
 
-/// HDF5 is written with seeks: it cannot go to a pipe.
+/// "-" means standard output for every output flag: the text outputs (bound's and ablate's CSV,
+/// tune's --write-scenario YAML) go there; HDF5 is written with seeks, so it cannot go to a pipe.
 void refuse_stdout(const std::string& out, const char* what) {
   if (out == "-")
     throw InputError(std::string("-o -: ") + what +
@@ -320,7 +355,7 @@ int cmd_run(const std::vector<std::string>& args) {
     std::string status = sim::status_name(r.status);
     if (r.status == sim::Status::diverged)
       status += " at t = " + format_short(r.diverged_time, 6) + " s (" + r.reason + ")";
-    const bool siso = r.dof == 1;
+    const bool siso = sim::plant_kind(s.plant.type).siso;  // a one-joint serial arm is in rad and N*m
     std::cout << status << "  max|e| = " << format_vector(m.max_abs_e.data(), r.dof) << (siso ? " m" : " rad")
               << "  max|u| = " << format_vector(m.max_abs_u.data(), r.dof) << (siso ? " N" : " N*m") << "  step error "
               << (s.integrator.method == "rk4" ? std::string("n/a (rk4)") : "<= " + format_short(m.max_integrator_error, 2))
@@ -444,17 +479,18 @@ void add_sweep_options(po::options_description& d, SweepArgs& a, bool logs) {
   add_pool_options(d, a);
 }
 
+/// --max-runs, or its default.
+double max_runs_of(const SweepArgs& a) {
+  return a.max_runs.empty() ? static_cast<double>(sweep::kDefaultMaxRuns) : parse_amount("--max-runs", a.max_runs, false);
+}
+
 sweep::SweepSpec make_spec(const SweepArgs& a) {
   sweep::SweepSpec spec;
   spec.scenario_text = scenario_text(a.c, &spec.source);
   spec.sets = a.c.sets;
-  const double max_runs = a.max_runs.empty() ? static_cast<double>(sweep::kDefaultMaxRuns)
-                                             : parse_amount("--max-runs", a.max_runs, false);
+  const double max_runs = max_runs_of(a);
   const auto runs_cap = static_cast<std::size_t>(std::min(max_runs, 1e15));
-  std::vector<sweep::Axis> axes;
-  for (const auto& g : a.grids) axes.push_back(sweep::parse_axis(g, false, runs_cap));
-  for (const auto& z : a.zips) axes.push_back(sweep::parse_axis(z, true, runs_cap));
-  spec.grid = sweep::Grid(axes, runs_cap);
+  spec.grid = sweep::parse_grid(a.grids, a.zips, runs_cap);
   // The base scenario (with the --sets), loaded once: its seed, its ensemble's size, its noise.
   io::LoadOptions o;
   o.sets = spec.sets;
@@ -510,7 +546,7 @@ int jobs_or_cores(const SweepArgs& a) {
     throw InputError("-j " + std::to_string(a.jobs) + ": expected 1 to " + std::to_string(kMaxJobs) +
                      " parallel runs (or 0: one per core)");
   if (!(a.timeout >= 0) || !std::isfinite(a.timeout))
-    throw InputError("--timeout " + format_number(a.timeout) + ": expected seconds >= 0 (0: none)");
+    throw InputError("--timeout " + flag_number(a.timeout) + ": expected seconds >= 0 (0: none)");
   return a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
@@ -541,6 +577,20 @@ void check_keep_runs(const std::string& keep, const std::string& target, const s
     if (run_name && p.parent_path() == dir)
       throw InputError("-o " + f + ": --keep-runs " + keep + " writes its runs' files under that name; choose another");
   }
+}
+
+/// The --keep-runs folder made, checked writable before the first run (exit 4 now, not a failed
+/// run per point), and cleared of the temporary files of runs killed in an earlier sweep.
+void prepare_keep_runs(const std::string& keep) {
+  std::error_code ec;
+  std::filesystem::create_directories(keep, ec);
+  if (ec) throw OutputError("--keep-runs " + keep + ": cannot create the folder: " + ec.message());
+  try {
+    io::probe_writable((std::filesystem::path(keep) / "run_0.h5").string());
+  } catch (const OutputError& e) {
+    throw OutputError("--keep-runs " + keep + ": cannot write the runs' files there: " + e.what());
+  }
+  io::remove_stale_temps(keep);
 }
 
 /// The resolved -o file of a long job, checked writable now (it is written at the end).
@@ -623,12 +673,7 @@ int cmd_sweep(const std::vector<std::string>& args) {
     if (!a.quiet) std::cout << mine.size() << " of " << sweep::run_count(spec) << " runs checked: valid -> would write " << out << "\n";
     return kOk;
   }
-  if (!keep.empty()) {  // every check done: now the folder
-    std::error_code ec;
-    std::filesystem::create_directories(keep, ec);
-    if (ec) throw OutputError("--keep-runs " + keep + ": cannot create the folder: " + ec.message());
-    io::remove_stale_temps(keep);  // run files of runs killed in an earlier, interrupted sweep
-  }
+  if (!keep.empty()) prepare_keep_runs(keep);  // every check done: now the folder
   sweep::ExecuteOptions eo;
   eo.out = target;
   eo.shard_i = shard_i;
@@ -664,6 +709,7 @@ int cmd_merge(const std::vector<std::string>& args) {
   } catch (const po::error& e) {
     throw InputError(std::string(e.what()) + " (see racsim merge --help)");
   }
+  check_given_values(vm, all);
   if (help) {
     std::cout << "usage: racsim merge SHARD.h5... -o SWEEP.h5\n\n" << desc
               << "\nJoins the shards of one sweep (racsim sweep --shard i/N) into one summary;\n"
@@ -760,10 +806,7 @@ int run_ensemble(const Common& c, const EnsembleArgs& e, std::string out, const 
   io::check_distinct({{"-o " + out, target}, {"its CSV " + csv_path_of(out), csv}});
   if (!e.keep.empty()) {
     check_keep_runs(e.keep, target, csv);
-    std::error_code ec;
-    std::filesystem::create_directories(e.keep, ec);
-    if (ec) throw OutputError("--keep-runs " + e.keep + ": cannot create the folder: " + ec.message());
-    io::remove_stale_temps(e.keep);
+    prepare_keep_runs(e.keep);
   }
   if (!quiet)
     for (const auto& w : s.warnings) std::cerr << "racsim: warning: " << w << "\n";
@@ -852,13 +895,18 @@ int cmd_bound(const std::vector<std::string>& args) {
       "a run whose input is clipped more than this fraction of the time counts as unbounded")(
       "probability", po::value(&probability),
       "with --seeds N: search where P(unbounded) over the N seeds crosses this, with its 95 % interval")(
-      "output,o", po::value(&out), "write the result as CSV (- for standard output)");
+      "output,o", po::value(&out), "write the result as CSV (- for standard output)")(
+      "max-bisections", po::value(&b.max_bisections), "rounds of bisection at most (default 200)");
   add_sweep_options(desc, a, false);
   if (!parse(args, desc, "bound SCENARIO --param PATH --lo A --hi B [options]", kBoundExamples, true, a.c)) return kOk;
   if (b.params.empty()) throw InputError("bound: --param PATH is required");
   if (!(b.hi > b.lo)) throw InputError("bound: expected --hi > --lo");
   if (b.log && !(b.lo > 0)) throw InputError("bound: --log needs --lo > 0");
+  refuse_twice("--param", b.params);
   if (!(b.rtol > 0)) throw InputError("bound: --rtol must be positive");
+  if (b.rtol < 1e-12) throw InputError("--rtol " + format_number(b.rtol) + ": expected at least 1e-12 (relative)");
+  if (b.max_bisections < 1 || b.max_bisections > 10000)
+    throw InputError("--max-bisections " + std::to_string(b.max_bisections) + ": expected 1 to 10000");
   std::string target;
   const bool to_stdout = out == "-";  // the CSV on standard output, the per-point lines on standard error
   b.sweep = make_spec(a);
@@ -1022,7 +1070,8 @@ int cmd_tune(const std::vector<std::string>& args) {
       "start", po::value(&start), "the first mean: scenario (its values of the keys) or centre (default scenario)")(
       "output,o", po::value(&out), "HDF5 file of every evaluation and the best point (required)")(
       "write-scenario", po::value(&write_scenario), "write the scenario with the best point's values as YAML")(
-      "resume", po::bool_switch(&resume), "replay the journal of an interrupted tune of -o, then go on");
+      "resume", po::bool_switch(&resume), "replay the journal of an interrupted tune of -o, then go on")(
+      "max-runs", po::value(&a.max_runs), "refuse a search of more runs, generations x population x seeds (default 1000000)");
   add_limit_options(desc, a.limits, nullptr);
   add_pool_options(desc, a);
   if (!parse(args, desc, "tune SCENARIO --param PATH=log(a,b)... -o TUNE.h5 [options]", kTuneExamples, true, a.c))
@@ -1033,6 +1082,16 @@ int cmd_tune(const std::vector<std::string>& args) {
   if (t.seeds < 1 || t.seeds > 100000) throw InputError("tune: --seeds must be 1 to 100000");
   if (t.max_evals < 1) throw InputError("tune: --max-evals must be >= 1");
   if (t.popsize < 0 || t.popsize == 1) throw InputError("tune: --popsize must be >= 2 (or 0: the default)");
+  refuse_twice("--param", params);
+  {  // the runs it may take, before anything is allocated: generations x population x seeds
+    const double lambda = t.popsize ? t.popsize : 4 + std::floor(3 * std::log(static_cast<double>(params.size())));
+    const double runs = std::ceil(t.max_evals / lambda) * lambda * t.seeds;
+    const double cap = max_runs_of(a);
+    if (runs > cap)
+      throw InputError("tune: --max-evals " + std::to_string(t.max_evals) + " in generations of " + format_number(lambda) +
+                       " points x --seeds " + std::to_string(t.seeds) + " = " + format_short(runs, 3) +
+                       " runs, more than the limit of " + format_number(cap) + " (raise it with --max-runs N)");
+  }
   if (!(t.sigma0 > 0 && t.sigma0 <= 1)) throw InputError("tune: --sigma0 must be in (0, 1]");
   if (!(t.xtol > 0)) throw InputError("tune: --xtol must be positive");
   if (start != "scenario" && start != "centre" && start != "center")
@@ -1052,8 +1111,8 @@ int cmd_tune(const std::vector<std::string>& args) {
   const std::vector<std::string> inputs = inputs_of(t.base);
   const std::string target = output_for("-o", out, inputs);
   std::string yaml_target;
-  if (!write_scenario.empty()) {
-    refuse_stdout(write_scenario, "the tuned scenario");
+  const bool yaml_to_stdout = write_scenario == "-";  // the YAML on standard output, the summary on standard error
+  if (!write_scenario.empty() && !yaml_to_stdout) {
     yaml_target = output_for("--write-scenario", write_scenario, inputs);
     io::check_distinct({{"-o " + out, target}, {"--write-scenario " + write_scenario, yaml_target}});
   }
@@ -1069,6 +1128,7 @@ int cmd_tune(const std::vector<std::string>& args) {
   try {
     design::write_tune_h5(target, t, res);
     if (!yaml_target.empty()) io::write_file_atomically(yaml_target, design::tuned_scenario_yaml(t, res));
+    if (yaml_to_stdout) std::cout << design::tuned_scenario_yaml(t, res) << std::flush;
   } catch (const OutputError& e) {
     throw OutputError(std::string(e.what()) + " (the finished runs are kept in " + sweep::journal_path(target) +
                       ": make room, then rerun with --resume)");
@@ -1080,10 +1140,11 @@ int cmd_tune(const std::vector<std::string>& args) {
     for (const auto& m : e.members)
       failed += m.status == sweep::RunStatus::failed || m.status == sweep::RunStatus::timed_out;
   if (!a.quiet) {
-    std::cout << res.evals.size() << " points, " << res.runs_run + res.runs_replayed << " runs ("
+    std::ostream& os = yaml_to_stdout ? std::cerr : std::cout;
+    os << res.evals.size() << " points, " << res.runs_run + res.runs_replayed << " runs ("
               << res.runs_replayed << " replayed from the journal), " << res.generations << " generations: "
               << res.stop_reason << "\n";
-    std::cout << "best (point " << best.point << "): "
+    os << "best (point " << best.point << "): "
               << (best.score.feasible ? "objective " + format_short(best.score.objective, 6)
                                       : "infeasible (" + best.score.reason + ")")
               << "  " << join(design::assignments(t, best.values), " ") << "  -> wrote " << out
@@ -1118,7 +1179,8 @@ int cmd_ablate(const std::vector<std::string>& args) {
   spec.base = make_spec(a);
   spec.base.limits = a.limits.limits(false);
   std::string target;
-  if (!out.empty()) target = output_for("-o", out, inputs_of(spec.base));
+  const bool to_stdout = out == "-";  // the CSV on standard output, the table on standard error (as bound's)
+  if (!out.empty() && !to_stdout) target = output_for("-o", out, inputs_of(spec.base));
   sweep::PoolOptions pool;
   pool.jobs = jobs_or_cores(a);
   pool.timeout = a.timeout;
@@ -1126,30 +1188,32 @@ int cmd_ablate(const std::vector<std::string>& args) {
   const design::AblateResult res = design::ablate(spec, pool);
   const std::string csv = design::ablate_csv(res);
   if (!target.empty()) io::write_file_atomically(target, csv);
+  if (to_stdout) std::cout << csv << std::flush;
   if (a.quiet) return kOk;
-  std::cout << "objective " << spec.objective.text() << "; full law " << format_short(res.full.objective, 5) << "\n";
+  std::ostream& os = to_stdout ? std::cerr : std::cout;
+  os << "objective " << spec.objective.text() << "; full law " << format_short(res.full.objective, 5) << "\n";
   auto row = [&](const design::Variant& v) {
     std::string status = v.refused.empty() ? sweep::run_status_name(v.outcome.status) : "refused";
-    std::cout << "  " << v.label() << ": " << status;
-    if (!v.refused.empty()) std::cout << " (" << v.refused << ")";
+    os << "  " << v.label() << ": " << status;
+    if (!v.refused.empty()) os << " (" << v.refused << ")";
     else if (v.outcome.status == sweep::RunStatus::completed)
-      std::cout << "  objective " << format_short(v.objective, 5) << " (x" << format_short(v.objective / res.full.objective, 3)
+      os << "  objective " << format_short(v.objective, 5) << " (x" << format_short(v.objective / res.full.objective, 3)
                 << ")  max|e| " << format_vector(v.outcome.metrics.max_abs_e.data(), res.joints, 3) << "  RMS u "
                 << format_vector(v.outcome.metrics.rms_u.data(), res.joints, 3);
-    else std::cout << " at t = " << format_short(v.outcome.diverged_time, 4) << " s (" << v.outcome.reason << ")";
+    else os << " at t = " << format_short(v.outcome.diverged_time, 4) << " s (" << v.outcome.reason << ")";
     if (!std::isnan(v.time.median))
-      std::cout << "  controller " << format_short(v.time.median * 1e6, 3) << " us/step [" << format_short(v.time.min * 1e6, 3)
+      os << "  controller " << format_short(v.time.median * 1e6, 3) << " us/step [" << format_short(v.time.min * 1e6, 3)
                 << ", " << format_short(v.time.max * 1e6, 3) << "]";
-    std::cout << "\n";
+    os << "\n";
   };
-  std::cout << "full law:\n";
+  os << "full law:\n";
   row(res.full);
-  std::cout << "each block removed alone:\n";
+  os << "each block removed alone:\n";
   for (const auto& v : res.single) row(v);
-  std::cout << "greedy elimination (factor " << format_number(spec.factor) << "):\n";
+  os << "greedy elimination (factor " << format_number(spec.factor) << "):\n";
   for (const auto& v : res.elimination) row(v);
-  std::cout << "  stop: " << res.stop_reason << "\n";
-  if (!out.empty()) std::cout << "-> wrote " << out << "\n";
+  os << "  stop: " << res.stop_reason << "\n";
+  if (!target.empty()) os << "-> wrote " << out << "\n";
   return kOk;
 }
 }  // namespace
@@ -1162,7 +1226,10 @@ int main_cli(int argc, char** argv) {
       std::cerr << "racsim: error: expected a command\n\n" << kTopHelp;
       return kBadInput;
     }
-    if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    const bool help = args[0] == "--help" || args[0] == "-h" || args[0] == "help";
+    if ((help || args[0] == "--version" || args[0] == "-V") && args.size() > 1)
+      throw InputError(args[0] + " " + args[1] + ": " + args[0] + " takes no argument (racsim <command> --help: a command's help)");
+    if (help) {
       std::cout << kTopHelp;
       return kOk;
     }

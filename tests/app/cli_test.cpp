@@ -63,7 +63,7 @@ TEST_F(Cli, BadRobotDescriptionsExitTwoNamingTheFileAndTheElementAndLeaveNoFile)
   write("u.yaml", "plant: {type: serial, urdf: arm.urdf}\n");
   Out o = run("run u.yaml -o u.h5");
   EXPECT_EQ(o.code, 2) << o.text;
-  EXPECT_NE(o.text.find("u.yaml:1:29: plant.urdf: arm.urdf:4: link 'a': missing <inertial>"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("u.yaml:1:29: plant.urdf: arm.urdf:4:3: link 'a': missing <inertial>"), std::string::npos) << o.text;
   write("d.yaml", "plant: {type: serial, dh: [[0, 0.4, 0], [0, 0.3]], links: [{m: 1}, {m: 1}]}\n");
   o = run("run d.yaml -o d.h5");
   EXPECT_EQ(o.code, 2) << o.text;
@@ -336,7 +336,7 @@ TEST_F(Cli, TuneAndAblateRefuseBadInputWithExitTwoAndLeaveNoFile) {
       {"tune " + kPd + k1 + " --aggregate best -o t.h5", "expected worst or mean"},
       {"tune " + kPd + k1 + " --saturated-max 2 -o t.h5", "a fraction in [0, 1]"},
       {"tune " + kPd + k1 + " --Q 1 -o t.h5", "has no quadratic term"},
-      {"tune " + kPd + k1 + " --drift-max nan -o t.h5", "--drift-max must be >= 0"},
+      {"tune " + kPd + k1 + " --drift-max nan -o t.h5", "--drift-max nan: expected a finite number"},
       {"tune " + kPd + k1 + " --opt-seed -1 -o t.h5", "--opt-seed: expected a non-negative integer"},
       {"run " + std::string(RACSIM_SOURCE_DIR) + "/scenarios/thesis/ch5_pd.yaml --seeds expect -o e.h5",
        "states no expect.ensemble.seeds"},
@@ -345,7 +345,7 @@ TEST_F(Cli, TuneAndAblateRefuseBadInputWithExitTwoAndLeaveNoFile) {
       {"run " + std::string(RACSIM_SOURCE_DIR) + "/scenarios/thesis/ch5_pd.yaml --set 'expect={rms_uu: {below: 1}}' -o e.h5",
        "did you mean \"rms_u\""},
       {"tune " + kPd + " --param 'controller.lambda=log(1,100)' --param 'controller.lambda=lin(1,2)' -o t.h5",
-       "tuned twice"},
+       "--param controller.lambda: given twice"},
       {"ablate", "expected a SCENARIO"},
       {"ablate " + kPd + " --factor 0.5", "--factor must be >= 1"},
       {"ablate " + kPd + " --objective rms", "unknown term"},
@@ -483,3 +483,75 @@ TEST_F(Cli, SweepAndBoundOverSeeds) {
   EXPECT_NE(o.text.find(",probability,seeds,critical_lo,critical_hi"), std::string::npos) << o.text;
   EXPECT_NE(o.text.find(",0.5,8,"), std::string::npos) << o.text;
 }
+
+namespace {
+
+// Issue 20: what the second hostile corpus (tests/hostile/cases2.jsonl) checks by exit status and
+// message, checked here by what the commands write.
+
+// "-" is standard output wherever the output is text: ablate's CSV, tune's --write-scenario YAML
+// (it wrote a file named "-", or spoke of -o -); the report goes to standard error then.
+TEST_F(Cli, DashIsStandardOutputForTextOutputs) {
+  Out o = run("ablate " + kPd + " --set duration=0.5 --repeats 0 -q -o - > out.csv");
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_FALSE(fs::exists(dir / "-"));
+  std::ifstream csv(dir / "out.csv");
+  std::string head;
+  std::getline(csv, head);
+  EXPECT_EQ(head.rfind("table,variant,", 0), 0u) << head;
+  o = run("tune " + kPd + " --set duration=0.5 --param 'controller.feedback.K1=log(1,100)' --popsize 2 --max-evals 2 "
+          "-j 2 -o t.h5 --write-scenario - > tuned.yaml 2> err.txt; (exit $?)");  // racsim's status
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_FALSE(fs::exists(dir / "-"));
+  std::stringstream err;
+  err << std::ifstream(dir / "err.txt").rdbuf();
+  EXPECT_NE(err.str().find("best (point"), std::string::npos) << err.str();  // the summary, on standard error
+  std::stringstream yaml;
+  yaml << std::ifstream(dir / "tuned.yaml").rdbuf();
+  EXPECT_NE(yaml.str().find("K1:"), std::string::npos) << yaml.str();
+  EXPECT_EQ(run("check tuned.yaml").code, 0);
+}
+
+// A one-joint serial arm is in rad and N*m (its summary said m and N, the mass-spring-damper's).
+TEST_F(Cli, OneJointSerialArmSummaryUnits) {
+  write("arm.urdf",
+        "<robot name=\"one\"><link name=\"base\"/><link name=\"a\"><inertial><origin xyz=\"0.1 0 0\"/><mass value=\"1\"/>"
+        "<inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\" ixy=\"0\" iyz=\"0\" ixz=\"0\"/></inertial></link>"
+        "<joint name=\"j\" type=\"continuous\"><parent link=\"base\"/><child link=\"a\"/><axis xyz=\"0 0 1\"/></joint></robot>\n");
+  write("u.yaml", "plant: {type: serial, urdf: arm.urdf}\ncontroller: {scheme: pd, feedback: {K1: 100}}\nduration: 0.1\n");
+  const Out o = run("run u.yaml -o u.h5");
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("] rad  max|u|"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("] N*m  step error"), std::string::npos) << o.text;
+}
+
+// --keep-runs into a folder racsim cannot write: exit 4 before the first run (it ran every point
+// and exited 5). /sys takes no new file, even from root, where a mode-555 folder would.
+TEST_F(Cli, KeepRunsUnwritableIsRefusedUpFront) {
+  if (!fs::is_directory("/sys")) GTEST_SKIP() << "no /sys here";
+  const Out o = run("sweep " + kThesis + " --set duration=0.1 --grid controller.adaptation.P=1,2 --keep-runs /sys -o w.h5");
+  EXPECT_EQ(o.code, 4) << o.text;
+  EXPECT_NE(o.text.find("--keep-runs /sys: cannot write the runs' files there"), std::string::npos) << o.text;
+  EXPECT_EQ(o.text.find("runs:"), std::string::npos) << o.text;  // no run counted
+  EXPECT_TRUE(files().empty());
+}
+
+// A command without a scenario runs the embedded default, as `run` does (documented in
+// docs/reliability.md): sweep and its dry run.
+TEST_F(Cli, SweepWithoutScenarioUsesTheEmbeddedDefault) {
+  const Out o = run("sweep --grid duration=0.1,0.2 --dry-run -o w.h5");
+  EXPECT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("2 of 2 runs checked"), std::string::npos) << o.text;
+  EXPECT_TRUE(files().empty());
+}
+
+// Extra arguments after --version or --help are refused, not ignored.
+TEST_F(Cli, VersionAndHelpTakeNoArgument) {
+  for (const char* args : {"--version extra", "--help extra", "-V x", "help me"}) {
+    const Out o = run(args);
+    EXPECT_EQ(o.code, 2) << args;
+    EXPECT_NE(o.text.find("takes no argument"), std::string::npos) << o.text;
+  }
+}
+
+}  // namespace

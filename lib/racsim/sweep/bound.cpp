@@ -102,12 +102,13 @@ std::vector<BoundRow> find_probability_bounds(const BoundSpec& spec, const PoolO
       rows[i].note = (beyond(0, elo) ? elo : ehi).reason;
   }
   auto middle = [&](double a, double b) { return spec.log ? std::sqrt(a * b) : (a + b) / 2; };
-  for (;;) {
+  for (int round = 0; round < spec.max_bisections; ++round) {
     std::vector<std::pair<Key, Search*>> steps;
     for (std::size_t i = 0; i < n; ++i)
       for (auto& s : st[i]) {
         if (s.done) continue;
-        if (std::abs(s.b - s.a) <= spec.rtol * std::max(std::abs(s.a), std::abs(s.b))) {
+        const double m = middle(s.a, s.b);  // a middle equal to an end: double precision's last bracket
+        if (std::abs(s.b - s.a) <= spec.rtol * std::max(std::abs(s.a), std::abs(s.b)) || m == s.a || m == s.b) {
           s.done = true;
           continue;
         }
@@ -202,16 +203,16 @@ std::vector<BoundRow> find_bounds(const BoundSpec& spec, const PoolOptions& pool
     rows[p].note = unbounded_reason(blo ? out[2 * p + 1] : out[2 * p], spec);
   }
   // Bisection, all points in step.
-  for (;;) {
+  for (int round = 0; round < spec.max_bisections; ++round) {
     jobs.clear();
     for (std::size_t p = 0; p < n; ++p) {
       if (st[p].done) continue;
-      const double a = st[p].a, b = st[p].b;
-      if (std::abs(b - a) <= spec.rtol * std::max(std::abs(a), std::abs(b))) {
+      const double a = st[p].a, b = st[p].b, m = spec.log ? std::sqrt(a * b) : (a + b) / 2;
+      if (std::abs(b - a) <= spec.rtol * std::max(std::abs(a), std::abs(b)) || m == a || m == b) {
         st[p].done = true;
         continue;
       }
-      jobs.push_back({p, spec.log ? std::sqrt(a * b) : (a + b) / 2});
+      jobs.push_back({p, m});
     }
     if (jobs.empty()) break;
     out = run_jobs();

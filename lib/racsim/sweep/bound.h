@@ -34,6 +34,7 @@ struct BoundSpec {
   double lo = 0, hi = 1;
   bool log = false;
   double rtol = 0.01;
+  int max_bisections = 200;         ///< rounds of bisection at most (a bracket also stops when its middle is an end)
   std::optional<double> drift_max;      ///< drift above this is unbounded too
   std::optional<double> saturated_max;  ///< a clipped fraction above this is unbounded too
   std::optional<double> probability;    ///< with sweep.seeds: the P(unbounded) whose crossing is searched

@@ -102,6 +102,50 @@ Axis parse_axis(const std::string& arg, bool zipped, std::size_t max_values) {
   return a;
 }
 
+namespace {
+// How many values "PATH=SPEC" stands for, without expanding it (0 when it does not parse: the
+// expansion then says why): n of lin/log, the top-level items of a list.
+double value_count(const std::string& arg) {
+  const auto eq = arg.find('=');
+  if (eq == std::string::npos) return 0;
+  const std::string s = trim(arg.substr(eq + 1));
+  for (const char* fn : {"lin(", "log("}) {
+    if (s.rfind(fn, 0) != 0 || s.back() != ')') continue;
+    const auto args = split(s.substr(4, s.size() - 5), ',');
+    if (args.size() != 3) return 0;
+    char* end = nullptr;
+    const double n = std::strtod(args[2].c_str(), &end);
+    return *end == '\0' && n >= 1 && std::isfinite(n) ? n : 0;
+  }
+  double n = 1;
+  int depth = 0;
+  for (char c : s) {
+    depth += (c == '[' || c == '{') - (c == ']' || c == '}');
+    n += c == ',' && depth == 0;
+  }
+  return n;
+}
+}  // namespace
+
+Grid parse_grid(const std::vector<std::string>& grids, const std::vector<std::string>& zips, std::size_t max_runs) {
+  // The product first, from the counts: two axes of 10^6 values are refused before either is expanded.
+  double runs = 1, zip = 0;
+  for (const auto& g : grids) {
+    if (value_count(g) > static_cast<double>(max_runs)) parse_axis(g, false, max_runs);  // refused at the axis
+    runs *= std::max(1.0, value_count(g));
+  }
+  for (const auto& z : zips) {
+    if (value_count(z) > static_cast<double>(max_runs)) parse_axis(z, true, max_runs);
+    zip = std::max(zip, value_count(z));
+  }
+  if (zip > 0) runs *= zip;
+  if (runs > static_cast<double>(max_runs)) throw InputError(too_many("sweep: the grid", runs, max_runs));
+  std::vector<Axis> axes;
+  for (const auto& g : grids) axes.push_back(parse_axis(g, false, max_runs));
+  for (const auto& z : zips) axes.push_back(parse_axis(z, true, max_runs));
+  return Grid(axes, max_runs);
+}
+
 Grid::Grid(std::vector<Axis> axes, std::size_t max_runs) : axes_(std::move(axes)) {
   std::size_t zip_len = 0;
   bool have_zip = false;
@@ -161,13 +205,14 @@ std::vector<std::size_t> shard_indices(std::size_t total, int i, int n) {
 }
 
 std::pair<int, int> parse_shard(const std::string& s) {
+  // Exactly "i/N": digits, one slash, digits (not 1/2/3, 1/2/ or +1/2), each at most 9 digits.
   const auto slash = s.find('/');
-  try {
-    if (slash != std::string::npos) {
-      const int i = std::stoi(s.substr(0, slash)), n = std::stoi(s.substr(slash + 1));
-      if (n >= 1 && i >= 1 && i <= n && s.find_first_not_of("0123456789/") == std::string::npos) return {i, n};
-    }
-  } catch (const std::exception&) {
+  auto whole = [](const std::string& d) {
+    return !d.empty() && d.size() <= 9 && d.find_first_not_of("0123456789") == std::string::npos;
+  };
+  if (slash != std::string::npos && whole(s.substr(0, slash)) && whole(s.substr(slash + 1))) {
+    const int i = std::stoi(s.substr(0, slash)), n = std::stoi(s.substr(slash + 1));
+    if (n >= 1 && i >= 1 && i <= n) return {i, n};
   }
   throw InputError("--shard " + s + ": expected i/N with 1 <= i <= N, e.g. 2/8");
 }

@@ -54,6 +54,11 @@ class Grid {
   std::size_t size_ = 1;
 };
 
+/// The grid of --grid and --zip arguments ("PATH=SPEC" each): the number of runs (the product
+/// of the axes' counts) is checked against max_runs before any axis is expanded.
+Grid parse_grid(const std::vector<std::string>& grids, const std::vector<std::string>& zips,
+                std::size_t max_runs = kDefaultMaxRuns);
+
 /// Run indices of shard i of n (1-based i): index mod n == i − 1.
 std::vector<std::size_t> shard_indices(std::size_t total, int i, int n);
 /// Parses "i/N".
