@@ -1,8 +1,48 @@
 """Readers of racsim's HDF5 files (docs/output.md, docs/sweeps.md)."""
+import contextlib
+import os
+import stat
+
 import h5py
 import numpy as np
 import pandas as pd
 import xarray as xr
+
+
+class FileError(ValueError):
+    """A file that is not racsim's, or is damaged: `path` is the file, `dataset` the HDF5 object
+    at fault (None for the file as a whole)."""
+
+    def __init__(self, path, dataset, message):
+        super().__init__("%s: %s%s" % (path, dataset + ": " if dataset else "", message))
+        self.path = path
+        self.dataset = dataset
+
+
+def _open(path):
+    """The HDF5 file `path`, read-only; FileError for anything but a regular HDF5 file (a FIFO
+    would block h5py forever, a folder or a device is no file of racsim's)."""
+    try:
+        st = os.stat(path)
+    except OSError as e:
+        raise FileError(path, None, "cannot open: %s" % e.strerror) from None
+    if not stat.S_ISREG(st.st_mode):
+        raise FileError(path, None, "not a regular file (racsim's files are regular files)")
+    try:
+        return h5py.File(path, "r")
+    except (OSError, ValueError) as e:
+        raise FileError(path, None, "cannot open as HDF5 (%s)" % e) from None
+
+
+@contextlib.contextmanager
+def _reading(path, dataset):
+    """Any error reading `dataset` as a FileError naming the file and the dataset."""
+    try:
+        yield
+    except FileError:
+        raise
+    except Exception as e:  # h5py, numpy, xarray, pandas: a file not laid out as racsim's
+        raise FileError(path, dataset, "%s: %s" % (type(e).__name__, e)) from None
 
 
 def _text(v):
@@ -58,35 +98,49 @@ def read_run(path):
     seed, status, overrides...) are the Dataset's attributes.
     """
     data, coords = {}, {}
-    with h5py.File(path, "r") as f:
+    with _open(path) as f:
         if "kind" in f.attrs and _text(f.attrs["kind"]) == "racsim sweep":
-            raise ValueError("%s is a sweep summary: read it with read_sweep" % path)
-        attrs = _attrs(f)
+            raise FileError(path, None, "a sweep summary: read it with read_sweep")
+        if "racsim_version" not in f.attrs or "time" not in f:
+            raise FileError(path, None, "not a racsim run file (no racsim_version attribute or no /time)")
+        with _reading(path, "/"):
+            attrs = _attrs(f)
         scales = []
-        rows = f["time"].shape[0] if "time" in f else -1
+        with _reading(path, "/time"):
+            rows = f["time"].shape[0]
+        sizes = {"time": rows}
 
         def visit(name, obj):
             if not isinstance(obj, h5py.Dataset):
                 return
-            if h5py.h5ds.is_scale(obj.id) or (name == "time" and rows >= 0):
-                scales.append(obj)
-            else:
-                data[name] = xr.Variable(_dims(obj, rows), _values(obj), _attrs(obj))
+            with _reading(path, "/" + name):
+                if h5py.h5ds.is_scale(obj.id) or name == "time":
+                    scales.append(obj)
+                else:
+                    v = xr.Variable(_dims(obj, rows), _values(obj), _attrs(obj))
+                    for dim, n in zip(v.dims, v.shape):  # a forged file: axes that disagree, named here
+                        if sizes.setdefault(dim, n) != n:
+                            raise FileError(path, "/" + name, "its axis %s has %d entries, not the %d of the others"
+                                            % (dim, n, sizes[dim]))
+                    data[name] = v
 
         f.visititems(visit)
         for s in scales:
-            coords[_dim_name(s)] = xr.Variable((_dim_name(s),), _values(s), _attrs(s))
+            with _reading(path, s.name):
+                coords[_dim_name(s)] = xr.Variable((_dim_name(s),), _values(s), _attrs(s))
         if "metrics" in f:
             m = f["metrics"].attrs
             for k in m:
                 if k.endswith("_units") or k == "units":
                     continue
-                v = np.asarray(m[k])
-                units = _text(m[k + "_units"]) if k + "_units" in m else None
-                # A per-joint metric of several joints is an array (of one joint, a number).
-                data["metrics/" + k] = xr.Variable(("joint",) if v.ndim == 1 else (), v,
-                                                   {"units": units} if units else {})
-    return xr.Dataset(data, coords=coords, attrs=attrs)
+                with _reading(path, "/metrics attribute " + k):
+                    v = np.asarray(m[k])
+                    units = _text(m[k + "_units"]) if k + "_units" in m else None
+                    # A per-joint metric of several joints is an array (of one joint, a number).
+                    data["metrics/" + k] = xr.Variable(("joint",) if v.ndim == 1 else (), v,
+                                                       {"units": units} if units else {})
+        with _reading(path, "/"):
+            return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
 def read_sweep(path):
@@ -102,19 +156,32 @@ def read_sweep(path):
     Note that pandas drops df.attrs in many operations: take the units first.
     """
     cols, units = {}, {}
-    with h5py.File(path, "r") as f:
+    with _open(path) as f:
         if "kind" not in f.attrs or _text(f.attrs["kind"]) != "racsim sweep":
-            raise ValueError("%s is not a racsim sweep summary (a run file? read it with read_run)" % path)
-        attrs = _attrs(f)
-        paths = attrs.get("paths", [])
-        if isinstance(paths, str):  # files before the string array: one line each
-            paths = [p for p in paths.split("\n") if p]
-        attrs["paths"] = paths
+            raise FileError(path, None, "not a racsim sweep summary (a run file? read it with read_run)")
+        with _reading(path, "/"):
+            attrs = _attrs(f)
+            paths = attrs.get("paths", [])
+            if isinstance(paths, str):  # files before the string array: one line each
+                paths = [p for p in paths.split("\n") if p]
+            if not isinstance(paths, list) or not all(isinstance(p, str) and p and "/" not in p for p in paths):
+                raise FileError(path, "attribute paths of /", "expected a list of scenario key paths")
+            attrs["paths"] = paths
+        if not isinstance(f.get("runs"), h5py.Group):
+            raise FileError(path, "/runs", "missing, or not a group")
         g = f["runs"]
-        index = g["run"][()] if "run" in g else g["index"][()]
+        name = "/runs/run" if "run" in g else "/runs/index"
+        with _reading(path, name):
+            index = f[name][()]
+            if index.ndim != 1 or index.dtype.kind not in "iu":
+                raise FileError(path, name, "expected integers of rank 1, found %s of shape %s" % (index.dtype, index.shape))
 
         def add(name, d):
-            v = _values(d)
+            with _reading(path, d.name):
+                v = _values(d)
+                if v.ndim not in (1, 2) or v.shape[0] != len(index):
+                    raise FileError(path, d.name, "expected %d rows (one per run) of rank 1 or 2, found shape %s"
+                                    % (len(index), v.shape))
             if v.ndim == 2:
                 for j in range(v.shape[1]):
                     add_col("%s_%d" % (name, j + 1), v[:, j], d)
@@ -127,7 +194,9 @@ def read_sweep(path):
                 units[name] = _text(d.attrs["units"])
 
         for p in paths:
-            add(p, g["values"][p])
+            with _reading(path, "/runs/values/" + p):
+                d = g["values"][p]
+            add(p, d)
         # The CSV's order: the run's outcome, its metrics in their table order, seed, wall time.
         first = ["status", "diverged_time", "reason", "max_abs_e", "rms_e", "max_abs_u", "peak_xbar_norm",
                  "max_integrator_error", "drift", "saturated", "rms_u", "int_e2", "int_u2", "seed", "wall_time"]
@@ -135,7 +204,8 @@ def read_sweep(path):
                       isinstance(g[k], h5py.Dataset))
         for k in [k for k in first if k in g] + rest:
             add(k, g[k])
-    df = pd.DataFrame(cols, index=pd.Index(index, name="run"))
+    with _reading(path, "/runs"):
+        df = pd.DataFrame(cols, index=pd.Index(index, name="run"))
     df.attrs.update(attrs)
     df.attrs["units"] = units
     return df

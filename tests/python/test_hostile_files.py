@@ -1,0 +1,78 @@
+"""The Python readers on files that are not racsim's or are damaged (issue 20): a racsim.FileError
+naming the file and the dataset, never an AttributeError or a pandas or xarray error, and never a
+hang (a FIFO)."""
+import os
+import shutil
+import threading
+
+import h5py
+import numpy as np
+import pytest
+
+import racsim
+
+
+def test_fifo_is_refused_without_blocking(tmp_path):
+    fifo = str(tmp_path / "p.h5")
+    os.mkfifo(fifo)
+    result = {}
+
+    def read():
+        try:
+            racsim.read_run(fifo)
+        except racsim.FileError as e:
+            result["error"] = e
+
+    t = threading.Thread(target=read, daemon=True)
+    t.start()
+    t.join(10)
+    assert not t.is_alive(), "read_run blocked on a FIFO"
+    assert "not a regular file" in str(result["error"]) and result["error"].path == fifo
+
+
+@pytest.mark.parametrize("reader", [racsim.read_run, racsim.read_sweep])
+def test_foreign_hdf5_file(tmp_path, reader):
+    path = str(tmp_path / "foreign.h5")
+    with h5py.File(path, "w") as f:
+        f["x"] = np.arange(3)
+    with pytest.raises(racsim.FileError, match="foreign.h5: not a racsim"):
+        reader(path)
+
+
+def test_not_hdf5(tmp_path):
+    path = str(tmp_path / "text.h5")
+    open(path, "w").write("not HDF5\n")
+    with pytest.raises(racsim.FileError, match="cannot open as HDF5"):
+        racsim.read_run(path)
+
+
+def test_run_file_with_a_damaged_series(run_files, tmp_path):
+    path = str(tmp_path / "run.h5")
+    shutil.copy(run_files["default"], path)
+    with h5py.File(path, "r+") as f:  # a series whose rows are not the time's, on the time dimension
+        del f["error/e"]
+        f["error/e"] = np.zeros((3, 2))
+        f["error/e"].dims[0].attach_scale(f["time"])
+    with pytest.raises(racsim.FileError) as e:
+        racsim.read_run(path)
+    assert e.value.dataset == "/error/e" and e.value.path == path
+
+
+def test_sweep_file_with_a_forged_column(sweep_file, tmp_path):
+    path = str(tmp_path / "sweep.h5")
+    shutil.copy(sweep_file, path)
+    with h5py.File(path, "r+") as f:
+        del f["runs/seed"]
+        f["runs/seed"] = np.zeros(1)  # one row, where the file has more
+    with pytest.raises(racsim.FileError, match="/runs/seed: expected") as e:
+        racsim.read_sweep(path)
+    assert e.value.dataset == "/runs/seed"
+
+
+def test_sweep_file_with_a_forged_paths_attribute(sweep_file, tmp_path):
+    path = str(tmp_path / "sweep.h5")
+    shutil.copy(sweep_file, path)
+    with h5py.File(path, "r+") as f:
+        f.attrs["paths"] = np.array(["/runs/seed"], dtype=h5py.string_dtype())
+    with pytest.raises(racsim.FileError, match="attribute paths of /"):
+        racsim.read_sweep(path)
