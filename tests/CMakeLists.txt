@@ -57,10 +57,16 @@ foreach(shard 1 2)
            COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/hostile/run_corpus.py --racsim $<TARGET_FILE:racsim>
                    --shard ${shard}/2 -j 1)
 endforeach()
-# The committed corpus is what its generator writes (no hand edits that regeneration would lose).
-add_test(NAME hostile_corpus_is_current
-  COMMAND sh -c "/usr/bin/python3 \"$1\"/make_corpus.py \"$2\"/cases.jsonl >/dev/null && cmp \"$1\"/cases.jsonl \"$2\"/cases.jsonl"
-          sh ${CMAKE_SOURCE_DIR}/tests/hostile ${CMAKE_CURRENT_BINARY_DIR})
+# The second corpus (issue 20: the URDF reader, forged HDF5 shards, the command line's values).
+add_test(NAME hostile_corpus2
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/hostile/run_corpus.py --racsim $<TARGET_FILE:racsim>
+                 --cases ${CMAKE_SOURCE_DIR}/tests/hostile/cases2.jsonl -j 1)
+# The committed corpora are what their generators write (no hand edits that regeneration would lose).
+foreach(corpus "" 2)
+  add_test(NAME hostile_corpus${corpus}_is_current
+    COMMAND sh -c "/usr/bin/python3 \"$1\"/make_corpus$3.py \"$2\"/cases$3.jsonl >/dev/null && cmp \"$1\"/cases$3.jsonl \"$2\"/cases$3.jsonl"
+            sh ${CMAKE_SOURCE_DIR}/tests/hostile ${CMAKE_CURRENT_BINARY_DIR} "${corpus}")
+endforeach()
 
 # Fault injection on the outputs: disk full, a read-only folder, SIGKILL of run and sweep
 # (tests/faults; a small tmpfs when the test may mount one, else an LD_PRELOAD library).

@@ -8,7 +8,8 @@ case's arguments, and checks
     location pattern (file:line:column, the flag, or the file);
   - nothing was written: the folder holds exactly what it held before, byte for byte,
     and /dev/null is still a character device;
-  - it ended within the hang limit (a hang is a failure, not a benchmark).
+  - it ended within the hang limit (a hang is a failure, not a benchmark), and within the
+    case's own "within" seconds when it states one (a limit checked before the work).
 
     /usr/bin/python3 tests/hostile/run_corpus.py --racsim build/racsim [--shard 1/2] [-k NAME]
 """
@@ -45,12 +46,76 @@ def snapshot(folder):
     return state
 
 
+def forge(path, muts):
+    """Edits the shard `path` with h5py: ["attr", object, name, value, dtype] (dtype "str": strings),
+    ["dset", path, values, dtype], ["del", path], ["widen", n] (every 2-D dataset of /runs n wide)."""
+    import h5py  # only the forged cases need it
+    import numpy as np
+    with h5py.File(path, "r+") as f:
+        for m in muts:
+            if m[0] == "attr":
+                _, obj, name, value, dtype = m
+                if name in f[obj].attrs:
+                    del f[obj].attrs[name]
+                if dtype == "str":
+                    f[obj].attrs[name] = value if isinstance(value, str) else np.array(value, dtype=h5py.string_dtype())
+                else:
+                    f[obj].attrs.create(name, np.array(value, dtype=dtype))
+            elif m[0] == "dset":
+                _, p, value, dtype = m
+                if p in f:
+                    del f[p]
+                f.create_dataset(p, data=np.array(value, dtype=h5py.string_dtype() if dtype == "str" else dtype))
+            elif m[0] == "del":
+                del f[m[1]]
+            elif m[0] == "widen":
+                for k in [k for k in f["runs"] if isinstance(f["runs"][k], h5py.Dataset) and f["runs"][k].ndim == 2]:
+                    rows = f["runs"][k].shape[0]
+                    del f["runs"][k]
+                    f["runs"].create_dataset(k, data=np.zeros((rows, m[1])))
+
+
+def generated(spec):
+    """A URDF of many links or deep nesting, generated (unique names do not fit "parts")."""
+    n, kind = spec["n"], spec["gen"]
+    inertial = ('<inertial><mass value="0.1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" iyz="0" ixz="0"/>'
+                '</inertial>')
+    joint = ('<joint name="{0}" type="{1}"><parent link="{2}"/><child link="{3}"/><origin xyz="0 0 0.001"/>'
+             '<axis xyz="0 0 1"/>{4}</joint>\n')
+    limit = '<limit lower="-1" upper="1" effort="10" velocity="1"/>'
+    out = ['<?xml version="1.0"?>\n<robot name="g">\n<link name="base"/>\n']
+    if kind == "fixed_after":  # one revolute joint, then n fixed links hanging from its link
+        out.append(joint.format("j", "revolute", "base", "l0", limit) + '<link name="l0">' + inertial + '</link>\n')
+        for k in range(1, n + 1):
+            out.append(joint.format("f%d" % k, "fixed", "l%d" % (k - 1), "l%d" % k, "") +
+                       '<link name="l%d">%s</link>\n' % (k, inertial))
+    elif kind == "fixed_before":  # n fixed links, then the only joint
+        for k in range(1, n + 1):
+            out.append(joint.format("f%d" % k, "fixed", "base" if k == 1 else "l%d" % (k - 1), "l%d" % k, "") +
+                       '<link name="l%d"/>\n' % k)
+        out.append(joint.format("j", "revolute", "l%d" % n, "tip", limit) + '<link name="tip">' + inertial + '</link>\n')
+    elif kind == "nested":
+        out.append("<a>" * n + "</a>" * n + "\n")
+    elif kind == "elements":
+        out.append("<x/>" * n + "\n")
+    out.append("</robot>\n")
+    return "".join(out)
+
+
 def materialize(case, folder, racsim):
     for name, spec in case["files"].items():
         if name.startswith("@link:"):
             os.symlink(spec["text"], os.path.join(folder, name[6:]))
         elif name.startswith("@fifo:"):  # a named pipe nobody writes to
             os.mkfifo(os.path.join(folder, name[6:]))
+        elif name.startswith("@forge:"):  # a shard of a short sweep of s.yaml, then edited
+            spec = json.loads(spec["text"])
+            subprocess.run([racsim, "sweep", "s.yaml", "--set", "duration=0.01", "--grid", "controller.adaptation.P=1,2,3,4",
+                            "--shard", spec["shard"], "-q", "-o", name[7:]], cwd=folder, check=True, capture_output=True)
+            forge(os.path.join(folder, name[7:]), spec["muts"])
+        elif name.startswith("@gen:"):
+            with open(os.path.join(folder, name[5:]), "w", encoding="utf-8") as f:
+                f.write(generated(json.loads(spec["text"])))
         elif name.startswith("@run:"):  # the file of one short racsim run of the named scenario
             subprocess.run([racsim, "run", spec["text"], "--set", "duration=0.01", "-q", "-o", name[5:]], cwd=folder,
                            check=True, capture_output=True)
@@ -78,6 +143,8 @@ def run_case(case, racsim):
         took = time.monotonic() - t0
         err = p.stderr.decode("utf-8", "replace")
         problems = []
+        if case.get("within") and took > case["within"]:
+            problems.append(f"took {took:.1f} s, more than the {case['within']} s it must end in")
         if p.returncode < 0:
             problems.append(f"killed by signal {-p.returncode} (a crash)")
         elif p.returncode != case["exit"]:
