@@ -16,6 +16,15 @@ if(RACSIM_FUZZ)  # every object instrumented for the fuzzer and the sanitizers
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The CI's second build (.ci/run): the whole ctest under AddressSanitizer and UBSan, with gcc.
+# The sanitizers' runtime is a shared library: racsim is then linked dynamically.
+option(RACSIM_SANITIZE "Build with ASan and UBSan (links dynamically)" OFF)
+if(RACSIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  set(RACSIM_STATIC OFF CACHE BOOL "" FORCE)
+endif()
+
 option(RACSIM_STATIC "Link HDF5, zlib, szip, yaml-cpp and Boost.Program_options statically (start-up time)" ON)
 if(RACSIM_STATIC)
   set(Boost_USE_STATIC_LIBS ON)

@@ -479,16 +479,16 @@ void add_sweep_options(po::options_description& d, SweepArgs& a, bool logs) {
   add_pool_options(d, a);
 }
 
-/// --max-runs, or its default.
-double max_runs_of(const SweepArgs& a) {
-  return a.max_runs.empty() ? static_cast<double>(sweep::kDefaultMaxRuns) : parse_amount("--max-runs", a.max_runs, false);
+/// --max-runs (its text), or its default.
+double max_runs_of(const std::string& text) {
+  return text.empty() ? static_cast<double>(sweep::kDefaultMaxRuns) : parse_amount("--max-runs", text, false);
 }
 
 sweep::SweepSpec make_spec(const SweepArgs& a) {
   sweep::SweepSpec spec;
   spec.scenario_text = scenario_text(a.c, &spec.source);
   spec.sets = a.c.sets;
-  const double max_runs = max_runs_of(a);
+  const double max_runs = max_runs_of(a.max_runs);
   const auto runs_cap = static_cast<std::size_t>(std::min(max_runs, 1e15));
   spec.grid = sweep::parse_grid(a.grids, a.zips, runs_cap);
   // The base scenario (with the --sets), loaded once: its seed, its ensemble's size, its noise.
@@ -644,14 +644,15 @@ void print_counts(const sweep::SweepTable& t, const std::string& out) {
 
 int cmd_sweep(const std::vector<std::string>& args) {
   SweepArgs a;
-  std::string out, shard = "1/1", keep;
+  std::string out, shard = "1/1", keep, max_checks;
   bool resume = false, dry_run = false;
   po::options_description desc("sweep options");
   desc.add_options()("output,o", po::value(&out), "summary HDF5 file (and .csv beside it); required")(
       "shard", po::value(&shard), "run shard i of N (i/N): the runs with index mod N = i - 1")(
       "resume", po::bool_switch(&resume), "keep the finished runs of -o (or its journal) and run the rest")(
       "keep-runs", po::value(&keep), "write every run's HDF5 file into this folder")(
-      "dry-run", po::bool_switch(&dry_run), "check every point and the outputs, run nothing");
+      "dry-run", po::bool_switch(&dry_run), "check every point and the outputs, run nothing")(
+      "max-checks", po::value(&max_checks), "with --dry-run: refuse to check more points (default 100000)");
   add_sweep_options(desc, a, true);
   if (!parse(args, desc, "sweep SCENARIO --grid PATH=VALUES... -o SWEEP.h5 [options]", kSweepExamples, true, a.c))
     return kOk;
@@ -667,9 +668,16 @@ int cmd_sweep(const std::vector<std::string>& args) {
   const std::string target = output_for("-o", out, inputs), csv = output_for("-o", csv_path_of(out), inputs);
   io::check_distinct({{"-o " + out, target}, {"its CSV " + csv_path_of(out), csv}});
   if (!keep.empty()) check_keep_runs(keep, target, csv);
-  if (dry_run) {  // what execute() checks before its first run
+  if (dry_run) {  // what execute() checks before its first run, on every core
+    // A check loads the point's scenario (about 0.3 ms): a limit answers at once where a 10^6-point
+    // dry run would take minutes.
+    const double limit = max_checks.empty() ? 1e5 : parse_amount("--max-checks", max_checks, false);
+    const double points = std::ceil(static_cast<double>(sweep::run_count(spec)) / shard_n);
+    if (points > limit)
+      throw InputError("--dry-run: " + format_short(points, 3) + " points to check, more than the limit of " +
+                       format_number(limit) + " (raise it with --max-checks N; a check takes about 0.3 ms per point)");
     const auto mine = sweep::shard_indices(sweep::run_count(spec), shard_i, shard_n);
-    if (const std::string w = sweep::validate(spec, mine); !w.empty()) std::cerr << "racsim: warning: " << w << "\n";
+    if (const std::string w = sweep::validate(spec, mine, jobs); !w.empty()) std::cerr << "racsim: warning: " << w << "\n";
     if (!a.quiet) std::cout << mine.size() << " of " << sweep::run_count(spec) << " runs checked: valid -> would write " << out << "\n";
     return kOk;
   }
@@ -692,11 +700,12 @@ int cmd_sweep(const std::vector<std::string>& args) {
 
 int cmd_merge(const std::vector<std::string>& args) {
   std::vector<std::string> shards;
-  std::string out;
+  std::string out, max_runs;
   bool help = false;
   po::options_description desc("merge options");
   desc.add_options()("output,o", po::value(&out), "merged summary HDF5 (and .csv)")("help,h", po::bool_switch(&help),
-                                                                                     "this help");
+                                                                                     "this help")(
+      "max-runs", po::value(&max_runs), "refuse a shard of a sweep of more runs (default 1000000)");
   po::options_description all;
   all.add(desc);
   all.add_options()("shards", po::value(&shards)->composing());
@@ -721,7 +730,8 @@ int cmd_merge(const std::vector<std::string>& args) {
   const std::string target = output_for("-o", out, shards), csv = output_for("-o", csv_path_of(out), shards);
   io::check_distinct({{"-o " + out, target}, {"its CSV " + csv_path_of(out), csv}});
   std::vector<sweep::SweepTable> tables;
-  for (const auto& s : shards) tables.push_back(sweep::read_table_h5(s));
+  const auto cap = static_cast<std::size_t>(std::min(max_runs_of(max_runs), 1e15));
+  for (const auto& s : shards) tables.push_back(sweep::read_table_h5(s, cap));
   std::vector<std::size_t> missing;
   const auto m = sweep::merge_tables(tables, &missing);
   if (!missing.empty())
@@ -1086,7 +1096,7 @@ int cmd_tune(const std::vector<std::string>& args) {
   {  // the runs it may take, before anything is allocated: generations x population x seeds
     const double lambda = t.popsize ? t.popsize : 4 + std::floor(3 * std::log(static_cast<double>(params.size())));
     const double runs = std::ceil(t.max_evals / lambda) * lambda * t.seeds;
-    const double cap = max_runs_of(a);
+    const double cap = max_runs_of(a.max_runs);
     if (runs > cap)
       throw InputError("tune: --max-evals " + std::to_string(t.max_evals) + " in generations of " + format_number(lambda) +
                        " points x --seeds " + std::to_string(t.seeds) + " = " + format_short(runs, 3) +

@@ -1,6 +1,6 @@
 // libFuzzer target for the URDF reader (docs/reliability.md): any bytes, written as the URDF file
-// of a serial-arm scenario, either load (and `racsim check` derives its report from them) or are
-// an InputError. Anything else (another exception, a crash, a sanitizer report, a leak, a hang)
+// of a serial-arm scenario, either load (every check of the loader on the arm: its derived
+// quantities, M and g at q = 0, the plant's checks) or are an InputError. Anything else (another exception, a crash, a sanitizer report, a leak, a hang)
 // is a finding. Built by scripts/fuzz.sh with clang.
 #include <unistd.h>
 
@@ -11,7 +11,6 @@
 
 #include "racsim/core/error.h"
 #include "racsim/io/scenario_yaml.h"
-#include "racsim/sim/check_report.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const std::string path = "/tmp/racsim_urdf_fuzz_" + std::to_string(::getpid()) + ".urdf";
@@ -26,8 +25,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     racsim::io::LoadOptions opts;
     opts.limits = racsim::sim::RunLimits{};
-    const racsim::sim::Scenario s = racsim::io::load_scenario_text(yaml, "fuzz.yaml", opts);
-    (void)racsim::sim::check_report(s, "fuzz.yaml");
+    (void)racsim::io::load_scenario_text(yaml, "fuzz.yaml", opts);
   } catch (const racsim::InputError&) {
   }
   return 0;

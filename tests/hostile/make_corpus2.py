@@ -80,6 +80,11 @@ urdf("axis-tiny-ok", arm().replace('<axis xyz="0 0 1"/>', '<axis xyz="1e-200 1e-
 urdf("second-robot", arm(after='<robot name="s"><link name="x"/></robot>\n'), "a second top-level element <robot>")
 urdf("text-after-robot", arm(after="trailing words\n"), "text after </robot>")
 urdf("control-byte-after-robot", arm(after="\x01\n"), "a control character (0x01)")
+# Found by urdf_fuzz (a leak: the links' shared pointers held each other).
+urdf("detached-loop", arm(link_extra='  <link name="p">' + INERTIAL + '</link>\n  <link name="q">' + INERTIAL + '</link>\n'
+                          '  <joint name="jp" type="fixed"><parent link="p"/><child link="q"/></joint>\n'
+                          '  <joint name="jq" type="fixed"><parent link="q"/><child link="p"/></joint>\n'),
+     "not a chain: its joints form a loop")
 urdf("hex-mass", arm(mass="0x10"), "<mass value=\"0x10\">: expected a finite decimal number")
 urdf("inf-word-mass", arm(mass="infinity"), "expected a finite decimal number")
 urdf("overflowing-inertia", arm(mass="1e300", origin='<origin xyz="1e10 0 0"/>'), "not finite in double precision")
@@ -162,12 +167,15 @@ cli = [
     ("grid-two-axes-of-1e6", ["sweep", "s.yaml", "--grid", "controller.adaptation.P=lin(1,40,1000000)", "--grid",
                               "controller.lambda=lin(1,40,1000000)", "-o", "w.h5"], "1e+12 runs, more than the limit of 1000000",
      r"^racsim: error: sweep: the grid"),
+    ("dry-run-of-1e6-points", ["sweep", "s.yaml", "--grid", "controller.adaptation.P=lin(1,40,1000)", "--grid",
+                               "controller.lambda=lin(1,40,1000)", "--dry-run", "-o", "w.h5"],
+     "1e+06 points to check, more than the limit of 100000 (raise it with --max-checks N", r"^racsim: error: --dry-run: "),
     ("bound-max-bisections-zero", B + ["--max-bisections", "0"], "expected 1 to 10000", r"^racsim: error: --max-bisections "),
     ("timeout-inf", ["sweep", "s.yaml"] + G + ["--timeout", "inf", "-o", "w.h5"], "--timeout inf: expected seconds >= 0",
      r"^racsim: error: --timeout "),
 ]
 for name, args, says, at in cli:
-    add("cli-" + name, dict(S), args, 2, says, at, within=10 if "1e6" in name else None)
+    add("cli-" + name, dict(S), args, 2, says, at, within=2 if "1e6" in name or "popsize" in name else None)
 
 # Right as they are (docs/reliability.md): `-o -` is standard output for a text output, and a
 # command without a scenario runs the embedded default, as `run` does.

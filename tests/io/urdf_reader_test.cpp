@@ -308,6 +308,12 @@ INSTANTIATE_TEST_SUITE_P(
                 "<dynamics damping=\"-1\">: expected a number >= 0"},
         BadUrdf{"negative_friction", link("base", "") + link("a") + joint("ja", "continuous", "base", "a", "<dynamics friction=\"-1\"/>"),
                 "<dynamics friction=\"-1\">: expected a number >= 0"},
+        // Found by urdf_fuzz: a cycle of links away from the root, each the child of one joint (its
+        // shared pointers leaked).
+        BadUrdf{"detached_loop",
+                link("base", "") + link("a") + link("b") + joint("ja", "continuous", "a", "b") +
+                    joint("jb", "continuous", "b", "a"),
+                "not a chain: its joints form a loop (the link is its own ancestor)"},
         BadUrdf{"overflowing_parallel_axis",
                 link("base", "") + link("a", "    <inertial><origin xyz=\"1e10 0 0\"/><mass value=\"1e300\"/><inertia ixx=\"1\" "
                                              "iyy=\"1\" izz=\"1\" ixy=\"0\" iyz=\"0\" ixz=\"0\"/></inertial>\n") +

@@ -435,6 +435,25 @@ std::shared_ptr<urdf::ModelInterface> read_model(const TiXmlElement* robot, cons
     }
     if (!model->joints_.emplace(j->name, j).second) throw InputError(at_joint(j->name) + "a second joint of this name");
   }
+  // Each link's parent; a cycle of links (each the child of one joint, none reaching a root) is
+  // refused before the tree is linked: its shared pointers would hold each other forever.
+  std::map<std::string, std::string> up;
+  for (const auto& [name, j] : model->joints_) up[j->child_link_name] = j->parent_link_name;
+  std::map<std::string, int> state;  // 1: on the current walk up, 2: reaches a root
+  for (const auto& entry : model->links_) {
+    std::vector<std::string> walk;
+    for (std::string cur = entry.first;;) {
+      int& st = state[cur];
+      if (st == 2) break;
+      if (st == 1) throw InputError(at_link(cur) + "not a chain: its joints form a loop (the link is its own ancestor)");
+      st = 1;
+      walk.push_back(cur);
+      const auto it = up.find(cur);
+      if (it == up.end()) break;  // a root
+      cur = it->second;
+    }
+    for (const auto& w : walk) state[w] = 2;
+  }
   // The tree (urdfdom's initTree, initRoot): joints in name order; the one link without a parent is the root.
   std::map<std::string, std::string> parent_of;
   for (const auto& [name, j] : model->joints_) {

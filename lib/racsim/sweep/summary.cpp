@@ -28,7 +28,6 @@ namespace {
 
 using io::h5_attr;
 hid_t check(hid_t id, const std::string& what) { return io::h5_check(id, what); }
-hid_t vlen_string() { return io::h5_vlen_string(); }
 
 // The dimensions every per-run dataset is on (docs/sweeps.md): `run` (/runs/run, the runs'
 // indices in the grid; /points/point for /points) on its rows, the root's `joint` on a
