@@ -63,6 +63,9 @@ target_link_libraries(racsim_lib PUBLIC Eigen3::Eigen racsim_yaml_cpp racsim_hdf
 # URDF: TinyXML reads the file (with the elements' line numbers) into urdfdom_headers' model types.
 target_include_directories(racsim_lib SYSTEM PRIVATE ${urdfdom_headers_INCLUDE_DIRS})
 target_link_libraries(racsim_lib PRIVATE racsim_tinyxml)
+if(RACSIM_SANITIZE)  # an instrumented archive needs the sanitizers' runtime in whatever links it
+  target_link_options(racsim_lib INTERFACE -fsanitize=address,undefined)
+endif()
 
 # ---- install: the library, its headers and the CMake package ----------------------------------
 # The link-choice targets go with it (racsim::racsim links them; they name the system's archives).

@@ -46,6 +46,7 @@ dict=()
 [ -f "tests/fuzz/$target.dict" ] && dict=(-dict="tests/fuzz/$target.dict")
 max_len=8192
 [ "$target" = urdf ] && max_len=16384
+# -timeout=30: at nice 19 on a shared machine (load 5 on 2 cores) an input of 0.3 s once waited 14 s for a core.
 "build-fuzz/tests/fuzz/${target}_fuzz" "$corpus" "$seeds" "${dict[@]}" -max_total_time="$seconds" -max_len=$max_len \
-  -timeout=10 -rss_limit_mb=2048 -artifact_prefix="$findings/$target-" -print_final_stats=1 2>&1 |
+  -timeout=30 -rss_limit_mb=2048 -artifact_prefix="$findings/$target-" -print_final_stats=1 2>&1 |
   tee "build-fuzz/fuzz-$target.log" | grep -E "^#[0-9]+ +(pulse|DONE|NEW)|ERROR|stat::" | tail -40
