@@ -187,3 +187,31 @@ TEST(OutputFile, AnUnwritableFolderFailsWithTheSystemsReason) {
 
 }  // namespace
 }  // namespace racsim::io
+
+namespace racsim::io {
+namespace {
+
+// A zombie (a worker killed with its sweep, not yet reaped) runs nothing: its temporary file is
+// stale (issue 20: in 11 of 32 group kills a zombie's file survived the resume).
+TEST(OutputFile, AZombiesTemporaryFileIsStale) {
+  TempDir d;
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  // Not reaped yet: a zombie, which kill(pid, 0) still finds.
+  for (int k = 0; k < 200 && ::kill(child, 0) == 0; ++k) {
+    std::ifstream stat("/proc/" + std::to_string(child) + "/stat");
+    std::string text;
+    std::getline(stat, text);
+    if (text.find(") Z") != std::string::npos) break;
+    ::usleep(10000);
+  }
+  ASSERT_EQ(::kill(child, 0), 0) << "the child is a zombie until it is reaped";
+  const std::string zombie = d / ("z.h5.racsim-tmp." + std::to_string(child) + "@" + host());
+  std::ofstream(zombie) << "x";
+  EXPECT_EQ(remove_stale_temps(d.p.string()), 1u);
+  EXPECT_FALSE(fs::exists(zombie));
+  ::waitpid(child, nullptr, 0);
+}
+
+}  // namespace
+}  // namespace racsim::io
