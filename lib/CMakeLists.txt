@@ -42,6 +42,7 @@ add_library(racsim_lib STATIC
   racsim/io/yaml_archive.cpp
   racsim/io/scenario_yaml.cpp
   racsim/io/hdf5_util.cpp
+  racsim/io/hdf5_reader.cpp
   racsim/io/hdf5_writer.cpp
   racsim/io/urdf_reader.cpp
   racsim/sweep/grid.cpp
@@ -67,6 +68,9 @@ target_link_libraries(racsim_lib PUBLIC Eigen3::Eigen racsim_yaml_cpp racsim_hdf
 # URDF: TinyXML reads the file (with the elements' line numbers) into urdfdom_headers' model types.
 target_include_directories(racsim_lib SYSTEM PRIVATE ${urdfdom_headers_INCLUDE_DIRS})
 target_link_libraries(racsim_lib PRIVATE racsim_tinyxml)
+if(RACSIM_SANITIZE)  # an instrumented archive needs the sanitizers' runtime in whatever links it
+  target_link_options(racsim_lib INTERFACE -fsanitize=address,undefined)
+endif()
 
 # ---- install: the library, its headers and the CMake package ----------------------------------
 # The link-choice targets go with it (racsim::racsim links them; they name the system's archives).

@@ -25,7 +25,8 @@ racsim_test(control_test control/tustin_test.cpp control/blocks_test.cpp control
 racsim_test(sim_test sim/integrator_test.cpp sim/noise_test.cpp sim/scheduler_test.cpp sim/simulation_test.cpp
             sim/siso_simulation_test.cpp sim/flex_report_test.cpp sim/serial_simulation_test.cpp sim/ensemble_test.cpp)
 racsim_test(alloc_test sim/alloc_test.cpp)
-racsim_test(io_test io/scenario_yaml_test.cpp io/hdf5_writer_test.cpp io/urdf_reader_test.cpp io/output_file_test.cpp)
+racsim_test(io_test io/scenario_yaml_test.cpp io/hdf5_writer_test.cpp io/urdf_reader_test.cpp io/output_file_test.cpp
+                   io/hdf5_reader_test.cpp)
 racsim_test(cli_test app/cli_test.cpp)
 racsim_test(sweep_test sweep/sweep_test.cpp sweep/ensemble_sweep_test.cpp)
 racsim_test(design_test design/design_test.cpp)
@@ -57,10 +58,16 @@ foreach(shard 1 2)
            COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/hostile/run_corpus.py --racsim $<TARGET_FILE:racsim>
                    --shard ${shard}/2 -j 1)
 endforeach()
-# The committed corpus is what its generator writes (no hand edits that regeneration would lose).
-add_test(NAME hostile_corpus_is_current
-  COMMAND sh -c "/usr/bin/python3 \"$1\"/make_corpus.py \"$2\"/cases.jsonl >/dev/null && cmp \"$1\"/cases.jsonl \"$2\"/cases.jsonl"
-          sh ${CMAKE_SOURCE_DIR}/tests/hostile ${CMAKE_CURRENT_BINARY_DIR})
+# The second corpus (issue 20: the URDF reader, forged HDF5 shards, the command line's values).
+add_test(NAME hostile_corpus2
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/hostile/run_corpus.py --racsim $<TARGET_FILE:racsim>
+                 --cases ${CMAKE_SOURCE_DIR}/tests/hostile/cases2.jsonl -j 1)
+# The committed corpora are what their generators write (no hand edits that regeneration would lose).
+foreach(corpus "" 2)
+  add_test(NAME hostile_corpus${corpus}_is_current
+    COMMAND sh -c "/usr/bin/python3 \"$1\"/make_corpus$3.py \"$2\"/cases$3.jsonl >/dev/null && cmp \"$1\"/cases$3.jsonl \"$2\"/cases$3.jsonl"
+            sh ${CMAKE_SOURCE_DIR}/tests/hostile ${CMAKE_CURRENT_BINARY_DIR} "${corpus}")
+endforeach()
 
 # Fault injection on the outputs: disk full, a read-only folder, SIGKILL of run and sweep
 # (tests/faults; a small tmpfs when the test may mount one, else an LD_PRELOAD library).
@@ -127,10 +134,11 @@ add_test(NAME output_opens_in_h5dump_and_h5py
 # How the executable is linked (lib/cmake/link_deps.cmake): HDF5's ROS3 driver must not bring
 # libcurl (and its 30-odd libraries) back into the start-up; with RACSIM_STATIC the
 # executable is static, so the loader has nothing to load.
-add_test(NAME linkage_no_libcurl
-         COMMAND sh -c "ldd \"$1\" 2>&1 | grep -E 'libcurl|libgnutls|libkrb5|libldap' && exit 1 || exit 0"
-                 sh $<TARGET_FILE:racsim>)
+# (A dynamic build, RACSIM_STATIC=OFF as the sanitizers' build, links Debian's libhdf5 and its curl.)
 if(RACSIM_STATIC)
+  add_test(NAME linkage_no_libcurl
+           COMMAND sh -c "ldd \"$1\" 2>&1 | grep -E 'libcurl|libgnutls|libkrb5|libldap' && exit 1 || exit 0"
+                   sh $<TARGET_FILE:racsim>)
   add_test(NAME linkage_static_executable
            COMMAND sh -c "LC_ALL=C ldd \"$1\" 2>&1 | grep -q 'not a dynamic executable'" sh $<TARGET_FILE:racsim>)
 endif()
