@@ -174,15 +174,36 @@ bool read_strings(const Shape& s, std::size_t n, std::vector<std::string>& out, 
   return ok;
 }
 
+// The attribute `name` of `obj` opened (refused through the reader when it is missing).
+hid_t open_attr(const H5Reader& r, hid_t file, const std::string& obj, const std::string& name,
+                const std::string& where) {
+  if (!r.has_attr(obj, name)) r.refuse(where, "missing");
+  return H5Aopen_by_name(file, obj.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+}
+
+// An attribute of `obj` opened for reading, with its shape; a missing or damaged one is refused
+// (through the reader, naming the file).
+struct OpenAttr {
+  std::string where;
+  Id a, t, sp;
+  Shape s;
+  OpenAttr(const H5Reader& r, hid_t file, const std::string& obj, const std::string& name)
+      : where("attribute " + name + " of " + obj),
+        a(open_attr(r, file, obj, name, where), H5Aclose),
+        t(a < 0 ? -1 : H5Aget_type(a), H5Tclose),
+        sp(a < 0 ? -1 : H5Aget_space(a), H5Sclose) {
+    if (a < 0) r.refuse(where, "cannot be opened (damaged)");
+    s = shape_of(t, sp);
+  }
+};
+
 }  // namespace
 
 std::string H5Reader::attr_string(const std::string& obj, const std::string& name, std::size_t max_bytes) const {
-  const std::string where = "attribute " + name + " of " + obj;
-  if (!has_attr(obj, name)) refuse(where, "missing");
-  const Id a(H5Aopen_by_name(file_, obj.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  if (a < 0) refuse(where, "cannot be opened (damaged)");
-  const Id t(H5Aget_type(a), H5Tclose), sp(H5Aget_space(a), H5Sclose);
-  const Shape s = shape_of(t, sp);
+  const OpenAttr at(*this, file_, obj, name);
+  const std::string& where = at.where;
+  const Id& a = at.a;
+  const Shape& s = at.s;
   if (s.cls != H5T_STRING || s.rank != 0) refuse(where, "expected a scalar string, found " + s.text("attribute"));
   std::vector<std::string> v;
   if (!read_strings(s, 1, v, [&](hid_t mt, void* buf) { return H5Aread(a, mt, buf); }))
@@ -193,12 +214,10 @@ std::string H5Reader::attr_string(const std::string& obj, const std::string& nam
 
 std::vector<std::string> H5Reader::attr_strings(const std::string& obj, const std::string& name,
                                                 std::size_t max_count) const {
-  const std::string where = "attribute " + name + " of " + obj;
-  if (!has_attr(obj, name)) refuse(where, "missing");
-  const Id a(H5Aopen_by_name(file_, obj.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  if (a < 0) refuse(where, "cannot be opened (damaged)");
-  const Id t(H5Aget_type(a), H5Tclose), sp(H5Aget_space(a), H5Sclose);
-  const Shape s = shape_of(t, sp);
+  const OpenAttr at(*this, file_, obj, name);
+  const std::string& where = at.where;
+  const Id& a = at.a;
+  const Shape& s = at.s;
   if (s.cls != H5T_STRING || (s.rank != 0 && s.rank != 1))
     refuse(where, "expected strings (a scalar or rank 1), found " + s.text("attribute"));
   const std::size_t n = s.rank == 0 ? 1 : static_cast<std::size_t>(std::min<hsize_t>(s.dims[0], max_count + 1));
@@ -221,12 +240,10 @@ std::vector<std::string> H5Reader::attr_strings(const std::string& obj, const st
 
 std::uint64_t H5Reader::attr_u64(const std::string& obj, const std::string& name, std::uint64_t lo,
                                  std::uint64_t hi) const {
-  const std::string where = "attribute " + name + " of " + obj;
-  if (!has_attr(obj, name)) refuse(where, "missing");
-  const Id a(H5Aopen_by_name(file_, obj.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  if (a < 0) refuse(where, "cannot be opened (damaged)");
-  const Id t(H5Aget_type(a), H5Tclose), sp(H5Aget_space(a), H5Sclose);
-  const Shape s = shape_of(t, sp);
+  const OpenAttr at(*this, file_, obj, name);
+  const std::string& where = at.where;
+  const Id& a = at.a;
+  const Shape& s = at.s;
   if (s.cls != H5T_INTEGER || s.rank != 0) refuse(where, "expected a scalar integer, found " + s.text("attribute"));
   std::uint64_t v = 0;
   if (s.is_signed) {
