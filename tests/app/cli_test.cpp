@@ -577,6 +577,13 @@ TEST_F(Cli, LimitsUMaxEndsARunAsDivergedAndSaysWhy) {
   EXPECT_EQ(o.code, 3) << o.text;  // the scenario expects completed
   EXPECT_NE(o.text.find("diverged at t = "), std::string::npos) << o.text;
   EXPECT_NE(o.text.find("(|u| > 0.3 N)"), std::string::npos) << o.text;
+  // limits.du_max: an input that jumps by more between two instants ends the run too; a bound the
+  // smooth loop never reaches leaves it alone.
+  const Out d = run("run " + kLti + " --set limits.du_max=0.001 -o d.h5");
+  EXPECT_EQ(d.code, 3) << d.text;
+  EXPECT_NE(d.text.find("(|u - its last value| > 0.001 N in one instant)"), std::string::npos) << d.text;
+  const Out f = run("run " + kLti + " --set limits.du_max=10 -o f.h5");
+  EXPECT_EQ(f.code, 0) << f.text;
 }
 
 }  // namespace

@@ -112,11 +112,11 @@ class FlexRun : public RunBase<typename Arm::State> {
     v_ = x_.segment(n_, n_).cwiseQuotient(plant_.N()) - x_.segment(0, n_);
   }
   bool diverged(double t, RunResult& r) {
-    return arm_diverged(x_, xbar_norm_, e_, u_, s_.limits, t, r, " rad", " N*m", have_u_prev_ ? &u_prev_ : nullptr);
+    return arm_diverged(x_, xbar_norm_, e_, u_, s_.limits, t, r, " rad", " N*m", Base::last_input());
   }
   void add_metrics(double t) {
     add_arm_metrics(t, e_, u_, xbar_norm_, sat_.sum() > 0);
-    if (s_.limits.du_max < HUGE_VAL) u_prev_ = u_, have_u_prev_ = true;
+    Base::remember_input(u_);
   }
   void refresh_logged() {
     for (int b = 0; b < scheduler_.block_count(); ++b) parts_[static_cast<std::size_t>(b)] = scheduler_.held(b);
@@ -160,8 +160,6 @@ class FlexRun : public RunBase<typename Arm::State> {
     Base::copy_base_from(o, plant_, o.plant_);
     plant_changed_ = o.plant_changed_;
     xbar_norm_ = o.xbar_norm_;
-    u_prev_ = o.u_prev_;
-    have_u_prev_ = o.have_u_prev_;
   }
 
   ChannelList channels() {
@@ -213,8 +211,6 @@ class FlexRun : public RunBase<typename Arm::State> {
   JVec mql_, mqld_, mqa_, mqad_;
   model::Reference ref_;
   JVec e_, ed_, y_, v_, u_, sat_, uc_, torque_part_;
-  JVec u_prev_;  // the last instant's input (with limits.du_max)
-  bool have_u_prev_ = false;
   std::vector<JVec> parts_;
   model::ParamVec x_true_;
 };

@@ -27,14 +27,15 @@ namespace racsim::sim {
 /// is linear (kLinear: the mass-spring-damper's m, m/s, m/s², N).
 struct JointUnits {
   const char *q, *qd, *qdd, *u;
+  const char *q_text, *u_text;  // " rad", " N*m": after a number in a message
 };
 template <class Arm, class = void>
 struct ArmUnits {
-  static constexpr JointUnits value{"rad", "rad/s", "rad/s^2", "N*m"};
+  static constexpr JointUnits value{"rad", "rad/s", "rad/s^2", "N*m", " rad", " N*m"};
 };
 template <class Arm>
 struct ArmUnits<Arm, std::enable_if_t<Arm::kLinear>> {
-  static constexpr JointUnits value{"m", "m/s", "m/s^2", "N"};
+  static constexpr JointUnits value{"m", "m/s", "m/s^2", "N", " m", " N"};
 };
 
 /// The per-joint vector of a run on Arm: fixed-size when the arm's joint count is.
@@ -129,12 +130,11 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   }
   bool diverged(double t, RunResult& r) {
     constexpr JointUnits U = ArmUnits<Arm>::value;
-    return arm_diverged(x_, xbar_norm_, e_, u_, s_.limits, t, r, U.q[0] == 'm' ? " m" : " rad",
-                        U.u[0] == 'N' && U.u[1] == 0 ? " N" : " N*m", have_u_prev_ ? &u_prev_ : nullptr);
+    return arm_diverged(x_, xbar_norm_, e_, u_, s_.limits, t, r, U.q_text, U.u_text, Base::last_input());
   }
   void add_metrics(double t) {
     add_arm_metrics(t, e_, u_, xbar_norm_, sat_.sum() > 0);
-    if (s_.limits.du_max < HUGE_VAL) u_prev_ = u_, have_u_prev_ = true;  // limits.du_max compares the next instant's
+    Base::remember_input(u_);
   }
   void step(double t) {
     // A new input on a plant affine in it: the kept first stage is corrected, not re-evaluated.
@@ -188,8 +188,6 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     event_now_ = o.event_now_;
     input_changed_ = o.input_changed_;
     u_last_ = o.u_last_;
-    u_prev_ = o.u_prev_;
-    have_u_prev_ = o.have_u_prev_;
     xbar_norm_ = o.xbar_norm_;
   }
 
@@ -207,8 +205,6 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   bool event_now_ = false;      // an event acted at this instant (the plant itself changed)
   bool input_changed_ = false;  // a sample at this instant may have changed the input
   JV u_last_;                   // the input of the last step
-  JV u_prev_;                   // the last instant's input (with limits.du_max)
-  bool have_u_prev_ = false;
 
   // Current values, read by the log channels.
   double xbar_norm_ = 0;

@@ -120,6 +120,17 @@ class RunBase {
     }
     t_ = o.t_;
     step_err_ = o.step_err_;
+    u_prev_ = o.u_prev_;
+    have_u_prev_ = o.have_u_prev_;
+  }
+
+  /// limits.du_max: the last instant's input, for the next instant's jump test (null before the
+  /// first instant, or without the limit).
+  const V* last_input() const { return have_u_prev_ ? &u_prev_ : nullptr; }
+  /// Keeps this instant's input for the next one's test (only with limits.du_max).
+  template <class U>
+  void remember_input(const U& u) {
+    if (s_.limits.du_max < HUGE_VAL) u_prev_ = u, have_u_prev_ = true;
   }
 
   /// The events due at tick n act on `plant`; true if one did.
@@ -152,6 +163,8 @@ class RunBase {
   Sensors sensors_;
   MetricsAccumulator<V> metrics_;
   EventQueue events_;
+  V u_prev_;                   // the last instant's input (remember_input)
+  bool have_u_prev_ = false;
   double t_ = 0, step_err_ = 0;  // the time of the row and the last step's error estimate (logged)
 };
 

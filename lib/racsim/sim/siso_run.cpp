@@ -84,13 +84,13 @@ class SisoRun : public RunBase<State> {
   }
   bool diverged(double t, RunResult& r) {
     return mark_diverged(divergence_reason(x_.allFinite(), est_norm_, &e_, 1, s_.limits, "estimates", "", &u_, " N",
-                                           have_u_prev_ ? &u_prev_ : nullptr),
+                                           last_input() ? last_input()->data() : nullptr),
                          t, r);
   }
   void add_metrics(double t) {
     if (std::isfinite(e_) && std::isfinite(u_))
       metrics_.add(t, JVec::Constant(1, e_), JVec::Constant(1, u_), est_norm_, sat_ > 0);
-    u_prev_ = u_, have_u_prev_ = s_.limits.du_max < HUGE_VAL;
+    remember_input(JVec::Constant(1, u_));
   }
   void refresh_logged() { ctrl_->true_parameters(plant_.m(), plant_.d(), plant_.k(), x_true_.data()); }
   void step(double t) {
@@ -119,8 +119,6 @@ class SisoRun : public RunBase<State> {
     copy_base_from(o, plant_, o.plant_);
     est_norm_ = o.est_norm_;
     u_ = o.u_;
-    u_prev_ = o.u_prev_;
-    have_u_prev_ = o.have_u_prev_;
   }
 
   ChannelList channels() {
@@ -154,8 +152,6 @@ class SisoRun : public RunBase<State> {
   double umax_ = HUGE_VAL;
   // Current values, read by the log channels.
   double held_ = 0, u_ = 0, sat_ = 0, e_ = 0, ed_ = 0, r_ = 0, meas_y_ = 0, est_norm_ = 0;
-  double u_prev_ = 0;  // the last instant's input (with limits.du_max)
-  bool have_u_prev_ = false;
   State x_ = State::Zero();
   std::vector<double> x_true_;
 };
