@@ -134,9 +134,6 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
   const long frozen_points = opt.frozen_points > 0 ? opt.frozen_points : (n <= 64 ? 2500 : 200);
   const long frozen_stride = std::max(1L, (periods + frozen_points - 1) / frozen_points);
   long period_index = 0;
-  Eigen::MatrixXd Acc = Eigen::MatrixXd::Identity(n, n);  // the product since Benettin's last QR
-  double acc_span = 0;
-  int acc_count = 0;
   const int k_exp = opt.exponents > 0 ? std::min(opt.exponents, n) : (n <= 64 ? n : 32);
   Benettin ben(n, k_exp);
   const Eigen::VectorXd mask = estimate_mask(lin.layout(), n);
@@ -147,7 +144,7 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
   bool marked = false;
   while (alive && lin.now() < n_to) {
     const double t0 = static_cast<double>(lin.now()) * h;
-    if (!marked && lin.now() >= n_mid && acc_count == 0) {
+    if (!marked && lin.now() >= n_mid) {
       ben.mark();
       marked = true;
     }
@@ -164,17 +161,7 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
     // The map in scaled coordinates, D^-1 Phi D.
     Phi.array().colwise() *= Dinv.array();
     Phi.array().rowwise() *= D.transpose().array();
-    if (acc_count == 0) Acc = Phi;
-    else {
-      tmp.noalias() = Phi * Acc;
-      Acc.swap(tmp);
-    }
-    acc_span += span;
-    if (++acc_count >= opt.qr_every || !alive || lin.now() >= n_to) {
-      ben.push(Acc, acc_span);
-      acc_span = 0;
-      acc_count = 0;
-    }
+    ben.push(Phi, span);
     if (n_period > 0 && lin.now() - n_from <= n_period) {
       tmp.noalias() = Phi * Mono;
       Mono.swap(tmp);

@@ -48,8 +48,6 @@ struct AnalyzeOptions {
   int frozen_points = 0;
   /// The largest exponents computed (Benettin's Q is n_x x k); 0: all up to 64 states, else 32.
   int exponents = 0;
-  /// Benettin's QR once per this many hyperperiods (the product in between).
-  int qr_every = 1;
 };
 
 /// One eigenvalue of a map, with where its mode lives.

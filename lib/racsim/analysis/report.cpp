@@ -38,7 +38,8 @@ std::vector<std::string> report_lines(const Analysis& a) {
   L.push_back("verdict      " + a.verdict());
   if (a.noise_removed)
     L.push_back("note         analysed along the noise-free run: the scenario's sensor noise and quantization are left out");
-  L.push_back("loop         " + std::to_string(a.states) + " states; base period " + num(a.base) + " s, hyperperiod " +
+  L.push_back("loop         " + std::to_string(a.states) + " states (" + (a.forward ? "forward" : "central") +
+              " differences); base period " + num(a.base) + " s, hyperperiod " +
               num(a.hyperperiod) + " s, window [" + num(a.from) + ", " + num(a.to) + "] s");
   L.push_back("lyapunov     lambda* = " + num(a.largest_non_neutral) + " 1/s (largest non-neutral), largest " + num(a.largest) +
               " 1/s; " + std::to_string(a.neutral) + " neutral direction" + (a.neutral == 1 ? "" : "s") +
@@ -120,7 +121,8 @@ void write_analysis_h5(const std::string& path, const Analysis& a, const Analysi
   h5_attr(f, "rho_max_t", &a.rho_max_t, 1);
   h5_attr(f, "neutral", static_cast<std::uint64_t>(a.neutral));
   h5_attr(f, "plant_steps", static_cast<std::uint64_t>(a.plant_steps));
-  h5_attr(f, "method", std::string("central differences of the loop's base-period map (docs/analysis.md)"));
+  h5_attr(f, "method", std::string(a.forward ? "forward" : "central") +
+                           " differences of the loop's base-period map (docs/analysis.md)");
 
   // The state vector's labels: the dimension of the exponents' directions.
   std::vector<std::string> labels;
