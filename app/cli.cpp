@@ -426,7 +426,7 @@ double parse_time_flag(const std::string& flag, const std::string& v) {
 int cmd_analyze(const std::vector<std::string>& args) {
   Common c;
   std::string out, from, to, period, differences;
-  bool quiet = false, json = false;
+  bool quiet = false, json = false, no_frozen = false, whole = false;
   analysis::AnalyzeOptions opt;
   po::options_description desc("analyze options");
   desc.add_options()("output,o", po::value(&out), "write the analysis as HDF5 (default: <scenario>_analysis.h5 here)")(
@@ -434,9 +434,11 @@ int cmd_analyze(const std::vector<std::string>& args) {
       "to", po::value(&to), "window end, s (default: the run's end)")(
       "period", po::value(&period), "the reference's period, s: Floquet multipliers over [from, from + period]")(
       "neutral-tol", po::value(&opt.neutral_tol), "|exponent| (1/s) under which an estimate direction is neutral (default 0.2)")(
-      "no-frozen", "skip the frozen-time eigenvalues (the Lyapunov spectrum only)")(
+      "no-frozen", po::bool_switch(&no_frozen), "skip the frozen-time eigenvalues (the Lyapunov spectrum only)")(
       "differences", po::value(&differences), "central or forward (default: central up to 64 states, forward above)")(
       "exponents", po::value(&opt.exponents), "the largest exponents computed (default: all up to 64 states, else 32)")(
+      "whole-maps", po::bool_switch(&whole), "with fewer exponents than states: every hyperperiod's whole map, not its "
+      "product with the exponents' directions (slower; the same exponents to the differences' accuracy)")(
       "quiet,q", po::bool_switch(&quiet), "print nothing but errors (and --json)")(
       "json", po::bool_switch(&json), "print the result as one line of JSON");
   add_common(desc, c);
@@ -447,7 +449,8 @@ int cmd_analyze(const std::vector<std::string>& args) {
   if (!(opt.neutral_tol >= 0) || !std::isfinite(opt.neutral_tol))
     throw InputError("--neutral-tol: expected a finite number >= 0 (1/s)");
   if (opt.exponents < 0) throw InputError("--exponents: expected a count >= 1 (or 0: the default)");
-  opt.frozen = std::find(args.begin(), args.end(), "--no-frozen") == args.end();
+  opt.frozen = !no_frozen;
+  opt.directional = !whole;
   if (differences == "central") opt.differences = analysis::AnalyzeOptions::Differences::central;
   else if (differences == "forward") opt.differences = analysis::AnalyzeOptions::Differences::forward;
   else if (!differences.empty())

@@ -147,6 +147,42 @@ TEST(Linearization, SecondOrderOnEveryPlantKind) {
   expect_second_order(load(path("scenarios/serial/two_link_flexible.yaml"), {"duration=0.5"}), 0.2, 1e-4);  // flexible_serial
 }
 
+// Differences along directions (the large loops' way to Φ Q) equal the Jacobian times them:
+// over one hyperperiod, against the product of its base periods' whole Jacobians.
+void expect_directional_is_j_times_v(const sim::Scenario& s, double t) {
+  Linearization lin(s), whole(s);
+  const long n0 = sim::ticks(t, s.integrator.step) / lin.hyper() * lin.hyper();
+  ASSERT_TRUE(lin.skip(n0));
+  ASSERT_TRUE(whole.skip(n0));
+  const Eigen::VectorXd x = lin.state();
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> g;
+  const int n = lin.size();
+  Eigen::MatrixXd V(n, 3);
+  const Eigen::VectorXd sigma = lin.scales(x);
+  for (int j = 0; j < V.cols(); ++j)
+    for (int i = 0; i < n; ++i) V(i, j) = g(rng) * sigma(i);
+  Eigen::MatrixXd PV, J, Phi = Eigen::MatrixXd::Identity(n, n);
+  lin.directional(V, lin.hyper(), PV);
+  for (long d = 0; d < lin.hyper(); d += lin.base()) {
+    ASSERT_TRUE(whole.step(J));
+    Phi = J * Phi;
+  }
+  const Eigen::MatrixXd ref = Phi * V;
+  // Both sides carry the central differences' truncation error (O(δ²) of the map's curvature:
+  // the arm's torques are strongly curved in the estimates), one over the hyperperiod, one per base period.
+  EXPECT_LT((PV - ref).norm(), 1e-4 * ref.norm()) << s.name;
+  EXPECT_EQ(lin.now(), n0) << "directional() must leave the nominal where it was";
+}
+
+TEST(Linearization, DirectionalDifferencesAreTheJacobianTimesTheDirections) {
+  expect_directional_is_j_times_v(load(path("scenarios/thesis/ch3_slotine_single_zero.yaml")), 1.0);
+  expect_directional_is_j_times_v(load(path("scenarios/thesis/ch4_present_P50.yaml")), 2.5);  // dual timing: H = 5 base
+  expect_directional_is_j_times_v(load(path("scenarios/thesis/ch6_case_a_tuned.yaml"), {"duration=1"}), 0.5);
+  expect_directional_is_j_times_v(load(path("scenarios/serial/puma560_slotine_li.yaml"), {"duration=0.5"}), 0.2);
+  expect_directional_is_j_times_v(load(path("scenarios/serial/puma560_robust.yaml"), {"duration=0.5"}), 0.2);
+}
+
 // The closed-form two-link arm's ∂f/∂x, by hand from (3.6.1)-(3.6.3) (no Coulomb term):
 // f = (q', M⁻¹ b), b = u − C q' − D q' − g, M and g as model/rigid_arm.h.
 Eigen::Matrix4d two_link_dfdx(const model::ArmX& x, const Eigen::Vector4d& s, const Eigen::Vector2d& u) {
@@ -291,6 +327,25 @@ TEST(Analysis, LtiLoopExponentsAreLogsOfItsEigenvalues) {
   EXPECT_NEAR(a.largest_non_neutral, std::log(mu[0]) / T, bias);
   EXPECT_TRUE(a.stable());
   EXPECT_EQ(a.neutral, 0);
+}
+
+TEST(Analysis, FewerExponentsByDirectionalDifferencesAreThoseOfTheWholeMaps) {
+  // Benettin's first k columns do not depend on the others: the k largest exponents taken from
+  // Φ Q alone (directional differences over each hyperperiod) are those of the whole maps, to
+  // the differences' accuracy. Dual timing (the hyperperiod is 5 base periods) and a rest start.
+  const auto s = load(path("scenarios/thesis/ch4_present_P50.yaml"), {"duration=3"});
+  AnalyzeOptions opt;
+  opt.frozen = false;
+  opt.exponents = 6;
+  const Analysis fast = analyze(s, opt);
+  opt.directional = false;
+  const Analysis whole = analyze(s, opt);
+  ASSERT_EQ(fast.exponents.size(), 6u);
+  ASSERT_GT(fast.states, 6);
+  for (std::size_t j = 0; j < 6; ++j)
+    EXPECT_NEAR(fast.exponents[j].value, whole.exponents[j].value, 1e-3 * (1 + std::abs(whole.exponents[j].value))) << j;
+  EXPECT_LT(fast.plant_steps * 3, whole.plant_steps);  // 2 k hyperperiod runs against 2 n_x base periods per base period
+  EXPECT_GT(fast.from, 0.0);  // the window starts where the loop is closed, not at the rest start
 }
 
 TEST(Analysis, UnstableLtiLoopHasAPositiveExponent) {

@@ -498,6 +498,10 @@ TEST_F(Cli, AnalyzePrintsAVerdictAndWritesItsFile) {
   EXPECT_EQ(j.code, 0) << j.text;  // an unstable loop is a result, not an error
   EXPECT_EQ(j.text.rfind("{\"stable\":false,", 0), 0u) << j.text;
   EXPECT_NE(j.text.find("\"diverged\":true"), std::string::npos) << j.text;
+  const Out f = run("analyze " + kLti + " --set duration=2 --no-frozen -o c.h5");  // a switch, no value
+  EXPECT_EQ(f.code, 0) << f.text;
+  EXPECT_NE(f.text.find("verdict      stable"), std::string::npos) << f.text;
+  EXPECT_EQ(f.text.find("frozen time"), std::string::npos) << f.text;
   const Out d = run("analyze " + kLti + " --set duration=2 -q");  // the default file name
   EXPECT_EQ(d.code, 0) << d.text;
   EXPECT_TRUE(fs::exists(dir / "msd_pd_delay_analysis.h5"));

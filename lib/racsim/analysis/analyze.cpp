@@ -95,7 +95,10 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
   if (!(from >= 0 && from <= dur)) throw InputError("--from " + format_number(from) + ": outside the run [0, " + format_number(dur) + "] s");
   if (!(to >= 0 && to <= dur)) throw InputError("--to " + format_number(to) + ": outside the run [0, " + format_number(dur) + "] s");
   const long H = lin.hyper();
-  const long n_from = ((sim::ticks(from, h) + H - 1) / H) * H;
+  // Not before the loop is closed (startup): there some held outputs are still their initial 0,
+  // and an arm that starts at rest has q' = 0 exactly, where its Coulomb friction is not
+  // differentiable (a difference quotient across sign(q') is the friction level over the step).
+  const long n_from = ((std::max({sim::ticks(from, h), lin.startup(), 1L}) + H - 1) / H) * H;
   const long n_to = n_from + ((sim::ticks(to, h) - n_from) / H) * H;
   if (!(to > from) || n_to <= n_from)
     throw InputError("--from " + format_number(from) + " --to " + format_number(to) +
@@ -139,7 +142,7 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
   const Eigen::VectorXd mask = estimate_mask(lin.layout(), n);
   Eigen::MatrixXd J(n, n), Phi(n, n), Mono = Eigen::MatrixXd::Identity(n, n);
   a.rho_max = 0;
-  Eigen::MatrixXd tmp(n, n);
+  Eigen::MatrixXd tmp(n, n), V(n, k_exp), PhiQ(n, k_exp);
   const long n_mid = n_from + ((n_to - n_from) / H / 2) * H;
   bool marked = false;
   while (alive && lin.now() < n_to) {
@@ -147,6 +150,18 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
     if (!marked && lin.now() >= n_mid) {
       ben.mark();
       marked = true;
+    }
+    // Frozen time, once the loop is closed (before, some held outputs are still the initial 0).
+    const bool frozen_here = period_index++ % frozen_stride == 0 && opt.frozen && lin.now() >= lin.startup();
+    const bool in_period = n_period > 0 && lin.now() - n_from < n_period;
+    if (opt.directional && k_exp < n && !frozen_here && !in_period) {
+      // Only the spectrum's k directions: Φ Q by differences along them, not the whole Φ.
+      V.noalias() = D.asDiagonal() * ben.directions();  // scaled coordinates -> raw
+      lin.directional(V, H, PhiQ);
+      alive = lin.skip(H);
+      PhiQ.array().colwise() *= Dinv.array();
+      if (alive) ben.push_product(PhiQ, static_cast<double>(H) * h);
+      continue;
     }
     long done = 0;
     for (; done < H && alive; done += lin.base()) {
@@ -167,9 +182,7 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
       Mono.swap(tmp);
       if (lin.now() - n_from == n_period) a.floquet = modes_of(Mono, a.floquet_period, lin, opt, mask, n);
     }
-    // Frozen time, once the loop is closed (before, some held outputs are still the initial 0).
-    const bool frozen_here = period_index++ % frozen_stride == 0;
-    if (opt.frozen && frozen_here && done == H && static_cast<long>(std::lround(t0 / h)) >= lin.startup()) {
+    if (frozen_here && done == H) {
       const auto modes = modes_of(Phi, span, lin, opt, mask, 1);
       FrozenPoint fp;
       fp.t = t0;

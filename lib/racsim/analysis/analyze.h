@@ -48,6 +48,11 @@ struct AnalyzeOptions {
   int frozen_points = 0;
   /// The largest exponents computed (Benettin's Q is n_x x k); 0: all up to 64 states, else 32.
   int exponents = 0;
+  /// With k < n_x exponents: where no frozen point or Floquet map needs the whole hyperperiod's map,
+  /// Φ Q is taken by differences along Q's k columns over the hyperperiod (2 k runs of it, against
+  /// 2 n_x base periods per base period): the same exponents to the differences' accuracy. False:
+  /// the whole Φ every hyperperiod (the tests compare the two).
+  bool directional = true;
 };
 
 /// One eigenvalue of a map, with where its mode lives.

@@ -46,6 +46,26 @@ Eigen::VectorXd Linearization::propagate(const Eigen::VectorXd& dx, int periods)
   return yp_;
 }
 
+void Linearization::directional(const Eigen::MatrixXd& V, long ticks, Eigen::MatrixXd& out) {
+  nominal_->get(x_.data());
+  out.resize(V.rows(), V.cols());
+  auto probe = [&](const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+    probe_->assign(*nominal_);
+    xp_ = x;
+    probe_->set(xp_.data());
+    probe_->advance(n_, ticks, false);
+    probe_->get(y.data());
+  };
+  const double d = forward ? 1e-6 : relative_step;
+  if (forward) probe(x_, ym_);
+  for (Eigen::Index j = 0; j < V.cols(); ++j) {
+    probe(x_ + d * V.col(j), yp_);
+    if (!forward) probe(x_ - d * V.col(j), ym_);
+    out.col(j) = (yp_ - ym_) / (forward ? d : 2 * d);
+  }
+  steps_ += (forward ? V.cols() + 1 : 2 * V.cols()) * ticks;
+}
+
 Eigen::VectorXd Linearization::rms_scales(long n_from, long n_to) const {
   auto run = nominal_->twin();
   const int n = size();

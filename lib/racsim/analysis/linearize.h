@@ -49,6 +49,12 @@ class Linearization {
   /// J over the next base period (x_n → x_{n+base}), then the nominal advances; false when
   /// the nominal diverged in that period (J is then still the period's).
   bool step(Eigen::MatrixXd& J);
+  /// The map over the next `ticks` (a multiple of the base period) applied to each column of V
+  /// (raw coordinates), by differences along it: out_j = (F(x + δ V_j) − F(x − δ V_j)) / (2δ), or
+  /// forward with δ = 1e-6; the nominal stays. 2 k (or k + 1) runs of `ticks` for k columns, where
+  /// step() takes 2 n_x (n_x + 1) base periods per base period: the Lyapunov spectrum's k leading
+  /// directions of a large loop without its whole Jacobian.
+  void directional(const Eigen::MatrixXd& V, long ticks, Eigen::MatrixXd& out);
   /// The nominal state now.
   Eigen::VectorXd state();
   /// Each state's RMS over the nominal run's base ticks in [n_from, n_to) (a twin runs it; this

@@ -98,7 +98,11 @@ Eigen::VectorXd Benettin::second_half() const {
 
 void Benettin::push(const Eigen::MatrixXd& Phi, double seconds) {
   work_.noalias() = Phi * Q_;
-  qr_.compute(work_);
+  push_product(work_, seconds);
+}
+
+void Benettin::push_product(const Eigen::MatrixXd& PhiQ, double seconds) {
+  qr_.compute(PhiQ);
   const Eigen::MatrixXd& R = qr_.matrixQR();  // R on and above the diagonal
   Q_.setIdentity();  // the thin Q: the first k columns of the Householder product
   qr_.householderQ().applyThisOnTheLeft(Q_);

@@ -45,6 +45,9 @@ class Benettin {
   explicit Benettin(int n, int k = -1);
   /// One more map Φ (x ← Φ x) after those before; `seconds` of time it spans.
   void push(const Eigen::MatrixXd& Phi, double seconds);
+  /// The same given Φ Q (n x k, Q = directions()) in place of Φ: the large loops' way (Φ Q by
+  /// directional differences, Linearization::directional).
+  void push_product(const Eigen::MatrixXd& PhiQ, double seconds);
   /// λ_j in 1/s (−inf for a direction the maps annihilate), in the order of the iteration
   /// (largest first, up to the finite window's accuracy).
   Eigen::VectorXd exponents() const;
@@ -58,7 +61,7 @@ class Benettin {
   Eigen::VectorXd second_half() const;
 
  private:
-  Eigen::MatrixXd Q_, work_;  // work_: Φ Q, then its R
+  Eigen::MatrixXd Q_, work_;  // work_: Φ Q
   Eigen::VectorXd sums_, mark_sums_;
   Eigen::HouseholderQR<Eigen::MatrixXd> qr_;
   double T_ = 0, mark_T_ = 0;
