@@ -13,6 +13,7 @@
 #include <functional>
 #include <memory>
 #include <thread>
+#include <tuple>
 #include <iostream>
 #include <sstream>
 
@@ -734,14 +735,17 @@ void print_counts(const sweep::SweepTable& t, const std::string& out) {
 int cmd_sweep(const std::vector<std::string>& args) {
   SweepArgs a;
   std::string out, shard = "1/1", keep, max_checks;
-  bool resume = false, dry_run = false;
+  bool resume = false, dry_run = false, margin = false;
   po::options_description desc("sweep options");
   desc.add_options()("output,o", po::value(&out), "summary HDF5 file (and .csv beside it); required")(
       "shard", po::value(&shard), "run shard i of N (i/N): the runs with index mod N = i - 1")(
       "resume", po::bool_switch(&resume), "keep the finished runs of -o (or its journal) and run the rest")(
       "keep-runs", po::value(&keep), "write every run's HDF5 file into this folder")(
       "dry-run", po::bool_switch(&dry_run), "check every point and the outputs, run nothing")(
-      "max-checks", po::value(&max_checks), "with --dry-run: refuse to check more points (default 100000)");
+      "max-checks", po::value(&max_checks), "with --dry-run: refuse to check more points (default 100000)")(
+      "margin", po::bool_switch(&margin),
+      "also analyse every run (racsim analyze's defaults, noise-free): its lambda_star (1/s; the margin is "
+      "-lambda_star), resolution (1/s) and frozen rho_max become columns (about 26 times a run's cost)");
   add_sweep_options(desc, a, true);
   if (!parse(args, desc, "sweep SCENARIO --grid PATH=VALUES... -o SWEEP.h5 [options]", kSweepExamples, true, a.c))
     return kOk;
@@ -751,6 +755,7 @@ int cmd_sweep(const std::vector<std::string>& args) {
   sweep::SweepSpec spec = make_spec(a);
   spec.keep_runs_dir = keep;
   spec.limits = a.limits.limits(!keep.empty());
+  spec.margin = margin;
   const auto [shard_i, shard_n] = sweep::parse_shard(shard);
   const int jobs = jobs_or_cores(a);
   const std::vector<std::string> inputs = inputs_of(spec);
@@ -999,7 +1004,7 @@ int cmd_bound(const std::vector<std::string>& args) {
   std::string predict;
   bool predict_only = false;
   analysis::AnalyzeOptions predict_opt;
-  double u_max = NAN, u_ratio = NAN, du_max = NAN;
+  double u_max = NAN, u_ratio = NAN, du_max = NAN, hf_max = NAN, hf_ratio = NAN;
   po::options_description onset("onset of instability (docs/analysis.md)");
   onset.add_options()("u-max", po::value(&u_max), "a run whose max |u_i| exceeds this (N*m) counts as unbounded")(
       "du-max", po::value(&du_max),
@@ -1007,7 +1012,12 @@ int cmd_bound(const std::vector<std::string>& args) {
       "(limits.du_max: the input's high-frequency content)")(
       "u-ratio", po::value(&u_ratio),
       "a run whose max |u_i| exceeds this many times that of the point's run at --lo (the stable end) counts as "
-      "unbounded: the onset of bursts, not the runaway");
+      "unbounded: the onset of bursts, not the runaway")(
+      "hf-max", po::value(&hf_max),
+      "a run whose input's high-frequency power (the metric hf_u: the power of u's change between instants, "
+      "(N*m)^2/s, its largest joint) exceeds this counts as unbounded")(
+      "hf-ratio", po::value(&hf_ratio),
+      "a run whose hf_u exceeds this many times that of the point's run at --lo (the stable end) counts as unbounded");
   desc.add(onset);
   po::options_description pred("predicted critical values (docs/analysis.md)");
   pred.add_options()("predict", po::value(&predict)->implicit_value("lyapunov"),
@@ -1055,14 +1065,15 @@ int cmd_bound(const std::vector<std::string>& args) {
   }
   if (!std::isnan(drift_max)) b.drift_max = drift_max;
   if (!std::isnan(saturated_max)) b.saturated_max = saturated_max;
-  if (!std::isnan(u_max) || !std::isnan(u_ratio)) {
-    if (!std::isnan(u_max) && !(u_max > 0 && std::isfinite(u_max)))
-      throw InputError("bound: --u-max must be a finite number > 0 (N*m), found " + format_number(u_max));
-    if (!std::isnan(u_ratio) && !(u_ratio > 1 && std::isfinite(u_ratio)))
-      throw InputError("bound: --u-ratio must be a finite number > 1, found " + format_number(u_ratio));
-    if (b.probability) throw InputError("bound: --u-max and --u-ratio do not go with --seeds (yet)");
-    if (!std::isnan(u_max)) b.u_max = u_max;
-    if (!std::isnan(u_ratio)) b.u_ratio = u_ratio;
+  for (const auto& [flag, value, floor, target] :
+       {std::tuple{"--u-max", u_max, 0.0, &b.u_max}, std::tuple{"--u-ratio", u_ratio, 1.0, &b.u_ratio},
+        std::tuple{"--hf-max", hf_max, 0.0, &b.hf_max}, std::tuple{"--hf-ratio", hf_ratio, 1.0, &b.hf_ratio}}) {
+    if (std::isnan(value)) continue;
+    if (!(value > floor && std::isfinite(value)))
+      throw InputError(std::string("bound: ") + flag + " must be a finite number > " + format_number(floor) + ", found " +
+                       format_number(value));
+    if (b.probability) throw InputError(std::string("bound: ") + flag + " does not go with --seeds (yet)");
+    *target = value;
   }
   // --du-max acts on the measured runs only (a limit would stop the analysis's nominal run).
   sweep::BoundSpec measured = b;

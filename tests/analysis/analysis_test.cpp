@@ -348,6 +348,34 @@ TEST(Analysis, FewerExponentsByDirectionalDifferencesAreThoseOfTheWholeMaps) {
   EXPECT_GT(fast.from, 0.0);  // the window starts where the loop is closed, not at the rest start
 }
 
+TEST(Analysis, AJumpOfTheSimulatedMapIsFoundAndSteppedAround) {
+  // The PUMA's drives have Coulomb friction; near t = 7.851 s joint 2 reverses inside an
+  // integrator step, and the fixed-step map jumps with the sign of q' at a stage. Forward
+  // differences across the jump see jump / ε: a frozen ρ of 1.8 between neighbours at 0.988.
+  // Central differences compare their one-sided quotients, find the jump, and take the smooth
+  // side's: ρ then lies with its neighbours' (which have q2' near 0 too: a column or two of theirs
+  // straddles the reversal as well).
+  // (Where a stage falls against the reversal is a matter of round-off: the scenario as shipped.)
+  const auto s = load(path("scenarios/serial/puma560_slotine_li.yaml"));
+  auto at = [&](double t, AnalyzeOptions::Differences d) {
+    AnalyzeOptions opt;
+    opt.from = t;
+    opt.to = t + 0.001;
+    opt.differences = d;
+    return analyze(s, opt);
+  };
+  using D = AnalyzeOptions::Differences;
+  const Analysis jump = at(7.851, D::central), naive = at(7.851, D::forward);
+  const Analysis before = at(7.850, D::central), after = at(7.852, D::central);
+  ASSERT_EQ(jump.frozen.size(), 1u);
+  EXPECT_GT(naive.frozen[0].rho, 1.5);  // the jump is there
+  EXPECT_GE(jump.kinked_maps, 1);
+  EXPECT_EQ(at(3.0, D::central).kinked_maps, 0);  // away from reversals no column is taken for a jump
+  const double lo = std::min(before.rho_max, after.rho_max), hi = std::max(before.rho_max, after.rho_max);
+  EXPECT_GT(jump.rho_max, lo - 0.02);
+  EXPECT_LT(jump.rho_max, hi + 0.02);
+}
+
 TEST(Analysis, UnstableLtiLoopHasAPositiveExponent) {
   // A gain far past the one-sample-delay limit: the loop diverges and the analysis says why.
   const double m = 1, d = 0.5, k = 2, K1 = 400, lambda = 5, T = 0.01;

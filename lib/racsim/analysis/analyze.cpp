@@ -79,8 +79,7 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
   a.scenario = without_noise(resolved, &a.noise_removed);
   Linearization lin(a.scenario);
   lin.relative_step = opt.relative_step;
-  lin.forward = opt.differences == AnalyzeOptions::Differences::forward ||
-                (opt.differences == AnalyzeOptions::Differences::automatic && lin.size() > 64);
+  lin.forward = opt.differences == AnalyzeOptions::Differences::forward;
   a.forward = lin.forward;
   const double h = lin.tick();
   a.tick = h;
@@ -154,6 +153,8 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
     // Frozen time, once the loop is closed (before, some held outputs are still the initial 0).
     const bool frozen_here = period_index++ % frozen_stride == 0 && opt.frozen && lin.now() >= lin.startup();
     const bool in_period = n_period > 0 && lin.now() - n_from < n_period;
+    const long kinks_before = lin.kinks();
+    ++a.maps;
     if (opt.directional && k_exp < n && !frozen_here && !in_period) {
       // Only the spectrum's k directions: Φ Q by differences along them, not the whole Φ.
       V.noalias() = D.asDiagonal() * ben.directions();  // scaled coordinates -> raw
@@ -161,6 +162,7 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
       alive = lin.skip(H);
       PhiQ.array().colwise() *= Dinv.array();
       if (alive) ben.push_product(PhiQ, static_cast<double>(H) * h);
+      a.kinked_maps += lin.kinks() > kinks_before;
       continue;
     }
     long done = 0;
@@ -173,6 +175,7 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
       }
     }
     const double span = static_cast<double>(done) * h;
+    a.kinked_maps += lin.kinks() > kinks_before;
     // The map in scaled coordinates, D^-1 Phi D.
     Phi.array().colwise() *= Dinv.array();
     Phi.array().rowwise() *= D.transpose().array();
@@ -249,6 +252,7 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
   // Every computed exponent neutral, with more not computed: λ* is not known.
   a.all_neutral_of_k = k_exp < n && a.neutral == k_exp;
   a.plant_steps = lin.plant_steps();
+  a.kinks = lin.kinks();
   a.seconds = cpu_seconds() - cpu0;
   return a;
 }

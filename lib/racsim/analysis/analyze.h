@@ -40,8 +40,9 @@ struct AnalyzeOptions {
   double neutral_share = 0.5;      ///< the estimates' least share of a neutral direction
   bool frozen = true;              ///< the frozen-time analysis (an eigenproblem per hyperperiod)
   double relative_step = 1e-4;     ///< the central differences' δ
-  /// Differences: central (2 n_x base periods per base period) or forward (n_x + 1); by default
-  /// central up to 64 states, forward above (the 6-DOF arm's 152).
+  /// Differences: central (2 n_x + 1 base periods per base period, with the one-sided quotients
+  /// compared: a jump of the map is found and stepped around, linearize.h) or forward (n_x + 1,
+  /// no check); central by default.
   enum class Differences { automatic, central, forward } differences = Differences::automatic;
   /// Frozen-time points: every hyperperiod up to this many in the window, else evenly spaced
   /// hyperperiods (an eigenproblem each); 0: 2500 up to 64 states, 200 above.
@@ -110,10 +111,16 @@ struct Analysis {
   std::vector<Mode> floquet;  ///< with a period: the multipliers, largest first
   double floquet_period = 0;
 
+  long maps = 0;         ///< hyperperiod maps taken along the window
+  /// Of them, those with a column (or direction) across which the simulated map jumps (a Coulomb
+  /// friction reversal inside an integrator step): taken by the one-sided quotient (linearize.h).
+  long kinked_maps = 0;
+  long kinks = 0;        ///< such columns in all
   long plant_steps = 0;  ///< integrator steps the analysis took (nominal and perturbed)
   double seconds = 0;    ///< its CPU time
 
-  bool stable() const { return !diverged && !all_neutral_of_k && largest_non_neutral < 0; }
+  /// The verdict is "stable": λ* < 0 beyond the resolution (an undecided loop is not stable).
+  bool stable() const { return !diverged && !undecided() && largest_non_neutral < 0; }
   /// λ* is within the window's resolution (and the nominal did not diverge): undecided.
   bool undecided() const {
     return !diverged && (all_neutral_of_k || !(std::abs(largest_non_neutral) >= resolution));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -19,7 +20,7 @@ Linearization::Linearization(const sim::Scenario& s) : nominal_(sim::make_loop(s
   }
   n_end_ = sim::ticks(s.duration, h_);
   const int n = nominal_->size();
-  x_.resize(n), xp_.resize(n), yp_.resize(n), ym_.resize(n);
+  x_.resize(n), xp_.resize(n), yp_.resize(n), ym_.resize(n), y0_.resize(n);
 }
 
 bool Linearization::skip(long ticks) {
@@ -46,6 +47,24 @@ Eigen::VectorXd Linearization::propagate(const Eigen::VectorXd& dx, int periods)
   return yp_;
 }
 
+void Linearization::quotient(double eps, Eigen::Ref<Eigen::VectorXd> out) {
+  if (forward) {
+    out = (yp_ - y0_) / eps;
+    return;
+  }
+  out = (yp_ - ym_) / (2 * eps);
+  // The one-sided quotients differ by O(eps) where F is smooth; by jump / eps across a jump.
+  fwd_ = (yp_ - y0_) / eps;
+  bwd_ = (y0_ - ym_) / eps;
+  // Round-off in a quotient is about u |F| / eps: a column that barely moves F differs by that.
+  const double big = std::max(fwd_.norm(), bwd_.norm());
+  const double noise = 1e3 * std::numeric_limits<double>::epsilon() * y0_.norm() / eps;
+  if ((fwd_ - bwd_).norm() > 0.1 * big + noise) {
+    out = fwd_.norm() < bwd_.norm() ? fwd_ : bwd_;
+    ++kinks_;
+  }
+}
+
 void Linearization::directional(const Eigen::MatrixXd& V, long ticks, Eigen::MatrixXd& out) {
   nominal_->get(x_.data());
   out.resize(V.rows(), V.cols());
@@ -57,13 +76,13 @@ void Linearization::directional(const Eigen::MatrixXd& V, long ticks, Eigen::Mat
     probe_->get(y.data());
   };
   const double d = forward ? 1e-6 : relative_step;
-  if (forward) probe(x_, ym_);
+  probe(x_, y0_);
   for (Eigen::Index j = 0; j < V.cols(); ++j) {
     probe(x_ + d * V.col(j), yp_);
     if (!forward) probe(x_ - d * V.col(j), ym_);
-    out.col(j) = (yp_ - ym_) / (forward ? d : 2 * d);
+    quotient(d, out.col(j));
   }
-  steps_ += (forward ? V.cols() + 1 : 2 * V.cols()) * ticks;
+  steps_ += ((forward ? 1 : 2) * V.cols() + 1) * ticks;
 }
 
 Eigen::VectorXd Linearization::rms_scales(long n_from, long n_to) const {
@@ -108,23 +127,14 @@ bool Linearization::step(Eigen::MatrixXd& J) {
     probe_->advance(n_, base_, false);
     probe_->get(y.data());
   };
-  if (forward) {
-    probe(-1, 0, ym_);  // F(x) through the same set() as the columns
-    for (int j = 0; j < n; ++j) {
-      const double eps = 1e-6 * sigma(j);
-      probe(j, eps, yp_);
-      J.col(j) = (yp_ - ym_) / eps;
-    }
-    steps_ += (n + 1L) * base_;
-  } else {
-    for (int j = 0; j < n; ++j) {
-      const double eps = relative_step * sigma(j);
-      probe(j, eps, yp_);
-      probe(j, -eps, ym_);
-      J.col(j) = (yp_ - ym_) / (2 * eps);
-    }
-    steps_ += 2L * n * base_;
+  probe(-1, 0, y0_);  // F(x) through the same set() as the columns
+  for (int j = 0; j < n; ++j) {
+    const double eps = (forward ? 1e-6 : relative_step) * sigma(j);
+    probe(j, eps, yp_);
+    if (!forward) probe(j, -eps, ym_);
+    quotient(eps, J.col(j));
   }
+  steps_ += ((forward ? 1L : 2L) * n + 1) * base_;
   return skip(base_);
 }
 

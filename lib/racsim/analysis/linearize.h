@@ -68,17 +68,27 @@ class Linearization {
   sim::RunResult result() const { return nominal_->result(); }
   /// Plant steps taken so far, nominal and perturbed.
   long plant_steps() const { return steps_; }
+  /// Columns (or directions) so far across which F jumped: their one-sided quotients disagreed.
+  long kinks() const { return kinks_; }
 
   double relative_step = 1e-4;  ///< δ of ε_j (central differences)
   /// Forward differences, J e_j = (F(x + ε_j e_j) − F(x)) / ε_j with δ = 1e-6 (error about 1e-6
-  /// relative): n_x + 1 base periods per base period, half the central differences' cost (large loops).
+  /// relative): n_x + 1 base periods per base period, half the central differences' cost, and no
+  /// check for jumps.
   bool forward = false;
 
  private:
+  // The column of a derivative from y0_ = F(x), yp_ = F(x + ε d), ym_ = F(x − ε d): central,
+  // unless the one-sided quotients disagree by more than a tenth of the larger (F jumped between
+  // x − ε d and x + ε d: a Coulomb friction reversal inside an integrator step, where a stage's
+  // sign(q') flips with the perturbation); then the one-sided quotient of smaller norm, the smooth
+  // branch the nominal lies on, and the column counts in kinks().
+  void quotient(double eps, Eigen::Ref<Eigen::VectorXd> out);
+
   std::unique_ptr<sim::Loop> nominal_, probe_;
   double h_ = 0;
-  long base_ = 1, hyper_ = 1, n_ = 0, n_end_ = 0, steps_ = 0;
-  Eigen::VectorXd x_, xp_, yp_, ym_;
+  long base_ = 1, hyper_ = 1, n_ = 0, n_end_ = 0, steps_ = 0, kinks_ = 0;
+  Eigen::VectorXd x_, xp_, yp_, ym_, y0_, fwd_, bwd_;
 };
 
 }  // namespace racsim::analysis

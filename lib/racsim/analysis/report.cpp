@@ -68,6 +68,10 @@ std::vector<std::string> report_lines(const Analysis& a) {
     }
     L.push_back("floquet      period " + num(a.floquet_period) + " s: largest non-neutral |multipliers| " + m);
   }
+  if (a.kinked_maps > 0)
+    L.push_back("jumps        " + std::to_string(a.kinked_maps) + " of " + std::to_string(a.maps) +
+                " maps jump across some column's +-step (a Coulomb friction reversal inside an integrator step): "
+                "their one-sided derivative was taken (" + std::to_string(a.kinks) + " columns)");
   L.push_back("cost         " + std::to_string(a.plant_steps) + " plant steps, " + num(a.seconds) + " s CPU");
   return L;
 }
@@ -87,7 +91,7 @@ std::string report_json(const Analysis& a, const std::string& output) {
   for (std::size_t i = 0; i < a.exponents.size(); ++i) o << (i ? "," : "") << jnum(a.exponents[i].value);
   o << "],\"floquet_abs\":[";
   for (std::size_t i = 0; i < a.floquet.size(); ++i) o << (i ? "," : "") << jnum(std::abs(a.floquet[i].value));
-  o << "],\"plant_steps\":" << a.plant_steps << ",\"scenario\":" << jstr(a.scenario.name)
+  o << "],\"maps\":" << a.maps << ",\"kinked_maps\":" << a.kinked_maps << ",\"plant_steps\":" << a.plant_steps << ",\"scenario\":" << jstr(a.scenario.name)
     << ",\"output\":" << (output.empty() ? "null" : jstr(output)) << "}";
   return o.str();
 }
@@ -121,6 +125,8 @@ void write_analysis_h5(const std::string& path, const Analysis& a, const Analysi
   h5_attr(f, "rho_max_t", &a.rho_max_t, 1);
   h5_attr(f, "neutral", static_cast<std::uint64_t>(a.neutral));
   h5_attr(f, "plant_steps", static_cast<std::uint64_t>(a.plant_steps));
+  h5_attr(f, "maps", static_cast<std::uint64_t>(a.maps));
+  h5_attr(f, "kinked_maps", static_cast<std::uint64_t>(a.kinked_maps));
   h5_attr(f, "method", std::string(a.forward ? "forward" : "central") +
                            " differences of the loop's base-period map (docs/analysis.md)");
 

@@ -16,6 +16,12 @@
 //                          drift_window fraction of the planned duration
 //   saturated              fraction of the instants at which saturation clipped
 //                          some input component, whole run
+//   hf_u_i                 the input's high-frequency power, whole run, per joint:
+//                          Σ_k (u_i(t_k) − u_i(t_{k−1}))² / (t_K − t_0), the power of its first
+//                          difference (a high-pass filter, gain 4 sin²(ω Δt / 2)): the
+//                          sample-rate chatter of a burst passes, a smooth input's increments
+//                          (u' Δt) nearly vanish. The input is held, so instants between
+//                          control updates add nothing (the same with any integrator step).
 
 #include <algorithm>
 #include <cmath>
@@ -35,7 +41,8 @@ struct Metrics {
         max_abs_u(JVec::Zero(joints)),
         rms_u(JVec::Zero(joints)),
         int_e2(JVec::Zero(joints)),
-        int_u2(JVec::Zero(joints)) {}
+        int_u2(JVec::Zero(joints)),
+        hf_u(JVec::Zero(joints)) {}
   int dof;          ///< entries of the per-joint metrics
   JVec max_abs_e;   ///< rad
   JVec rms_e;       ///< rad
@@ -47,6 +54,7 @@ struct Metrics {
   JVec rms_u;       ///< N·m
   JVec int_e2;      ///< rad²·s
   JVec int_u2;      ///< (N·m)²·s
+  JVec hf_u;        ///< (N·m)²/s
 };
 
 /// Every metric in its table order (the sweep's CSV columns, its HDF5 datasets,
@@ -68,6 +76,7 @@ void for_each_metric(M& m, F&& f) {
   f("rms_u", m.dof, true, "N*m", m.rms_u.data());
   f("int_e2", m.dof, true, "rad^2*s", m.int_e2.data());
   f("int_u2", m.dof, true, "(N*m)^2*s", m.int_u2.data());
+  f("hf_u", m.dof, true, "(N*m)^2/s", m.hf_u.data());
 }
 
 /// A metric's unit for a plant whose errors are in e_unit and inputs in u_unit (the units
@@ -79,11 +88,12 @@ inline std::string metric_unit(const char* arm_unit, const std::string& e_unit, 
   };
   if (u == "rad^2*s") return squared(e_unit) + "*s";
   if (u == "(N*m)^2*s") return squared(u_unit) + "*s";
+  if (u == "(N*m)^2/s") return squared(u_unit) + "/s";
   return u == "rad" ? e_unit : u == "N*m" ? u_unit : u;
 }
 
 /// How many numbers the metrics of n joints take (the sweep's pipe and CSV).
-inline int metric_values(int joints) { return 6 * joints + 4; }
+inline int metric_values(int joints) { return 7 * joints + 4; }
 
 /// Accumulates the metrics of `joints` joints; V is the run's per-joint vector type
 /// (fixed-size for a plant whose joint count is known at compile time).
@@ -92,7 +102,7 @@ class MetricsAccumulator {
  public:
   MetricsAccumulator(int joints, double settle_time, double drift_start)
       : n_(joints), settle_(settle_time), drift_start_(drift_start) {
-    max_e_ = sum_e2_ = max_u_ = sum_u2_ = int_e2_ = int_u2_ = last_e2_ = last_u2_ = V::Zero(joints);
+    max_e_ = sum_e2_ = max_u_ = sum_u2_ = int_e2_ = int_u2_ = last_e2_ = last_u2_ = sum_du2_ = last_u_ = V::Zero(joints);
   }
   void add(double t, const V& e, const V& u, double xbar_norm, bool clipped) {
     ++n_all_;
@@ -117,7 +127,10 @@ class MetricsAccumulator {
       if (t > settle_)  // the previous input, held until now, over t >= settle_time (the window of int_e2)
         int_u2_(i) += last_u2_(i) * (t - std::max(last_t_, settle_));
       last_u2_(i) = u2;
+      if (n_all_ > 1) sum_du2_(i) += (u(i) - last_u_(i)) * (u(i) - last_u_(i));
+      last_u_(i) = u(i);
     }
+    if (n_all_ == 1) first_t_ = t;
     last_t_ = t;
     peak_ = std::max(peak_, xbar_norm);
     if (t >= drift_start_) {
@@ -143,6 +156,7 @@ class MetricsAccumulator {
     if (n_all_ > 0) m.rms_u = (sum_u2_ / static_cast<double>(n_all_)).cwiseSqrt();
     m.int_e2 = int_e2_;
     m.int_u2 = int_u2_;
+    if (last_t_ > first_t_) m.hf_u = sum_du2_ / (last_t_ - first_t_);
     const double n = static_cast<double>(n_d_);
     const double den = n * stt_ - st_ * st_;
     m.drift = (n_d_ >= 2 && den > 0) ? (n * stx_ - st_ * sx_) / den : 0.0;
@@ -154,7 +168,8 @@ class MetricsAccumulator {
   double settle_, drift_start_;
   V max_e_, sum_e2_, max_u_, sum_u2_;
   V int_e2_, int_u2_, last_e2_, last_u2_;  // ∫ e² dt, ∫ u² dt and the last instant's e², u²
-  double last_t_ = 0;
+  V sum_du2_, last_u_;                      // Σ (u_k − u_{k−1})² and the last instant's u
+  double last_t_ = 0, first_t_ = 0;
   double peak_ = 0, max_err_ = 0;
   long n_e_ = 0, n_all_ = 0, n_clipped_ = 0;
   // Σ for the least-squares slope of ‖x̄‖(t).

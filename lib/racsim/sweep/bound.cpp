@@ -20,15 +20,23 @@ std::string unbounded_reason(const RunOutcome& o, std::optional<double> drift_ma
 }
 
 std::string unbounded_reason(const RunOutcome& o, const BoundSpec& spec) {
-  return unbounded_reason(o, spec, spec.u_max.value_or(HUGE_VAL));
+  return unbounded_reason(o, spec, OnsetBounds{spec.u_max.value_or(HUGE_VAL), spec.hf_max.value_or(HUGE_VAL)});
 }
 
-std::string unbounded_reason(const RunOutcome& o, const BoundSpec& spec, double u_bound) {
+namespace {
+double largest(const JVec& v, int n) { return n > 0 ? v.head(n).maxCoeff() : 0.0; }
+}  // namespace
+
+std::string unbounded_reason(const RunOutcome& o, const BoundSpec& spec, const OnsetBounds& onset) {
   std::string why = unbounded_reason(o, spec.drift_max, spec.saturated_max);
-  if (!why.empty() || !(u_bound < HUGE_VAL)) return why;
+  if (!why.empty()) return why;
   const int n = o.metrics.dof;
-  const double u = n > 0 ? o.metrics.max_abs_u.head(n).maxCoeff() : 0.0;
-  if (!(u <= u_bound)) return "max |u| " + format_short(u, 4) + " > " + format_short(u_bound, 4);
+  if (onset.u < HUGE_VAL)
+    if (const double u = largest(o.metrics.max_abs_u, n); !(u <= onset.u))
+      return "max |u| " + format_short(u, 4) + " > " + format_short(onset.u, 4);
+  if (onset.hf < HUGE_VAL)
+    if (const double hf = largest(o.metrics.hf_u, n); !(hf <= onset.hf))
+      return "the input's high-frequency power " + format_short(hf, 4) + " > " + format_short(onset.hf, 4);
   return {};
 }
 
@@ -198,19 +206,23 @@ std::vector<BoundRow> find_bounds(const BoundSpec& spec, const PoolOptions& pool
     jobs.push_back({p, spec.hi});
   }
   auto out = run_jobs();
-  // The input bound of each point: u_max, and u_ratio times the max |u| of its run at lo.
-  std::vector<double> u_bound(n, spec.u_max.value_or(HUGE_VAL));
-  if (spec.u_ratio)
-    for (std::size_t p = 0; p < n; ++p) {
-      const auto& m = out[2 * p].metrics;
-      const double ref = m.dof > 0 ? m.max_abs_u.head(m.dof).maxCoeff() : NAN;
-      u_bound[p] = out[2 * p].status == RunStatus::completed && ref > 0 ? std::min(u_bound[p], *spec.u_ratio * ref) : NAN;
-    }
-  auto bounded_at = [&](const RunOutcome& o, std::size_t p) { return unbounded_reason(o, spec, u_bound[p]).empty(); };
+  // The onset thresholds of each point: u_max and hf_max, and the ratios times its run at lo's.
+  std::vector<OnsetBounds> onset(n, OnsetBounds{spec.u_max.value_or(HUGE_VAL), spec.hf_max.value_or(HUGE_VAL)});
+  auto relative = [&](double& bound, const std::optional<double>& ratio, const JVec& ref_values, const RunOutcome& lo_run) {
+    if (!ratio) return;
+    const double ref = largest(ref_values, lo_run.metrics.dof);
+    bound = lo_run.status == RunStatus::completed && ref > 0 ? std::min(bound, *ratio * ref) : NAN;
+  };
   for (std::size_t p = 0; p < n; ++p) {
-    if (std::isnan(u_bound[p])) {
+    relative(onset[p].u, spec.u_ratio, out[2 * p].metrics.max_abs_u, out[2 * p]);
+    relative(onset[p].hf, spec.hf_ratio, out[2 * p].metrics.hf_u, out[2 * p]);
+  }
+  auto bounded_at = [&](const RunOutcome& o, std::size_t p) { return unbounded_reason(o, spec, onset[p]).empty(); };
+  for (std::size_t p = 0; p < n; ++p) {
+    if (std::isnan(onset[p].u) || std::isnan(onset[p].hf)) {
       st[p].done = true;
-      rows[p].note = "--u-ratio: the run at lo did not complete, so it gives no reference input";
+      rows[p].note = std::string(std::isnan(onset[p].u) ? "--u-ratio" : "--hf-ratio") +
+                     ": the run at lo did not complete (or had no input), so it gives no reference";
       continue;
     }
     const bool blo = bounded_at(out[2 * p], p), bhi = bounded_at(out[2 * p + 1], p);
@@ -224,7 +236,7 @@ std::vector<BoundRow> find_bounds(const BoundSpec& spec, const PoolOptions& pool
     st[p].a = blo ? spec.lo : spec.hi;
     st[p].b = blo ? spec.hi : spec.lo;
     st[p].bracketed = true;
-    rows[p].note = unbounded_reason(blo ? out[2 * p + 1] : out[2 * p], spec, u_bound[p]);
+    rows[p].note = unbounded_reason(blo ? out[2 * p + 1] : out[2 * p], spec, onset[p]);
   }
   // Bisection, all points in step.
   for (int round = 0; round < spec.max_bisections; ++round) {
@@ -246,7 +258,7 @@ std::vector<BoundRow> find_bounds(const BoundSpec& spec, const PoolOptions& pool
         s.a = jobs[k].value;
       } else {
         s.b = jobs[k].value;
-        rows[jobs[k].point].note = unbounded_reason(out[k], spec, u_bound[jobs[k].point]);
+        rows[jobs[k].point].note = unbounded_reason(out[k], spec, onset[jobs[k].point]);
       }
     }
   }

@@ -41,6 +41,15 @@ struct BoundSpec {
   /// The onset of instability, not only the runaway: a run whose max |u_i| exceeds u_max, or
   /// u_ratio times the max |u_i| of the point's run at lo (the stable end), is unbounded too.
   std::optional<double> u_max, u_ratio;
+  /// The same on the input's high-frequency power (the metric hf_u, (N*m)^2/s, its largest
+  /// joint): above hf_max, or above hf_ratio times that of the point's run at lo.
+  std::optional<double> hf_max, hf_ratio;
+};
+
+/// A point's onset thresholds (u_max, u_ratio; hf_max, hf_ratio resolved against its run at lo).
+struct OnsetBounds {
+  double u = HUGE_VAL;   ///< max over joints of max |u_i| above it: unbounded
+  double hf = HUGE_VAL;  ///< max over joints of hf_u above it: unbounded
 };
 
 struct BoundRow {
@@ -59,8 +68,8 @@ struct BoundRow {
 
 /// Why a run counts as unbounded under the spec's criteria; empty when it is bounded.
 std::string unbounded_reason(const RunOutcome& o, const BoundSpec& spec);
-/// The same with an input bound (max over joints of max |u_i| above it is unbounded).
-std::string unbounded_reason(const RunOutcome& o, const BoundSpec& spec, double u_bound);
+/// The same with a point's onset thresholds.
+std::string unbounded_reason(const RunOutcome& o, const BoundSpec& spec, const OnsetBounds& onset);
 /// The same criteria given one by one (racsim tune's constraints).
 std::string unbounded_reason(const RunOutcome& o, std::optional<double> drift_max, std::optional<double> saturated_max);
 

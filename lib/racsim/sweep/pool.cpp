@@ -38,7 +38,8 @@ struct Wire {
   int status;
   int joints;  // of the per-joint metrics
   double diverged_time;
-  double m[6 * kMaxJoints + 4 + 1];  // the metrics in their table order (sim::for_each_metric), wall time
+  double m[7 * kMaxJoints + 4 + 1];  // the metrics in their table order (sim::for_each_metric), wall time
+  double margin[3];  // lambda_star, resolution, rho_max
   std::uint64_t seed;
   char reason[256];
 };
@@ -54,6 +55,7 @@ Wire to_wire(const RunOutcome& o) {
     for (int j = 0; j < width; ++j) w.m[k++] = v[j];
   });
   w.m[k] = o.wall_time;
+  w.margin[0] = o.lambda_star, w.margin[1] = o.resolution, w.margin[2] = o.rho_max;
   w.seed = o.seed;
   std::snprintf(w.reason, sizeof w.reason, "%s", o.reason.c_str());
   return w;
@@ -69,6 +71,7 @@ RunOutcome from_wire(const Wire& w) {
     for (int j = 0; j < width; ++j) v[j] = w.m[k++];
   });
   o.wall_time = w.m[k];
+  o.lambda_star = w.margin[0], o.resolution = w.margin[1], o.rho_max = w.margin[2];
   o.seed = w.seed;
   o.reason = w.reason;
   return o;

@@ -6,6 +6,7 @@
 // killed with its worker and recorded as timed out; a fresh worker takes
 // over and the others go on. The parent stays single-threaded (fork is safe).
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -28,6 +29,10 @@ struct RunOutcome {
   sim::Metrics metrics;
   std::uint64_t seed = 0;
   double wall_time = 0;      ///< s
+  /// With a sweep's margin (SweepSpec::margin): the run's stability analysis (analysis/analyze.h,
+  /// its defaults): λ* (1/s; the margin is −λ*), the window's resolution (1/s) and the largest
+  /// frozen-time ρ. NaN otherwise.
+  double lambda_star = NAN, resolution = NAN, rho_max = NAN;
 };
 
 /// The work of one job, executed in the child: returns the outcome or throws.

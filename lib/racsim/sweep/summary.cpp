@@ -92,7 +92,7 @@ std::string num(double x) { return std::isnan(x) ? "" : format_number(x); }
 
 }  // namespace
 
-std::string csv_header(const std::vector<std::string>& paths, int joints) {
+std::string csv_header(const std::vector<std::string>& paths, int joints, bool margin) {
   std::string h = "index";
   for (const auto& p : paths) h += "," + csv_field(p);
   h += ",status,diverged_time,reason";
@@ -101,7 +101,7 @@ std::string csv_header(const std::vector<std::string>& paths, int joints) {
     if (!per_joint) h += std::string(",") + name;
     for (int j = 1; per_joint && j <= width; ++j) h += std::string(",") + name + "_" + std::to_string(j);
   });
-  return h + ",seed,wall_time";
+  return h + ",seed,wall_time" + (margin ? ",lambda_star,resolution,rho_max" : "");
 }
 
 namespace {
@@ -117,7 +117,7 @@ sim::Metrics metrics_of(const RunOutcome& o, int joints) {
 }
 }  // namespace
 
-std::string csv_line(const SweepRow& r, int joints) {
+std::string csv_line(const SweepRow& r, int joints, bool margin) {
   const auto& o = r.outcome;
   const sim::Metrics m = metrics_of(o, joints);
   std::string l = std::to_string(r.index);
@@ -127,16 +127,18 @@ std::string csv_line(const SweepRow& r, int joints) {
   sim::for_each_metric(m, [&](const char*, int width, bool, const char*, const double* v) {
     for (int j = 0; j < width; ++j) l += "," + num(v[j]);
   });
-  return l + "," + std::to_string(o.seed) + "," + num(o.wall_time);
+  l += "," + std::to_string(o.seed) + "," + num(o.wall_time);
+  if (margin) l += "," + num(o.lambda_star) + "," + num(o.resolution) + "," + num(o.rho_max);
+  return l;
 }
 
-std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths, int joints) {
+std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths, int joints, bool margin) {
   std::vector<SweepRow> rows;
   std::ifstream in(path);
   std::string line;
   std::getline(in, line);  // header
   const std::size_t metric_columns = static_cast<std::size_t>(sim::metric_values(joints));
-  const std::size_t want = 1 + n_paths + 3 + metric_columns + 2;
+  const std::size_t want = 1 + n_paths + 3 + metric_columns + 2 + (margin ? 3 : 0);
   while (std::getline(in, line)) {
     const auto f = csv_split(line);
     if (f.size() != want) continue;  // a line cut short by an interruption
@@ -159,6 +161,9 @@ std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths
       });
       o.seed = std::stoull(f[k++]);
       o.wall_time = f[k].empty() ? 0 : std::stod(f[k]);
+      ++k;
+      for (double* v : {&o.lambda_star, &o.resolution, &o.rho_max})
+        if (margin) *v = f[k].empty() ? NAN : std::stod(f[k]), ++k;
       rows.push_back(std::move(r));
     } catch (const std::exception&) {
       continue;
@@ -187,8 +192,8 @@ std::vector<sim::EnsembleStats> point_stats(const SweepTable& t, std::vector<con
 }
 
 void write_table_csv(const std::string& path, const SweepTable& t) {
-  std::string text = csv_header(t.paths, t.joints) + "\n";
-  for (const auto& r : t.rows) text += csv_line(r, t.joints) + "\n";
+  std::string text = csv_header(t.paths, t.joints, t.margin) + "\n";
+  for (const auto& r : t.rows) text += csv_line(r, t.joints, t.margin) + "\n";
   io::write_file_atomically(path, text);
 }
 
@@ -339,6 +344,16 @@ void write_rows_h5(std::int64_t parent_id, const char* name, const SweepTable& t
   h5_put_doubles(g, "diverged_time", dt, 0, {"s", "when the run diverged (NaN unless diverged)", true}, dims);
   put_metrics(g, metrics, t, dims, "run metric ", "for a run that failed or timed out");
   h5_put_doubles(g, "wall_time", wall, 0, {"s", "the run's wall-clock time", false}, dims);
+  if (t.margin) {
+    std::vector<double> ls(n), res(n), rho(n);
+    for (std::size_t i = 0; i < n; ++i)
+      ls[i] = t.rows[i].outcome.lambda_star, res[i] = t.rows[i].outcome.resolution, rho[i] = t.rows[i].outcome.rho_max;
+    h5_put_doubles(g, "lambda_star", ls, 0,
+                   {"1/s", "the run's largest non-neutral Lyapunov exponent (racsim analyze; the margin is its negative)", true},
+                   dims);
+    h5_put_doubles(g, "resolution", res, 0, {"1/s", "the analysis window's resolution of lambda_star", true}, dims);
+    h5_put_doubles(g, "rho_max", rho, 0, {"1", "the run's largest frozen-time spectral radius (racsim analyze)", true}, dims);
+  }
   std::vector<const SweepRow*> all;
   for (const auto& r : t.rows) all.push_back(&r);
   put_values(g, t.paths, all, dims);
@@ -417,12 +432,15 @@ SweepTable read_table_h5(const std::string& path, std::size_t max_runs) {
   const std::vector<std::uint64_t> seed = h.u64s("/runs", "seed", n);
   const auto status = h.strings("/runs", "status", n), reason = h.strings("/runs", "reason", n);
   const auto dt = h.doubles("/runs", "diverged_time", n), wall = h.doubles("/runs", "wall_time", n);
+  t.margin = h.has("/runs", "lambda_star");
+  std::vector<double> ls, res, rho;
+  if (t.margin) ls = h.doubles("/runs", "lambda_star", n), res = h.doubles("/runs", "resolution", n), rho = h.doubles("/runs", "rho_max", n);
   std::vector<std::vector<double>> cols;  // per metric, rows x width, in table order
   const sim::Metrics shape(t.joints);
   sim::for_each_metric(shape, [&](const char* name, int width, bool per_joint, const char*, const double*) {
     const auto w = static_cast<std::size_t>(width);
     if (h.has("/runs", name)) cols.push_back(h.doubles("/runs", name, n, per_joint ? w : 0));
-    else cols.emplace_back(n * w, NAN);  // a summary written before this metric existed (rms_u, int_e2, int_u2)
+    else cols.emplace_back(n * w, NAN);  // a summary written before this metric existed (rms_u, int_e2, int_u2, hf_u)
   });
   std::vector<std::vector<std::string>> vals;
   for (const auto& p : t.paths) {
@@ -461,6 +479,7 @@ SweepTable read_table_h5(const std::string& path, std::size_t max_runs) {
     });
     o.seed = seed[i];
     o.wall_time = wall[i];
+    if (t.margin) o.lambda_star = ls[i], o.resolution = res[i], o.rho_max = rho[i];
     t.rows.push_back(std::move(r));
   }
   std::sort(t.rows.begin(), t.rows.end(), [](const SweepRow& a, const SweepRow& b) { return a.index < b.index; });

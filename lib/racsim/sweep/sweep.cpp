@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "racsim/analysis/analyze.h"
 #include "racsim/core/error.h"
 #include "racsim/core/strings.h"
 #include "racsim/core/version.h"
@@ -155,7 +156,17 @@ RunOutcome run_point(const SweepSpec& spec, std::size_t i) {
     io::Hdf5Writer w(out, meta);
     r = sim::simulate(s, &w);
   }
-  return outcome_of(r, t0);
+  RunOutcome o = outcome_of(r, t0);
+  if (spec.margin) {  // the run stands without it: an analysis that cannot be made leaves NaN
+    try {
+      const analysis::Analysis a = analysis::analyze(s, analysis::AnalyzeOptions{});
+      o.lambda_star = a.largest_non_neutral;
+      o.resolution = a.resolution;
+      o.rho_max = a.frozen.empty() ? NAN : a.rho_max;
+    } catch (const std::exception&) {
+    }
+  }
+  return o;
 }
 
 std::string sweep_id(const SweepSpec& spec) {
@@ -174,6 +185,7 @@ std::string sweep_id(const SweepSpec& spec) {
   mix(spec.grid.canonical());
   mix(std::to_string(spec.base_seed));
   if (spec.seeds) mix("seeds " + std::to_string(spec.seeds));  // without an ensemble, the id of before
+  if (spec.margin) mix("margin");
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
@@ -233,6 +245,7 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
   t.grid_text = spec.grid.canonical();
   t.total = run_count(spec);
   t.seeds = spec.seeds;
+  t.margin = spec.margin;
   t.shard = std::to_string(opt.shard_i) + "/" + std::to_string(opt.shard_n);
   for (const auto& a : spec.grid.axes()) t.paths.push_back(a.path);
   {
@@ -256,12 +269,13 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
       const SweepTable old = read_table_h5(opt.out, t.total);
       if (old.id != t.id)
         throw InputError("--resume: " + opt.out + " holds another sweep (id " + old.id + ", this one " + t.id + ")");
-      if (old.total != t.total || old.joints != t.joints || old.paths != t.paths || old.seeds != t.seeds)
+      if (old.total != t.total || old.joints != t.joints || old.paths != t.paths || old.seeds != t.seeds ||
+          old.margin != t.margin)
         throw InputError("--resume: " + opt.out + ": its total_runs, joints, paths or seeds are not this sweep's "
                          "(a file of this sweep's id that was not written by it)");
       prior = old.rows;
     }
-    for (auto& r : read_csv_rows(journal, t.paths.size(), t.joints)) prior.push_back(std::move(r));
+    for (auto& r : read_csv_rows(journal, t.paths.size(), t.joints, t.margin)) prior.push_back(std::move(r));
     for (auto& r : prior)
       if (r.index < t.total && (r.outcome.status == RunStatus::completed || r.outcome.status == RunStatus::diverged))
         done[r.index] = std::move(r);
@@ -271,14 +285,14 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
     if (!done.count(i)) todo.push_back(i);
 
   // The journal: the rows kept, then every finished row appended as it comes.
-  std::string head = csv_header(t.paths, t.joints) + "\n";
-  for (const auto& [i, r] : done) head += csv_line(r, t.joints) + "\n";
+  std::string head = csv_header(t.paths, t.joints, t.margin) + "\n";
+  for (const auto& [i, r] : done) head += csv_line(r, t.joints, t.margin) + "\n";
   JournalAppender appender(journal, head, opt.on_warning);
   PoolOptions pool = opt.pool;
   auto user_done = pool.on_done;
   pool.on_done = [&](std::size_t i, const RunOutcome& o) {
     SweepRow r{i, spec.grid.values(point_of(spec, i)), o};
-    appender.append(csv_line(r, t.joints));
+    appender.append(csv_line(r, t.joints, t.margin));
     done[i] = std::move(r);
     if (user_done) user_done(i, o);
   };
@@ -297,12 +311,12 @@ SweepTable merge_tables(const std::vector<SweepTable>& shards, std::vector<std::
   for (const auto& s : shards) {
     if (s.id != m.id)
       throw InputError("merge: shard " + s.shard + " belongs to another sweep (id " + s.id + ", the first is " + m.id + ")");
-    if (s.total != m.total || s.joints != m.joints || s.paths != m.paths || s.seeds != m.seeds)
+    if (s.total != m.total || s.joints != m.joints || s.paths != m.paths || s.seeds != m.seeds || s.margin != m.margin)
       throw InputError("merge: shard " + s.shard + " has the sweep's id but not its total_runs, joints, paths or seeds "
                        "(a file that racsim did not write so)");
     for (const auto& r : s.rows) {
       auto [it, fresh] = rows.emplace(r.index, r);
-      if (!fresh && csv_line(it->second, m.joints) != csv_line(r, m.joints))
+      if (!fresh && csv_line(it->second, m.joints, m.margin) != csv_line(r, m.joints, m.margin))
         throw InputError("merge: run " + std::to_string(r.index) + " appears in two shards with different results");
     }
   }

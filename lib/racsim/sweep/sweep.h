@@ -28,6 +28,10 @@ struct SweepSpec {
   std::size_t seeds = 0;
   std::string keep_runs_dir;       ///< write run_<i>.h5 there ("" = summary only)
   sim::RunLimits limits;           ///< every run's (the logged bytes count only with keep_runs_dir)
+  /// Every run also analysed (racsim analyze with its defaults, along the run's noise-free
+  /// nominal): its λ*, resolution and frozen ρ max become columns (RunOutcome), at about 26 times
+  /// a run's cost.
+  bool margin = false;
 };
 
 /// Runs of the sweep: the grid's points times the seeds (1 without an ensemble).
@@ -67,6 +71,7 @@ struct SweepTable {
   std::string e_unit = "rad", u_unit = "N*m";  ///< the plant's errors' and inputs' (metric units)
   std::size_t total = 0;           ///< runs in the whole sweep
   std::size_t seeds = 0;           ///< members per grid point (0: no ensemble); run i is of point i / seeds
+  bool margin = false;             ///< the rows carry their analysis (lambda_star, resolution, rho_max)
   std::vector<SweepRow> rows;      ///< sorted by index
 };
 
@@ -92,11 +97,12 @@ SweepTable read_table_h5(const std::string& path, std::size_t max_runs = kDefaul
 void write_table_csv(const std::string& path, const SweepTable& t);
 /// Journal: the CSV lines of finished runs, appended and flushed one by one,
 /// so an interrupted sweep can be resumed.
-std::string csv_header(const std::vector<std::string>& paths, int joints);
+/// With `margin`, three more columns at the end: lambda_star, resolution, rho_max.
+std::string csv_header(const std::vector<std::string>& paths, int joints, bool margin = false);
 /// A row's line; its per-joint metrics take `joints` columns (a failed or timed-out run's are empty).
-std::string csv_line(const SweepRow& r, int joints);
+std::string csv_line(const SweepRow& r, int joints, bool margin = false);
 /// Rows of a CSV summary or journal (lines that do not parse are skipped: an interrupted write).
-std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths, int joints);
+std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths, int joints, bool margin = false);
 
 }  // namespace racsim::sweep
 
