@@ -6,7 +6,8 @@ names the command line's overrides.
 
 usage: /usr/bin/python3 scripts/plot_run.py RUN.h5 [-o RUN.png] [--deg]
 
-Reads the file with the racsim Python package (python/racsim: racsim.read_run);
+Reads the file with the racsim Python package (python/racsim: racsim.read_run, whose
+variables are the HDF5 paths with "__" for "/");
 needs Debian's python3-xarray, python3-h5py and python3-matplotlib
 (scripts/bootstrap.sh installs them). The file layout: docs/output.md.
 """
@@ -35,28 +36,28 @@ def main(argv=None):
 
     ds = racsim.read_run(a.run)
     t = ds["time"].values
-    e = cols2(ds["error/e"].values)
-    u = cols2(ds["input/u"].values)
-    parts = {k.split("/", 1)[1]: cols2(ds[k].values) for k in ds.data_vars
-             if k.startswith("input/") and k not in ("input/u", "input/saturated")}
+    e = cols2(ds["error__e"].values)
+    u = cols2(ds["input__u"].values)
+    parts = {k.split("__", 1)[1]: cols2(ds[k].values) for k in ds.data_vars
+             if k.startswith("input__") and k not in ("input__u", "input__saturated")}
     # The flexible arm: ua = K_nt N^-1 u_ta + uc (actuator units) is drawn apart from the
     # link-side torques u_ta (its blocks), and the deflection v beside them.
     flexible = "uc" in parts
     if flexible:
         flex_parts = {k: parts.pop(k) for k in ("torque_part", "uc")}
-        v = ds["plant/v"].values
+        v = ds["plant__v"].values
     # Estimates against their true values: the arm's x_bar, the STR's theta, the MRAC's estimates.
-    pairs = (("controller/feedforward/x_bar", "controller/feedforward/x_true"),
-             ("controller/str/theta", "controller/str/true"),
-             ("controller/mrac/estimates", "controller/mrac/true"))
+    pairs = (("controller__feedforward__x_bar", "controller__feedforward__x_true"),
+             ("controller__str__theta", "controller__str__true"),
+             ("controller__mrac__estimates", "controller__mrac__true"))
     est = next(((p, q) for p, q in pairs if p in ds), None)
     has_est = est is not None
     if has_est:
         xb = cols2(ds[est[0]].values)
         xt = cols2(ds[est[1]].values)
         cols = ds[est[0]].attrs.get("columns", [])
-    f_units_u = ds["input/u"].attrs.get("units", "N*m")
-    e_unit = ds["error/e"].attrs.get("units", "rad")
+    f_units_u = ds["input__u"].attrs.get("units", "N*m")
+    e_unit = ds["error__e"].attrs.get("units", "rad")
     status = ds.attrs["status"]
     name = ds.attrs["scenario_name"]
     overrides = ds.attrs.get("overrides", "")

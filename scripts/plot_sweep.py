@@ -8,7 +8,8 @@
 
 A map colours each run by the metric (log scale; the larger joint for per-joint
 metrics) and marks diverged runs (x), failed and timed-out runs (square).
-With one swept key it draws the metric against it. A critical curve plots the
+With one swept key it draws the metric against it; with none (racsim run --seeds N)
+against the member. A critical curve plots the
 critical value against the outer grid's key; --loglog also fits and prints
 the slope. Reads the summary with the racsim Python package (racsim.read_sweep);
 needs Debian's python3-pandas, python3-h5py and python3-matplotlib.
@@ -47,6 +48,10 @@ def stability_map(a):
         vals[p] = df[p].to_numpy()
         u = units.get(p, "")
         label[p] = "%s [%s]" % (p, u) if u else p  # a key without a unit (a gain) is shown as is
+    if not paths:  # no swept key (racsim run --seeds N, a sweep of no --grid): the metric per run
+        k = "member" if "member" in df.columns else "run"
+        vals[k], label[k] = (df[k] if k in df.columns else df.index).to_numpy(), k
+        paths = [k]
     x = a.x or paths[0]
     y = a.y or (paths[1] if len(paths) > 1 else None)
     ok = (status == "completed") & np.isfinite(metric) & (metric > 0)

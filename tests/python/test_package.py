@@ -23,28 +23,29 @@ def test_read_run_every_series_on_time(run_files):
             f.visititems(lambda n, o: series.append(n) if isinstance(o, h5py.Dataset) and
                          not h5py.h5ds.is_scale(o.id) else None)
             for name in series:
-                assert name in ds, "%s: %s missing" % (kind, name)
-                assert ds[name].dims[0] == "time", (kind, name, ds[name].dims)
-                np.testing.assert_array_equal(ds[name].values, f[name][()])  # the same bits
-                assert ds[name].attrs.get("units") or ds[name].attrs.get("column_units"), (kind, name)
+                var = racsim.netcdf_name(name)  # "error/e" is "error__e"
+                assert var == name.replace("/", "__") and var in ds, "%s: %s missing" % (kind, name)
+                assert ds[var].dims[0] == "time", (kind, name, ds[var].dims)
+                np.testing.assert_array_equal(ds[var].values, f[name][()])  # the same bits
+                assert ds[var].attrs.get("units") or ds[var].attrs.get("column_units"), (kind, name)
             np.testing.assert_array_equal(ds["time"].values, f["time"][()])
             for a in ("scenario", "racsim_version", "seed", "status", "scenario_name"):
                 assert a in ds.attrs, (kind, a)
             assert ds.attrs["seed"] == int(f.attrs["seed"])
-            np.testing.assert_array_equal(ds["metrics/max_abs_e"].values, f["metrics"].attrs["max_abs_e"])
-            assert ds["metrics/max_abs_e"].attrs["units"] == ("m" if kind in ("str", "mrac") else "rad")
+            np.testing.assert_array_equal(ds["metrics__max_abs_e"].values, f["metrics"].attrs["max_abs_e"])
+            assert ds["metrics__max_abs_e"].attrs["units"] == ("m" if kind in ("str", "mrac") else "rad")
 
 
 def test_read_run_coordinates_select(run_files):
     ds = racsim.read_run(run_files["default"])
     assert list(ds["joint"].values) == [1, 2]
-    e2 = ds["error/e"].sel(joint=2)
-    np.testing.assert_array_equal(e2.values, ds["error/e"].values[:, 1])
-    x = ds["controller/feedforward/x_bar"]
-    assert x.dims == ("time", "controller/feedforward/x_bar_column")
-    assert list(x["controller/feedforward/x_bar_column"].values) == x.attrs["columns"]
+    e2 = ds["error__e"].sel(joint=2)
+    np.testing.assert_array_equal(e2.values, ds["error__e"].values[:, 1])
+    x = ds["controller__feedforward__x_bar"]
+    assert x.dims == ("time", "controller__feedforward__x_bar_column")
+    assert list(x["controller__feedforward__x_bar_column"].values) == x.attrs["columns"]
     assert x.attrs["columns"][0] == "x1" and x.attrs["column_units"][0] == "kg*m^2"
-    assert ds["controller/feedforward/x_true"].dims == x.dims  # the same labels share one dimension
+    assert ds["controller__feedforward__x_true"].dims == x.dims  # the same labels share one dimension
     # Selecting by time: the row at t = 1 s (k * step exactly).
     assert float(ds["time"].sel(time=1.0, method="nearest")) == pytest.approx(1.0, abs=1e-12)
 
@@ -105,8 +106,8 @@ def test_read_run_of_a_file_without_dimensions(run_files, tmp_path):
     assert not h5py.h5ds.is_scale(h5py.File(old, "r")["time"].id)
     ds = racsim.read_run(old)
     ref = racsim.read_run(run_files["default"])
-    assert ds["error/e"].dims[0] == "time"
-    np.testing.assert_array_equal(ds["error/e"].values, ref["error/e"].values)
+    assert ds["error__e"].dims[0] == "time"
+    np.testing.assert_array_equal(ds["error__e"].values, ref["error__e"].values)
     np.testing.assert_array_equal(ds["time"].values, ref["time"].values)
 
 
@@ -138,7 +139,7 @@ def test_run_default_dict_and_errors(tmp_path):
     import yaml
     sc = yaml.safe_load(ds.attrs["scenario"])  # the resolved scenario, given back as a dict (stdin)
     again = racsim.run(sc)
-    np.testing.assert_array_equal(again["error/e"].values, ds["error/e"].values)
+    np.testing.assert_array_equal(again["error__e"].values, ds["error__e"].values)
     with pytest.raises(racsim.RacsimError) as e:
         racsim.run(set={"controller.adaptation.PP": 1})
     assert e.value.returncode == 2 and "PP" in str(e.value)
