@@ -154,7 +154,15 @@ set_tests_properties(tune_ch6_beats_the_grid_gains PROPERTIES TIMEOUT 300)
 # The Python side (issue 11): the netCDF-4 layout as xarray (h5netcdf), pandas and pint read it,
 # and the package python/racsim, imported from the source tree. pytest and the readers come
 # from scripts/bootstrap.sh; a missing module is a failure, not a skip.
+# RACSIM_DESCRIBE: what git describe said when this build was configured (its racsim --version).
 add_test(NAME python_readers_and_package
-         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python
+                 --ignore=${CMAKE_CURRENT_SOURCE_DIR}/python/pip_install)
 set_tests_properties(python_readers_and_package PROPERTIES TIMEOUT 300
-  ENVIRONMENT "RACSIM=$<TARGET_FILE:racsim>;RACSIM_SOURCE=${CMAKE_SOURCE_DIR};PYTHONPATH=${CMAKE_SOURCE_DIR}/python")
+  ENVIRONMENT "RACSIM=$<TARGET_FILE:racsim>;RACSIM_SOURCE=${CMAKE_SOURCE_DIR};PYTHONPATH=${CMAKE_SOURCE_DIR}/python;RACSIM_DESCRIBE=${RACSIM_GIT_DESCRIBE}")
+# `pip install ./python` into a venv (--system-site-packages, offline) and the installed package
+# imported and run (issue 21). It builds in python/ (build/, racsim.egg-info/: git-ignored).
+add_test(NAME python_pip_install_in_venv
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/pip_install)
+set_tests_properties(python_pip_install_in_venv PROPERTIES TIMEOUT 300
+  ENVIRONMENT "RACSIM=$<TARGET_FILE:racsim>;RACSIM_SOURCE=${CMAKE_SOURCE_DIR}")

@@ -418,7 +418,8 @@ def read_bound(path):
         for p, u in zip(paths, row["grid_units"].split(";") if paths else []):
             if u:
                 units[p] = u
-        pu = row["param_units"]
+        pu = set(row["param_units"].split(";"))  # several keys searched: one unit if they share it
+        pu = pu.pop() if len(pu) == 1 else ""
         if pu:
             for c in cols:
                 if c in ("critical", "bounded", "unbounded", "critical_lo", "critical_hi") or c.startswith("predicted"):

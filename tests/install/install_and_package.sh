@@ -28,10 +28,10 @@ import os, sys, racsim
 assert racsim.__file__.startswith(sys.argv[1]), racsim.__file__
 assert racsim.executable() == os.path.join(sys.argv[1], "bin", "racsim"), racsim.executable()
 ds = racsim.run(sys.argv[2], set={"duration": 1})
-assert ds["error/e"].dims == ("time", "joint")
+assert ds["error__e"].dims == ("time", "joint")
 d = racsim.run(set={"duration": 0.5})
 assert d.attrs["scenario_source"] == "<embedded default>" and d.attrs["status"] == "completed"
-[print("%.17g" % x) for x in ds["metrics/max_abs_e"].values]' "$prefix" "$S") > "$tmp/py.txt"
+[print("%.17g" % x) for x in ds["metrics__max_abs_e"].values]' "$prefix" "$S") > "$tmp/py.txt"
 diff "$tmp/cli.txt" "$tmp/py.txt"
 # The installed plot script draws through the installed package.
 /usr/bin/python3 "$prefix/share/racsim/scripts/plot_run.py" "$tmp/run.h5" -o "$tmp/run.png" > /dev/null
