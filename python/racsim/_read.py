@@ -401,13 +401,18 @@ def _csv(path, expect, what):
     return df
 
 
+# The columns of bound's CSV that are values of the searched key (in its unit).
+_VALUE_COLUMNS = ("critical", "bounded", "unbounded", "critical_lo", "critical_hi", "predicted", "predicted_stable",
+                  "predicted_unstable")
+
+
 def read_bound(path):
     """The CSV of racsim bound -o as a pandas.DataFrame, one row per outer grid point (index
     `index`): the outer keys by their paths, param, critical, bounded, unbounded (NaN when there is
     no transition in [lo, hi]), rising, runs, failed, note, and what --seeds, --predict add.
     df.attrs["paths"]: the outer keys; df.attrs["units"]: column -> unit (the outer keys' from
-    grid_units; critical, bounded, unbounded, critical_lo, critical_hi and the predicted values
-    from param_units; a key without a unit, a gain, is absent).
+    grid_units; critical, bounded, unbounded, critical_lo, critical_hi, predicted, predicted_stable
+    and predicted_unstable from param_units; a key without a unit, a gain, is absent).
     """
     df = _csv(path, ["index", "grid_units", "param", "param_units", "critical", "bounded", "unbounded"], "bound")
     df = df.set_index("index")
@@ -422,7 +427,7 @@ def read_bound(path):
         pu = pu.pop() if len(pu) == 1 else ""
         if pu:
             for c in cols:
-                if c in ("critical", "bounded", "unbounded", "critical_lo", "critical_hi") or c.startswith("predicted"):
+                if c in _VALUE_COLUMNS:
                     units[c] = pu
     df.attrs["paths"] = paths
     df.attrs["units"] = units

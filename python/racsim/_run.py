@@ -80,10 +80,9 @@ OPTIONS = {
 }
 # The flags the functions set themselves, and why a caller cannot.
 _TAKEN = {
-    "output": "is the function's own argument",
     "quiet": "is always on: the function prints nothing",
-    "json": "is not needed: everything the --json summary holds is in the returned object "
-            "(a run's status, expect results and seed in ds.attrs, its metrics as metrics__* variables)",
+    "json": "is not taken: the function returns the file racsim wrote, and what the --json summary says "
+            "is in it (a run's status, seed and expect results in ds.attrs, its metrics as metrics__* variables)",
     "dry_run": "writes nothing to return: use racsim sweep --dry-run",
 }
 # Options whose value racsim may leave out: True gives the flag alone (--predict: lyapunov).
@@ -98,7 +97,7 @@ def _flags(command, opts):
     for k, v in opts.items():
         if k not in table:
             why = _TAKEN.get(k)
-            raise TypeError("racsim.%s() got an unexpected keyword argument %r%s (it takes: %s)"
+            raise TypeError("racsim.%s() got an unexpected keyword argument %r%s (its racsim options: %s)"
                             % (command, k, ": --%s %s" % (k.replace("_", "-"), why) if why else "",
                                ", ".join(sorted(table))))
         flag, kind = "--" + k.replace("_", "-"), table[k]
