@@ -7,6 +7,7 @@
     t = racsim.read_tune("tune.h5")             # Tune(points, runs, best, attrs)
     b = racsim.read_bound("crit.csv")           # pandas.DataFrame, one row per outer grid point
     a = racsim.read_ablation("ablate.csv")      # pandas.DataFrame, one row per variant
+    an = racsim.read_analysis("S_analysis.h5")  # xarray.Dataset: the exponents, the frozen-time radius
     ds = racsim.run("scenarios/thesis/ch3_slotine_single_zero.yaml",
                     set={"controller.adaptation.P": 40}, seed=3)
     df = racsim.sweep(S, grid={"controller.adaptation.P": "log(1,40,12)"}, set={"duration": 5})
@@ -26,13 +27,13 @@ docs/design.md (tune, ablate); the package: docs/python.md.
 Needs numpy, h5py, xarray and pandas (Debian: python3-h5py python3-xarray
 python3-pandas; scripts/bootstrap.sh installs them), and PyYAML for a scenario given as a dict.
 """
-from ._read import (Ensemble, FileError, Tune, netcdf_name, read_ablation, read_bound, read_ensemble,
+from ._read import (Ensemble, FileError, Tune, netcdf_name, read_ablation, read_analysis, read_bound, read_ensemble,
                     read_points, read_run, read_sweep, read_tune)
-from ._run import OPTIONS, RacsimError, RacsimWarning, ablate, bound, executable, run, sweep, tune
+from ._run import OPTIONS, RacsimError, RacsimWarning, ablate, analyze, bound, executable, run, sweep, tune
 
 __all__ = ["read_run", "read_sweep", "read_points", "read_ensemble", "read_tune", "read_bound", "read_ablation",
-           "run", "sweep", "bound", "tune", "ablate", "executable", "netcdf_name", "OPTIONS", "Ensemble", "Tune",
-           "RacsimError", "RacsimWarning", "FileError", "__version__"]
+           "read_analysis", "run", "sweep", "bound", "tune", "ablate", "analyze", "executable", "netcdf_name",
+           "OPTIONS", "Ensemble", "Tune", "RacsimError", "RacsimWarning", "FileError", "__version__"]
 
 
 def _compute_version():

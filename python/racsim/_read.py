@@ -1,5 +1,5 @@
 """Readers of every file racsim writes (docs/python.md): a run, a sweep summary, a seed
-ensemble's /points, a tune, and the CSV tables of bound and ablate."""
+ensemble's /points, a tune, an analysis, and the CSV tables of bound and ablate."""
 import collections
 import contextlib
 import os
@@ -108,6 +108,36 @@ def _add(path, data, name, variable, where):
     data[name] = variable
 
 
+def _flat(path, f, rows=None):
+    """Every dataset of file f as a variable named by its path (netcdf_name) on the dimensions
+    its scales give, every dimension scale as a coordinate, and the root attributes. `rows`: the
+    length of /time, the dimension of the rows of a series without scales (racsim 0.1.0)."""
+    data, coords, scales = {}, {}, []
+    with _reading(path, "/"):
+        attrs = _attrs(f)
+    sizes = {"time": rows} if rows is not None else {}
+
+    def visit(name, obj):
+        if not isinstance(obj, h5py.Dataset):
+            return
+        with _reading(path, "/" + name):
+            if h5py.h5ds.is_scale(obj.id) or name == "time":
+                scales.append(obj)
+            else:
+                v = xr.Variable(_dims(obj, rows), _values(obj), _attrs(obj))
+                for dim, n in zip(v.dims, v.shape):  # a forged file: axes that disagree, named here
+                    if sizes.setdefault(dim, n) != n:
+                        raise FileError(path, "/" + name, "its axis %s has %d entries, not the %d of the others"
+                                        % (dim, n, sizes[dim]))
+                _add(path, data, netcdf_name(name), v, "/" + name)
+
+    f.visititems(visit)
+    for s in scales:
+        with _reading(path, s.name):
+            coords[_dim_name(s)] = xr.Variable((_dim_name(s),), _values(s), _attrs(s))
+    return data, coords, attrs
+
+
 def read_run(path):
     """The run file `path` as an xarray.Dataset.
 
@@ -119,37 +149,14 @@ def read_run(path):
     seed, status, overrides...) are the Dataset's attributes. ds.to_netcdf(f, engine="h5netcdf")
     writes it back as netCDF-4.
     """
-    data, coords = {}, {}
     with _open(path) as f:
         if _kind(f) is not None:
             raise FileError(path, None, "a %s file: read it with %s" % (_kind(f), _READER.get(_kind(f), "its reader")))
         if "racsim_version" not in f.attrs or "time" not in f:
             raise FileError(path, None, "not a racsim run file (no racsim_version attribute or no /time)")
-        with _reading(path, "/"):
-            attrs = _attrs(f)
-        scales = []
         with _reading(path, "/time"):
             rows = f["time"].shape[0]
-        sizes = {"time": rows}
-
-        def visit(name, obj):
-            if not isinstance(obj, h5py.Dataset):
-                return
-            with _reading(path, "/" + name):
-                if h5py.h5ds.is_scale(obj.id) or name == "time":
-                    scales.append(obj)
-                else:
-                    v = xr.Variable(_dims(obj, rows), _values(obj), _attrs(obj))
-                    for dim, n in zip(v.dims, v.shape):  # a forged file: axes that disagree, named here
-                        if sizes.setdefault(dim, n) != n:
-                            raise FileError(path, "/" + name, "its axis %s has %d entries, not the %d of the others"
-                                            % (dim, n, sizes[dim]))
-                    _add(path, data, netcdf_name(name), v, "/" + name)
-
-        f.visititems(visit)
-        for s in scales:
-            with _reading(path, s.name):
-                coords[_dim_name(s)] = xr.Variable((_dim_name(s),), _values(s), _attrs(s))
+        data, coords, attrs = _flat(path, f, rows)
         if "metrics" in f:
             m = f["metrics"].attrs
             for k in m:
@@ -161,6 +168,18 @@ def read_run(path):
                     # A per-joint metric of several joints is an array (of one joint, a number).
                     _add(path, data, "metrics__" + k, xr.Variable(("joint",) if v.ndim == 1 else (), v,
                                                                  {"units": units} if units else {}), "/metrics")
+        with _reading(path, "/"):
+            return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def read_analysis(path):
+    """The file of racsim analyze -o as an xarray.Dataset: every dataset a variable named by its
+    path ("lyapunov__exponents" on `exponent`, "frozen__rho" on `frozen__time`), the state labels
+    on `state`; the verdict, lambda_star, rho_max... are the Dataset's attributes (docs/analysis.md)."""
+    with _open(path) as f:
+        if _kind(f) != "racsim analyze":
+            raise FileError(path, None, "not a racsim analyze file (%s)" % _what(f))
+        data, coords, attrs = _flat(path, f)
         with _reading(path, "/"):
             return xr.Dataset(data, coords=coords, attrs=attrs)
 
@@ -442,4 +461,5 @@ def read_ablation(path):
     return _csv(path, ["table", "variant", "removed", "status", "objective"], "ablate")
 
 
-_READER = {"racsim sweep": "read_sweep (its /points: read_points)", "racsim tune": "read_tune"}
+_READER = {"racsim sweep": "read_sweep (its /points: read_points)", "racsim tune": "read_tune",
+           "racsim analyze": "read_analysis"}

@@ -6,7 +6,8 @@ import subprocess
 import tempfile
 import warnings
 
-from ._read import FileError, read_ablation, read_bound, read_ensemble, read_run, read_sweep, read_tune
+from ._read import (FileError, read_ablation, read_analysis, read_bound, read_ensemble, read_run, read_sweep,
+                    read_tune)
 
 
 class RacsimError(RuntimeError):
@@ -43,20 +44,23 @@ def executable():
 
 
 def _value(v):
+    """A value as --set reads it (YAML): true/false, [a, b], {key: value}, floats to every digit."""
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, (list, tuple)):
         return "[" + ", ".join(_value(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join("%s: %s" % (k, _value(x)) for k, x in v.items()) + "}"
     return repr(v) if isinstance(v, float) else str(v)
 
 
-def _values(v):
+def _values(v, where):
     """A grid axis: a list of values as v1,v2,... or a string as it is (lin(a,b,n), log(a,b,n))."""
     if isinstance(v, str):
         return v
     if isinstance(v, (list, tuple)) and v and all(not isinstance(x, (list, tuple, dict)) for x in v):
         return ",".join(_value(x) for x in v)
-    raise TypeError("a grid axis is a list of values or a string such as 'lin(1,10,5)', not %r" % (v,))
+    raise TypeError("%s: a list of values or a string such as 'lin(1,10,5)', not %r" % (where, v))
 
 
 # How each keyword becomes racsim's flags: a switch (True adds it), a value, or a mapping of
@@ -77,6 +81,8 @@ OPTIONS = {
                  drift_max=VALUE, seeds=VALUE, aggregate=VALUE, max_evals=VALUE, popsize=VALUE, sigma0=VALUE,
                  xtol=VALUE, opt_seed=VALUE, start=VALUE, write_scenario=VALUE, resume=SWITCH, max_runs=VALUE),
     "ablate": dict(_COMMON, **_POOL, objective=VALUE, Q=WEIGHTS, R=WEIGHTS, factor=VALUE, repeats=VALUE),
+    "analyze": {"set": SETS, "seed": VALUE, "from_": VALUE, "to": VALUE, "period": VALUE, "neutral_tol": VALUE,
+                "no_frozen": SWITCH, "differences": VALUE, "exponents": VALUE},
 }
 # The flags the functions set themselves, and why a caller cannot.
 _TAKEN = {
@@ -100,7 +106,7 @@ def _flags(command, opts):
             raise TypeError("racsim.%s() got an unexpected keyword argument %r%s (its racsim options: %s)"
                             % (command, k, ": --%s %s" % (k.replace("_", "-"), why) if why else "",
                                ", ".join(sorted(table))))
-        flag, kind = "--" + k.replace("_", "-"), table[k]
+        flag, kind = "--" + k.rstrip("_").replace("_", "-"), table[k]  # from_: --from
         if v is None:
             continue
         if kind == SWITCH:
@@ -115,7 +121,7 @@ def _flags(command, opts):
                 raise TypeError("racsim.%s(%s=...): one value (%s VALUE), not %r" % (command, k, flag, v))
             args += [flag, _value(v)]
         elif kind == WEIGHTS:  # one number, or one per joint: 1 or [1, 0.5] as 1,0.5
-            args += [flag, _values(list(v) if isinstance(v, (list, tuple)) else [v])]
+            args += [flag, _values(list(v) if isinstance(v, (list, tuple)) else [v], "racsim.%s(%s=...)" % (command, k))]
         elif kind in (SETS, GRID):
             items = v.items() if isinstance(v, dict) else None
             if items is None:
@@ -124,9 +130,12 @@ def _flags(command, opts):
             for path, x in items:
                 if not isinstance(path, str) or not path:
                     raise ValueError("racsim.%s(%s=...): a key path is a non-empty string, not %r" % (command, k, path))
-                args += [flag, "%s=%s" % (path, _values(x) if kind == GRID else _value(x))]
+                args += [flag, "%s=%s" % (path, _values(x, "racsim.%s(%s=...)[%r]" % (command, k, path))
+                                          if kind == GRID else _value(x))]
         else:  # LIST
-            for x in [v] if isinstance(v, str) else list(v):
+            if not isinstance(v, (str, list, tuple)):
+                raise TypeError("racsim.%s(%s=...): a key path or a list of them, not %r" % (command, k, v))
+            for x in [v] if isinstance(v, str) else v:
                 args += [flag, _value(x)]
     return args
 
@@ -237,3 +246,11 @@ def ablate(scenario, set=None, output=None, **opts):  # noqa: A002
     timeout, max_steps. output: keep the CSV there.
     """
     return _call("ablate", scenario, output, "ablate.csv", read_ablation, dict(opts, set=set))
+
+
+def analyze(scenario=None, set=None, output=None, **opts):  # noqa: A002
+    """Runs `racsim analyze` (the loop's stability along its run) and returns read_analysis() of its
+    file. Keywords: from_ (the window's start, s: `from` is Python's), to, period, neutral_tol,
+    no_frozen, differences ("central" or "forward"), exponents, set, seed. output: keep the file.
+    """
+    return _call("analyze", scenario, output, "analysis.h5", read_analysis, dict(opts, set=set))

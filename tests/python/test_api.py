@@ -130,7 +130,8 @@ def test_every_option_is_the_commands():
     for command, table in racsim.OPTIONS.items():
         text = subprocess.run([RACSIM, command, "--help"], capture_output=True, text=True).stdout
         for k in table:
-            assert "--%s " % k.replace("_", "-") in text or "--%s\n" % k.replace("_", "-") in text, (command, k)
+            flag = "--" + k.rstrip("_").replace("_", "-")  # from_: --from
+            assert flag + " " in text or flag + "\n" in text, (command, k)
 
 
 # ---- names that survive to_netcdf -----------------------------------------------------------------
@@ -331,6 +332,24 @@ def test_ablate_from_python(tmp_path):
         np.testing.assert_array_equal(df[c].values, [number(r[c]) for r in rows], err_msg=c)
     assert df.loc[df.variant == "full", "objective_ratio"].item() == 1
     assert (df.loc[df.status != "completed", "objective"].isna()).all()
+
+
+# ---- analyze ---------------------------------------------------------------------------------------
+
+def test_analysis_from_python(tmp_path):
+    out = str(tmp_path / "cli.h5")
+    cli("analyze", "--set", "duration=0.3", "--from", "0.1", "--exponents", "4", "-q", "-o", out)
+    ds = racsim.analyze(set={"duration": 0.3}, from_=0.1, exponents=4)
+    ref = racsim.read_analysis(out)
+    xr.testing.assert_identical(ds, ref)
+    with h5py.File(out, "r") as f:
+        np.testing.assert_array_equal(ds["lyapunov__exponents"].values, f["lyapunov/exponents"][()])
+        np.testing.assert_array_equal(ds["frozen__rho"].values, f["frozen/rho"][()])
+        np.testing.assert_array_equal(ds["frozen__time"].values, f["frozen/time"][()])
+        assert ds.attrs["verdict"] == f.attrs["verdict"] and ds.attrs["window"][0] == f.attrs["window"][0] == 0.1
+    assert ds["lyapunov__exponents"].dims == ("exponent",) and ds.sizes["exponent"] == 4
+    assert ds["frozen__rho"].dims == ("frozen__time",)
+    assert_round_trip(ds, str(tmp_path / "analysis.nc"))
 
 
 # ---- __version__ -----------------------------------------------------------------------------------

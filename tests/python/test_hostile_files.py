@@ -30,7 +30,7 @@ def test_fifo_is_refused_without_blocking(tmp_path):
     assert "not a regular file" in str(result["error"]) and result["error"].path == fifo
 
 
-@pytest.mark.parametrize("reader", [racsim.read_run, racsim.read_sweep])
+@pytest.mark.parametrize("reader", [racsim.read_run, racsim.read_sweep, racsim.read_points, racsim.read_tune])
 def test_foreign_hdf5_file(tmp_path, reader):
     path = str(tmp_path / "foreign.h5")
     with h5py.File(path, "w") as f:
@@ -76,3 +76,45 @@ def test_sweep_file_with_a_forged_paths_attribute(sweep_file, tmp_path):
         f.attrs["paths"] = np.array(["/runs/seed"], dtype=h5py.string_dtype())
     with pytest.raises(racsim.FileError, match="attribute paths of /"):
         racsim.read_sweep(path)
+
+
+def test_ensemble_with_a_forged_quantile_group(ensemble_file, tmp_path):
+    """/points/q95 without its level, then without one metric the other groups have: named."""
+    path = str(tmp_path / "ens.h5")
+    shutil.copy(ensemble_file, path)
+    with h5py.File(path, "r+") as f:
+        del f["points/q95"].attrs["level"]
+    with pytest.raises(racsim.FileError, match="level") as e:
+        racsim.read_points(path)
+    assert e.value.dataset == "/points/q95"
+    shutil.copy(ensemble_file, path)
+    with h5py.File(path, "r+") as f:
+        del f["points/q05/rms_e"]
+    with pytest.raises(racsim.FileError, match="missing") as e:
+        racsim.read_points(path)
+    assert e.value.dataset == "/points/q05/rms_e"
+    shutil.copy(ensemble_file, path)
+    with h5py.File(path, "r+") as f:
+        del f["points/q50/max_abs_u"]
+        f["points/q50/max_abs_u"] = np.zeros((7, 2))  # rows that are not the points'
+    with pytest.raises(racsim.FileError, match="one per point") as e:
+        racsim.read_points(path)
+    assert e.value.dataset == "/points/q50/max_abs_u"
+
+
+def test_readers_name_the_reader_of_another_kind(sweep_file, ensemble_file):
+    with pytest.raises(racsim.FileError, match="without --seeds"):
+        racsim.read_points(sweep_file)
+    with pytest.raises(racsim.FileError, match="read_sweep"):
+        racsim.read_tune(ensemble_file)
+    with pytest.raises(racsim.FileError, match="read_sweep"):
+        racsim.read_run(ensemble_file)
+
+
+def test_csv_readers_on_other_tables(sweep_file, tmp_path):
+    with pytest.raises(racsim.FileError, match="not a racsim bound table"):
+        racsim.read_bound(sweep_file[:-3] + ".csv")  # the sweep's CSV
+    with pytest.raises(racsim.FileError, match="not a racsim ablate table"):
+        racsim.read_ablation(sweep_file[:-3] + ".csv")
+    with pytest.raises(racsim.FileError, match="no such file"):
+        racsim.read_bound(str(tmp_path / "missing.csv"))
