@@ -78,28 +78,32 @@ def test_sweep_file_with_a_forged_paths_attribute(sweep_file, tmp_path):
         racsim.read_sweep(path)
 
 
-def test_ensemble_with_a_forged_quantile_group(ensemble_file, tmp_path):
-    """/points/q95 without its level, then without one metric the other groups have: named."""
+def _drop_level(f):
+    del f["points/q95"].attrs["level"]
+
+
+def _drop_metric(f):
+    del f["points/q05/rms_e"]
+
+
+def _forge_rows(f):
+    del f["points/q50/max_abs_u"]
+    f["points/q50/max_abs_u"] = np.zeros((7, 2))  # rows that are not the points'
+
+
+@pytest.mark.parametrize("forge, message, dataset", [
+    (_drop_level, "level", "/points/q95"),  # a quantile group without its level
+    (_drop_metric, "missing", "/points/q05/rms_e"),  # a metric the other groups have
+    (_forge_rows, "one per point", "/points/q50/max_abs_u"),
+])
+def test_ensemble_with_a_forged_quantile_group(ensemble_file, tmp_path, forge, message, dataset):
     path = str(tmp_path / "ens.h5")
     shutil.copy(ensemble_file, path)
     with h5py.File(path, "r+") as f:
-        del f["points/q95"].attrs["level"]
-    with pytest.raises(racsim.FileError, match="level") as e:
+        forge(f)
+    with pytest.raises(racsim.FileError, match=message) as e:
         racsim.read_points(path)
-    assert e.value.dataset == "/points/q95"
-    shutil.copy(ensemble_file, path)
-    with h5py.File(path, "r+") as f:
-        del f["points/q05/rms_e"]
-    with pytest.raises(racsim.FileError, match="missing") as e:
-        racsim.read_points(path)
-    assert e.value.dataset == "/points/q05/rms_e"
-    shutil.copy(ensemble_file, path)
-    with h5py.File(path, "r+") as f:
-        del f["points/q50/max_abs_u"]
-        f["points/q50/max_abs_u"] = np.zeros((7, 2))  # rows that are not the points'
-    with pytest.raises(racsim.FileError, match="one per point") as e:
-        racsim.read_points(path)
-    assert e.value.dataset == "/points/q50/max_abs_u"
+    assert e.value.dataset == dataset
 
 
 def test_readers_name_the_reader_of_another_kind(sweep_file, ensemble_file):
