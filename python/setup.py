@@ -11,7 +11,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 _v = runpy.run_path(os.path.join(HERE, "racsim", "_version.py"))  # not an import: no h5py needed to build
 ROOT = _v["source_root"](os.path.join(HERE, "racsim"))
 if ROOT is None:
-    raise SystemExit("%s: not in a racsim git checkout (python/ of it): its version comes from git describe" % HERE)
+    raise SystemExit("%s: not the python/ folder of a racsim source tree (its version is the tree's)" % HERE)
 VERSION = _v["of_source_tree"](ROOT)
 
 

@@ -6,7 +6,7 @@ X.Y.Z+<commits since>.g<hash>[.dirty] after it, and without a tag <project VERSI
 
 - installed with pip: fixed when it was installed (setup.py writes _build_version.py from the
   source tree's git describe, the rules below);
-- imported from a source tree (PYTHONPATH=python): that tree's git describe, now;
+- imported from a source tree (PYTHONPATH=python): that tree's git describe, now (the rules below);
 - otherwise (installed by `cmake --install`, no git): the version of the racsim executable it runs.
 
 This file is also run by setup.py on its own (no package import: h5py is not needed to build).
@@ -41,12 +41,15 @@ def _git(root, *args):
 
 
 def source_root(here=None):
-    """The source tree this package sits in (python/racsim of a checkout), or None."""
+    """The racsim source tree this package sits in (its python/racsim), or None. Without git (a
+    tarball) its version is CMake's too: <project VERSION>+unknown."""
     here = here or os.path.dirname(os.path.abspath(__file__))
     root = os.path.normpath(os.path.join(here, "..", ".."))
-    if os.path.isfile(os.path.join(root, "CMakeLists.txt")) and os.path.exists(os.path.join(root, ".git")):
-        return root
-    return None
+    try:
+        project_version(root)
+    except (OSError, RuntimeError):
+        return None
+    return root
 
 
 def project_version(root):

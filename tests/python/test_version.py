@@ -68,3 +68,15 @@ def test_clones_as_cmake_configures_them(tmp_path):
 
 def test_package_version_in_a_source_tree():
     assert racsim.__version__ == v.of_source_tree(v.source_root())
+
+
+def test_a_tree_without_git_as_cmake_configures_it(tmp_path, monkeypatch):
+    """A tarball of the tree (git archive: no .git): <project VERSION>+unknown, as CMake says."""
+    monkeypatch.setenv("GIT_CEILING_DIRECTORIES", str(tmp_path))  # git looks no higher (for both)
+    tree = tmp_path / "tree"
+    tree.mkdir()
+    archive = subprocess.run(["git", "archive", "HEAD"], cwd=SOURCE, capture_output=True, check=True).stdout
+    subprocess.run(["tar", "-x", "-C", str(tree)], input=archive, check=True)
+    expected = cmake_version(str(tree), str(tmp_path / "build"))
+    assert v.of_source_tree(str(tree)) == expected and expected.endswith("+unknown")
+    assert v.source_root(str(tree / "python" / "racsim")) == str(tree)
