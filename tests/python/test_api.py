@@ -234,7 +234,7 @@ def test_read_tune(tune_file):
     assert t.points["unit"].dims == ("point", "param")
     assert t.runs.attrs["units"]["controller.lambda"] == "1/s"
     feasible = t.points.where(t.points.feasible == 1, drop=True)
-    assert int(feasible["objective"].argmin()) == list(feasible["point"].values).index(t.best["point"])
+    assert int(np.argmin(feasible["objective"].values)) == list(feasible["point"].values).index(t.best["point"])
     assert t.best["objective"] == feasible["objective"].min().item()
 
 
