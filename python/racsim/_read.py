@@ -203,7 +203,8 @@ def _sweep_attrs(path, f):
 # The CSV's order of a run's columns after the swept keys: its outcome, its metrics in their
 # table order, seed, wall time; any other dataset (an ensemble's point, member) after them.
 _RUN_COLUMNS = ["status", "diverged_time", "reason", "max_abs_e", "rms_e", "max_abs_u", "peak_xbar_norm",
-                "max_integrator_error", "drift", "saturated", "rms_u", "int_e2", "int_u2", "seed", "wall_time"]
+                "max_integrator_error", "drift", "saturated", "rms_u", "int_e2", "int_u2", "hf_u", "seed", "wall_time",
+                "lambda_star", "resolution", "rho_max"]
 
 
 def _runs_frame(path, f, paths):

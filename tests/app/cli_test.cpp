@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -507,6 +508,44 @@ TEST_F(Cli, AnalyzePrintsAVerdictAndWritesItsFile) {
   EXPECT_TRUE(fs::exists(dir / "msd_pd_delay_analysis.h5"));
 }
 
+TEST_F(Cli, SweepMarginAddsEachRunsAnalysisAsColumns) {
+  // Each run's lambda_star is what `racsim analyze` says of that point alone; the stable gain's
+  // is negative, the diverging one's positive; the HDF5 summary carries the same columns.
+  const Out o = run("sweep " + kLti + " --set duration=2 --grid controller.feedback.K1=20,400 --margin -j 2 -o m.h5");
+  ASSERT_EQ(o.code, 0) << o.text;
+  std::ifstream in(dir / "m.csv");
+  std::string header, l20, l400;
+  std::getline(in, header);
+  std::getline(in, l20);
+  std::getline(in, l400);
+  auto field = [&](const std::string& line, const std::string& name) {
+    std::vector<std::string> h, v;
+    std::stringstream hs(header), vs(line);
+    for (std::string c; std::getline(hs, c, ',');) h.push_back(c);
+    for (std::string c; std::getline(vs, c, ',');) v.push_back(c);
+    const auto at = static_cast<std::size_t>(std::find(h.begin(), h.end(), name) - h.begin());
+    EXPECT_LT(at, h.size()) << name << " not in " << header;
+    return at < v.size() && !v[at].empty() ? std::stod(v[at]) : std::nan("");
+  };
+  const Out a = run("analyze " + kLti + " --set duration=2 --set controller.feedback.K1=20 --json -o a20.h5");
+  ASSERT_EQ(a.code, 0) << a.text;
+  const auto key = a.text.find("\"lambda_star\":");
+  ASSERT_NE(key, std::string::npos) << a.text;
+  const double lambda20 = std::stod(a.text.substr(key + 14));
+  EXPECT_NEAR(field(l20, "lambda_star"), lambda20, 1e-12 * std::abs(lambda20)) << l20;
+  EXPECT_LT(field(l20, "lambda_star"), 0) << l20;
+  EXPECT_LT(field(l20, "rho_max"), 1) << l20;
+  EXPECT_GT(field(l400, "lambda_star"), 0) << l400;
+  EXPECT_GT(field(l20, "resolution"), 0) << l20;
+  const Out d = run("sweep " + kLti + " --set duration=2 --grid controller.feedback.K1=20,400 -o plain.h5");
+  ASSERT_EQ(d.code, 0) << d.text;
+  std::ifstream plain(dir / "plain.csv");
+  std::string plain_header;
+  std::getline(plain, plain_header);
+  EXPECT_EQ(plain_header.find("lambda_star"), std::string::npos);  // opt-in: a plain sweep's columns stay
+  EXPECT_EQ(std::system(("h5dump -d /runs/lambda_star " + (dir / "m.h5").string() + " > /dev/null").c_str()), 0);
+}
+
 TEST_F(Cli, AnalyzeSaysItLeavesTheNoiseOut) {
   const Out o = run("analyze " RACSIM_SOURCE_DIR "/scenarios/thesis/ch5_pd_noise.yaml --set duration=0.3 -o n.h5");
   EXPECT_EQ(o.code, 0) << o.text;
@@ -561,6 +600,19 @@ TEST_F(Cli, BoundPredictsTheOnsetOfTheChapter5PdBurstsWithinItsStatedTolerance) 
   const double measured = column("critical"), predicted = column("predicted");
   EXPECT_GT(measured, predicted) << o.text;
   EXPECT_LT(measured, 1.5 * predicted) << o.text;
+  // The high-frequency criterion against the stable end's run (K1 = 50): the bursts' sample-rate
+  // chatter raises the input's hf_u by orders of magnitude at the onset, so the onset hardly moves
+  // with the ratio (docs/analysis.md: 261 to 281 for ratios 2 to 1000). Same tolerance.
+  const Out hf = run("bound " RACSIM_SOURCE_DIR "/scenarios/thesis/ch5_pd.yaml --set 'expect={}' "
+                     "--param controller.feedback.K1 --lo 50 --hi 100000 --log --rtol 0.01 --hf-ratio 10 -o hf.csv");
+  ASSERT_EQ(hf.code, 0) << hf.text;
+  std::ifstream hin(dir / "hf.csv");
+  std::getline(hin, header);
+  std::getline(hin, line);
+  const double hf_onset = column("critical");
+  EXPECT_GT(hf_onset, predicted) << hf.text;
+  EXPECT_LT(hf_onset, 1.5 * predicted) << hf.text;
+  EXPECT_NE(line.find("the input's high-frequency power"), std::string::npos) << line;  // the reason, named
   EXPECT_NE(o.text.find("predicted (frozen)"), std::string::npos) << o.text;
 }
 

@@ -168,3 +168,26 @@ TEST(MetricsWindow, BothIntegralsStartAtTheSettleTime) {
   EXPECT_DOUBLE_EQ(m.int_u2(1), 0.25 * (10 - 2.5));
   EXPECT_DOUBLE_EQ(m.rms_u(0), 2.0);  // RMS u stays over the whole run
 }
+
+// The input's high-frequency power is the power of its first difference: an input alternating
+// ±a at the control instants (the Nyquist chatter of a burst) gives (2a)² per update, a ramp
+// c t gives (c Δ)² per update (vanishing with the period); instants between the updates, at
+// which the held input does not change, add nothing.
+TEST(MetricsHighFrequencyPower, IsThePowerOfTheInputsFirstDifference) {
+  using V = Eigen::Vector2d;
+  auto power = [](int substeps) {
+    racsim::sim::MetricsAccumulator<V> acc(2, 0.0, 0.0);
+    const double period = 0.01;
+    for (int k = 0; k <= 100; ++k)
+      for (int s = 0; s < (k < 100 ? substeps : 1); ++s) {
+        const double t = k * period + s * period / substeps;
+        acc.add(t, V::Zero(), V(k % 2 ? 3.0 : -3.0, 50.0 * k * period), 0.0, false);
+      }
+    return acc.result().hf_u;
+  };
+  const V one = power(1), four = power(4);
+  EXPECT_NEAR(one(0), 100 * 36.0 / 1.0, 1e-9);         // 100 jumps of 6 over 1 s
+  EXPECT_NEAR(one(1), 100 * 0.25 / 1.0, 1e-9);         // 100 increments of 0.5 over 1 s
+  EXPECT_NEAR(four(0), one(0), 1e-9);
+  EXPECT_NEAR(four(1), one(1), 1e-9);
+}
