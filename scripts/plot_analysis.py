@@ -6,11 +6,13 @@ outer grid's key, log-log.
       --series 'ONSET.csv:predicted:predicted onset (frozen-time rho = 1)' \\
       --series 'ONSET.csv:critical:measured onset (max |u| > 2000 N*m)' ... \\
       [--title T] [--xscale 1e3] [--xlabel 'feedback period (ms)'] [--ylabel ...] [--dpi 120]
+      [--linear] [--none-label TEXT]
 
 COLUMN is `critical` (the bisection over runs) or `predicted` (bound --predict). Predicted
 series are dashed with filled markers, measured ones solid with open markers; colours go in
 pairs in the order given (predicted, then its measurement). --legend outside puts the legend
-beside the axes. Needs Debian's python3-matplotlib.
+beside the axes. --linear draws linear axes. Grid points where no series has a value (no
+transition in [lo, hi]) are shaded, labelled --none-label (a \\n in it breaks the line). Needs Debian's python3-matplotlib.
 """
 import argparse
 import csv
@@ -49,6 +51,8 @@ def main():
     ap.add_argument("--ylabel", default="")
     ap.add_argument("--legend", default="lower left")
     ap.add_argument("--dpi", type=int, default=120)
+    ap.add_argument("--linear", action="store_true", help="linear axes (default log-log)")
+    ap.add_argument("--none-label", default="no transition in [lo, hi]")
     a = ap.parse_args()
     outside = a.legend == "outside"
     fig, ax = plt.subplots(figsize=(9.2, 4.4) if outside else (6.4, 4.4))
@@ -61,11 +65,23 @@ def main():
         marker = "os^D"[(i // 2) % 4]
         style = dict(color=c, ls="--", marker=marker) if column == "predicted" else \
             dict(color=c, ls="-", marker=marker, mfc="white")
-        ax.loglog([v * a.xscale for v in x], y, label=label.replace("N*m", "N·m"), **style)
+        draw = ax.plot if a.linear else ax.loglog
+        draw([v * a.xscale for v in x], y, label=label.replace("N*m", "N·m"), **style)
         if not ylabel:
             ylabel = f"critical {param.split('.')[-1]}" + (f" ({units.replace('*', '·')})" if units else "")
     xticks = sorted({v * a.xscale for spec in a.series for v in read(spec.split(":", 2)[0], "critical")[3]
                      if math.isfinite(v)})
+    # Grid points where no series found a transition: shaded, so that "none" is seen, not missed.
+    values = {}
+    for spec in a.series:
+        path, column, _ = spec.split(":", 2)
+        _, _, _, x, y = read(path, column)
+        for xv, yv in zip(x, y):
+            values.setdefault(xv * a.xscale, []).append(yv)
+    empty = sorted(xv for xv, ys in values.items() if all(not math.isfinite(v) for v in ys))
+    if empty:
+        step = (xticks[-1] - xticks[0]) / max(len(xticks) - 1, 1) / 2
+        ax.axvspan(empty[0] - step, empty[-1] + step, color="0.85", zorder=0, label=a.none_label.replace("\\n", "\n"))
     ax.set_xticks(xticks)
     ax.set_xticklabels([f"{v:g}" for v in xticks])
     ax.minorticks_off()

@@ -224,3 +224,15 @@ def test_tune_file_points_on_the_point_dimension(tmp_path):
         parse_all(f)  # every units of /points and /runs
     points = xr.open_dataset(out, engine="h5netcdf", group="points")
     assert points["unit"].dims == ("point", "param") and points.sizes["point"] >= 6
+
+
+def test_integral_state_unit_times_its_gain_is_a_torque(tmp_path):
+    """u = K2 f (docs/scenario.md: K2 in sqrt(N*m/rad)): f's unit times K2's must be N*m. It
+    carried a stray 1/s, which pint parses without complaint, so the check is dimensional."""
+    out = str(tmp_path / "pid.h5")
+    racsim("run", scenario("thesis/ch5_pd.yaml"), "--set", "expect={}", "--set", "duration=0.2",
+           "--set", "controller.scheme=pid", "--set", "controller.integral.K2=5", "-q", "-o", out)
+    with h5py.File(out, "r") as f:
+        unit = text(f["controller/integral/f"].attrs["units"])
+    product = UREG.Quantity(1, unit.replace("^", "**")) * UREG.Quantity(1, "(N*m/rad)**0.5")
+    assert product.dimensionality == UREG.Quantity(1, "N*m").dimensionality, (unit, product.units)

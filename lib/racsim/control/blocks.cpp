@@ -37,7 +37,7 @@ const JVec& IntegralBlock::update(const Signals& s) {
 }
 
 void IntegralBlock::channels(ChannelList& out) const {
-  out.push_back({"controller/integral/f", "(N*m*rad)^0.5/s", "integral state f, f' + P3 f = K2 y",
+  out.push_back({"controller/integral/f", "(N*m*rad)^0.5", "integral state f, f' + P3 f = K2 y",
                  static_cast<int>(K2_.size()), f_.state().data(), {}});
 }
 
