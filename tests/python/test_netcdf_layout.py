@@ -3,6 +3,8 @@
 every time series, the sweep's `run` dimension shared by every per-run dataset, and every
 units attribute parsed by pint. Each check walks every dataset with h5py, so a series added
 later without its dimension or with a prose unit fails here."""
+import ctypes
+
 import h5py
 import numpy as np
 import pandas as pd
@@ -15,6 +17,48 @@ from conftest import racsim, scenario
 # pint's default registry knows every unit racsim writes (rad, N, m, kg, s, "1"); nothing is
 # defined here, so a unit it cannot parse is a failure, not a gap in the test.
 UREG = pint.UnitRegistry()
+
+
+class Udunits:
+    """UDUNITS-2 (Debian's libudunits2-0, with udunits-bin), the netCDF tools' units library,
+    through ctypes. A unit is right when UDUNITS parses it and converts it to pint's SI base
+    form with pint's factor: both libraries read the same quantity from the string. (UDUNITS
+    reads "(N*m*rad)^0.5/s" as 0.5 Hz without an error: a parse alone proves nothing.)"""
+
+    def __init__(self):
+        self.lib = lib = ctypes.CDLL("libudunits2.so.0")
+        lib.ut_set_error_message_handler.restype = ctypes.c_void_p
+        lib.ut_set_error_message_handler.argtypes = [ctypes.c_void_p]
+        lib.ut_set_error_message_handler(ctypes.cast(lib.ut_ignore, ctypes.c_void_p))
+        lib.ut_read_xml.restype = ctypes.c_void_p
+        lib.ut_read_xml.argtypes = [ctypes.c_char_p]
+        lib.ut_parse.restype = ctypes.c_void_p
+        lib.ut_parse.argtypes = [ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int]
+        lib.ut_are_convertible.argtypes = [ctypes.c_void_p, ctypes.c_void_p]
+        lib.ut_get_converter.restype = ctypes.c_void_p
+        lib.ut_get_converter.argtypes = [ctypes.c_void_p, ctypes.c_void_p]
+        lib.cv_convert_double.restype = ctypes.c_double
+        lib.cv_convert_double.argtypes = [ctypes.c_void_p, ctypes.c_double]
+        self.system = lib.ut_read_xml(None)
+        assert self.system, "UDUNITS-2 could not read its unit database"
+
+    def wrong(self, u):
+        """Why u is not the quantity pint reads in it (None when it is)."""
+        q = UREG.Quantity(1) if u == "1" else (1 * UREG.parse_units(u)).to_base_units()
+        base = "{:~C}".format(q.units) or "1"
+        a = self.lib.ut_parse(self.system, u.encode(), 0)
+        b = self.lib.ut_parse(self.system, base.encode(), 0)
+        if not a or not b:
+            return "UDUNITS cannot parse %r" % (u if not a else base)
+        if not self.lib.ut_are_convertible(a, b):
+            return "UDUNITS does not convert it to pint's %s" % base
+        f = self.lib.cv_convert_double(self.lib.ut_get_converter(a, b), 1.0)
+        if abs(f - q.magnitude) > 1e-12 * abs(q.magnitude):
+            return "UDUNITS reads %g %s, pint %g %s" % (f, base, q.magnitude, base)
+        return None
+
+
+UDUNITS = Udunits()
 
 
 def datasets(f):
@@ -59,6 +103,8 @@ def parse_all(f):
         except Exception as e:  # noqa: BLE001 (pint raises several kinds)
             bad.append("%s = %r (%s)" % (where, u, e))
     assert not bad, "units that pint cannot parse:\n" + "\n".join(bad)
+    bad = ["%s = %r: %s" % (where, u, UDUNITS.wrong(u)) for where, u in units if UDUNITS.wrong(u)]
+    assert not bad, "units that UDUNITS-2 reads otherwise than pint:\n" + "\n".join(bad)
     return units
 
 
@@ -226,13 +272,47 @@ def test_tune_file_points_on_the_point_dimension(tmp_path):
     assert points["unit"].dims == ("point", "param") and points.sizes["point"] >= 6
 
 
-def test_integral_state_unit_times_its_gain_is_a_torque(tmp_path):
-    """u = K2 f (docs/scenario.md: K2 in sqrt(N*m/rad)): f's unit times K2's must be N*m. It
-    carried a stray 1/s, which pint parses without complaint, so the check is dimensional."""
+def test_integral_action_is_a_torque_in_both_unit_libraries(tmp_path):
+    """The PID's integral is logged as its action K2 f in N*m: f itself is in sqrt(N*m*rad) (K2 in
+    sqrt(N*m/rad)), which UDUNITS cannot write; the old string carried a stray 1/s as well."""
     out = str(tmp_path / "pid.h5")
     racsim("run", scenario("thesis/ch5_pd.yaml"), "--set", "expect={}", "--set", "duration=0.2",
            "--set", "controller.scheme=pid", "--set", "controller.integral.K2=5", "-q", "-o", out)
     with h5py.File(out, "r") as f:
-        unit = text(f["controller/integral/f"].attrs["units"])
-    product = UREG.Quantity(1, unit.replace("^", "**")) * UREG.Quantity(1, "(N*m/rad)**0.5")
-    assert product.dimensionality == UREG.Quantity(1, "N*m").dimensionality, (unit, product.units)
+        unit = text(f["controller/integral/u"].attrs["units"])
+        assert np.abs(f["controller/integral/u"][()]).max() > 0  # the action, logged as it acts
+        parse_all(f)
+    assert UREG.parse_units(unit).dimensionality == UREG.parse_units("N*m").dimensionality, unit
+    assert UDUNITS.wrong("(N*m*rad)^0.5/s")  # the check tells the old string from a torque
+
+
+def test_analysis_file_units(tmp_path):
+    out = str(tmp_path / "a.h5")
+    racsim("analyze", scenario("analysis/msd_pd_delay.yaml"), "--set", "duration=1", "-q", "-o", out)
+    with h5py.File(out, "r") as f:
+        parse_all(f)
+
+
+def assert_cf(f):
+    """CF-1.10 as racsim states it: the root's Conventions, a long_name on every variable that
+    has a description, the time coordinate's axis and standard_name."""
+    assert text(f.attrs["Conventions"]) == "CF-1.10"
+    missing = [d.name for d in datasets(f) if "description" in d.attrs and "long_name" not in d.attrs]
+    assert not missing, "variables without long_name: %s" % missing
+    if "time" in f:
+        assert text(f["time"].attrs["axis"]) == "T" and text(f["time"].attrs["standard_name"]) == "time"
+        assert text(f["time"].attrs["units"]) == "s"
+
+
+def test_every_file_kind_states_cf_conventions(run_files, sweep_file, ensemble_file, tmp_path):
+    files = list(run_files.values()) + [sweep_file, ensemble_file]
+    files.append(str(tmp_path / "a.h5"))
+    racsim("analyze", scenario("analysis/msd_pd_delay.yaml"), "--set", "duration=1", "-q", "-o", files[-1])
+    files.append(str(tmp_path / "t.h5"))
+    racsim("tune", scenario("design/pd_double_integrator.yaml"), "--param", "controller.feedback.K1=log(1,1000)",
+           "--max-evals", "3", "-j", "2", "-q", "-o", files[-1])
+    for path in files:
+        with h5py.File(path, "r") as f:
+            assert_cf(f)
+    ds = xr.open_dataset(run_files["default"], engine="h5netcdf", group="error")
+    assert ds["e"].attrs["long_name"]  # what xarray shows as the variable's name

@@ -102,6 +102,7 @@ void write_analysis_h5(const std::string& path, const Analysis& a, const Analysi
   AtomicFile out(path);
   const hid_t f = h5_create_private(out.temp_path());
   h5_attr(f, "kind", std::string("racsim analyze"));
+  h5_attr(f, "Conventions", std::string(kCfConventions));
   h5_attr(f, "racsim_version", std::string(version()));
   h5_attr(f, "scenario", to_yaml(a.scenario));
   h5_attr(f, "scenario_source", src.source);

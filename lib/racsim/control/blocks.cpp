@@ -27,7 +27,7 @@ FeedbackFilterBlock::FeedbackFilterBlock(const JVec& K1, const JVec& beta, const
 }
 
 IntegralBlock::IntegralBlock(const JVec& K2, const JVec& P3, double T)
-    : Block("integral"), K2_(K2), f_(K2, P3, T, JVec::Zero(K2.size())) {}
+    : Block("integral"), K2_(K2), out_(JVec::Zero(K2.size())), f_(K2, P3, T, JVec::Zero(K2.size())) {}
 
 const JVec& IntegralBlock::update(const Signals& s) {
   const JVec& f = f_.update(s.y);
@@ -37,8 +37,10 @@ const JVec& IntegralBlock::update(const Signals& s) {
 }
 
 void IntegralBlock::channels(ChannelList& out) const {
-  out.push_back({"controller/integral/f", "(N*m*rad)^0.5", "integral state f, f' + P3 f = K2 y",
-                 static_cast<int>(K2_.size()), f_.state().data(), {}});
+  // The action K2 f, not f: f is in sqrt(N*m*rad) (K2 in sqrt(N*m/rad)), which UDUNITS cannot
+  // write (no fractional powers); the action is a torque. out_ keeps its size (the channel's pointer).
+  out.push_back({"controller/integral/u", "N*m", "integral action K2 f, f' + P3 f = K2 y",
+                 static_cast<int>(K2_.size()), out_.data(), {}});
 }
 
 AdaptiveFeedbackBlock::AdaptiveFeedbackBlock(int j, const JVec& cz, const JVec& bz, const JVec& ch, const JVec& bh,

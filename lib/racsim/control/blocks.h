@@ -73,7 +73,10 @@ class IntegralBlock final : public Block {
  public:
   IntegralBlock(const JVec& K2, const JVec& P3, double T);
   const JVec& update(const Signals& s) override;
-  void reset() override { f_.reset(); }
+  void reset() override {
+    f_.reset();
+    out_.setZero();
+  }
   void channels(ChannelList& out) const override;
   void visit_state(StateVisitor& v) override { f_.visit_state(v, name(), "f", "f.y_prev"); }
 

@@ -302,6 +302,7 @@ void write_tune_h5(const std::string& path, const TuneSpec& spec, const TuneResu
   const hid_t f = io::h5_create_private(out.temp_path());
   using io::h5_attr;
   h5_attr(f, "kind", std::string("racsim tune"));
+  h5_attr(f, "Conventions", std::string(io::kCfConventions));
   h5_attr(f, "racsim_version", r.version);
   h5_attr(f, "tune_id", r.id);
   h5_attr(f, "scenario", r.scenario_yaml);

@@ -242,7 +242,10 @@ hid_t h5_put_open(hid_t g, const std::string& name, hid_t file_type, hid_t mem_t
   H5Pclose(dcpl), H5Sclose(sp);
   if (n > 0 && H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, xfer, data) < 0) h5_fail("write " + name);
   if (meta.units) h5_attr(d, "units", std::string(meta.units));
-  if (!meta.description.empty()) h5_attr(d, "description", meta.description);
+  if (!meta.description.empty()) {
+    h5_attr(d, "description", meta.description);
+    h5_attr(d, "long_name", meta.description);  // CF's name of the variable for people
+  }
   if (meta.nan_fill) h5_nan_fill_attr(d);
   if (dims.rows >= 0) h5_attach_dimension(d, dims.rows, 0);
   if (cols > 0 && dims.cols >= 0) h5_attach_dimension(d, dims.cols, 1);

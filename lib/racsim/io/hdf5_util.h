@@ -10,6 +10,10 @@
 
 namespace racsim::io {
 
+/// The CF conventions every racsim file follows (its root attribute `Conventions`): units that
+/// UDUNITS-2 reads, `long_name` beside `description`, `axis` and `standard_name` on `time`.
+inline constexpr const char* kCfConventions = "CF-1.10";
+
 /// Before the first HDF5 call of a process: no automatic error printing (errors become
 /// exceptions) and no library shutdown at exit (HDF5 1.10 crashes at exit on a file whose
 /// close failed, e.g. on a full disk; every file racsim writes is closed explicitly).

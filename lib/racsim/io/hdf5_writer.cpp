@@ -68,6 +68,7 @@ std::vector<std::string> column_names(const Channel& ch) {
 void describe(hid_t ds, const Channel& ch) {
   if (!ch.unit.empty()) h5_attr(ds, "units", ch.unit);
   h5_attr(ds, "description", ch.description);
+  h5_attr(ds, "long_name", ch.description);
   if (ch.columns.empty()) {
     if (ch.unit.empty()) throw std::logic_error("channel " + ch.path + " has no unit");
     return;
@@ -189,6 +190,8 @@ void Hdf5Writer::attach_dimensions() {
   const auto time = std::find_if(cols_.begin(), cols_.end(), [](const Column& c) { return c.ch->path == "time"; });
   if (time == cols_.end()) throw std::logic_error("run without a time channel");
   h5_make_dimension(time->dset, "time");
+  h5_attr(time->dset, "axis", std::string("T"));  // CF: the time axis (units s, from the run's start)
+  h5_attr(time->dset, "standard_name", std::string("time"));
   struct Dim {
     std::string path;
     std::vector<std::string> names;
@@ -332,6 +335,7 @@ void Hdf5Writer::end(const sim::RunResult& r) {
   stop_io();
   if (extent_ != written_) set_extent(written_);
   // Root: what produced the file and how it ended.
+  h5_attr(file_, "Conventions", std::string(kCfConventions));
   h5_attr(file_, "racsim_version", meta_.version);
   h5_attr(file_, "scenario_name", meta_.scenario_name);
   h5_attr(file_, "scenario_source", meta_.source);

@@ -375,6 +375,7 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
   const std::string& tmp = out.temp_path();
   const hid_t f = io::h5_create_private(tmp);
   h5_attr(f, "kind", std::string("racsim sweep"));
+  h5_attr(f, "Conventions", std::string(io::kCfConventions));
   h5_attr(f, "racsim_version", t.version);
   h5_attr(f, "sweep_id", t.id);
   h5_attr(f, "scenario", t.scenario_yaml);
