@@ -219,6 +219,26 @@ TEST(Urdf, PrismaticJointsAndDynamicsFriction) {
   EXPECT_NEAR(arm.mass_matrix(q)(0, 0), 4.0, 1e-15);
 }
 
+TEST(Urdf, ATransmissionIsNotReadAndSaysSo) {
+  // Both formats: the reduction inside <actuator> (ROS's current one), and directly inside.
+  const std::string body = link("base", "") + link("arm", inertial(1, "0 0 0.5")) +
+                           joint("j1", "revolute", "base", "arm", "<limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"2\"/>") +
+                           "  <transmission name=\"t1\"><type>transmission_interface/SimpleTransmission</type>"
+                           "<joint name=\"j1\"/><actuator name=\"m1\"><mechanicalReduction>50</mechanicalReduction>"
+                           "</actuator></transmission>\n"
+                           "  <transmission name=\"t0\"><joint name=\"j1\"/><mechanicalReduction>7</mechanicalReduction>"
+                           "</transmission>\n";
+  std::vector<std::string> w;
+  const model::SerialDescription d = read_urdf(write_urdf("transmission", body), &w);
+  EXPECT_EQ(d.links.size(), 1u);
+  std::string all;
+  for (const auto& x : w) all += x + "\n";
+  EXPECT_NE(all.find("transmission 't1' (mechanicalReduction 50) is not read"), std::string::npos) << all;
+  EXPECT_NE(all.find("transmission 't0' (mechanicalReduction 7) is not read"), std::string::npos) << all;
+  EXPECT_NE(all.find("transmission.urdf:"), std::string::npos) << all;  // located
+  EXPECT_NE(all.find("plant.drives"), std::string::npos) << all;
+}
+
 struct BadUrdf {
   const char* name;
   std::string body;

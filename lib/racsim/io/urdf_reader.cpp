@@ -505,6 +505,22 @@ model::SerialDescription read_urdf(const std::string& path, std::vector<std::str
     }
   }
   check_numbers(robot, path);
+  // <transmission> is not read: its reduction is no gear ratio of racsim's (the drives, with the
+  // rotor inertia and friction a ratio acts through, are the scenario's plant.drives). Said, not
+  // silently dropped.
+  auto reduction_of = [](const TiXmlElement* t) -> std::string {  // the old format's, else an actuator's
+    for (const TiXmlElement* holder = t; holder; holder = holder == t ? t->FirstChildElement() : holder->NextSiblingElement())
+      if (const TiXmlElement* r = holder->FirstChildElement("mechanicalReduction"); r && r->GetText()) return r->GetText();
+    return "";
+  };
+  for (const TiXmlElement* t = robot->FirstChildElement("transmission"); t && warnings;
+       t = t->NextSiblingElement("transmission")) {
+    const std::string reduction = reduction_of(t);
+    warnings->push_back(at_element(path, t) + "transmission '" + (t->Attribute("name") ? t->Attribute("name") : "?") +
+                        "'" + (reduction.empty() ? "" : " (mechanicalReduction " + reduction + ")") +
+                        " is not read: a gear ratio, rotor inertia and motor friction are the scenario's plant.drives "
+                        "(docs/scenario.md)");
+  }
   // A link that is the child of two joints closes a loop.
   std::map<std::string, std::vector<std::string>> parents;
   for (const TiXmlElement* e = robot->FirstChildElement("joint"); e; e = e->NextSiblingElement("joint")) {
