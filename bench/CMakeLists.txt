@@ -10,3 +10,14 @@ if(RACSIM_STATIC)
   target_link_options(racsim_floor PRIVATE -static)
 endif()
 set_target_properties(racsim_floor PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# KDL as the anchor of the serial arm's dynamics (bench/bench_kdl.cpp), when KDL is installed (the
+# test command's bootstrap installs it; the run command's need not).
+find_package(orocos_kdl QUIET)
+if(orocos_kdl_FOUND)
+  add_executable(racsim_bench_kdl bench_kdl.cpp)
+  target_include_directories(racsim_bench_kdl PRIVATE ${CMAKE_SOURCE_DIR}/tests/model)
+  target_include_directories(racsim_bench_kdl SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(racsim_bench_kdl PRIVATE racsim_lib benchmark::benchmark ${orocos_kdl_LIBRARIES})
+  set_target_properties(racsim_bench_kdl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()

@@ -6,7 +6,6 @@
 // diagonal, are checked by the regressor identities in serial_arm_test.cpp).
 #include <gtest/gtest.h>
 
-#include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
 
@@ -15,39 +14,11 @@
 #include "racsim/io/scenario_yaml.h"
 #include "racsim/model/serial_arm.h"
 #include "racsim/model/serial_description.h"
+#include "kdl_chain.h"
 #include "serial_fixtures.h"
 
 namespace racsim::model {
 namespace {
-
-KDL::Chain kdl_chain(const PlantConfig& c) {
-  KDL::Chain chain;
-  if (c.convention == "modified") {
-    // Craig: Rx(α_{i-1}) Tx(a_{i-1}) Rz(θ_i) Tz(d_i). KDL's segment is its joint, then a fixed tip:
-    // a fixed segment for Rx Tx, then the joint with Tz(d_i) as its tip, which is frame i.
-    for (std::size_t i = 0; i < c.dh.size(); ++i) {
-      const auto& row = c.dh[i];
-      const auto& l = c.links[i];
-      chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None),
-                                    KDL::Frame(KDL::Rotation::RotX(row[2]), KDL::Vector(0, 0, 0)) *
-                                        KDL::Frame(KDL::Vector(row[1], 0, 0))));
-      const KDL::RigidBodyInertia I(l.m, KDL::Vector(l.r[0], l.r[1], l.r[2]),
-                                    KDL::RotationalInertia(l.I[0], l.I[1], l.I[2], l.I[3], l.I[5], l.I[4]));
-      chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame(KDL::Vector(0, 0, row[0])), I));
-    }
-    return chain;
-  }
-  for (std::size_t i = 0; i < c.dh.size(); ++i) {
-    const auto& row = c.dh[i];
-    const auto& l = c.links[i];
-    // Standard DH: the joint turns about z of frame i-1; the segment's tip is frame i,
-    // in which its inertia (about the centre of mass) is expressed.
-    const KDL::RigidBodyInertia I(l.m, KDL::Vector(l.r[0], l.r[1], l.r[2]),
-                                  KDL::RotationalInertia(l.I[0], l.I[1], l.I[2], l.I[3], l.I[5], l.I[4]));
-    chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ), KDL::Frame::DH(row[1], row[2], row[0], 0), I));
-  }
-  return chain;
-}
 
 void compare_with_kdl(const PlantConfig& cfg);
 
@@ -86,7 +57,7 @@ TEST(SerialKdl, TheModifiedDhPumaOfArmstrongKhatibAndBurdickAgrees) {
 
 void compare_with_kdl(const PlantConfig& cfg) {
   const SerialArm arm(serial_description(cfg));
-  const KDL::Chain chain = kdl_chain(cfg);
+  const KDL::Chain chain = testing_support::kdl_chain(cfg);
   ASSERT_EQ(chain.getNrOfJoints(), 6u);
   KDL::ChainIdSolver_RNE rne(chain, KDL::Vector(0, 0, -cfg.g0));
   KDL::ChainDynParam dyn(chain, KDL::Vector(0, 0, -cfg.g0));

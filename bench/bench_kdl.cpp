@@ -1,0 +1,117 @@
+// KDL (Orocos) as the anchor of the serial arm's dynamics (issue 22): racsim's forward and inverse
+// dynamics of the 6-DOF PUMA 560 (SPEC 9, standard DH, drives off: KDL has none) against KDL's in
+// the same process, at the same states. The figure is the ratio of the pairs, read from one run:
+//   build/racsim_bench_kdl --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
+// (docs/performance.md). A pair's states cycle through 64 random ones, so that no cache of the
+// last configuration answers.
+#include <benchmark/benchmark.h>
+
+#include <kdl/chaindynparam.hpp>
+#include <kdl/chainfdsolver_recursive_newton_euler.hpp>
+#include <kdl/chainidsolver_recursive_newton_euler.hpp>
+
+#include <random>
+#include <vector>
+
+#include "kdl_chain.h"
+#include "racsim/model/serial_arm.h"
+#include "racsim/model/serial_description.h"
+#include "serial_fixtures.h"
+
+namespace {
+
+using namespace racsim;
+
+model::PlantConfig rigid_puma() {
+  model::PlantConfig c = testing_support::puma560_dh();
+  c.drives = model::DrivesConfig{};
+  return c;
+}
+
+struct States {
+  std::vector<JVec> q, qd, qdd, u;
+  States() {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> U(-1, 1);
+    for (int k = 0; k < 64; ++k) {
+      JVec a(6), b(6), c(6), d(6);
+      for (int i = 0; i < 6; ++i) a(i) = M_PI * U(rng), b(i) = 2 * U(rng), c(i) = 5 * U(rng), d(i) = 20 * U(rng);
+      q.push_back(a), qd.push_back(b), qdd.push_back(c), u.push_back(d);
+    }
+  }
+};
+const States& states() {
+  static const States s;
+  return s;
+}
+
+void BM_Racsim_ForwardDynamics(benchmark::State& st) {
+  const model::SerialArm arm(model::serial_description(rigid_puma()));
+  const States& s = states();
+  std::vector<model::SerialArm::State> x(64, model::SerialArm::State(12));
+  for (int k = 0; k < 64; ++k) x[k] << s.q[k], s.qd[k];
+  std::size_t k = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(arm.derivatives(0.0, x[k], s.u[k]));
+    k = (k + 1) & 63;
+  }
+}
+BENCHMARK(BM_Racsim_ForwardDynamics);
+
+// KDL's own forward dynamics: its mass matrix (CRBA), the bias by RNE, and an LDL solve.
+void BM_Kdl_ForwardDynamics(benchmark::State& st) {
+  const KDL::Chain chain = testing_support::kdl_chain(rigid_puma());
+  KDL::ChainFdSolver_RNE fd(chain, KDL::Vector(0, 0, -9.81));
+  const States& s = states();
+  std::vector<KDL::JntArray> q(64, KDL::JntArray(6)), qd(64, KDL::JntArray(6)), u(64, KDL::JntArray(6));
+  for (int k = 0; k < 64; ++k) q[k].data = s.q[k], qd[k].data = s.qd[k], u[k].data = s.u[k];
+  KDL::JntArray qdd(6);
+  const KDL::Wrenches f_ext(chain.getNrOfSegments(), KDL::Wrench::Zero());
+  {  // the same problem as racsim's: the accelerations agree
+    const model::SerialArm arm(model::serial_description(rigid_puma()));
+    model::SerialArm::State x(12);
+    x << s.q[0], s.qd[0];
+    fd.CartToJnt(q[0], qd[0], u[0], f_ext, qdd);
+    const double err = (arm.derivatives(0.0, x, s.u[0]).tail(6) - qdd.data).cwiseAbs().maxCoeff();
+    if (!(err < 1e-8 * (1 + qdd.data.cwiseAbs().maxCoeff()))) st.SkipWithError("KDL and racsim disagree");
+  }
+  std::size_t k = 0;
+  for (auto _ : st) {
+    fd.CartToJnt(q[k], qd[k], u[k], f_ext, qdd);
+    benchmark::DoNotOptimize(qdd.data.data());
+    k = (k + 1) & 63;
+  }
+}
+BENCHMARK(BM_Kdl_ForwardDynamics);
+
+void BM_Racsim_InverseDynamics(benchmark::State& st) {
+  const model::SerialArm arm(model::serial_description(rigid_puma()));
+  const States& s = states();
+  std::size_t k = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(arm.inverse_dynamics(s.q[k], s.qd[k], s.qdd[k]));
+    k = (k + 1) & 63;
+  }
+}
+BENCHMARK(BM_Racsim_InverseDynamics);
+
+void BM_Kdl_InverseDynamics(benchmark::State& st) {
+  const KDL::Chain chain = testing_support::kdl_chain(rigid_puma());
+  KDL::ChainIdSolver_RNE rne(chain, KDL::Vector(0, 0, -9.81));
+  const States& s = states();
+  std::vector<KDL::JntArray> q(64, KDL::JntArray(6)), qd(64, KDL::JntArray(6)), qdd(64, KDL::JntArray(6));
+  for (int k = 0; k < 64; ++k) q[k].data = s.q[k], qd[k].data = s.qd[k], qdd[k].data = s.qdd[k];
+  KDL::JntArray tau(6);
+  const KDL::Wrenches f_ext(chain.getNrOfSegments(), KDL::Wrench::Zero());
+  std::size_t k = 0;
+  for (auto _ : st) {
+    rne.CartToJnt(q[k], qd[k], qdd[k], f_ext, tau);
+    benchmark::DoNotOptimize(tau.data.data());
+    k = (k + 1) & 63;
+  }
+}
+BENCHMARK(BM_Kdl_InverseDynamics);
+
+}  // namespace
+
+BENCHMARK_MAIN();
