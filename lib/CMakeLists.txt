@@ -51,6 +51,7 @@ add_library(racsim_lib STATIC
   racsim/sweep/summary.cpp
   racsim/sweep/bound.cpp
   racsim/sweep/predict.cpp
+  racsim/sweep/sample.cpp
   racsim/design/objective.cpp
   racsim/design/cmaes.cpp
   racsim/design/tune.cpp

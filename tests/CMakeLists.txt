@@ -28,7 +28,7 @@ racsim_test(alloc_test sim/alloc_test.cpp)
 racsim_test(io_test io/scenario_yaml_test.cpp io/hdf5_writer_test.cpp io/urdf_reader_test.cpp io/output_file_test.cpp
                    io/hdf5_reader_test.cpp)
 racsim_test(cli_test app/cli_test.cpp)
-racsim_test(sweep_test sweep/sweep_test.cpp sweep/ensemble_sweep_test.cpp)
+racsim_test(sweep_test sweep/sweep_test.cpp sweep/ensemble_sweep_test.cpp sweep/sample_test.cpp)
 racsim_test(design_test design/design_test.cpp)
 racsim_test(analysis_test analysis/analysis_test.cpp)
 
