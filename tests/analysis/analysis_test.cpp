@@ -173,6 +173,7 @@ void expect_directional_is_j_times_v(const sim::Scenario& s, double t) {
   // the arm's torques are strongly curved in the estimates), one over the hyperperiod, one per base period.
   EXPECT_LT((PV - ref).norm(), 1e-4 * ref.norm()) << s.name;
   EXPECT_EQ(lin.now(), n0) << "directional() must leave the nominal where it was";
+  EXPECT_EQ(lin.kinks() + whole.kinks(), 0) << s.name << ": a smooth instant, no jump taken";
 }
 
 TEST(Linearization, DirectionalDifferencesAreTheJacobianTimesTheDirections) {
@@ -348,32 +349,56 @@ TEST(Analysis, FewerExponentsByDirectionalDifferencesAreThoseOfTheWholeMaps) {
   EXPECT_GT(fast.from, 0.0);  // the window starts where the loop is closed, not at the rest start
 }
 
-TEST(Analysis, AJumpOfTheSimulatedMapIsFoundAndSteppedAround) {
-  // The PUMA's drives have Coulomb friction; near t = 7.851 s joint 2 reverses inside an
-  // integrator step, and the fixed-step map jumps with the sign of q' at a stage. Forward
-  // differences across the jump see jump / ε: a frozen ρ of 1.8 between neighbours at 0.988.
-  // Central differences compare their one-sided quotients, find the jump, and take the smooth
-  // side's: ρ then lies with its neighbours' (which have q2' near 0 too: a column or two of theirs
-  // straddles the reversal as well).
-  // (Where a stage falls against the reversal is a matter of round-off: the scenario as shipped.)
-  const auto s = load(path("scenarios/serial/puma560_slotine_li.yaml"));
-  auto at = [&](double t, AnalyzeOptions::Differences d) {
+// The frozen ρ of the one-hyperperiod window at t and its two neighbours'.
+struct Neighbours {
+  Analysis at, before, after;
+};
+Neighbours around(const sim::Scenario& s, double t, double H, AnalyzeOptions::Differences d = AnalyzeOptions::Differences::central) {
+  auto one = [&](double t0, AnalyzeOptions::Differences diff) {
     AnalyzeOptions opt;
-    opt.from = t;
-    opt.to = t + 0.001;
-    opt.differences = d;
+    opt.from = t0;
+    opt.to = t0 + H;
+    opt.differences = diff;
     return analyze(s, opt);
   };
-  using D = AnalyzeOptions::Differences;
-  const Analysis jump = at(7.851, D::central), naive = at(7.851, D::forward);
-  const Analysis before = at(7.850, D::central), after = at(7.852, D::central);
-  ASSERT_EQ(jump.frozen.size(), 1u);
-  EXPECT_GT(naive.frozen[0].rho, 1.5);  // the jump is there
-  EXPECT_GE(jump.kinked_maps, 1);
-  EXPECT_EQ(at(3.0, D::central).kinked_maps, 0);  // away from reversals no column is taken for a jump
-  const double lo = std::min(before.rho_max, after.rho_max), hi = std::max(before.rho_max, after.rho_max);
-  EXPECT_GT(jump.rho_max, lo - 0.02);
-  EXPECT_LT(jump.rho_max, hi + 0.02);
+  return {one(t, d), one(t - H, AnalyzeOptions::Differences::central), one(t + H, AnalyzeOptions::Differences::central)};
+}
+
+// ρ within `tol` of both neighbours' (the loop changes little in one hyperperiod).
+void expect_with_neighbours(const Neighbours& n, double tol, const char* what) {
+  ASSERT_EQ(n.at.frozen.size(), 1u) << what;
+  EXPECT_NEAR(n.at.rho_max, n.before.rho_max, tol) << what;
+  EXPECT_NEAR(n.at.rho_max, n.after.rho_max, tol) << what;
+}
+
+TEST(Analysis, AJumpOfTheSimulatedMapIsFoundAndSteppedAround) {
+  // The PUMA's drives have Coulomb friction; where a joint reverses inside a fixed integrator
+  // step, the map jumps with the sign of q' at a stage. Forward differences across the jump see
+  // jump / ε: a frozen ρ far from its neighbours'. Central differences compare their one-sided
+  // quotients, find the jump, take each side again at ε/2 and keep the side that agrees with
+  // itself: ρ then lies with its neighbours' (which have q2' near 0 too, and jumps of their own).
+  // Where a stage falls against the reversal is a matter of round-off: the scenarios as shipped.
+  const auto sl = load(path("scenarios/serial/puma560_slotine_li.yaml"));
+  const Neighbours naive = around(sl, 7.851, 0.001, AnalyzeOptions::Differences::forward);
+  EXPECT_GT(naive.at.frozen.at(0).rho, 1.5);  // the jump is there
+  const Neighbours checked = around(sl, 7.851, 0.001);
+  EXPECT_GE(checked.at.kinked_maps, 1);
+  EXPECT_LT(checked.at.rho_max, 1.0);
+  expect_with_neighbours(checked, 2e-3, "Slotine-Li, 7.851 s");
+  // The chapter 4 scheme at t = 2.105 s, just after the payload step: the first jump test took
+  // the smaller-norm side and found rho = 7.4 between neighbours at 0.9993 (a side that crossed
+  // the jump with the jump's vector against the column was the smaller one).
+  // (duration=3: the normalized adaptation gains average the regressor over the run's reference,
+  // so the duration is part of the controller.)
+  const auto rb = load(path("scenarios/serial/puma560_robust.yaml"), {"duration=3", "controller.adaptation.P=5"});
+  const Neighbours robust = around(rb, 2.105, 0.005);
+  EXPECT_GE(robust.at.kinked_maps, 1);
+  EXPECT_LT(robust.at.rho_max, 1.0);
+  expect_with_neighbours(robust, 2e-3, "robust, 2.105 s");
+  AnalyzeOptions smooth;  // away from reversals no column is taken for a jump
+  smooth.from = 3.0;
+  smooth.to = 3.001;
+  EXPECT_EQ(analyze(sl, smooth).kinked_maps, 0);
 }
 
 TEST(Analysis, UnstableLtiLoopHasAPositiveExponent) {

@@ -153,7 +153,7 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
     // Frozen time, once the loop is closed (before, some held outputs are still the initial 0).
     const bool frozen_here = period_index++ % frozen_stride == 0 && opt.frozen && lin.now() >= lin.startup();
     const bool in_period = n_period > 0 && lin.now() - n_from < n_period;
-    const long kinks_before = lin.kinks();
+    const long kinks_before = lin.kinks(), unresolved_before = lin.unresolved();
     ++a.maps;
     if (opt.directional && k_exp < n && !frozen_here && !in_period) {
       // Only the spectrum's k directions: Φ Q by differences along them, not the whole Φ.
@@ -163,6 +163,7 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
       PhiQ.array().colwise() *= Dinv.array();
       if (alive) ben.push_product(PhiQ, static_cast<double>(H) * h);
       a.kinked_maps += lin.kinks() > kinks_before;
+      a.unresolved_maps += lin.unresolved() > unresolved_before;
       continue;
     }
     long done = 0;
@@ -176,6 +177,8 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
     }
     const double span = static_cast<double>(done) * h;
     a.kinked_maps += lin.kinks() > kinks_before;
+    const bool unresolved = lin.unresolved() > unresolved_before;
+    a.unresolved_maps += unresolved;
     // The map in scaled coordinates, D^-1 Phi D.
     Phi.array().colwise() *= Dinv.array();
     Phi.array().rowwise() *= D.transpose().array();
@@ -185,7 +188,8 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
       Mono.swap(tmp);
       if (lin.now() - n_from == n_period) a.floquet = modes_of(Mono, a.floquet_period, lin, opt, mask, n);
     }
-    if (frozen_here && done == H) {
+    // A map with a column that jumps on both sides is no derivative: no frozen point from it.
+    if (frozen_here && done == H && !unresolved) {
       const auto modes = modes_of(Phi, span, lin, opt, mask, 1);
       FrozenPoint fp;
       fp.t = t0;
@@ -253,6 +257,7 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
   a.all_neutral_of_k = k_exp < n && a.neutral == k_exp;
   a.plant_steps = lin.plant_steps();
   a.kinks = lin.kinks();
+  a.unresolved = lin.unresolved();
   a.seconds = cpu_seconds() - cpu0;
   return a;
 }

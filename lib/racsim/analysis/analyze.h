@@ -116,6 +116,9 @@ struct Analysis {
   /// friction reversal inside an integrator step): taken by the one-sided quotient (linearize.h).
   long kinked_maps = 0;
   long kinks = 0;        ///< such columns in all
+  /// Maps (columns) with a jump on both sides of some column within its step: no smooth side to
+  /// take. Such maps give no frozen point.
+  long unresolved_maps = 0, unresolved = 0;
   long plant_steps = 0;  ///< integrator steps the analysis took (nominal and perturbed)
   double seconds = 0;    ///< its CPU time
 

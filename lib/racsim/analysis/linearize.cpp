@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -47,42 +48,61 @@ Eigen::VectorXd Linearization::propagate(const Eigen::VectorXd& dx, int periods)
   return yp_;
 }
 
-void Linearization::quotient(double eps, Eigen::Ref<Eigen::VectorXd> out) {
+namespace {
+// ‖a ∘ w‖: a difference of quotients weighed row by row in scaled units (rows of rad beside rows
+// of N*m: a jump in q' must not hide under a torque row's size).
+double weighed(const Eigen::VectorXd& a, const Eigen::VectorXd& w) { return a.cwiseProduct(w).norm(); }
+}  // namespace
+
+bool Linearization::agree(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& w, double eps) const {
+  // Round-off in a quotient is about u |F_i| / eps per row.
+  const double noise = 1e3 * std::numeric_limits<double>::epsilon() * weighed(y0_.cwiseAbs(), w) / eps;
+  return weighed(a - b, w) <= 0.1 * std::max(weighed(a, w), weighed(b, w)) + noise;
+}
+
+void Linearization::column(const std::function<void(double, Eigen::VectorXd&)>& at, double eps,
+                           Eigen::Ref<Eigen::VectorXd> out) {
+  at(eps, yp_);
   if (forward) {
     out = (yp_ - y0_) / eps;
     return;
   }
+  at(-eps, ym_);
   out = (yp_ - ym_) / (2 * eps);
-  // The one-sided quotients differ by O(eps) where F is smooth; by jump / eps across a jump.
+  // The one-sided quotients differ by O(eps) where F is smooth, by jump / eps across a jump.
   fwd_ = (yp_ - y0_) / eps;
   bwd_ = (y0_ - ym_) / eps;
-  // Round-off in a quotient is about u |F| / eps: a column that barely moves F differs by that.
-  const double big = std::max(fwd_.norm(), bwd_.norm());
-  const double noise = 1e3 * std::numeric_limits<double>::epsilon() * y0_.norm() / eps;
-  if ((fwd_ - bwd_).norm() > 0.1 * big + noise) {
-    out = fwd_.norm() < bwd_.norm() ? fwd_ : bwd_;
-    ++kinks_;
-  }
+  w_ = scales(y0_).cwiseInverse();
+  if (agree(fwd_, bwd_, w_, eps)) return;
+  // They differ: each side again at half the step. A side that crosses a jump changes its
+  // quotient with the step (jump / eps); a smooth side keeps it. The side that agrees with itself
+  // is the smooth branch the nominal lies on.
+  ++kinks_;
+  at(eps / 2, yp_);
+  at(-eps / 2, ym_);
+  const Eigen::VectorXd fwd2 = (yp_ - y0_) / (eps / 2), bwd2 = (y0_ - ym_) / (eps / 2);
+  const bool f_ok = agree(fwd_, fwd2, w_, eps / 2), b_ok = agree(bwd_, bwd2, w_, eps / 2);
+  if (f_ok && !b_ok) out = fwd2;
+  else if (b_ok && !f_ok) out = bwd2;
+  else if (!f_ok && !b_ok) ++unresolved_;  // jumps on both sides within eps: the central secant stays
+  // (both sides smooth but different: a kink at x itself, e.g. a saturation's corner: the secant)
 }
 
 void Linearization::directional(const Eigen::MatrixXd& V, long ticks, Eigen::MatrixXd& out) {
   nominal_->get(x_.data());
   out.resize(V.rows(), V.cols());
-  auto probe = [&](const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+  Eigen::Index j = 0;
+  auto at = [&](double s, Eigen::VectorXd& y) {
     probe_->assign(*nominal_);
-    xp_ = x;
+    xp_ = x_;
+    if (s != 0) xp_ += s * V.col(j);
     probe_->set(xp_.data());
     probe_->advance(n_, ticks, false);
     probe_->get(y.data());
+    steps_ += ticks;
   };
-  const double d = forward ? 1e-6 : relative_step;
-  probe(x_, y0_);
-  for (Eigen::Index j = 0; j < V.cols(); ++j) {
-    probe(x_ + d * V.col(j), yp_);
-    if (!forward) probe(x_ - d * V.col(j), ym_);
-    quotient(d, out.col(j));
-  }
-  steps_ += ((forward ? 1 : 2) * V.cols() + 1) * ticks;
+  at(0, y0_);
+  for (j = 0; j < V.cols(); ++j) column(at, forward ? 1e-6 : relative_step, out.col(j));
 }
 
 Eigen::VectorXd Linearization::rms_scales(long n_from, long n_to) const {
@@ -119,22 +139,18 @@ bool Linearization::step(Eigen::MatrixXd& J) {
   J.resize(n, n);
   nominal_->get(x_.data());
   const Eigen::VectorXd sigma = scales(x_);
-  auto probe = [&](int j, double eps, Eigen::VectorXd& y) {
+  int j = -1;
+  auto at = [&](double s, Eigen::VectorXd& y) {
     probe_->assign(*nominal_);
     xp_ = x_;
-    if (j >= 0) xp_(j) += eps;
+    if (j >= 0) xp_(j) += s;
     probe_->set(xp_.data());
     probe_->advance(n_, base_, false);
     probe_->get(y.data());
+    steps_ += base_;
   };
-  probe(-1, 0, y0_);  // F(x) through the same set() as the columns
-  for (int j = 0; j < n; ++j) {
-    const double eps = (forward ? 1e-6 : relative_step) * sigma(j);
-    probe(j, eps, yp_);
-    if (!forward) probe(j, -eps, ym_);
-    quotient(eps, J.col(j));
-  }
-  steps_ += ((forward ? 1L : 2L) * n + 1) * base_;
+  at(0, y0_);  // F(x) through the same set() as the columns
+  for (j = 0; j < n; ++j) column(at, (forward ? 1e-6 : relative_step) * sigma(j), J.col(j));
   return skip(base_);
 }
 

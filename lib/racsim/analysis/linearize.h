@@ -19,6 +19,7 @@
 // round-off O(u/ε), about 1e-8 and 1e-11 relative at δ = 1e-4; the cost, 2 n_x base periods
 // per base period, is within the budget for the loops racsim has.
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -70,6 +71,8 @@ class Linearization {
   long plant_steps() const { return steps_; }
   /// Columns (or directions) so far across which F jumped: their one-sided quotients disagreed.
   long kinks() const { return kinks_; }
+  /// Of those, the ones with a jump on both sides within ε: no smooth side was found.
+  long unresolved() const { return unresolved_; }
 
   double relative_step = 1e-4;  ///< δ of ε_j (central differences)
   /// Forward differences, J e_j = (F(x + ε_j e_j) − F(x)) / ε_j with δ = 1e-6 (error about 1e-6
@@ -78,17 +81,19 @@ class Linearization {
   bool forward = false;
 
  private:
-  // The column of a derivative from y0_ = F(x), yp_ = F(x + ε d), ym_ = F(x − ε d): central,
-  // unless the one-sided quotients disagree by more than a tenth of the larger (F jumped between
-  // x − ε d and x + ε d: a Coulomb friction reversal inside an integrator step, where a stage's
-  // sign(q') flips with the perturbation); then the one-sided quotient of smaller norm, the smooth
-  // branch the nominal lies on, and the column counts in kinks().
-  void quotient(double eps, Eigen::Ref<Eigen::VectorXd> out);
+  // One column of a derivative along d, from y0_ = F(x) and at(s, y): y = F(x + s d). Central,
+  // unless the one-sided quotients disagree (weighed row by row in scaled units) by more than a
+  // tenth of the larger: F jumped between x − ε d and x + ε d (a Coulomb friction reversal inside
+  // an integrator step, where a stage's sign(q') flips with the perturbation). Each side is then
+  // taken again at ε/2: the side whose quotient keeps its value is smooth and is taken; when
+  // neither does, the column counts in unresolved() and keeps the central secant.
+  void column(const std::function<void(double, Eigen::VectorXd&)>& at, double eps, Eigen::Ref<Eigen::VectorXd> out);
+  bool agree(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& w, double eps) const;
 
   std::unique_ptr<sim::Loop> nominal_, probe_;
   double h_ = 0;
-  long base_ = 1, hyper_ = 1, n_ = 0, n_end_ = 0, steps_ = 0, kinks_ = 0;
-  Eigen::VectorXd x_, xp_, yp_, ym_, y0_, fwd_, bwd_;
+  long base_ = 1, hyper_ = 1, n_ = 0, n_end_ = 0, steps_ = 0, kinks_ = 0, unresolved_ = 0;
+  Eigen::VectorXd x_, xp_, yp_, ym_, y0_, fwd_, bwd_, w_;
 };
 
 }  // namespace racsim::analysis

@@ -71,7 +71,10 @@ std::vector<std::string> report_lines(const Analysis& a) {
   if (a.kinked_maps > 0)
     L.push_back("jumps        " + std::to_string(a.kinked_maps) + " of " + std::to_string(a.maps) +
                 " maps jump across some column's +-step (a Coulomb friction reversal inside an integrator step): "
-                "their one-sided derivative was taken (" + std::to_string(a.kinks) + " columns)");
+                "the smooth side's derivative was taken (" + std::to_string(a.kinks) + " columns" +
+                (a.unresolved_maps > 0 ? "; " + std::to_string(a.unresolved_maps) +
+                                             " maps with a jump on both sides of a column: no frozen point from them"
+                                       : std::string()) + ")");
   L.push_back("cost         " + std::to_string(a.plant_steps) + " plant steps, " + num(a.seconds) + " s CPU");
   return L;
 }
@@ -91,7 +94,7 @@ std::string report_json(const Analysis& a, const std::string& output) {
   for (std::size_t i = 0; i < a.exponents.size(); ++i) o << (i ? "," : "") << jnum(a.exponents[i].value);
   o << "],\"floquet_abs\":[";
   for (std::size_t i = 0; i < a.floquet.size(); ++i) o << (i ? "," : "") << jnum(std::abs(a.floquet[i].value));
-  o << "],\"maps\":" << a.maps << ",\"kinked_maps\":" << a.kinked_maps << ",\"plant_steps\":" << a.plant_steps << ",\"scenario\":" << jstr(a.scenario.name)
+  o << "],\"maps\":" << a.maps << ",\"kinked_maps\":" << a.kinked_maps << ",\"unresolved_maps\":" << a.unresolved_maps << ",\"plant_steps\":" << a.plant_steps << ",\"scenario\":" << jstr(a.scenario.name)
     << ",\"output\":" << (output.empty() ? "null" : jstr(output)) << "}";
   return o.str();
 }
@@ -128,6 +131,7 @@ void write_analysis_h5(const std::string& path, const Analysis& a, const Analysi
   h5_attr(f, "plant_steps", static_cast<std::uint64_t>(a.plant_steps));
   h5_attr(f, "maps", static_cast<std::uint64_t>(a.maps));
   h5_attr(f, "kinked_maps", static_cast<std::uint64_t>(a.kinked_maps));
+  h5_attr(f, "unresolved_maps", static_cast<std::uint64_t>(a.unresolved_maps));
   h5_attr(f, "method", std::string(a.forward ? "forward" : "central") +
                            " differences of the loop's base-period map (docs/analysis.md)");
 
