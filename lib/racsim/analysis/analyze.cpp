@@ -144,6 +144,7 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
   Eigen::MatrixXd tmp(n, n), V(n, k_exp), PhiQ(n, k_exp);
   const long n_mid = n_from + ((n_to - n_from) / H / 2) * H;
   bool marked = false;
+  long pushed_to = n_from;
   while (alive && lin.now() < n_to) {
     const double t0 = static_cast<double>(lin.now()) * h;
     if (!marked && lin.now() >= n_mid) {
@@ -161,7 +162,7 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
       lin.directional(V, H, PhiQ);
       alive = lin.skip(H);
       PhiQ.array().colwise() *= Dinv.array();
-      if (alive) ben.push_product(PhiQ, static_cast<double>(H) * h);
+      if (alive) ben.push_product(PhiQ, static_cast<double>(H) * h), pushed_to = lin.now();
       a.kinked_maps += lin.kinks() > kinks_before;
       a.unresolved_maps += lin.unresolved() > unresolved_before;
       continue;
@@ -183,6 +184,7 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
     Phi.array().colwise() *= Dinv.array();
     Phi.array().rowwise() *= D.transpose().array();
     ben.push(Phi, span);
+    pushed_to = static_cast<long>(std::lround(t0 / h)) + done;
     if (n_period > 0 && lin.now() - n_from <= n_period) {
       tmp.noalias() = Phi * Mono;
       Mono.swap(tmp);
@@ -221,7 +223,9 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
   }
   a.diverged = !alive;
   a.nominal = lin.result();
-  a.to = std::min(a.to, static_cast<double>(lin.now()) * h);
+  // The window the exponents span: up to the last map pushed (a divergence inside a hyperperiod
+  // ends it there, or at that hyperperiod's start on the directional path).
+  a.to = std::min(a.to, static_cast<double>(pushed_to) * h);
 
   const Eigen::VectorXd ex = ben.exponents(), ex2 = ben.second_half();
   a.largest = -std::numeric_limits<double>::infinity();
