@@ -36,6 +36,24 @@ find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(urdfdom_headers REQUIRED)  # header-only: the URDF model types
 include(lib/cmake/link_deps.cmake)
 
+# Build speed (docs/performance.md, "Build time"): the library's and the CLI's sources compiled as
+# a few unity translation units (Eigen's templates parsed, instantiated and optimized once per
+# batch, not once per file), and optionally behind a precompiled header of Eigen and the standard
+# library. Neither changes a result bit (-ffp-contract=off, no fast-math: inlining across files
+# cannot change IEEE arithmetic); the tests still build file by file.
+option(RACSIM_UNITY "Compile racsim's library and CLI as unity batches" OFF)
+set(RACSIM_UNITY_BATCH 8 CACHE STRING "source files per unity batch")
+option(RACSIM_PCH "Precompile Eigen and the standard headers for the library and the CLI" OFF)
+function(racsim_fast_build target)
+  if(RACSIM_UNITY)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${RACSIM_UNITY_BATCH})
+  endif()
+  if(RACSIM_PCH)
+    target_precompile_headers(${target} PRIVATE <Eigen/Dense> <string> <vector> <map> <memory> <functional>
+                                                <sstream> <stdexcept> <cmath> <algorithm>)
+  endif()
+endfunction()
+
 # The version from the newest git tag vX.Y.Z (fixed at configure time): X.Y.Z on the
 # tagged commit, X.Y.Z+<commits since>.g<hash>[.dirty] after it; without a tag (a clone
 # without tags, a tarball), the project's VERSION and the commit.
@@ -59,33 +77,27 @@ else()
 endif()
 
 include(GNUInstallDirs)
+# Every install rule without a COMPONENT is the package racsim's (scripts/packaging/packaging.cmake);
+# lib/ puts the archive, the headers and the CMake package in `dev` (libracsim-dev).
+set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME runtime)
 add_subdirectory(lib)
 add_subdirectory(app)
 
-# ---- install: scenarios, docs, scripts; and the .deb (cpack -G DEB) -----------------------------
+# ---- install: scenarios, docs, scripts; and the .deb packages (cpack -G DEB) --------------------
 install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/racsim/scenarios)
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES README.md LICENSE CHANGELOG.md CITATION.cff DESTINATION ${CMAKE_INSTALL_DOCDIR})
-install(PROGRAMS scripts/plot_run.py scripts/plot_sweep.py scripts/plot_compare.py scripts/parallel_sweep.sh
-                 scripts/slurm_sweep.sh DESTINATION ${CMAKE_INSTALL_DATADIR}/racsim/scripts)
+# The scripts the README names that work from an installed tree (the rest regenerate the source
+# tree's docs/ and build/).
+install(PROGRAMS scripts/plot_run.py scripts/plot_sweep.py scripts/plot_compare.py scripts/plot_ablation.py
+                 scripts/six_dof_ablation.py scripts/parallel_sweep.sh scripts/slurm_sweep.sh
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/racsim/scripts)
 install(FILES scripts/_racsim_path.py DESTINATION ${CMAKE_INSTALL_DATADIR}/racsim/scripts)
 # The Python package (python/racsim) where Debian's python3 looks: <prefix>/lib/python3/dist-packages
 # (for another prefix, PYTHONPATH=<prefix>/lib/python3/dist-packages; the installed scripts find it).
 set(RACSIM_PYTHON_DIR "lib/python3/dist-packages" CACHE STRING "install folder of the Python package, under the prefix")
-install(DIRECTORY python/racsim DESTINATION ${RACSIM_PYTHON_DIR} FILES_MATCHING PATTERN "*.py")
-set(CPACK_PACKAGE_NAME racsim)
-set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
-set(CPACK_PACKAGE_CONTACT "The racsim developers <racsim@localhost>")
-set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "batch simulator for robust adaptive trajectory control of robot manipulators")
-set(CPACK_RESOURCE_FILE_LICENSE ${CMAKE_SOURCE_DIR}/LICENSE)
-set(CPACK_GENERATOR DEB)
-set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
-set(CPACK_DEBIAN_PACKAGE_SECTION science)
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3-h5py, python3-xarray, python3-pandas, python3-matplotlib")  # the package, the plots
-set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # Depends: from the binary's shared libraries (dpkg-shlibdeps)
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3-h5py, python3-matplotlib, parallel")
-set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
-include(CPack)
+install(DIRECTORY python/racsim DESTINATION ${RACSIM_PYTHON_DIR} FILES_MATCHING PATTERN "*.py" PATTERN __pycache__ EXCLUDE)
+include(scripts/packaging/packaging.cmake)
 
 option(RACSIM_BUILD_TESTS "Build the tests" ON)
 if(RACSIM_BUILD_TESTS)

@@ -63,26 +63,35 @@ target_include_directories(racsim_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_S
 # Installed as libracsim.a and exported as racsim::racsim (find_package(racsim)).
 set_target_properties(racsim_lib PROPERTIES OUTPUT_NAME racsim EXPORT_NAME racsim)
 add_library(racsim::racsim ALIAS racsim_lib)
-# HDF5, yaml-cpp, TinyXML: static or shared as lib/cmake/link_deps.cmake chose.
-target_link_libraries(racsim_lib PUBLIC Eigen3::Eigen racsim_yaml_cpp racsim_hdf5)
+racsim_fast_build(racsim_lib)
+# HDF5, yaml-cpp, TinyXML: static or shared as lib/cmake/link_deps.cmake chose; once installed,
+# as find_package(racsim) chooses them again on the consumer's machine (racsimDependencies.cmake).
+target_link_libraries(racsim_lib PUBLIC Eigen3::Eigen
+  $<BUILD_INTERFACE:racsim_yaml_cpp> $<BUILD_INTERFACE:racsim_hdf5>
+  $<INSTALL_INTERFACE:racsim::yaml_cpp> $<INSTALL_INTERFACE:racsim::hdf5>)
 # URDF: TinyXML reads the file (with the elements' line numbers) into urdfdom_headers' model types.
 target_include_directories(racsim_lib SYSTEM PRIVATE ${urdfdom_headers_INCLUDE_DIRS})
-target_link_libraries(racsim_lib PRIVATE racsim_tinyxml)
+target_link_libraries(racsim_lib PRIVATE $<BUILD_INTERFACE:racsim_tinyxml>
+                                 INTERFACE $<INSTALL_INTERFACE:racsim::tinyxml>)
 if(RACSIM_SANITIZE)  # an instrumented archive needs the sanitizers' runtime in whatever links it
   target_link_options(racsim_lib INTERFACE -fsanitize=address,undefined)
 endif()
 
 # ---- install: the library, its headers and the CMake package ----------------------------------
-# The link-choice targets go with it (racsim::racsim links them; they name the system's archives).
-install(TARGETS racsim_lib racsim_hdf5 racsim_yaml_cpp racsim_tinyxml EXPORT racsimTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+# The component `dev` (the package libracsim-dev). The link-choice targets are not exported: the
+# installed racsimDependencies.cmake (this folder's link_deps.cmake) defines them again where the
+# package is used, from that machine's libraries.
+install(TARGETS racsim_lib EXPORT racsimTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT dev
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY racsim/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/racsim FILES_MATCHING PATTERN "*.h")
-install(EXPORT racsimTargets NAMESPACE racsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/racsim)
+install(DIRECTORY racsim/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/racsim COMPONENT dev FILES_MATCHING PATTERN "*.h")
+install(EXPORT racsimTargets NAMESPACE racsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/racsim COMPONENT dev)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/racsimConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/racsimConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/racsim)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/racsimConfigVersion.cmake
                                  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/racsimConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/racsimConfigVersion.cmake
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/racsim)
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/racsim COMPONENT dev)
+install(FILES cmake/link_deps.cmake RENAME racsimDependencies.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/racsim
+        COMPONENT dev)

@@ -18,13 +18,25 @@
 #
 # Defines the interface targets racsim_hdf5, racsim_yaml_cpp and racsim_tinyxml; RACSIM_STATIC is
 # the option declared in the top CMakeLists.txt (before Boost is found).
+#
+# The same file is installed beside racsimConfig.cmake (as racsimDependencies.cmake): there,
+# with RACSIM_DEPS_IMPORTED set, find_package(racsim) makes the same choice on the consumer's
+# machine and defines the imported targets racsim::hdf5, racsim::yaml_cpp and racsim::tinyxml
+# that the exported racsim::racsim names, so no path of the build machine is in the
+# installed CMake package (it is relocatable).
 
-
-add_library(racsim_hdf5 INTERFACE)
-target_include_directories(racsim_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})
-target_compile_definitions(racsim_hdf5 INTERFACE ${HDF5_DEFINITIONS})
-add_library(racsim_yaml_cpp INTERFACE)
-add_library(racsim_tinyxml INTERFACE)
+if(RACSIM_DEPS_IMPORTED)
+  set(_p racsim::)
+  set(_kind INTERFACE IMPORTED)
+else()
+  set(_p racsim_)
+  set(_kind INTERFACE)
+endif()
+add_library(${_p}hdf5 ${_kind})
+target_include_directories(${_p}hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(${_p}hdf5 INTERFACE ${HDF5_DEFINITIONS})
+add_library(${_p}yaml_cpp ${_kind})
+add_library(${_p}tinyxml ${_kind})
 
 if(RACSIM_STATIC)
   # The static archive beside the shared libhdf5 that FindHDF5 found (Debian: .../hdf5/serial/).
@@ -48,18 +60,18 @@ if(RACSIM_STATIC)
   endforeach()
   find_package(Threads REQUIRED)
   # libhdf5_hl before libhdf5: the static linker resolves left to right.
-  target_link_libraries(racsim_hdf5 INTERFACE ${RACSIM_HDF5_HL_A} ${RACSIM_HDF5_A} ${RACSIM_SZ_A} ${RACSIM_AEC_A} ${RACSIM_Z_A}
+  target_link_libraries(${_p}hdf5 INTERFACE ${RACSIM_HDF5_HL_A} ${RACSIM_HDF5_A} ${RACSIM_SZ_A} ${RACSIM_AEC_A} ${RACSIM_Z_A}
                                               Threads::Threads ${CMAKE_DL_LIBS} m)
   get_target_property(_yaml_inc yaml-cpp INTERFACE_INCLUDE_DIRECTORIES)
   if(_yaml_inc)
-    target_include_directories(racsim_yaml_cpp SYSTEM INTERFACE ${_yaml_inc})
+    target_include_directories(${_p}yaml_cpp SYSTEM INTERFACE ${_yaml_inc})
   endif()
-  target_link_libraries(racsim_yaml_cpp INTERFACE ${RACSIM_YAML_CPP_A})
-  target_link_libraries(racsim_tinyxml INTERFACE ${RACSIM_TINYXML_A})
+  target_link_libraries(${_p}yaml_cpp INTERFACE ${RACSIM_YAML_CPP_A})
+  target_link_libraries(${_p}tinyxml INTERFACE ${RACSIM_TINYXML_A})
 else()
-  target_link_libraries(racsim_hdf5 INTERFACE ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES})
-  target_link_libraries(racsim_yaml_cpp INTERFACE yaml-cpp)
-  target_link_libraries(racsim_tinyxml INTERFACE tinyxml)
+  target_link_libraries(${_p}hdf5 INTERFACE ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES})
+  target_link_libraries(${_p}yaml_cpp INTERFACE yaml-cpp)
+  target_link_libraries(${_p}tinyxml INTERFACE tinyxml)
 endif()
 
 # The executable: fully static (see above); the tests and benchmarks link the
