@@ -36,14 +36,14 @@ find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(urdfdom_headers REQUIRED)  # header-only: the URDF model types
 include(lib/cmake/link_deps.cmake)
 
-# Build speed (docs/performance.md, "Build time"): the library's and the CLI's sources compiled as
+# Build speed (docs/performance.md, "Build time"): the library's sources compiled as
 # a few unity translation units (Eigen's templates parsed, instantiated and optimized once per
 # batch, not once per file), and optionally behind a precompiled header of Eigen and the standard
 # library. Neither changes a result bit (-ffp-contract=off, no fast-math: inlining across files
 # cannot change IEEE arithmetic); the tests still build file by file.
-option(RACSIM_UNITY "Compile racsim's library and CLI as unity batches" OFF)
+option(RACSIM_UNITY "Compile racsim's library as unity batches" ON)
 set(RACSIM_UNITY_BATCH 8 CACHE STRING "source files per unity batch")
-option(RACSIM_PCH "Precompile Eigen and the standard headers for the library and the CLI" OFF)
+option(RACSIM_PCH "Precompile Eigen and the standard headers for the library" OFF)
 function(racsim_fast_build target)
   if(RACSIM_UNITY)
     set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${RACSIM_UNITY_BATCH})
