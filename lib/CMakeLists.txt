@@ -64,6 +64,9 @@ target_include_directories(racsim_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_S
 set_target_properties(racsim_lib PROPERTIES OUTPUT_NAME racsim EXPORT_NAME racsim)
 add_library(racsim::racsim ALIAS racsim_lib)
 racsim_fast_build(racsim_lib)
+# The version changes with every commit: its file alone recompiles, not a unity batch.
+set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/generated/version.cpp
+                            ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # HDF5, yaml-cpp, TinyXML: static or shared as lib/cmake/link_deps.cmake chose; once installed,
 # as find_package(racsim) chooses them again on the consumer's machine (racsimDependencies.cmake).
 target_link_libraries(racsim_lib PUBLIC Eigen3::Eigen

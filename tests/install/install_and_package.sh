@@ -147,8 +147,14 @@ cmake --build "$tmp/consumer-deb" -j2 > /dev/null
 diff "$tmp/cli.txt" "$tmp/lib-deb.txt"
 # lintian: no error and no warning (scripts/bootstrap.sh --tests installs it; its overrides are
 # scripts/packaging/racsim.lintian-overrides).
-command -v lintian > /dev/null || { echo "lintian missing (scripts/bootstrap.sh --tests installs it)"; exit 1; }
-lintian --fail-on error,warning "$deb" "$dev" > "$tmp/lintian.txt" 2>&1 ||
-  { echo "lintian:"; grep -v 'running with root privileges' "$tmp/lintian.txt"; exit 1; }
+# The sanitizers' build (.ci/run's second pass) is instrumented and linked dynamically: not what
+# is shipped, so lintian judges only the release build's packages.
+if grep -q '^RACSIM_SANITIZE:BOOL=ON' "$build/CMakeCache.txt"; then
+  echo "lintian: not run on the packages of a RACSIM_SANITIZE build"
+else
+  command -v lintian > /dev/null || { echo "lintian missing (scripts/bootstrap.sh --tests installs it)"; exit 1; }
+  lintian --fail-on error,warning "$deb" "$dev" > "$tmp/lintian.txt" 2>&1 ||
+    { echo "lintian:"; grep -v 'running with root privileges' "$tmp/lintian.txt"; exit 1; }
+fi
 echo "installed tree and .debs: the consumer's max |e| equals racsim run's (from the prefix and from the"
 echo "unpacked libracsim-dev), the packaged racsim runs, its man page, completion and scripts work, lintian is clean"
