@@ -73,6 +73,8 @@ else()
   target_link_libraries(${_p}yaml_cpp INTERFACE yaml-cpp)
   target_link_libraries(${_p}tinyxml INTERFACE tinyxml)
 endif()
+unset(_p)
+unset(_kind)
 
 # The executable: fully static (see above); the tests and benchmarks link the
 # same archives but glibc and libstdc++ as usual.
