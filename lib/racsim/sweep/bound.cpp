@@ -41,10 +41,6 @@ std::string unbounded_reason(const RunOutcome& o, const BoundSpec& spec, const O
 }
 
 namespace {
-bool is_bounded(const RunOutcome& o, const BoundSpec& spec) { return unbounded_reason(o, spec).empty(); }
-}  // namespace
-
-namespace {
 
 /// The search over seeds (bound.h): three bisections per point, on k/N and on the two ends
 /// of its Wilson interval, every step's members of every search run in one batch.
