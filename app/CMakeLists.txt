@@ -1,4 +1,9 @@
-add_executable(racsim main.cpp cli.cpp)
+# The CLI: dispatch and help (cli.cpp), what the commands share (common.cpp), one file per
+# command (commands/<command>.cpp: `racsim bound` is commands/bound.cpp).
+add_executable(racsim main.cpp cli.cpp common.cpp
+  commands/run.cpp commands/check.cpp commands/analyze.cpp commands/sweep.cpp commands/merge.cpp
+  commands/bound.cpp commands/tune.cpp commands/ablate.cpp)
+target_include_directories(racsim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(racsim PRIVATE racsim_lib Boost::program_options)
 racsim_static_executable(racsim)
 # The binary lands at build/racsim so the README commands stay short.
