@@ -29,6 +29,7 @@ commands:
                    spectral radius, neutral directions, Floquet multipliers (docs/analysis.md)
 
   racsim <command> --help    options and examples of a command
+  racsim <command> --json    its result as one line of JSON (docs/output.md)
   racsim --version           version
 
 exit status: 0 ok, 1 failure (a bug: please report it), 2 bad input (file:line:column

@@ -139,6 +139,12 @@ void refuse_stdout(const std::string& out, const char* what) {
                      " cannot go to standard output (HDF5 is written with seeks); give a file name");
 }
 
+void refuse_json_with_stdout(bool json, const char* flag, const std::string& out) {
+  if (json && out == "-")
+    throw InputError(std::string("--json and ") + flag + " -: both would write standard output; give " + flag +
+                     " a file name, or leave --json out");
+}
+
 std::vector<std::string> inputs_of(const sim::Scenario& s, const std::string& source) {
   std::vector<std::string> in;
   if (!source.empty() && source[0] != '<') in.push_back(source);
@@ -243,9 +249,12 @@ std::function<void(const sweep::Progress&)> progress_printer(bool quiet, const c
   return [last, what](const sweep::Progress& p) {
     if (p.elapsed - *last < 0.2 && p.done < p.total) return;
     *last = p.elapsed;
-    const double eta = p.done ? p.elapsed / static_cast<double>(p.done) * static_cast<double>(p.total - p.done) : 0;
-    std::fprintf(stderr, "\r%s %zu/%zu done, %zu running, %zu failed, %.1f s, ETA %.0f s   ", what, p.done, p.total,
-                 p.running, p.failed, p.elapsed, eta);
+    // No ETA before the first result (it would say 0 s), nor at the end.
+    char eta[64] = "";
+    if (p.done && p.done < p.total)
+      std::snprintf(eta, sizeof eta, ", ETA %.0f s", p.elapsed / static_cast<double>(p.done) * static_cast<double>(p.total - p.done));
+    std::fprintf(stderr, "\r%s %zu/%zu done, %zu running, %zu diverged, %zu failed, %.1f s%s   ", what, p.done, p.total,
+                 p.running, p.diverged, p.failed, p.elapsed, eta);
     if (p.done == p.total) std::fprintf(stderr, "\n");
   };
 }

@@ -75,6 +75,8 @@ sim::Scenario load(const Common& c, std::string* source, std::optional<sim::RunL
 /// "-" means standard output for every output flag: the text outputs (bound's and ablate's CSV,
 /// tune's --write-scenario YAML) go there; HDF5 is written with seeks, so it cannot go to a pipe.
 void refuse_stdout(const std::string& out, const char* what);
+/// --json with `flag` - (a text output on standard output): both cannot have standard output.
+void refuse_json_with_stdout(bool json, const char* flag, const std::string& out);
 /// The files a run reads: no output may replace them.
 std::vector<std::string> inputs_of(const sim::Scenario& s, const std::string& source);
 /// The files a sweep reads: its scenario file and the URDF the scenario names.
@@ -105,7 +107,8 @@ void add_sweep_options(po::options_description& d, SweepArgs& a, bool logs);
 sweep::SweepSpec make_spec(const SweepArgs& a);
 /// The worker count of -j (0: one per core), and the checks of the pool's options.
 int jobs_or_cores(const SweepArgs& a);
-/// A live progress line on a terminal: done / running / failed, ETA.
+/// A live progress line on a terminal: done / running / diverged / failed, elapsed, and the ETA
+/// once a run has finished.
 std::function<void(const sweep::Progress&)> progress_printer(bool quiet, const char* what);
 
 /// --objective with --Q and --R (tune, ablate).

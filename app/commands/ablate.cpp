@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "json.h"
 #include "racsim/core/error.h"
 #include "racsim/core/strings.h"
 #include "racsim/design/ablate.h"
@@ -31,13 +32,15 @@ int cmd_ablate(const std::vector<std::string>& args) {
   SweepArgs a;
   design::AblateSpec spec;
   std::string out, objective = "rms_e", q, r;
+  bool json = false;
   po::options_description desc("ablate options");
   desc.add_options()("objective", po::value(&objective), "the index compared (default rms_e; terms as racsim tune's)")(
       "Q", po::value(&q), "quadratic: Q, diagonal (default 1)")("R", po::value(&r), "quadratic: R, diagonal (default 0)")(
       "factor", po::value(&spec.factor),
       "the elimination removes a block while the index stays within this factor of the full law's (default 2)")(
       "repeats", po::value(&spec.repeats), "timing runs per variant for the controller's time per step (default 5; 0: none)")(
-      "output,o", po::value(&out), "write the table as CSV");
+      "output,o", po::value(&out), "write the table as CSV (- for standard output)")(
+      "json", po::bool_switch(&json), "print the table as one line of JSON");
   add_limit_options(desc, a.limits, nullptr);
   add_pool_options(desc, a);
   if (!parse(args, desc, "ablate SCENARIO [options]", kAblateExamples, true, a.c)) return kOk;
@@ -49,6 +52,7 @@ int cmd_ablate(const std::vector<std::string>& args) {
   spec.base.limits = a.limits.limits(false);
   std::string target;
   const bool to_stdout = out == "-";  // the CSV on standard output, the table on standard error (as bound's)
+  refuse_json_with_stdout(json, "-o", out);
   if (!out.empty() && !to_stdout) target = output_for("-o", out, inputs_of(spec.base));
   sweep::PoolOptions pool;
   pool.jobs = jobs_or_cores(a);
@@ -58,7 +62,8 @@ int cmd_ablate(const std::vector<std::string>& args) {
   const std::string csv = design::ablate_csv(res);
   if (!target.empty()) io::write_file_atomically(target, csv);
   if (to_stdout) std::cout << csv << std::flush;
-  if (a.quiet) return kOk;
+  if (json) std::cout << json::ablate(spec, res, out) << "\n";
+  if (a.quiet || json) return kOk;
   std::ostream& os = to_stdout ? std::cerr : std::cout;
   os << "objective " << spec.objective.text() << "; full law " << format_short(res.full.objective, 5) << "\n";
   auto row = [&](const design::Variant& v) {

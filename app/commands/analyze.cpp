@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "json.h"
 #include "racsim/analysis/analyze.h"
 #include "racsim/analysis/report.h"
 #include "racsim/core/error.h"
@@ -92,7 +93,7 @@ int cmd_analyze(const std::vector<std::string>& args) {
   for (const auto& set : c.sets) src.overrides.push_back("--set " + set);
   if (!c.seed.empty()) src.overrides.push_back("--seed " + c.seed);
   analysis::write_analysis_h5(target, a, src);
-  if (json) std::cout << analysis::report_json(a, out) << "\n";
+  if (json) std::cout << json::analysis(a, out) << "\n";
   else if (!quiet) {
     for (const auto& line : analysis::report_lines(a)) std::cout << line << "\n";
     std::cout << "-> wrote " << out << "\n";

@@ -10,6 +10,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "json.h"
 #include "racsim/analysis/analyze.h"
 #include "racsim/core/error.h"
 #include "racsim/core/strings.h"
@@ -45,6 +46,7 @@ int cmd_bound(const std::vector<std::string>& args) {
   SweepArgs a;
   sweep::BoundSpec b;
   std::string out;
+  bool json = false;
   double drift_max = NAN, saturated_max = NAN, probability = NAN;  // NaN: not given
   po::options_description desc("bound options");
   desc.add_options()("param", po::value(&b.params)->composing(),
@@ -58,7 +60,8 @@ int cmd_bound(const std::vector<std::string>& args) {
       "probability", po::value(&probability),
       "with --seeds N: search where P(unbounded) over the N seeds crosses this, with its 95 % interval")(
       "output,o", po::value(&out), "write the result as CSV (- for standard output)")(
-      "max-bisections", po::value(&b.max_bisections), "rounds of bisection at most (default 200)");
+      "max-bisections", po::value(&b.max_bisections), "rounds of bisection at most (default 200)")(
+      "json", po::bool_switch(&json), "print the result of every point as one line of JSON");
   std::string predict;
   bool predict_only = false;
   analysis::AnalyzeOptions predict_opt;
@@ -108,6 +111,8 @@ int cmd_bound(const std::vector<std::string>& args) {
     throw InputError("--max-bisections " + std::to_string(b.max_bisections) + ": expected 1 to 10000");
   std::string target;
   const bool to_stdout = out == "-";  // the CSV on standard output, the per-point lines on standard error
+  refuse_json_with_stdout(json, "-o", out);
+  const bool text = !a.quiet && !json;  // the per-point lines
   b.sweep = make_spec(a);
   if (!out.empty() && !to_stdout) target = output_for("-o", out, inputs_of(b.sweep));
   if (drift_max < 0) throw InputError("bound: --drift-max must be >= 0, found " + format_number(drift_max));
@@ -200,7 +205,7 @@ int cmd_bound(const std::vector<std::string>& args) {
           << n(pr->unstable) << "," << m(pr->margin_lo) << "," << m(pr->margin_hi) << "," << pr->analyses << ","
           << pr->plant_steps;
     csv << "\n";
-    if (!a.quiet && pr)
+    if (text && pr)
       (to_stdout ? std::cerr : std::cout) << (r.values.empty() ? std::string() : join(r.values, " ") + ": ")
                                            << join(b.params, ", ") << " predicted ("
                                            << sweep::predict_criterion_name(*criterion) << ") "
@@ -212,7 +217,7 @@ int cmd_bound(const std::vector<std::string>& args) {
                                                          std::to_string(pr->analyses) + " analyses, " +
                                                          std::to_string(pr->plant_steps) + " plant steps)")
                                            << "\n";
-    if (!a.quiet && !predict_only) {
+    if (text && !predict_only) {
       const auto end = [](double x) { return std::isnan(x) ? std::string("beyond the range") : format_short(x, 6); };
       const std::string over =
           b.probability ? "P(unbounded) over " + std::to_string(b.sweep.seeds) + " seeds crosses " +
@@ -230,6 +235,10 @@ int cmd_bound(const std::vector<std::string>& args) {
   }
   if (!target.empty()) io::write_file_atomically(target, csv.str());
   if (to_stdout) std::cout << csv.str() << std::flush;
+  if (json)
+    std::cout << json::bound(b, rows, predicted, criterion ? sweep::predict_criterion_name(*criterion) : nullptr,
+                             !predict_only, out)
+              << "\n";
   int failed = 0;
   for (const auto& r : rows) failed += r.failed;
   if (failed > 0) {

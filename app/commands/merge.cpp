@@ -4,6 +4,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "json.h"
 #include "racsim/core/error.h"
 #include "racsim/io/output_file.h"
 #include "racsim/sweep/sweep.h"
@@ -13,11 +14,12 @@ namespace racsim::app {
 int cmd_merge(const std::vector<std::string>& args) {
   std::vector<std::string> shards;
   std::string out, max_runs;
-  bool help = false;
+  bool help = false, json = false;
   po::options_description desc("merge options");
   desc.add_options()("output,o", po::value(&out), "merged summary HDF5 (and .csv)")("help,h", po::bool_switch(&help),
                                                                                      "this help")(
-      "max-runs", po::value(&max_runs), "refuse a shard of a sweep of more runs (default 1000000)");
+      "max-runs", po::value(&max_runs), "refuse a shard of a sweep of more runs (default 1000000)")(
+      "json", po::bool_switch(&json), "print the counts and the outputs as one line of JSON");
   po::options_description all;
   all.add(desc);
   all.add_options()("shards", po::value(&shards)->composing());
@@ -51,7 +53,8 @@ int cmd_merge(const std::vector<std::string>& args) {
                      " runs are in no shard (first: " + std::to_string(missing.front()) + ")");
   sweep::write_table_h5(target, m);
   sweep::write_table_csv(csv, m);
-  print_counts(m, out);
+  if (json) std::cout << json::sweep(m, out, csv_path_of(out)) << "\n";
+  else print_counts(m, out);
   return runs_failed(m, out);
 }
 

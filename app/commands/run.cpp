@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "json.h"
 #include "racsim/core/error.h"
 #include "racsim/core/strings.h"
 #include "racsim/io/hdf5_writer.h"
@@ -42,35 +43,6 @@ and prints the statistics; members' time series only with --keep-runs DIR.
 The expect: statements then hold for every member, expect.ensemble for the
 ensemble.
 )";
-
-std::string json_number(double x) { return std::isfinite(x) ? format_number(x) : "null"; }
-std::string json_vec(const double* v, int n) {
-  std::string s = "[";
-  for (int i = 0; i < n; ++i) s += (i ? "," : "") + json_number(v[i]);
-  return s + "]";
-}
-std::string json_string(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      o += b;
-      continue;
-    }
-    o += c;
-  }
-  return o + "\"";
-}
-
-/// The "expect" value of a --json summary: null without an expect: section.
-std::string json_expect(bool has_expect, const std::vector<std::string>& fails) {
-  if (!has_expect) return "null";
-  std::string o = std::string("{\"passed\":") + (fails.empty() ? "true" : "false") + ",\"failed\":[";
-  for (std::size_t i = 0; i < fails.size(); ++i) o += (i ? "," : "") + json_string(fails[i]);
-  return o + "]}";
-}
 
 /// What `run --seeds N` takes besides the run's own options.
 struct EnsembleArgs {
@@ -195,22 +167,7 @@ int run_ensemble(const Common& c, const EnsembleArgs& e, std::string out, const 
       for (auto& f : sim::check_ensemble(*s.expect->ensemble, st)) fails.push_back(std::move(f));
   }
   if (json) {
-    std::cout << "{\"seeds\":" << spec.seeds << ",\"base_seed\":" << spec.base_seed << ",\"completed\":" << st.completed
-              << ",\"diverged\":" << st.diverged << ",\"failed\":" << st.failed
-              << ",\"p_diverged\":" << json_number(st.p_diverged) << ",\"p_diverged_interval\":["
-              << json_number(st.p_interval.lo) << "," << json_number(st.p_interval.hi) << "]";
-    for (std::size_t q = 0; q < sim::kQuantileLevels.size(); ++q) {
-      std::cout << ",\"" << sim::kQuantileNames[q] << "\":{";
-      bool comma = false;
-      sim::for_each_metric(st.quantile[q], [&](const char* name, int width, bool per_joint, const char*, const double* v) {
-        std::cout << (comma ? "," : "") << "\"" << name << "\":" << (per_joint ? json_vec(v, width) : json_number(*v));
-        comma = true;
-      });
-      std::cout << ",\"diverged_time\":" << json_number(st.diverged_time[q]) << "}";
-    }
-    std::cout << ",\"scenario\":" << json_string(s.name) << ",\"output\":" << json_string(out) << ",\"expect\":";
-    std::cout << json_expect(s.expect.has_value(), fails);
-    std::cout << "}\n";
+    std::cout << json::ensemble(s, spec, t, st, fails, out, csv_path_of(out)) << "\n";
   } else if (!quiet) {
     print_ensemble(std::cout, st, spec.base_seed, spec.seeds, t.joints == 1 && s.plant.type == "msd");
     std::vector<std::string> diverged;
@@ -280,16 +237,7 @@ int cmd_run(const std::vector<std::string>& args) {
     std::cerr << "racsim: note: expect.ensemble is about seeds: not checked on one run (racsim run --seeds "
               << (s.expect->ensemble->seeds ? std::to_string(*s.expect->ensemble->seeds) : std::string("N")) << ")\n";
   if (json) {
-    std::cout << "{\"status\":" << json_string(sim::status_name(r.status))
-              << ",\"diverged_time\":" << (r.status == sim::Status::diverged ? json_number(r.diverged_time) : "null")
-              << ",\"reason\":" << (r.reason.empty() ? "null" : json_string(r.reason));
-    sim::for_each_metric(m, [&](const char* name, int width, bool per_joint, const char*, const double* v) {
-      std::cout << ",\"" << name << "\":" << (per_joint ? json_vec(v, width) : json_number(*v));
-    });
-    std::cout << ",\"steps\":" << r.steps << ",\"substeps\":" << r.substeps << ",\"seed\":" << r.seed
-              << ",\"scenario\":" << json_string(s.name) << ",\"output\":" << json_string(out) << ",\"expect\":";
-    std::cout << json_expect(s.expect.has_value(), fails);
-    std::cout << "}\n";
+    std::cout << json::run(s, r, fails, source, out) << "\n";
   } else if (!quiet) {
     std::string status = sim::status_name(r.status);
     if (r.status == sim::Status::diverged)

@@ -1,9 +1,11 @@
 // racsim sweep SCENARIO --grid ...: a grid of variations on the worker pool; its summary (HDF5 + CSV).
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 
 #include "commands.h"
 #include "common.h"
+#include "json.h"
 #include "racsim/core/error.h"
 #include "racsim/core/strings.h"
 #include "racsim/io/output_file.h"
@@ -33,22 +35,56 @@ seed splitmix64(seed + member), the same at every point); SWEEP.h5 then has
 /points: per point P(diverged), its Wilson 95 % interval, metric quantiles.
 )";
 
+/// --shard slurm: this task's shard of a Slurm job array, from what Slurm sets in each task:
+/// shard (SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN) / step + 1 of SLURM_ARRAY_TASK_COUNT, with
+/// the step SLURM_ARRAY_TASK_STEP (1 when unset). An array that is no evenly spaced range
+/// (--array 1,3,8: SLURM_ARRAY_TASK_MAX tells) has no such numbering, and is refused.
+std::string slurm_shard() {
+  auto get = [](const char* name, bool required) -> long {
+    const char* v = std::getenv(name);
+    if (!v || !*v) {
+      if (!required) return -1;
+      throw InputError(std::string("--shard slurm: ") + name + " is not set (SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_MIN "
+                       "and SLURM_ARRAY_TASK_COUNT are, in a task of a job array: sbatch --array; elsewhere give "
+                       "--shard i/N)");
+    }
+    const std::string s = v;
+    if (s.size() > 9 || s.find_first_not_of("0123456789") != std::string::npos)
+      throw InputError(std::string("--shard slurm: ") + name + "=" + s + ": expected a whole number");
+    return std::stol(s);
+  };
+  const long id = get("SLURM_ARRAY_TASK_ID", true), min = get("SLURM_ARRAY_TASK_MIN", true),
+             count = get("SLURM_ARRAY_TASK_COUNT", true), max = get("SLURM_ARRAY_TASK_MAX", false);
+  long step = get("SLURM_ARRAY_TASK_STEP", false);
+  if (step < 1) step = 1;
+  const std::string task = "SLURM_ARRAY_TASK_ID=" + std::to_string(id) + ", _MIN=" + std::to_string(min) +
+                           ", _COUNT=" + std::to_string(count) +
+                           (max >= 0 ? ", _MAX=" + std::to_string(max) : std::string()) + ", step " + std::to_string(step);
+  if (count < 1 || id < min || (id - min) % step != 0 || (id - min) / step >= count ||
+      (max >= 0 && min + (count - 1) * step != max))
+    throw InputError("--shard slurm: " + task + ": not a task of an evenly spaced array (--array A-B or A-B:S); "
+                     "give --shard i/N (scripts/slurm_sweep.sh numbers the tasks of any array)");
+  return std::to_string((id - min) / step + 1) + "/" + std::to_string(count);
+}
+
 }  // namespace
 
 int cmd_sweep(const std::vector<std::string>& args) {
   SweepArgs a;
   std::string out, shard = "1/1", keep, max_checks;
-  bool resume = false, dry_run = false, margin = false;
+  bool resume = false, dry_run = false, margin = false, json = false;
   po::options_description desc("sweep options");
   desc.add_options()("output,o", po::value(&out), "summary HDF5 file (and .csv beside it); required")(
-      "shard", po::value(&shard), "run shard i of N (i/N): the runs with index mod N = i - 1")(
+      "shard", po::value(&shard), "run shard i of N (i/N): the runs with index mod N = i - 1; slurm: the shard of "
+                                  "this task of a Slurm job array (SLURM_ARRAY_TASK_ID, _MIN, _COUNT)")(
       "resume", po::bool_switch(&resume), "keep the finished runs of -o (or its journal) and run the rest")(
       "keep-runs", po::value(&keep), "write every run's HDF5 file into this folder")(
       "dry-run", po::bool_switch(&dry_run), "check every point and the outputs, run nothing")(
       "max-checks", po::value(&max_checks), "with --dry-run: refuse to check more points (default 100000)")(
       "margin", po::bool_switch(&margin),
       "also analyse every run (racsim analyze's defaults, noise-free): its lambda_star (1/s; the margin is "
-      "-lambda_star), resolution (1/s) and frozen rho_max become columns (about 26 times a run's cost)");
+      "-lambda_star), resolution (1/s) and frozen rho_max become columns (about 26 times a run's cost)")(
+      "json", po::bool_switch(&json), "print the counts and the outputs as one line of JSON");
   add_sweep_options(desc, a, true);
   if (!parse(args, desc, "sweep SCENARIO --grid PATH=VALUES... -o SWEEP.h5 [options]", kSweepExamples, true, a.c))
     return kOk;
@@ -59,6 +95,10 @@ int cmd_sweep(const std::vector<std::string>& args) {
   spec.keep_runs_dir = keep;
   spec.limits = a.limits.limits(!keep.empty());
   spec.margin = margin;
+  if (shard == "slurm") {
+    shard = slurm_shard();
+    if (!a.quiet) std::cerr << "racsim: --shard slurm: shard " << shard << "\n";
+  }
   const auto [shard_i, shard_n] = sweep::parse_shard(shard);
   const int jobs = jobs_or_cores(a);
   const std::vector<std::string> inputs = inputs_of(spec);
@@ -75,7 +115,8 @@ int cmd_sweep(const std::vector<std::string>& args) {
                        format_number(limit) + " (raise it with --max-checks N; a check takes about 0.3 ms per point)");
     const auto mine = sweep::shard_indices(sweep::run_count(spec), shard_i, shard_n);
     if (const std::string w = sweep::validate(spec, mine, jobs); !w.empty()) std::cerr << "racsim: warning: " << w << "\n";
-    if (!a.quiet) std::cout << mine.size() << " of " << sweep::run_count(spec) << " runs checked: valid -> would write " << out << "\n";
+    if (json) std::cout << json::dry_run(mine.size(), sweep::run_count(spec), shard, out) << "\n";
+    else if (!a.quiet) std::cout << mine.size() << " of " << sweep::run_count(spec) << " runs checked: valid -> would write " << out << "\n";
     return kOk;
   }
   if (!keep.empty()) prepare_keep_runs(keep);  // every check done: now the folder
@@ -91,7 +132,8 @@ int cmd_sweep(const std::vector<std::string>& args) {
   const sweep::SweepTable t = sweep::execute(spec, eo);
   if (!keep.empty()) io::remove_stale_temps(keep);  // of runs killed for their timeout
   write_summary(target, csv, t);
-  if (!a.quiet) print_counts(t, out);
+  if (json) std::cout << json::sweep(t, out, csv_path_of(out)) << "\n";
+  else if (!a.quiet) print_counts(t, out);
   return runs_failed(t, out);
 }
 

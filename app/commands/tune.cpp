@@ -2,7 +2,6 @@
 // each generation on the worker pool (docs/design.md).
 #include <unistd.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -11,6 +10,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "json.h"
 #include "racsim/core/error.h"
 #include "racsim/core/strings.h"
 #include "racsim/design/tune.h"
@@ -46,11 +46,15 @@ std::function<void(const design::TuneProgress&)> tune_progress_printer(bool quie
     const bool batch_done = p.batch.done == p.batch.total;
     if (p.elapsed - *last < 0.2 && !batch_done) return;
     *last = p.elapsed;
-    const double per_point = p.evals_done ? p.elapsed / static_cast<double>(p.evals_done) : 0;
-    std::fprintf(stderr, "\rtune generation %d: %zu/%zu runs done, %zu running; %zu/%zu points, best %s, %.1f s, ETA <= %.0f s   ",
-                 p.generation, p.batch.done, p.batch.total, p.batch.running, p.evals_done, p.max_evals,
-                 std::isnan(p.best) ? "none yet" : format_short(p.best, 5).c_str(), p.elapsed,
-                 per_point * static_cast<double>(p.max_evals - std::min(p.max_evals, p.evals_done)));
+    char eta[64] = "";  // none before the first point is scored (it would say 0 s), nor at the end
+    if (p.evals_done && p.evals_done < p.max_evals)
+      std::snprintf(eta, sizeof eta, ", ETA <= %.0f s",
+                    p.elapsed / static_cast<double>(p.evals_done) *
+                        static_cast<double>(p.max_evals - p.evals_done));
+    std::fprintf(stderr, "\rtune generation %d: %zu/%zu runs done, %zu running, %zu diverged, %zu failed; %zu/%zu points, best %s, %.1f s%s   ",
+                 p.generation, p.batch.done, p.batch.total, p.batch.running, p.batch.diverged, p.batch.failed,
+                 p.evals_done, p.max_evals, std::isnan(p.best) ? "none yet" : format_short(p.best, 5).c_str(), p.elapsed,
+                 eta);
   };
 }
 
@@ -62,7 +66,7 @@ int cmd_tune(const std::vector<std::string>& args) {
   std::vector<std::string> params;
   std::string out, write_scenario, objective = "rms_e", q, r, aggregate = "worst", start = "scenario", opt_seed;
   double drift_max = HUGE_VAL, saturated_max = HUGE_VAL;  // infinite: no constraint
-  bool resume = false;
+  bool resume = false, json = false;
   po::options_description desc("tune options");
   desc.add_options()("param", po::value(&params)->composing(),
                      "a tuned key and its range: PATH=lin(a,b) or PATH=log(a,b) (repeatable; required)")(
@@ -82,6 +86,7 @@ int cmd_tune(const std::vector<std::string>& args) {
       "output,o", po::value(&out), "HDF5 file of every evaluation and the best point (required)")(
       "write-scenario", po::value(&write_scenario), "write the scenario with the best point's values as YAML")(
       "resume", po::bool_switch(&resume), "replay the journal of an interrupted tune of -o, then go on")(
+      "json", po::bool_switch(&json), "print the search's result and the best point as one line of JSON")(
       "max-runs", po::value(&a.max_runs), "refuse a search of more runs, generations x population x seeds (default 1000000)");
   add_limit_options(desc, a.limits, nullptr);
   add_pool_options(desc, a);
@@ -123,6 +128,7 @@ int cmd_tune(const std::vector<std::string>& args) {
   const std::string target = output_for("-o", out, inputs);
   std::string yaml_target;
   const bool yaml_to_stdout = write_scenario == "-";  // the YAML on standard output, the summary on standard error
+  refuse_json_with_stdout(json, "--write-scenario", write_scenario);
   if (!write_scenario.empty() && !yaml_to_stdout) {
     yaml_target = output_for("--write-scenario", write_scenario, inputs);
     io::check_distinct({{"-o " + out, target}, {"--write-scenario " + write_scenario, yaml_target}});
@@ -150,7 +156,8 @@ int cmd_tune(const std::vector<std::string>& args) {
   for (const auto& e : res.evals)
     for (const auto& m : e.members)
       failed += m.status == sweep::RunStatus::failed || m.status == sweep::RunStatus::timed_out;
-  if (!a.quiet) {
+  if (json) std::cout << json::tune(t, res, failed, out, write_scenario) << "\n";
+  else if (!a.quiet) {
     std::ostream& os = yaml_to_stdout ? std::cerr : std::cout;
     os << res.evals.size() << " points, " << res.runs_run + res.runs_replayed << " runs ("
               << res.runs_replayed << " replayed from the journal), " << res.generations << " generations: "

@@ -4,12 +4,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>  // header-only: what parses the --json documents here
 #include <regex>
+#include <set>
 #include <sstream>
 
 namespace {
@@ -21,6 +25,16 @@ struct Out {
   std::string text;  // stdout and stderr
 };
 
+/// What a shell command prints on standard output, and its exit status.
+Out shell(const std::string& cmd) {
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string text;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, p)) text.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
+}
+
 class Cli : public ::testing::Test {
  protected:
   fs::path dir = fs::temp_directory_path() / ("racsim_cli_" + std::to_string(::getpid()) + "_" +
@@ -28,15 +42,7 @@ class Cli : public ::testing::Test {
   void SetUp() override { fs::create_directories(dir); }
   void TearDown() override { fs::remove_all(dir); }
 
-  Out run(const std::string& args) {
-    const std::string cmd = "cd '" + dir.string() + "' && '" RACSIM_BINARY "' " + args + " 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    std::string text;
-    char buf[4096];
-    while (std::size_t n = fread(buf, 1, sizeof buf, p)) text.append(buf, n);
-    const int status = pclose(p);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text};
-  }
+  Out run(const std::string& args) { return shell("cd '" + dir.string() + "' && '" RACSIM_BINARY "' " + args + " 2>&1"); }
   void write(const std::string& name, const std::string& text) { std::ofstream(dir / name) << text; }
   std::vector<std::string> files() {
     std::vector<std::string> out;
@@ -712,6 +718,258 @@ TEST_F(Cli, VersionAndHelpTakeNoArgument) {
     EXPECT_EQ(o.code, 2) << args;
     EXPECT_NE(o.text.find("takes no argument"), std::string::npos) << o.text;
   }
+}
+
+}  // namespace
+
+// Issue 21: --json on every command, through one serializer (app/json.cpp); -o - the same in
+// every command; the progress line; --shard slurm.
+
+namespace {
+
+using Json = nlohmann::ordered_json;  // the keys in the order racsim wrote them
+
+/// Standard output alone (standard error to a file), its exit status.
+Out run_stdout(const fs::path& dir, const std::string& args) {
+  const Out o = shell("cd '" + dir.string() + "' && '" RACSIM_BINARY "' " + args + " 2>stderr.txt");
+  fs::remove(dir / "stderr.txt");
+  return o;
+}
+
+/// The one JSON document of a command's standard output: one line, parsed (a failure names the text).
+Json one_document(const Out& o) {
+  EXPECT_EQ(std::count(o.text.begin(), o.text.end(), '\n'), 1) << o.text;
+  EXPECT_EQ(o.text.back(), '\n') << o.text;
+  try {
+    return Json::parse(o.text);
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << e.what() << ": " << o.text;
+    return Json::object();
+  }
+}
+
+std::string version_text(const fs::path& dir) {
+  std::string v = run_stdout(dir, "--version").text;  // "racsim X.Y.Z...\n"
+  return v.substr(7, v.size() - 8);
+}
+
+const std::string kDual = RACSIM_SOURCE_DIR "/scenarios/thesis/ch3_slotine_dual_zero_P5.yaml";
+
+TEST_F(Cli, EveryCommandPrintsOneJsonDocumentWithItsResultOutputsAndVersion) {
+  const std::string version = version_text(dir);
+  // check: the report, its warnings, the resolved scenario with --resolved.
+  Json j = one_document(run_stdout(dir, "check " RACSIM_SOURCE_DIR "/scenarios/serial/puma560_slotine_li.yaml --json --resolved"));
+  EXPECT_EQ(j["valid"], true);
+  EXPECT_EQ(j["scenario"], "puma560_slotine_li");
+  EXPECT_NE(j["report"][0].get<std::string>().find(": valid"), std::string::npos) << j["report"][0];
+  EXPECT_EQ(j["warnings"][0], "link link1: zero mass") << j["warnings"];
+  EXPECT_NE(j["resolved"].get<std::string>().find("plant:"), std::string::npos);
+  EXPECT_EQ(j["racsim_version"], version);
+  EXPECT_TRUE(files().empty());
+  // sweep: the counts of the text line, the outputs; exit 5 and the JSON when runs time out.
+  Out o = run_stdout(dir, "sweep " + kDual + " --set duration=1 --grid 'controller.adaptation.P=1,20' -j 2 --json -o s.h5");
+  EXPECT_EQ(o.code, 0) << o.text;
+  j = one_document(o);
+  EXPECT_EQ(j["runs"], 2);
+  EXPECT_EQ(j["completed"], 1);
+  EXPECT_EQ(j["diverged"], 1);
+  EXPECT_EQ(j["failed"], 0);
+  EXPECT_EQ(j["timed_out"], 0);
+  EXPECT_EQ(j["paths"], Json::array({"controller.adaptation.P"}));
+  EXPECT_EQ(j["output"], "s.h5");
+  EXPECT_EQ(j["csv"], "s.csv");
+  EXPECT_EQ(j["racsim_version"], version);
+  o = run_stdout(dir, "sweep " + kThesis + " --set duration=200 --grid controller.adaptation.P=1,2 --timeout 0.001 --json -o t.h5");
+  EXPECT_EQ(o.code, 5) << o.text;
+  EXPECT_EQ(one_document(o)["timed_out"], 2);
+  // merge: the same document for the joined shards; the dry run says what it checked.
+  for (const char* sh : {"1/2", "2/2"})
+    ASSERT_EQ(run("sweep " + kDual + " --set duration=1 --grid 'controller.adaptation.P=1,20' -q --shard " + sh +
+                  " -o sh" + sh[0] + ".h5").code, 0);
+  j = one_document(run_stdout(dir, "merge sh1.h5 sh2.h5 --json -o m.h5"));
+  EXPECT_EQ(j["runs"], 2);
+  EXPECT_EQ(j["diverged"], 1);
+  EXPECT_EQ(j["output"], "m.h5");
+  j = one_document(run_stdout(dir, "sweep " + kDual + " --grid 'controller.adaptation.P=1,2,3' --shard 1/2 --dry-run --json -o d.h5"));
+  EXPECT_EQ(j["checked"], 2);
+  EXPECT_EQ(j["total_runs"], 3);
+  EXPECT_FALSE(fs::exists(dir / "d.h5"));
+  // bound: each grid point's critical value, as the CSV has it.
+  o = run_stdout(dir, "bound " + kDual + " --set duration=2 --param controller.adaptation.P --lo 1 --hi 40 --log --rtol 0.05 "
+                      "--grid controller.tasks.feedforward.period=0.01 --json -o b.csv");
+  EXPECT_EQ(o.code, 0) << o.text;
+  j = one_document(o);
+  EXPECT_EQ(j["param"], Json::array({"controller.adaptation.P"}));
+  EXPECT_EQ(j["grid"][0]["path"], "controller.tasks.feedforward.period");
+  EXPECT_EQ(j["grid"][0]["units"], "s");
+  ASSERT_EQ(j["points"].size(), 1u);
+  const Json& p = j["points"][0];
+  EXPECT_EQ(p["values"]["controller.tasks.feedforward.period"], 0.01);
+  EXPECT_GT(p["critical"].get<double>(), 7) << p;
+  EXPECT_LT(p["critical"].get<double>(), 8) << p;
+  EXPECT_LT(p["bounded"].get<double>(), p["unbounded"].get<double>());
+  EXPECT_TRUE(p["predicted"].is_null() || !p.contains("predicted"));
+  const auto row = csv_row((dir / "b.csv").string(), 0);
+  EXPECT_EQ(p["critical"].get<double>(), std::stod(row.at("critical")));  // the same number, every digit
+  EXPECT_EQ(j["output"], "b.csv");
+  // tune: the search and its best point.
+  o = run_stdout(dir, "tune " + kPd + " --set duration=0.5 --param 'controller.feedback.K1=log(1,100)' --popsize 2 "
+                      "--max-evals 4 -j 2 --json -o t.h5 --write-scenario tuned.yaml");
+  EXPECT_EQ(o.code, 0) << o.text;
+  j = one_document(o);
+  EXPECT_EQ(j["points"], 4);
+  EXPECT_EQ(j["runs"], 4);
+  EXPECT_EQ(j["generations"], 2);
+  EXPECT_TRUE(j["best"]["feasible"].get<bool>()) << j;
+  EXPECT_TRUE(j["best"]["values"]["controller.feedback.K1"].is_number()) << j;
+  EXPECT_EQ(j["output"], "t.h5");
+  EXPECT_EQ(j["scenario_output"], "tuned.yaml");
+  // ablate: the full law and each removal, the controller time per step in s (null without timing).
+  o = run_stdout(dir, "ablate " + kPd + " --set duration=0.5 --repeats 0 --json -o a.csv");
+  EXPECT_EQ(o.code, 0) << o.text;
+  j = one_document(o);
+  EXPECT_EQ(j["full"]["variant"], "full");
+  EXPECT_EQ(j["full"]["status"], "completed");
+  EXPECT_EQ(j["full"]["ratio"], 1);
+  EXPECT_TRUE(j["full"]["controller_time"].is_null());
+  EXPECT_TRUE(j["full"]["max_abs_e"].is_array());
+  EXPECT_EQ(j["single"].size(), j["blocks"].size());
+  EXPECT_EQ(j["output"], "a.csv");
+  EXPECT_TRUE(fs::exists(dir / "a.csv"));
+}
+
+// The field names and their order that run --json printed before the serializer (the Python
+// package and scripts read them), then the new ones; NaN and infinities are null.
+TEST_F(Cli, RunAndAnalyzeJsonKeepTheirFieldsAndWriteNonFiniteNumbersAsNull) {
+  Json j = one_document(run_stdout(dir, "run " + kThesis + " --set duration=0.2 --json -o r.h5"));
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : j.items()) keys.push_back(k);
+  const std::vector<std::string> before = {"status", "diverged_time", "reason", "max_abs_e", "rms_e", "max_abs_u"};
+  ASSERT_GE(keys.size(), before.size());
+  EXPECT_EQ(std::vector<std::string>(keys.begin(), keys.begin() + before.size()), before);
+  EXPECT_EQ(std::set<std::string>(keys.begin(), keys.end()).size(), keys.size());
+  for (const char* k : {"steps", "substeps", "seed", "scenario", "output", "expect", "source", "racsim_version"})
+    EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k;
+  EXPECT_EQ(keys.back(), "racsim_version");
+  EXPECT_TRUE(j["diverged_time"].is_null());
+  EXPECT_TRUE(j["reason"].is_null());
+  EXPECT_EQ(j["steps"], 400);
+  // Every member diverges: no completed member, so every quantile of a metric is NaN: null.
+  const Out e = run_stdout(dir, "run " + kNoisy + " --set duration=0.3 --set 'expect={}' --set limits.e_max=1e-9 --seeds 3 -j 2 --json -o e.h5");
+  EXPECT_EQ(e.code, 0) << e.text;
+  j = one_document(e);
+  EXPECT_EQ(j["diverged"], 3);
+  EXPECT_EQ(j["q50"]["max_abs_e"], Json::array({nullptr, nullptr})) << j["q50"];
+  EXPECT_EQ(j["diverged_seeds"].size(), 3u);
+  EXPECT_EQ(j["csv"], "e.csv");
+  // analyze: its fields; a stable loop's rho_first_unstable is null.
+  j = one_document(run_stdout(dir, "analyze " RACSIM_SOURCE_DIR "/scenarios/analysis/msd_pd_delay.yaml --set duration=2 --json -o a.h5"));
+  EXPECT_EQ(j.begin().key(), "stable");
+  EXPECT_EQ(j["stable"], true);
+  EXPECT_TRUE(j["rho_first_unstable"].is_null());
+  for (const char* k : {"verdict", "margin", "lambda_star", "resolution", "neutral", "rho_max", "exponents", "output"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["margin"].get<double>(), -j["lambda_star"].get<double>());
+}
+
+// "-" is standard output for a text output and refused for HDF5 in every command; --json and a
+// text output on standard output cannot share it.
+TEST_F(Cli, DashMeansTheSameInEveryCommand) {
+  for (const std::string& cmd : {"analyze " + kThesis + " -o -", "tune " + kPd + " --param 'controller.lambda=log(1,10)' -o -",
+                                 "run " + kNoisy + " --seeds 2 -o -"}) {
+    const Out e = run(cmd);
+    EXPECT_EQ(e.code, 2) << cmd << ": " << e.text;
+    EXPECT_NE(e.text.find("cannot go to standard output"), std::string::npos) << e.text;
+  }
+  for (const std::string& cmd :
+       {"bound " + kDual + " --param controller.adaptation.P --lo 1 --hi 2 --json -o -",
+        "ablate " + kPd + " --json -o -",
+        "tune " + kPd + " --param 'controller.lambda=log(1,10)' -o t.h5 --write-scenario - --json"}) {
+    const Out e = run(cmd);
+    EXPECT_EQ(e.code, 2) << cmd << ": " << e.text;
+    EXPECT_NE(e.text.find("--json and "), std::string::npos) << e.text;
+    EXPECT_NE(e.text.find(" -: both would write standard output"), std::string::npos) << e.text;
+  }
+  EXPECT_TRUE(files().empty());
+}
+
+// --shard slurm: the task's shard from SLURM_ARRAY_TASK_ID, _MIN and _COUNT (and the step).
+TEST_F(Cli, ShardSlurmReadsTheArrayTasksVariables) {
+  struct Env {
+    const char* id;
+    const char* min;
+    const char* count;
+    const char* max;
+    const char* step;
+  };
+  auto with_env = [&](const Env& e, const std::string& args, bool stdout_only = false) {
+    const std::pair<const char*, const char*> vars[] = {{"SLURM_ARRAY_TASK_ID", e.id}, {"SLURM_ARRAY_TASK_MIN", e.min},
+                                                        {"SLURM_ARRAY_TASK_COUNT", e.count}, {"SLURM_ARRAY_TASK_MAX", e.max},
+                                                        {"SLURM_ARRAY_TASK_STEP", e.step}};
+    for (const auto& [k, v] : vars)
+      if (v) ::setenv(k, v, 1);
+      else ::unsetenv(k);
+    const Out o = stdout_only ? run_stdout(dir, args) : run(args);
+    for (const auto& [k, v] : vars) ::unsetenv(k);
+    return o;
+  };
+  const std::string sweep = "sweep " + kThesis + " --grid duration=0.1,0.2,0.3,0.4,0.5,0.6,0.7 --shard slurm --dry-run ";
+  // --array 4-6: task 5 is shard 2 of 3 (runs 1 and 4); --array 0-12:4 (0, 4, 8, 12): task 8 is 3 of 4 (run 2, 6).
+  Out o = with_env({"5", "4", "3", "6", nullptr}, sweep + "--json -o w.h5", true);
+  ASSERT_EQ(o.code, 0) << o.text;
+  Json j = one_document(o);
+  EXPECT_EQ(j["shard"], "2/3");
+  EXPECT_EQ(j["checked"], 2);
+  o = with_env({"8", "0", "4", "12", "4"}, sweep + "--json -o w.h5", true);
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_EQ(one_document(o)["shard"], "3/4");
+  // The shard it ran is the one --shard i/N names: the same rows.
+  ASSERT_EQ(with_env({"5", "4", "3", nullptr, nullptr}, "sweep " + kThesis + " --set duration=0.1 "
+                     "--grid controller.adaptation.P=1,2,3,4,5 --shard slurm -q -o a.h5").code, 0);
+  ASSERT_EQ(run("sweep " + kThesis + " --set duration=0.1 --grid controller.adaptation.P=1,2,3,4,5 --shard 2/3 -q -o b.h5").code, 0);
+  for (std::size_t r = 0; r < 2; ++r) {
+    auto a = csv_row((dir / "a.csv").string(), r), b = csv_row((dir / "b.csv").string(), r);
+    a.erase("wall_time"), b.erase("wall_time");
+    EXPECT_EQ(a, b) << r;
+    EXPECT_FALSE(a.empty());
+  }
+  // Outside a job array: the variables named, exit 2, nothing written.
+  o = with_env({nullptr, nullptr, nullptr, nullptr, nullptr}, sweep + "-o x.h5");
+  EXPECT_EQ(o.code, 2) << o.text;
+  EXPECT_NE(o.text.find("--shard slurm: SLURM_ARRAY_TASK_ID is not set (SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_MIN and "
+                        "SLURM_ARRAY_TASK_COUNT are, in a task of a job array"), std::string::npos) << o.text;
+  o = with_env({"3", "1", nullptr, nullptr, nullptr}, sweep + "-o x.h5");
+  EXPECT_EQ(o.code, 2) << o.text;
+  EXPECT_NE(o.text.find("SLURM_ARRAY_TASK_COUNT is not set"), std::string::npos) << o.text;
+  // --array 1,3,8: no shard numbering from MIN and COUNT.
+  o = with_env({"3", "1", "3", "8", "1"}, sweep + "-o x.h5");
+  EXPECT_EQ(o.code, 2) << o.text;
+  EXPECT_NE(o.text.find("not a task of an evenly spaced array"), std::string::npos) << o.text;
+  o = with_env({"x", "1", "3", nullptr, nullptr}, sweep + "-o x.h5");
+  EXPECT_EQ(o.code, 2) << o.text;
+  EXPECT_NE(o.text.find("SLURM_ARRAY_TASK_ID=x: expected a whole number"), std::string::npos) << o.text;
+  EXPECT_FALSE(fs::exists(dir / "x.h5"));
+}
+
+// The progress line on a terminal (script(1) gives racsim one): diverged runs counted, and no
+// ETA before a run has finished (it said "ETA 0 s").
+TEST_F(Cli, ProgressLineCountsDivergedRunsAndHasNoEtaBeforeAResult) {
+  if (std::system("command -v script > /dev/null") != 0) GTEST_SKIP() << "no script(1) here";
+  const std::string cmd = "cd '" + dir.string() + "' && script -qec \"'" RACSIM_BINARY "' sweep " + kDual +
+                          " --set duration=1 --grid controller.adaptation.P=20,1 -j 1 -o s.h5\" /dev/null";
+  const Out o = shell(cmd);
+  ASSERT_EQ(o.code, 0) << o.text;
+  const std::string& text = o.text;
+  std::vector<std::string> lines;  // the progress line's states, \r apart
+  std::stringstream ss(text);
+  for (std::string l; std::getline(ss, l, '\r');)
+    if (l.find("sweep ") != std::string::npos) lines.push_back(l);
+  ASSERT_FALSE(lines.empty()) << text;
+  EXPECT_NE(lines.front().find("sweep 0/2 done, 1 running, 0 diverged, 0 failed, "), std::string::npos) << text;
+  for (const auto& l : lines)
+    if (l.find(" 0/2 done") != std::string::npos || l.find(" 2/2 done") != std::string::npos)
+      EXPECT_EQ(l.find("ETA"), std::string::npos) << l;
+  EXPECT_NE(text.find("sweep 2/2 done, 0 running, 1 diverged, 0 failed, "), std::string::npos) << text;
 }
 
 }  // namespace

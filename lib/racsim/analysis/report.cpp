@@ -1,7 +1,6 @@
 #include "racsim/analysis/report.h"
 
 #include <cmath>
-#include <sstream>
 
 #include "racsim/core/strings.h"
 #include "racsim/core/version.h"
@@ -17,20 +16,6 @@ std::string num(double x) {
   if (std::isinf(x)) return x > 0 ? "+inf" : "-inf";
   return format_short(x, 5);
 }
-std::string jnum(double x) { return std::isfinite(x) ? format_number(x) : "null"; }
-std::string jstr(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\', o += c;
-    else if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      o += b;
-    } else o += c;
-  }
-  return o + "\"";
-}
-
 }  // namespace
 
 std::vector<std::string> report_lines(const Analysis& a) {
@@ -74,26 +59,6 @@ std::vector<std::string> report_lines(const Analysis& a) {
                 "their one-sided derivative was taken (" + std::to_string(a.kinks) + " columns)");
   L.push_back("cost         " + std::to_string(a.plant_steps) + " plant steps, " + num(a.seconds) + " s CPU");
   return L;
-}
-
-std::string report_json(const Analysis& a, const std::string& output) {
-  std::ostringstream o;
-  o << "{\"stable\":" << (a.stable() ? "true" : "false") << ",\"verdict\":" << jstr(a.verdict())
-    << ",\"margin\":" << jnum(-a.largest_non_neutral) << ",\"lambda_star\":" << jnum(a.largest_non_neutral)
-    << ",\"lambda_max\":" << jnum(a.largest) << ",\"lambda_loop\":" << jnum(a.largest_loop) << ",\"resolution\":" << jnum(a.resolution)
-    << ",\"convergence\":" << jnum(a.convergence) << ",\"lambda_neutral\":" << jnum(a.largest_neutral)
-    << ",\"undecided\":" << (a.undecided() ? "true" : "false") << ",\"neutral\":" << a.neutral << ",\"diverged\":" << (a.diverged ? "true" : "false")
-    << ",\"rho_max\":" << jnum(a.rho_max) << ",\"rho_max_t\":" << jnum(a.rho_max_t)
-    << ",\"rho_first_unstable\":" << (a.rho_first_unstable ? jnum(*a.rho_first_unstable) : "null")
-    << ",\"noise_removed\":" << (a.noise_removed ? "true" : "false") << ",\"states\":" << a.states
-    << ",\"from\":" << jnum(a.from) << ",\"to\":" << jnum(a.to) << ",\"hyperperiod\":" << jnum(a.hyperperiod)
-    << ",\"exponents\":[";
-  for (std::size_t i = 0; i < a.exponents.size(); ++i) o << (i ? "," : "") << jnum(a.exponents[i].value);
-  o << "],\"floquet_abs\":[";
-  for (std::size_t i = 0; i < a.floquet.size(); ++i) o << (i ? "," : "") << jnum(std::abs(a.floquet[i].value));
-  o << "],\"maps\":" << a.maps << ",\"kinked_maps\":" << a.kinked_maps << ",\"plant_steps\":" << a.plant_steps << ",\"scenario\":" << jstr(a.scenario.name)
-    << ",\"output\":" << (output.empty() ? "null" : jstr(output)) << "}";
-  return o.str();
 }
 
 void write_analysis_h5(const std::string& path, const Analysis& a, const AnalysisSource& src) {

@@ -1,5 +1,5 @@
 #pragma once
-// What racsim analyze prints (lines for people, one line of JSON) and writes
+// What racsim analyze prints (lines for people; its --json is app/json.cpp's) and writes
 // (an HDF5 file in the project's netCDF layout, docs/output.md).
 
 #include <string>
@@ -11,8 +11,6 @@ namespace racsim::analysis {
 
 /// The terminal report: the verdict, the exponents, the frozen-time extremes, Floquet.
 std::vector<std::string> report_lines(const Analysis& a);
-/// One line of JSON: verdict, margin, λ*, neutral count, ρ max, the exponents.
-std::string report_json(const Analysis& a, const std::string& output);
 
 /// Where the analysis file came from (the resolved scenario is the analysis's own).
 struct AnalysisSource {

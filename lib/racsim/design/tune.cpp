@@ -283,8 +283,13 @@ TuneResult tune(const TuneSpec& spec, const TuneOptions& opt) {
     have_best = true;
     es.tell(ranking);
     if (opt.on_progress) {
-      sweep::Progress b;
+      sweep::Progress b;  // the generation's, replayed members too
       b.total = b.done = lam * K;
+      for (std::size_t p = first; p < first + lam; ++p)
+        for (const auto& m : res.evals[p].members) {
+          b.diverged += m.status == sweep::RunStatus::diverged;
+          b.failed += m.status == sweep::RunStatus::failed || m.status == sweep::RunStatus::timed_out;
+        }
       opt.on_progress(TuneProgress{generation, res.evals.size(), max_points, b,
                                    res.evals[res.best].score.feasible ? res.evals[res.best].score.objective : NAN,
                                    elapsed()});

@@ -128,6 +128,7 @@ std::vector<RunOutcome> run_pool(const std::vector<std::size_t>& indices, const 
     out[slot] = std::move(o);
     ++pr.done;
     if (out[slot].status == RunStatus::failed || out[slot].status == RunStatus::timed_out) ++pr.failed;
+    if (out[slot].status == RunStatus::diverged) ++pr.diverged;
     if (opt.on_done) opt.on_done(indices[slot], out[slot]);
   };
   auto spawn = [&]() -> Worker {

@@ -39,7 +39,8 @@ struct RunOutcome {
 using JobFn = std::function<RunOutcome(std::size_t index)>;
 
 struct Progress {
-  std::size_t total = 0, done = 0, running = 0, failed = 0;
+  std::size_t total = 0, done = 0, running = 0, failed = 0;  ///< failed: or timed out
+  std::size_t diverged = 0;                                  ///< of done
   double elapsed = 0;  ///< s
 };
 
