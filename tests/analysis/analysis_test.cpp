@@ -89,7 +89,9 @@ void expect_second_order(const sim::Scenario& s, double t, double s0) {
     const double sc = s0 / (1 << i);
     const Eigen::VectorXd f1 = lin.propagate(sc * dir);
     err[i] = (f1 - f0 - J * (sc * dir)).norm();
-    if (i == 0) EXPECT_LT(err[0], 1e-2 * (J * (sc * dir)).norm()) << s.name;
+    if (i == 0) {
+      EXPECT_LT(err[0], 1e-2 * (J * (sc * dir)).norm()) << s.name;
+    }
   }
   // Second order: halving the step quarters the error (allow 3..5.5, or both at round-off).
   if (err[0] > 1e-9 * (J * dir).norm() * s0) {
@@ -423,7 +425,9 @@ TEST(Analysis, NoiseIsLeftOutAndSaid) {
   // Along the same noise-free run: the same exponents.
   ASSERT_EQ(a.exponents.size(), b.exponents.size());
   for (std::size_t i = 0; i < a.exponents.size(); ++i)
-    if (std::isfinite(b.exponents[i].value)) EXPECT_DOUBLE_EQ(a.exponents[i].value, b.exponents[i].value);
+    if (std::isfinite(b.exponents[i].value)) {
+      EXPECT_DOUBLE_EQ(a.exponents[i].value, b.exponents[i].value);
+    }
 }
 
 TEST(Analysis, BadWindowsAreInputErrors) {

@@ -967,8 +967,9 @@ TEST_F(Cli, ProgressLineCountsDivergedRunsAndHasNoEtaBeforeAResult) {
   ASSERT_FALSE(lines.empty()) << text;
   EXPECT_NE(lines.front().find("sweep 0/2 done, 1 running, 0 diverged, 0 failed, "), std::string::npos) << text;
   for (const auto& l : lines)
-    if (l.find(" 0/2 done") != std::string::npos || l.find(" 2/2 done") != std::string::npos)
+    if (l.find(" 0/2 done") != std::string::npos || l.find(" 2/2 done") != std::string::npos) {
       EXPECT_EQ(l.find("ETA"), std::string::npos) << l;
+    }
   EXPECT_NE(text.find("sweep 2/2 done, 0 running, 1 diverged, 0 failed, "), std::string::npos) << text;
 }
 
