@@ -552,6 +552,63 @@ TEST_F(Cli, SweepMarginAddsEachRunsAnalysisAsColumns) {
   EXPECT_EQ(std::system(("h5dump -d /runs/lambda_star " + (dir / "m.h5").string() + " > /dev/null").c_str()), 0);
 }
 
+TEST_F(Cli, SweepSampleDrawsALatinHypercubeAndRanksTheKeys) {
+  // 20 points of (K1 in log(5, 50), lambda in lin(1, 10)): one K1 in each of the 20 log-cells,
+  // the same points for the same seed and others for another; the ranking line is printed (its
+  // numbers are the correlation ratios of sweep/sample_test.cpp); bad input exits 2, writes nothing.
+  const std::string cmd = "sweep " + kLti + " --set duration=1 --sample lhs 20 --range 'controller.feedback.K1=log(5,50)' "
+                          "--range 'controller.lambda=lin(1,10)' -j 2 -o ";
+  const Out o = run(cmd + "s1.h5");
+  ASSERT_EQ(o.code, 0) << o.text;
+  EXPECT_NE(o.text.find("sensitivity of max_abs_e (largest joint), first order"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("controller.feedback.K1 "), std::string::npos) << o.text;
+  auto column = [&](const char* csv, const std::string& name) {
+    std::ifstream in(dir / csv);
+    std::string header, line;
+    std::getline(in, header);
+    std::vector<std::string> h;
+    std::stringstream hs(header);
+    for (std::string c; std::getline(hs, c, ',');) h.push_back(c);
+    const auto at = static_cast<std::size_t>(std::find(h.begin(), h.end(), name) - h.begin());
+    std::vector<double> v;
+    while (std::getline(in, line)) {
+      std::vector<std::string> f;
+      std::stringstream ls(line);
+      for (std::string c; std::getline(ls, c, ',');) f.push_back(c);
+      v.push_back(std::stod(f.at(at)));
+    }
+    return v;
+  };
+  const auto K1 = column("s1.csv", "controller.feedback.K1"), lambda = column("s1.csv", "controller.lambda");
+  ASSERT_EQ(K1.size(), 20u);
+  std::set<int> cells;
+  for (double k : K1) {
+    EXPECT_GE(k, 5.0);
+    EXPECT_LT(k, 50.0);
+    cells.insert(static_cast<int>(20 * std::log(k / 5) / std::log(10.0)));
+  }
+  EXPECT_EQ(cells.size(), 20u);  // one point in each of the 20 cells
+  for (double l : lambda) EXPECT_TRUE(l >= 1 && l < 10) << l;
+  const Out again = run(cmd + "s2.h5");
+  ASSERT_EQ(again.code, 0) << again.text;
+  EXPECT_EQ(column("s2.csv", "controller.feedback.K1"), K1);  // seeded: the same points
+  const Out other = run(cmd + "s3.h5 --seed 9");
+  ASSERT_EQ(other.code, 0) << other.text;
+  EXPECT_NE(column("s3.csv", "controller.feedback.K1"), K1);
+  for (const auto& [flags, says] : std::vector<std::pair<std::string, std::string>>{
+           {"--sample sobel 8 --range 'controller.lambda=lin(1,2)'", "did you mean \"sobol\""},
+           {"--sample lhs 8", "give the keys it draws with --range"},
+           {"--sample lhs 0 --range 'controller.lambda=lin(1,2)'", "--sample lhs 0: expected a positive whole count"},
+           {"--sample lhs 8 --range 'controller.lambda=lin(2,1)'", "expected a < b"},
+           {"--sample lhs 8 --range 'controller.lambda=lin(1,2)' --sensitivity max_abs", "did you mean \"max_abs_e\""},
+           {"--sample lhs 8 --range 'controller.lambda=lin(1,2)' --zip controller.feedback.K1=1,2", "--sample with --zip"}}) {
+    const Out e = run("sweep " + kLti + " --set duration=1 " + flags + " -o bad.h5");
+    EXPECT_EQ(e.code, 2) << flags << ": " << e.text;
+    EXPECT_NE(e.text.find(says), std::string::npos) << flags << ": " << e.text;
+    EXPECT_FALSE(fs::exists(dir / "bad.h5")) << flags;
+  }
+}
+
 TEST_F(Cli, AnalyzeSaysItLeavesTheNoiseOut) {
   const Out o = run("analyze " RACSIM_SOURCE_DIR "/scenarios/thesis/ch5_pd_noise.yaml --set duration=0.3 -o n.h5");
   EXPECT_EQ(o.code, 0) << o.text;
