@@ -56,6 +56,10 @@ $R bound scenarios/serial/puma560_robust.yaml --set duration=3 --set 'expect={}'
   -q -o $o/puma_robust_P_ts.csv
 for c in lyapunov frozen; do
   $R bound scenarios/serial/puma560_robust.yaml --set duration=3 --set 'expect={}' --param controller.adaptation.P \
-    --lo 5 --hi 100000 --log --rtol 0.05 --predict $c --predict-only -q -o $o/puma_robust_P_$c.csv
+    --lo 5 --hi 100000 --log --rtol 0.05 --predict $c -q -o $o/puma_robust_P_$c.csv
+done
+for ratio in 3 10 100; do
+  $R bound scenarios/serial/puma560_robust.yaml --set duration=3 --set 'expect={}' --param controller.adaptation.P \
+    --lo 5 --hi 100000 --log --rtol 0.05 --hf-ratio $ratio -q -o $o/puma_robust_P_hf_R$ratio.csv
 done
 echo "studies in $o"
