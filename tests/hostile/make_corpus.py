@@ -418,7 +418,7 @@ cli = [
     ("max-steps-fraction", ["run", "s.yaml", "--max-steps", "1000.5"], "expected a positive whole count",
      r"^racsim: error: --max-steps"),
     ("sweep-no-output", ["sweep", "s.yaml", "--grid", "duration=1"], "-o SWEEP.h5 is required", r"^racsim: error: sweep"),
-    ("sweep-no-grid", ["sweep", "s.yaml", "-o", "w.h5"], "give at least one --grid or --zip", r"^racsim: error: sweep"),
+    ("sweep-no-grid", ["sweep", "s.yaml", "-o", "w.h5"], "give at least one --grid, --zip or --sample", r"^racsim: error: sweep"),
     ("grid-no-equals", ["sweep", "s.yaml", "--grid", "duration", "-o", "w.h5"], "expected PATH=VALUES", r"^racsim: error: --grid"),
     ("grid-lin-two-args", ["sweep", "s.yaml", "--grid", "controller.adaptation.P=lin(1,2)", "-o", "w.h5"],
      "with three arguments", r"^racsim: error: --grid"),
