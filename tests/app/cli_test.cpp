@@ -865,7 +865,7 @@ TEST_F(Cli, EveryCommandPrintsOneJsonDocumentWithItsResultOutputsAndVersion) {
   EXPECT_GT(p["critical"].get<double>(), 7) << p;
   EXPECT_LT(p["critical"].get<double>(), 8) << p;
   EXPECT_LT(p["bounded"].get<double>(), p["unbounded"].get<double>());
-  EXPECT_TRUE(p["predicted"].is_null() || !p.contains("predicted"));
+  EXPECT_TRUE(!p.contains("predicted") || p["predicted"].is_null());  // (a const json's [] of a missing key is undefined)
   const auto row = csv_row((dir / "b.csv").string(), 0);
   EXPECT_EQ(p["critical"].get<double>(), std::stod(row.at("critical")));  // the same number, every digit
   EXPECT_EQ(j["output"], "b.csv");

@@ -163,8 +163,8 @@ class SerialArm {
   JVec d_const_, d_amp_;
   // Per link: the joint's twist in its body frame, and the spatial inertia about the body origin.
   Eigen::Matrix<double, 6, kMaxJoints> S_;
-  bool dh_[kMaxJoints];  // the link's transform is a standard DH row (a cheaper frames())
-  double m_[kMaxJoints];
+  bool dh_[kMaxJoints] = {};  // the link's transform is a standard DH row (a cheaper frames())
+  double m_[kMaxJoints] = {};
   Eigen::Vector3d h_[kMaxJoints];
   Eigen::Matrix3d I_[kMaxJoints];
   JVec mass_;  // logged
