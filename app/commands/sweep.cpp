@@ -151,7 +151,6 @@ int cmd_sweep(const std::vector<std::string>& args) {
     if (!a.zips.empty()) throw InputError("sweep: --sample with --zip: the sample is the zipped group (give other keys as --grid)");
     method = sweep::parse_sample_method(sample[0]);
     const double n = parse_amount("--sample " + sample[0], sample[1], false);
-    if (!(n >= 1) || n != std::floor(n)) throw InputError("sweep: --sample " + sample[0] + " " + sample[1] + ": expected a count >= 1");
     if (n > max_runs_of(a.max_runs))
       throw InputError("sweep: --sample " + sample[1] + ": more than the " + format_number(max_runs_of(a.max_runs)) +
                        " runs of --max-runs");

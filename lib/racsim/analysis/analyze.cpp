@@ -156,6 +156,12 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
     const bool in_period = n_period > 0 && lin.now() - n_from < n_period;
     const long kinks_before = lin.kinks(), unresolved_before = lin.unresolved();
     ++a.maps;
+    auto count_jumps = [&] {  // this map's jumps; true when one had no smooth side
+      a.kinked_maps += lin.kinks() > kinks_before;
+      const bool unresolved = lin.unresolved() > unresolved_before;
+      a.unresolved_maps += unresolved;
+      return unresolved;
+    };
     if (opt.directional && k_exp < n && !frozen_here && !in_period) {
       // Only the spectrum's k directions: Φ Q by differences along them, not the whole Φ.
       V.noalias() = D.asDiagonal() * ben.directions();  // scaled coordinates -> raw
@@ -163,8 +169,7 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
       alive = lin.skip(H);
       PhiQ.array().colwise() *= Dinv.array();
       if (alive) ben.push_product(PhiQ, static_cast<double>(H) * h), pushed_to = lin.now();
-      a.kinked_maps += lin.kinks() > kinks_before;
-      a.unresolved_maps += lin.unresolved() > unresolved_before;
+      count_jumps();
       continue;
     }
     long done = 0;
@@ -177,9 +182,7 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
       }
     }
     const double span = static_cast<double>(done) * h;
-    a.kinked_maps += lin.kinks() > kinks_before;
-    const bool unresolved = lin.unresolved() > unresolved_before;
-    a.unresolved_maps += unresolved;
+    const bool unresolved = count_jumps();
     // The map in scaled coordinates, D^-1 Phi D.
     Phi.array().colwise() *= Dinv.array();
     Phi.array().rowwise() *= D.transpose().array();

@@ -60,6 +60,11 @@ bool Linearization::agree(const Eigen::VectorXd& a, const Eigen::VectorXd& b, co
   return weighed(a - b, w) <= 0.1 * std::max(weighed(a, w), weighed(b, w)) + noise;
 }
 
+void Linearization::reference(const std::function<void(double, Eigen::VectorXd&)>& at) {
+  at(0, y0_);  // F(x) through the same set() as the columns
+  if (!forward) w_ = scales(y0_).cwiseInverse();  // the jump test's row weights, one per map
+}
+
 void Linearization::column(const std::function<void(double, Eigen::VectorXd&)>& at, double eps,
                            Eigen::Ref<Eigen::VectorXd> out) {
   at(eps, yp_);
@@ -72,7 +77,6 @@ void Linearization::column(const std::function<void(double, Eigen::VectorXd&)>& 
   // The one-sided quotients differ by O(eps) where F is smooth, by jump / eps across a jump.
   fwd_ = (yp_ - y0_) / eps;
   bwd_ = (y0_ - ym_) / eps;
-  w_ = scales(y0_).cwiseInverse();
   if (agree(fwd_, bwd_, w_, eps)) return;
   // They differ: each side again at half the step. A side that crosses a jump changes its
   // quotient with the step (jump / eps); a smooth side keeps it. The side that agrees with itself
@@ -101,7 +105,7 @@ void Linearization::directional(const Eigen::MatrixXd& V, long ticks, Eigen::Mat
     probe_->get(y.data());
     steps_ += ticks;
   };
-  at(0, y0_);
+  reference(at);
   for (j = 0; j < V.cols(); ++j) column(at, forward ? 1e-6 : relative_step, out.col(j));
 }
 
@@ -149,7 +153,7 @@ bool Linearization::step(Eigen::MatrixXd& J) {
     probe_->get(y.data());
     steps_ += base_;
   };
-  at(0, y0_);  // F(x) through the same set() as the columns
+  reference(at);
   for (j = 0; j < n; ++j) column(at, (forward ? 1e-6 : relative_step) * sigma(j), J.col(j));
   return skip(base_);
 }

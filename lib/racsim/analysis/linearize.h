@@ -88,6 +88,8 @@ class Linearization {
   // taken again at ε/2: the side whose quotient keeps its value is smooth and is taken; when
   // neither does, the column counts in unresolved() and keeps the central secant.
   void column(const std::function<void(double, Eigen::VectorXd&)>& at, double eps, Eigen::Ref<Eigen::VectorXd> out);
+  // y0_ = F(x) = at(0), and the rows' weights of the jump test in scaled units (1/σ of y0_).
+  void reference(const std::function<void(double, Eigen::VectorXd&)>& at);
   bool agree(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& w, double eps) const;
 
   std::unique_ptr<sim::Loop> nominal_, probe_;

@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <cstdint>
 #include <numeric>
 
 #include "racsim/control/balance.h"
 #include "racsim/core/strings.h"
+#include "racsim/sim/noise.h"
 
 namespace racsim::analysis {
 
@@ -75,14 +75,8 @@ Benettin::Benettin(int n, int k) {
   Eigen::MatrixXd G(n, k);
   std::uint64_t z = 0x9e3779b97f4a7c15ULL;
   for (Eigen::Index j = 0; j < G.cols(); ++j)
-    for (Eigen::Index i = 0; i < G.rows(); ++i) {
-      z += 0x9e3779b97f4a7c15ULL;
-      std::uint64_t x = z;
-      x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-      x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-      x ^= x >> 31;
-      G(i, j) = static_cast<double>(x >> 11) * 0x1.0p-53 - 0.5;
-    }
+    for (Eigen::Index i = 0; i < G.rows(); ++i)
+      G(i, j) = static_cast<double>(sim::NoiseStream::splitmix64(z) >> 11) * 0x1.0p-53 - 0.5;
   Eigen::HouseholderQR<Eigen::MatrixXd> qr(G);
   Q_ = Eigen::MatrixXd::Identity(n, k);
   qr.householderQ().applyThisOnTheLeft(Q_);
