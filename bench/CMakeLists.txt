@@ -21,3 +21,9 @@ if(orocos_kdl_FOUND)
   target_link_libraries(racsim_bench_kdl PRIVATE racsim_lib benchmark::benchmark ${orocos_kdl_LIBRARIES})
   set_target_properties(racsim_bench_kdl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()
+
+# racsim's two-link default run against its hand-written floor (bench/floor_two_link.cpp, no racsim
+# code in it), in one process: the metrics checked equal, then the time ratio (issue 22).
+add_executable(racsim_bench_floor bench_floor.cpp floor_two_link.cpp)
+target_link_libraries(racsim_bench_floor PRIVATE racsim_lib)
+set_target_properties(racsim_bench_floor PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
