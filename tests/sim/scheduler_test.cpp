@@ -84,6 +84,29 @@ TEST(Scheduler, OneSampleDelayInstantsSpelledOut) {
   for (std::size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(held[i], want[i], 1e-12) << "tick " << i;
 }
 
+TEST(Scheduler, DueInAnyOrderOfTicksIsTheRemainderTest) {
+  // due() remembers the next due tick after the last one asked: asked in order, backwards, in
+  // jumps and again, it must say what n mod p says, for periods 6 and 10 ticks (due at 0, 6, 10, 12, ...).
+  auto c = std::make_unique<control::Controller>();
+  c->lambda = Vec2(20, 20);
+  c->tasks.push_back({"a", 0.003, 1, {}});
+  c->tasks.back().blocks.push_back(std::make_unique<SampleTimeBlock>());
+  c->tasks.push_back({"b", 0.005, 1, {}});
+  c->tasks.back().blocks.push_back(std::make_unique<SampleTimeBlock>());
+  const Scheduler s(*c, 0.0005);
+  auto truth = [](long n) { return n % 6 == 0 || n % 10 == 0; };
+  std::vector<long> order;
+  for (long n = 0; n <= 70; ++n) order.push_back(n);
+  for (long n = 70; n >= 0; --n) order.push_back(n);
+  for (long n : {3L, 59L, 7L, 60L, 61L, 1L, 11L, 12L, 12L, 13L, 29L, 30L, 31L, 9L, 10L}) order.push_back(n);
+  int due = 0;
+  for (long n : order) {
+    EXPECT_EQ(s.due(n), truth(n)) << "tick " << n;
+    due += truth(n);
+  }
+  EXPECT_GT(due, 20);  // the sequence asks at due ticks too
+}
+
 TEST(Scheduler, RejectsAPeriodThatIsNotAMultipleOfTheTick) {
   auto c = two_tasks(1, 1, false);
   EXPECT_THROW(Scheduler(*c, 0.0007), std::invalid_argument);

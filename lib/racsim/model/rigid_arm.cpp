@@ -33,6 +33,8 @@ RigidArm::RigidArm(const PlantConfig& cfg, const DisturbanceConfig& dist)
       d_const_(dist.constant.expand<Vec2>(kDof)),
       d_amp_(Vec2::Zero()) {
   if (dist.sine) d_amp_ = dist.sine->amplitude.expand<Vec2>(kDof);
+  coulomb_ = Dc_(0) != 0.0 || Dc_(1) != 0.0;
+  disturbed_ = dist_.sine.has_value() || d_const_(0) != 0.0 || d_const_(1) != 0.0;
   if (direct_) {
     for (int i = 0; i < 7; ++i) x_(i) = cfg.x->at(i);
   } else {
@@ -73,7 +75,7 @@ Vec2 RigidArm::gravity(const Vec2& q) const {
 
 Vec2 RigidArm::friction(const Vec2& qd) const {
   Vec2 f(x_(3) * qd(0), x_(4) * qd(1));
-  if (Dc_(0) != 0.0 || Dc_(1) != 0.0) {
+  if (coulomb_) {
     f(0) += Dc_(0) * std::tanh(kc_ * qd(0));
     f(1) += Dc_(1) * std::tanh(kc_ * qd(1));
   }
@@ -88,16 +90,26 @@ Vec2 RigidArm::disturbance(double t) const {
 RigidArm::State RigidArm::derivatives(double t, const State& s, const Vec2& u) const {
   // M, C q', g written out with each trig function evaluated once (the same
   // expressions as mass(), coriolis(), gravity(); the tests hold them equal).
+  // Switched-off parts cost nothing: without Coulomb friction the viscous term alone,
+  // without a disturbance no d(t) (subtracting a zero d changed no bit).
   const double qd1 = s(2), qd2 = s(3);
   const Angles a(s(0), s(1));
   const double c2 = a.c2, s2 = a.s2, c1 = a.c1, c12 = a.c12;
   const double m11 = x_(0) + 2 * x_(1) * c2 + x_(2), m12 = x_(0) + x_(1) * c2, m22 = x_(0);
   const double h = x_(1) * s2;
-  const Vec2 fr = friction(Vec2(qd1, qd2));
-  const Vec2 d = disturbance(t);
+  double fr1 = x_(3) * qd1, fr2 = x_(4) * qd2;
+  if (coulomb_) {
+    fr1 += Dc_(0) * std::tanh(kc_ * qd1);
+    fr2 += Dc_(1) * std::tanh(kc_ * qd2);
+  }
   const double g2 = x_(5) * c12;
-  const double rhs1 = u(0) + h * qd2 * qd1 + h * (qd1 + qd2) * qd2 - fr(0) - (g2 + x_(6) * c1) - d(0);
-  const double rhs2 = u(1) - h * qd1 * qd1 - fr(1) - g2 - d(1);
+  double rhs1 = u(0) + h * qd2 * qd1 + h * (qd1 + qd2) * qd2 - fr1 - (g2 + x_(6) * c1);
+  double rhs2 = u(1) - h * qd1 * qd1 - fr2 - g2;
+  if (disturbed_) {
+    const Vec2 d = disturbance(t);
+    rhs1 -= d(0);
+    rhs2 -= d(1);
+  }
   // q'' = M⁻¹ rhs, closed form (M is symmetric positive definite).
   const double det = m11 * m22 - m12 * m12;
   State out;

@@ -85,6 +85,7 @@ class RigidArm {
   DisturbanceConfig dist_;
   Vec2 d_const_;
   Vec2 d_amp_;
+  bool coulomb_ = false, disturbed_ = false;  // Coulomb friction on; a disturbance given
 };
 
 }  // namespace racsim::model

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -67,10 +68,17 @@ void Scheduler::visit_state(StateVisitor& v) {
   }
 }
 
-bool Scheduler::due(long n) const {
-  for (const auto& t : tasks_)
-    if (n % t.period == 0) return true;
-  return false;
+bool Scheduler::due_slow(long n) const {
+  bool due = false;
+  long next = std::numeric_limits<long>::max();
+  for (const auto& t : tasks_) {
+    const long k = n / t.period - (n % t.period < 0);  // floor(n / period), n may be negative
+    if (k * t.period == n) due = true;
+    next = std::min(next, (k + 1) * t.period);
+  }
+  asked_ = n;
+  next_due_ = next;
+  return due;
 }
 
 void Scheduler::run(long n, const control::Signals& s) {

@@ -41,8 +41,15 @@ class Scheduler {
   /// throws std::invalid_argument otherwise.
   Scheduler(control::Controller& controller, double tick);
 
-  /// True when some task samples at tick n.
-  bool due(long n) const;
+  /// True when some task samples at tick n. Between two due ticks it is two comparisons: the
+  /// next due tick after the last one asked is kept (any order of n is answered right).
+  bool due(long n) const {
+    if (n > asked_ && n < next_due_) {
+      asked_ = n;
+      return false;
+    }
+    return due_slow(n);
+  }
   /// Runs every task due at tick n on signals s and updates the held outputs.
   void run(long n, const control::Signals& s);
 
@@ -78,6 +85,7 @@ class Scheduler {
     int first_block;          // index into held_ and lines_
   };
   void compute(long n, const control::Signals& s);
+  bool due_slow(long n) const;
 
   control::Controller& controller_;
   std::vector<TaskState> tasks_;
@@ -86,6 +94,8 @@ class Scheduler {
   std::vector<const control::Block*> blocks_;
   std::vector<std::string> held_names_, line_names_;  // "held/<block>", "delay/<block>"
   JVec sum_;
+  // due()'s memory: the last tick asked through due_slow() or since, and the first due tick after it.
+  mutable long asked_ = -1, next_due_ = 0;
 };
 
 }  // namespace racsim::sim

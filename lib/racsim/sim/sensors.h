@@ -4,7 +4,8 @@
 // with standard deviation a; `noise.q` for angles, `noise.qd` for rates),
 // rounded to the sensor resolution (`noise.quantization`). One draw per signal
 // per measurement, in the order the run measures its signals: that order fixes
-// which draw each signal gets.
+// which draw each signal gets. With every amplitude 0 (noise off) nothing is drawn: no draw
+// could reach a measurement (v + 0·draw is v; a measured −0 would have read +0).
 
 #include <cmath>
 
@@ -26,14 +27,15 @@ class Sensors {
         a_q_(n.q.expand<JVec>(joints)),
         a_qd_(n.qd.expand<JVec>(joints)),
         res_q_(n.quantization.q.expand<JVec>(joints)),
-        res_qd_(n.quantization.qd.expand<JVec>(joints)) {}
+        res_qd_(n.quantization.qd.expand<JVec>(joints)),
+        quiet_((a_q_.array() == 0).all() && (a_qd_.array() == 0).all()) {}
 
   /// Joint i's measured angle (rad) and rate (rad/s) from the true v; the
   /// actuator sensors of the flexible arm and the SISO plant's (m, m/s) use the same.
-  double angle(double v, int i) { return quantize(v + a_q_(i) * draw(), res_q_(i)); }
-  double rate(double v, int i) { return quantize(v + a_qd_(i) * draw(), res_qd_(i)); }
+  double angle(double v, int i) { return quantize(quiet_ ? v : v + a_q_(i) * draw(), res_q_(i)); }
+  double rate(double v, int i) { return quantize(quiet_ ? v : v + a_qd_(i) * draw(), res_qd_(i)); }
   /// A rate with the rate noise and no resolution (the SISO plant's acceleration).
-  double unquantized_rate(double v, int i) { return v + a_qd_(i) * draw(); }
+  double unquantized_rate(double v, int i) { return quiet_ ? v : v + a_qd_(i) * draw(); }
 
  private:
   double draw() { return gaussian_ ? noise_.gaussian(1.0) : noise_.uniform(1.0); }
@@ -41,6 +43,7 @@ class Sensors {
   NoiseStream noise_;
   bool gaussian_;
   JVec a_q_, a_qd_, res_q_, res_qd_;
+  bool quiet_;  // every amplitude 0: no draws
 };
 
 }  // namespace racsim::sim
