@@ -7,7 +7,8 @@ namespace racsim::control {
 AdaptationFilter::AdaptationFilter(AdaptationLaw law, const ParamVec& P1, const ParamVec& P2, const ParamVec& x_star,
                                    const ParamVec& p5, double T, const ParamVec& x0)
     : law_(law), half_cT_(P1 * (T / 2)), P2_(P2), x_star_(x_star), p5_(p5), half_T_(T / 2), x0_(x0), x_(x0),
-      g_prev_(ParamVec::Zero(x0.size())) {}
+      g_prev_(ParamVec::Zero(x0.size())),
+      no_leak_(law == AdaptationLaw::sigma && (P2.array() == 0).all()) {}
 
 void AdaptationFilter::reset() {
   x_ = x0_;
@@ -32,6 +33,11 @@ AdaptationFilter::ParamVec AdaptationFilter::leak(const ParamVec& x) const {
 }
 
 const AdaptationFilter::ParamVec& AdaptationFilter::update(const ParamVec& g) {
+  if (no_leak_) {  // b = 0: ((1 − 0) x + c) / (1 + 0) is x + c, the same bits
+    for (int i = 0; i < x_.size(); ++i) x_(i) = x_(i) + half_cT_(i) * (g(i) + g_prev_(i));
+    g_prev_ = g;
+    return x_;
+  }
   for (int i = 0; i < x_.size(); ++i) {
     const double hb = leak_of(i, x_(i)) * half_T_;
     x_(i) = ((1 - hb) * x_(i) + half_cT_(i) * (g(i) + g_prev_(i))) / (1 + hb);

@@ -41,6 +41,7 @@ class AdaptationFilter {
   ParamVec half_cT_, P2_, x_star_, p5_;
   double half_T_;
   ParamVec x0_, x_, g_prev_;
+  bool no_leak_;  // law sigma with P2 = 0: the pure integrator
 };
 
 }  // namespace racsim::control

@@ -12,6 +12,7 @@
 // The plant is const during a step (Derivatives is thread-safe); only events,
 // applied between steps, change its parameters.
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,6 +22,17 @@
 #include "racsim/model/plant_config.h"
 
 namespace racsim::model {
+
+namespace detail {
+// The trigonometry of the two angles: one sine-cosine pair per angle (GCC makes each pair one
+// sincos call) and cos(q1 + q2) from the angle sum, instead of a third call: cuts the plant's
+// evaluation (docs/performance.md). Agrees with std::cos(q1 + q2) to a few units in the last place.
+struct ArmAngles {
+  double s1, c1, s2, c2, c12;
+  ArmAngles(double q1, double q2)
+      : s1(std::sin(q1)), c1(std::cos(q1)), s2(std::sin(q2)), c2(std::cos(q2)), c12(c1 * c2 - s1 * s2) {}
+};
+}  // namespace detail
 
 /// The seven physical parameters x1..x7 of (3.6.3), in SPEC 1.1 order.
 using ArmX = Eigen::Matrix<double, 7, 1>;
@@ -87,5 +99,36 @@ class RigidArm {
   Vec2 d_amp_;
   bool coulomb_ = false, disturbed_ = false;  // Coulomb friction on; a disturbance given
 };
+
+[[gnu::always_inline]] inline RigidArm::State RigidArm::derivatives(double t, const State& s, const Vec2& u) const {
+  // Inline (here, not in rigid_arm.cpp): the integrator's seven stages call it without a call.
+  // M, C q', g written out with each trig function evaluated once (the same
+  // expressions as mass(), coriolis(), gravity(); the tests hold them equal).
+  // Switched-off parts cost nothing: without Coulomb friction the viscous term alone,
+  // without a disturbance no d(t) (subtracting a zero d changed no bit).
+  const double qd1 = s(2), qd2 = s(3);
+  const detail::ArmAngles a(s(0), s(1));
+  const double c2 = a.c2, s2 = a.s2, c1 = a.c1, c12 = a.c12;
+  const double m11 = x_(0) + 2 * x_(1) * c2 + x_(2), m12 = x_(0) + x_(1) * c2, m22 = x_(0);
+  const double h = x_(1) * s2;
+  double fr1 = x_(3) * qd1, fr2 = x_(4) * qd2;
+  if (coulomb_) {
+    fr1 += Dc_(0) * std::tanh(kc_ * qd1);
+    fr2 += Dc_(1) * std::tanh(kc_ * qd2);
+  }
+  const double g2 = x_(5) * c12;
+  double rhs1 = u(0) + h * qd2 * qd1 + h * (qd1 + qd2) * qd2 - fr1 - (g2 + x_(6) * c1);
+  double rhs2 = u(1) - h * qd1 * qd1 - fr2 - g2;
+  if (disturbed_) {
+    const Vec2 d = disturbance(t);
+    rhs1 -= d(0);
+    rhs2 -= d(1);
+  }
+  // q'' = M⁻¹ rhs, closed form (M is symmetric positive definite).
+  const double det = m11 * m22 - m12 * m12;
+  State out;
+  out << qd1, qd2, (m22 * rhs1 - m12 * rhs2) / det, (m11 * rhs2 - m12 * rhs1) / det;
+  return out;
+}
 
 }  // namespace racsim::model

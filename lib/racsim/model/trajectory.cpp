@@ -31,6 +31,14 @@ void filtered_step(const FilteredStep& f, double t, double* y, double* yd, doubl
 Trajectory::Trajectory(const std::vector<JointTrajectoryConfig>& joints) : joints_(joints) {
   if (joints_.empty() || joints_.size() > static_cast<std::size_t>(kMaxJoints))
     throw std::invalid_argument("trajectory: expected one entry per joint");
+  n_ = dof();
+  cosines_only_ = true;
+  first_wave_.push_back(0);
+  for (const auto& j : joints_) {
+    if (j.quintic || !j.steps.empty()) cosines_only_ = false;
+    for (const auto& c : j.cos) waves_.push_back({c.a, c.b, c.omega, c.phi, c.b * c.omega, c.b * c.omega * c.omega});
+    first_wave_.push_back(static_cast<int>(waves_.size()));
+  }
 }
 
 Reference Trajectory::at(double t) const {

@@ -89,6 +89,23 @@ class Trajectory {
   /// The same into vectors of any type with n entries (a run's fixed-size ones).
   template <class V>
   void at(double t, V& r, V& rd, V& rdd) const {
+    if (cosines_only_) {  // the same sums as joint(), from flat arrays (every instant asks)
+      for (int i = 0; i < n_; ++i) {
+        double ri = 0, rdi = 0, rddi = 0;
+        for (int k = first_wave_[i]; k < first_wave_[i + 1]; ++k) {
+          const Wave& w = waves_[static_cast<std::size_t>(k)];
+          const double th = w.omega * t + w.phi;
+          const double cs = std::cos(th), sn = std::sin(th);
+          ri += w.a + w.b * cs;
+          rdi -= w.b_omega * sn;
+          rddi -= w.b_omega2 * cs;
+        }
+        r(i) = ri;
+        rd(i) = rdi;
+        rdd(i) = rddi;
+      }
+      return;
+    }
     for (int i = 0; i < dof(); ++i) joint(i, t, &r(i), &rd(i), &rdd(i));
   }
   /// Joint i's r, r', r'' at t (inline: every integrator step asks).
@@ -96,6 +113,16 @@ class Trajectory {
 
  private:
   std::vector<JointTrajectoryConfig> joints_;
+  // Joints of cosine terms only (no quintic, no step): their terms flat, joint after joint (joint
+  // i's are [first_wave_[i], first_wave_[i + 1])), with b ω and b ω² formed once (the same
+  // products joint() forms, in its order: the same bits).
+  struct Wave {
+    double a, b, omega, phi, b_omega, b_omega2;
+  };
+  std::vector<Wave> waves_;
+  std::vector<int> first_wave_;
+  bool cosines_only_ = false;
+  int n_ = 0;
 };
 
 inline void Trajectory::joint(int i, double t, double* r_out, double* rd_out, double* rdd_out) const {

@@ -11,6 +11,7 @@
 // of the arm's own size (fixed for the two-link arm: its speed stays); the
 // controller, which runs at the samples, works on JVec.
 
+#include <cmath>
 #include <memory>
 #include <type_traits>
 #include <stdexcept>
@@ -64,6 +65,8 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
       x_(n_ + i) = s.initial.qd.at(static_cast<std::size_t>(i));
     }
     umax_ = s.saturation.expand<JV>(n_);
+    saturates_ = !(umax_.array() == HUGE_VAL).all();
+    input_limits_ = s.limits.u_max < HUGE_VAL || s.limits.du_max < HUGE_VAL;
     meas_q_ = meas_qd_ = u_ = sat_ = e_ = ed_ = y_ = r_ = rd_ = rdd_ = u_last_ = JV::Zero(n_);
     ff_ = controller_->feedforward();
     if (ff_) x_true_.resize(ff_->regressor().size());
@@ -109,9 +112,8 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     // One draw per signal per instant, in the order q1..qn, q1'..qn'.
     for (int i = 0; i < n_; ++i) meas_q_(i) = sensors_.angle(x_(i), i);
     for (int i = 0; i < n_; ++i) meas_qd_(i) = sensors_.rate(x_(n_ + i), i);
-    const model::Reference ref{r_, rd_, rdd_};
-    const auto sig = control::make_signals(t, meas_q_, meas_qd_, ref, controller_->lambda);
-    scheduler_.run(n, sig);
+    control::set_signals(sig_, t, meas_q_, meas_qd_, r_, rd_, rdd_, controller_->lambda);  // in place: no copies
+    scheduler_.run(n, sig_);
     xbar_norm_ = controller_->estimate_norm();
     ++r.samples;
     return true;
@@ -119,21 +121,34 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   void input_and_errors(double) {
     // Saturate the held sum; the errors on the true state. Written on the arm's own vector
     // type (for the two-link arm, fixed-size: the same vectorized code as before n joints).
+    // Without saturation the input is the held sum and nothing is clipped (sat_ stays 0); e' and
+    // y, which only the log reads, are formed for the logged rows (refresh_logged).
     constexpr int K = Arm::kDof;
     const Eigen::Map<const JV> held(scheduler_.held_sum().data(), n_);
-    const Eigen::Map<const JV> lambda(controller_->lambda.data(), n_);
-    u_ = held.cwiseMax(-umax_).cwiseMin(umax_);
-    sat_ = (u_.array() != held.array()).template cast<double>().matrix();
+    if (saturates_) {
+      u_ = held.cwiseMax(-umax_).cwiseMin(umax_);
+      sat_ = (u_.array() != held.array()).template cast<double>().matrix();
+    } else {
+      u_ = held;
+    }
     e_ = r_ - x_.template segment<K>(0, n_);
-    ed_ = rd_ - x_.template segment<K>(n_, n_);
-    y_ = ed_ + lambda.cwiseProduct(e_);
   }
   bool diverged(double t, RunResult& r) {
     constexpr JointUnits U = ArmUnits<Arm>::value;
+    // The quick test of every instant, without input limits: each |e_i| within e_max (which a
+    // non-finite q fails too, r being finite), the velocities finite, ‖x̄‖ finite and within
+    // its limit. Otherwise the whole test, and the reason only when it fails.
+    if (!input_limits_) {
+      const LimitsConfig& lim = s_.limits;
+      bool ok = std::isfinite(xbar_norm_) && xbar_norm_ <= lim.xbar_norm_max;
+      for (int i = 0; i < n_; ++i) ok = ok && std::abs(e_(i)) <= lim.e_max && std::isfinite(x_(n_ + i));
+      if (ok) return false;
+    }
+    if (within_limits(x_, xbar_norm_, e_, u_, s_.limits, Base::last_input())) return false;
     return arm_diverged(x_, xbar_norm_, e_, u_, s_.limits, t, r, U.q_text, U.u_text, Base::last_input());
   }
   void add_metrics(double t) {
-    add_arm_metrics(t, e_, u_, xbar_norm_, sat_.sum() > 0);
+    add_arm_metrics(t, e_, u_, xbar_norm_, saturates_ && sat_.sum() > 0);
     Base::remember_input(u_);
   }
   void step(double t) {
@@ -158,6 +173,10 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     stepper_.invalidate();
   }
   void refresh_logged() {
+    constexpr int K = Arm::kDof;
+    const Eigen::Map<const JV> lambda(controller_->lambda.data(), n_);
+    ed_ = rd_ - x_.template segment<K>(n_, n_);
+    y_ = ed_ + lambda.cwiseProduct(e_);
     for (int b = 0; b < scheduler_.block_count(); ++b) parts_[static_cast<std::size_t>(b)] = scheduler_.held(b);
     if (ff_ && plant_changed_) x_true_ = ff_->regressor().true_parameters({plant_.parameters(), {}, {}});
     plant_changed_ = false;
@@ -201,6 +220,9 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   Scheduler scheduler_;
   const control::FeedforwardBlock* ff_ = nullptr;
   JV umax_;
+  bool saturates_ = true;       // some joint's saturation is finite
+  bool input_limits_ = true;    // limits.u_max or du_max given
+  control::Signals sig_;        // the signals of the last sample (filled in place)
   bool plant_changed_ = true;  // the true parameter vector is recomputed after events only
   bool event_now_ = false;      // an event acted at this instant (the plant itself changed)
   bool input_changed_ = false;  // a sample at this instant may have changed the input
