@@ -25,10 +25,9 @@ class DelayLine {
 
   /// Stores the output of sample k (k = 0, 1, 2, ... in order); returns the value held from now on.
   const T& push(long k, const T& out) {
-    const std::size_t slots = ring_.size();
     last_ = k;
-    ring_[static_cast<std::size_t>(k) % slots] = out;
-    if (k >= delay_) return ring_[static_cast<std::size_t>(k - delay_) % slots];
+    ring_[slot(k)] = out;
+    if (k >= delay_) return ring_[slot(k - delay_)];
     return prestart_ ? ring_[0] : zero_;
   }
 
@@ -47,6 +46,12 @@ class DelayLine {
   }
 
  private:
+  // Sample k's slot: k mod the slot count (a mask for 1, 2, 4, ... slots: no division).
+  std::size_t slot(long k) const {
+    const std::size_t slots = ring_.size(), u = static_cast<std::size_t>(k);
+    return (slots & (slots - 1)) == 0 ? u & (slots - 1) : u % slots;
+  }
+
   std::vector<T> ring_;
   T zero_{};
   int delay_ = 0;

@@ -79,12 +79,16 @@ class Stepper {
     // e_i = b_i − b*_i (5th minus embedded 4th order weights).
     constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
                      e6 = 22.0 / 525, e7 = -1.0 / 40;
+    if (h != stage_h_) {  // the stages' time offsets, once per step size (no divisions per step)
+      stage_h_ = h;
+      c2h_ = h / 5, c3h_ = 3 * h / 10, c4h_ = 4 * h / 5, c5h_ = 8 * h / 9;
+    }
     if (!k1_valid_) k1_ = f(t, x);
     const State& k1 = k1_;
-    const State k2 = f(t + h / 5, State(x + h * (a21 * k1)));
-    const State k3 = f(t + 3 * h / 10, State(x + h * (a31 * k1 + a32 * k2)));
-    const State k4 = f(t + 4 * h / 5, State(x + h * (a41 * k1 + a42 * k2 + a43 * k3)));
-    const State k5 = f(t + 8 * h / 9, State(x + h * (a51 * k1 + a52 * k2 + a53 * k3 + a54 * k4)));
+    const State k2 = f(t + c2h_, State(x + h * (a21 * k1)));
+    const State k3 = f(t + c3h_, State(x + h * (a31 * k1 + a32 * k2)));
+    const State k4 = f(t + c4h_, State(x + h * (a41 * k1 + a42 * k2 + a43 * k3)));
+    const State k5 = f(t + c5h_, State(x + h * (a51 * k1 + a52 * k2 + a53 * k3 + a54 * k4)));
     const State k6 = f(t + h, State(x + h * (a61 * k1 + a62 * k2 + a63 * k3 + a64 * k4 + a65 * k5)));
     const State x5 = x + h * (b1 * k1 + b3 * k3 + b4 * k4 + b5 * k5 + b6 * k6);
     const State k7 = f(t + h, x5);
@@ -152,6 +156,7 @@ class Stepper {
   State last_err_;
   bool k1_valid_ = false;
   double h_ = 0, err_ratio_ = 0;
+  double stage_h_ = 0, c2h_ = 0, c3h_ = 0, c4h_ = 0, c5h_ = 0;  // h and h/5, 3h/10, 4h/5, 8h/9
   long substeps_ = 0;
 };
 

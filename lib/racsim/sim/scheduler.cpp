@@ -71,12 +71,14 @@ void Scheduler::visit_state(StateVisitor& v) {
 bool Scheduler::due_slow(long n) const {
   bool due = false;
   long next = std::numeric_limits<long>::max();
-  for (const auto& t : tasks_) {
+  for (auto& t : tasks_) {
     const long k = n / t.period - (n % t.period < 0);  // floor(n / period), n may be negative
-    if (k * t.period == n) due = true;
+    t.k = k * t.period == n ? k : -1;
+    if (t.k >= 0) due = true;
     next = std::min(next, (k + 1) * t.period);
   }
   asked_ = n;
+  slow_n_ = n;
   next_due_ = next;
   return due;
 }
@@ -95,9 +97,10 @@ void Scheduler::run(long n, const control::Signals& s) {
 
 void Scheduler::compute(long n, const control::Signals& s) {
   bool changed = false;
+  if (n != slow_n_) due_slow(n);  // each task's sample number at n (due() asked at n already: no division)
   for (auto& ts : tasks_) {
-    if (n % ts.period != 0) continue;
-    const long k = n / ts.period;
+    if (ts.k < 0) continue;
+    const long k = ts.k;
     const int nb = static_cast<int>(ts.task->blocks.size());
     // Compute u_k for every block of the task; each holds u_{k−d} (or 0 / u_0 before the first one).
     for (int b = 0; b < nb; ++b) {

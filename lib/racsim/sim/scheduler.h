@@ -14,6 +14,7 @@
 // Σ_i held_i. Held outputs are kept per block, so the logged input parts
 // (feedforward, feedback, integral) are exactly what the plant receives.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -83,6 +84,7 @@ class Scheduler {
     control::Task* task;
     long period;              // ticks
     int first_block;          // index into held_ and lines_
+    mutable long k = -1;      // its sample number at tick slow_n_, −1 if it does not sample there
   };
   void compute(long n, const control::Signals& s);
   bool due_slow(long n) const;
@@ -94,8 +96,9 @@ class Scheduler {
   std::vector<const control::Block*> blocks_;
   std::vector<std::string> held_names_, line_names_;  // "held/<block>", "delay/<block>"
   JVec sum_;
-  // due()'s memory: the last tick asked through due_slow() or since, and the first due tick after it.
-  mutable long asked_ = -1, next_due_ = 0;
+  // due()'s memory: the last tick asked through due_slow() or since, and the first due tick after
+  // it; the tick due_slow() last answered (for which the tasks' k hold).
+  mutable long asked_ = -1, next_due_ = 0, slow_n_ = std::numeric_limits<long>::min();
 };
 
 }  // namespace racsim::sim
