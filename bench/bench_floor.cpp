@@ -1,10 +1,6 @@
 // racsim's two-link default run against its hand-written floor (bench/floor_two_link.cpp), in one
-// process (issue 22, target 3: ≤ 1.10×). First it checks that the floor's metrics are racsim's:
-// they differ in the last bits only, because racsim's plant takes its sines and cosines from its
-// two-lane sincos2 (core/sincos2.h) and the floor from libm; every difference is printed, and one
-// above 10^-9 relative (10^-3 for max_integrator_error, itself the rounding-level difference of
-// two solutions), or other counts, stops the program (exit 1) before it times anything. With libm
-// in racsim's plant (before sincos2) they were equal, every bit. Then it
+// process (issue 22, target 3: ≤ 1.10×). First it checks that the floor's metrics are racsim's,
+// every bit (a difference is printed and the program exits 1 before it times anything). Then it
 // times REPS pairs, in alternating order, on the thread's CPU clock and prints the medians and
 // the ratio racsim / floor. docs/performance.md:
 //
@@ -45,17 +41,14 @@ std::uint64_t bits(double v) {
   return b;
 }
 
-// Every metric of racsim's run against the floor's; prints the ones that differ, counts them and
-// keeps the largest relative difference.
-int compare(const RunResult& r, const floor2::Result& f, double& worst) {
+// Every metric of racsim's run against the floor's; prints the ones that differ.
+int compare(const RunResult& r, const floor2::Result& f) {
   int differ = 0;
-  worst = 0;
-  auto one = [&](const char* name, double a, double b, double scale = 1) {
+  auto one = [&](const char* name, double a, double b) {
     if (bits(a) == bits(b)) return;
     ++differ;
-    const double rel = std::abs(a - b) / std::max(std::abs(a), std::abs(b));
-    worst = std::isnan(rel) ? HUGE_VAL : std::max(worst, rel / scale);
-    std::printf("  %-22s racsim %.17g  floor %.17g  (relative %.2e)\n", name, a, b, rel);
+    std::printf("  %-22s racsim %.17g  floor %.17g  (relative %.2e)\n", name, a, b,
+                std::abs(a - b) / std::max(std::abs(a), std::abs(b)));
   };
   const auto& m = r.metrics;
   for (int i = 0; i < 2; ++i) {
@@ -69,12 +62,11 @@ int compare(const RunResult& r, const floor2::Result& f, double& worst) {
     one(("hf_u" + j).c_str(), m.hf_u(i), f.hf_u[i]);
   }
   one("peak_xbar_norm", m.peak_xbar_norm, f.peak_xbar_norm);
-  one("max_integrator_error", m.max_integrator_error, f.max_integrator_error, 1e6);  // allowed 1e-3
+  one("max_integrator_error", m.max_integrator_error, f.max_integrator_error);
   one("drift", m.drift, f.drift);
   one("saturated", m.saturated, f.saturated);
   if (r.steps != f.steps || r.samples != f.samples || (r.status != racsim::sim::Status::completed) != f.diverged) {
     ++differ;
-    worst = HUGE_VAL;
     std::printf("  counts: racsim %ld steps, %ld samples; floor %ld steps, %ld samples\n", r.steps, r.samples,
                 f.steps, f.samples);
   }
@@ -101,19 +93,13 @@ int main(int argc, char** argv) {
 
   const RunResult r = racsim::sim::simulate(s, nullptr);
   const floor2::Result f = floor2::run();
-  double worst = 0;
-  const int differ = compare(r, f, worst);
-  if (worst > 1e-9) {
-    std::printf("the floor's metrics differ from racsim's beyond the last bits: no timing\n");
+  const int differ = compare(r, f);
+  if (differ) {
+    std::printf("the floor's metrics differ from racsim's in %d values: no timing\n", differ);
     return 1;
   }
-  if (differ)
-    std::printf("metrics: the floor's differ from racsim's in the last bits in %d of %d values (the plant's sin\n"
-                "  and cos: racsim's sincos2, the floor's libm), within the limits; %ld steps, %ld samples\n",
-                differ, 7 * 2 + 4, f.steps, f.samples);
-  else
-    std::printf("metrics: the floor's equal racsim's, every bit (%d values, %ld steps, %ld samples)\n", 7 * 2 + 4,
-                f.steps, f.samples);
+  std::printf("metrics: the floor's equal racsim's, every bit (%d metrics, %ld steps, %ld samples)\n",
+              7 * 2 + 4, f.steps, f.samples);
   if (once) return 0;
 
   std::vector<double> t_racsim, t_floor, ratio;

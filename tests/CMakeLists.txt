@@ -12,7 +12,7 @@ function(racsim_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-racsim_test(model_test core/sincos2_test.cpp model/rigid_arm_test.cpp model/regressor_test.cpp model/trajectory_test.cpp
+racsim_test(model_test model/rigid_arm_test.cpp model/regressor_test.cpp model/trajectory_test.cpp
             model/flexible_arm_test.cpp model/serial_arm_test.cpp)
 # An independent implementation of the serial arm's dynamics, for this test only.
 find_package(orocos_kdl REQUIRED)

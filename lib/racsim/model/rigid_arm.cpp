@@ -41,7 +41,7 @@ void RigidArm::recompute_x() {
 }
 
 Mat2 RigidArm::mass(const Vec2& q) const {
-  const double c2 = detail::ArmAngles(q(0), q(1)).c2;  // the plant's own trigonometry (derivatives())
+  const double c2 = std::cos(q(1));
   Mat2 M;
   M << x_(0) + 2 * x_(1) * c2 + x_(2), x_(0) + x_(1) * c2,
        x_(0) + x_(1) * c2, x_(0);
@@ -49,7 +49,7 @@ Mat2 RigidArm::mass(const Vec2& q) const {
 }
 
 Mat2 RigidArm::coriolis(const Vec2& q, const Vec2& qd) const {
-  const double h = x_(1) * detail::ArmAngles(q(0), q(1)).s2;
+  const double h = x_(1) * std::sin(q(1));
   Mat2 C;
   C << -h * qd(1), -h * (qd(0) + qd(1)),
         h * qd(0), 0.0;

@@ -18,25 +18,19 @@
 #include <vector>
 
 #include "racsim/core/channel.h"
-#include "racsim/core/sincos2.h"
 #include "racsim/core/types.h"
 #include "racsim/model/plant_config.h"
 
 namespace racsim::model {
 
 namespace detail {
-// The trigonometry of the two angles: both sine-cosine pairs from one two-lane sincos2
-// (core/sincos2.h; within 1.6 units in the last place of the exact values, as libm's are within
-// one) and cos(q1 + q2) from the angle sum, instead of a fifth function: cuts the plant's
-// evaluation (docs/performance.md).
+// The trigonometry of the two angles: one sine-cosine pair per angle (GCC makes each pair one
+// sincos call) and cos(q1 + q2) from the angle sum, instead of a third call: cuts the plant's
+// evaluation (docs/performance.md). Agrees with std::cos(q1 + q2) to a few units in the last place.
 struct ArmAngles {
   double s1, c1, s2, c2, c12;
-  ArmAngles(double q1, double q2) {
-    double s[2], c[2];
-    sincos2(q1, q2, s, c);
-    s1 = s[0], c1 = c[0], s2 = s[1], c2 = c[1];
-    c12 = c1 * c2 - s1 * s2;
-  }
+  ArmAngles(double q1, double q2)
+      : s1(std::sin(q1)), c1(std::cos(q1)), s2(std::sin(q2)), c2(std::cos(q2)), c12(c1 * c2 - s1 * s2) {}
 };
 }  // namespace detail
 
