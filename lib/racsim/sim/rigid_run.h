@@ -162,7 +162,10 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
       u_last_ = u_;
     }
     // x' = f(t, x) under the held input u_ (the integrator never sees the controller).
-    integrate([this](double tt, const State& x) { return plant_.derivatives(tt, x, u_); }, t, x_);
+    // Inlined into the integrator's stages: the stage states stay in registers, no call per stage
+    // on the chain of seven evaluations (which sets the step's time).
+    integrate([this](double tt, const State& x) __attribute__((always_inline)) { return plant_.derivatives(tt, x, u_); },
+              t, x_);
   }
   void invalidate() {
     if constexpr (Arm::kInputAffine)
