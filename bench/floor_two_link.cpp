@@ -74,7 +74,8 @@ inline void deriv(const Plant& p, const double* x, double u1, double u2, double*
 }  // namespace
 
 Result run() {
-  // Dormand–Prince 5(4) (Dormand & Prince 1980), as sim/integrator.h.
+  // Dormand–Prince 5(4) (Dormand & Prince 1980), transcribed again on purpose, not taken from
+  // sim/integrator.h: the floor shares no code with racsim, and the bit-equal metrics check both.
   constexpr double a21 = 1.0 / 5;
   constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
   constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;

@@ -29,6 +29,31 @@ TEST(Trajectory, CosineSumValues) {
   EXPECT_DOUBLE_EQ(r.r(0), 0.2 + std::cos(0.3) - 0.5);
 }
 
+TEST(Trajectory, CosineOnlyPathsAreTheGeneralSumsBitForBit) {
+  // at() sums cosine-only references from flat arrays (one term per joint, or several); joint(),
+  // the general sum, must give the same bits, with the derivatives matching finite differences too.
+  JointTrajectoryConfig one1, one2, many;
+  one1.cos = {CosineTerm{0.1, 1.0, 5.0, 0.0}};
+  one2.cos = {CosineTerm{-0.3, 0.7, 3.0, 0.4}};
+  many.cos = {CosineTerm{0.2, 1.0, 5.0, 0.3}, CosineTerm{0.0, -0.5, 2.0, 0.0}, CosineTerm{0.05, 0.1, 11.0, 1.0}};
+  for (const Trajectory& tr : {Trajectory({one1, one2}), Trajectory({many, one1}), Trajectory({one2})}) {
+    for (double t = 0.0; t < 4.0; t += 0.0173) {
+      Eigen::VectorXd r(tr.dof()), rd(tr.dof()), rdd(tr.dof());
+      tr.at(t, r, rd, rdd);
+      for (int i = 0; i < tr.dof(); ++i) {
+        double r0, rd0, rdd0;
+        tr.joint(i, t, &r0, &rd0, &rdd0);
+        ASSERT_EQ(r(i), r0) << "joint " << i << " t " << t;
+        ASSERT_EQ(rd(i), rd0);
+        ASSERT_EQ(rdd(i), rdd0);
+      }
+      const double h = 1e-5;
+      const auto p = tr.at(t + h), m = tr.at(t - h);
+      EXPECT_LT(((p.r - m.r) / (2 * h) - rd).cwiseAbs().maxCoeff(), 1e-6);
+    }
+  }
+}
+
 TEST(Trajectory, QuinticMoveEndsAtRest) {
   const Trajectory tr = make();
   for (double t : {0.0, 0.5, 2.5, 4.0}) {

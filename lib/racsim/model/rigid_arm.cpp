@@ -10,7 +10,6 @@ std::vector<std::string> rigid2_event_parameters(const PlantConfig& cfg) {
   return {"m1", "m2", "l1", "l2", "g0", "d1", "d2"};
 }
 
-
 RigidArm::RigidArm(const PlantConfig& cfg, const DisturbanceConfig& dist)
     : direct_(cfg.x.has_value()),
       m1_(cfg.m1), m2_(cfg.m2), l1_(cfg.l1), l2_(cfg.l2), g0_(cfg.g0),

@@ -39,6 +39,8 @@ Trajectory::Trajectory(const std::vector<JointTrajectoryConfig>& joints) : joint
     for (const auto& c : j.cos) waves_.push_back({c.a, c.b, c.omega, c.phi, c.b * c.omega, c.b * c.omega * c.omega});
     first_wave_.push_back(static_cast<int>(waves_.size()));
   }
+  one_wave_each_ = cosines_only_ && waves_.size() == joints_.size();
+  for (const auto& j : joints_) one_wave_each_ = one_wave_each_ && j.cos.size() == 1;
 }
 
 Reference Trajectory::at(double t) const {

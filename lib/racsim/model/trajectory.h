@@ -89,6 +89,17 @@ class Trajectory {
   /// The same into vectors of any type with n entries (a run's fixed-size ones).
   template <class V>
   void at(double t, V& r, V& rd, V& rdd) const {
+    if (one_wave_each_) {  // one cosine term per joint: joint()'s sums of one term each
+      for (int i = 0; i < n_; ++i) {
+        const Wave& w = waves_[static_cast<std::size_t>(i)];
+        const double th = w.omega * t + w.phi;
+        const double cs = std::cos(th), sn = std::sin(th);
+        r(i) = 0.0 + (w.a + w.b * cs);
+        rd(i) = 0.0 - w.b_omega * sn;
+        rdd(i) = 0.0 - w.b_omega2 * cs;
+      }
+      return;
+    }
     if (cosines_only_) {  // the same sums as joint(), from flat arrays (every instant asks)
       for (int i = 0; i < n_; ++i) {
         double ri = 0, rdi = 0, rddi = 0;
@@ -121,7 +132,7 @@ class Trajectory {
   };
   std::vector<Wave> waves_;
   std::vector<int> first_wave_;
-  bool cosines_only_ = false;
+  bool cosines_only_ = false, one_wave_each_ = false;  // ... and exactly one term per joint
   int n_ = 0;
 };
 
