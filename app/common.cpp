@@ -11,6 +11,7 @@
 #include <memory>
 #include <thread>
 
+#include "json.h"
 #include "racsim/core/error.h"
 #include "racsim/core/strings.h"
 #include "racsim/io/embedded.h"
@@ -326,10 +327,17 @@ int runs_failed(const sweep::SweepTable& t, const std::string& out) {
   return kRunsFailed;
 }
 
+std::string csv_metadata_path_of(const std::string& csv) { return csv + "-metadata.json"; }
+
+void write_csv(const std::string& csv, const sweep::SweepTable& t) {
+  sweep::write_table_csv(csv, t);
+  io::write_file_atomically(csv_metadata_path_of(csv), json::csv_metadata(t, std::filesystem::path(csv).filename().string()));
+}
+
 void write_summary(const std::string& target, const std::string& csv, const sweep::SweepTable& t) {
   try {
     sweep::write_table_h5(target, t);
-    sweep::write_table_csv(csv, t);
+    write_csv(csv, t);
   } catch (const OutputError& e) {
     throw OutputError(std::string(e.what()) + " (the finished runs are kept in " + sweep::journal_path(target) +
                       ": make room, then rerun with --resume)");

@@ -125,6 +125,10 @@ void prepare_keep_runs(const std::string& keep);
 int runs_failed(const sweep::SweepTable& t, const std::string& out);
 /// Writes a sweep's (or an ensemble's) summary, then removes its journal; a failed write
 /// keeps the journal and says how to finish.
+/// The CSVW sidecar of a CSV summary: <csv>-metadata.json (the name CSVW readers look for).
+std::string csv_metadata_path_of(const std::string& csv);
+/// The CSV summary and its CSVW sidecar (the columns' units), each written atomically.
+void write_csv(const std::string& csv, const sweep::SweepTable& t);
 void write_summary(const std::string& target, const std::string& csv, const sweep::SweepTable& t);
 /// "N runs: ... completed, ... diverged, ... -> wrote" (and the points' P(diverged) over seeds).
 void print_counts(const sweep::SweepTable& t, const std::string& out);

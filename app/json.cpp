@@ -203,6 +203,28 @@ std::string sweep(const sweep::SweepTable& t, const std::string& output, const s
   return finish(o);
 }
 
+std::string csv_metadata(const sweep::SweepTable& t, const std::string& csv_name) {
+  Json o;
+  o["@context"] = "http://www.w3.org/ns/csvw";
+  o["url"] = csv_name;
+  o["dc:title"] = "racsim sweep summary, one row per run";
+  o["dc:source"] = t.source;
+  o["dc:identifier"] = t.id;  // the sweep id, as the HDF5 summary's sweep_id
+  o["dialect"] = {{"header", true}};
+  Json cols = Json::array();
+  for (const auto& c : sweep::csv_columns(t.paths, t.joints, t.margin, t.e_unit, t.u_unit)) {
+    Json col;
+    col["titles"] = c.name;
+    col["dc:description"] = c.description;
+    if (!c.datatype.empty()) col["datatype"] = c.datatype;
+    if (!c.units.empty()) col["schema:unitText"] = c.units;  // a UDUNITS-2 string, as the HDF5 units
+    cols.push_back(std::move(col));
+  }
+  o["tableSchema"] = {{"columns", std::move(cols)}};
+  o["racsim_version"] = t.version.empty() ? version() : t.version;
+  return o.dump(1, ' ', false, Json::error_handler_t::replace) + "\n";
+}
+
 std::string dry_run(std::size_t checked, std::size_t total, const std::string& shard, const std::string& output) {
   Json o;
   o["valid"] = true;

@@ -33,6 +33,11 @@ struct AblateResult;
 
 namespace racsim::app::json {
 
+/// The CSVW metadata of a CSV summary (the sidecar <csv>-metadata.json, W3C "CSV on the Web"):
+/// each column's title, description, datatype and unit (schema:unitText, a UDUNITS-2 string as the
+/// HDF5 summary's `units`); csv_name is the CSV's file name, relative to the sidecar. Indented,
+/// for people, with its newline.
+std::string csv_metadata(const sweep::SweepTable& t, const std::string& csv_name);
 /// racsim run: status, divergence, every metric, steps, seed, scenario, output, expect (null
 /// without an expect: section, else passed and the failed statements), source.
 std::string run(const sim::Scenario& s, const sim::RunResult& r, const std::vector<std::string>& fails,

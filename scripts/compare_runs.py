@@ -8,7 +8,8 @@ estimate is itself a rounding-level quantity).
 
 Prints, per file, the largest absolute difference over every dataset, and the largest relative
 to its dataset's largest magnitude, with the dataset where each occurs, then the largest over all files. Attributes are not compared (the
-version differs between two builds); the metrics group's attributes are.
+version differs between two builds); the metrics are (datasets of /metrics, or the attributes of
+files of racsim up to 0.1.0+8645def).
 """
 import os
 import sys
@@ -20,10 +21,10 @@ import numpy as np
 def datasets(f):
     out = {}
     f.visititems(lambda name, obj: out.__setitem__(name, obj[()]) if isinstance(obj, h5py.Dataset) else None)
-    if "metrics" in f:
+    if "metrics" in f:  # files of racsim up to 0.1.0+8645def: the metrics as attributes, named as the datasets now
         for k, v in f["metrics"].attrs.items():
             if np.asarray(v).dtype.kind == "f":
-                out["metrics@" + k] = np.asarray(v)
+                out["metrics/" + k] = np.asarray(v)
     return out
 
 

@@ -52,7 +52,7 @@ int cmd_merge(const std::vector<std::string>& args) {
     throw InputError("merge: " + std::to_string(missing.size()) + " of " + std::to_string(m.total) +
                      " runs are in no shard (first: " + std::to_string(missing.front()) + ")");
   sweep::write_table_h5(target, m);
-  sweep::write_table_csv(csv, m);
+  write_csv(csv, m);
   if (json) std::cout << json::sweep(m, out, csv_path_of(out)) << "\n";
   else print_counts(m, out);
   return runs_failed(m, out);

@@ -304,13 +304,71 @@ def _points_coords(path, g):
     return coords
 
 
+def _quantile_vars(path, g, npoint, coords):
+    """The variables of a /points group whose quantiles are the dimension /points/quantile: the
+    counts and P(diverged) on point, every metric and diverged_time on (point, quantile[, joint])."""
+    with _reading(path, g.name + "/quantile"):
+        q = g["quantile"]
+        if q.ndim != 1 or q.dtype.kind != "f":
+            raise FileError(path, q.name, "expected the quantile levels, doubles of rank 1, found %s of shape %s"
+                            % (q.dtype, q.shape))
+        coords["quantile"] = xr.Variable(("quantile",), q[()], _attrs(q))
+    nq = coords["quantile"].shape[0]
+    if isinstance(g.get("quantile_name"), h5py.Dataset):
+        with _reading(path, g.name + "/quantile_name"):
+            names = np.array([_text(x) for x in g["quantile_name"][()]], dtype=object)
+            if names.shape != (nq,):
+                raise FileError(path, g.name + "/quantile_name", "expected %d names, found %s" % (nq, names.shape))
+            coords["quantile_name"] = xr.Variable(("quantile",), names)
+    names = [k for k in g if isinstance(g[k], h5py.Dataset) and k not in ("point", "quantile", "quantile_name")]
+
+    def dims_of(d, v):
+        if v.ndim == 1:
+            return ("point",)
+        if v.shape[1] != nq:
+            raise FileError(path, d.name, "expected %d quantiles on axis 1, found shape %s" % (nq, v.shape))
+        return ("point", "quantile", "joint")[:v.ndim]
+    return _point_vars(path, g, npoint, names, dims_of)
+
+
+def _quantile_groups(path, g, npoint, coords):
+    """The variables of a /points group of racsim up to 0.1.0+8645def: a group per quantile (min, q05, q50,
+    q95, max) with its level, stacked into the quantile dimension."""
+    counts = [k for k in g if isinstance(g[k], h5py.Dataset) and k != "point"]
+    data = _point_vars(path, g, npoint, counts, lambda d, v: ("point", "joint")[:v.ndim])
+    groups = []
+    for k in g:
+        if isinstance(g[k], h5py.Group) and k != "values":
+            with _reading(path, g[k].name):
+                if "level" not in g[k].attrs:
+                    raise FileError(path, g[k].name, "a quantile group without its level attribute")
+                groups.append((float(np.asarray(g[k].attrs["level"])), k))
+    groups.sort()
+    if len({q for q, _ in groups}) != len(groups):
+        raise FileError(path, "/points", "two quantile groups of the same level")
+    coords["quantile"] = xr.Variable(("quantile",), np.array([q for q, _ in groups]),
+                                     {"long_name": "quantile level over the members"})
+    coords["quantile_name"] = xr.Variable(("quantile",), np.array([n for _, n in groups], dtype=object))
+    metrics = sorted(set().union(*(set(g[n]) for _, n in groups))) if groups else []
+    for m in metrics:
+        per_q = []
+        for _, n in groups:
+            if m not in g[n]:
+                raise FileError(path, "%s/%s" % (g[n].name, m), "missing (the other quantile groups have it)")
+            per_q.append(_point_vars(path, g[n], npoint, [m], lambda d, v: ("point",) + ("joint",) * (v.ndim - 1))[m])
+        with _reading(path, "/points/*/" + m):
+            stacked = xr.Variable.concat(per_q, "quantile")
+            _add(path, data, m, stacked.transpose("point", "quantile", *stacked.dims[2:]), "/points/*/" + m)
+    return data
+
+
 def read_points(path):
     """The statistics of a seed ensemble (racsim run --seeds N, racsim sweep --seeds N: the group
     /points) as an xarray.Dataset on point x quantile x joint.
 
     Coordinates: `point` (the grid point), the swept keys on `point` by their paths
     ("controller.lambda"), `quantile` (the levels 0, 0.05, 0.5, 0.95, 1) with `quantile_name`
-    beside it (min, q05, q50, q95, max: the file's groups), `joint`. Variables: completed, diverged,
+    beside it (min, q05, q50, q95, max), `joint`. Variables: completed, diverged,
     failed (counts of members), p_diverged with its Wilson 95 % interval p_diverged_lo,
     p_diverged_hi (on point); every metric and diverged_time on (point, quantile[, joint]), with its
     units. ds.attrs: the file's root attributes (paths as in read_sweep).
@@ -329,31 +387,10 @@ def read_points(path):
         if "joint" in f:
             with _reading(path, "/joint"):
                 coords["joint"] = xr.Variable(("joint",), f["joint"][()], _attrs(f["joint"]))
-        counts = [k for k in g if isinstance(g[k], h5py.Dataset) and k != "point"]
-        data = _point_vars(path, g, npoint, counts, lambda d, v: ("point", "joint")[:v.ndim])
-        groups = []
-        for k in g:
-            if isinstance(g[k], h5py.Group) and k != "values":
-                with _reading(path, g[k].name):
-                    if "level" not in g[k].attrs:
-                        raise FileError(path, g[k].name, "a quantile group without its level attribute")
-                    groups.append((float(np.asarray(g[k].attrs["level"])), k))
-        groups.sort()
-        if len({q for q, _ in groups}) != len(groups):
-            raise FileError(path, "/points", "two quantile groups of the same level")
-        coords["quantile"] = xr.Variable(("quantile",), np.array([q for q, _ in groups]),
-                                         {"long_name": "quantile level over the members"})
-        coords["quantile_name"] = xr.Variable(("quantile",), np.array([n for _, n in groups], dtype=object))
-        metrics = sorted(set().union(*(set(g[n]) for _, n in groups))) if groups else []
-        for m in metrics:
-            per_q = []
-            for _, n in groups:
-                if m not in g[n]:
-                    raise FileError(path, "%s/%s" % (g[n].name, m), "missing (the other quantile groups have it)")
-                per_q.append(_point_vars(path, g[n], npoint, [m], lambda d, v: ("point",) + ("joint",) * (v.ndim - 1))[m])
-            with _reading(path, "/points/*/" + m):
-                stacked = xr.Variable.concat(per_q, "quantile")
-                _add(path, data, m, stacked.transpose("point", "quantile", *stacked.dims[2:]), "/points/*/" + m)
+        if isinstance(g.get("quantile"), h5py.Dataset):  # the quantile a dimension (racsim after 0.1.0+8645def)
+            data = _quantile_vars(path, g, npoint, coords)
+        else:  # one group per quantile, with its level
+            data = _quantile_groups(path, g, npoint, coords)
         with _reading(path, "/points"):
             return xr.Dataset(data, coords=coords, attrs=attrs)
 

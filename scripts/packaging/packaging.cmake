@@ -33,7 +33,8 @@ endif()
 execute_process(COMMAND date -u -R -d @${RACSIM_SOURCE_DATE_EPOCH} OUTPUT_VARIABLE RACSIM_DEB_DATE
                 OUTPUT_STRIP_TRAILING_WHITESPACE)
 
-# ---- the maintainer: Debian's DEBFULLNAME and DEBEMAIL, else git's user.name and user.email ------
+# ---- the maintainer: Debian's DEBFULLNAME and DEBEMAIL, else git's user.name and user.email, else
+# the author of the newest commit (a clone on a machine without a git identity) ----------------
 if(NOT RACSIM_DEB_MAINTAINER)
   set(_name "$ENV{DEBFULLNAME}")
   set(_mail "$ENV{DEBEMAIL}")
@@ -41,6 +42,12 @@ if(NOT RACSIM_DEB_MAINTAINER)
     execute_process(COMMAND git config user.name WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                     OUTPUT_VARIABLE _name OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
     execute_process(COMMAND git config user.email WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                    OUTPUT_VARIABLE _mail OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  endif()
+  if(NOT _name OR NOT _mail MATCHES "^[^@ ]+@[^@ ]+\\.[^@ ]+$")  # no identity here: the newest commit's author
+    execute_process(COMMAND git log -1 --format=%an WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                    OUTPUT_VARIABLE _name OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    execute_process(COMMAND git log -1 --format=%ae WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                     OUTPUT_VARIABLE _mail OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
   endif()
   if(_name AND _mail MATCHES "^[^@ ]+@[^@ ]+\\.[^@ ]+$")

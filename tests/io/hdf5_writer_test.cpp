@@ -57,6 +57,17 @@ std::vector<double> read_double_attr(hid_t obj, const char* name) {
   return v;
 }
 
+std::vector<double> read_doubles(hid_t loc, const char* path) {
+  const hid_t d = H5Dopen2(loc, path, H5P_DEFAULT);
+  EXPECT_GE(d, 0) << path;
+  const hid_t sp = H5Dget_space(d);
+  std::vector<double> v(static_cast<std::size_t>(H5Sget_simple_extent_npoints(sp)));
+  H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H5Sclose(sp);
+  H5Dclose(d);
+  return v;
+}
+
 std::vector<hsize_t> dims(hid_t f, const char* path) {
   const hid_t d = H5Dopen2(f, path, H5P_DEFAULT);
   EXPECT_GE(d, 0) << path;
@@ -117,12 +128,21 @@ TEST(Hdf5Writer, RoundTripThroughTheHdf5Api) {
   EXPECT_NE(read_string_attr(f, "scenario").find("seed: 9"), std::string::npos);
   EXPECT_EQ(read_double_attr(f, "step"), std::vector<double>{0.0005});
   EXPECT_EQ(read_u64_attr(f, "steps"), 2000u);  // 1 s at 0.5 ms
-  // Metrics equal the run's.
+  // Metrics equal the run's: variables (CF), a per-joint one on the joint dimension, a whole-run
+  // one a scalar, each with its units.
   const hid_t g = H5Gopen2(f, "metrics", H5P_DEFAULT);
-  EXPECT_EQ(read_double_attr(g, "max_abs_e"), (std::vector<double>{r.metrics.max_abs_e(0), r.metrics.max_abs_e(1)}));
-  EXPECT_EQ(read_double_attr(g, "peak_xbar_norm"), std::vector<double>{r.metrics.peak_xbar_norm});
-  EXPECT_EQ(read_string_attr(g, "max_abs_e_units"), "rad");
-  EXPECT_EQ(read_string_attr(g, "drift_units"), "1/s");
+  EXPECT_EQ(read_doubles(g, "max_abs_e"), (std::vector<double>{r.metrics.max_abs_e(0), r.metrics.max_abs_e(1)}));
+  EXPECT_EQ(read_doubles(g, "peak_xbar_norm"), std::vector<double>{r.metrics.peak_xbar_norm});
+  EXPECT_EQ(dims(g, "max_abs_e"), std::vector<hsize_t>{2});
+  EXPECT_EQ(dims(g, "peak_xbar_norm"), std::vector<hsize_t>{});
+  const hid_t e = H5Dopen2(g, "max_abs_e", H5P_DEFAULT), d = H5Dopen2(g, "drift", H5P_DEFAULT);
+  const hid_t jd = H5Dopen2(f, "joint", H5P_DEFAULT);
+  EXPECT_GT(H5DSis_attached(e, jd, 0), 0);
+  EXPECT_EQ(read_string_attr(e, "units"), "rad");
+  EXPECT_EQ(read_string_attr(d, "units"), "1/s");
+  EXPECT_FALSE(read_string_attr(e, "long_name").empty());
+  EXPECT_EQ(H5Aexists(g, "max_abs_e"), 0);  // no longer an attribute of the group
+  H5Dclose(jd), H5Dclose(e), H5Dclose(d);
   H5Gclose(g);
   H5Fclose(f);
 }
@@ -184,7 +204,10 @@ TEST(Hdf5Writer, CompressedAndUncompressedFilesHoldTheSameValues) {
     EXPECT_EQ(v.size(), b.values.at(name).size()) << name;
     EXPECT_EQ(0, std::memcmp(v.data(), b.values.at(name).data(), v.size() * sizeof(double))) << name;  // bit for bit
     EXPECT_TRUE(a.filters.at(name).empty()) << name;
-    EXPECT_EQ(b.filters.at(name), (std::vector<int>{H5Z_FILTER_SHUFFLE, H5Z_FILTER_DEFLATE})) << name;
+    if (name.rfind("metrics/", 0) == 0)  // a run's few numbers, not a series: never compressed
+      EXPECT_TRUE(b.filters.at(name).empty()) << name;
+    else
+      EXPECT_EQ(b.filters.at(name), (std::vector<int>{H5Z_FILTER_SHUFFLE, H5Z_FILTER_DEFLATE})) << name;
   }
   EXPECT_EQ(a.values.at("time").size(), 501u);
   EXPECT_LT(fs::file_size(packed), fs::file_size(plain));

@@ -74,3 +74,33 @@ def ensemble_file(tmp_path_factory):
     d = tmp_path_factory.mktemp("ensemble")
     return sweep(str(d / "ensemble.h5"), "--grid", "controller.lambda=10,15", "--seeds", "3",
                  "--set", "duration=0.3", of="thesis/ch5_present_noise.yaml")
+
+
+def to_group_layout(src, dst):
+    """A copy of the ensemble `src` with /points in the layout of racsim up to 0.1.0+8645def (a group per
+    quantile, each with its level, holding every metric on point[, joint]): what read_points must
+    still read. Built from the file's own datasets, so both layouts hold the same numbers."""
+    import shutil
+
+    import h5py
+    import numpy as np
+    shutil.copy(src, dst)
+    with h5py.File(dst, "r+") as f:
+        g = f["points"]
+        levels = g["quantile"][()]
+        names = [x.decode() if isinstance(x, bytes) else x for x in g["quantile_name"][()]]
+        stacked = [k for k in g if isinstance(g[k], h5py.Dataset) and g[k].ndim >= 2]
+        for q, (level, name) in enumerate(zip(levels, names)):
+            qg = g.create_group(name)
+            qg.attrs["level"] = level
+            for k in stacked:
+                qg[k] = g[k][()][:, q, ...]
+                for a in ("units", "description"):
+                    if a in g[k].attrs:
+                        qg[k].attrs[a] = g[k].attrs[a]
+        for k in stacked + ["quantile_name"]:
+            del g[k]
+        # the quantile scale last: nothing is attached to it any more
+        del g["quantile"]
+        assert not any(np.ndim(g[k]) >= 2 for k in g if isinstance(g[k], h5py.Dataset))
+    return dst

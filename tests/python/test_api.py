@@ -15,7 +15,7 @@ import pytest
 import xarray as xr
 
 import racsim
-from conftest import RACSIM, SOURCE, racsim as cli, scenario
+from conftest import RACSIM, SOURCE, racsim as cli, scenario, to_group_layout
 
 NOISY = scenario("thesis/ch5_present_noise.yaml")
 SHORT = {"duration": 0.3, "expect": {}}
@@ -172,22 +172,39 @@ def test_netcdf_name():
 # ---- the ensemble's /points ------------------------------------------------------------------------
 
 def test_read_points(ensemble_file):
+    """/points holds the quantiles as a dimension (CF): /points/quantile (the levels) with
+    quantile_name beside it, every metric on (point, quantile[, joint])."""
     ds = racsim.read_points(ensemble_file)
     with h5py.File(ensemble_file, "r") as f:
         g = f["points"]
-        levels = sorted((float(g[k].attrs["level"]), k) for k in g if isinstance(g[k], h5py.Group) and k != "values")
-        assert list(ds["quantile"].values) == [q for q, _ in levels]
-        assert list(ds["quantile_name"].values) == [k for _, k in levels]
-        for q, k in levels:
-            for m in g[k]:
-                np.testing.assert_array_equal(ds[m].sel(quantile=q).values, g[k][m][()], err_msg="%s/%s" % (k, m))
-                assert ds[m].attrs["units"] == g[k][m].attrs["units"]
+        assert h5py.h5ds.is_scale(g["quantile"].id)
+        assert list(ds["quantile"].values) == list(g["quantile"][()]) == [0, 0.05, 0.5, 0.95, 1]
+        assert list(ds["quantile_name"].values) == [x.decode() for x in g["quantile_name"][()]]
+        metrics = [k for k in g if isinstance(g[k], h5py.Dataset) and g[k].ndim >= 2]
+        assert "max_abs_u" in metrics and "diverged_time" in metrics and "drift" in metrics
+        for m in metrics:
+            assert [d[-1].name for d in g[m].dims][:2] == ["/points/point", "/points/quantile"], m
+            np.testing.assert_array_equal(ds[m].values, g[m][()], err_msg=m)
+            assert ds[m].attrs["units"] == g[m].attrs["units"]
+        assert [d[-1].name for d in g["max_abs_u"].dims] == ["/points/point", "/points/quantile", "/joint"]
         for k in ("completed", "diverged", "failed", "p_diverged", "p_diverged_lo", "p_diverged_hi"):
             np.testing.assert_array_equal(ds[k].values, g[k][()])
         np.testing.assert_array_equal(ds["controller.lambda"].values, g["values/controller.lambda"][()])
     assert ds["max_abs_u"].dims == ("point", "quantile", "joint")
     assert ds["diverged_time"].dims == ("point", "quantile")
     assert ds.attrs["paths"] == ["controller.lambda"]
+
+
+def test_read_points_of_the_group_layout(ensemble_file, tmp_path):
+    """Files of racsim up to 0.1.0+8645def (a group per quantile) read as the same Dataset."""
+    old = racsim.read_points(to_group_layout(ensemble_file, str(tmp_path / "old.h5")))
+    new = racsim.read_points(ensemble_file)
+    assert sorted(old.data_vars) == sorted(new.data_vars)
+    for k in new.data_vars:
+        assert old[k].dims == new[k].dims, k
+        np.testing.assert_array_equal(old[k].values, new[k].values, err_msg=k)
+    np.testing.assert_array_equal(old["quantile"].values, new["quantile"].values)
+    assert list(old["quantile_name"].values) == list(new["quantile_name"].values)
 
 
 def test_points_are_the_quantiles_of_the_runs(ensemble_file):

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import racsim
+from conftest import to_group_layout
 
 
 def test_fifo_is_refused_without_blocking(tmp_path):
@@ -97,6 +98,49 @@ def _forge_rows(f):
     (_forge_rows, "one per point", "/points/q50/max_abs_u"),
 ])
 def test_ensemble_with_a_forged_quantile_group(ensemble_file, tmp_path, forge, message, dataset):
+    """The layout of racsim up to 0.1.0+8645def: a group per quantile."""
+    path = to_group_layout(ensemble_file, str(tmp_path / "ens.h5"))
+    with h5py.File(path, "r+") as f:
+        forge(f)
+    with pytest.raises(racsim.FileError, match=message) as e:
+        racsim.read_points(path)
+    assert e.value.dataset == dataset
+
+
+def _forge_quantile_axis(f):
+    n = f["points/point"].shape[0]
+    del f["points/rms_e"]
+    f["points/rms_e"] = np.zeros((n, 4, 2))  # four quantiles where the dimension has five
+
+
+def _forge_point_rows(f):
+    del f["points/max_abs_u"]
+    f["points/max_abs_u"] = np.zeros((7, 5, 2))  # rows that are not the points'
+
+
+def _forge_names(f):
+    del f["points/quantile_name"]
+    f["points/quantile_name"] = np.array([b"min", b"max"])
+
+
+def _forge_levels(f):
+    g = f["points"]
+    for k in list(g):  # the levels as text: every variable on quantile detached first
+        if isinstance(g[k], h5py.Dataset) and k != "quantile" and g[k].ndim >= 2:
+            g[k].dims[1].detach_scale(g["quantile"])
+    if "quantile_name" in g:
+        g["quantile_name"].dims[0].detach_scale(g["quantile"])
+    del g["quantile"]
+    g["quantile"] = np.array([b"a", b"b", b"c", b"d", b"e"])
+
+
+@pytest.mark.parametrize("forge, message, dataset", [
+    (_forge_quantile_axis, "quantiles on axis 1", "/points/rms_e"),
+    (_forge_point_rows, "one per point", "/points/max_abs_u"),
+    (_forge_names, "expected 5 names", "/points/quantile_name"),
+    (_forge_levels, "quantile levels", "/points/quantile"),
+])
+def test_ensemble_with_forged_quantiles(ensemble_file, tmp_path, forge, message, dataset):
     path = str(tmp_path / "ens.h5")
     shutil.copy(ensemble_file, path)
     with h5py.File(path, "r+") as f:

@@ -4,6 +4,8 @@ every time series, the sweep's `run` dimension shared by every per-run dataset, 
 units attribute parsed by pint. Each check walks every dataset with h5py, so a series added
 later without its dimension or with a prose unit fails here."""
 import ctypes
+import json
+import os
 
 import h5py
 import numpy as np
@@ -118,7 +120,7 @@ def test_run_file_time_is_the_coordinate_of_every_series(run_files, kind):
         rows = f["time"].shape[0]
         assert h5py.h5ds.is_scale(f["time"].id) and text(f["time"].attrs["NAME"]) == "time"
         for d in datasets(f):
-            if h5py.h5ds.is_scale(d.id):  # a coordinate: one dimension, itself
+            if h5py.h5ds.is_scale(d.id) or d.name.startswith("/metrics/"):  # a coordinate; a run's numbers
                 continue
             dims = dims_of(d)
             assert None not in dims, "%s: an axis without a dimension scale" % d.name
@@ -138,6 +140,29 @@ def test_run_file_time_is_the_coordinate_of_every_series(run_files, kind):
                 assert len(d.attrs["column_units"]) == d.shape[1], d.name
 
 
+@pytest.mark.parametrize("kind", ["default", "ch6", "puma", "str", "mrac"])
+def test_run_file_metrics_are_variables_on_the_joint_dimension(run_files, kind):
+    """CF: every metric a variable of /metrics, a per-joint one on the root's joint (made for a
+    one-joint plant too), a whole-run one a scalar; units and long_name on each; no attributes."""
+    with h5py.File(run_files[kind], "r") as f:
+        g = f["metrics"]
+        assert not [k for k in g.attrs], "metrics left as attributes: %s" % list(g.attrs)
+        joints = f["joint"].shape[0]
+        assert joints == (6 if kind == "puma" else 1 if kind in ("str", "mrac") else 2)
+        per_joint = {"max_abs_e", "rms_e", "max_abs_u", "rms_u", "int_e2", "int_u2", "hf_u"}
+        whole = {"peak_xbar_norm", "max_integrator_error", "drift", "saturated"}
+        assert set(g) == per_joint | whole
+        for k in per_joint:
+            assert g[k].shape == (joints,) and dims_of(g[k]) == ["/joint"], k
+        for k in whole:
+            assert g[k].shape == () and g[k].dims == () or len(g[k].dims) == 0, k
+        for k in g:
+            assert text(g[k].attrs["units"]) and text(g[k].attrs["long_name"]), k
+    ds = xr.open_dataset(run_files[kind], engine="h5netcdf", group="metrics")
+    assert ds["max_abs_e"].dims == ("joint",) and ds["drift"].dims == ()
+    ds.close()
+
+
 @pytest.mark.parametrize("kind", ["default", "ch4", "ch6", "puma", "str", "mrac"])
 def test_run_file_opens_in_xarray_h5netcdf_with_time_coordinate(run_files, kind):
     path = run_files[kind]
@@ -152,10 +177,15 @@ def test_run_file_opens_in_xarray_h5netcdf_with_time_coordinate(run_files, kind)
         ds = xr.open_dataset(path, engine="h5netcdf", group=g)  # raises on a dataset without dimensions
         for name, v in ds.data_vars.items():
             seen.add(g.rstrip("/") + "/" + name)
-            assert v.dims[0] == "time", "%s/%s: dims %s" % (g, name, v.dims)
+            if g == "/metrics":  # a run's numbers: per joint, or one
+                assert v.dims in ((), ("joint",)), "%s/%s: dims %s" % (g, name, v.dims)
+            else:
+                assert v.dims[0] == "time", "%s/%s: dims %s" % (g, name, v.dims)
         # Joined with the root's coordinates (a child group sees its parent's dimensions).
         merged = xr.merge([root.coords.to_dataset(), ds])
         for name, v in ds.data_vars.items():
+            if g == "/metrics":
+                continue
             np.testing.assert_array_equal(merged[name]["time"].values, root["time"].values)
         ds.close()
     assert seen >= series, "series xarray did not see: %s" % sorted(series - seen)
@@ -172,7 +202,9 @@ def test_run_file_units_parse_with_pint(run_files, kind):
         if kind != "str":  # the estimates' columns in their own units, one each
             cu = [text(x) for x in f["controller/feedforward/x_bar"].attrs["column_units"]]
             assert UREG.parse_units(cu[0]).dimensionality == UREG.parse_units("kg*m^2").dimensionality
-        assert "metrics@max_abs_e_units" in " ".join(units), sorted(units)
+        assert units["/metrics/max_abs_e@units"] == units["/error/e@units"]
+        assert units["/metrics/max_abs_u@units"] == units["/input/u@units"]
+        assert units["/metrics/drift@units"] == "1/s"
 
 
 def test_every_run_file_units_parse(run_files):
@@ -195,13 +227,17 @@ def assert_group_on_dimension(f, group, dim, some):
     root's joint; `some` is a subgroup that must hold some of them."""
     scale = f[group + "/" + dim]
     assert h5py.h5ds.is_scale(scale.id) and text(scale.attrs["NAME"]) == dim
-    below = [d for d in datasets(f) if d.name.startswith("/%s/" % group) and d.name != scale.name]
+    on_quantile = ("/%s/quantile" % group, "/%s/quantile_name" % group)  # an ensemble's quantile dimension
+    below = [d for d in datasets(f) if d.name.startswith("/%s/" % group) and d.name != scale.name
+             and d.name not in on_quantile]
     assert any(d.name.startswith("/%s/%s/" % (group, some)) for d in below)
     for d in below:
         dims = dims_of(d)
         assert dims[0] == scale.name, "%s is not on the %s dimension (%s)" % (d.name, dim, dims)
-        if d.ndim == 2:
+        if d.ndim == 2 and dims[1] != "/%s/quantile" % group:
             assert dims[1] == "/joint" and d.shape[1] == int(f.attrs["joints"]), d.name
+        if d.ndim == 3:
+            assert dims[1:] == ["/%s/quantile" % group, "/joint"] and d.shape[2] == int(f.attrs["joints"]), d.name
 
 
 def test_sweep_file_run_dimension_shared_by_every_per_run_dataset(sweep_file):
@@ -245,14 +281,20 @@ def test_ensemble_points_on_the_point_dimension(ensemble_file):
     with h5py.File(ensemble_file, "r") as f:
         assert int(f.attrs["seeds"]) == 3
         assert list(f["points/point"][()]) == [0, 1]
-        assert_group_on_dimension(f, "points", "point", "q95")
+        assert_group_on_dimension(f, "points", "point", "values")
+        g = f["points"]
+        assert h5py.h5ds.is_scale(g["quantile"].id) and list(g["quantile"][()]) == [0, 0.05, 0.5, 0.95, 1]
+        assert [text(x) for x in g["quantile_name"][()]] == ["min", "q05", "q50", "q95", "max"]
+        assert dims_of(g["quantile_name"]) == ["/points/quantile"]
+        assert not [k for k in g if isinstance(g[k], h5py.Group) and k != "values"], "quantile groups left"
         assert list(f["runs/point"][()]) == [0, 0, 0, 1, 1, 1]
         assert list(f["runs/member"][()]) == [0, 1, 2, 0, 1, 2]
         parse_all(f)  # every units of /runs and /points
     points = xr.open_dataset(ensemble_file, engine="h5netcdf", group="points")
     assert points.sizes["point"] == 2 and "p_diverged" in points
-    q = xr.open_dataset(ensemble_file, engine="h5netcdf", group="points/q95")
-    assert q["max_abs_u"].dims == ("point", "joint")
+    assert points["max_abs_u"].dims == ("point", "quantile", "joint")
+    assert points["diverged_time"].dims == ("point", "quantile")
+    assert float(points["max_abs_u"].sel(quantile=0.95).max()) > 0
 
 
 def test_tune_file_points_on_the_point_dimension(tmp_path):
@@ -316,3 +358,53 @@ def test_every_file_kind_states_cf_conventions(run_files, sweep_file, ensemble_f
             assert_cf(f)
     ds = xr.open_dataset(run_files["default"], engine="h5netcdf", group="error")
     assert ds["e"].attrs["long_name"]  # what xarray shows as the variable's name
+
+
+def csv_units(csv_path):
+    """The units of a CSV summary's columns from its CSVW sidecar (<csv>-metadata.json), by header."""
+    with open(csv_path + "-metadata.json") as m:
+        meta = json.load(m)
+    assert meta["@context"] == "http://www.w3.org/ns/csvw"
+    assert meta["url"] == os.path.basename(csv_path)
+    cols = meta["tableSchema"]["columns"]
+    return cols, {c["titles"]: c.get("schema:unitText") for c in cols}
+
+
+@pytest.mark.parametrize("which", ["sweep_file", "ensemble_file"])
+def test_csv_units_in_its_csvw_sidecar(request, which):
+    """Every column of the CSV summary described in the sidecar, in the CSV's order; the units
+    those of the HDF5 summary's datasets, read alike by pint and UDUNITS-2."""
+    h5 = request.getfixturevalue(which)
+    csv = h5[:-3] + ".csv"
+    cols, units = csv_units(csv)
+    header = pd.read_csv(csv, nrows=0).columns.tolist()
+    assert [c["titles"] for c in cols] == header
+    assert all(c["dc:description"] for c in cols)
+    with h5py.File(h5, "r") as f:
+        joints = int(f.attrs["joints"])
+        for name in ("max_abs_e", "max_abs_u", "int_u2", "hf_u"):
+            for j in range(1, joints + 1):
+                assert units["%s_%d" % (name, j)] == text(f["runs/" + name].attrs["units"]), name
+        for name in ("drift", "saturated", "diverged_time", "wall_time"):
+            assert units[name] == text(f["runs/" + name].attrs["units"]), name
+        for p in (text(x) for x in np.ravel(f.attrs["paths"])):
+            if p:
+                want = f["runs/values/" + p].attrs.get("units")
+                assert units[p] == (text(want) if want is not None else None), p
+    assert units["index"] is None and units["status"] is None and units["seed"] is None
+    for name, u in units.items():
+        if u is not None:
+            UREG.parse_expression(u) if u == "1" else UREG.parse_units(u)
+            assert not UDUNITS.wrong(u), "%s: %r" % (name, u)
+
+
+def test_merge_writes_the_csv_sidecar(tmp_path):
+    """The merged summary's CSV has its sidecar too, equal to the unsharded sweep's."""
+    args = [scenario("thesis/ch3_slotine_single_zero.yaml"), "--grid", "controller.adaptation.P=5,10,20",
+            "--set", "duration=0.1", "--set", "expect={}", "-q"]
+    racsim("sweep", *args, "-o", str(tmp_path / "whole.h5"))
+    for k in (1, 2):
+        racsim("sweep", *args, "--shard", "%d/2" % k, "-o", str(tmp_path / ("s%d.h5" % k)))
+    racsim("merge", str(tmp_path / "s1.h5"), str(tmp_path / "s2.h5"), "-o", str(tmp_path / "merged.h5"))
+    whole, merged = (csv_units(str(tmp_path / n))[0] for n in ("whole.csv", "merged.csv"))
+    assert merged == whole and any(c.get("schema:unitText") == "rad" for c in merged)

@@ -21,7 +21,7 @@ def test_read_run_every_series_on_time(run_files):
         with h5py.File(path, "r") as f:
             series = []
             f.visititems(lambda n, o: series.append(n) if isinstance(o, h5py.Dataset) and
-                         not h5py.h5ds.is_scale(o.id) else None)
+                         not h5py.h5ds.is_scale(o.id) and not n.startswith("metrics/") else None)
             for name in series:
                 var = racsim.netcdf_name(name)  # "error/e" is "error__e"
                 assert var == name.replace("/", "__") and var in ds, "%s: %s missing" % (kind, name)
@@ -32,7 +32,10 @@ def test_read_run_every_series_on_time(run_files):
             for a in ("scenario", "racsim_version", "seed", "status", "scenario_name"):
                 assert a in ds.attrs, (kind, a)
             assert ds.attrs["seed"] == int(f.attrs["seed"])
-            np.testing.assert_array_equal(ds["metrics__max_abs_e"].values, f["metrics"].attrs["max_abs_e"])
+            for name in f["metrics"]:  # variables of the run's numbers, on joint or scalars
+                var = ds["metrics__" + name]
+                np.testing.assert_array_equal(var.values, f["metrics/" + name][()])
+                assert var.dims == (("joint",) if f["metrics/" + name].ndim else ()), (kind, name)
             assert ds["metrics__max_abs_e"].attrs["units"] == ("m" if kind in ("str", "mrac") else "rad")
 
 
@@ -98,17 +101,25 @@ def test_read_run_of_a_file_without_dimensions(run_files, tmp_path):
         for k, v in f.attrs.items():
             g.attrs[k] = v
         def copy(n, o):  # the series and time, no coordinates, no dimension attributes
-            if isinstance(o, h5py.Dataset) and (not h5py.h5ds.is_scale(o.id) or n == "time"):
+            if isinstance(o, h5py.Dataset) and (not h5py.h5ds.is_scale(o.id) or n == "time") \
+                    and not n.startswith("metrics/"):
                 g.create_dataset(n, data=o[()])
 
         f.visititems(copy)
-        g.create_group("metrics").attrs["max_abs_e"] = f["metrics"].attrs["max_abs_e"]
+        m = g.create_group("metrics")  # the metrics as attributes, their units beside them (racsim up to 0.1.0+8645def)
+        m.attrs["max_abs_e"] = f["metrics/max_abs_e"][()]
+        m.attrs["max_abs_e_units"] = f["metrics/max_abs_e"].attrs["units"]
+        m.attrs["drift"] = f["metrics/drift"][()]
     assert not h5py.h5ds.is_scale(h5py.File(old, "r")["time"].id)
     ds = racsim.read_run(old)
     ref = racsim.read_run(run_files["default"])
     assert ds["error__e"].dims[0] == "time"
     np.testing.assert_array_equal(ds["error__e"].values, ref["error__e"].values)
     np.testing.assert_array_equal(ds["time"].values, ref["time"].values)
+    for k in ("metrics__max_abs_e", "metrics__drift"):
+        assert ds[k].dims == ref[k].dims, k
+        np.testing.assert_array_equal(ds[k].values, ref[k].values)
+    assert ds["metrics__max_abs_e"].attrs["units"] == "rad"
 
 
 def test_readers_refuse_the_other_kind(run_files, sweep_file):

@@ -232,24 +232,43 @@ void h5_nan_fill_attr(hid_t ds) {
   h5_attr(ds, "_FillValue", &nan, 1);
 }
 
-hid_t h5_put_open(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n,
-                  hsize_t cols, const H5Meta& meta, const H5Dims& dims, hid_t xfer) {
-  const hsize_t extent[2] = {n, cols};
-  const hid_t sp = H5Screate_simple(cols == 0 ? 1 : 2, extent, nullptr);
+namespace {
+
+/// The dataset `name` of any rank (shape {} for a scalar) with its meta, axis k on scales[k]
+/// (-1 or absent: none); returned open.
+hid_t put_shaped(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data,
+                 const std::vector<hsize_t>& shape, const H5Meta& meta, const std::vector<hid_t>& scales, hid_t xfer) {
+  const hid_t sp = shape.empty() ? H5Screate(H5S_SCALAR)
+                                 : H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr);
   const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
   if (meta.nan_fill) h5_nan_fill(dcpl);
   const hid_t d = h5_check(H5Dcreate2(g, name.c_str(), file_type, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT), name);
   H5Pclose(dcpl), H5Sclose(sp);
-  if (n > 0 && H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, xfer, data) < 0) h5_fail("write " + name);
+  hsize_t count = 1;
+  for (const hsize_t n : shape) count *= n;
+  if (count > 0 && H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, xfer, data) < 0) h5_fail("write " + name);
   if (meta.units) h5_attr(d, "units", std::string(meta.units));
   if (!meta.description.empty()) {
     h5_attr(d, "description", meta.description);
     h5_attr(d, "long_name", meta.description);  // CF's name of the variable for people
   }
   if (meta.nan_fill) h5_nan_fill_attr(d);
-  if (dims.rows >= 0) h5_attach_dimension(d, dims.rows, 0);
-  if (cols > 0 && dims.cols >= 0) h5_attach_dimension(d, dims.cols, 1);
+  for (std::size_t axis = 0; axis < shape.size() && axis < scales.size(); ++axis)
+    if (scales[axis] >= 0) h5_attach_dimension(d, scales[axis], static_cast<unsigned>(axis));
   return d;
+}
+
+}  // namespace
+
+hid_t h5_put_open(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n,
+                  hsize_t cols, const H5Meta& meta, const H5Dims& dims, hid_t xfer) {
+  const std::vector<hsize_t> shape = cols == 0 ? std::vector<hsize_t>{n} : std::vector<hsize_t>{n, cols};
+  return put_shaped(g, name, file_type, mem_type, data, shape, meta, {dims.rows, dims.cols}, xfer);
+}
+
+void h5_put_array(hid_t g, const std::string& name, const std::vector<hsize_t>& shape, const double* data,
+                  const H5Meta& meta, const std::vector<hid_t>& scales) {
+  H5Dclose(put_shaped(g, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, data, shape, meta, scales, H5P_DEFAULT));
 }
 
 void h5_put(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n, hsize_t cols,

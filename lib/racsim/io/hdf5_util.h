@@ -64,6 +64,10 @@ hid_t h5_put_open(hid_t g, const std::string& name, hid_t file_type, hid_t mem_t
 /// The same, closed.
 void h5_put(hid_t g, const std::string& name, hid_t file_type, hid_t mem_type, const void* data, hsize_t n, hsize_t cols,
             const H5Meta& meta, const H5Dims& dims = {}, hid_t xfer = H5P_DEFAULT);
+/// Doubles of any rank, row-major (shape {}: a scalar), with their meta; axis k on the dimension
+/// scale scales[k] (-1 or absent: none).
+void h5_put_array(hid_t g, const std::string& name, const std::vector<hsize_t>& shape, const double* data,
+                  const H5Meta& meta, const std::vector<hid_t>& scales = {});
 /// v.size() / cols rows of doubles (cols = 0: v.size() values, 1-D).
 void h5_put_doubles(hid_t g, const std::string& name, const std::vector<double>& v, hsize_t cols, const H5Meta& meta,
                     const H5Dims& dims = {});

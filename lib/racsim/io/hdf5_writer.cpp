@@ -328,6 +328,43 @@ void Hdf5Writer::write_block(Block& b) {
   b.rows = 0;
 }
 
+// /metrics: one variable per metric (CF), a per-joint one on the root's `joint` (made here for a
+// plant of one joint, whose series have no joint axis), a whole-run one a scalar; its units those
+// of error/e and input/u where it is in theirs.
+void Hdf5Writer::write_metrics(const sim::Metrics& m) {
+  const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+  const hid_t g = must_id(H5Gcreate2(file_, "metrics", lcpl, H5P_DEFAULT, H5P_DEFAULT), "metrics group");
+  H5Pclose(lcpl);
+  std::string e_unit = "rad", u_unit = "N*m";
+  for (const auto& c : channels_) {
+    if (c.path == "error/e") e_unit = c.unit;
+    if (c.path == "input/u") u_unit = c.unit;
+  }
+  hid_t joint = -1;
+  const auto n = static_cast<hsize_t>(m.dof);
+  if (H5Lexists(file_, "joint", H5P_DEFAULT) > 0) {
+    joint = must_id(H5Dopen2(file_, "joint", H5P_DEFAULT), "open joint");
+    const hid_t sp = H5Dget_space(joint);
+    hsize_t len = 0;
+    H5Sget_simple_extent_dims(sp, &len, nullptr);
+    H5Sclose(sp);
+    if (len != n) throw std::logic_error("the joint dimension is not the metrics' joint count");
+  } else {
+    joint = h5_number_dimension(file_, "joint", n, "joint number");
+  }
+  try {
+    sim::for_each_metric(m, [&](const char* name, int width, bool per_joint, const char* units, const double* v) {
+      const std::string unit = sim::metric_unit(units, e_unit, u_unit);
+      h5_put_array(g, name, per_joint ? std::vector<hsize_t>{static_cast<hsize_t>(width)} : std::vector<hsize_t>{}, v,
+                   {unit.c_str(), sim::metric_long_name(name), false}, {joint});
+    });
+  } catch (...) {
+    H5Dclose(joint), H5Gclose(g);
+    throw;
+  }
+  H5Dclose(joint), H5Gclose(g);
+}
+
 void Hdf5Writer::end(const sim::RunResult& r) {
   // The last, partial block, then the I/O thread ends: HDF5 is ours again.
   if (blocks_[filling_].rows > 0) hand_off();
@@ -359,22 +396,7 @@ void Hdf5Writer::end(const sim::RunResult& r) {
   h5_attr(file_, "rows", written_);
   h5_attr(file_, "steps", static_cast<std::uint64_t>(r.steps));
   h5_attr(file_, "samples", static_cast<std::uint64_t>(r.samples));
-  // Metrics.
-  const hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
-  const hid_t g = must_id(H5Gcreate2(file_, "metrics", lcpl, H5P_DEFAULT, H5P_DEFAULT), "metrics group");
-  H5Pclose(lcpl);
-  // Each metric's unit beside it (an attribute has no attributes of its own): <name>_units, the
-  // errors' and inputs' those of error/e and input/u.
-  std::string e_unit = "rad", u_unit = "N*m";
-  for (const auto& c : channels_) {
-    if (c.path == "error/e") e_unit = c.unit;
-    if (c.path == "input/u") u_unit = c.unit;
-  }
-  sim::for_each_metric(r.metrics, [&](const char* name, int width, bool, const char* units, const double* v) {
-    h5_attr(g, name, v, static_cast<hsize_t>(width));
-    h5_attr(g, (std::string(name) + "_units").c_str(), sim::metric_unit(units, e_unit, u_unit));
-  });
-  H5Gclose(g);
+  write_metrics(r.metrics);
   for (auto& c : cols_) {
     const herr_t ok = H5Dclose(c.dset);
     c.dset = -1;

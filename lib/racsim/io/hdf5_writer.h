@@ -88,6 +88,7 @@ class Hdf5Writer final : public sim::LogSink {
   void write_block(Block& b); // I/O thread (or caller when no thread runs)
   void set_extent(std::size_t rows);  // every dataset's row count
   void attach_dimensions();           // begin(): the netCDF-4 dimensions of every dataset
+  void write_metrics(const sim::Metrics& m);  // end(): /metrics, a variable per metric
   void stop_io() noexcept;
   void close_all() noexcept;
 

@@ -79,6 +79,27 @@ void for_each_metric(M& m, F&& f) {
   f("hf_u", m.dof, true, "(N*m)^2/s", m.hf_u.data());
 }
 
+/// A metric's name for people (CF's long_name of the variable it is written as: the run file's
+/// /metrics/<name>, the sweep's /runs/<name>); docs/output.md gives the whole definitions.
+inline std::string metric_long_name(const std::string& name) {
+  static const std::pair<const char*, const char*> kNames[] = {
+      {"max_abs_e", "max |e| over t >= metrics.settle_time"},
+      {"rms_e", "RMS of e over t >= metrics.settle_time"},
+      {"max_abs_u", "max |u| applied"},
+      {"peak_xbar_norm", "peak norm of the estimates' numbers"},
+      {"max_integrator_error", "largest local error estimate of an integrator step"},
+      {"drift", "least-squares slope of the estimates' norm over the drift window"},
+      {"saturated", "fraction of instants at which saturation clipped the input"},
+      {"rms_u", "RMS of u applied"},
+      {"int_e2", "integral of e^2 over t >= metrics.settle_time"},
+      {"int_u2", "integral of u^2 over t >= metrics.settle_time"},
+      {"hf_u", "high-frequency power of the input: sum of (u_k - u_k-1)^2 per second"},
+  };
+  for (const auto& [n, text] : kNames)
+    if (name == n) return text;
+  return name;
+}
+
 /// A metric's unit for a plant whose errors are in e_unit and inputs in u_unit (the units
 /// for_each_metric gives are an arm's: rad and N*m; the mass-spring-damper's are m and N).
 inline std::string metric_unit(const char* arm_unit, const std::string& e_unit, const std::string& u_unit) {

@@ -92,16 +92,35 @@ std::string num(double x) { return std::isnan(x) ? "" : format_number(x); }
 
 }  // namespace
 
-std::string csv_header(const std::vector<std::string>& paths, int joints, bool margin) {
-  std::string h = "index";
-  for (const auto& p : paths) h += "," + csv_field(p);
-  h += ",status,diverged_time,reason";
+std::vector<CsvColumn> csv_columns(const std::vector<std::string>& paths, int joints, bool margin,
+                                   const std::string& e_unit, const std::string& u_unit) {
+  std::vector<CsvColumn> c;
+  c.push_back({"index", "", "integer", "index of the run in the grid (the last axis varies fastest)"});
+  for (const auto& p : paths) c.push_back({p, swept_unit(p), "", "the value of " + p});
+  c.push_back({"status", "", "string", "completed, diverged, failed or timed_out"});
+  c.push_back({"diverged_time", "s", "number", "when the run diverged (empty unless diverged)"});
+  c.push_back({"reason", "", "string", "why the run diverged or failed (empty otherwise)"});
   const sim::Metrics m(joints);
-  sim::for_each_metric(m, [&](const char* name, int width, bool per_joint, const char*, const double*) {
-    if (!per_joint) h += std::string(",") + name;
-    for (int j = 1; per_joint && j <= width; ++j) h += std::string(",") + name + "_" + std::to_string(j);
+  sim::for_each_metric(m, [&](const char* name, int width, bool per_joint, const char* arm_units, const double*) {
+    const std::string unit = sim::metric_unit(arm_units, e_unit, u_unit), what = sim::metric_long_name(name);
+    if (!per_joint) c.push_back({name, unit, "number", what});
+    for (int j = 1; per_joint && j <= width; ++j)
+      c.push_back({std::string(name) + "_" + std::to_string(j), unit, "number", what + ", joint " + std::to_string(j)});
   });
-  return h + ",seed,wall_time" + (margin ? ",lambda_star,resolution,rho_max" : "");
+  c.push_back({"seed", "", "integer", "the run's noise seed"});
+  c.push_back({"wall_time", "s", "number", "the run's wall-clock time"});
+  if (margin) {
+    c.push_back({"lambda_star", "1/s", "number", "the run's largest non-neutral Lyapunov exponent (racsim analyze)"});
+    c.push_back({"resolution", "1/s", "number", "the analysis window's resolution of lambda_star"});
+    c.push_back({"rho_max", "1", "number", "the run's largest frozen-time spectral radius (racsim analyze)"});
+  }
+  return c;
+}
+
+std::string csv_header(const std::vector<std::string>& paths, int joints, bool margin) {
+  std::string h;
+  for (const auto& c : csv_columns(paths, joints, margin)) h += (h.empty() ? "" : ",") + csv_field(c.name);
+  return h;
 }
 
 namespace {
@@ -267,8 +286,8 @@ void write_points(hid_t f, const SweepTable& t) {
   const hid_t g = check(H5Gcreate2(f, "points", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group points");
   h5_attr(g, "description",
           std::string("Seed-ensemble statistics, one row per grid point: P(diverged) over the completed and "
-                      "diverged members with its Wilson 95 % score interval; quantiles (groups min, q05, q50, q95, "
-                      "max; Hyndman-Fan type 7, numpy's default) of each metric over the completed members and of "
+                      "diverged members with its Wilson 95 % score interval; quantiles (the dimension quantile: min, q05, "
+                      "q50, q95, max; Hyndman-Fan type 7, numpy's default) of each metric over the completed members and of "
                       "the divergence time over all members (+inf: completed). NaN where no member enters."));
   std::vector<std::uint64_t> index(n), done(n), div(n), failed(n);
   std::vector<double> p(n), lo(n), hi(n);
@@ -292,20 +311,41 @@ void write_points(hid_t f, const SweepTable& t) {
   h5_put_doubles(g, "p_diverged_lo", lo, 0, {"1", "lower end of the Wilson 95 % score interval of P(diverged)", true}, dims);
   h5_put_doubles(g, "p_diverged_hi", hi, 0, {"1", "upper end of the Wilson 95 % score interval of P(diverged)", true}, dims);
   put_values(g, t.paths, firsts, dims);
-  for (std::size_t q = 0; q < sim::kQuantileLevels.size(); ++q) {
-    const hid_t qg = check(H5Gcreate2(g, sim::kQuantileNames[q], H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group");
-    h5_attr(qg, "level", &sim::kQuantileLevels[q], 1);
-    std::vector<sim::Metrics> qm;
-    for (const auto& s : st) qm.push_back(s.quantile[q]);
-    put_metrics(qg, qm, t, dims,
-                std::string("quantile ") + sim::kQuantileNames[q] + " over the completed members of the run metric ",
-                "where no member completed");
-    std::vector<double> td(n);
-    for (std::size_t i = 0; i < n; ++i) td[i] = st[i].diverged_time[q];
-    h5_put_doubles(qg, "diverged_time", td, 0,
-                {"s", "divergence time over all members (+inf: the member completed)", true}, dims);
-    H5Gclose(qg);
-  }
+  // The quantiles, a dimension: /points/quantile (the levels) with quantile_name beside it; every
+  // metric on (point, quantile[, joint]), the divergence time on (point, quantile).
+  constexpr std::size_t nq = sim::kQuantileLevels.size();
+  const hid_t quantile = h5_put_open(g, "quantile", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, sim::kQuantileLevels.data(), nq, 0,
+                                     {"1", "quantile level over the members (Hyndman-Fan type 7)", false}, {});
+  io::h5_make_dimension(quantile, "quantile");
+  const std::vector<std::string> qnames(sim::kQuantileNames.begin(), sim::kQuantileNames.end());
+  h5_put_strings(g, "quantile_name", qnames, {nullptr, "the quantile's name", false}, {quantile, -1});
+  const sim::Metrics shape(t.joints);
+  sim::for_each_metric(shape, [&](const char* name, int width, bool per_joint, const char* arm_units, const double*) {
+    const auto w = static_cast<std::size_t>(width);
+    std::vector<double> v;  // point-major, then quantile, then joint
+    v.reserve(n * nq * w);
+    for (const auto& stat : st)
+      for (std::size_t q = 0; q < nq; ++q)
+        sim::for_each_metric(stat.quantile[q], [&](const char* other, int, bool, const char*, const double* x) {
+          if (std::strcmp(other, name) == 0) v.insert(v.end(), x, x + w);
+        });
+    const std::string units = sim::metric_unit(arm_units, t.e_unit, t.u_unit);
+    std::vector<hsize_t> extent{n, nq};
+    if (per_joint) extent.push_back(w);
+    io::h5_put_array(g, name, extent, v.data(),
+                     {units.c_str(),
+                      "quantiles over the completed members of the run metric " + std::string(name) +
+                          " (docs/output.md; NaN where no member completed)",
+                      true},
+                     {dims.rows, quantile, dims.cols});
+  });
+  std::vector<double> td;
+  td.reserve(n * nq);
+  for (const auto& stat : st) td.insert(td.end(), stat.diverged_time.begin(), stat.diverged_time.end());
+  io::h5_put_array(g, "diverged_time", {n, nq}, td.data(),
+                   {"s", "quantiles of the divergence time over all members (+inf: the member completed)", true},
+                   {dims.rows, quantile});
+  H5Dclose(quantile);
   H5Dclose(dims.rows), H5Dclose(dims.cols);
   H5Gclose(g);
 }

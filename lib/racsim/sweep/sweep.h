@@ -95,6 +95,17 @@ void write_table_h5(const std::string& path, const SweepTable& t);
 SweepTable read_table_h5(const std::string& path, std::size_t max_runs = kDefaultMaxRuns);
 /// CSV summary: one header line, one line per row; numbers in shortest exact form.
 void write_table_csv(const std::string& path, const SweepTable& t);
+/// A column of the CSV summary: its header, its unit (a UDUNITS string; empty: none, e.g. a
+/// count or a text), its CSVW datatype (number, integer, string; empty: a swept value, whose
+/// type is the scenario's) and its meaning; the CSV's units travel in a CSVW sidecar
+/// (<csv>-metadata.json, docs/sweeps.md) written from these.
+struct CsvColumn {
+  std::string name, units, datatype, description;
+};
+/// The CSV summary's columns in order, the metrics' units those of a plant whose errors are in
+/// e_unit and inputs in u_unit.
+std::vector<CsvColumn> csv_columns(const std::vector<std::string>& paths, int joints, bool margin = false,
+                                   const std::string& e_unit = "rad", const std::string& u_unit = "N*m");
 /// Journal: the CSV lines of finished runs, appended and flushed one by one,
 /// so an interrupted sweep can be resumed.
 /// With `margin`, three more columns at the end: lambda_star, resolution, rho_max.
