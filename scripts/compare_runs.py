@@ -39,6 +39,10 @@ def compare(a_path, b_path, skip=None):
         for k in a:
             if skip and skip in k:
                 continue
+            if np.asarray(a[k]).dtype.kind not in "fiub" or np.asarray(b[k]).dtype.kind not in "fiub":
+                if not np.array_equal(np.asarray(a[k]), np.asarray(b[k])):  # column names, labels: equal or not
+                    return None, "%s: the texts differ" % k
+                continue
             x, y = np.atleast_1d(np.asarray(a[k], dtype=float)), np.atleast_1d(np.asarray(b[k], dtype=float))
             if x.shape != y.shape:
                 return None, "%s: shapes %s and %s" % (k, x.shape, y.shape)

@@ -167,6 +167,19 @@ TEST_F(Puma, RegressorTimesStandardParametersIsTheNewtonEulerTorque) {
   }
 }
 
+TEST_F(Puma, InverseDynamicsIsTheSlotineLiFormAtVEqualQd) {
+  // inverse_dynamics takes the plain Newton–Euler recursion, slotine_li the symmetrized one: at
+  // v = q' they are the same torque, M q'' + C q' + g + f(q'), built from M, C and g apart.
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 100; ++trial) {
+    const JVec q = random_vec(rng, 6, M_PI), qd = random_vec(rng, 6, 2), qdd = random_vec(rng, 6, 5);
+    const JVec id = arm_.inverse_dynamics(q, qd, qdd);
+    EXPECT_LT(rel(id, arm_.slotine_li(q, qd, qd, qdd)), 1e-12);
+    const JVec parts = arm_.mass_matrix(q) * qdd + arm_.coriolis(q, qd) * qd + arm_.gravity_torque(q) + arm_.friction(qd);
+    EXPECT_LT(rel(id, parts), 1e-12);
+  }
+}
+
 TEST_F(Puma, BaseRegressorTimesBaseParametersIsTheFullProduct) {
   const SerialRegressors family(d_, arm_.drive_terms());
   const auto base = family.make("base"), full = family.make("standard");

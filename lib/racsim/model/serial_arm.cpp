@@ -90,32 +90,36 @@ Matrix3d skew(const Vector3d& a) {
   accr = to_child(R, p, accr) + S * a + cross(velr, S * qd);
 }
 
-// x = M⁻¹ b for a symmetric positive definite M, by Cholesky M = L L^T (small n: written out).
-void cholesky_solve(JMat& M, const JVec& b, JVec& x) {
-  const int n = static_cast<int>(M.rows());
+// x = M⁻¹ b for a symmetric positive definite M (column-major, leading dimension ld), by
+// Cholesky M = L L^T, L left in M's lower triangle (small n: written out). N: the joint count
+// fixed at compile time (the loops unrolled), or 0 for n. Not positive definite: x is NaN.
+template <int N>
+void cholesky_solve(double* M, int ld, int n_runtime, const double* b, double* x) {
+  const int n = N > 0 ? N : n_runtime;
+  auto at = [M, ld](int i, int j) -> double& { return M[i + j * ld]; };
   for (int j = 0; j < n; ++j) {  // L in the lower triangle of M
-    double d = M(j, j);
-    for (int k = 0; k < j; ++k) d -= M(j, k) * M(j, k);
+    double d = at(j, j);
+    for (int k = 0; k < j; ++k) d -= at(j, k) * at(j, k);
     if (!(d > 0)) {  // not positive definite
-      x.setConstant(n, std::numeric_limits<double>::quiet_NaN());
+      for (int i = 0; i < n; ++i) x[i] = std::numeric_limits<double>::quiet_NaN();
       return;
     }
     const double l = std::sqrt(d);
-    M(j, j) = l;
+    at(j, j) = l;
     for (int i = j + 1; i < n; ++i) {
-      double s = M(i, j);
-      for (int k = 0; k < j; ++k) s -= M(i, k) * M(j, k);
-      M(i, j) = s / l;
+      double s = at(i, j);
+      for (int k = 0; k < j; ++k) s -= at(i, k) * at(j, k);
+      at(i, j) = s / l;
     }
   }
-  x = b;
+  for (int i = 0; i < n; ++i) x[i] = b[i];
   for (int i = 0; i < n; ++i) {  // L y = b
-    for (int k = 0; k < i; ++k) x(i) -= M(i, k) * x(k);
-    x(i) /= M(i, i);
+    for (int k = 0; k < i; ++k) x[i] -= at(i, k) * x[k];
+    x[i] /= at(i, i);
   }
   for (int i = n - 1; i >= 0; --i) {  // L^T x = y
-    for (int k = i + 1; k < n; ++k) x(i) -= M(k, i) * x(k);
-    x(i) /= M(i, i);
+    for (int k = i + 1; k < n; ++k) x[i] -= at(k, i) * x[k];
+    x[i] /= at(i, i);
   }
 }
 
@@ -192,10 +196,14 @@ void SerialArm::update_inertias() {
   }
 }
 
-void SerialArm::frames(const JVec& q, Frames& f) const {
-  for (int i = 0; i < n_; ++i) {
+void SerialArm::frames(const JVec& q, Frames& f) const { frames_n<0>(q.data(), f); }
+
+template <int N>
+void SerialArm::frames_n(const double* q, Frames& f) const {
+  const int n = N > 0 ? N : n_;
+  for (int i = 0; i < n; ++i) {
     const SerialLink& l = d_->links[static_cast<std::size_t>(i)];
-    const double x = q(i) + l.offset;
+    const double x = q[i] + l.offset;
     if (dh_[i]) {  // standard DH: Rz(x) Tz(d) Tx(a) Rx(α) written out
       const double c = std::cos(x), s = std::sin(x), ca = l.RP(1, 1), sa = l.RP(2, 1);
       f.R[i] << c, -s * ca, s * sa, s, c * ca, -c * sa, 0, sa, ca;
@@ -239,19 +247,26 @@ void SerialArm::recursion(const Frames& fr, const JVec& qd, const JVec& v, const
 }
 
 void SerialArm::bias(const Frames& fr, const JVec& qd, JVec& tau) const {
+  tau.resize(n_);
+  newton_euler_n<0>(fr, qd.data(), nullptr, tau.data());
+}
+
+template <int N>
+void SerialArm::newton_euler_n(const Frames& fr, const double* qd, const double* qdd, double* tau) const {
+  const int n = N > 0 ? N : n_;
   Motion vel, acc;
   acc.v = Vector3d(0, 0, d_->g0);
   Force F[kMaxJoints];
-  for (int i = 0; i < n_; ++i) {
-    const Motion Sq = twist_of(S_, i) * qd(i);
+  for (int i = 0; i < n; ++i) {
+    const Motion S = twist_of(S_, i), Sq = S * qd[i];
     vel = to_child(fr.R[i], fr.p[i], vel) + Sq;
     acc = to_child(fr.R[i], fr.p[i], acc) + cross(vel, Sq);
+    if (qdd) acc = acc + S * qdd[i];
     F[i] = inertia_times(m_[i], h_[i], I_[i], acc);
     F[i] += cross_star(vel, inertia_times(m_[i], h_[i], I_[i], vel));
   }
-  tau.resize(n_);
-  for (int i = n_ - 1; i >= 0; --i) {
-    tau(i) = dot(twist_of(S_, i), F[i]);
+  for (int i = n - 1; i >= 0; --i) {
+    tau[i] = dot(twist_of(S_, i), F[i]);
     if (i > 0) F[i - 1] += to_parent(fr.R[i], fr.p[i], F[i]);
   }
 }
@@ -273,7 +288,26 @@ JVec SerialArm::slotine_li(const JVec& q, const JVec& qd, const JVec& v, const J
 }
 
 JVec SerialArm::inverse_dynamics(const JVec& q, const JVec& qd, const JVec& qdd) const {
-  return slotine_li(q, qd, qd, qdd);
+  switch (n_) {
+    case 2: return inverse_dynamics_n<2>(q, qd, qdd);
+    case 3: return inverse_dynamics_n<3>(q, qd, qdd);
+    case 6: return inverse_dynamics_n<6>(q, qd, qdd);
+    case 7: return inverse_dynamics_n<7>(q, qd, qdd);
+    default: return inverse_dynamics_n<0>(q, qd, qdd);
+  }
+}
+
+// The plain Newton–Euler recursion with q'': with v = q' the Slotine–Li form's symmetrized terms
+// are v x* I v (v x v = 0), so this equals slotine_li(q, q', q', q'') (tested) at a third less work.
+template <int N>
+JVec SerialArm::inverse_dynamics_n(const JVec& q, const JVec& qd, const JVec& qdd) const {
+  Frames fr;
+  frames_n<N>(q.data(), fr);
+  JVec tau(n_);
+  newton_euler_n<N>(fr, qd.data(), qdd.data(), tau.data());
+  for (int i = 0; i < (N > 0 ? N : n_); ++i)
+    tau(i) += armature_(i) * qdd(i) + (Fv_(i) * qd(i) + (qd(i) > 0 ? Fcp_(i) : qd(i) < 0 ? Fcn_(i) : 0.0));
+  return tau;
 }
 
 JVec SerialArm::gravity_torque(const JVec& q) const {
@@ -294,12 +328,20 @@ JMat SerialArm::mass_matrix(const JVec& q) const {
 }
 
 void SerialArm::mass_matrix(const Frames& fr, JMat& M) const {
+  M.resize(n_, n_);
+  mass_matrix_n<0>(fr, M.data(), n_);
+}
+
+template <int N>
+void SerialArm::mass_matrix_n(const Frames& fr, double* M, int ld) const {
+  const int n = N > 0 ? N : n_;
+  auto at = [M, ld](int i, int j) -> double& { return M[i + j * ld]; };
   // Composite inertias, tip to base, each in its own body frame.
   double mc[kMaxJoints];
   Vector3d hc[kMaxJoints];
   Matrix3d Icmp[kMaxJoints];
-  for (int i = 0; i < n_; ++i) mc[i] = m_[i], hc[i] = h_[i], Icmp[i] = I_[i];
-  for (int i = n_ - 1; i > 0; --i) {
+  for (int i = 0; i < n; ++i) mc[i] = m_[i], hc[i] = h_[i], Icmp[i] = I_[i];
+  for (int i = n - 1; i > 0; --i) {
     // The subtree's inertia in the parent's frame: I' = R I R^T − m [p]×² − [p]×[Rh]× − [Rh]×[p]×,
     // with [a]×[b]× = b a^T − (a·b) 1.
     const Matrix3d& R = fr.R[i];
@@ -313,13 +355,12 @@ void SerialArm::mass_matrix(const Frames& fr, JMat& M) const {
     hc[i - 1] += Rh + m * p;
     Icmp[i - 1] += add;
   }
-  M.resize(n_, n_);
-  for (int i = 0; i < n_; ++i) {
+  for (int i = 0; i < n; ++i) {
     Force F = inertia_times(mc[i], hc[i], Icmp[i], twist_of(S_, i));
-    M(i, i) = dot(twist_of(S_, i), F) + armature_(i);
+    at(i, i) = dot(twist_of(S_, i), F) + armature_(i);
     for (int j = i - 1; j >= 0; --j) {
       F = to_parent(fr.R[j + 1], fr.p[j + 1], F);
-      M(i, j) = M(j, i) = dot(twist_of(S_, j), F);
+      at(i, j) = at(j, i) = dot(twist_of(S_, j), F);
     }
   }
 }
@@ -344,22 +385,39 @@ JVec SerialArm::disturbance(double t) const {
 }
 
 SerialArm::State SerialArm::derivatives(double t, const State& x, const JVec& u) const {
-  const JVec q = x.head(n_), qd = x.tail(n_);
+  // The joint count fixed at compile time for the arms people simulate: the recursions' and the
+  // Cholesky's loops unrolled (the same operations in the same order: the same bits).
+  switch (n_) {
+    case 2: return derivatives_n<2>(t, x, u);
+    case 3: return derivatives_n<3>(t, x, u);
+    case 4: return derivatives_n<4>(t, x, u);
+    case 5: return derivatives_n<5>(t, x, u);
+    case 6: return derivatives_n<6>(t, x, u);
+    case 7: return derivatives_n<7>(t, x, u);
+    default: return derivatives_n<0>(t, x, u);
+  }
+}
+
+template <int N>
+SerialArm::State SerialArm::derivatives_n(double t, const State& x, const JVec& u) const {
+  const int n = N > 0 ? N : n_;
+  double q[kMaxJoints], qd[kMaxJoints], b[kMaxJoints], rhs[kMaxJoints], qdd[kMaxJoints];
+  for (int i = 0; i < n; ++i) q[i] = x(i), qd[i] = x(n + i);
   Frames fr;
-  frames(q, fr);
+  frames_n<N>(q, fr);
   // Bias: C q' + g + f(q'); then M q'' = u − d − bias by Cholesky.
-  JVec b;
-  bias(fr, qd, b);
-  const JVec rhs = u - disturbance(t) - b - friction(qd);
-  JMat M;
-  mass_matrix(fr, M);
-  State out(2 * n_);
-  out.head(n_) = qd;
-  JVec qdd;
-  cholesky_solve(M, rhs, qdd);
-  out.tail(n_) = qdd;
-  last_.q = q;  // M's factor at q, for input_response
-  last_.L = M;
+  newton_euler_n<N>(fr, qd, nullptr, b);
+  const double sine = dist_.sine ? std::sin(dist_.sine->omega * t + dist_.sine->phase) : 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double d = dist_.sine ? d_const_(i) + d_amp_(i) * sine : d_const_(i);
+    const double f = Fv_(i) * qd[i] + (qd[i] > 0 ? Fcp_(i) : qd[i] < 0 ? Fcn_(i) : 0.0);
+    rhs[i] = u(i) - d - b[i] - f;
+  }
+  mass_matrix_n<N>(fr, last_.L.data(), kMaxJoints);  // M's factor at q is kept, for input_response
+  cholesky_solve<N>(last_.L.data(), kMaxJoints, n, rhs, qdd);
+  State out(2 * n);
+  for (int i = 0; i < n; ++i) out(i) = qd[i], out(n + i) = qdd[i];
+  last_.q = x.head(n);
   last_.valid = true;
   return out;
 }
@@ -369,9 +427,9 @@ void SerialArm::input_response(const State& x, const JVec& du, State& dk) const 
   if (!last_.valid || !(last_.q.array() == q.array()).all()) {  // the factor is not at x: compute it
     Frames fr;
     frames(q, fr);
-    mass_matrix(fr, last_.L);
-    JVec unused;
-    cholesky_solve(last_.L, du, unused);
+    mass_matrix_n<0>(fr, last_.L.data(), kMaxJoints);
+    double unused[kMaxJoints];
+    cholesky_solve<0>(last_.L.data(), kMaxJoints, n_, du.data(), unused);
     last_.q = q;
     last_.valid = true;
   }

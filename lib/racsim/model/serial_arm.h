@@ -154,6 +154,14 @@ class SerialArm {
   // The plain Newton–Euler recursion (v = q'): C(q, q') q' + g(q) with a = 0, the bias of the forward dynamics.
   void bias(const Frames& f, const JVec& qd, JVec& tau) const;
   void mass_matrix(const Frames& f, JMat& M) const;
+  // The kernels, for a joint count N fixed at compile time (0: n_ at run time). newton_euler_n:
+  // τ = M q'' + C q' + g on the links (qdd null: q'' = 0, the bias); mass_matrix_n: M with the
+  // armatures, column-major with leading dimension ld.
+  template <int N> void frames_n(const double* q, Frames& f) const;
+  template <int N> void newton_euler_n(const Frames& f, const double* qd, const double* qdd, double* tau) const;
+  template <int N> void mass_matrix_n(const Frames& f, double* M, int ld) const;
+  template <int N> State derivatives_n(double t, const State& x, const JVec& u) const;
+  template <int N> JVec inverse_dynamics_n(const JVec& q, const JVec& qd, const JVec& qdd) const;
   void update_inertias();
 
   std::shared_ptr<const SerialDescription> d_;
@@ -171,7 +179,7 @@ class SerialArm {
   // The Cholesky factor of M at the last configuration derivatives() saw (a cache: not thread-safe).
   struct Factor {
     JVec q;
-    JMat L;
+    Eigen::Matrix<double, kMaxJoints, kMaxJoints> L;  // the leading n x n block
     bool valid = false;
   };
   mutable Factor last_;
