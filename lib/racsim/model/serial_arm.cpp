@@ -135,11 +135,63 @@ DriveTerms SerialDescription::drive_terms() const {
   return t;
 }
 
+namespace {
+
 // The pose of every body frame in its parent's at one configuration.
-struct SerialArm::Frames {
+struct BodyFrames {
   Matrix3d R[kMaxJoints];
   Vector3d p[kMaxJoints];
+  // A standard DH link's R = Rz(θ) Rx(α) as its two plane rotations (dh): cos and sin of θ and α.
+  bool dh[kMaxJoints] = {};
+  double c[kMaxJoints], s[kMaxJoints], ca[kMaxJoints], sa[kMaxJoints];
 };
+
+}  // namespace
+
+struct SerialArm::Frames : BodyFrames {};
+
+namespace {
+
+// R^T x and R x for body i's rotation: a DH link's by its two plane rotations (8 products, not 9,
+// and shorter chains), any other's as the matrix.
+[[gnu::always_inline]] inline Vector3d rot_t(const BodyFrames& f, int i, const Vector3d& x) {
+  if (!f.dh[i]) return mul_t(f.R[i], x);
+  const double y1 = f.c[i] * x(1) - f.s[i] * x(0);  // Rz(θ)^T, then Rx(α)^T
+  return Vector3d(f.c[i] * x(0) + f.s[i] * x(1), f.ca[i] * y1 + f.sa[i] * x(2), f.ca[i] * x(2) - f.sa[i] * y1);
+}
+[[gnu::always_inline]] inline Vector3d rot(const BodyFrames& f, int i, const Vector3d& x) {
+  if (!f.dh[i]) return mul(f.R[i], x);
+  const double y1 = f.ca[i] * x(1) - f.sa[i] * x(2), y2 = f.sa[i] * x(1) + f.ca[i] * x(2);  // Rx(α), then Rz(θ)
+  return Vector3d(f.c[i] * x(0) - f.s[i] * y1, f.s[i] * x(0) + f.c[i] * y1, y2);
+}
+[[gnu::always_inline]] inline Motion to_child(const BodyFrames& f, int i, const Motion& x) {
+  return {rot_t(f, i, x.w), rot_t(f, i, add(x.v, crossv(x.w, f.p[i])))};
+}
+[[gnu::always_inline]] inline Force to_parent(const BodyFrames& f, int i, const Force& x) {
+  const Vector3d fp = rot(f, i, x.f);
+  return {add(rot(f, i, x.n), crossv(f.p[i], fp)), fp};
+}
+
+// R A R^T for a symmetric A (the composite inertia carried to the parent): a DH link's by its two
+// plane rotations, each on the two rows and columns it turns.
+Matrix3d similar(const BodyFrames& f, int i, const Matrix3d& A) {
+  if (!f.dh[i]) return f.R[i] * A * f.R[i].transpose();
+  auto turn = [](double c, double s, double& a00, double& a01, double& a11, double& a02, double& a12) {
+    // rows/columns (0, 1) of a symmetric matrix turned by [[c, -s], [s, c]]; a02, a12: the third column's
+    const double b00 = c * c * a00 - 2 * c * s * a01 + s * s * a11, b11 = s * s * a00 + 2 * c * s * a01 + c * c * a11;
+    const double b01 = c * s * (a00 - a11) + (c * c - s * s) * a01;
+    const double b02 = c * a02 - s * a12, b12 = s * a02 + c * a12;
+    a00 = b00, a01 = b01, a11 = b11, a02 = b02, a12 = b12;
+  };
+  double a00 = A(0, 0), a01 = A(0, 1), a02 = A(0, 2), a11 = A(1, 1), a12 = A(1, 2), a22 = A(2, 2);
+  turn(f.ca[i], f.sa[i], a11, a12, a22, a01, a02);  // Rx(α): axes 1, 2 (the first column carried along)
+  turn(f.c[i], f.s[i], a00, a01, a11, a02, a12);    // Rz(θ): axes 0, 1
+  Matrix3d B;
+  B << a00, a01, a02, a01, a11, a12, a02, a12, a22;
+  return B;
+}
+
+}  // namespace
 
 SerialArm::SerialArm(std::shared_ptr<const SerialDescription> d, const DisturbanceConfig& dist,
                      std::optional<DriveTerms> terms)
@@ -208,6 +260,7 @@ void SerialArm::frames_n(const double* q, Frames& f) const {
       const double c = std::cos(x), s = std::sin(x), ca = l.RP(1, 1), sa = l.RP(2, 1);
       f.R[i] << c, -s * ca, s * sa, s, c * ca, -c * sa, 0, sa, ca;
       f.p[i] << l.pP(0) * c, l.pP(0) * s, l.pP(2);
+      f.dh[i] = true, f.c[i] = c, f.s[i] = s, f.ca[i] = ca, f.sa[i] = sa;
     } else if (l.prismatic) {
       f.R[i] = l.RA * l.RP;
       f.p[i] = l.pA + l.RA * (l.pP + x * Vector3d::UnitZ());
@@ -259,15 +312,15 @@ void SerialArm::newton_euler_n(const Frames& fr, const double* qd, const double*
   Force F[kMaxJoints];
   for (int i = 0; i < n; ++i) {
     const Motion S = twist_of(S_, i), Sq = S * qd[i];
-    vel = to_child(fr.R[i], fr.p[i], vel) + Sq;
-    acc = to_child(fr.R[i], fr.p[i], acc) + cross(vel, Sq);
+    vel = to_child(fr, i, vel) + Sq;
+    acc = to_child(fr, i, acc) + cross(vel, Sq);
     if (qdd) acc = acc + S * qdd[i];
     F[i] = inertia_times(m_[i], h_[i], I_[i], acc);
     F[i] += cross_star(vel, inertia_times(m_[i], h_[i], I_[i], vel));
   }
   for (int i = n - 1; i >= 0; --i) {
     tau[i] = dot(twist_of(S_, i), F[i]);
-    if (i > 0) F[i - 1] += to_parent(fr.R[i], fr.p[i], F[i]);
+    if (i > 0) F[i - 1] += to_parent(fr, i, F[i]);
   }
 }
 
@@ -344,22 +397,26 @@ void SerialArm::mass_matrix_n(const Frames& fr, double* M, int ld) const {
   for (int i = n - 1; i > 0; --i) {
     // The subtree's inertia in the parent's frame: I' = R I R^T − m [p]×² − [p]×[Rh]× − [Rh]×[p]×,
     // with [a]×[b]× = b a^T − (a·b) 1.
-    const Matrix3d& R = fr.R[i];
     const Vector3d& p = fr.p[i];
-    const Vector3d Rh = R * hc[i];
+    const Vector3d Rh = rot(fr, i, hc[i]);
     const double m = mc[i];
-    const Matrix3d outer = Rh * p.transpose();
-    Matrix3d add = R * Icmp[i] * R.transpose() - m * (p * p.transpose()) - outer - outer.transpose();
-    add.diagonal().array() += m * p.squaredNorm() + 2 * p.dot(Rh);
+    const Matrix3d S = similar(fr, i, Icmp[i]);
+    const double k = m * (p(0) * p(0) + p(1) * p(1) + p(2) * p(2)) + 2 * (p(0) * Rh(0) + p(1) * Rh(1) + p(2) * Rh(2));
+    Matrix3d& parent = Icmp[i - 1];
+    for (int a = 0; a < 3; ++a)  // the six entries of a symmetric matrix, each once
+      for (int b = a; b < 3; ++b) {
+        const double v = S(a, b) - m * (p(a) * p(b)) - Rh(a) * p(b) - Rh(b) * p(a) + (a == b ? k : 0.0);
+        parent(a, b) += v;
+        if (a != b) parent(b, a) += v;
+      }
     mc[i - 1] += m;
-    hc[i - 1] += Rh + m * p;
-    Icmp[i - 1] += add;
+    hc[i - 1] = Vector3d(hc[i - 1](0) + (Rh(0) + m * p(0)), hc[i - 1](1) + (Rh(1) + m * p(1)), hc[i - 1](2) + (Rh(2) + m * p(2)));
   }
   for (int i = 0; i < n; ++i) {
     Force F = inertia_times(mc[i], hc[i], Icmp[i], twist_of(S_, i));
     at(i, i) = dot(twist_of(S_, i), F) + armature_(i);
     for (int j = i - 1; j >= 0; --j) {
-      F = to_parent(fr.R[j + 1], fr.p[j + 1], F);
+      F = to_parent(fr, j + 1, F);
       at(i, j) = at(j, i) = dot(twist_of(S_, j), F);
     }
   }
@@ -464,11 +521,19 @@ double SerialArm::energy(const JVec& q, const JVec& qd) const {
 }
 
 void SerialArm::regressor(const JVec& q, const JVec& qd_in, const JVec& v, const JVec& a_in, const JVec& fv,
-                          RegressorMat& Y, const ModelTerms& terms) const {
+                          RegressorMat& Y, const ModelTerms& terms, const int* columns, int width) const {
   Frames fr;
   frames(q, fr);
   const int p = parameter_count();
-  Y.setZero(n_, p);
+  Y.setZero(n_, columns ? width : p);
+  // Entry (j, c) of the standard regressor, into its column of Y (or nowhere).
+  const auto put = [&Y, columns](int j, int c, double x) {
+    if (!columns) {
+      Y(j, c) = x;
+    } else if (columns[c] >= 0) {
+      Y(j, columns[c]) = x;
+    }
+  };
   // Leaving out M a: a = 0; leaving out C(q, q') v: the velocity products of q' (q' = 0 there).
   const JVec zero = JVec::Zero(n_);
   const JVec& qd = terms.coriolis ? qd_in : zero;
@@ -504,27 +569,27 @@ void SerialArm::regressor(const JVec& q, const JVec& qd_in, const JVec& v, const
     for (int j = 0; j <= k; ++j) {
       const Vector3d& aw = axes[j].w;
       const Vector3d& av = axes[j].v;
-      Y(j, 10 * k) = av.dot(fm);
+      put(j, 10 * k, av.dot(fm));
       const Vector3d yh = Nh.transpose() * aw + Fh.transpose() * av;
       const Eigen::Matrix<double, 6, 1> yi = NI.transpose() * aw;
-      for (int c = 0; c < 3; ++c) Y(j, 10 * k + 1 + c) = yh(c);
-      for (int c = 0; c < 6; ++c) Y(j, 10 * k + 4 + c) = yi(c);
+      for (int c = 0; c < 3; ++c) put(j, 10 * k + 1 + c, yh(c));
+      for (int c = 0; c < 6; ++c) put(j, 10 * k + 4 + c, yi(c));
     }
   }
   int col = 10 * n_;
   if (terms_.armature) {
-    for (int j = 0; j < n_; ++j) Y(j, col + j) = a(j);
+    for (int j = 0; j < n_; ++j) put(j, col + j, a(j));
     col += n_;
   }
   if (!terms.friction) return;
   if (terms_.viscous) {
-    for (int j = 0; j < n_; ++j) Y(j, col + j) = fv(j);
+    for (int j = 0; j < n_; ++j) put(j, col + j, fv(j));
     col += n_;
   }
   if (terms_.coulomb) {
     for (int j = 0; j < n_; ++j) {
-      Y(j, col + j) = fv(j) > 0 ? 1.0 : 0.0;
-      Y(j, col + n_ + j) = fv(j) < 0 ? 1.0 : 0.0;
+      put(j, col + j, fv(j) > 0 ? 1.0 : 0.0);
+      put(j, col + n_ + j, fv(j) < 0 ? 1.0 : 0.0);
     }
   }
 }

@@ -133,9 +133,11 @@ class SerialArm {
   const DriveTerms& drive_terms() const { return terms_; }
 
   /// Y (n x p) with Y π = M a + C(q, q') v + g + f(fv): the friction columns at velocities fv;
-  /// `terms` leaves parts out (their columns' share is then 0).
+  /// `terms` leaves parts out (their columns' share is then 0). With `columns` (p entries),
+  /// Y holds only the columns it maps (standard column c as Y's column columns[c], dropped for
+  /// -1) in `width` columns: a subset gathered without the whole matrix (the base regressor).
   void regressor(const JVec& q, const JVec& qd, const JVec& v, const JVec& a, const JVec& fv, RegressorMat& Y,
-                 const ModelTerms& terms = {}) const;
+                 const ModelTerms& terms = {}, const int* columns = nullptr, int width = 0) const;
 
   /// Names an event may change: "<link>.m" for every link.
   std::vector<std::string> event_parameters() const;

@@ -126,6 +126,7 @@ struct SerialRegressors::Shared {
   Eigen::MatrixXd mean_diag;                 // n x p: mean over configurations of M_ii(q) as a row times π
   std::vector<std::string> names;            // of the standard parameters
   std::vector<std::string> base_names;
+  std::vector<int> base_column;              // per standard column: its base column, or -1
   int viscous_col = -1, armature_col = -1;   // first column of each block in π, or -1
   ModelTerms compensate;                     // the parts of the dynamics evaluated
 
@@ -134,6 +135,8 @@ struct SerialRegressors::Shared {
     const int n = arm.dof(), p = arm.parameter_count();
     names = arm.parameter_names();
     base = find_base_parameters(arm);
+    base_column.assign(static_cast<std::size_t>(p), -1);
+    for (int k = 0; k < base.rank(); ++k) base_column[static_cast<std::size_t>(base.kept[static_cast<std::size_t>(k)])] = k;
     int col = 10 * n;
     if (terms.armature) armature_col = col, col += n;
     if (terms.viscous) viscous_col = col;
@@ -233,14 +236,13 @@ class SerialRegressor final : public Regressor {
       }
       return;
     }
+    if (kind_ == Kind::base) {  // the kept columns written in place (no whole regressor gathered)
+      s_->arm.regressor(q, qd, v, a, v, W, t, s_->base_column.data(), m_);
+      return;
+    }
     RegressorMat Y;
     s_->arm.regressor(q, qd, v, a, kind_ == Kind::jointwise ? qd : v, Y, t);
     const auto& kept = s_->base.kept;
-    if (kind_ == Kind::base) {
-      W.resize(n, m_);
-      for (int k = 0; k < m_; ++k) W.col(k) = Y.col(kept[static_cast<std::size_t>(k)]);
-      return;
-    }
     W.setZero(n, m_);
     int col = 0;
     for (int i = 0; i < n; ++i)
