@@ -90,37 +90,47 @@ Matrix3d skew(const Vector3d& a) {
   accr = to_child(R, p, accr) + S * a + cross(velr, S * qd);
 }
 
-// x = M⁻¹ b for a symmetric positive definite M (column-major, leading dimension ld), by
-// Cholesky M = L L^T, L left in M's lower triangle (small n: written out). N: the joint count
-// fixed at compile time (the loops unrolled), or 0 for n. Not positive definite: x is NaN.
+// x = M⁻¹ b with the factor cholesky_solve left in M and inv: L y = b, then L^T x = y.
 template <int N>
-void cholesky_solve(double* M, int ld, int n_runtime, const double* b, double* x) {
+void cholesky_substitute(const double* M, int ld, int n_runtime, const double* inv, const double* b, double* x) {
+  const int n = N > 0 ? N : n_runtime;
+  auto at = [M, ld](int i, int j) { return M[i + j * ld]; };
+  for (int i = 0; i < n; ++i) x[i] = b[i];
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < i; ++k) x[i] -= at(i, k) * x[k];
+    x[i] *= inv[i];
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    for (int k = i + 1; k < n; ++k) x[i] -= at(k, i) * x[k];
+    x[i] *= inv[i];
+  }
+}
+
+// x = M⁻¹ b for a symmetric positive definite M (column-major, leading dimension ld), by
+// Cholesky M = L L^T, L left in M's lower triangle and the inverses of its diagonal in inv (the
+// solves multiply by them: one division per joint, not one per entry). N: the joint count fixed
+// at compile time (the loops unrolled), or 0 for n. Not positive definite: x and inv are NaN.
+template <int N>
+void cholesky_solve(double* M, int ld, int n_runtime, const double* b, double* x, double* inv) {
   const int n = N > 0 ? N : n_runtime;
   auto at = [M, ld](int i, int j) -> double& { return M[i + j * ld]; };
   for (int j = 0; j < n; ++j) {  // L in the lower triangle of M
     double d = at(j, j);
     for (int k = 0; k < j; ++k) d -= at(j, k) * at(j, k);
     if (!(d > 0)) {  // not positive definite
-      for (int i = 0; i < n; ++i) x[i] = std::numeric_limits<double>::quiet_NaN();
+      for (int i = 0; i < n; ++i) x[i] = inv[i] = std::numeric_limits<double>::quiet_NaN();
       return;
     }
     const double l = std::sqrt(d);
     at(j, j) = l;
+    inv[j] = 1.0 / l;
     for (int i = j + 1; i < n; ++i) {
       double s = at(i, j);
       for (int k = 0; k < j; ++k) s -= at(i, k) * at(j, k);
-      at(i, j) = s / l;
+      at(i, j) = s * inv[j];
     }
   }
-  for (int i = 0; i < n; ++i) x[i] = b[i];
-  for (int i = 0; i < n; ++i) {  // L y = b
-    for (int k = 0; k < i; ++k) x[i] -= at(i, k) * x[k];
-    x[i] /= at(i, i);
-  }
-  for (int i = n - 1; i >= 0; --i) {  // L^T x = y
-    for (int k = i + 1; k < n; ++k) x[i] -= at(k, i) * x[k];
-    x[i] /= at(i, i);
-  }
+  cholesky_substitute<N>(M, ld, n, inv, b, x);
 }
 
 }  // namespace
@@ -471,7 +481,7 @@ SerialArm::State SerialArm::derivatives_n(double t, const State& x, const JVec& 
     rhs[i] = u(i) - d - b[i] - f;
   }
   mass_matrix_n<N>(fr, last_.L.data(), kMaxJoints);  // M's factor at q is kept, for input_response
-  cholesky_solve<N>(last_.L.data(), kMaxJoints, n, rhs, qdd);
+  cholesky_solve<N>(last_.L.data(), kMaxJoints, n, rhs, qdd, last_.inv);
   State out(2 * n);
   for (int i = 0; i < n; ++i) out(i) = qd[i], out(n + i) = qdd[i];
   last_.q = x.head(n);
@@ -486,21 +496,14 @@ void SerialArm::input_response(const State& x, const JVec& du, State& dk) const 
     frames(q, fr);
     mass_matrix_n<0>(fr, last_.L.data(), kMaxJoints);
     double unused[kMaxJoints];
-    cholesky_solve<0>(last_.L.data(), kMaxJoints, n_, du.data(), unused);
+    cholesky_solve<0>(last_.L.data(), kMaxJoints, n_, du.data(), unused, last_.inv);
     last_.q = q;
     last_.valid = true;
   }
   // M⁻¹ du with the factor L (M = L L^T in the lower triangle).
-  JVec y = du;
-  for (int i = 0; i < n_; ++i) {
-    for (int k = 0; k < i; ++k) y(i) -= last_.L(i, k) * y(k);
-    y(i) /= last_.L(i, i);
-  }
-  for (int i = n_ - 1; i >= 0; --i) {
-    for (int k = i + 1; k < n_; ++k) y(i) -= last_.L(k, i) * y(k);
-    y(i) /= last_.L(i, i);
-  }
-  for (int i = 0; i < n_; ++i) dk(n_ + i) += y(i);
+  double y[kMaxJoints];
+  cholesky_substitute<0>(last_.L.data(), kMaxJoints, n_, last_.inv, du.data(), y);
+  for (int i = 0; i < n_; ++i) dk(n_ + i) += y[i];
 }
 
 double SerialArm::energy(const JVec& q, const JVec& qd) const {

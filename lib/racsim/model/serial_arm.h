@@ -182,6 +182,7 @@ class SerialArm {
   struct Factor {
     JVec q;
     Eigen::Matrix<double, kMaxJoints, kMaxJoints> L;  // the leading n x n block
+    double inv[kMaxJoints] = {};                      // 1 / L(i, i)
     bool valid = false;
   };
   mutable Factor last_;
