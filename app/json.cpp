@@ -308,10 +308,19 @@ std::string ablate(const design::AblateSpec& spec, const design::AblateResult& r
       r.erase("status");
       o.update(r);
     }
-    o["controller_time"] = std::isnan(v.time.median)
-                               ? Json(nullptr)
-                               : Json{{"median", number(v.time.median)}, {"min", number(v.time.min)},
-                                      {"max", number(v.time.max)}, {"units", "s per control step"}};
+    // The timing (design/ablate.h): an unresolved difference is null (NaN), never a number below
+    // the resolution; "resolved" says which.
+    const auto& t = v.time;
+    o["timing"] = std::isnan(t.run_median)
+                      ? Json(nullptr)
+                      : Json{{"run_per_step", number(t.run_median)},
+                             {"saved_per_step", {{"median", number(t.saved_median)},
+                                                 {"min", number(t.saved_min)},
+                                                 {"max", number(t.saved_max)}}},
+                             {"resolved", t.resolved},
+                             {"resolution", number(t.resolution)},
+                             {"repeats", t.repeats},
+                             {"units", "s of CPU time per control step"}};
     return o;
   };
   Json o;

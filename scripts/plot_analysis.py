@@ -10,15 +10,18 @@ outer grid's key, log-log.
 
 COLUMN is `critical` (the bisection over runs) or `predicted` (bound --predict). Predicted
 series are dashed with filled markers, measured ones solid with open markers; colours go in
-pairs in the order given (predicted, then its measurement). --legend outside puts the legend
-beside the axes. --linear draws linear axes. Grid points where no series has a value (no
+pairs in the order given (predicted, then its measurement). The legend sits beside the axes,
+off the data (--legend LOC: inside, at a matplotlib location). Units are the CSV's, shown by
+racsim.display ("N*m" as N·m). --linear draws linear axes. Grid points where no series has a value (no
 transition in [lo, hi]) are shaded, labelled --none-label (a \\n in it breaks the line). Needs Debian's python3-matplotlib.
 """
 import argparse
 import csv
 import math
 
+import _racsim_path  # noqa: F401 (the racsim package: installed, else the source tree's python/)
 import matplotlib
+from racsim.display import add_dpi_option, axis_label, unit_text
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -49,8 +52,8 @@ def main():
     ap.add_argument("--xscale", type=float, default=1e3, help="multiply x by this (default 1e3: s -> ms)")
     ap.add_argument("--xlabel", default="period (ms)")
     ap.add_argument("--ylabel", default="")
-    ap.add_argument("--legend", default="lower left")
-    ap.add_argument("--dpi", type=int, default=120)
+    ap.add_argument("--legend", default="outside", help="outside (default: beside the axes) or a matplotlib location")
+    add_dpi_option(ap, 120)
     ap.add_argument("--linear", action="store_true", help="linear axes (default log-log)")
     ap.add_argument("--none-label", default="no transition in [lo, hi]")
     a = ap.parse_args()
@@ -66,9 +69,9 @@ def main():
         style = dict(color=c, ls="--", marker=marker) if column == "predicted" else \
             dict(color=c, ls="-", marker=marker, mfc="white")
         draw = ax.plot if a.linear else ax.loglog
-        draw([v * a.xscale for v in x], y, label=label.replace("N*m", "N·m"), **style)
+        draw([v * a.xscale for v in x], y, label=label.replace("N*m", unit_text("N*m")), **style)
         if not ylabel:
-            ylabel = f"critical {param.split('.')[-1]}" + (f" ({units.replace('*', '·')})" if units else "")
+            ylabel = axis_label(f"critical {param.split('.')[-1]}", units, dimensionless="omit")
     xticks = sorted({v * a.xscale for spec in a.series for v in read(spec.split(":", 2)[0], "critical")[3]
                      if math.isfinite(v)})
     # Grid points where no series found a transition: shaded, so that "none" is seen, not missed.

@@ -3,18 +3,22 @@
 line per run, as the thesis's figures do (e.g. Slotine-Li dashed, present solid).
 
 usage: /usr/bin/python3 scripts/plot_compare.py RUN.h5[:LABEL[:STYLE]] ... -o FIG.png
-           [--signal error/e] [--norm] [--deg] [--tmax T] [--title TEXT] [--ylim LO,HI] [--logy]
+           [--signal error/e] [--norm] [--deg] [--tmax T] [--title TEXT] [--ylim LO,HI] [--logy] [--dpi 100]
 
 --signal   dataset to plot (default error/e); --norm plots its row norm in one
            panel (e.g. controller/feedforward/x_bar for |x_bar|); --deg shows
            radians in degrees. A diverged run is drawn up to its divergence and
-           marked. Needs Debian's python3-h5py and python3-matplotlib.
+           marked. The legend sits right of the panels, off the data; units are the file's,
+           shown by racsim.display ("N*m" as N·m). Needs Debian's python3-h5py and
+           python3-matplotlib.
 """
 import argparse
 import sys
 
+import _racsim_path  # noqa: F401 (the racsim package: installed, else the source tree's python/)
 import h5py
 import matplotlib
+from racsim.display import add_dpi_option, axis_label, legend_outside
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -34,8 +38,10 @@ def main(argv=None):
     ap.add_argument("--deg", action="store_true")
     ap.add_argument("--tmax", type=float)
     ap.add_argument("--title", default="")
-    ap.add_argument("--ylim", help="LO,HI for every panel (a diverging run would flatten the rest)")
+    ap.add_argument("--ylim", help="LO,HI for every panel (a diverging run would flatten the rest); a run "
+                    "that leaves it is marked at the edge and its legend says when")
     ap.add_argument("--logy", action="store_true", help="logarithmic y axis")
+    add_dpi_option(ap, 100)
     a = ap.parse_args(argv)
 
     runs = []
@@ -65,30 +71,48 @@ def main(argv=None):
     if a.deg:
         unit = unit.replace("rad", "deg")
     ncol = runs[0][1].shape[1]
-    fig, ax = plt.subplots(ncol, 1, figsize=(9, 2.6 * ncol + 0.6), sharex=True, squeeze=False)
+    fig, ax = plt.subplots(ncol, 1, figsize=(11, 2.6 * ncol + 0.6), sharex=True, squeeze=False)
+    ylim = [float(v) for v in a.ylim.split(",")] if a.ylim else None
     for t, d, label, style, status in runs:
         keep = t <= a.tmax if a.tmax else slice(None)
+        tk, dk = t[keep], scale * d[keep]
+        # --ylim never hides data unsaid: where a run leaves the axis, its legend says when, and a
+        # triangle marks the exit at the edge.
+        exits = []
+        if ylim:
+            for j in range(ncol):
+                out = np.flatnonzero((dk[:, j] < ylim[0]) | (dk[:, j] > ylim[1]))
+                if out.size:
+                    exits.append((tk[out[0]], j, dk[out[0], j] > ylim[1]))
+        if exits:
+            first = min(exits)[0]
+            label += " (leaves the axis at %.3g s)" % first
+            print("plot_compare: %s leaves --ylim %s at t = %.4g s (marked)" % (label, a.ylim, first), file=sys.stderr)
         for j in range(ncol):
-            line, = ax[j, 0].plot(t[keep], scale * d[keep, j], style, lw=1.0, label=label)
+            line, = ax[j, 0].plot(tk, dk[:, j], style, lw=1.0, label=label)
             if status == "diverged":
-                ax[j, 0].plot(t[keep][-1:], scale * d[keep, j][-1:], "x", color=line.get_color())
+                ax[j, 0].plot(tk[-1:], dk[-1:, j], "x", color=line.get_color())
+            for te, je, above in exits:
+                if je == j:
+                    ax[j, 0].plot([te], [ylim[1] if above else ylim[0]], "^" if above else "v", ms=8,
+                                  color=line.get_color(), clip_on=False, zorder=5)
     name = a.signal.split("/")[-1]
     for j in range(ncol):
-        label = ("|%s|" % name if a.norm else "%s%d" % (name, j + 1)) + (" [%s]" % unit if unit else "")
+        label = axis_label("|%s|" % name if a.norm else "%s%d" % (name, j + 1), unit, dimensionless="omit")
         if a.norm and mixed:  # the norm of numbers in their own (SI) units: a pure number
-            label = "|%s| [1]\n(norm of its SI numbers)" % name
+            label = "|%s|\n(norm of its SI numbers)" % name
         ax[j, 0].set_ylabel(label)
         ax[j, 0].grid(alpha=0.3)
-        if a.ylim:
-            ax[j, 0].set_ylim(*(float(v) for v in a.ylim.split(",")))
+        if ylim:
+            ax[j, 0].set_ylim(*ylim)
         if a.logy:
             ax[j, 0].set_yscale("log")
-    ax[0, 0].legend(loc="upper right", fontsize="small")
-    ax[-1, 0].set_xlabel("time [s]")
+    legend_outside(ax[0, 0])
+    ax[-1, 0].set_xlabel("time (s)")
     if a.title:
         fig.suptitle(a.title)
     fig.tight_layout()
-    fig.savefig(a.output, dpi=100)
+    fig.savefig(a.output, dpi=a.dpi, bbox_inches="tight")
     print("wrote", a.output)
     return 0
 

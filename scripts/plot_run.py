@@ -4,7 +4,11 @@ pattern), the parameter estimates as fractions of their true values (the
 flexible arm: also the link-side torque and the joint deflections); the title
 names the command line's overrides.
 
-usage: /usr/bin/python3 scripts/plot_run.py RUN.h5 [-o RUN.png] [--deg]
+usage: /usr/bin/python3 scripts/plot_run.py RUN.h5 [-o RUN.png] [--deg] [--dpi 110]
+
+Every legend sits right of its panel, off the data; units are the file's, shown by
+racsim.display ("N*m" as N·m). A part of an input is labelled with its block's name in the
+file (input/adaptive_feedback_1: "joint 1: adaptive_feedback_1").
 
 Reads the file with the racsim Python package (python/racsim: racsim.read_run, whose
 variables are the HDF5 paths with "__" for "/");
@@ -16,6 +20,7 @@ import sys
 
 import _racsim_path  # noqa: E402,F401 (the racsim package: installed, else the source tree's python/)
 import racsim  # noqa: E402
+from racsim.display import add_dpi_option, axis_label, column_label, legend_outside  # noqa: E402
 import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
@@ -28,6 +33,7 @@ def main(argv=None):
     ap.add_argument("run", help="racsim HDF5 output")
     ap.add_argument("-o", "--output", help="PNG to write (default: RUN with .png)")
     ap.add_argument("--deg", action="store_true", help="errors and deflections in degrees")
+    add_dpi_option(ap, 110)
     a = ap.parse_args(argv)
     out = a.output or (a.run[:-3] if a.run.endswith(".h5") else a.run) + ".png"
 
@@ -67,65 +73,61 @@ def main(argv=None):
 
     scale, unit = (180 / np.pi, "deg") if a.deg and e_unit == "rad" else (1.0, e_unit)
     rows = (3 if has_est else 2) + (2 if flexible else 0)
-    fig, ax = plt.subplots(rows, 1, figsize=(9, 3.0 * rows), sharex=True)
+    fig, ax = plt.subplots(rows, 1, figsize=(11, 3.0 * rows), sharex=True)
     title = "%s — %s" % (name, status)
     if overrides:  # what the command line changed, on a second line
         title += "\n" + ", ".join(overrides)
     fig.suptitle(title, fontsize="medium")
 
     n = e.shape[1]
-    # Many joints: joints 4.. dashed (six colours alone are hard to tell apart), the legends in a
-    # row above their panel, off the data.
+    # Many joints: joints 4.. dashed (six colours alone are hard to tell apart). Every legend
+    # right of its panel, off the data.
     style = (lambda j: "--" if j >= 3 else "-") if n > 3 else (lambda j: "-")
 
     def legend(axis, **kw):
-        if n > 3:
-            axis.legend(loc="lower right", bbox_to_anchor=(1.0, 1.0), ncol=n, fontsize="small", frameon=False,
-                        borderaxespad=0.2)
-        else:
-            axis.legend(loc="upper right", **kw)
+        legend_outside(axis, **kw)
 
     # The parts of an input in the joint's colour, each part its own dash pattern.
     part_styles = [":", "--", "-.", (0, (1, 3)), (0, (5, 2, 1, 2, 1, 2))]
 
     for j in range(n):
         ax[0].plot(t, scale * e[:, j], ls=style(j), label="e%d" % (j + 1))
-    ax[0].set_ylabel("tracking error [%s]" % unit)
+    ax[0].set_ylabel(axis_label("tracking error", unit))
     legend(ax[0])
     ax[0].grid(alpha=0.3)
 
     if flexible:
         for j in range(u.shape[1]):
-            line, = ax[1].plot(t, u[:, j], label="ua%d applied" % (j + 1))
+            line, = ax[1].plot(t, u[:, j], label="joint %d: ua applied" % (j + 1))
             for m, (k, p) in enumerate(flex_parts.items()):
                 ax[1].plot(t, p[:, j], ls=part_styles[m % len(part_styles)], color=line.get_color(), alpha=0.8,
-                           label="%s%d" % ("K_nt N^-1 u_ta" if k == "torque_part" else "uc", j + 1))
+                           label="joint %d: %s" % (j + 1, "K_nt N⁻¹ u_ta" if k == "torque_part" else "uc"))
         # The two parts are large and cancel to ua: a symmetric log scale above max |ua| shows
         # all three without clipping any.
         lim = max(np.abs(u).max(), 1e-9)
         ax[1].set_yscale("symlog", linthresh=lim, linscale=3)
-        ax[1].set_ylabel("actuator input [%s]\n(log beyond ±%.3g)" % (f_units_u, lim))
+        ax[1].set_ylabel(axis_label("actuator input", f_units_u) + "\n(log beyond ±%.3g)" % lim)
         for j in range(u.shape[1]):
-            line, = ax[2].plot(t, sum(p[:, j] for p in parts.values()), label="u_ta%d" % (j + 1))
+            line, = ax[2].plot(t, sum(p[:, j] for p in parts.values()), label="joint %d: u_ta" % (j + 1))
             for m, (k, p) in enumerate(parts.items()):
                 ax[2].plot(t, p[:, j], ls=part_styles[m % len(part_styles)], color=line.get_color(), alpha=0.8,
-                           label="%s%d" % (k, j + 1))
-        ax[2].set_ylabel("link-side torque u_ta [N*m]")
+                           label="joint %d: %s" % (j + 1, k))
+        ax[2].set_ylabel(axis_label("link-side torque u_ta", f_units_u))
         for j in range(v.shape[1]):
-            ax[3].plot(t, scale * v[:, j], label="v%d" % (j + 1))
-        ax[3].set_ylabel("deflection v [%s]" % unit)
+            ax[3].plot(t, scale * v[:, j], label="joint %d: v" % (j + 1))
+        ax[3].set_ylabel(axis_label("deflection v", unit))
         for k in (1, 2, 3):
-            ax[k].legend(loc="upper right", fontsize="small", ncol=3)
+            legend(ax[k])
             ax[k].grid(alpha=0.3)
     else:
         many = u.shape[1] > 3  # an arm of many joints: the applied inputs only
         for j in range(u.shape[1]):
-            line, = ax[1].plot(t, u[:, j], ls=style(j), label="u%d applied" % (j + 1) if not many else "u%d" % (j + 1))
+            line, = ax[1].plot(t, u[:, j], ls=style(j), label="joint %d: u applied" % (j + 1) if not many else "u%d" % (j + 1))
             for m, (k, p) in enumerate(({} if many else parts).items()):
                 ax[1].plot(t, p[:, j], ls=part_styles[m % len(part_styles)], color=line.get_color(), alpha=0.8,
-                           label="u%d %s" % (j + 1, k))
-        ax[1].set_ylabel("input [%s]" % f_units_u)
-        legend(ax[1], fontsize="small", ncol=2)
+                           label="joint %d: %s" % (j + 1, k))
+        ax[1].set_ylabel(axis_label("input", f_units_u))
+        legend(ax[1])
         ax[1].grid(alpha=0.3)
 
     if has_est and xb.shape[1] > 12:
@@ -133,9 +135,9 @@ def main(argv=None):
         ea = ax[-1]
         rel = np.linalg.norm(xb - xt, axis=1) / np.maximum(np.linalg.norm(xt, axis=1), 1e-300)
         ea.plot(t, rel, label="|x_bar - x_true| / |x_true| (%d parameters)" % xb.shape[1])
-        ea.set_ylabel("relative estimate error [1]")
+        ea.set_ylabel("relative estimate error")
         ea.set_ylim(bottom=0)
-        ea.legend(loc="upper right", fontsize="small")
+        legend(ea)
         ea.grid(alpha=0.3)
     elif has_est:
         # Estimates in mixed units: each divided by its true value at that instant, so one axis
@@ -146,7 +148,7 @@ def main(argv=None):
         top = np.abs(xt).max() if xt.size else 1.0
         clipped = False
         for i in range(xb.shape[1]):
-            name_i = cols[i] if i < len(cols) and cols[i] else "x%d" % (i + 1)
+            name_i = column_label(cols[i]) if i < len(cols) and cols[i] else "x%d" % (i + 1)
             truth = xt[:, i]
             ls = ["-", "--", "-.", ":"][i // 10 % 4]
             if np.all(np.abs(truth) > 1e-12 * max(top, 1e-300)):
@@ -159,13 +161,13 @@ def main(argv=None):
         ea.axhline(1.0, color="k", lw=0.8, alpha=0.5)
         if clipped:
             ea.set_ylim(-1, 3)
-        ea.set_ylabel("estimate / true value [1]")
-        ea.legend(loc="upper right", fontsize="small", ncol=2)
+        ea.set_ylabel("estimate / true value")
+        legend(ea, ncol=2 if xb.shape[1] > 8 else 1)
         ea.grid(alpha=0.3)
 
-    ax[-1].set_xlabel("time [s]")
+    ax[-1].set_xlabel("time (s)")
     fig.tight_layout()
-    fig.savefig(out, dpi=110)
+    fig.savefig(out, dpi=a.dpi, bbox_inches="tight")
     print("wrote", out)
     return 0
 

@@ -4,14 +4,16 @@
   stability map:   /usr/bin/python3 scripts/plot_sweep.py SWEEP.h5 -o map.png
                        [--x PATH] [--y PATH] [--metric max_abs_e] [--logx] [--logy]
   critical curve:  /usr/bin/python3 scripts/plot_sweep.py --bound BOUND.csv [BOUND2.csv:label ...] -o crit.png
-                       [--loglog]
+                       [--loglog [--fit-range LO,HI]]
+  both:            [--dpi 100] [--title TEXT]
 
 A map colours each run by the metric (log scale; the larger joint for per-joint
 metrics) and marks diverged runs (x), failed and timed-out runs (square).
 With one swept key it draws the metric against it; with none (racsim run --seeds N)
 against the member. A critical curve plots the
 critical value against the outer grid's key; --loglog also fits and prints
-the slope. Reads the summary with the racsim Python package (racsim.read_sweep);
+the slope, by least squares over every point or over the outer key's values in --fit-range
+(the legend says which). Units are the files' (racsim.display: "N*m" as N·m). Reads the summary with the racsim Python package (racsim.read_sweep);
 needs Debian's python3-pandas, python3-h5py and python3-matplotlib.
 """
 import argparse
@@ -21,6 +23,7 @@ import sys
 
 import _racsim_path  # noqa: E402,F401 (the racsim package: installed, else the source tree's python/)
 import racsim  # noqa: E402
+from racsim.display import add_dpi_option, axis_label  # noqa: E402
 import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
@@ -47,7 +50,7 @@ def stability_map(a):
             sys.exit("%s is not numeric: cannot be an axis" % p)
         vals[p] = df[p].to_numpy()
         u = units.get(p, "")
-        label[p] = "%s [%s]" % (p, u) if u else p  # a key without a unit (a gain) is shown as is
+        label[p] = axis_label(p, u, dimensionless="omit")  # a key without a unit (a gain) is shown as is
     if not paths:  # no swept key (racsim run --seeds N, a sweep of no --grid): the metric per run
         k = "member" if "member" in df.columns else "run"
         vals[k], label[k] = (df[k] if k in df.columns else df.index).to_numpy(), k
@@ -63,12 +66,12 @@ def stability_map(a):
         ax.plot(vals[x][div], np.full(div.sum(), np.nanmax(metric[ok]) if ok.any() else 1), "rx", ms=9,
                 label="diverged")
         ax.set_yscale("log")
-        ax.set_ylabel("%s [%s]" % (a.metric, unit))
+        ax.set_ylabel(axis_label(a.metric, unit))
     else:
         sc = ax.scatter(vals[x][ok], vals[y][ok], c=metric[ok], cmap="viridis", s=90, marker="s",
                         norm=LogNorm() if ok.any() else None)
         if ok.any():
-            fig.colorbar(sc, ax=ax, label="%s [%s], completed runs" % (a.metric, unit))
+            fig.colorbar(sc, ax=ax, label=axis_label(a.metric, unit) + ", completed runs")
         ax.scatter(vals[x][div], vals[y][div], c="red", marker="x", s=70, label="diverged")
         ax.scatter(vals[x][bad], vals[y][bad], facecolors="none", edgecolors="k", marker="s", s=90,
                    label="failed / timed out")
@@ -83,7 +86,18 @@ def stability_map(a):
     ax.grid(alpha=0.3)
     ax.set_title(a.title or "%d runs: %d completed, %d diverged" % (len(status), ok.sum(), div.sum()))
     fig.tight_layout()
-    fig.savefig(a.output, dpi=100)
+    fig.savefig(a.output, dpi=a.dpi)
+
+
+def fit_slope(xs, cs, fit_range):
+    """The least-squares log-log slope of cs against xs over the finite positive points (with
+    fit_range (LO, HI): those with LO <= x <= HI); None for fewer than two."""
+    good = np.isfinite(cs) & (xs > 0) & (cs > 0)
+    if fit_range:
+        good &= (xs >= fit_range[0] * (1 - 1e-12)) & (xs <= fit_range[1] * (1 + 1e-12))
+    if good.sum() < 2:
+        return None
+    return np.polyfit(np.log(xs[good]), np.log(cs[good]), 1)[0]
 
 
 def critical_curves(a):
@@ -104,26 +118,28 @@ def critical_curves(a):
         hi = np.array([float(r["unbounded"]) if r["unbounded"] else np.nan for r in rows])
         line, = ax.plot(xs, cs, "o-", label=label or path)
         ax.fill_between(xs, lo, hi, color=line.get_color(), alpha=0.2)
-        if a.loglog:
-            good = np.isfinite(cs) & (xs > 0) & (cs > 0)
-            if good.sum() >= 2:
-                slope, icpt = np.polyfit(np.log(xs[good]), np.log(cs[good]), 1)
-                print("%s: log-log slope %.3f" % (label or path, slope))
-                line.set_label("%s (slope %.2f)" % (label or path, slope))
-        # The outer key with its unit (the CSV's grid_units; files from before it: --xunits).
         xunit = a.xunits or (rows[0].get("grid_units") or "").split(";")[0]
-        ax.set_xlabel((xk or "") + (" [%s]" % xunit if xunit else ""))
+        if a.loglog:
+            fit = [float(v) for v in a.fit_range.split(",")] if a.fit_range else None
+            slope = fit_slope(xs, cs, fit)
+            if slope is not None:
+                where = " over %g–%g %s" % (fit[0], fit[1], xunit) if fit else ""
+                print("%s: log-log slope %.3f%s (least squares)" % (label or path, slope, where))
+                line.set_label("%s (slope %s%s)" % (label or path, ("%.2f" % slope).replace("-", "−"), where))
+        # The outer key with its unit (the CSV's grid_units; files from before it: --xunits).
+        ax.set_xlabel(axis_label(xk or "", xunit, dimensionless="omit"))
     if a.loglog:
         ax.set_xscale("log")
         ax.set_yscale("log")
     # The searched key (from the CSV's param column; files from before it say only "critical value").
-    ax.set_ylabel("critical %s%s" % (searched or "value", " [%s]" % searched_units if searched_units else ""))
+    ax.set_ylabel(axis_label("critical %s" % (searched or "value"), searched_units, dimensionless="omit"))
     ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize="small")
+    # Below the axes: a legend inside would hide points.
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, fontsize="small", frameon=False)
     if a.title:
         ax.set_title(a.title)
     fig.tight_layout()
-    fig.savefig(a.output, dpi=100)
+    fig.savefig(a.output, dpi=a.dpi)
 
 
 def main(argv=None):
@@ -137,6 +153,8 @@ def main(argv=None):
     ap.add_argument("--logx", action="store_true")
     ap.add_argument("--logy", action="store_true")
     ap.add_argument("--loglog", action="store_true")
+    ap.add_argument("--fit-range", help="--bound --loglog: fit the slope over the outer key's values in LO,HI only")
+    add_dpi_option(ap, 100)
     ap.add_argument("--title", default="")
     ap.add_argument("--xunits", default="", help="--bound: the outer key's unit, for a CSV without grid_units")
     a = ap.parse_args(argv)

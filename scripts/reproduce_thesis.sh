@@ -1,12 +1,24 @@
 #!/usr/bin/env bash
-# Runs every thesis case in scenarios/thesis/ and draws the figures of
-# docs/thesis.md into docs/figures/ (runs go to build/thesis_runs/).
-#   scripts/reproduce_thesis.sh            # after scripts/bootstrap.sh
+# Runs every thesis case in scenarios/thesis/ and draws the figures of docs/thesis.md.
+#   scripts/reproduce_thesis.sh [OUTDIR] [--figures DIR]     # after scripts/bootstrap.sh
+# Runs go to OUTDIR (default build/thesis_runs), the figures to OUTDIR/figures: the committed
+# docs/figures are left alone unless asked (--figures docs/figures; scripts/make_figures.sh
+# does that, and records them in docs/figures/MANIFEST).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-racsim=build/racsim
+racsim=${RACSIM:-build/racsim}
 runs=build/thesis_runs
-figs=docs/figures
+figs=
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --figures) figs=$2; shift 2 ;;
+    --figures=*) figs=${1#--figures=}; shift ;;
+    -h|--help) sed -n 2,6p "$0"; exit 0 ;;
+    -*) echo "reproduce_thesis.sh: unknown option $1 (expected [OUTDIR] [--figures DIR])" >&2; exit 2 ;;
+    *) runs=$1; shift ;;
+  esac
+done
+figs=${figs:-$runs/figures}
 py=/usr/bin/python3
 mkdir -p "$runs" "$figs"
 
@@ -44,7 +56,7 @@ cmp "$(r ch4_previous 'previous, P1 = 100, thesis' --)" "$(r ch4_present 'presen
     --title "ch. 4 with noise, thesis gains: |x_bar|"
 cmp "$(r ch4_previous_P50 'integrator law, P1 = 50' --)" "$(r ch4_present_P50 'sigma-mod, P1 = 50, P2 = 0.02' -)" \
     "$(r ch4_improved_abs 'deadzone 4.4.19' :)" "$(r ch4_improved_pos 'deadzone 4.4.20' -.)" \
-    --signal controller/feedforward/x_bar --norm --ylim 10,30 -o $figs/ch4_searched_xbar.png \
+    --signal controller/feedforward/x_bar --norm --ylim 0,30 -o $figs/ch4_searched_xbar.png \
     --title "ch. 4 with noise, P1 = 50, 200 s: |x_bar|"
 cmp "$(r ch4_present_P50 'sigma-mod' -)" "$(r ch4_improved_abs 'deadzone 4.4.19' :)" \
     --deg --tmax 20 -o $figs/ch4_searched_errors.png --title "ch. 4 with noise, P1 = 50: tracking errors (Fig. 4.7-4.8)"
@@ -71,6 +83,6 @@ cmp "$(r ch6_case_b_long 'case B, 200 s' -)" --signal controller/feedforward/x_b
 "$py" scripts/plot_sweep.py "$runs/map_ch6.h5" --x controller.flexibility.Kcv --y controller.lambda --metric saturated \
     -o $figs/map_ch6_Kcv_lambda_saturated.png --title "ch. 6 case A: fraction of the time the input is clipped"
 # The noisy claims over 100 seeds (docs/thesis.md, "Noisy claims over seeds"): table on stdout, figure.
-"$py" scripts/thesis_ensembles.py --racsim "$racsim" --seeds 100 --extra --runs build/thesis_ensembles \
+"$py" scripts/thesis_ensembles.py --racsim "$racsim" --seeds 100 --extra --runs "$runs/ensembles" \
     -o $figs/thesis_ensembles.png
 echo "done: $figs"

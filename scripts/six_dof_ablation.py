@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Which compensators of the centralized chapter 4 scheme can be removed on six joints?
 
-    /usr/bin/python3 scripts/six_dof_ablation.py [--racsim build/racsim] [--out docs]
+    /usr/bin/python3 scripts/six_dof_ablation.py [--racsim build/racsim] [--out docs] [--dpi 110]
+    /usr/bin/python3 scripts/six_dof_ablation.py --plot-only docs/six_dof/ablation.csv -o FIG.png
 
 Runs scenarios/serial/puma560_robust.yaml (the PUMA 560, the chapter 4 present
 scheme) in full and with each block removed in turn -- the adaptive feedback
@@ -11,7 +12,7 @@ gravity g, friction f), the whole model (the chapter 5 scheme), the PD feedback
 K1 y -- without and with the thesis's sensor noise (uniform, 5e-4 on q and q').
 Writes OUT/six_dof/ablation.csv, the figure OUT/figures/six_dof_ablation.png and
 prints the tables of docs/six_dof.md: max |e| and RMS u per joint, and their
-ratios to the full scheme.
+ratios to the full scheme. --plot-only draws the figure from such a CSV and runs nothing.
 """
 import argparse
 import csv
@@ -24,13 +25,18 @@ import tempfile
 import h5py
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import _racsim_path  # noqa: E402,F401 (the racsim package: installed, else the source tree's python/)
+from racsim.display import add_dpi_option, axis_label  # noqa: E402
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # the repository, whatever the working folder
 SCENARIO = os.path.join(ROOT, "scenarios/serial/puma560_robust.yaml")
 ALL = ["inertia", "coriolis", "gravity", "friction"]
 
 VARIANTS = [  # (name, what is removed, --set overrides)
     ("full", "nothing (the chapter 4 present scheme)", []),
-    ("-adaptive_feedback", "the adaptive feedback block K3 Y_f h", ["controller.adaptive_feedback=[]"]),
+    ("-adaptive_feedback_1", "the adaptive feedback block K3 Y_f h",
+     ["controller.adaptive_feedback=[]"]),
     ("-rho", "the model feedback rho M y (rho = 0)", ["controller.feedforward.rho=0"]),
     ("-adaptation", "the adaptation: the model held at x_bar(0) (1/2, 1/4, ... of true)", ["controller.adaptation.P=0"]),
     ("-inertia", "the inertia compensation M a (and with it rho M y)",
@@ -76,7 +82,14 @@ def main():
     ap.add_argument("--racsim", default=os.path.join(ROOT, "build/racsim"))
     ap.add_argument("--out", default=os.path.join(ROOT, "docs"), help="folder for six_dof/ablation.csv and "
                     "figures/six_dof_ablation.png (default: the repository's docs/)")
+    ap.add_argument("--plot-only", metavar="CSV", help="draw the figure from this ablation.csv; run nothing")
+    ap.add_argument("-o", "--output", help="the figure (default: OUT/figures/six_dof_ablation.png)")
+    add_dpi_option(ap, 110)
     a = ap.parse_args()
+    output = a.output or os.path.join(a.out, "figures", "six_dof_ablation.png")
+    if a.plot_only:
+        figure(read_rows(a.plot_only), output, a.dpi)
+        return
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for noise in (False, True):
@@ -103,8 +116,20 @@ def main():
         for r in rows:
             w.writerow([r["variant"], int(r["noise"]), r["status"], r["diverged_time"] if r["diverged_time"] else ""] +
                        [repr(x) for x in r["max_abs_e"]] + [repr(float(x)) for x in r["rms_u"]])
-    figure(rows, os.path.join(a.out, "figures", "six_dof_ablation.png"))
+    figure(rows, output, a.dpi)
     tables(rows)
+
+
+def read_rows(path):
+    """The rows of an ablation.csv this script wrote (what the figure needs)."""
+    rows = []
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            rows.append({"variant": r["variant"], "noise": r["noise"] == "1", "status": r["status"],
+                         "diverged_time": float(r["diverged_time"]) if r["diverged_time"] else None,
+                         "max_abs_e": [float(r[f"max_abs_e_{j} [rad]"]) for j in range(1, 7)],
+                         "rms_u": [float(r[f"rms_u_{j} [N*m]"]) for j in range(1, 7)]})
+    return rows
 
 
 def tables(rows):
@@ -124,7 +149,7 @@ def tables(rows):
                   f"{', '.join(f'{x:.3g}' for x in u)} | {np.mean(ru[:3]):.3g}, {np.mean(ru[3:]):.3g} |")
 
 
-def figure(rows, path):
+def figure(rows, path, dpi=110):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -148,7 +173,7 @@ def figure(rows, path):
         ax.set_yscale("log")
         ax.set_ylim(0.1, 1e4)
         ax.axhline(1e3 * np.pi, color="0.4", linestyle=":", linewidth=0.8)
-        ax.set_ylabel("max |e| [mrad]")
+        ax.set_ylabel(axis_label("max |e|", "mrad"))
         ax.set_title("without sensor noise" if not noise else "with sensor noise (uniform, 5e-4 rad, rad/s)",
                      fontsize=10)
         ax.grid(axis="y", alpha=0.3)
@@ -157,7 +182,7 @@ def figure(rows, path):
     leg.append("divergence limit π rad (bars stop there)")
     fig.legend(handles, leg, ncol=7, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, 0.962))
     axes[1].set_xticks(x)
-    labels = {"full": "full scheme", "-adaptive_feedback": "without K3 Y_f h", "-rho": "without ρ M y",
+    labels = {"full": "full scheme", "-adaptive_feedback_1": "without K3 Y_f h", "-rho": "without ρ M y",
               "-adaptation": "without adaptation", "-inertia": "without M a", "-coriolis": "without C v",
               "-gravity": "without g", "-friction": "without friction", "-model": "without W x̄ (ch. 5)",
               "-feedback": "without K1 y"}
@@ -165,7 +190,7 @@ def figure(rows, path):
     fig.suptitle("PUMA 560, chapter 4 present scheme: each block removed in turn (10 s, 2 kg payload on [2, 5) s)")
     fig.tight_layout(rect=(0, 0, 1, 0.945))
     os.makedirs(os.path.dirname(path), exist_ok=True)
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=dpi)
 
 
 if __name__ == "__main__":

@@ -6,7 +6,9 @@ docs/thesis.md (P(diverged) with its Wilson 95 % interval, the divergence times,
 quantiles) and draws the figure: P(diverged) per scenario with its interval, and each
 scenario's max |u| and max |e| over its members.
 
-    /usr/bin/python3 scripts/thesis_ensembles.py --seeds 100 -o docs/figures/thesis_ensembles.png
+    /usr/bin/python3 scripts/thesis_ensembles.py --seeds 100 -o docs/figures/thesis_ensembles.png [--dpi 110]
+
+The figure's legends sit below its panels, off the data; units are shown by racsim.display.
 """
 import argparse
 import json
@@ -15,10 +17,12 @@ import subprocess
 import sys
 import time
 
+import _racsim_path  # noqa: F401 (the racsim package: installed, else the source tree's python/)
 import h5py
 import numpy as np
 import matplotlib
 import matplotlib.ticker
+from racsim.display import add_dpi_option, axis_label
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -73,6 +77,7 @@ def main():
     ap.add_argument("-o", "--output", default="docs/figures/thesis_ensembles.png")
     ap.add_argument("--extra", action="store_true", help="also the ch. 6 cases at noise 2e-3 (table only)")
     ap.add_argument("--plot-only", action="store_true", help="draw from the summaries in --runs, run nothing")
+    add_dpi_option(ap, 110)
     a = ap.parse_args()
     os.makedirs(a.runs, exist_ok=True)
     rows = []
@@ -91,7 +96,7 @@ def main():
         print(f"{name}: {j['diverged']}/{j['completed'] + j['diverged']} diverged, {dt:.1f} s", file=sys.stderr)
     if not a.plot_only:
         table(rows, a.seeds)
-    plot(rows, a.seeds, a.output)
+    plot(rows, a.seeds, a.output, a.dpi)
 
 
 def table(rows, seeds):
@@ -117,7 +122,7 @@ def table(rows, seeds):
 
 
 
-def plot(rows, seeds, output):
+def plot(rows, seeds, output, dpi=110):
     rows = [r for r in rows if "2e-3" not in r[0]]  # the figure: the scenarios as shipped
     fig, ax = plt.subplots(1, 3, figsize=(15, 5.6), gridspec_kw={"width_ratios": [1.1, 1, 1]})
     y = np.arange(len(rows))[::-1]
@@ -128,11 +133,11 @@ def plot(rows, seeds, output):
     ax[0].set_yticks(y)
     ax[0].set_yticklabels([r[0] for r in rows], fontsize=8)
     ax[0].set_xlim(-0.02, 1.02)
-    ax[0].set_xlabel("P(diverged) (1)\ndot: estimate, bar: Wilson 95 % interval")
+    ax[0].set_xlabel("P(diverged)\ndot: estimate, bar: Wilson 95 % interval")
     ax[0].set_title(f"divergence over {seeds} seeds")
     ax[0].grid(axis="x", alpha=0.3)
     # max |u| and max |e| of the completed members, per joint (joint 1 circles, joint 2 crosses).
-    panels = [(4, "max |u|", 1, "N m", "ch. 6: actuator input ua, at its limit"),
+    panels = [(4, "max |u|", 1, "N*m", "ch. 6: actuator input ua, at its limit"),
               (5, "max |e|", 1e3, "mrad", "after metrics.settle_time")]
     for col, (k, what, scale, unit, note) in enumerate(panels, start=1):
         labelled = False
@@ -150,18 +155,17 @@ def plot(rows, seeds, output):
         ax[col].set_yticks(y)
         ax[col].set_yticklabels([])
         ax[col].set_xscale("log")
-        ax[col].set_xlabel(f"{what} ({unit}) of each completed member\n({note})")
+        ax[col].set_xlabel(axis_label(what, unit) + f" of each completed member\n({note})")
         ax[col].set_title(f"{what}: one mark per member")
         lo, hi = ax[col].get_xlim()
         ax[col].set_xticks([t for t in (1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000) if lo <= t <= hi])
         ax[col].xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
         ax[col].xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax[col].grid(axis="x", which="both", alpha=0.3)
-        ax[col].legend(fontsize=8, loc="upper right")
-    ax[1].text(0.03, 0.97, "rows without marks:\nevery member diverged", fontsize=8, va="top",
-               transform=ax[1].transAxes)
+        ax[col].legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, frameon=False)
+    ax[1].set_title("max |u|: one mark per member\n(rows without marks: every member diverged)", fontsize=10)
     fig.tight_layout()
-    fig.savefig(output, dpi=110)
+    fig.savefig(output, dpi=dpi, bbox_inches="tight")
     print(f"wrote {output}", file=sys.stderr)
 
 

@@ -51,6 +51,11 @@ add_test(NAME plot_run_script_six_joints
           sh ${CMAKE_CURRENT_BINARY_DIR} $<TARGET_FILE:racsim>
           ${CMAKE_SOURCE_DIR}/scenarios/serial/puma560_slotine_li.yaml ${CMAKE_SOURCE_DIR}/scripts/plot_run.py)
 
+# Every committed figure is current (issue 21): its scripts and data are those scripts/make_figures.sh
+# drew it from (docs/figures/MANIFEST, scripts/figure_manifest.py). A script or data file changed
+# without the figure fails, naming the figure and the command that regenerates it.
+add_test(NAME figures_are_current COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/figure_manifest.py --check)
+
 # The hostile-input corpus (tests/hostile, docs/reliability.md): every case exits as stated,
 # says what it should, where, and writes nothing. Two shards run side by side.
 foreach(shard 1 2)

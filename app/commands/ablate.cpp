@@ -22,9 +22,22 @@ examples:
 
 Removes each block of the controller alone, then eliminates greedily: the removal
 that hurts least while the run completes and the objective stays within --factor
-of the full law's. The controller's time per control step is measured in this
-process (--repeats runs of each variant, one after another). docs/design.md.
+of the full law's. Then each variant's cost: --repeats repeats, each timing whole
+runs of the full law, every variant and the full law again in this process; the
+time a variant saves per control step against the full law (median [range]), or
+"< R" when it is within the resolution R (the full law against itself). docs/design.md.
 )";
+
+/// The timing of a variant for the table: the full law's time per step and the resolution; a
+/// variant's time saved per step, or "< resolution" when unresolved. Never a number below it.
+std::string time_text(const design::Variant& v, bool full) {
+  const design::ControllerTime& t = v.time;
+  if (std::isnan(t.run_median)) return "";
+  auto us = [](double s) { return format_short(s * 1e6, 3); };
+  if (full) return "  run " + us(t.run_median) + " µs/step (resolution " + us(t.resolution) + " µs)";
+  if (!t.resolved) return "  saves < " + us(t.resolution) + " µs/step (unresolved)";
+  return "  saves " + us(t.saved_median) + " µs/step [" + us(t.saved_min) + ", " + us(t.saved_max) + "]";
+}
 
 }  // namespace
 
@@ -38,7 +51,7 @@ int cmd_ablate(const std::vector<std::string>& args) {
       "Q", po::value(&q), "quadratic: Q, diagonal (default 1)")("R", po::value(&r), "quadratic: R, diagonal (default 0)")(
       "factor", po::value(&spec.factor),
       "the elimination removes a block while the index stays within this factor of the full law's (default 2)")(
-      "repeats", po::value(&spec.repeats), "timing runs per variant for the controller's time per step (default 5; 0: none)")(
+      "repeats", po::value(&spec.repeats), "timing repeats: whole runs of each variant against the full law's (default 5; 0: none)")(
       "output,o", po::value(&out), "write the table as CSV (- for standard output)")(
       "json", po::bool_switch(&json), "print the table as one line of JSON");
   add_limit_options(desc, a.limits, nullptr);
@@ -58,6 +71,7 @@ int cmd_ablate(const std::vector<std::string>& args) {
   pool.jobs = jobs_or_cores(a);
   pool.timeout = a.timeout;
   pool.on_progress = progress_printer(a.quiet, "ablate");
+  spec.on_timing_progress = progress_printer(a.quiet, "ablate timing");
   const design::AblateResult res = design::ablate(spec, pool);
   const std::string csv = design::ablate_csv(res);
   if (!target.empty()) io::write_file_atomically(target, csv);
@@ -75,9 +89,7 @@ int cmd_ablate(const std::vector<std::string>& args) {
                 << ")  max|e| " << format_vector(v.outcome.metrics.max_abs_e.data(), res.joints, 3) << "  RMS u "
                 << format_vector(v.outcome.metrics.rms_u.data(), res.joints, 3);
     else os << " at t = " << format_short(v.outcome.diverged_time, 4) << " s (" << v.outcome.reason << ")";
-    if (!std::isnan(v.time.median))
-      os << "  controller " << format_short(v.time.median * 1e6, 3) << " us/step [" << format_short(v.time.min * 1e6, 3)
-                << ", " << format_short(v.time.max * 1e6, 3) << "]";
+    os << time_text(v, &v == &res.full);
     os << "\n";
   };
   os << "full law:\n";

@@ -13,6 +13,9 @@
     df = racsim.sweep(S, grid={"controller.adaptation.P": "log(1,40,12)"}, set={"duration": 5})
     ens = racsim.run(S, seeds=100)              # Ensemble(runs, points)
 
+Figures: racsim.display turns the files' UDUNITS strings into display text ("N*m" -> "N·m",
+"rad/s^2" -> "rad/s²", "1" -> dimensionless) for every plotting script in scripts/.
+
 Names: an HDF5 path's groups are joined by "__" ("error/e" is "error__e"; netcdf_name), so
 every Dataset survives to_netcdf. The commands call the racsim executable (the RACSIM environment
 variable, else the one installed beside this package, else `racsim` on PATH, else build/racsim of
@@ -29,11 +32,12 @@ python3-pandas; scripts/bootstrap.sh installs them), and PyYAML for a scenario g
 """
 from ._read import (Ensemble, FileError, Tune, netcdf_name, read_ablation, read_analysis, read_bound, read_ensemble,
                     read_points, read_run, read_sweep, read_tune)
+from . import display
 from ._run import OPTIONS, RacsimError, RacsimWarning, ablate, analyze, bound, executable, run, sweep, tune
 
 __all__ = ["read_run", "read_sweep", "read_points", "read_ensemble", "read_tune", "read_bound", "read_ablation",
            "read_analysis", "run", "sweep", "bound", "tune", "ablate", "analyze", "executable", "netcdf_name",
-           "OPTIONS", "Ensemble", "Tune", "RacsimError", "RacsimWarning", "FileError", "__version__"]
+           "OPTIONS", "display", "Ensemble", "Tune", "RacsimError", "RacsimWarning", "FileError", "__version__"]
 
 
 def _compute_version():

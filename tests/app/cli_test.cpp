@@ -881,14 +881,14 @@ TEST_F(Cli, EveryCommandPrintsOneJsonDocumentWithItsResultOutputsAndVersion) {
   EXPECT_TRUE(j["best"]["values"]["controller.feedback.K1"].is_number()) << j;
   EXPECT_EQ(j["output"], "t.h5");
   EXPECT_EQ(j["scenario_output"], "tuned.yaml");
-  // ablate: the full law and each removal, the controller time per step in s (null without timing).
+  // ablate: the full law and each removal, the timing per control step in s (null without timing).
   o = run_stdout(dir, "ablate " + kPd + " --set duration=0.5 --repeats 0 --json -o a.csv");
   EXPECT_EQ(o.code, 0) << o.text;
   j = one_document(o);
   EXPECT_EQ(j["full"]["variant"], "full");
   EXPECT_EQ(j["full"]["status"], "completed");
   EXPECT_EQ(j["full"]["ratio"], 1);
-  EXPECT_TRUE(j["full"]["controller_time"].is_null());
+  EXPECT_TRUE(j["full"]["timing"].is_null());
   EXPECT_TRUE(j["full"]["max_abs_e"].is_array());
   EXPECT_EQ(j["single"].size(), j["blocks"].size());
   EXPECT_EQ(j["output"], "a.csv");

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -283,8 +284,8 @@ TEST(Ablate, VariantsEqualTheScenariosWrittenWithoutTheBlock) {
   std::vector<std::string> no_af = sets;
   no_af.push_back("controller.adaptive_feedback=[]");
   const sim::RunResult hand = sim::simulate(load(kCh4, no_af), nullptr);
-  const std::string variant = without_blocks(resolved, {"adaptive_feedback.0"});
-  expect_same(run_yaml(variant), hand.metrics, "-adaptive_feedback.0");
+  const std::string variant = without_blocks(resolved, {"adaptive_feedback_1"});
+  expect_same(run_yaml(variant), hand.metrics, "-adaptive_feedback_1");
   EXPECT_EQ(variant.find("adaptive_feedback"), std::string::npos);
   // Without rho M y: rho = 0.
   std::vector<std::string> no_rho = sets;
@@ -294,6 +295,9 @@ TEST(Ablate, VariantsEqualTheScenariosWrittenWithoutTheBlock) {
   EXPECT_NE(run_yaml(variant).max_abs_e, sim::simulate(base, nullptr).metrics.max_abs_e);
   EXPECT_THROW(without_blocks(resolved, {"integral"}), InputError);
   EXPECT_THROW(without_blocks(resolved, {"feedbak"}), InputError);
+  // The numbered blocks are named as in the run file (input/adaptive_feedback_1), from 1.
+  EXPECT_THROW(without_blocks(resolved, {"adaptive_feedback_0"}), InputError);
+  EXPECT_THROW(without_blocks(resolved, {"adaptive_feedback.0"}), InputError);
 }
 
 // A composite with an integral block of gain K2 = 0 (it adds exactly 0 to u): the elimination
@@ -314,7 +318,7 @@ TEST(Ablate, EliminationRemovesTheInertBlockFirstAndKeepsTheFeedback) {
   std::vector<std::string> names;
   for (const auto& b : r.blocks) names.push_back(b.name);
   EXPECT_EQ(names, (std::vector<std::string>{"feedforward", "adaptation", "rho", "feedback", "integral",
-                                             "adaptive_feedback.0"}));
+                                             "adaptive_feedback_1"}));
   ASSERT_FALSE(r.elimination.empty());
   EXPECT_EQ(r.elimination.front().removed, (std::vector<std::string>{"integral"}));
   EXPECT_EQ(r.elimination.front().objective, r.full.objective);
@@ -328,7 +332,66 @@ TEST(Ablate, EliminationRemovesTheInertBlockFirstAndKeepsTheFeedback) {
     }
   }
   EXPECT_GT(r.full.time.samples, 0);
-  EXPECT_GT(r.full.time.median, 0);
+  EXPECT_GT(r.full.time.run_median, 0);
+  EXPECT_GT(r.full.time.resolution, 0);
+  EXPECT_TRUE(std::isnan(r.full.time.saved_median));  // the reference saves nothing
+}
+
+// The timing never reports a saving within its resolution as a number (issue 21: a controller
+// time of -0.0385 µs per step, after a clock overhead of 1.85 µs was subtracted from 0.5 µs):
+// every variant's saving is either resolved -- its median beyond the resolution, its range of one
+// sign and holding the median -- or NaN; the whole runs' times per step are positive.
+TEST(Ablate, TimingIsResolvedOrNaNNeverBelowTheResolution) {
+  AblateSpec spec;
+  spec.base.source = kCh4;
+  spec.base.scenario_text = read_file(kCh4);
+  spec.base.sets = {"duration=2", "expect={}"};
+  spec.base.base_seed = 1;
+  spec.objective = parse_objective("rms_e");
+  spec.repeats = 3;
+  std::size_t calls = 0, last_done = 0, total = 0;
+  spec.on_timing_progress = [&](const sweep::Progress& p) {
+    EXPECT_GE(p.done, last_done);
+    last_done = p.done;
+    total = p.total;
+    ++calls;
+  };
+  sweep::PoolOptions pool;
+  pool.jobs = 2;
+  const AblateResult r = ablate(spec, pool);
+  // The progress of the timing phase: every run, repeats x (the variants + 2 full runs).
+  std::size_t timed = 0;
+  for (const auto& v : r.single) timed += v.refused.empty() && v.outcome.status == sweep::RunStatus::completed;
+  for (const auto& v : r.elimination)
+    timed += std::none_of(r.single.begin(), r.single.end(), [&](const Variant& s) { return s.removed == v.removed; });
+  EXPECT_EQ(total, 3 * (timed + 2));
+  EXPECT_EQ(last_done, total);
+  EXPECT_GT(calls, timed);
+  for (const auto* vs : {&r.single, &r.elimination})
+    for (const auto& v : *vs) {
+      if (!v.refused.empty()) continue;
+      const ControllerTime& t = v.time;
+      if (v.outcome.status != sweep::RunStatus::completed) {  // not timed: a shorter run
+        EXPECT_TRUE(std::isnan(t.run_median) && std::isnan(t.saved_median)) << v.label();
+        continue;
+      }
+      EXPECT_EQ(t.repeats, 3) << v.label();
+      EXPECT_GT(t.run_median, 0) << v.label();
+      EXPECT_EQ(t.resolution, r.full.time.resolution);
+      if (t.resolved) {
+        EXPECT_GT(std::abs(t.saved_median), t.resolution) << v.label();
+        EXPECT_LE(t.saved_min, t.saved_median) << v.label();
+        EXPECT_GE(t.saved_max, t.saved_median) << v.label();
+        EXPECT_TRUE(t.saved_min > 0 || t.saved_max < 0) << v.label();
+      } else {
+        EXPECT_TRUE(std::isnan(t.saved_median) && std::isnan(t.saved_min) && std::isnan(t.saved_max)) << v.label();
+      }
+    }
+  // The CSV says the same: an unresolved saving is empty (NaN), with the flag 0.
+  const std::string csv = ablate_csv(r);
+  EXPECT_NE(csv.find(",saved_s_per_step_median,"), std::string::npos);
+  EXPECT_NE(csv.find(",saved_resolved,resolution_s_per_step,"), std::string::npos);
+  EXPECT_EQ(csv.find("clock_overhead"), std::string::npos);
 }
 
 }  // namespace

@@ -2,7 +2,11 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <time.h>
+
 #include <algorithm>
+#include <chrono>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
@@ -22,11 +26,24 @@ const std::vector<std::string> kParts{"inertia", "coriolis", "gravity", "frictio
 
 bool is_part(const std::string& b) { return std::find(kParts.begin(), kParts.end(), b) != kParts.end(); }
 
-/// "adaptive_feedback.2" -> ("adaptive_feedback", 2); ("feedback", -1) for a name without index.
+// The numbered blocks' names are the run file's: input/adaptive_feedback_1 is the first adaptive
+// feedback block (item 0 of controller.adaptive_feedback), controller/feedforward/x_bar_2 the
+// estimate of the first extra adaptation filter (item 0 of controller.extra_adaptation).
+constexpr int kFirstAdaptiveFeedback = 1, kFirstExtraAdaptation = 2;
+
+/// "adaptive_feedback_3" -> ("adaptive_feedback", 2), the item of its list; ("feedback", -1) for a
+/// block that is not numbered (or a number below the first).
 std::pair<std::string, int> split_index(const std::string& b) {
-  const auto dot = b.rfind('.');
-  if (dot == std::string::npos) return {b, -1};
-  return {b.substr(0, dot), std::stoi(b.substr(dot + 1))};
+  for (const auto& [list, first] : {std::pair<std::string, int>{"adaptive_feedback", kFirstAdaptiveFeedback},
+                                    std::pair<std::string, int>{"extra_adaptation", kFirstExtraAdaptation}}) {
+    const std::string prefix = list + "_";
+    if (b.size() > prefix.size() && b.compare(0, prefix.size(), prefix) == 0 &&
+        b.find_first_not_of("0123456789", prefix.size()) == std::string::npos && b.size() - prefix.size() < 6) {
+      const int item = std::stoi(b.substr(prefix.size())) - first;
+      return {list, item >= 0 ? item : -1};
+    }
+  }
+  return {b, -1};
 }
 
 /// The list `key` of the controller without the items in `drop`.
@@ -57,12 +74,15 @@ std::vector<AblateBlock> removable_blocks(const sim::Scenario& s) {
         if (comp.empty() || std::find(comp.begin(), comp.end(), kParts[i]) != comp.end()) b.push_back({kParts[i], what[i]});
     }
     for (std::size_t j = 0; j < c.extra_adaptation.size(); ++j)
-      b.push_back({"extra_adaptation." + std::to_string(j), "adaptation filter " + std::to_string(j + 2)});
+      b.push_back({"extra_adaptation_" + std::to_string(j + kFirstExtraAdaptation),
+                   "adaptation filter " + std::to_string(j + kFirstExtraAdaptation) + " (x_bar_" +
+                       std::to_string(j + kFirstExtraAdaptation) + ")"});
   }
   if (c.feedback) b.push_back({"feedback", "the feedback O(s) y"});
   if (c.integral) b.push_back({"integral", "the integral K2 f"});
   for (std::size_t j = 0; j < c.adaptive_feedback.size(); ++j)
-    b.push_back({"adaptive_feedback." + std::to_string(j), "adaptive feedback block " + std::to_string(j + 1)});
+    b.push_back({"adaptive_feedback_" + std::to_string(j + kFirstAdaptiveFeedback),
+                 "adaptive feedback block " + std::to_string(j + kFirstAdaptiveFeedback)});
   if (c.flexibility) b.push_back({"flexibility", "the flexibility compensator"});
   return b;
 }
@@ -156,9 +176,9 @@ namespace {
 bool subsumed(const std::string& b, const std::vector<std::string>& removed) {
   for (const auto& r : removed) {
     if (r == b) return true;
-    if (r == "feedforward" && (b == "adaptation" || b == "rho" || is_part(b) || b.rfind("extra_adaptation.", 0) == 0))
-      return true;
-    if (r == "adaptation" && b.rfind("extra_adaptation.", 0) == 0) return true;
+    const bool extra = split_index(b).first == "extra_adaptation";
+    if (r == "feedforward" && (b == "adaptation" || b == "rho" || is_part(b) || extra)) return true;
+    if (r == "adaptation" && extra) return true;
   }
   return false;
 }
@@ -168,38 +188,115 @@ std::string key_of(std::vector<std::string> removed) {
   return join(removed, ",");
 }
 
-/// The thread CPU time of one empty timed interval (two clock reads), the median of many.
-double clock_overhead() {
-  std::vector<double> d(2001);
-  for (auto& x : d) {
-    const double a = sim::thread_cpu_seconds();
-    x = sim::thread_cpu_seconds() - a;
-  }
-  std::nth_element(d.begin(), d.begin() + 1000, d.end());
-  return d[1000];
+/// One whole run of a scenario in this thread: its thread CPU time and its control steps.
+struct TimedRun {
+  double seconds = 0;
+  long steps = 0;
+  bool diverged = false;
+};
+
+TimedRun time_run(const sim::Scenario& s) {
+  TimedRun r;
+  const double t0 = sim::thread_cpu_seconds();
+  const sim::RunResult res = sim::simulate(s, nullptr);
+  r.seconds = sim::thread_cpu_seconds() - t0;
+  r.steps = res.samples;  // the instants at which some task sampled: the control steps
+  r.diverged = res.status != sim::Status::completed;
+  return r;
 }
 
-ControllerTime time_controller(const std::string& yaml, const std::string& source, int repeats) {
-  ControllerTime t;
-  if (repeats <= 0) return t;
-  t.clock_overhead = clock_overhead();
-  const sim::Scenario s = io::load_scenario_text(yaml, source);
-  std::vector<double> per_step;
-  auto& clock = sim::controller_clock();
-  for (int k = 0; k < repeats; ++k) {
-    clock = sim::ControllerClock{true, 0, 0};
-    sim::simulate(s, nullptr);
-    t.samples = clock.samples;
-    if (clock.samples > 0) per_step.push_back(clock.seconds / static_cast<double>(clock.samples) - t.clock_overhead);
+double median_of(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/// The clock's resolution (CLOCK_THREAD_CPUTIME_ID), s.
+double clock_resolution() {
+  timespec ts{};
+  clock_getres(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+/// The timing phase (ablate.h): every repeat runs the full law, each variant, and the full law
+/// again, one after another in this thread; a variant's saving in a repeat is the mean of the two
+/// full runs' time per step less its own. The resolution is the largest difference of the full
+/// law against itself (its two runs in a repeat) over the repeats, and at least the clock's.
+void time_variants(Variant& full, const std::vector<Variant*>& variants, const std::string& source, int repeats,
+                   const std::function<void(const sweep::Progress&)>& on_progress) {
+  if (repeats <= 0) return;
+  const auto t_start = std::chrono::steady_clock::now();
+  sweep::Progress progress;
+  progress.total = static_cast<std::size_t>(repeats) * (variants.size() + 2);
+  auto step = [&](bool diverged) {
+    ++progress.done;
+    if (diverged) ++progress.diverged;
+    progress.elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    progress.running = progress.done < progress.total ? 1 : 0;
+    if (on_progress) on_progress(progress);
+  };
+  if (on_progress) {
+    progress.running = 1;
+    on_progress(progress);
   }
-  clock = sim::ControllerClock{};
-  if (per_step.empty()) return t;
-  std::sort(per_step.begin(), per_step.end());
-  const std::size_t n = per_step.size();
-  t.median = n % 2 ? per_step[n / 2] : 0.5 * (per_step[n / 2 - 1] + per_step[n / 2]);
-  t.min = per_step.front();
-  t.max = per_step.back();
-  return t;
+  const sim::Scenario full_s = io::load_scenario_text(full.yaml, source);
+  std::vector<sim::Scenario> scen;
+  for (const Variant* v : variants) scen.push_back(io::load_scenario_text(v->yaml, source));
+  std::vector<double> full_per_step, self_diff;
+  std::vector<std::vector<double>> per_step(variants.size()), diff(variants.size());
+  long full_steps = 0;
+  std::vector<long> steps(variants.size(), 0);
+  for (int k = 0; k < repeats; ++k) {
+    const TimedRun before = time_run(full_s);
+    step(before.diverged);
+    std::vector<TimedRun> runs;
+    for (std::size_t i = 0; i < scen.size(); ++i) {
+      runs.push_back(time_run(scen[i]));
+      step(runs.back().diverged);
+    }
+    const TimedRun after = time_run(full_s);
+    step(after.diverged);
+    full_steps = before.steps;
+    if (before.steps <= 0) continue;
+    const double fb = before.seconds / static_cast<double>(before.steps);
+    const double fa = after.seconds / static_cast<double>(after.steps);
+    full_per_step.push_back(0.5 * (fb + fa));
+    self_diff.push_back(std::abs(fa - fb));
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      steps[i] = runs[i].steps;
+      if (runs[i].steps <= 0) continue;
+      const double v = runs[i].seconds / static_cast<double>(runs[i].steps);
+      per_step[i].push_back(v);
+      diff[i].push_back(0.5 * (fb + fa) - v);  // the time saved by removing the blocks
+    }
+  }
+  if (full_per_step.empty()) return;
+  const double resolution = std::max(*std::max_element(self_diff.begin(), self_diff.end()),
+                                     clock_resolution() / static_cast<double>(std::max(full_steps, 1L)));
+  full.time = ControllerTime{};
+  full.time.run_median = median_of(full_per_step);
+  full.time.resolution = resolution;
+  full.time.samples = full_steps;
+  full.time.repeats = static_cast<int>(full_per_step.size());
+  for (std::size_t i = 0; i < variants.size(); ++i) {
+    ControllerTime& t = variants[i]->time;
+    t = ControllerTime{};
+    t.samples = steps[i];
+    t.resolution = resolution;
+    if (diff[i].empty()) continue;
+    t.repeats = static_cast<int>(diff[i].size());
+    t.run_median = median_of(per_step[i]);
+    const double med = median_of(diff[i]);
+    const double lo = *std::min_element(diff[i].begin(), diff[i].end());
+    const double hi = *std::max_element(diff[i].begin(), diff[i].end());
+    // Resolved: the median beyond the resolution and every repeat on its side of 0.
+    t.resolved = std::abs(med) > resolution && (lo > 0 || hi < 0);
+    if (t.resolved) {
+      t.saved_median = med;
+      t.saved_min = lo;
+      t.saved_max = hi;
+    }
+  }
 }
 
 }  // namespace
@@ -306,16 +403,22 @@ AblateResult ablate(const AblateSpec& spec, const sweep::PoolOptions& pool) {
     res.elimination.push_back(*pick);
   }
 
-  // The controller's time per step, one variant after another in this process.
-  auto timed = [&](Variant& v) {
-    if (v.refused.empty()) v.time = time_controller(v.yaml, source, spec.repeats);
-  };
-  timed(res.full);
-  for (auto& v : res.single) timed(v);
+  // The timing phase: whole runs of each variant reported, interleaved with the full law's, in
+  // this thread (an elimination step already among the single removals is not timed twice). A
+  // variant that diverges is not timed: its run is shorter, the setup's share of it larger.
+  std::vector<Variant*> timed;
+  for (auto& v : res.single)
+    if (v.refused.empty() && v.outcome.status == sweep::RunStatus::completed) timed.push_back(&v);
+  std::vector<Variant*> again;  // elimination steps that are single removals: their time copied
   for (auto& v : res.elimination) {
     const auto it = std::find_if(res.single.begin(), res.single.end(), [&](const Variant& s) { return s.removed == v.removed; });
-    if (it != res.single.end()) v.time = it->time;
-    else timed(v);
+    if (it != res.single.end()) again.push_back(&v);
+    else timed.push_back(&v);
+  }
+  time_variants(res.full, timed, source, spec.repeats, spec.on_timing_progress);
+  for (Variant* v : again) {
+    const auto it = std::find_if(res.single.begin(), res.single.end(), [&](const Variant& s) { return s.removed == v->removed; });
+    v->time = it->time;
   }
   return res;
 }
@@ -326,7 +429,8 @@ std::string ablate_csv(const AblateResult& r) {
   s << "table,variant,removed,status,reason,objective,objective_ratio,max_abs_e,rms_e,rms_u";
   for (const char* m : {"max_abs_e", "rms_e", "rms_u"})
     for (int j = 1; j <= n; ++j) s << "," << m << "_" << j;
-  s << ",controller_s_per_step_median,controller_s_per_step_min,controller_s_per_step_max,control_steps,clock_overhead_s\n";
+  s << ",run_s_per_step,saved_s_per_step_median,saved_s_per_step_min,saved_s_per_step_max,saved_resolved,"
+       "resolution_s_per_step,control_steps,timing_repeats\n";
   Objective emax, erms, urms;
   emax.terms = {{1, "max_abs_e"}};
   erms.terms = {{1, "rms_e"}};
@@ -347,7 +451,9 @@ std::string ablate_csv(const AblateResult& r) {
       << (have && done ? num(urms.value(m)) : "");
     for (const JVec* vec : {&m.max_abs_e, &m.rms_e, &m.rms_u})
       for (int j = 0; j < n; ++j) s << "," << (have && done ? num((*vec)(j)) : "");
-    s << "," << num(v.time.median) << "," << num(v.time.min) << "," << num(v.time.max) << "," << v.time.samples << "," << num(v.time.clock_overhead) << "\n";
+    const ControllerTime& t = v.time;
+    s << "," << num(t.run_median) << "," << num(t.saved_median) << "," << num(t.saved_min) << "," << num(t.saved_max) << ","
+      << (t.resolved ? 1 : 0) << "," << num(t.resolution) << "," << t.samples << "," << t.repeats << "\n";
   };
   line("full", r.full);
   for (const auto& v : r.single) line("single", v);

@@ -7,10 +7,10 @@
 //   rho                  the model feedback ρ M̄ y (feedforward.rho = 0), when ρ > 0
 //   inertia, coriolis,   the parts of W x̄ (feedforward.compensate) of a serial arm's
 //   gravity, friction    regressor (a regressor that has no such parts refuses them: not listed)
-//   extra_adaptation.j   a further adaptation filter
+//   extra_adaptation_j   a further adaptation filter, j = 2, 3, ... (its estimate: the file's x_bar_j)
 //   feedback             O(s) y (K1 y)
 //   integral             K2 f
-//   adaptive_feedback.j  K3 Y_f h
+//   adaptive_feedback_j  K3 Y_f h, j = 1, 2, ... (the file's input/adaptive_feedback_j)
 //   flexibility          the flexibility compensator (a flexible plant refuses to lose it)
 // A variant removes a set of blocks from the resolved scenario and is run as
 // scheme composite with the rest exactly as resolved (the full variant, with
@@ -23,13 +23,17 @@
 // gives the smallest index while the variant completes and its index stays
 // within `factor` times the full law's; stop when no removal meets that.
 //
-// The controller's computation per control step is measured in this process
-// (sim::controller_clock: the thread CPU time of every Scheduler::run, i.e. the
-// due tasks' blocks and the held sum, not the flexibility compensator's loop,
-// less the median cost of the two clock reads) by `repeats` runs of each
-// variant reported, one after another: the median and the range of the
-// per-step mean over the repeats.
+// The cost of a variant: whole runs, timed in this process (thread CPU time of sim::simulate,
+// so that preemption by other processes does not count), `repeats` times: every repeat runs the
+// full law, each variant reported, and the full law again, one after another. Per control step
+// (RunResult::samples), a variant's saving in a repeat is the mean of that repeat's two full
+// runs' time less its own; reported are the median and the range over the repeats. The
+// resolution is the largest difference of the full law against itself (its two runs of a
+// repeat) over the repeats, at least the clock's; a saving whose median is within it, or
+// whose range holds 0, is unresolved: NaN, and resolved = false. A variant that diverges is not
+// timed (its run is shorter). docs/design.md.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -39,7 +43,7 @@
 namespace racsim::design {
 
 struct AblateBlock {
-  std::string name;  ///< as above ("adaptive_feedback.0")
+  std::string name;  ///< as above ("adaptive_feedback_1": the run file's name of the block)
   std::string what;  ///< for people
 };
 
@@ -53,13 +57,18 @@ struct AblateSpec {
   sweep::SweepSpec base;  ///< scenario text, source, --set overrides, seed, limits (grid unused)
   Objective objective;    ///< what "hurts" means
   double factor = 2;      ///< the elimination keeps a removal whose index is at most factor · the full law's
-  int repeats = 5;        ///< timing runs per variant reported (0: no timing)
+  int repeats = 5;        ///< timing repeats (0: no timing)
+  std::function<void(const sweep::Progress&)> on_timing_progress;  ///< the timing phase's progress (may be empty)
 };
 
 struct ControllerTime {
-  double median = NAN, min = NAN, max = NAN;  ///< s of CPU time per control step (Scheduler::run), over the repeats
-  long samples = 0;                           ///< control steps per run
-  double clock_overhead = NAN;                ///< s, the two clock reads of a timed step (subtracted)
+  double run_median = NAN;   ///< s of thread CPU time per control step of the whole run, median over the repeats
+  double saved_median = NAN;  ///< s per step, the full law's less this variant's (NaN: unresolved, or the full law)
+  double saved_min = NAN, saved_max = NAN;  ///< the range of that saving over the repeats (NaN: unresolved)
+  bool resolved = false;     ///< |median| > resolution and every repeat's saving of one sign
+  double resolution = NAN;   ///< s per step: the full law against itself, the largest over the repeats
+  long samples = 0;          ///< control steps per run
+  int repeats = 0;           ///< repeats timed
 };
 
 struct Variant {
