@@ -315,8 +315,8 @@ std::string ablate(const design::AblateSpec& spec, const design::AblateResult& r
                       ? Json(nullptr)
                       : Json{{"run_per_step", number(t.run_median)},
                              {"saved_per_step", {{"median", number(t.saved_median)},
-                                                 {"min", number(t.saved_min)},
-                                                 {"max", number(t.saved_max)}}},
+                                                 {"lo", number(t.saved_lo)},
+                                                 {"hi", number(t.saved_hi)}}},
                              {"resolved", t.resolved},
                              {"resolution", number(t.resolution)},
                              {"repeats", t.repeats},

@@ -6,8 +6,8 @@
 Left: max |e|, RMS e and RMS u of each variant relative to the full law (log
 scale; a variant that diverged or was refused is marked at the left edge).
 Right: the CPU time each variant saves per control step against the full law
-(whole runs, interleaved with the full law's: the median, the bar from the
-smallest to the largest repeat); a saving within the resolution (the full law
+(whole runs, interleaved with the full law's: the median over the repeats, the
+bar its 90 % bootstrap interval); a saving within the resolution (the full law
 against itself, the grey band) is drawn as "unresolved", never as a number.
 Prints the table as Markdown. The variants are named as in the CSV (the blocks
 as in the run file: adaptive_feedback_1).
@@ -41,8 +41,8 @@ def timing_text(r):
         return f"reference: {us(number(r['run_s_per_step']))} µs per step"
     if r.get("saved_resolved") != "1":
         return f"< {us(res)} (unresolved)"
-    return (f"{us(number(r['saved_s_per_step_median']))} [{us(number(r['saved_s_per_step_min']))}, "
-            f"{us(number(r['saved_s_per_step_max']))}]")
+    return (f"{us(number(r['saved_s_per_step_median']))} [{us(number(r['saved_s_per_step_lo']))}, "
+            f"{us(number(r['saved_s_per_step_hi']))}]")
 
 
 def shown_rows(rows):
@@ -65,13 +65,14 @@ def main(argv=None):
 
     # The table.
     print("| variant | status | max \\|e\\| (mrad) | RMS e (mrad) | RMS u (N·m) | objective / full "
-          "| CPU time saved per control step (µs), median [range] |")
+          "| CPU time saved per control step (µs), median [90 % interval] |")
     print("|---|---|---|---|---|---|---|")
     for r in shown:
         done = r["status"] == "completed"
         status = r["status"] if r["status"] != "refused" else "refused: " + r["reason"].split(": ")[-1]
         if r["status"] == "diverged":
             status += f" ({r['reason']})"
+        status = status.replace("|", "\\|")  # a Markdown cell
         cells = [f"{1e3 * number(r['max_abs_e']):.3g}", f"{1e3 * number(r['rms_e']):.3g}", f"{number(r['rms_u']):.4g}",
                  f"{number(r['objective_ratio']):.3g}"] if done else ["–"] * 4
         print(f"| {r['variant']} | {status} | " + " | ".join(cells) + f" | {timing_text(r)} |")
@@ -107,28 +108,29 @@ def main(argv=None):
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=3, fontsize=8, frameon=False)
     res = number(full.get("resolution_s_per_step"))
     if not math.isnan(res):
-        at.axvspan(-1e6 * res, 1e6 * res, color="0.88", zorder=0, label="within the resolution")
+        at.axvspan(-1e6 * res, 1e6 * res, color="0.85", zorder=0, label="within the resolution (%s µs)" % us(res))
     drawn = False
     for yi, r in zip(y, shown):
         if r["table"] == "full" or math.isnan(number(r.get("run_s_per_step"))):
             continue
         if r.get("saved_resolved") == "1":
             t = number(r["saved_s_per_step_median"])
-            lo_t, hi_t = number(r["saved_s_per_step_min"]), number(r["saved_s_per_step_max"])
+            lo_t, hi_t = number(r["saved_s_per_step_lo"]), number(r["saved_s_per_step_hi"])
             at.errorbar([1e6 * t], [yi], xerr=[[1e6 * (t - lo_t)], [1e6 * (hi_t - t)]], fmt="D", color="tab:purple",
-                        ecolor="0.5", capsize=3, ms=5, label=None if drawn else "median; bar: range over repeats")
+                        ecolor="0.5", capsize=3, ms=5, label=None if drawn else "median over the repeats; bar: its 90 % bootstrap interval")
             drawn = True
         else:
-            at.text(0, yi, "unresolved", ha="center", va="center", fontsize=7.5, color="0.3")
+            at.text(0, yi, f"< {us(res)} µs: unresolved", ha="center", va="center", fontsize=7.5, color="0.3",
+                    bbox=dict(facecolor="white", edgecolor="none", alpha=0.8, pad=0.5))
     at.axvline(0, color="0.4", lw=0.8)
     at.set_xlabel("CPU time saved per control step (µs)\nagainst the full law (%s µs per step)"
                   % us(number(full.get("run_s_per_step"))))
     if not math.isnan(res):
-        span = max([1e6 * abs(number(r.get(k))) for r in shown for k in ("saved_s_per_step_min", "saved_s_per_step_max")
+        span = max([1e6 * abs(number(r.get(k))) for r in shown for k in ("saved_s_per_step_lo", "saved_s_per_step_hi")
                     if not math.isnan(number(r.get(k)))] + [2e6 * res])
         at.set_xlim(-1.15 * span, 1.15 * span)
     at.grid(True, axis="x", alpha=0.3)
-    at.legend(loc="upper center", bbox_to_anchor=(0.5, -0.28), fontsize=8, frameon=False)
+    at.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), fontsize=8, frameon=False)
     if a.title:
         fig.suptitle(a.title, fontsize=10)
     fig.tight_layout()

@@ -113,9 +113,11 @@ def main(argv=None):
                 ax[2].plot(t, p[:, j], ls=part_styles[m % len(part_styles)], color=line.get_color(), alpha=0.8,
                            label="joint %d: %s" % (j + 1, k))
         ax[2].set_ylabel(axis_label("link-side torque u_ta", f_units_u))
+        v_unit = ds["plant__v"].attrs.get("units", "rad")
+        v_scale, v_unit = (180 / np.pi, "deg") if a.deg and v_unit == "rad" else (1.0, v_unit)
         for j in range(v.shape[1]):
-            ax[3].plot(t, scale * v[:, j], label="joint %d: v" % (j + 1))
-        ax[3].set_ylabel(axis_label("deflection v", unit))
+            ax[3].plot(t, v_scale * v[:, j], label="joint %d: v" % (j + 1))
+        ax[3].set_ylabel(axis_label("deflection v", v_unit))
         for k in (1, 2, 3):
             legend(ax[k])
             ax[k].grid(alpha=0.3)

@@ -24,7 +24,7 @@ Removes each block of the controller alone, then eliminates greedily: the remova
 that hurts least while the run completes and the objective stays within --factor
 of the full law's. Then each variant's cost: --repeats repeats, each timing whole
 runs of the full law, every variant and the full law again in this process; the
-time a variant saves per control step against the full law (median [range]), or
+time a variant saves per control step against the full law (median [its 90 % bootstrap interval]), or
 "< R" when it is within the resolution R (the full law against itself). docs/design.md.
 )";
 
@@ -36,7 +36,7 @@ std::string time_text(const design::Variant& v, bool full) {
   auto us = [](double s) { return format_short(s * 1e6, 3); };
   if (full) return "  run " + us(t.run_median) + " µs/step (resolution " + us(t.resolution) + " µs)";
   if (!t.resolved) return "  saves < " + us(t.resolution) + " µs/step (unresolved)";
-  return "  saves " + us(t.saved_median) + " µs/step [" + us(t.saved_min) + ", " + us(t.saved_max) + "]";
+  return "  saves " + us(t.saved_median) + " µs/step [" + us(t.saved_lo) + ", " + us(t.saved_hi) + "]";
 }
 
 }  // namespace

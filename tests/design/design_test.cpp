@@ -339,8 +339,8 @@ TEST(Ablate, EliminationRemovesTheInertBlockFirstAndKeepsTheFeedback) {
 
 // The timing never reports a saving within its resolution as a number (issue 21: a controller
 // time of -0.0385 µs per step, after a clock overhead of 1.85 µs was subtracted from 0.5 µs):
-// every variant's saving is either resolved -- its median beyond the resolution, its range of one
-// sign and holding the median -- or NaN; the whole runs' times per step are positive.
+// every variant's saving is either resolved -- its median beyond the resolution, its bootstrap
+// interval of one sign and holding the median -- or NaN; the whole runs' times per step are positive.
 TEST(Ablate, TimingIsResolvedOrNaNNeverBelowTheResolution) {
   AblateSpec spec;
   spec.base.source = kCh4;
@@ -380,11 +380,11 @@ TEST(Ablate, TimingIsResolvedOrNaNNeverBelowTheResolution) {
       EXPECT_EQ(t.resolution, r.full.time.resolution);
       if (t.resolved) {
         EXPECT_GT(std::abs(t.saved_median), t.resolution) << v.label();
-        EXPECT_LE(t.saved_min, t.saved_median) << v.label();
-        EXPECT_GE(t.saved_max, t.saved_median) << v.label();
-        EXPECT_TRUE(t.saved_min > 0 || t.saved_max < 0) << v.label();
+        EXPECT_LE(t.saved_lo, t.saved_median) << v.label();
+        EXPECT_GE(t.saved_hi, t.saved_median) << v.label();
+        EXPECT_TRUE(t.saved_lo > 0 || t.saved_hi < 0) << v.label();
       } else {
-        EXPECT_TRUE(std::isnan(t.saved_median) && std::isnan(t.saved_min) && std::isnan(t.saved_max)) << v.label();
+        EXPECT_TRUE(std::isnan(t.saved_median) && std::isnan(t.saved_lo) && std::isnan(t.saved_hi)) << v.label();
       }
     }
   // The CSV says the same: an unresolved saving is empty (NaN), with the flag 0.

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <functional>
 #include <map>
+#include <random>
 #include <set>
 #include <sstream>
 
@@ -211,6 +212,21 @@ double median_of(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+/// The 90 % percentile-bootstrap interval of the median of v: 2000 resamples with replacement,
+/// from a fixed seed (the same repeats give the same interval).
+std::pair<double, double> bootstrap_median(const std::vector<double>& v) {
+  constexpr int kResamples = 2000;
+  std::mt19937_64 rng(0x5eed);
+  std::uniform_int_distribution<std::size_t> pick(0, v.size() - 1);
+  std::vector<double> medians(kResamples), r(v.size());
+  for (double& m : medians) {
+    for (double& x : r) x = v[pick(rng)];
+    m = median_of(r);
+  }
+  std::sort(medians.begin(), medians.end());
+  return {medians[kResamples / 20], medians[kResamples - 1 - kResamples / 20]};
+}
+
 /// The clock's resolution (CLOCK_THREAD_CPUTIME_ID), s.
 double clock_resolution() {
   timespec ts{};
@@ -220,8 +236,10 @@ double clock_resolution() {
 
 /// The timing phase (ablate.h): every repeat runs the full law, each variant, and the full law
 /// again, one after another in this thread; a variant's saving in a repeat is the mean of the two
-/// full runs' time per step less its own. The resolution is the largest difference of the full
-/// law against itself (its two runs in a repeat) over the repeats, and at least the clock's.
+/// full runs' time per step less its own; reported are the median over the repeats and its
+/// bootstrap interval. The resolution is the typical difference of the full
+/// law against itself: the median over the repeats of its two runs' |difference|, at least the
+/// clock's resolution per step.
 void time_variants(Variant& full, const std::vector<Variant*>& variants, const std::string& source, int repeats,
                    const std::function<void(const sweep::Progress&)>& on_progress) {
   if (repeats <= 0) return;
@@ -246,6 +264,7 @@ void time_variants(Variant& full, const std::vector<Variant*>& variants, const s
   std::vector<std::vector<double>> per_step(variants.size()), diff(variants.size());
   long full_steps = 0;
   std::vector<long> steps(variants.size(), 0);
+  time_run(full_s);  // a warm-up, not counted: the first run pays for the cold caches and pages
   for (int k = 0; k < repeats; ++k) {
     const TimedRun before = time_run(full_s);
     step(before.diverged);
@@ -271,8 +290,8 @@ void time_variants(Variant& full, const std::vector<Variant*>& variants, const s
     }
   }
   if (full_per_step.empty()) return;
-  const double resolution = std::max(*std::max_element(self_diff.begin(), self_diff.end()),
-                                     clock_resolution() / static_cast<double>(std::max(full_steps, 1L)));
+  const double resolution =
+      std::max(median_of(self_diff), clock_resolution() / static_cast<double>(std::max(full_steps, 1L)));
   full.time = ControllerTime{};
   full.time.run_median = median_of(full_per_step);
   full.time.resolution = resolution;
@@ -287,14 +306,13 @@ void time_variants(Variant& full, const std::vector<Variant*>& variants, const s
     t.repeats = static_cast<int>(diff[i].size());
     t.run_median = median_of(per_step[i]);
     const double med = median_of(diff[i]);
-    const double lo = *std::min_element(diff[i].begin(), diff[i].end());
-    const double hi = *std::max_element(diff[i].begin(), diff[i].end());
-    // Resolved: the median beyond the resolution and every repeat on its side of 0.
+    const auto [lo, hi] = bootstrap_median(diff[i]);
+    // Resolved: the median beyond the resolution and its interval on one side of 0.
     t.resolved = std::abs(med) > resolution && (lo > 0 || hi < 0);
     if (t.resolved) {
       t.saved_median = med;
-      t.saved_min = lo;
-      t.saved_max = hi;
+      t.saved_lo = lo;
+      t.saved_hi = hi;
     }
   }
 }
@@ -429,7 +447,7 @@ std::string ablate_csv(const AblateResult& r) {
   s << "table,variant,removed,status,reason,objective,objective_ratio,max_abs_e,rms_e,rms_u";
   for (const char* m : {"max_abs_e", "rms_e", "rms_u"})
     for (int j = 1; j <= n; ++j) s << "," << m << "_" << j;
-  s << ",run_s_per_step,saved_s_per_step_median,saved_s_per_step_min,saved_s_per_step_max,saved_resolved,"
+  s << ",run_s_per_step,saved_s_per_step_median,saved_s_per_step_lo,saved_s_per_step_hi,saved_resolved,"
        "resolution_s_per_step,control_steps,timing_repeats\n";
   Objective emax, erms, urms;
   emax.terms = {{1, "max_abs_e"}};
@@ -452,7 +470,7 @@ std::string ablate_csv(const AblateResult& r) {
     for (const JVec* vec : {&m.max_abs_e, &m.rms_e, &m.rms_u})
       for (int j = 0; j < n; ++j) s << "," << (have && done ? num((*vec)(j)) : "");
     const ControllerTime& t = v.time;
-    s << "," << num(t.run_median) << "," << num(t.saved_median) << "," << num(t.saved_min) << "," << num(t.saved_max) << ","
+    s << "," << num(t.run_median) << "," << num(t.saved_median) << "," << num(t.saved_lo) << "," << num(t.saved_hi) << ","
       << (t.resolved ? 1 : 0) << "," << num(t.resolution) << "," << t.samples << "," << t.repeats << "\n";
   };
   line("full", r.full);

@@ -27,11 +27,11 @@
 // so that preemption by other processes does not count), `repeats` times: every repeat runs the
 // full law, each variant reported, and the full law again, one after another. Per control step
 // (RunResult::samples), a variant's saving in a repeat is the mean of that repeat's two full
-// runs' time less its own; reported are the median and the range over the repeats. The
-// resolution is the largest difference of the full law against itself (its two runs of a
-// repeat) over the repeats, at least the clock's; a saving whose median is within it, or
-// whose range holds 0, is unresolved: NaN, and resolved = false. A variant that diverges is not
-// timed (its run is shorter). docs/design.md.
+// runs' time less its own; reported are the median over the repeats and its 90 % bootstrap
+// interval. The resolution is the typical difference of the full law against itself: the median
+// over the repeats of |its two runs' difference|, at least the clock's. A saving whose median is
+// within it, or whose interval holds 0, is unresolved: NaN, and resolved = false. A variant that
+// diverges is not timed (its run is shorter). docs/design.md.
 
 #include <functional>
 #include <string>
@@ -64,9 +64,9 @@ struct AblateSpec {
 struct ControllerTime {
   double run_median = NAN;   ///< s of thread CPU time per control step of the whole run, median over the repeats
   double saved_median = NAN;  ///< s per step, the full law's less this variant's (NaN: unresolved, or the full law)
-  double saved_min = NAN, saved_max = NAN;  ///< the range of that saving over the repeats (NaN: unresolved)
-  bool resolved = false;     ///< |median| > resolution and every repeat's saving of one sign
-  double resolution = NAN;   ///< s per step: the full law against itself, the largest over the repeats
+  double saved_lo = NAN, saved_hi = NAN;  ///< the median's 90 % bootstrap interval (NaN: unresolved)
+  bool resolved = false;     ///< |median| > resolution and its interval on one side of 0
+  double resolution = NAN;   ///< s per step: the full law against itself, the median |difference| over the repeats
   long samples = 0;          ///< control steps per run
   int repeats = 0;           ///< repeats timed
 };
