@@ -8,7 +8,7 @@ usage: /usr/bin/python3 scripts/plot_compare.py RUN.h5[:LABEL[:STYLE]] ... -o FI
 --signal   dataset to plot (default error/e); --norm plots its row norm in one
            panel (e.g. controller/feedforward/x_bar for |x_bar|); --deg shows
            radians in degrees. A diverged run is drawn up to its divergence and
-           marked. The legend sits right of the panels, off the data; units are the file's,
+           marked. The legend sits below the panels, off the data; units are the file's,
            shown by racsim.display ("N*m" as N·m). Needs Debian's python3-h5py and
            python3-matplotlib.
 """
@@ -18,7 +18,7 @@ import sys
 import _racsim_path  # noqa: F401 (the racsim package: installed, else the source tree's python/)
 import h5py
 import matplotlib
-from racsim.display import add_dpi_option, axis_label, legend_outside
+from racsim.display import add_dpi_option, axis_label
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -71,7 +71,7 @@ def main(argv=None):
     if a.deg:
         unit = unit.replace("rad", "deg")
     ncol = runs[0][1].shape[1]
-    fig, ax = plt.subplots(ncol, 1, figsize=(11, 2.6 * ncol + 0.6), sharex=True, squeeze=False)
+    fig, ax = plt.subplots(ncol, 1, figsize=(9, 2.6 * ncol + 0.6), sharex=True, squeeze=False)
     ylim = [float(v) for v in a.ylim.split(",")] if a.ylim else None
     for t, d, label, style, status in runs:
         keep = t <= a.tmax if a.tmax else slice(None)
@@ -86,7 +86,8 @@ def main(argv=None):
                     exits.append((tk[out[0]], j, dk[out[0], j] > ylim[1]))
         if exits:
             first = min(exits)[0]
-            label += " (leaves the axis at %.3g s)" % first
+            if not (status == "diverged" and first >= 0.99 * tk[-1]):  # leaving as it diverges: said already
+                label += " (leaves the axis at %.3g s)" % first
             print("plot_compare: %s leaves --ylim %s at t = %.4g s (marked)" % (label, a.ylim, first), file=sys.stderr)
         for j in range(ncol):
             line, = ax[j, 0].plot(tk, dk[:, j], style, lw=1.0, label=label)
@@ -107,8 +108,11 @@ def main(argv=None):
             ax[j, 0].set_ylim(*ylim)
         if a.logy:
             ax[j, 0].set_yscale("log")
-    legend_outside(ax[0, 0])
     ax[-1, 0].set_xlabel("time (s)")
+    # The legend below the panels, off the data (savefig's tight box takes it in).
+    handles, labels = ax[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=2 if len(labels) > 1 else 1,
+               fontsize="small", frameon=False)
     if a.title:
         fig.suptitle(a.title)
     fig.tight_layout()

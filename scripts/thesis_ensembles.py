@@ -6,7 +6,7 @@ docs/thesis.md (P(diverged) with its Wilson 95 % interval, the divergence times,
 quantiles) and draws the figure: P(diverged) per scenario with its interval, and each
 scenario's max |u| and max |e| over its members.
 
-    /usr/bin/python3 scripts/thesis_ensembles.py --seeds 100 -o docs/figures/thesis_ensembles.png [--dpi 110]
+    /usr/bin/python3 scripts/thesis_ensembles.py --seeds 100 [-o FIG.png] [--dpi 110]   # default RUNS/thesis_ensembles.png
 
 The figure's legends sit below its panels, off the data; units are shown by racsim.display.
 """
@@ -74,12 +74,14 @@ def main():
     ap.add_argument("--seeds", type=int, default=100)
     ap.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 2)
     ap.add_argument("--runs", default="build/thesis_ensembles", help="folder of the ensemble summaries")
-    ap.add_argument("-o", "--output", default="docs/figures/thesis_ensembles.png")
+    ap.add_argument("-o", "--output", help="the figure (default: RUNS/thesis_ensembles.png; docs/figures only when "
+                    "asked: scripts/make_figures.sh thesis)")
     ap.add_argument("--extra", action="store_true", help="also the ch. 6 cases at noise 2e-3 (table only)")
     ap.add_argument("--plot-only", action="store_true", help="draw from the summaries in --runs, run nothing")
     add_dpi_option(ap, 110)
     a = ap.parse_args()
     os.makedirs(a.runs, exist_ok=True)
+    a.output = a.output or os.path.join(a.runs, "thesis_ensembles.png")
     rows = []
     cases = CASES + ([("ch6 case A searched, noise 2e-3", "ch6_case_a_tuned_noise", ["noise.q=2e-3", "noise.qd=2e-3"]),
                       ("ch6 case B searched, noise 2e-3", "ch6_case_b_tuned_noise", ["noise.q=2e-3", "noise.qd=2e-3"])]
