@@ -300,6 +300,47 @@ TEST(Ablate, VariantsEqualTheScenariosWrittenWithoutTheBlock) {
   EXPECT_THROW(without_blocks(resolved, {"adaptive_feedback.0"}), InputError);
 }
 
+// The numbered blocks are named as the run file names them (issue 21: adaptive_feedback.0 in
+// ablate, adaptive_feedback_1 in the file): the first adaptive feedback block is the file's
+// input/adaptive_feedback_1, the first extra adaptation filter the one whose estimate is x_bar_2;
+// and a variant without one of them is the scenario without that item of its list.
+TEST(Ablate, NumberedBlocksCarryTheRunFilesNames) {
+  const std::vector<std::string> sets{"duration=1", "expect={}", "controller.extra_adaptation=[{P: 5}, {P: 2}]",
+                                      "controller.adaptive_feedback=[{K3: 400, Pf: 20, P4: 0.5}, {K3: 100, Pf: 10, P4: 0.5}]"};
+  const sim::Scenario base = load(kCh4, sets);
+  std::vector<std::string> names;
+  for (const auto& b : removable_blocks(base)) names.push_back(b.name);
+  for (const char* n : {"extra_adaptation_2", "extra_adaptation_3", "adaptive_feedback_1", "adaptive_feedback_2"})
+    EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+  // The names of the run file's datasets for the same scenario.
+  std::vector<std::string> channels;
+  struct Names : sim::LogSink {
+    std::vector<std::string>* out = nullptr;
+    void begin(const ChannelList& c) override {
+      for (const auto& ch : c) out->push_back(ch.path);
+    }
+    bool channels_only() const override { return true; }
+    void row() override {}
+    void end(const sim::RunResult&) override {}
+  } sink;
+  sink.out = &channels;
+  sim::simulate(base, &sink);
+  auto has = [&](const std::string& n) { return std::find(channels.begin(), channels.end(), n) != channels.end(); };
+  EXPECT_TRUE(has("input/adaptive_feedback_1") && has("input/adaptive_feedback_2"));
+  EXPECT_TRUE(has("controller/feedforward/x_bar_2") && has("controller/feedforward/x_bar_3"));
+  // Removing adaptive_feedback_2 keeps the first block; removing extra_adaptation_2 keeps x_bar_3's filter.
+  const std::string resolved = io::to_yaml(base);
+  std::vector<std::string> second_af = sets;
+  second_af.back() = "controller.adaptive_feedback=[{K3: 400, Pf: 20, P4: 0.5}]";
+  expect_same(run_yaml(without_blocks(resolved, {"adaptive_feedback_2"})), sim::simulate(load(kCh4, second_af), nullptr).metrics,
+              "-adaptive_feedback_2");
+  std::vector<std::string> first_extra = sets;
+  first_extra[2] = "controller.extra_adaptation=[{P: 2}]";
+  expect_same(run_yaml(without_blocks(resolved, {"extra_adaptation_2"})), sim::simulate(load(kCh4, first_extra), nullptr).metrics,
+              "-extra_adaptation_2");
+  EXPECT_THROW(without_blocks(resolved, {"extra_adaptation_1"}), InputError);  // x_bar (unnumbered) is the feedforward's
+}
+
 // A composite with an integral block of gain K2 = 0 (it adds exactly 0 to u): the elimination
 // removes it first, at exactly the full law's index; it never removes the feedback, without
 // which the arm is not held against gravity (the single removal diverges).
