@@ -314,12 +314,11 @@ std::string output_for(const std::string& flag, const std::string& out, const st
   return target;
 }
 
-int runs_failed(const sweep::SweepTable& t, const std::string& out) {
-  std::size_t failed = 0, timed_out = 0;
-  for (const auto& r : t.rows) {
-    failed += r.outcome.status == sweep::RunStatus::failed;
-    timed_out += r.outcome.status == sweep::RunStatus::timed_out;
-  }
+int runs_failed(const sweep::SweepTable& t, const std::string& out) { return runs_failed(sweep::tally(t), out); }
+
+int runs_failed(const sweep::Tally& y, const std::string& out) {
+  const std::size_t failed = y.status[static_cast<int>(sweep::RunStatus::failed)],
+                    timed_out = y.status[static_cast<int>(sweep::RunStatus::timed_out)];
   if (failed + timed_out == 0) return kOk;
   std::cerr << "racsim: " << failed << " run(s) failed and " << timed_out << " timed out (listed in "
             << csv_path_of(out) << "; --resume reruns them): exit status 5\n";
@@ -337,19 +336,20 @@ void write_summary(const std::string& target, const std::string& csv, const swee
   std::remove(sweep::journal_path(target).c_str());
 }
 
-void print_counts(const sweep::SweepTable& t, const std::string& out) {
-  std::size_t n[4] = {0, 0, 0, 0};
-  for (const auto& r : t.rows) ++n[static_cast<int>(r.outcome.status)];
+void print_counts(const sweep::SweepTable& t, const std::string& out) { print_counts(t, sweep::tally(t), out); }
+
+void print_counts(const sweep::SweepTable& t, const sweep::Tally& y, const std::string& out) {
+  const std::size_t* n = y.status;
   if (t.seeds) {
     double lo = HUGE_VAL, hi = -HUGE_VAL;
-    const auto st = sweep::point_stats(t);
+    const auto& st = y.points;
     for (const auto& p : st)
       if (!std::isnan(p.p_diverged)) lo = std::min(lo, p.p_diverged), hi = std::max(hi, p.p_diverged);
     std::cout << st.size() << " points x " << t.seeds << " seeds: P(diverged) per point from "
               << (lo <= hi ? format_short(lo, 3) + " to " + format_short(hi, 3) : std::string("n/a")) << " (/points of "
               << out << ")\n";
   }
-  std::cout << t.rows.size() << " runs: " << n[0] << " completed, " << n[1] << " diverged, " << n[2] << " failed, "
+  std::cout << y.rows << " runs: " << n[0] << " completed, " << n[1] << " diverged, " << n[2] << " failed, "
             << n[3] << " timed out -> wrote " << out << " and " << csv_path_of(out) << "\n";
 }
 

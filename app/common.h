@@ -123,10 +123,12 @@ void check_keep_runs(const std::string& keep, const std::string& target, const s
 void prepare_keep_runs(const std::string& keep);
 /// kRunsFailed (with a line on stderr) when a run failed or timed out, else kOk.
 int runs_failed(const sweep::SweepTable& t, const std::string& out);
+int runs_failed(const sweep::Tally& y, const std::string& out);
 /// Writes a sweep's (or an ensemble's) summary, then removes its journal; a failed write
 /// keeps the journal and says how to finish.
 void write_summary(const std::string& target, const std::string& csv, const sweep::SweepTable& t);
 /// "N runs: ... completed, ... diverged, ... -> wrote" (and the points' P(diverged) over seeds).
 void print_counts(const sweep::SweepTable& t, const std::string& out);
+void print_counts(const sweep::SweepTable& t, const sweep::Tally& y, const std::string& out);
 
 }  // namespace racsim::app

@@ -176,10 +176,13 @@ std::string analysis(const analysis::Analysis& a, const std::string& output) {
 }
 
 std::string sweep(const sweep::SweepTable& t, const std::string& output, const std::string& csv) {
-  std::size_t n[4] = {0, 0, 0, 0};
-  for (const auto& r : t.rows) ++n[static_cast<int>(r.outcome.status)];
+  return sweep(t, sweep::tally(t), output, csv);
+}
+
+std::string sweep(const sweep::SweepTable& t, const sweep::Tally& y, const std::string& output, const std::string& csv) {
+  const std::size_t* n = y.status;
   Json o;
-  o["runs"] = t.rows.size();
+  o["runs"] = y.rows;
   o["completed"] = n[0];
   o["diverged"] = n[1];
   o["failed"] = n[2];
@@ -190,7 +193,7 @@ std::string sweep(const sweep::SweepTable& t, const std::string& output, const s
   o["seeds"] = t.seeds;
   if (t.seeds) {  // P(diverged) per point: its range, as the text line gives it
     double lo = HUGE_VAL, hi = -HUGE_VAL;
-    const auto st = sweep::point_stats(t);
+    const auto& st = y.points;
     for (const auto& p : st)
       if (!std::isnan(p.p_diverged)) lo = std::min(lo, p.p_diverged), hi = std::max(hi, p.p_diverged);
     o["points"] = st.size();

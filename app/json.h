@@ -20,6 +20,7 @@ struct Analysis;
 namespace racsim::sweep {
 struct SweepSpec;
 struct SweepTable;
+struct Tally;
 struct BoundSpec;
 struct BoundRow;
 struct PredictRow;
@@ -49,6 +50,7 @@ std::string check(const sim::Scenario& s, const std::string& source, const std::
 std::string analysis(const analysis::Analysis& a, const std::string& output);
 /// racsim sweep and merge: the runs' counts by status, the points over seeds, the outputs.
 std::string sweep(const sweep::SweepTable& t, const std::string& output, const std::string& csv);
+std::string sweep(const sweep::SweepTable& t, const sweep::Tally& y, const std::string& output, const std::string& csv);
 /// racsim sweep --dry-run: the runs checked of the shard and of the sweep.
 std::string dry_run(std::size_t checked, std::size_t total, const std::string& shard, const std::string& output);
 /// racsim bound: the searched keys and grid, one object per grid point (measured, and

@@ -43,19 +43,26 @@ int cmd_merge(const std::vector<std::string>& args) {
   refuse_stdout(out, "the merged summary (HDF5 and CSV)");
   const std::string target = output_for("-o", out, shards), csv = output_for("-o", csv_path_of(out), shards);
   io::check_distinct({{"-o " + out, target}, {"its CSV " + csv_path_of(out), csv}});
-  std::vector<sweep::SweepTable> tables;
+  // One shard read at a time, the rows kept as columns (docs/scale.md: 10^6 rows in 1000 shards).
+  sweep::Merger merger;
   const auto cap = static_cast<std::size_t>(std::min(max_runs_of(max_runs), 1e15));
-  for (const auto& s : shards) tables.push_back(sweep::read_table_h5(s, cap));
+  for (const auto& s : shards) {
+    sweep::RowColumns rows;
+    const sweep::SweepTable head = sweep::read_table_h5(s, cap, &rows);
+    merger.add(head, std::move(rows));
+  }
   std::vector<std::size_t> missing;
-  const auto m = sweep::merge_tables(tables, &missing);
+  sweep::RowColumns rows;
+  auto m = merger.finish(&rows, &missing);
   if (!missing.empty())
     throw InputError("merge: " + std::to_string(missing.size()) + " of " + std::to_string(m.total) +
                      " runs are in no shard (first: " + std::to_string(missing.front()) + ")");
-  sweep::write_table_h5(target, m);
-  sweep::write_table_csv(csv, m);
-  if (json) std::cout << json::sweep(m, out, csv_path_of(out)) << "\n";
-  else print_counts(m, out);
-  return runs_failed(m, out);
+  sweep::write_table_h5(target, m, rows);
+  sweep::write_table_csv(csv, m, rows);
+  const sweep::Tally y = sweep::tally(m, rows);
+  if (json) std::cout << json::sweep(m, y, out, csv_path_of(out)) << "\n";
+  else print_counts(m, y, out);
+  return runs_failed(y, out);
 }
 
 }  // namespace racsim::app

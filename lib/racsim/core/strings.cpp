@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -46,7 +47,19 @@ std::string format_number(double x) {
   if (std::isnan(x)) return ".nan";
   if (std::isinf(x)) return x > 0 ? ".inf" : "-.inf";
   char buf[400];
-  for (int prec = 1; prec <= 17; ++prec) {
+  // The fewest digits p for which "%.pg" reads back as x. No string of fewer digits than the
+  // shortest round trip (std::to_chars: N digits) reads back, so p >= N: try N first (almost
+  // always p), then count up as before. One snprintf in place of up to 17 (a million-row CSV
+  // has twenty million numbers: docs/scale.md).
+  int first = 1;
+  {
+    char sci[64];
+    const auto r = std::to_chars(sci, sci + sizeof sci, x, std::chars_format::scientific);
+    int digits = 0;
+    for (const char* c = sci; c < r.ptr && *c != 'e'; ++c) digits += *c >= '0' && *c <= '9';
+    first = std::clamp(digits, 1, 17);
+  }
+  for (int prec = first; prec <= 17; ++prec) {
     std::snprintf(buf, sizeof buf, "%.*g", prec, x);
     if (std::strtod(buf, nullptr) == x) break;
   }

@@ -5,7 +5,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <sstream>
+
+#include <sys/stat.h>
 
 #include "racsim/core/error.h"
 #include "racsim/core/strings.h"
@@ -180,6 +183,38 @@ void check_arm_finite(const model::PlantConfig& p, const YAML::Node& root, const
   if (!arm.gravity_torque(q0).allFinite()) refuse("the gravity load at q = 0");
 }
 
+/// read_urdf(path), from a process-wide cache of the files read: a sweep reads its URDF once, in
+/// the parent before its workers fork (5.7 ms a read for the PUMA's, docs/performance.md), not at
+/// every point. A file is read again when its size, modification time or inode changed.
+model::SerialDescription cached_urdf(const std::string& path) {
+  struct Entry {
+    std::string path;
+    struct stat st;
+    model::SerialDescription d;
+  };
+  static std::mutex mutex;
+  static std::vector<Entry> cache;  // a handful of files at most
+  struct stat st {};
+  const bool known = ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+  auto same = [&](const struct stat& a) {
+    return a.st_size == st.st_size && a.st_ino == st.st_ino && a.st_dev == st.st_dev &&
+           a.st_mtim.tv_sec == st.st_mtim.tv_sec && a.st_mtim.tv_nsec == st.st_mtim.tv_nsec;
+  };
+  if (known) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& e : cache)
+      if (e.path == path && same(e.st)) return e.d;
+  }
+  std::vector<std::string> warnings;  // not reported by a load (racsim check lists them)
+  model::SerialDescription d = read_urdf(path, &warnings);
+  if (known) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    cache.erase(std::remove_if(cache.begin(), cache.end(), [&](const Entry& e) { return e.path == path; }), cache.end());
+    cache.push_back(Entry{path, st, d});
+  }
+  return d;
+}
+
 /// The serial arm of plant.urdf (read here, relative to the scenario's folder) or plant.dh.
 void attach_arm(sim::Scenario& s, const YAML::Node& root, const Source& src) {
   auto& p = s.plant;
@@ -189,9 +224,8 @@ void attach_arm(sim::Scenario& s, const YAML::Node& root, const Source& src) {
     fs::path file(p.urdf);
     if (file.is_relative() && !src.file.empty() && src.file[0] != '<' && src.file[0] != '-')
       file = fs::path(src.file).parent_path() / file;
-    std::vector<std::string> warnings;
     try {
-      d = read_urdf(file.lexically_normal().string(), &warnings);
+      d = cached_urdf(file.lexically_normal().string());
     } catch (const InputError& e) {
       fail(node_at(root, {"plant", "urdf"}), "plant.urdf", src, e.what());
     }

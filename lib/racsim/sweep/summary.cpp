@@ -172,50 +172,168 @@ std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths
   return rows;
 }
 
-std::vector<sim::EnsembleStats> point_stats(const SweepTable& t, std::vector<const SweepRow*>* first_rows) {
-  std::vector<std::vector<sim::Member>> members;
-  std::vector<const SweepRow*> firsts;
-  for (const auto& r : t.rows) {  // sorted by index: a point's members are together
-    if (firsts.empty() || point_of(t, *firsts.back()) != point_of(t, r)) members.emplace_back(), firsts.push_back(&r);
+RowColumns columns_of(const SweepTable& t) {
+  RowColumns c;
+  const std::size_t n = t.rows.size();
+  c.values.resize(t.paths.size());
+  for (auto& v : c.values) v.reserve(n);
+  for (const auto& r : t.rows) {
+    const auto& o = r.outcome;
+    c.index.push_back(r.index);
+    c.seed.push_back(o.seed);
+    c.status.push_back(o.status);
+    c.reason.push_back(o.reason);
+    c.diverged_time.push_back(o.diverged_time);
+    c.wall_time.push_back(o.wall_time);
+    c.lambda_star.push_back(o.lambda_star), c.resolution.push_back(o.resolution), c.rho_max.push_back(o.rho_max);
+    const sim::Metrics m = metrics_of(o, t.joints);
+    std::size_t k = 0;
+    sim::for_each_metric(m, [&](const char*, int width, bool, const char*, const double* v) {
+      if (k == c.metrics.size()) c.metrics.emplace_back().reserve(n * static_cast<std::size_t>(width));
+      auto& col = c.metrics[k++];
+      col.insert(col.end(), v, v + width);
+    });
+    for (std::size_t p = 0; p < c.values.size(); ++p) c.values[p].push_back(r.values.at(p));
+  }
+  if (c.metrics.empty()) {  // no rows: the columns still one per metric
+    const sim::Metrics m(t.joints);
+    sim::for_each_metric(m, [&](const char*, int, bool, const char*, const double*) { c.metrics.emplace_back(); });
+  }
+  return c;
+}
+
+SweepRow row_of(const RowColumns& c, std::size_t k, int joints) {
+  SweepRow r;
+  r.index = c.index[k];
+  for (const auto& v : c.values) r.values.push_back(v[k]);
+  auto& o = r.outcome;
+  o.status = c.status[k];
+  o.reason = c.reason[k];
+  o.diverged_time = c.diverged_time[k];
+  o.seed = c.seed[k];
+  o.wall_time = c.wall_time[k];
+  o.lambda_star = c.lambda_star[k], o.resolution = c.resolution[k], o.rho_max = c.rho_max[k];
+  o.metrics = sim::Metrics(joints);
+  std::size_t m = 0;
+  sim::for_each_metric(o.metrics, [&](const char*, int width, bool, const char*, double* v) {
+    const auto w = static_cast<std::size_t>(width);
+    std::copy_n(c.metrics[m++].begin() + static_cast<std::ptrdiff_t>(k * w), w, v);
+  });
+  return r;
+}
+
+namespace {
+template <class T>
+void select(std::vector<T>& v, const std::vector<std::size_t>& order, std::size_t width = 1) {
+  std::vector<T> out;
+  out.reserve(order.size() * width);
+  for (auto k : order) out.insert(out.end(), std::make_move_iterator(v.begin() + static_cast<std::ptrdiff_t>(k * width)),
+                                  std::make_move_iterator(v.begin() + static_cast<std::ptrdiff_t>((k + 1) * width)));
+  v = std::move(out);
+}
+}  // namespace
+
+void select_rows(RowColumns& c, const std::vector<std::size_t>& order) {
+  const std::size_t n = c.size();
+  select(c.index, order), select(c.seed, order), select(c.status, order), select(c.reason, order);
+  select(c.diverged_time, order), select(c.wall_time, order);
+  select(c.lambda_star, order), select(c.resolution, order), select(c.rho_max, order);
+  for (auto& m : c.metrics) select(m, order, n ? m.size() / n : 1);
+  for (auto& v : c.values) select(v, order);
+}
+
+namespace {
+/// The ensemble statistics of every grid point with rows in c (sorted by index); firsts gets
+/// each point's first row.
+std::vector<sim::EnsembleStats> point_stats_of(const RowColumns& c, std::size_t seeds, int joints,
+                                               std::vector<std::size_t>* firsts) {
+  std::vector<sim::EnsembleStats> st;
+  std::vector<sim::Member> members;
+  auto point = [&](std::size_t k) { return seeds ? c.index[k] / seeds : c.index[k]; };
+  firsts->clear();
+  for (std::size_t k = 0; k <= c.size(); ++k) {  // a point's members are together
+    if (k == c.size() || (!firsts->empty() && point(firsts->back()) != point(k))) {
+      if (!members.empty()) st.push_back(sim::ensemble_stats(members, joints));
+      members.clear();
+      if (k == c.size()) break;
+    }
+    if (members.empty()) firsts->push_back(k);
+    const SweepRow r = row_of(c, k, joints);
     sim::Member m;
     m.kind = r.outcome.status == RunStatus::completed  ? sim::Member::completed
              : r.outcome.status == RunStatus::diverged ? sim::Member::diverged
                                                        : sim::Member::failed;
-    m.metrics = metrics_of(r.outcome, t.joints);
+    m.metrics = r.outcome.metrics;
     m.diverged_time = r.outcome.diverged_time;
-    members.back().push_back(std::move(m));
+    members.push_back(std::move(m));
   }
-  std::vector<sim::EnsembleStats> st;
-  for (const auto& m : members) st.push_back(sim::ensemble_stats(m, t.joints));
-  if (first_rows) *first_rows = firsts;
+  return st;
+}
+}  // namespace
+
+std::vector<sim::EnsembleStats> point_stats(const SweepTable& t, std::vector<const SweepRow*>* first_rows) {
+  std::vector<std::size_t> firsts;
+  auto st = point_stats_of(columns_of(t), t.seeds, t.joints, &firsts);
+  if (first_rows) {
+    first_rows->clear();
+    for (auto k : firsts) first_rows->push_back(&t.rows[k]);
+  }
   return st;
 }
 
+Tally tally(const SweepTable& t) { return tally(t, columns_of(t)); }
+
+Tally tally(const SweepTable& head, const RowColumns& rows) {
+  Tally y;
+  y.rows = rows.size();
+  for (const auto s : rows.status) ++y.status[static_cast<int>(s)];
+  std::vector<std::size_t> firsts;
+  if (head.seeds) y.points = point_stats_of(rows, head.seeds, head.joints, &firsts);
+  return y;
+}
+
+namespace {
+/// The CSV of `head` with n rows, row k's line from line(k), written in pieces of about 1 MiB
+/// (a million rows make some 400 MB of text).
+template <class Line>
+void write_csv_lines(const std::string& path, const SweepTable& head, std::size_t n, Line&& line) {
+  io::AtomicFile out(path);
+  std::string text = csv_header(head.paths, head.joints, head.margin) + "\n";
+  for (std::size_t k = 0; k < n; ++k) {
+    text += line(k);
+    text += '\n';
+    if (text.size() >= (1u << 20)) out.write(text), text.clear();
+  }
+  out.write(text);
+  out.commit();
+}
+}  // namespace
+
 void write_table_csv(const std::string& path, const SweepTable& t) {
-  std::string text = csv_header(t.paths, t.joints, t.margin) + "\n";
-  for (const auto& r : t.rows) text += csv_line(r, t.joints, t.margin) + "\n";
-  io::write_file_atomically(path, text);
+  write_csv_lines(path, t, t.rows.size(), [&](std::size_t k) { return csv_line(t.rows[k], t.joints, t.margin); });
+}
+
+void write_table_csv(const std::string& path, const SweepTable& head, const RowColumns& rows) {
+  write_csv_lines(path, head, rows.size(),
+                  [&](std::size_t k) { return csv_line(row_of(rows, k, head.joints), head.joints, head.margin); });
 }
 
 namespace {
 
-/// The swept values of `rows` under g/values, on the dimensions `dims`: numbers as doubles,
-/// anything else as strings.
-void put_values(hid_t g, const std::vector<std::string>& paths, const std::vector<const SweepRow*>& rows,
+/// The swept values of the rows `rows` (positions in c) under g/values, on the dimensions `dims`:
+/// numbers as doubles, anything else as strings.
+void put_values(hid_t g, const std::vector<std::string>& paths, const RowColumns& c, const std::vector<std::size_t>& rows,
                 const Dims& dims) {
   const std::size_t n = rows.size();
   const hid_t vg = check(H5Gcreate2(g, "values", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group values");
   for (std::size_t p = 0; p < paths.size(); ++p) {
-    std::vector<std::string> sv(n);
+    const auto& col = c.values.at(p);
     bool all_num = true;
-    for (std::size_t i = 0; i < n; ++i) {
-      sv[i] = rows[i]->values.at(p);
-      all_num = all_num && numeric(sv[i]);
-    }
+    for (std::size_t i = 0; i < n && all_num; ++i) all_num = numeric(col[rows[i]]);
     const std::string what = "the value of " + paths[p];
     if (all_num) {
       std::vector<double> dv(n);
-      for (std::size_t i = 0; i < n; ++i) dv[i] = std::strtod(sv[i].c_str(), nullptr);
+      for (std::size_t i = 0; i < n; ++i) dv[i] = std::strtod(col[rows[i]].c_str(), nullptr);
       const std::string unit = swept_unit(paths[p]);  // the swept key's unit, from the schema
       const std::string prose = io::key_unit(paths[p]);
       h5_put_doubles(vg, paths[p], dv, 0,
@@ -223,6 +341,8 @@ void put_values(hid_t g, const std::vector<std::string>& paths, const std::vecto
                    false},
                   dims);
     } else {
+      std::vector<std::string> sv(n);
+      for (std::size_t i = 0; i < n; ++i) sv[i] = col[rows[i]];
       h5_put_strings(vg, paths[p], sv, {nullptr, what, false}, dims);
     }
   }
@@ -236,18 +356,9 @@ hid_t joint_dimension(hid_t parent, int joints) {
 }
 
 /// One dataset per metric, rows x joints for a per-joint one (on `dims`' row dimension and
-/// joint), a scalar one rows, in the metrics' table order; row i's metrics are rows_metrics[i].
-void put_metrics(hid_t g, const std::vector<sim::Metrics>& rows_metrics, const SweepTable& t, const Dims& dims,
+/// joint), a scalar one rows, in the metrics' table order: cols[c] is metric c's (rows x width).
+void put_metrics(hid_t g, const std::vector<std::vector<double>>& cols, const SweepTable& t, const Dims& dims,
                  const std::string& what, const std::string& nan_note) {
-  std::vector<std::vector<double>> cols;
-  for (const auto& m : rows_metrics) {
-    std::size_t c = 0;
-    sim::for_each_metric(m, [&](const char*, int width, bool, const char*, const double* v) {
-      if (c == cols.size()) cols.emplace_back();
-      auto& col = cols[c++];
-      col.insert(col.end(), v, v + width);
-    });
-  }
   std::size_t c = 0;
   const sim::Metrics shape(t.joints);
   sim::for_each_metric(shape, [&](const char* name, int width, bool per_joint, const char* arm_units, const double*) {
@@ -258,11 +369,11 @@ void put_metrics(hid_t g, const std::vector<sim::Metrics>& rows_metrics, const S
   });
 }
 
-/// /points: one row per grid point present in the table, the statistics of its members, on the
+/// /points: one row per grid point present in the rows, the statistics of its members, on the
 /// dimension `point` (/points/point, the grid point's index).
-void write_points(hid_t f, const SweepTable& t) {
-  std::vector<const SweepRow*> firsts;
-  const std::vector<sim::EnsembleStats> st = point_stats(t, &firsts);
+void write_points(hid_t f, const SweepTable& t, const RowColumns& rows) {
+  std::vector<std::size_t> firsts;
+  const std::vector<sim::EnsembleStats> st = point_stats_of(rows, t.seeds, t.joints, &firsts);
   const std::size_t n = st.size();
   const hid_t g = check(H5Gcreate2(f, "points", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group points");
   h5_attr(g, "description",
@@ -273,7 +384,7 @@ void write_points(hid_t f, const SweepTable& t) {
   std::vector<std::uint64_t> index(n), done(n), div(n), failed(n);
   std::vector<double> p(n), lo(n), hi(n);
   for (std::size_t i = 0; i < n; ++i) {
-    index[i] = point_of(t, *firsts[i]), done[i] = st[i].completed, div[i] = st[i].diverged, failed[i] = st[i].failed;
+    index[i] = rows.index[firsts[i]] / t.seeds, done[i] = st[i].completed, div[i] = st[i].diverged, failed[i] = st[i].failed;
     p[i] = st[i].p_diverged, lo[i] = st[i].p_interval.lo, hi[i] = st[i].p_interval.hi;
     if (st[i].members() == 0) lo[i] = hi[i] = NAN;
   }
@@ -291,12 +402,19 @@ void write_points(hid_t f, const SweepTable& t) {
   h5_put_doubles(g, "p_diverged", p, 0, {"1", "diverged / (completed + diverged)", true}, dims);
   h5_put_doubles(g, "p_diverged_lo", lo, 0, {"1", "lower end of the Wilson 95 % score interval of P(diverged)", true}, dims);
   h5_put_doubles(g, "p_diverged_hi", hi, 0, {"1", "upper end of the Wilson 95 % score interval of P(diverged)", true}, dims);
-  put_values(g, t.paths, firsts, dims);
+  put_values(g, t.paths, rows, firsts, dims);
   for (std::size_t q = 0; q < sim::kQuantileLevels.size(); ++q) {
     const hid_t qg = check(H5Gcreate2(g, sim::kQuantileNames[q], H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group");
     h5_attr(qg, "level", &sim::kQuantileLevels[q], 1);
-    std::vector<sim::Metrics> qm;
-    for (const auto& s : st) qm.push_back(s.quantile[q]);
+    std::vector<std::vector<double>> qm;
+    for (const auto& s : st) {
+      std::size_t c = 0;
+      sim::for_each_metric(s.quantile[q], [&](const char*, int width, bool, const char*, const double* v) {
+        if (c == qm.size()) qm.emplace_back();
+        auto& col = qm[c++];
+        col.insert(col.end(), v, v + width);
+      });
+    }
     put_metrics(qg, qm, t, dims,
                 std::string("quantile ") + sim::kQuantileNames[q] + " over the completed members of the run metric ",
                 "where no member completed");
@@ -310,56 +428,44 @@ void write_points(hid_t f, const SweepTable& t) {
   H5Gclose(g);
 }
 
-}  // namespace
-
-void write_rows_h5(std::int64_t parent_id, const char* name, const SweepTable& t) {
-  static_assert(sizeof(hid_t) == sizeof(std::int64_t), "hid_t is 64 bits (HDF5 >= 1.10)");
-  const auto parent = static_cast<hid_t>(parent_id);
+/// write_rows_h5 of the rows c.
+void write_columns_h5(hid_t parent, const char* name, const SweepTable& t, const RowColumns& c) {
   const hid_t g = check(H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), std::string("group ") + name);
-  const std::size_t n = t.rows.size();
-  std::vector<std::uint64_t> index(n), seed(n);
-  std::vector<std::string> status(n), reason(n);
-  std::vector<double> dt(n), wall(n);
-  std::vector<sim::Metrics> metrics;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto& r = t.rows[i];
-    index[i] = r.index;
-    seed[i] = r.outcome.seed;
-    status[i] = run_status_name(r.outcome.status);
-    reason[i] = r.outcome.reason;
-    dt[i] = r.outcome.status == RunStatus::diverged ? r.outcome.diverged_time : NAN;
-    wall[i] = r.outcome.wall_time;
-    metrics.push_back(metrics_of(r.outcome, t.joints));
-  }
+  const std::size_t n = c.size();
   // The run dimension: <name>/run, each row's index in the grid (rows of a shard or of a merge
   // need not be 0..n-1); every dataset below the group (its own and values') is on it.
   Dims dims;
-  dims.rows = h5_put_open(g, "run", H5T_STD_U64LE, H5T_NATIVE_UINT64, index.data(), n, 0,
+  dims.rows = h5_put_open(g, "run", H5T_STD_U64LE, H5T_NATIVE_UINT64, c.index.data(), n, 0,
                       {nullptr, "index of the run in the grid (the last axis varies fastest, docs/sweeps.md)", false}, {});
   io::h5_make_dimension(dims.rows, "run");
   dims.cols = joint_dimension(parent, t.joints);
-  h5_put(g, "seed", H5T_STD_U64LE, H5T_NATIVE_UINT64, seed.data(), n, 0, {nullptr, "the run's noise seed", false}, dims);
-  h5_put_strings(g, "status", status, {nullptr, "completed, diverged, failed or timed_out", false}, dims);
-  h5_put_strings(g, "reason", reason, {nullptr, "why the run diverged or failed (empty otherwise)", false}, dims);
-  h5_put_doubles(g, "diverged_time", dt, 0, {"s", "when the run diverged (NaN unless diverged)", true}, dims);
-  put_metrics(g, metrics, t, dims, "run metric ", "for a run that failed or timed out");
-  h5_put_doubles(g, "wall_time", wall, 0, {"s", "the run's wall-clock time", false}, dims);
+  h5_put(g, "seed", H5T_STD_U64LE, H5T_NATIVE_UINT64, c.seed.data(), n, 0, {nullptr, "the run's noise seed", false}, dims);
+  {
+    std::vector<std::string> status(n);
+    for (std::size_t i = 0; i < n; ++i) status[i] = run_status_name(c.status[i]);
+    h5_put_strings(g, "status", status, {nullptr, "completed, diverged, failed or timed_out", false}, dims);
+  }
+  h5_put_strings(g, "reason", c.reason, {nullptr, "why the run diverged or failed (empty otherwise)", false}, dims);
+  {
+    std::vector<double> dt(n);
+    for (std::size_t i = 0; i < n; ++i) dt[i] = c.status[i] == RunStatus::diverged ? c.diverged_time[i] : NAN;
+    h5_put_doubles(g, "diverged_time", dt, 0, {"s", "when the run diverged (NaN unless diverged)", true}, dims);
+  }
+  put_metrics(g, c.metrics, t, dims, "run metric ", "for a run that failed or timed out");
+  h5_put_doubles(g, "wall_time", c.wall_time, 0, {"s", "the run's wall-clock time", false}, dims);
   if (t.margin) {
-    std::vector<double> ls(n), res(n), rho(n);
-    for (std::size_t i = 0; i < n; ++i)
-      ls[i] = t.rows[i].outcome.lambda_star, res[i] = t.rows[i].outcome.resolution, rho[i] = t.rows[i].outcome.rho_max;
-    h5_put_doubles(g, "lambda_star", ls, 0,
+    h5_put_doubles(g, "lambda_star", c.lambda_star, 0,
                    {"1/s", "the run's largest non-neutral Lyapunov exponent (racsim analyze; the margin is its negative)", true},
                    dims);
-    h5_put_doubles(g, "resolution", res, 0, {"1/s", "the analysis window's resolution of lambda_star", true}, dims);
-    h5_put_doubles(g, "rho_max", rho, 0, {"1", "the run's largest frozen-time spectral radius (racsim analyze)", true}, dims);
+    h5_put_doubles(g, "resolution", c.resolution, 0, {"1/s", "the analysis window's resolution of lambda_star", true}, dims);
+    h5_put_doubles(g, "rho_max", c.rho_max, 0, {"1", "the run's largest frozen-time spectral radius (racsim analyze)", true}, dims);
   }
-  std::vector<const SweepRow*> all;
-  for (const auto& r : t.rows) all.push_back(&r);
-  put_values(g, t.paths, all, dims);
+  std::vector<std::size_t> all(n);
+  for (std::size_t i = 0; i < n; ++i) all[i] = i;
+  put_values(g, t.paths, c, all, dims);
   if (t.seeds) {
     std::vector<std::uint64_t> point(n), member(n);
-    for (std::size_t i = 0; i < n; ++i) point[i] = point_of(t, t.rows[i]), member[i] = t.rows[i].index % t.seeds;
+    for (std::size_t i = 0; i < n; ++i) point[i] = c.index[i] / t.seeds, member[i] = c.index[i] % t.seeds;
     h5_put(g, "point", H5T_STD_U64LE, H5T_NATIVE_UINT64, point.data(), n, 0,
         {nullptr, "the grid point of the run (a row of /points)", false}, dims);
     h5_put(g, "member", H5T_STD_U64LE, H5T_NATIVE_UINT64, member.data(), n, 0,
@@ -369,7 +475,16 @@ void write_rows_h5(std::int64_t parent_id, const char* name, const SweepTable& t
   H5Gclose(g);
 }
 
-void write_table_h5(const std::string& path, const SweepTable& t) {
+}  // namespace
+
+void write_rows_h5(std::int64_t parent_id, const char* name, const SweepTable& t) {
+  static_assert(sizeof(hid_t) == sizeof(std::int64_t), "hid_t is 64 bits (HDF5 >= 1.10)");
+  write_columns_h5(static_cast<hid_t>(parent_id), name, t, columns_of(t));
+}
+
+void write_table_h5(const std::string& path, const SweepTable& t) { write_table_h5(path, t, columns_of(t)); }
+
+void write_table_h5(const std::string& path, const SweepTable& t, const RowColumns& rows) {
   io::h5_init();
   io::AtomicFile out(path);
   const std::string& tmp = out.temp_path();
@@ -386,16 +501,16 @@ void write_table_h5(const std::string& path, const SweepTable& t) {
   if (t.seeds) h5_attr(f, "seeds", static_cast<std::uint64_t>(t.seeds));
   h5_attr(f, "joints", static_cast<std::uint64_t>(t.joints));
   h5_attr(f, "shard", t.shard);
-  h5_attr(f, "rows", static_cast<std::uint64_t>(t.rows.size()));
-  write_rows_h5(f, "runs", t);
+  h5_attr(f, "rows", static_cast<std::uint64_t>(rows.size()));
+  write_columns_h5(f, "runs", t, rows);
   // /points only over every member of every point: a shard's file has part of each point's members,
   // whose statistics would read as the point's (the merge of the shards writes them).
-  if (t.seeds && t.rows.size() == t.total) write_points(f, t);
+  if (t.seeds && rows.size() == t.total) write_points(f, t, rows);
   if (H5Fclose(f) < 0) io::h5_fail("close " + path);  // the metadata is written here
   out.commit();
 }
 
-SweepTable read_table_h5(const std::string& path, std::size_t max_runs) {
+SweepTable read_table_h5(const std::string& path, std::size_t max_runs, RowColumns* rows) {
   // Every object checked for class, rank, shape and range before it is read (io::H5Reader):
   // a shard may come from anywhere, and a forged one is bad input, never a crash.
   const io::H5Reader h(path);
@@ -436,21 +551,22 @@ SweepTable read_table_h5(const std::string& path, std::size_t max_runs) {
   t.margin = h.has("/runs", "lambda_star");
   std::vector<double> ls, res, rho;
   if (t.margin) ls = h.doubles("/runs", "lambda_star", n), res = h.doubles("/runs", "resolution", n), rho = h.doubles("/runs", "rho_max", n);
-  std::vector<std::vector<double>> cols;  // per metric, rows x width, in table order
+  RowColumns& c = *rows;
+  c = RowColumns{};
   const sim::Metrics shape(t.joints);
   sim::for_each_metric(shape, [&](const char* name, int width, bool per_joint, const char*, const double*) {
     const auto w = static_cast<std::size_t>(width);
-    if (h.has("/runs", name)) cols.push_back(h.doubles("/runs", name, n, per_joint ? w : 0));
-    else cols.emplace_back(n * w, NAN);  // a summary written before this metric existed (rms_u, int_e2, int_u2, hf_u)
+    if (h.has("/runs", name)) c.metrics.push_back(h.doubles("/runs", name, n, per_joint ? w : 0));
+    else c.metrics.emplace_back(n * w, NAN);  // a summary written before this metric existed (rms_u, int_e2, int_u2, hf_u)
   });
-  std::vector<std::vector<std::string>> vals;
   for (const auto& p : t.paths) {
     if (h.dataset_class("/runs/values", p) == H5T_STRING) {
-      vals.push_back(h.strings("/runs/values", p, n));
+      c.values.push_back(h.strings("/runs/values", p, n));
     } else {
       std::vector<std::string> sv;
+      sv.reserve(n);
       for (double x : h.doubles("/runs/values", p, n)) sv.push_back(format_number(x));
-      vals.push_back(sv);
+      c.values.push_back(std::move(sv));
     }
   }
   std::vector<bool> seen(t.total, false);
@@ -460,30 +576,35 @@ SweepTable read_table_h5(const std::string& path, std::size_t max_runs) {
                                 std::to_string(t.total));
     if (seen[index[i]]) h.refuse("/runs/run", "run " + std::to_string(index[i]) + " appears twice");
     seen[index[i]] = true;
-    SweepRow r;
-    r.index = index[i];
-    for (auto& v : vals) r.values.push_back(v[i]);
-    auto& o = r.outcome;
     try {
-      o.status = run_status_from_name(status[i]);
+      c.status.push_back(run_status_from_name(status[i]));
     } catch (const std::invalid_argument&) {
       h.refuse("/runs/status", "row " + std::to_string(i) + ": expected completed, diverged, failed or timed_out, found \"" +
                                    status[i].substr(0, 40) + "\"");
     }
-    o.reason = reason[i];
-    o.diverged_time = std::isnan(dt[i]) ? 0 : dt[i];
-    std::size_t c = 0;
-    o.metrics = sim::Metrics(t.joints);
-    sim::for_each_metric(o.metrics, [&](const char*, int width, bool, const char*, double* v) {
-      for (int j = 0; j < width; ++j) v[j] = cols[c][i * static_cast<std::size_t>(width) + static_cast<std::size_t>(j)];
-      ++c;
-    });
-    o.seed = seed[i];
-    o.wall_time = wall[i];
-    if (t.margin) o.lambda_star = ls[i], o.resolution = res[i], o.rho_max = rho[i];
-    t.rows.push_back(std::move(r));
+    c.diverged_time.push_back(std::isnan(dt[i]) ? 0 : dt[i]);
   }
-  std::sort(t.rows.begin(), t.rows.end(), [](const SweepRow& a, const SweepRow& b) { return a.index < b.index; });
+  c.index = index;
+  c.seed = seed;
+  c.reason = reason;
+  c.wall_time = wall;
+  if (t.margin) c.lambda_star = ls, c.resolution = res, c.rho_max = rho;
+  else c.lambda_star.assign(n, NAN), c.resolution.assign(n, NAN), c.rho_max.assign(n, NAN);
+  // Sorted by index (racsim writes them so; a file of another order is sorted here).
+  if (!std::is_sorted(c.index.begin(), c.index.end())) {
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return c.index[a] < c.index[b]; });
+    select_rows(c, order);
+  }
+  return t;
+}
+
+SweepTable read_table_h5(const std::string& path, std::size_t max_runs) {
+  RowColumns c;
+  SweepTable t = read_table_h5(path, max_runs, &c);
+  t.rows.reserve(c.size());
+  for (std::size_t k = 0; k < c.size(); ++k) t.rows.push_back(row_of(c, k, t.joints));
   return t;
 }
 

@@ -45,13 +45,36 @@ io::LoadOptions options_of(const SweepSpec& spec, std::size_t i) {
   return o;
 }
 
-/// Run i's scenario from the text parsed once per thread (io::ParsedScenario): the points were
-/// loaded from the text itself, with their errors located, by validate() before any run.
+/// Run i's scenario from the text parsed once per thread (io::ParsedScenario), for a point that
+/// validate() has checked (an error from here has no line and column: scenario_of's has).
+/// A seed ensemble's members differ in their seed only, and nothing a load derives reads
+/// noise.seed: the member of a point whose sibling this thread loaded last is that scenario with
+/// its own seed, without a load of its own (tested equal to a load).
 sim::Scenario validated_scenario_of(const SweepSpec& spec, std::size_t i) {
   thread_local std::unique_ptr<io::ParsedScenario> parsed;
   if (!parsed || parsed->text() != spec.scenario_text || parsed->source() != spec.source)
     parsed = std::make_unique<io::ParsedScenario>(spec.scenario_text, spec.source);
-  return parsed->load(options_of(spec, i));
+  io::LoadOptions o = options_of(spec, i);
+  if (!spec.seeds || !o.seed) return parsed->load(o);
+  struct Last {
+    std::string text, source;
+    std::vector<std::string> sets;
+    double max_steps = 0, max_log_bytes = 0;
+    sim::Scenario s;
+  };
+  thread_local std::unique_ptr<Last> last;
+  const std::uint64_t seed = *o.seed;
+  if (!last || last->text != spec.scenario_text || last->source != spec.source || last->sets != o.sets ||
+      last->max_steps != o.limits->max_steps || last->max_log_bytes != o.limits->max_log_bytes) {
+    auto fresh = std::make_unique<Last>();
+    fresh->s = parsed->load(o);
+    fresh->text = spec.scenario_text, fresh->source = spec.source, fresh->sets = o.sets;
+    fresh->max_steps = o.limits->max_steps, fresh->max_log_bytes = o.limits->max_log_bytes;
+    last = std::move(fresh);
+  }
+  sim::Scenario s = last->s;
+  s.noise.seed = seed;
+  return s;
 }
 }  // namespace
 
@@ -81,7 +104,14 @@ std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& all,
     for (std::size_t k = first; k < first_failure.load(); k += n) {
       Check& c = checks[k];
       try {
-        const sim::Scenario s = scenario_of(spec, indices[k]);
+        // The text parsed once per thread; a point that fails is loaded again from the text
+        // itself, whose error (file, line, column, key path) is the one reported.
+        sim::Scenario s;
+        try {
+          s = validated_scenario_of(spec, indices[k]);
+        } catch (const InputError&) {
+          s = scenario_of(spec, indices[k]);
+        }
         c.warning = sim::stiffness_warning(s);
         c.joints = sim::joints(s);
       } catch (...) {
@@ -258,7 +288,6 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
     if (sim::plant_kind(base.plant.type).siso) t.e_unit = "m", t.u_unit = "N";  // the mass-spring-damper's y, u
   }
   const auto mine = shard_indices(t.total, opt.shard_i, opt.shard_n);
-  if (const std::string w = validate(spec, mine, opt.pool.jobs); !w.empty() && opt.on_warning) opt.on_warning(w);
 
   // Rows already done (resume): from the finished summary, else from the journal.
   std::map<std::size_t, SweepRow> done;
@@ -283,6 +312,9 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
   std::vector<std::size_t> todo;
   for (auto i : mine)
     if (!done.count(i)) todo.push_back(i);
+  // The runs to do, checked before the first of them; a resume's finished runs were checked by
+  // the sweep that ran them (of the same sweep id: text, sets, grid and seed).
+  if (const std::string w = validate(spec, todo, opt.pool.jobs); !w.empty() && opt.on_warning) opt.on_warning(w);
 
   // The journal: the rows kept, then every finished row appended as it comes.
   std::string head = csv_header(t.paths, t.joints, t.margin) + "\n";
@@ -302,30 +334,77 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
   return t;
 }
 
-SweepTable merge_tables(const std::vector<SweepTable>& shards, std::vector<std::size_t>* missing) {
-  if (shards.empty()) throw InputError("merge: no shards given");
-  SweepTable m = shards.front();
-  m.rows.clear();
-  m.shard = "1/1";
-  std::map<std::size_t, SweepRow> rows;
-  for (const auto& s : shards) {
-    if (s.id != m.id)
-      throw InputError("merge: shard " + s.shard + " belongs to another sweep (id " + s.id + ", the first is " + m.id + ")");
-    if (s.total != m.total || s.joints != m.joints || s.paths != m.paths || s.seeds != m.seeds || s.margin != m.margin)
-      throw InputError("merge: shard " + s.shard + " has the sweep's id but not its total_runs, joints, paths or seeds "
-                       "(a file that racsim did not write so)");
-    for (const auto& r : s.rows) {
-      auto [it, fresh] = rows.emplace(r.index, r);
-      if (!fresh && csv_line(it->second, m.joints, m.margin) != csv_line(r, m.joints, m.margin))
-        throw InputError("merge: run " + std::to_string(r.index) + " appears in two shards with different results");
-    }
+namespace {
+template <class T>
+void append(std::vector<T>& to, std::vector<T>& from) {
+  if (to.empty()) to = std::move(from);
+  else to.insert(to.end(), std::make_move_iterator(from.begin()), std::make_move_iterator(from.end()));
+}
+}  // namespace
+
+void Merger::add(const SweepTable& s, RowColumns rows) {
+  if (!any_) {
+    head_ = s;
+    head_.rows.clear();
+    head_.shard = "1/1";
+    any_ = true;
   }
-  for (auto& [i, r] : rows) m.rows.push_back(std::move(r));
+  const SweepTable& m = head_;
+  if (s.id != m.id)
+    throw InputError("merge: shard " + s.shard + " belongs to another sweep (id " + s.id + ", the first is " + m.id + ")");
+  if (s.total != m.total || s.joints != m.joints || s.paths != m.paths || s.seeds != m.seeds || s.margin != m.margin)
+    throw InputError("merge: shard " + s.shard + " has the sweep's id but not its total_runs, joints, paths or seeds "
+                     "(a file that racsim did not write so)");
+  auto& r = rows_;
+  append(r.index, rows.index), append(r.seed, rows.seed), append(r.status, rows.status), append(r.reason, rows.reason);
+  append(r.diverged_time, rows.diverged_time), append(r.wall_time, rows.wall_time);
+  append(r.lambda_star, rows.lambda_star), append(r.resolution, rows.resolution), append(r.rho_max, rows.rho_max);
+  r.metrics.resize(rows.metrics.size()), r.values.resize(rows.values.size());
+  for (std::size_t k = 0; k < rows.metrics.size(); ++k) append(r.metrics[k], rows.metrics[k]);
+  for (std::size_t k = 0; k < rows.values.size(); ++k) append(r.values[k], rows.values[k]);
+}
+
+SweepTable Merger::finish(RowColumns* rows, std::vector<std::size_t>* missing) {
+  if (!any_) throw InputError("merge: no shards given");
+  RowColumns& c = rows_;
+  const SweepTable& m = head_;
+  // In index order (a run in two shards: in the order of the shards), each run once.
+  std::vector<std::size_t> order(c.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return c.index[a] < c.index[b]; });
+  std::vector<std::size_t> keep;
+  keep.reserve(order.size());
+  for (const auto k : order) {
+    if (!keep.empty() && c.index[keep.back()] == c.index[k]) {
+      if (csv_line(row_of(c, keep.back(), m.joints), m.joints, m.margin) != csv_line(row_of(c, k, m.joints), m.joints, m.margin))
+        throw InputError("merge: run " + std::to_string(c.index[k]) + " appears in two shards with different results");
+      continue;
+    }
+    keep.push_back(k);
+  }
+  order.clear();
+  order.shrink_to_fit();
+  select_rows(c, keep);
   if (missing) {
     missing->clear();
-    for (std::size_t i = 0; i < m.total; ++i)
-      if (!rows.count(i)) missing->push_back(i);
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < m.total; ++i) {
+      if (k < c.size() && c.index[k] == i) ++k;
+      else missing->push_back(i);
+    }
   }
+  *rows = std::move(c);
+  c = RowColumns{};
+  return m;
+}
+
+SweepTable merge_tables(const std::vector<SweepTable>& shards, std::vector<std::size_t>* missing) {
+  Merger merger;
+  for (const auto& s : shards) merger.add(s, columns_of(s));
+  RowColumns c;
+  SweepTable m = merger.finish(&c, missing);
+  m.rows.reserve(c.size());
+  for (std::size_t k = 0; k < c.size(); ++k) m.rows.push_back(row_of(c, k, m.joints));
   return m;
 }
 

@@ -75,6 +75,25 @@ struct SweepTable {
   std::vector<SweepRow> rows;      ///< sorted by index
 };
 
+/// A table's rows as columns, the form of the summary's datasets: about 250 bytes a row for two
+/// joints and three swept keys, where a SweepRow takes some 800 (its metrics have room for
+/// kMaxJoints), so that a merge of 10^6 rows fits in well under 1 GiB (docs/scale.md).
+struct RowColumns {
+  std::vector<std::uint64_t> index, seed;
+  std::vector<RunStatus> status;
+  std::vector<std::string> reason;
+  std::vector<double> diverged_time;                  ///< as the row's outcome has it
+  std::vector<double> wall_time, lambda_star, resolution, rho_max;
+  std::vector<std::vector<double>> metrics;           ///< per metric in table order, rows x width (NaN: failed)
+  std::vector<std::vector<std::string>> values;       ///< per swept key
+  std::size_t size() const { return index.size(); }
+};
+/// The rows of t as columns (t.joints wide), and back.
+RowColumns columns_of(const SweepTable& t);
+SweepRow row_of(const RowColumns& c, std::size_t k, int joints);
+/// Keeps the rows at the positions `order`, in that order (one column copied at a time).
+void select_rows(RowColumns& c, const std::vector<std::size_t>& order);
+
 /// The rows of t as the column datasets of a new group `name` under the HDF5 object `parent`
 /// (an hid_t): the layout of a sweep summary's /runs (docs/sweeps.md).
 void write_rows_h5(std::int64_t parent, const char* name, const SweepTable& t);
@@ -86,15 +105,28 @@ inline std::size_t point_of(const SweepTable& t, const SweepRow& r) { return t.s
 /// gets each point's first row (its values).
 std::vector<sim::EnsembleStats> point_stats(const SweepTable& t, std::vector<const SweepRow*>* first_rows = nullptr);
 
+/// What a table's summary line states: its rows, by status (completed, diverged, failed,
+/// timed_out), and with seeds each point's statistics.
+struct Tally {
+  std::size_t rows = 0;
+  std::size_t status[4] = {0, 0, 0, 0};
+  std::vector<sim::EnsembleStats> points;
+};
+Tally tally(const SweepTable& t);
+Tally tally(const SweepTable& head, const RowColumns& rows);
+
 /// HDF5 summary (layout in docs/sweeps.md), written to a temporary name and renamed.
 /// With seeds, /points holds one row of ensemble statistics per grid point in the table.
 void write_table_h5(const std::string& path, const SweepTable& t);
+/// The same of the table `head` (its rows unused) with the rows `rows`, sorted by index.
+void write_table_h5(const std::string& path, const SweepTable& head, const RowColumns& rows);
 /// Reads a summary (or a shard) written by write_table_h5, as hostile data: every object checked
 /// before it is read (io::H5Reader); total_runs at most max_runs. InputError names the file and
 /// the object.
 SweepTable read_table_h5(const std::string& path, std::size_t max_runs = kDefaultMaxRuns);
 /// CSV summary: one header line, one line per row; numbers in shortest exact form.
 void write_table_csv(const std::string& path, const SweepTable& t);
+void write_table_csv(const std::string& path, const SweepTable& head, const RowColumns& rows);
 /// Journal: the CSV lines of finished runs, appended and flushed one by one,
 /// so an interrupted sweep can be resumed.
 /// With `margin`, three more columns at the end: lambda_star, resolution, rho_max.
@@ -149,5 +181,25 @@ class JournalAppender {
 /// Joins shards of one sweep: refuses different sweep ids and runs that appear
 /// twice with different results; `missing` gets the indices no shard has.
 SweepTable merge_tables(const std::vector<SweepTable>& shards, std::vector<std::size_t>* missing);
+
+/// The same, one shard at a time, as columns (racsim merge of 1000 shards of 1000 runs: the rows
+/// of one shard as SweepRows at once, the merged ones as columns).
+class Merger {
+ public:
+  /// Adds a shard: `head` its table (rows unused), `rows` its rows. Throws InputError for a shard
+  /// of another sweep.
+  void add(const SweepTable& head, RowColumns rows);
+  /// The merged table (rows empty) and its rows sorted by index; throws InputError for a run
+  /// that two shards hold with different results; `missing` as merge_tables'.
+  SweepTable finish(RowColumns* rows, std::vector<std::size_t>* missing);
+
+ private:
+  SweepTable head_;
+  bool any_ = false;
+  RowColumns rows_;
+};
+
+/// Reads a summary (or a shard) as read_table_h5 does, its rows as columns in `rows`.
+SweepTable read_table_h5(const std::string& path, std::size_t max_runs, RowColumns* rows);
 
 }  // namespace racsim::sweep
