@@ -58,12 +58,17 @@ def stability_map(a):
     div = status == "diverged"
     bad = (status == "failed") | (status == "timed_out")
     fig, ax = plt.subplots(figsize=(7.5, 5.5))
+    markerscale = 1.0
     if y is None:
         ax.plot(vals[x][ok], metric[ok], "o-", label="completed")
         ax.plot(vals[x][div], np.full(div.sum(), np.nanmax(metric[ok]) if ok.any() else 1), "rx", ms=9,
                 label="diverged")
         ax.set_yscale("log")
         ax.set_ylabel("%s [%s]" % (a.metric, unit))
+    elif len(paths) > 2 or len(status) > 5000:
+        small = cell_map(a, fig, ax, vals[x], vals[y], metric, ok, div, bad, unit, [p for p in paths if p not in (x, y)])
+        markerscale = max(1.0, (60.0 / small) ** 0.5)  # the legend's markers legible
+        ax.set_ylabel(label[y])
     else:
         sc = ax.scatter(vals[x][ok], vals[y][ok], c=metric[ok], cmap="viridis", s=90, marker="s",
                         norm=LogNorm() if ok.any() else None)
@@ -79,11 +84,43 @@ def stability_map(a):
         ax.set_xscale("log")
     ax.set_xlabel(label[x])
     # Below the axes: a legend inside would hide runs.
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=3, fontsize="small", frameon=False)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=3, fontsize="small", frameon=False,
+              markerscale=markerscale)
     ax.grid(alpha=0.3)
-    ax.set_title(a.title or "%d runs: %d completed, %d diverged" % (len(status), ok.sum(), div.sum()))
+    ax.set_title(a.title or "%d runs: %d completed, %d diverged" % (len(status), (status == "completed").sum(),
+                                                                     div.sum()))
     fig.tight_layout()
     fig.savefig(a.output, dpi=100)
+
+
+def cell_map(a, fig, ax, xs, ys, metric, ok, div, bad, unit, rest):
+    """A map of many runs, or of more than two keys: one cell per (x, y) value pair, coloured by
+    the largest metric of its completed runs over the other keys and seeds (the worst case), a
+    cross where any of its runs diverged, a square where any failed. Runs on a full grid of
+    (x, y) are drawn as an image (pcolormesh), any others as one marker per pair."""
+    import pandas as pd
+    cells = pd.DataFrame({"x": xs, "y": ys, "m": np.where(ok, metric, np.nan), "div": div, "bad": bad})
+    g = cells.groupby(["x", "y"], sort=True).agg(m=("m", "max"), div=("div", "any"), bad=("bad", "any"))
+    cx = g.index.get_level_values("x").to_numpy(dtype=float)
+    cy = g.index.get_level_values("y").to_numpy(dtype=float)
+    m, cdiv, cbad = g["m"].to_numpy(), g["div"].to_numpy(), g["bad"].to_numpy()
+    good = np.isfinite(m) & (m > 0)
+    ux, uy = np.unique(cx), np.unique(cy)
+    norm = LogNorm(vmin=m[good].min(), vmax=m[good].max()) if good.any() else None
+    over = "\nlargest over %s" % ", ".join(rest) if rest else "\nlargest over the seeds"
+    if len(ux) * len(uy) == len(g) and len(ux) > 1 and len(uy) > 1:  # a full grid: an image
+        grid = np.full((len(uy), len(ux)), np.nan)
+        grid[np.searchsorted(uy, cy), np.searchsorted(ux, cx)] = np.where(good, m, np.nan)
+        sc = ax.pcolormesh(ux, uy, np.ma.masked_invalid(grid), cmap="viridis", norm=norm, shading="nearest")
+    else:
+        sc = ax.scatter(cx[good], cy[good], c=m[good], cmap="viridis", s=20, marker="s", norm=norm)
+    if good.any():
+        fig.colorbar(sc, ax=ax, label="%s [%s] of the completed runs,%s" % (a.metric, unit, over))
+    small = max(4.0, 3000.0 / max(len(g), 1))  # markers that stay inside their cells
+    ax.scatter(cx[cdiv], cy[cdiv], c="red", marker="x", s=small, linewidths=0.8, label="a run diverged")
+    ax.scatter(cx[cbad], cy[cbad], facecolors="none", edgecolors="k", marker="s", s=small,
+               label="a run failed / timed out")
+    return small
 
 
 def critical_curves(a):

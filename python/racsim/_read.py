@@ -64,10 +64,22 @@ def _attrs(obj, skip=("CLASS", "NAME", "REFERENCE_LIST", "DIMENSION_LIST", "_Net
     return {k: _text(v) for k, v in obj.attrs.items() if k not in skip}
 
 
+def _decode(x):
+    return x.decode() if isinstance(x, bytes) else x
+
+
 def _values(d):
     v = d[()]
     if d.dtype.kind == "O" or h5py.check_string_dtype(d.dtype) is not None:
-        v = np.array([x.decode() if isinstance(x, bytes) else x for x in np.ravel(v)], dtype=object).reshape(d.shape)
+        flat = np.ravel(v)
+        # Each distinct string decoded once: a sweep's status and reason have a handful among 10^6
+        # rows (docs/scale.md: a tenth of the time of decoding every entry).
+        codes, uniques = pd.factorize(flat)
+        if (codes < 0).any():  # an entry pandas takes for missing: decode one by one
+            v = np.array([_decode(x) for x in flat], dtype=object)
+        else:
+            v = np.array([_decode(x) for x in uniques], dtype=object)[codes]
+        v = v.reshape(d.shape)
     return v
 
 

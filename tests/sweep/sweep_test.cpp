@@ -4,12 +4,16 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <thread>
 
 #include "racsim/core/error.h"
+#include "racsim/core/strings.h"
 #include "racsim/sweep/bound.h"
 #include "racsim/sweep/sweep.h"
 
@@ -172,6 +176,169 @@ TEST(Sweep, MergeRefusesShardsOfAnotherSweep) {
   EXPECT_EQ(missing, std::vector<std::size_t>{1});
 }
 
+// racsim merge's path: shards read one at a time as columns (read_table_h5 with RowColumns),
+// joined by Merger, written from the columns: the same files, byte for byte in the CSV and row
+// for row in the HDF5 file, as the unsharded sweep's; a shard given twice is taken once, and a
+// run with two different results is refused.
+TEST(Sweep, MergeOfShardsAsColumnsEqualsTheUnshardedSweep) {
+  TempDir tmp;
+  SweepSpec spec = dual_timing({parse_axis("controller.adaptation.P=1,2,20", false),
+                                parse_axis("controller.lambda=15,20", false), parse_axis("controller.feedback.K1=100,200", false)});
+  spec.sets.push_back("duration=0.2");
+  ExecuteOptions o;
+  o.out = tmp / "whole.h5";
+  o.pool.jobs = 2;
+  // The runs' wall-clock times, the one column that differs between two sweeps, set to 0.
+  auto timeless = [](SweepTable t) {
+    for (auto& r : t.rows) r.outcome.wall_time = 0;
+    return t;
+  };
+  const SweepTable whole = timeless(execute(spec, o));
+  ASSERT_EQ(whole.rows.size(), 12u);
+  write_table_h5(o.out, whole);
+  write_table_csv(tmp / "whole.csv", whole);
+  std::vector<std::string> shards;
+  for (int k = 1; k <= 5; ++k) {  // 5 shards of 12 runs: 3, 3, 2, 2, 2 rows
+    ExecuteOptions so = o;
+    so.shard_i = k, so.shard_n = 5, so.out = tmp / ("s" + std::to_string(k) + ".h5");
+    write_table_h5(so.out, timeless(execute(spec, so)));
+    shards.push_back(so.out);
+  }
+  shards.push_back(shards[1]);  // given twice: its rows agree with themselves
+  Merger merger;
+  for (auto it = shards.rbegin(); it != shards.rend(); ++it) {  // any order
+    RowColumns c;
+    const SweepTable head = read_table_h5(*it, kDefaultMaxRuns, &c);
+    merger.add(head, std::move(c));
+  }
+  RowColumns rows;
+  std::vector<std::size_t> missing{99};
+  const SweepTable m = merger.finish(&rows, &missing);
+  EXPECT_TRUE(missing.empty());
+  ASSERT_EQ(rows.size(), 12u);
+  write_table_h5(tmp / "m.h5", m, rows);
+  write_table_csv(tmp / "m.csv", m, rows);
+  EXPECT_EQ(read_file(tmp / "m.csv"), read_file(tmp / "whole.csv"));
+  const SweepTable back = read_table_h5(tmp / "m.h5"), ref = read_table_h5(o.out);
+  ASSERT_EQ(back.rows.size(), ref.rows.size());
+  for (std::size_t i = 0; i < ref.rows.size(); ++i) EXPECT_EQ(csv_line(back.rows[i], 2), csv_line(ref.rows[i], 2)) << i;
+  EXPECT_EQ(back.id, ref.id);
+  EXPECT_EQ(back.shard, "1/1");
+  // A shard whose run 1 says otherwise.
+  SweepTable forged = read_table_h5(shards[1]);
+  forged.rows[0].outcome.metrics.max_abs_e[0] *= 2;
+  Merger twice;
+  for (const auto& t : {read_table_h5(shards[1]), forged}) twice.add(t, columns_of(t));
+  EXPECT_THROW(twice.finish(&rows, nullptr), InputError);
+}
+
+// A journal of thousands of rows: --resume keeps them and runs only the rest, and the table is
+// the uninterrupted sweep's (the runs here are a stand-in job, a function of the index, so that
+// a large sweep stays cheap).
+TEST(Sweep, ResumeFromALargeJournalEqualsTheUninterruptedSweep) {
+  TempDir tmp;
+  const SweepSpec spec = dual_timing({parse_axis("controller.adaptation.P=lin(1,6,50)", false),
+                                      parse_axis("controller.lambda=lin(10,30,100)", false)});
+  auto job = [&](std::size_t i) {
+    RunOutcome r;
+    r.status = i % 13 == 0 ? RunStatus::diverged : RunStatus::completed;
+    r.diverged_time = r.status == RunStatus::diverged ? 0.001 * static_cast<double>(i) : 0;
+    r.reason = r.status == RunStatus::diverged ? "|x| > 1e6, a \"quoted\", reason" : "";
+    r.metrics = sim::Metrics(2);
+    r.metrics.max_abs_e << 1e-3 * std::sqrt(static_cast<double>(i)), 1.0 / (1.0 + static_cast<double>(i));
+    r.metrics.drift = std::exp(-static_cast<double>(i) / 1000.0);
+    r.seed = derived_seed(spec.base_seed, i);
+    r.wall_time = 1e-6 * static_cast<double>(i % 7);
+    return r;
+  };
+  ExecuteOptions o;
+  o.out = tmp / "big.h5";
+  o.pool.jobs = 2;
+  o.job = job;
+  const SweepTable full = execute(spec, o);
+  ASSERT_EQ(full.rows.size(), 5000u);
+  {
+    std::ofstream j(journal_path(o.out));
+    j << csv_header(full.paths, 2) << "\n";
+    for (const auto& r : full.rows)
+      if (r.index % 97 != 5) j << csv_line(r, 2) << "\n";
+  }
+  std::vector<std::size_t> rerun, want;
+  for (std::size_t i = 0; i < 5000; ++i)
+    if (i % 97 == 5) want.push_back(i);
+  o.resume = true;
+  o.pool.on_done = [&](std::size_t i, const RunOutcome&) { rerun.push_back(i); };
+  const SweepTable t = execute(spec, o);
+  std::sort(rerun.begin(), rerun.end());
+  EXPECT_EQ(rerun, want);
+  ASSERT_EQ(t.rows.size(), full.rows.size());
+  for (std::size_t i = 0; i < t.rows.size(); ++i) ASSERT_EQ(csv_line(t.rows[i], 2), csv_line(full.rows[i], 2)) << i;
+  // The journal now holds every row once.
+  EXPECT_EQ(read_csv_rows(journal_path(o.out), 2, 2).size(), 5000u);
+}
+
+// A seed ensemble's members: a member whose sibling was loaded last is that load with its own
+// seed (validated_scenario_of), the same run as the member loaded from the text.
+TEST(Sweep, AnEnsembleMemberFromItsSiblingsLoadIsTheMemberLoadedAlone) {
+  SweepSpec spec;
+  spec.source = RACSIM_SOURCE_DIR "/scenarios/thesis/ch4_present_P50.yaml";
+  spec.scenario_text = read_file(spec.source);
+  spec.sets = {"duration=0.5", "expect={}"};
+  spec.grid = Grid({parse_axis("controller.adaptation.P=20,50", false)});
+  spec.seeds = 3;
+  for (std::size_t i = 0; i < run_count(spec); ++i) {  // members 0, 1, 2 of point 0, then of point 1
+    const RunOutcome cached = run_point(spec, i), alone = run_scenario(scenario_of(spec, i));
+    EXPECT_EQ(cached.seed, derived_seed(spec.base_seed, i % 3)) << i;
+    EXPECT_EQ(cached.seed, alone.seed) << i;
+    EXPECT_EQ(cached.metrics.max_abs_e, alone.metrics.max_abs_e) << i;
+    EXPECT_EQ(cached.metrics.rms_u, alone.metrics.rms_u) << i;
+  }
+  // Members differ (their noise does): the seed reached the run.
+  EXPECT_NE(run_point(spec, 0).metrics.rms_e, run_point(spec, 1).metrics.rms_e);
+}
+
+// format_number is the fewest digits p for which "%.pg" reads back (then, for everyday
+// magnitudes, plain decimals when as short): it now starts at std::to_chars' shortest count.
+// The definition's own loop, from p = 1, over random bit patterns, powers of two and their
+// neighbours (where the rounding interval is lopsided) and decimal-looking values.
+TEST(FormatNumber, IsTheShortestPrintfPrecisionThatReadsBack) {
+  auto by_definition = [](double x) {
+    char buf[400];
+    for (int prec = 1; prec <= 17; ++prec) {
+      std::snprintf(buf, sizeof buf, "%.*g", prec, x);
+      if (std::strtod(buf, nullptr) == x) break;
+    }
+    std::string g = buf;
+    const double ax = std::fabs(x);
+    if (g.find('e') != std::string::npos && ax >= 1e-4 && ax < 1e15) {
+      char fixed[400];
+      for (int d = 0; d <= 20; ++d) {
+        std::snprintf(fixed, sizeof fixed, "%.*f", d, x);
+        if (std::strtod(fixed, nullptr) == x) {
+          if (std::strlen(fixed) <= g.size() + 2) return std::string(fixed);
+          break;
+        }
+      }
+    }
+    return g;
+  };
+  std::vector<double> xs{0.0, -0.0, 1.0, 0.1, 1e-4, 9.999999999999999e14, 1e15, 5e-324, 1.7976931348623157e308,
+                         123456789012345678.0, 0.3, 2.0 / 3.0, 1e23, 8.41e21, 5e-5};
+  std::uint64_t z = 12345;
+  for (int k = 0; k < 200000; ++k) {
+    z = derived_seed(z, 1);
+    double x;
+    std::memcpy(&x, &z, sizeof x);
+    if (std::isfinite(x)) xs.push_back(x);
+    xs.push_back(static_cast<double>(z % 1000000) / 1000.0);  // decimals
+  }
+  for (int e = -1074; e <= 1023; ++e) {
+    const double p = std::ldexp(1.0, e);
+    for (double x : {p, std::nextafter(p, 0.0), std::nextafter(p, HUGE_VAL)}) xs.push_back(x), xs.push_back(-x);
+  }
+  for (double x : xs) ASSERT_EQ(format_number(x), by_definition(x)) << std::hexfloat << x;
+}
+
 // Validation loads the points on several threads and judges them in order: the error names the
 // first bad point whatever the threads, and the warning counts are the same.
 TEST(Sweep, ValidationOnThreadsNamesTheFirstBadPointAsOneThreadDoes) {
@@ -188,6 +355,14 @@ TEST(Sweep, ValidationOnThreadsNamesTheFirstBadPointAsOneThreadDoes) {
   };
   const std::string one = error_of(1);
   EXPECT_EQ(one.rfind("run 3 (controller.adaptation.P=-4)", 0), 0u) << one;
+  // The point's error as a load of the text itself states it (the points are checked from the
+  // text parsed once, and a failing one is loaded again for its located message).
+  try {
+    scenario_of(bad, 3);
+    ADD_FAILURE() << "P = -4 loads";
+  } catch (const InputError& e) {
+    EXPECT_EQ(one, std::string("run 3 (controller.adaptation.P=-4): ") + e.what());
+  }
   EXPECT_EQ(error_of(2), one);
   EXPECT_EQ(error_of(3), one);
   // Warnings: a fixed step too coarse for the flexible arm at three of five points.
