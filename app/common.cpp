@@ -326,9 +326,14 @@ int runs_failed(const sweep::Tally& y, const std::string& out) {
 }
 
 void write_summary(const std::string& target, const std::string& csv, const sweep::SweepTable& t) {
+  write_summary(target, csv, t, sweep::columns_of(t));
+}
+
+void write_summary(const std::string& target, const std::string& csv, const sweep::SweepTable& t,
+                   const sweep::RowColumns& rows) {
   try {
-    sweep::write_table_h5(target, t);
-    sweep::write_table_csv(csv, t);
+    sweep::write_table_h5(target, t, rows);
+    sweep::write_table_csv(csv, t, rows);
   } catch (const OutputError& e) {
     throw OutputError(std::string(e.what()) + " (the finished runs are kept in " + sweep::journal_path(target) +
                       ": make room, then rerun with --resume)");

@@ -127,6 +127,8 @@ int runs_failed(const sweep::Tally& y, const std::string& out);
 /// Writes a sweep's (or an ensemble's) summary, then removes its journal; a failed write
 /// keeps the journal and says how to finish.
 void write_summary(const std::string& target, const std::string& csv, const sweep::SweepTable& t);
+void write_summary(const std::string& target, const std::string& csv, const sweep::SweepTable& head,
+                   const sweep::RowColumns& rows);
 /// "N runs: ... completed, ... diverged, ... -> wrote" (and the points' P(diverged) over seeds).
 void print_counts(const sweep::SweepTable& t, const std::string& out);
 void print_counts(const sweep::SweepTable& t, const sweep::Tally& y, const std::string& out);

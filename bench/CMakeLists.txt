@@ -21,3 +21,9 @@ if(orocos_kdl_FOUND)
   target_link_libraries(racsim_bench_kdl PRIVATE racsim_lib benchmark::benchmark ${orocos_kdl_LIBRARIES})
   set_target_properties(racsim_bench_kdl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()
+
+# A sweep point's CPU against its in-process simulation (bench/sweep_point.cpp; docs/performance.md).
+add_executable(racsim_sweep_point sweep_point.cpp)
+target_link_libraries(racsim_sweep_point PRIVATE racsim_lib)
+target_compile_definitions(racsim_sweep_point PRIVATE RACSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+set_target_properties(racsim_sweep_point PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -219,14 +219,18 @@ int cmd_sweep(const std::vector<std::string>& args) {
   eo.pool.timeout = a.timeout;
   eo.pool.on_progress = progress_printer(a.quiet, "sweep");
   eo.on_warning = [](const std::string& w) { std::cerr << "racsim: warning: " << w << "\n"; };
-  const sweep::SweepTable t = sweep::execute(spec, eo);
+  sweep::RowColumns rows;  // as columns: 10^6 runs in about 250 MB (docs/scale.md)
+  sweep::SweepTable t = sweep::execute(spec, eo, &rows);
   if (!keep.empty()) io::remove_stale_temps(keep);  // of runs killed for their timeout
-  write_summary(target, csv, t);
-  if (json) std::cout << json::sweep(t, out, csv_path_of(out)) << "\n";
-  else if (!a.quiet) print_counts(t, out);
-  if (!keys.empty() && !json && !a.quiet && t.rows.size() == t.total)
+  write_summary(target, csv, t, rows);
+  const sweep::Tally y = sweep::tally(t, rows);
+  if (json) std::cout << json::sweep(t, y, out, csv_path_of(out)) << "\n";
+  else if (!a.quiet) print_counts(t, y, out);
+  if (!keys.empty() && !json && !a.quiet && rows.size() == t.total) {
+    for (std::size_t k = 0; k < rows.size(); ++k) t.rows.push_back(sweep::row_of(rows, k, t.joints));
     std::cout << sensitivity_line(t, keys, unit, sensitivity) << "\n";
-  return runs_failed(t, out);
+  }
+  return runs_failed(y, out);
 }
 
 }  // namespace racsim::app

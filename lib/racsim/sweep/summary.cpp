@@ -134,6 +134,12 @@ std::string csv_line(const SweepRow& r, int joints, bool margin) {
 
 std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths, int joints, bool margin) {
   std::vector<SweepRow> rows;
+  for_each_csv_row(path, n_paths, joints, margin, [&](SweepRow&& r) { rows.push_back(std::move(r)); });
+  return rows;
+}
+
+void for_each_csv_row(const std::string& path, std::size_t n_paths, int joints, bool margin,
+                      const std::function<void(SweepRow&&)>& each) {
   std::ifstream in(path);
   std::string line;
   std::getline(in, line);  // header
@@ -142,8 +148,8 @@ std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths
   while (std::getline(in, line)) {
     const auto f = csv_split(line);
     if (f.size() != want) continue;  // a line cut short by an interruption
+    SweepRow r;
     try {
-      SweepRow r;
       std::size_t k = 0;
       r.index = std::stoul(f[k++]);
       for (std::size_t p = 0; p < n_paths; ++p) r.values.push_back(f[k++]);
@@ -164,37 +170,57 @@ std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths
       ++k;
       for (double* v : {&o.lambda_star, &o.resolution, &o.rho_max})
         if (margin) *v = f[k].empty() ? NAN : std::stod(f[k]), ++k;
-      rows.push_back(std::move(r));
     } catch (const std::exception&) {
       continue;
     }
+    each(std::move(r));
   }
-  return rows;
+}
+
+void append_row(RowColumns& c, const SweepRow& r, int joints) {
+  const auto& o = r.outcome;
+  c.index.push_back(r.index);
+  c.seed.push_back(o.seed);
+  c.status.push_back(o.status);
+  c.reason.push_back(o.reason);
+  c.diverged_time.push_back(o.diverged_time);
+  c.wall_time.push_back(o.wall_time);
+  c.lambda_star.push_back(o.lambda_star), c.resolution.push_back(o.resolution), c.rho_max.push_back(o.rho_max);
+  const sim::Metrics m = metrics_of(o, joints);
+  std::size_t k = 0;
+  sim::for_each_metric(m, [&](const char*, int width, bool, const char*, const double* v) {
+    if (k == c.metrics.size()) c.metrics.emplace_back();
+    auto& col = c.metrics[k++];
+    col.insert(col.end(), v, v + width);
+  });
+  if (c.values.size() < r.values.size()) c.values.resize(r.values.size());
+  for (std::size_t p = 0; p < r.values.size(); ++p) c.values[p].push_back(r.values[p]);
+}
+
+namespace {
+template <class T>
+void append_column(std::vector<T>& to, std::vector<T>& from) {
+  if (to.empty()) to = std::move(from);
+  else to.insert(to.end(), std::make_move_iterator(from.begin()), std::make_move_iterator(from.end()));
+  from = std::vector<T>{};
+}
+}  // namespace
+
+void append_rows(RowColumns& r, RowColumns&& from) {
+  append_column(r.index, from.index), append_column(r.seed, from.seed), append_column(r.status, from.status);
+  append_column(r.reason, from.reason), append_column(r.diverged_time, from.diverged_time);
+  append_column(r.wall_time, from.wall_time), append_column(r.lambda_star, from.lambda_star);
+  append_column(r.resolution, from.resolution), append_column(r.rho_max, from.rho_max);
+  if (r.metrics.size() < from.metrics.size()) r.metrics.resize(from.metrics.size());
+  if (r.values.size() < from.values.size()) r.values.resize(from.values.size());
+  for (std::size_t k = 0; k < from.metrics.size(); ++k) append_column(r.metrics[k], from.metrics[k]);
+  for (std::size_t k = 0; k < from.values.size(); ++k) append_column(r.values[k], from.values[k]);
 }
 
 RowColumns columns_of(const SweepTable& t) {
   RowColumns c;
-  const std::size_t n = t.rows.size();
   c.values.resize(t.paths.size());
-  for (auto& v : c.values) v.reserve(n);
-  for (const auto& r : t.rows) {
-    const auto& o = r.outcome;
-    c.index.push_back(r.index);
-    c.seed.push_back(o.seed);
-    c.status.push_back(o.status);
-    c.reason.push_back(o.reason);
-    c.diverged_time.push_back(o.diverged_time);
-    c.wall_time.push_back(o.wall_time);
-    c.lambda_star.push_back(o.lambda_star), c.resolution.push_back(o.resolution), c.rho_max.push_back(o.rho_max);
-    const sim::Metrics m = metrics_of(o, t.joints);
-    std::size_t k = 0;
-    sim::for_each_metric(m, [&](const char*, int width, bool, const char*, const double* v) {
-      if (k == c.metrics.size()) c.metrics.emplace_back().reserve(n * static_cast<std::size_t>(width));
-      auto& col = c.metrics[k++];
-      col.insert(col.end(), v, v + width);
-    });
-    for (std::size_t p = 0; p < c.values.size(); ++p) c.values[p].push_back(r.values.at(p));
-  }
+  for (const auto& r : t.rows) append_row(c, r, t.joints);
   if (c.metrics.empty()) {  // no rows: the columns still one per metric
     const sim::Metrics m(t.joints);
     sim::for_each_metric(m, [&](const char*, int, bool, const char*, const double*) { c.metrics.emplace_back(); });
@@ -292,13 +318,10 @@ Tally tally(const SweepTable& head, const RowColumns& rows) {
   return y;
 }
 
-namespace {
-/// The CSV of `head` with n rows, row k's line from line(k), written in pieces of about 1 MiB
-/// (a million rows make some 400 MB of text).
-template <class Line>
-void write_csv_lines(const std::string& path, const SweepTable& head, std::size_t n, Line&& line) {
+void write_lines_atomically(const std::string& path, const std::string& head, std::size_t n,
+                            const std::function<std::string(std::size_t)>& line) {
   io::AtomicFile out(path);
-  std::string text = csv_header(head.paths, head.joints, head.margin) + "\n";
+  std::string text = head;
   for (std::size_t k = 0; k < n; ++k) {
     text += line(k);
     text += '\n';
@@ -307,15 +330,15 @@ void write_csv_lines(const std::string& path, const SweepTable& head, std::size_
   out.write(text);
   out.commit();
 }
-}  // namespace
 
 void write_table_csv(const std::string& path, const SweepTable& t) {
-  write_csv_lines(path, t, t.rows.size(), [&](std::size_t k) { return csv_line(t.rows[k], t.joints, t.margin); });
+  write_lines_atomically(path, csv_header(t.paths, t.joints, t.margin) + "\n", t.rows.size(),
+                         [&](std::size_t k) { return csv_line(t.rows[k], t.joints, t.margin); });
 }
 
 void write_table_csv(const std::string& path, const SweepTable& head, const RowColumns& rows) {
-  write_csv_lines(path, head, rows.size(),
-                  [&](std::size_t k) { return csv_line(row_of(rows, k, head.joints), head.joints, head.margin); });
+  write_lines_atomically(path, csv_header(head.paths, head.joints, head.margin) + "\n", rows.size(),
+                         [&](std::size_t k) { return csv_line(row_of(rows, k, head.joints), head.joints, head.margin); });
 }
 
 namespace {

@@ -230,7 +230,6 @@ std::string sweep_id(const SweepSpec& spec) {
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <map>
 
 #include "racsim/io/output_file.h"
 
@@ -242,8 +241,13 @@ std::string journal_path(const std::string& out) { return out + ".journal.csv"; 
 
 JournalAppender::JournalAppender(std::string path, const std::string& head,
                                  std::function<void(const std::string&)> on_warning)
+    : JournalAppender(std::move(path), head, 0, {}, std::move(on_warning)) {}
+
+JournalAppender::JournalAppender(std::string path, const std::string& head, std::size_t n,
+                                 const std::function<std::string(std::size_t)>& line,
+                                 std::function<void(const std::string&)> on_warning)
     : path_(std::move(path)), on_warning_(std::move(on_warning)) {
-  io::write_file_atomically(path_, head);  // a failure keeps the old journal
+  write_lines_atomically(path_, head, n, line);  // a failure keeps the old journal
   fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
   if (fd_ < 0) io::throw_output_error("cannot append to " + path_, errno);
 }
@@ -267,7 +271,7 @@ void JournalAppender::append(const std::string& row) {
   }
 }
 
-SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
+SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt, RowColumns* rows) {
   SweepTable t;
   t.id = sweep_id(spec);
   t.version = version();
@@ -288,59 +292,90 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
     if (sim::plant_kind(base.plant.type).siso) t.e_unit = "m", t.u_unit = "N";  // the mass-spring-damper's y, u
   }
   const auto mine = shard_indices(t.total, opt.shard_i, opt.shard_n);
+  auto is_mine = [&](std::size_t i) {
+    return i % static_cast<std::size_t>(opt.shard_n) == static_cast<std::size_t>(opt.shard_i - 1);
+  };
+  auto by_index = [](const RowColumns& c) {
+    std::vector<std::size_t> order(c.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return c.index[a] < c.index[b]; });
+    return order;
+  };
 
-  // Rows already done (resume): from the finished summary, else from the journal.
-  std::map<std::size_t, SweepRow> done;
+  // Rows already done (resume): from the finished summary, then from the journal (a run's later
+  // row wins), as columns sorted by index.
+  RowColumns kept;
   const std::string journal = journal_path(opt.out);
   if (opt.resume) {
-    std::vector<SweepRow> prior;
     if (std::ifstream(opt.out).good()) {
-      const SweepTable old = read_table_h5(opt.out, t.total);
+      RowColumns old_rows;
+      const SweepTable old = read_table_h5(opt.out, t.total, &old_rows);
       if (old.id != t.id)
         throw InputError("--resume: " + opt.out + " holds another sweep (id " + old.id + ", this one " + t.id + ")");
       if (old.total != t.total || old.joints != t.joints || old.paths != t.paths || old.seeds != t.seeds ||
           old.margin != t.margin)
         throw InputError("--resume: " + opt.out + ": its total_runs, joints, paths or seeds are not this sweep's "
                          "(a file of this sweep's id that was not written by it)");
-      prior = old.rows;
+      append_rows(kept, std::move(old_rows));
     }
-    for (auto& r : read_csv_rows(journal, t.paths.size(), t.joints, t.margin)) prior.push_back(std::move(r));
-    for (auto& r : prior)
-      if (r.index < t.total && (r.outcome.status == RunStatus::completed || r.outcome.status == RunStatus::diverged))
-        done[r.index] = std::move(r);
+    for_each_csv_row(journal, t.paths.size(), t.joints, t.margin, [&](SweepRow&& r) { append_row(kept, r, t.joints); });
+    std::vector<std::size_t> last;
+    for (const std::size_t k : by_index(kept)) {
+      if (kept.index[k] >= t.total || (kept.status[k] != RunStatus::completed && kept.status[k] != RunStatus::diverged))
+        continue;
+      if (!last.empty() && kept.index[last.back()] == kept.index[k]) last.back() = k;
+      else last.push_back(k);
+    }
+    select_rows(kept, last);
   }
   std::vector<std::size_t> todo;
-  for (auto i : mine)
-    if (!done.count(i)) todo.push_back(i);
+  std::size_t next_kept = 0;
+  for (const auto i : mine) {
+    while (next_kept < kept.size() && kept.index[next_kept] < i) ++next_kept;
+    if (next_kept == kept.size() || kept.index[next_kept] != i) todo.push_back(i);
+  }
   // The runs to do, checked before the first of them; a resume's finished runs were checked by
   // the sweep that ran them (of the same sweep id: text, sets, grid and seed).
   if (const std::string w = validate(spec, todo, opt.pool.jobs); !w.empty() && opt.on_warning) opt.on_warning(w);
 
   // The journal: the rows kept, then every finished row appended as it comes.
-  std::string head = csv_header(t.paths, t.joints, t.margin) + "\n";
-  for (const auto& [i, r] : done) head += csv_line(r, t.joints, t.margin) + "\n";
-  JournalAppender appender(journal, head, opt.on_warning);
+  JournalAppender appender(
+      journal, csv_header(t.paths, t.joints, t.margin) + "\n", kept.size(),
+      [&](std::size_t k) { return csv_line(row_of(kept, k, t.joints), t.joints, t.margin); }, opt.on_warning);
+  RowColumns fresh;
   PoolOptions pool = opt.pool;
   auto user_done = pool.on_done;
   pool.on_done = [&](std::size_t i, const RunOutcome& o) {
-    SweepRow r{i, spec.grid.values(point_of(spec, i)), o};
+    const SweepRow r{i, spec.grid.values(point_of(spec, i)), o};
     appender.append(csv_line(r, t.joints, t.margin));
-    done[i] = std::move(r);
+    append_row(fresh, r, t.joints);
     if (user_done) user_done(i, o);
   };
   const JobFn job = opt.job ? opt.job : JobFn([&spec](std::size_t i) { return run_point(spec, i); });
   run_pool(todo, job, pool);
-  for (auto i : mine) t.rows.push_back(done.at(i));
+  // This shard's rows: the kept ones of its runs and the fresh ones, by index.
+  std::vector<std::size_t> own;
+  for (std::size_t k = 0; k < kept.size(); ++k)
+    if (is_mine(kept.index[k])) own.push_back(k);
+  select_rows(kept, own);
+  append_rows(kept, std::move(fresh));
+  if (kept.metrics.empty()) {  // no rows: still one column per metric
+    const sim::Metrics m(t.joints);
+    sim::for_each_metric(m, [&](const char*, int, bool, const char*, const double*) { kept.metrics.emplace_back(); });
+  }
+  kept.values.resize(t.paths.size());
+  select_rows(kept, by_index(kept));
+  *rows = std::move(kept);
   return t;
 }
 
-namespace {
-template <class T>
-void append(std::vector<T>& to, std::vector<T>& from) {
-  if (to.empty()) to = std::move(from);
-  else to.insert(to.end(), std::make_move_iterator(from.begin()), std::make_move_iterator(from.end()));
+SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
+  RowColumns c;
+  SweepTable t = execute(spec, opt, &c);
+  t.rows.reserve(c.size());
+  for (std::size_t k = 0; k < c.size(); ++k) t.rows.push_back(row_of(c, k, t.joints));
+  return t;
 }
-}  // namespace
 
 void Merger::add(const SweepTable& s, RowColumns rows) {
   if (!any_) {
@@ -355,13 +390,7 @@ void Merger::add(const SweepTable& s, RowColumns rows) {
   if (s.total != m.total || s.joints != m.joints || s.paths != m.paths || s.seeds != m.seeds || s.margin != m.margin)
     throw InputError("merge: shard " + s.shard + " has the sweep's id but not its total_runs, joints, paths or seeds "
                      "(a file that racsim did not write so)");
-  auto& r = rows_;
-  append(r.index, rows.index), append(r.seed, rows.seed), append(r.status, rows.status), append(r.reason, rows.reason);
-  append(r.diverged_time, rows.diverged_time), append(r.wall_time, rows.wall_time);
-  append(r.lambda_star, rows.lambda_star), append(r.resolution, rows.resolution), append(r.rho_max, rows.rho_max);
-  r.metrics.resize(rows.metrics.size()), r.values.resize(rows.values.size());
-  for (std::size_t k = 0; k < rows.metrics.size(); ++k) append(r.metrics[k], rows.metrics[k]);
-  for (std::size_t k = 0; k < rows.values.size(); ++k) append(r.values[k], rows.values[k]);
+  append_rows(rows_, std::move(rows));
 }
 
 SweepTable Merger::finish(RowColumns* rows, std::vector<std::size_t>* missing) {

@@ -90,6 +90,9 @@ struct RowColumns {
 };
 /// The rows of t as columns (t.joints wide), and back.
 RowColumns columns_of(const SweepTable& t);
+/// Appends one row (its metrics `joints` wide), or all the rows of `from` (which is left empty).
+void append_row(RowColumns& c, const SweepRow& r, int joints);
+void append_rows(RowColumns& c, RowColumns&& from);
 SweepRow row_of(const RowColumns& c, std::size_t k, int joints);
 /// Keeps the rows at the positions `order`, in that order (one column copied at a time).
 void select_rows(RowColumns& c, const std::vector<std::size_t>& order);
@@ -135,6 +138,13 @@ std::string csv_header(const std::vector<std::string>& paths, int joints, bool m
 std::string csv_line(const SweepRow& r, int joints, bool margin = false);
 /// Rows of a CSV summary or journal (lines that do not parse are skipped: an interrupted write).
 std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths, int joints, bool margin = false);
+/// The same, each row handed to `each` as it is read (a journal of 10^6 rows).
+void for_each_csv_row(const std::string& path, std::size_t n_paths, int joints, bool margin,
+                      const std::function<void(SweepRow&&)>& each);
+/// `head`, then line(0) .. line(n - 1) each with a newline, written to a temporary file in pieces
+/// of about 1 MiB and renamed onto `path` (io::AtomicFile).
+void write_lines_atomically(const std::string& path, const std::string& head, std::size_t n,
+                            const std::function<std::string(std::size_t)>& line);
 
 }  // namespace racsim::sweep
 
@@ -154,6 +164,9 @@ struct ExecuteOptions {
 /// index. The caller writes it (write_table_h5, write_table_csv) and then
 /// removes the journal.
 SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt);
+/// The same, the rows as columns in `rows` (the table's rows left empty): a sweep of 10^6 runs
+/// holds about 250 bytes a run (docs/scale.md).
+SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt, RowColumns* rows);
 
 /// The journal file of a sweep written to `out`.
 std::string journal_path(const std::string& out);
@@ -165,6 +178,9 @@ std::string journal_path(const std::string& out);
 class JournalAppender {
  public:
   JournalAppender(std::string path, const std::string& head, std::function<void(const std::string&)> on_warning);
+  /// The same with head followed by the lines line(0) .. line(n - 1), written in pieces.
+  JournalAppender(std::string path, const std::string& head, std::size_t n,
+                  const std::function<std::string(std::size_t)>& line, std::function<void(const std::string&)> on_warning);
   ~JournalAppender();
   JournalAppender(const JournalAppender&) = delete;
   JournalAppender& operator=(const JournalAppender&) = delete;
