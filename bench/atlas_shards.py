@@ -2,6 +2,7 @@
 """The shards of a million-run atlas for the scale benchmarks (docs/scale.md).
 
     /usr/bin/python3 bench/atlas_shards.py RACSIM OUT_DIR [--shards 1000]
+    /usr/bin/python3 bench/atlas_shards.py --sweep-args     (the sweep's arguments, one a line)
 
 The sweep: the chapter 4 case for 1 ms (duration=0.001) over a 100 x 100 x 100 grid of
 controller.adaptation.P, controller.lambda and controller.feedback.K1 (1..100 each, exact
@@ -48,6 +49,9 @@ def values_of(index):
 
 
 def main():
+    if sys.argv[1:] == ["--sweep-args"]:
+        print("\n".join([SCENARIO] + SWEEP))
+        return 0
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("racsim")
     ap.add_argument("out")

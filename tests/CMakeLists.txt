@@ -115,6 +115,13 @@ add_test(NAME slurm_single_node
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_single_node.sh $<TARGET_FILE:racsim>
                  ${CMAKE_SOURCE_DIR}/scenarios/thesis/ch3_slotine_dual_zero_P5.yaml ${CMAKE_SOURCE_DIR}/scripts/slurm_sweep.sh)
 set_tests_properties(slurm_single_node PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+# The same at 100 array tasks (two runs each) and their merge: the largest array this 2-core
+# machine runs in reasonable time (docs/scale.md).
+add_test(NAME slurm_single_node_100_tasks
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_single_node.sh $<TARGET_FILE:racsim>
+                 ${CMAKE_SOURCE_DIR}/scenarios/thesis/ch3_slotine_dual_zero_P5.yaml ${CMAKE_SOURCE_DIR}/scripts/slurm_sweep.sh
+                 0-99 "lin(15,25,40)")
+set_tests_properties(slurm_single_node_100_tasks PROPERTIES RUN_SERIAL TRUE TIMEOUT 900)
 # cmake --install, find_package(racsim) from another project, and the .deb from cpack.
 add_test(NAME install_and_package
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_package.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})

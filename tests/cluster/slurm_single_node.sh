@@ -4,9 +4,12 @@
 # ports of its own), submits sweeps through scripts/slurm_sweep.sh with a
 # 0-based and with a non-contiguous array, and checks that each merged summary
 # equals the unsharded sweep run by run (wall time aside). Stops the daemons it
-# started, by pid.      usage: slurm_single_node.sh RACSIM SCENARIO SCRIPT
+# started, by pid.      usage: slurm_single_node.sh RACSIM SCENARIO SCRIPT [ARRAYS [LAMBDAS]]
+# ARRAYS: the --array values, one submission each (default "0-2 1,4,6"); LAMBDAS: the grid's
+# controller.lambda values (default 15,20; times 5 values of P): the 100-task variant is
+# "0-99" with lin(15,25,40), 200 runs, two per task.
 set -euo pipefail
-racsim=$1 scenario=$2 script=$3
+racsim=$1 scenario=$2 script=$3 arrays=${4:-0-2 1,4,6} lambdas=${5:-15,20}
 for cmd in munged slurmctld slurmd sbatch squeue sinfo; do
   command -v "$cmd" > /dev/null || { echo "slurm test: $cmd missing (scripts/bootstrap.sh installs munge and slurm-wlm)"; exit 1; }
 done
@@ -83,25 +86,26 @@ done
 
 cd "$tmp"
 cp "$scenario" s.yaml
-args=(--set duration=1 --grid 'controller.adaptation.P=log(1,100,5)' --grid 'controller.lambda=15,20')
+args=(--set duration=1 --grid 'controller.adaptation.P=log(1,100,5)' --grid "controller.lambda=$lambdas")
 "$racsim" sweep s.yaml "${args[@]}" -q -o ref.h5
 strip() { sed 's/,[^,]*$//' "$1"; }   # drop the wall_time column
-for array in 0-2 1,4,6; do
+for array in $arrays; do
+  t0=$(date +%s)
   out=out_${array//,/_}
   line=$(RACSIM=$racsim "$script" --array "$array" "$out" s.yaml "${args[@]}")
   echo "$line"
   jobs=$(sed -E 's/.*array job ([0-9]+).*merge job ([0-9]+).*/\1,\2/' <<< "$line")
-  for _ in $(seq 240); do
+  for _ in $(seq 1200); do
     [ -z "$(squeue -h -j "$jobs" 2> /dev/null)" ] && break
     sleep 0.5
   done
-  [ -z "$(squeue -h -j "$jobs" 2> /dev/null)" ] || fail "jobs $jobs still queued after 120 s"
+  [ -z "$(squeue -h -j "$jobs" 2> /dev/null)" ] || fail "jobs $jobs still queued after 600 s"
   [ -f "$out/sweep.csv" ] || { cat "$out"/slurm-*.log 2> /dev/null; fail "array $array: no merged summary"; }
   diff <(strip ref.csv) <(strip "$out/sweep.csv") || fail "array $array: the merged summary differs from the unsharded sweep"
   n=$(ls "$out"/shard_*.h5 | wc -l)
   want=$(tr ',' '\n' <<< "$array" | sed -E 's/^([0-9]+)-([0-9]+)$/seq \1 \2/e' | wc -l)
   [ "$n" -eq "$want" ] || fail "array $array: $n shards, expected $want"
-  echo "array $array: $n shards merged equal the unsharded sweep"
+  echo "array $array: $n shards merged equal the unsharded sweep ($(( $(date +%s) - t0 )) s from its submission to its merge)"
 done
 # Bad input is refused at submission, before anything is queued.
 if RACSIM=$racsim "$script" --array 0-1 bad s.yaml --grid 'controller.adaptaton.P=1,2' 2> err.txt; then

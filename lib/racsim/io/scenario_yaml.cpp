@@ -215,6 +215,34 @@ model::SerialDescription cached_urdf(const std::string& path) {
   return d;
 }
 
+bool same_link(const model::SerialLink& a, const model::SerialLink& b) {
+  return a.joint == b.joint && a.name == b.name && a.prismatic == b.prismatic && a.RA == b.RA && a.pA == b.pA &&
+         a.RP == b.RP && a.pP == b.pP && a.offset == b.offset && a.m == b.m && a.c == b.c && a.Ic == b.Ic &&
+         a.Jm == b.Jm && a.G == b.G && a.B == b.B && a.Tc_pos == b.Tc_pos && a.Tc_neg == b.Tc_neg &&
+         a.damping == b.damping && a.friction == b.friction && a.lower == b.lower && a.upper == b.upper &&
+         a.velocity == b.velocity && a.effort == b.effort;
+}
+// same_link compares every member: a member added to SerialLink must be added there (or two arms
+// that differ in it would share one description, and its regressors' base set).
+static_assert(sizeof(model::SerialLink) == 496,  // x86-64, libstdc++
+              "SerialLink changed: update same_link");
+
+/// One description object for equal arms: the loads of a sweep's points share it, and with it
+/// the base parameter set its regressors find once per description object (a QR over a few
+/// hundred regressor rows: 2 ms for the PUMA, docs/performance.md). The last few are kept.
+std::shared_ptr<const model::SerialDescription> shared_arm(model::SerialDescription d) {
+  static std::mutex mutex;
+  static std::vector<std::shared_ptr<const model::SerialDescription>> kept;
+  const std::lock_guard<std::mutex> lock(mutex);
+  for (const auto& k : kept)
+    if (k->source == d.source && k->g0 == d.g0 && k->links.size() == d.links.size() &&
+        std::equal(d.links.begin(), d.links.end(), k->links.begin(), same_link))
+      return k;
+  if (kept.size() == 8) kept.erase(kept.begin());
+  kept.push_back(std::make_shared<const model::SerialDescription>(std::move(d)));
+  return kept.back();
+}
+
 /// The serial arm of plant.urdf (read here, relative to the scenario's folder) or plant.dh.
 void attach_arm(sim::Scenario& s, const YAML::Node& root, const Source& src) {
   auto& p = s.plant;
@@ -237,7 +265,7 @@ void attach_arm(sim::Scenario& s, const YAML::Node& root, const Source& src) {
   }
   check_arm(p, d, root, src);
   model::apply_drives_and_base(p, d);
-  p.arm = std::make_shared<const model::SerialDescription>(std::move(d));
+  p.arm = shared_arm(std::move(d));
   check_arm_finite(p, root, src);
 }
 

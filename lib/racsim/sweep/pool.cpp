@@ -107,7 +107,7 @@ struct Worker {
 }  // namespace
 
 std::vector<RunOutcome> run_pool(const std::vector<std::size_t>& indices, const JobFn& fn, const PoolOptions& opt) {
-  std::vector<RunOutcome> out(indices.size());
+  std::vector<RunOutcome> out(opt.keep ? indices.size() : 0);
   std::vector<Worker> workers;
   std::size_t next = 0;
   Progress pr;
@@ -125,11 +125,11 @@ std::vector<RunOutcome> run_pool(const std::vector<std::size_t>& indices, const 
     if (opt.on_progress) opt.on_progress(pr);
   };
   auto finish = [&](std::size_t slot, RunOutcome o) {
-    out[slot] = std::move(o);
     ++pr.done;
-    if (out[slot].status == RunStatus::failed || out[slot].status == RunStatus::timed_out) ++pr.failed;
-    if (out[slot].status == RunStatus::diverged) ++pr.diverged;
-    if (opt.on_done) opt.on_done(indices[slot], out[slot]);
+    if (o.status == RunStatus::failed || o.status == RunStatus::timed_out) ++pr.failed;
+    if (o.status == RunStatus::diverged) ++pr.diverged;
+    if (opt.on_done) opt.on_done(indices[slot], o);
+    if (opt.keep) out[slot] = std::move(o);
   };
   auto spawn = [&]() -> Worker {
     int to_child[2], from_child[2];

@@ -49,9 +49,12 @@ struct PoolOptions {
   double timeout = 0;  ///< s per job; 0 = none
   std::function<void(const Progress&)> on_progress;                   ///< after each change
   std::function<void(std::size_t, const RunOutcome&)> on_done;         ///< each result, as it arrives
+  /// false: the outcomes go to on_done only, and run_pool returns none (a sweep keeps its rows
+  /// itself: 600 bytes a run less, docs/scale.md).
+  bool keep = true;
 };
 
-/// Runs fn(i) for every i in `indices`; the outcomes in the same order.
+/// Runs fn(i) for every i in `indices`; the outcomes in the same order (none without opt.keep).
 std::vector<RunOutcome> run_pool(const std::vector<std::size_t>& indices, const JobFn& fn, const PoolOptions& opt);
 
 }  // namespace racsim::sweep

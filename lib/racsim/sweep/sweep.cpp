@@ -6,6 +6,7 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <optional>
 #include <thread>
 
 #include "racsim/analysis/analyze.h"
@@ -45,12 +46,45 @@ io::LoadOptions options_of(const SweepSpec& spec, std::size_t i) {
   return o;
 }
 
+/// The scenarios validate() loaded, by grid point, for the runs: a point is loaded once, to check
+/// it and to run it (the workers fork after validate() and inherit them). The first kKeptPoints of
+/// a sweep (about 24 KB each for the two-link arm: 25 MB at most); a run of a later point loads it
+/// again (docs/performance.md: 1.09 against 1.13 of the simulation's CPU for the ch. 4 case).
+constexpr std::size_t kKeptPoints = 1024;
+struct ValidatedPoints {
+  std::string text, source, grid;
+  std::vector<std::string> sets;
+  std::size_t seeds = 0;
+  double max_steps = 0, max_log_bytes = 0;
+  std::string keep_runs_dir;
+  std::vector<std::pair<std::size_t, sim::Scenario>> points;  // sorted by point
+  bool of(const SweepSpec& spec) const {
+    return spec.scenario_text == text && spec.source == source && spec.sets == sets && spec.seeds == seeds &&
+           spec.limits.max_steps == max_steps && spec.limits.max_log_bytes == max_log_bytes &&
+           spec.keep_runs_dir == keep_runs_dir && spec.grid.canonical() == grid;
+  }
+};
+ValidatedPoints& validated_points() {
+  static ValidatedPoints v;
+  return v;
+}
+
 /// Run i's scenario from the text parsed once per thread (io::ParsedScenario), for a point that
 /// validate() has checked (an error from here has no line and column: scenario_of's has).
 /// A seed ensemble's members differ in their seed only, and nothing a load derives reads
 /// noise.seed: the member of a point whose sibling this thread loaded last is that scenario with
 /// its own seed, without a load of its own (tested equal to a load).
 sim::Scenario validated_scenario_of(const SweepSpec& spec, std::size_t i) {
+  if (const ValidatedPoints& v = validated_points(); !v.points.empty() && v.of(spec)) {
+    const std::size_t p = point_of(spec, i);
+    const auto it = std::lower_bound(v.points.begin(), v.points.end(), p,
+                                     [](const auto& e, std::size_t q) { return e.first < q; });
+    if (it != v.points.end() && it->first == p) {
+      sim::Scenario s = it->second;
+      if (const auto o = options_of(spec, i); o.seed) s.noise.seed = *o.seed;  // a member's own
+      return s;
+    }
+  }
   thread_local std::unique_ptr<io::ParsedScenario> parsed;
   if (!parsed || parsed->text() != spec.scenario_text || parsed->source() != spec.source)
     parsed = std::make_unique<io::ParsedScenario>(spec.scenario_text, spec.source);
@@ -96,6 +130,7 @@ std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& all,
     std::exception_ptr error;
   };
   std::vector<Check> checks(indices.size());
+  std::vector<std::optional<sim::Scenario>> loaded(std::min(indices.size(), kKeptPoints));  // kept for the runs
   // The first position known to fail: every stripe checks all the points before it, none after.
   std::atomic<std::size_t> first_failure{indices.size()};
   const std::size_t n = std::clamp<std::size_t>(threads < 1 ? 1 : static_cast<std::size_t>(threads), 1,
@@ -114,6 +149,7 @@ std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& all,
         }
         c.warning = sim::stiffness_warning(s);
         c.joints = sim::joints(s);
+        if (k < loaded.size()) loaded[k] = std::move(s);
       } catch (...) {
         c.error = std::current_exception();
         std::size_t seen = first_failure.load();
@@ -127,6 +163,18 @@ std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& all,
   for (std::size_t t = 1; t < n; ++t) helpers.emplace_back(stripe, t);
   stripe(0);
   for (auto& h : helpers) h.join();
+
+  // Every point valid: the first ones' scenarios kept for their runs (run_point).
+  ValidatedPoints& kept = validated_points();
+  kept = ValidatedPoints{};
+  if (first_failure.load() == indices.size()) {
+    kept.text = spec.scenario_text, kept.source = spec.source, kept.grid = spec.grid.canonical(), kept.sets = spec.sets;
+    kept.seeds = spec.seeds, kept.max_steps = spec.limits.max_steps, kept.max_log_bytes = spec.limits.max_log_bytes;
+    kept.keep_runs_dir = spec.keep_runs_dir;
+    for (std::size_t k = 0; k < loaded.size(); ++k)
+      if (loaded[k]) kept.points.emplace_back(point_of(spec, indices[k]), std::move(*loaded[k]));
+    std::sort(kept.points.begin(), kept.points.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  }
 
   std::size_t warned = 0;
   std::string first;
@@ -344,6 +392,7 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt, RowColumns*
       [&](std::size_t k) { return csv_line(row_of(kept, k, t.joints), t.joints, t.margin); }, opt.on_warning);
   RowColumns fresh;
   PoolOptions pool = opt.pool;
+  pool.keep = false;
   auto user_done = pool.on_done;
   pool.on_done = [&](std::size_t i, const RunOutcome& o) {
     const SweepRow r{i, spec.grid.values(point_of(spec, i)), o};
