@@ -341,8 +341,6 @@ void write_summary(const std::string& target, const std::string& csv, const swee
   std::remove(sweep::journal_path(target).c_str());
 }
 
-void print_counts(const sweep::SweepTable& t, const std::string& out) { print_counts(t, sweep::tally(t), out); }
-
 void print_counts(const sweep::SweepTable& t, const sweep::Tally& y, const std::string& out) {
   const std::size_t* n = y.status;
   if (t.seeds) {

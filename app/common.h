@@ -130,7 +130,6 @@ void write_summary(const std::string& target, const std::string& csv, const swee
 void write_summary(const std::string& target, const std::string& csv, const sweep::SweepTable& head,
                    const sweep::RowColumns& rows);
 /// "N runs: ... completed, ... diverged, ... -> wrote" (and the points' P(diverged) over seeds).
-void print_counts(const sweep::SweepTable& t, const std::string& out);
 void print_counts(const sweep::SweepTable& t, const sweep::Tally& y, const std::string& out);
 
 }  // namespace racsim::app

@@ -175,10 +175,6 @@ std::string analysis(const analysis::Analysis& a, const std::string& output) {
   return finish(o);
 }
 
-std::string sweep(const sweep::SweepTable& t, const std::string& output, const std::string& csv) {
-  return sweep(t, sweep::tally(t), output, csv);
-}
-
 std::string sweep(const sweep::SweepTable& t, const sweep::Tally& y, const std::string& output, const std::string& csv) {
   const std::size_t* n = y.status;
   Json o;

@@ -49,7 +49,6 @@ std::string check(const sim::Scenario& s, const std::string& source, const std::
 /// racsim analyze: the verdict, λ*, the margin, ρ max, the exponents, ... (output: "" gives null).
 std::string analysis(const analysis::Analysis& a, const std::string& output);
 /// racsim sweep and merge: the runs' counts by status, the points over seeds, the outputs.
-std::string sweep(const sweep::SweepTable& t, const std::string& output, const std::string& csv);
 std::string sweep(const sweep::SweepTable& t, const sweep::Tally& y, const std::string& output, const std::string& csv);
 /// racsim sweep --dry-run: the runs checked of the shard and of the sweep.
 std::string dry_run(std::size_t checked, std::size_t total, const std::string& shard, const std::string& output);
