@@ -5,7 +5,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <sstream>
+
+#include <sys/stat.h>
 
 #include "racsim/core/error.h"
 #include "racsim/core/strings.h"
@@ -180,6 +183,66 @@ void check_arm_finite(const model::PlantConfig& p, const YAML::Node& root, const
   if (!arm.gravity_torque(q0).allFinite()) refuse("the gravity load at q = 0");
 }
 
+/// read_urdf(path), from a process-wide cache of the files read: a sweep reads its URDF once, in
+/// the parent before its workers fork (5.7 ms a read for the PUMA's, docs/performance.md), not at
+/// every point. A file is read again when its size, modification time or inode changed.
+model::SerialDescription cached_urdf(const std::string& path) {
+  struct Entry {
+    std::string path;
+    struct stat st;
+    model::SerialDescription d;
+  };
+  static std::mutex mutex;
+  static std::vector<Entry> cache;  // a handful of files at most
+  struct stat st {};
+  const bool known = ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+  auto same = [&](const struct stat& a) {
+    return a.st_size == st.st_size && a.st_ino == st.st_ino && a.st_dev == st.st_dev &&
+           a.st_mtim.tv_sec == st.st_mtim.tv_sec && a.st_mtim.tv_nsec == st.st_mtim.tv_nsec;
+  };
+  if (known) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& e : cache)
+      if (e.path == path && same(e.st)) return e.d;
+  }
+  std::vector<std::string> warnings;  // not reported by a load (racsim check lists them)
+  model::SerialDescription d = read_urdf(path, &warnings);
+  if (known) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    cache.erase(std::remove_if(cache.begin(), cache.end(), [&](const Entry& e) { return e.path == path; }), cache.end());
+    cache.push_back(Entry{path, st, d});
+  }
+  return d;
+}
+
+bool same_link(const model::SerialLink& a, const model::SerialLink& b) {
+  return a.joint == b.joint && a.name == b.name && a.prismatic == b.prismatic && a.RA == b.RA && a.pA == b.pA &&
+         a.RP == b.RP && a.pP == b.pP && a.offset == b.offset && a.m == b.m && a.c == b.c && a.Ic == b.Ic &&
+         a.Jm == b.Jm && a.G == b.G && a.B == b.B && a.Tc_pos == b.Tc_pos && a.Tc_neg == b.Tc_neg &&
+         a.damping == b.damping && a.friction == b.friction && a.lower == b.lower && a.upper == b.upper &&
+         a.velocity == b.velocity && a.effort == b.effort;
+}
+// same_link compares every member: a member added to SerialLink must be added there (or two arms
+// that differ in it would share one description, and its regressors' base set).
+static_assert(sizeof(model::SerialLink) == 496,  // x86-64, libstdc++
+              "SerialLink changed: update same_link");
+
+/// One description object for equal arms: the loads of a sweep's points share it, and with it
+/// the base parameter set its regressors find once per description object (a QR over a few
+/// hundred regressor rows: 2 ms for the PUMA, docs/performance.md). The last few are kept.
+std::shared_ptr<const model::SerialDescription> shared_arm(model::SerialDescription d) {
+  static std::mutex mutex;
+  static std::vector<std::shared_ptr<const model::SerialDescription>> kept;
+  const std::lock_guard<std::mutex> lock(mutex);
+  for (const auto& k : kept)
+    if (k->source == d.source && k->g0 == d.g0 && k->links.size() == d.links.size() &&
+        std::equal(d.links.begin(), d.links.end(), k->links.begin(), same_link))
+      return k;
+  if (kept.size() == 8) kept.erase(kept.begin());
+  kept.push_back(std::make_shared<const model::SerialDescription>(std::move(d)));
+  return kept.back();
+}
+
 /// The serial arm of plant.urdf (read here, relative to the scenario's folder) or plant.dh.
 void attach_arm(sim::Scenario& s, const YAML::Node& root, const Source& src) {
   auto& p = s.plant;
@@ -189,9 +252,8 @@ void attach_arm(sim::Scenario& s, const YAML::Node& root, const Source& src) {
     fs::path file(p.urdf);
     if (file.is_relative() && !src.file.empty() && src.file[0] != '<' && src.file[0] != '-')
       file = fs::path(src.file).parent_path() / file;
-    std::vector<std::string> warnings;
     try {
-      d = read_urdf(file.lexically_normal().string(), &warnings);
+      d = cached_urdf(file.lexically_normal().string());
     } catch (const InputError& e) {
       fail(node_at(root, {"plant", "urdf"}), "plant.urdf", src, e.what());
     }
@@ -203,7 +265,7 @@ void attach_arm(sim::Scenario& s, const YAML::Node& root, const Source& src) {
   }
   check_arm(p, d, root, src);
   model::apply_drives_and_base(p, d);
-  p.arm = std::make_shared<const model::SerialDescription>(std::move(d));
+  p.arm = shared_arm(std::move(d));
   check_arm_finite(p, root, src);
 }
 

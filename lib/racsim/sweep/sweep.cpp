@@ -6,6 +6,7 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <optional>
 #include <thread>
 
 #include "racsim/analysis/analyze.h"
@@ -45,13 +46,69 @@ io::LoadOptions options_of(const SweepSpec& spec, std::size_t i) {
   return o;
 }
 
-/// Run i's scenario from the text parsed once per thread (io::ParsedScenario): the points were
-/// loaded from the text itself, with their errors located, by validate() before any run.
+/// The scenarios validate() loaded, by grid point, for the runs: a point is loaded once, to check
+/// it and to run it (the workers fork after validate() and inherit them). The first kKeptPoints of
+/// a sweep (about 24 KB each for the two-link arm: 25 MB at most); a run of a later point loads it
+/// again (docs/performance.md: 1.09 against 1.13 of the simulation's CPU for the ch. 4 case).
+constexpr std::size_t kKeptPoints = 1024;
+struct ValidatedPoints {
+  std::string text, source, grid;
+  std::vector<std::string> sets;
+  std::size_t seeds = 0;
+  double max_steps = 0, max_log_bytes = 0;
+  std::string keep_runs_dir;
+  std::vector<std::pair<std::size_t, sim::Scenario>> points;  // sorted by point
+  bool of(const SweepSpec& spec) const {
+    return spec.scenario_text == text && spec.source == source && spec.sets == sets && spec.seeds == seeds &&
+           spec.limits.max_steps == max_steps && spec.limits.max_log_bytes == max_log_bytes &&
+           spec.keep_runs_dir == keep_runs_dir && spec.grid.canonical() == grid;
+  }
+};
+ValidatedPoints& validated_points() {
+  static ValidatedPoints v;
+  return v;
+}
+
+/// Run i's scenario from the text parsed once per thread (io::ParsedScenario), for a point that
+/// validate() has checked (an error from here has no line and column: scenario_of's has).
+/// A seed ensemble's members differ in their seed only, and nothing a load derives reads
+/// noise.seed: the member of a point whose sibling this thread loaded last is that scenario with
+/// its own seed, without a load of its own (tested equal to a load).
 sim::Scenario validated_scenario_of(const SweepSpec& spec, std::size_t i) {
+  if (const ValidatedPoints& v = validated_points(); !v.points.empty() && v.of(spec)) {
+    const std::size_t p = point_of(spec, i);
+    const auto it = std::lower_bound(v.points.begin(), v.points.end(), p,
+                                     [](const auto& e, std::size_t q) { return e.first < q; });
+    if (it != v.points.end() && it->first == p) {
+      sim::Scenario s = it->second;
+      if (const auto o = options_of(spec, i); o.seed) s.noise.seed = *o.seed;  // a member's own
+      return s;
+    }
+  }
   thread_local std::unique_ptr<io::ParsedScenario> parsed;
   if (!parsed || parsed->text() != spec.scenario_text || parsed->source() != spec.source)
     parsed = std::make_unique<io::ParsedScenario>(spec.scenario_text, spec.source);
-  return parsed->load(options_of(spec, i));
+  io::LoadOptions o = options_of(spec, i);
+  if (!spec.seeds || !o.seed) return parsed->load(o);
+  struct Last {
+    std::string text, source;
+    std::vector<std::string> sets;
+    double max_steps = 0, max_log_bytes = 0;
+    sim::Scenario s;
+  };
+  thread_local std::unique_ptr<Last> last;
+  const std::uint64_t seed = *o.seed;
+  if (!last || last->text != spec.scenario_text || last->source != spec.source || last->sets != o.sets ||
+      last->max_steps != o.limits->max_steps || last->max_log_bytes != o.limits->max_log_bytes) {
+    auto fresh = std::make_unique<Last>();
+    fresh->s = parsed->load(o);
+    fresh->text = spec.scenario_text, fresh->source = spec.source, fresh->sets = o.sets;
+    fresh->max_steps = o.limits->max_steps, fresh->max_log_bytes = o.limits->max_log_bytes;
+    last = std::move(fresh);
+  }
+  sim::Scenario s = last->s;
+  s.noise.seed = seed;
+  return s;
 }
 }  // namespace
 
@@ -73,6 +130,7 @@ std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& all,
     std::exception_ptr error;
   };
   std::vector<Check> checks(indices.size());
+  std::vector<std::optional<sim::Scenario>> loaded(std::min(indices.size(), kKeptPoints));  // kept for the runs
   // The first position known to fail: every stripe checks all the points before it, none after.
   std::atomic<std::size_t> first_failure{indices.size()};
   const std::size_t n = std::clamp<std::size_t>(threads < 1 ? 1 : static_cast<std::size_t>(threads), 1,
@@ -81,9 +139,17 @@ std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& all,
     for (std::size_t k = first; k < first_failure.load(); k += n) {
       Check& c = checks[k];
       try {
-        const sim::Scenario s = scenario_of(spec, indices[k]);
+        // The text parsed once per thread; a point that fails is loaded again from the text
+        // itself, whose error (file, line, column, key path) is the one reported.
+        sim::Scenario s;
+        try {
+          s = validated_scenario_of(spec, indices[k]);
+        } catch (const InputError&) {
+          s = scenario_of(spec, indices[k]);
+        }
         c.warning = sim::stiffness_warning(s);
         c.joints = sim::joints(s);
+        if (k < loaded.size()) loaded[k] = std::move(s);
       } catch (...) {
         c.error = std::current_exception();
         std::size_t seen = first_failure.load();
@@ -97,6 +163,18 @@ std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& all,
   for (std::size_t t = 1; t < n; ++t) helpers.emplace_back(stripe, t);
   stripe(0);
   for (auto& h : helpers) h.join();
+
+  // Every point valid: the first ones' scenarios kept for their runs (run_point).
+  ValidatedPoints& kept = validated_points();
+  kept = ValidatedPoints{};
+  if (first_failure.load() == indices.size()) {
+    kept.text = spec.scenario_text, kept.source = spec.source, kept.grid = spec.grid.canonical(), kept.sets = spec.sets;
+    kept.seeds = spec.seeds, kept.max_steps = spec.limits.max_steps, kept.max_log_bytes = spec.limits.max_log_bytes;
+    kept.keep_runs_dir = spec.keep_runs_dir;
+    for (std::size_t k = 0; k < loaded.size(); ++k)
+      if (loaded[k]) kept.points.emplace_back(point_of(spec, indices[k]), std::move(*loaded[k]));
+    std::sort(kept.points.begin(), kept.points.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  }
 
   std::size_t warned = 0;
   std::string first;
@@ -200,7 +278,6 @@ std::string sweep_id(const SweepSpec& spec) {
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <map>
 
 #include "racsim/io/output_file.h"
 
@@ -212,8 +289,13 @@ std::string journal_path(const std::string& out) { return out + ".journal.csv"; 
 
 JournalAppender::JournalAppender(std::string path, const std::string& head,
                                  std::function<void(const std::string&)> on_warning)
+    : JournalAppender(std::move(path), head, 0, {}, std::move(on_warning)) {}
+
+JournalAppender::JournalAppender(std::string path, const std::string& head, std::size_t n,
+                                 const std::function<std::string(std::size_t)>& line,
+                                 std::function<void(const std::string&)> on_warning)
     : path_(std::move(path)), on_warning_(std::move(on_warning)) {
-  io::write_file_atomically(path_, head);  // a failure keeps the old journal
+  write_lines_atomically(path_, head, n, line);  // a failure keeps the old journal
   fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
   if (fd_ < 0) io::throw_output_error("cannot append to " + path_, errno);
 }
@@ -237,7 +319,7 @@ void JournalAppender::append(const std::string& row) {
   }
 }
 
-SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
+SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt, RowColumns* rows) {
   SweepTable t;
   t.id = sweep_id(spec);
   t.version = version();
@@ -258,74 +340,149 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
     if (sim::plant_kind(base.plant.type).siso) t.e_unit = "m", t.u_unit = "N";  // the mass-spring-damper's y, u
   }
   const auto mine = shard_indices(t.total, opt.shard_i, opt.shard_n);
-  if (const std::string w = validate(spec, mine, opt.pool.jobs); !w.empty() && opt.on_warning) opt.on_warning(w);
+  auto is_mine = [&](std::size_t i) {
+    return i % static_cast<std::size_t>(opt.shard_n) == static_cast<std::size_t>(opt.shard_i - 1);
+  };
+  auto by_index = [](const RowColumns& c) {
+    std::vector<std::size_t> order(c.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return c.index[a] < c.index[b]; });
+    return order;
+  };
 
-  // Rows already done (resume): from the finished summary, else from the journal.
-  std::map<std::size_t, SweepRow> done;
+  // Rows already done (resume): from the finished summary, then from the journal (a run's later
+  // row wins), as columns sorted by index.
+  RowColumns kept;
   const std::string journal = journal_path(opt.out);
   if (opt.resume) {
-    std::vector<SweepRow> prior;
     if (std::ifstream(opt.out).good()) {
-      const SweepTable old = read_table_h5(opt.out, t.total);
+      RowColumns old_rows;
+      const SweepTable old = read_table_h5(opt.out, t.total, &old_rows);
       if (old.id != t.id)
         throw InputError("--resume: " + opt.out + " holds another sweep (id " + old.id + ", this one " + t.id + ")");
       if (old.total != t.total || old.joints != t.joints || old.paths != t.paths || old.seeds != t.seeds ||
           old.margin != t.margin)
         throw InputError("--resume: " + opt.out + ": its total_runs, joints, paths or seeds are not this sweep's "
                          "(a file of this sweep's id that was not written by it)");
-      prior = old.rows;
+      append_rows(kept, std::move(old_rows));
     }
-    for (auto& r : read_csv_rows(journal, t.paths.size(), t.joints, t.margin)) prior.push_back(std::move(r));
-    for (auto& r : prior)
-      if (r.index < t.total && (r.outcome.status == RunStatus::completed || r.outcome.status == RunStatus::diverged))
-        done[r.index] = std::move(r);
+    for_each_csv_row(journal, t.paths.size(), t.joints, t.margin, [&](SweepRow&& r) { append_row(kept, r, t.joints); });
+    std::vector<std::size_t> last;
+    for (const std::size_t k : by_index(kept)) {
+      if (kept.index[k] >= t.total || (kept.status[k] != RunStatus::completed && kept.status[k] != RunStatus::diverged))
+        continue;
+      if (!last.empty() && kept.index[last.back()] == kept.index[k]) last.back() = k;
+      else last.push_back(k);
+    }
+    select_rows(kept, last);
   }
   std::vector<std::size_t> todo;
-  for (auto i : mine)
-    if (!done.count(i)) todo.push_back(i);
+  std::size_t next_kept = 0;
+  for (const auto i : mine) {
+    while (next_kept < kept.size() && kept.index[next_kept] < i) ++next_kept;
+    if (next_kept == kept.size() || kept.index[next_kept] != i) todo.push_back(i);
+  }
+  // The runs to do, checked before the first of them; a resume's finished runs were checked by
+  // the sweep that ran them (of the same sweep id: text, sets, grid and seed).
+  if (const std::string w = validate(spec, todo, opt.pool.jobs); !w.empty() && opt.on_warning) opt.on_warning(w);
 
   // The journal: the rows kept, then every finished row appended as it comes.
-  std::string head = csv_header(t.paths, t.joints, t.margin) + "\n";
-  for (const auto& [i, r] : done) head += csv_line(r, t.joints, t.margin) + "\n";
-  JournalAppender appender(journal, head, opt.on_warning);
+  JournalAppender appender(
+      journal, csv_header(t.paths, t.joints, t.margin) + "\n", kept.size(),
+      [&](std::size_t k) { return csv_line(row_of(kept, k, t.joints), t.joints, t.margin); }, opt.on_warning);
+  RowColumns fresh;
   PoolOptions pool = opt.pool;
+  pool.keep = false;
   auto user_done = pool.on_done;
   pool.on_done = [&](std::size_t i, const RunOutcome& o) {
-    SweepRow r{i, spec.grid.values(point_of(spec, i)), o};
+    const SweepRow r{i, spec.grid.values(point_of(spec, i)), o};
     appender.append(csv_line(r, t.joints, t.margin));
-    done[i] = std::move(r);
+    append_row(fresh, r, t.joints);
     if (user_done) user_done(i, o);
   };
   const JobFn job = opt.job ? opt.job : JobFn([&spec](std::size_t i) { return run_point(spec, i); });
   run_pool(todo, job, pool);
-  for (auto i : mine) t.rows.push_back(done.at(i));
+  // This shard's rows: the kept ones of its runs and the fresh ones, by index.
+  std::vector<std::size_t> own;
+  for (std::size_t k = 0; k < kept.size(); ++k)
+    if (is_mine(kept.index[k])) own.push_back(k);
+  select_rows(kept, own);
+  append_rows(kept, std::move(fresh));
+  if (kept.metrics.empty()) {  // no rows: still one column per metric
+    const sim::Metrics m(t.joints);
+    sim::for_each_metric(m, [&](const char*, int, bool, const char*, const double*) { kept.metrics.emplace_back(); });
+  }
+  kept.values.resize(t.paths.size());
+  select_rows(kept, by_index(kept));
+  *rows = std::move(kept);
   return t;
 }
 
-SweepTable merge_tables(const std::vector<SweepTable>& shards, std::vector<std::size_t>* missing) {
-  if (shards.empty()) throw InputError("merge: no shards given");
-  SweepTable m = shards.front();
-  m.rows.clear();
-  m.shard = "1/1";
-  std::map<std::size_t, SweepRow> rows;
-  for (const auto& s : shards) {
-    if (s.id != m.id)
-      throw InputError("merge: shard " + s.shard + " belongs to another sweep (id " + s.id + ", the first is " + m.id + ")");
-    if (s.total != m.total || s.joints != m.joints || s.paths != m.paths || s.seeds != m.seeds || s.margin != m.margin)
-      throw InputError("merge: shard " + s.shard + " has the sweep's id but not its total_runs, joints, paths or seeds "
-                       "(a file that racsim did not write so)");
-    for (const auto& r : s.rows) {
-      auto [it, fresh] = rows.emplace(r.index, r);
-      if (!fresh && csv_line(it->second, m.joints, m.margin) != csv_line(r, m.joints, m.margin))
-        throw InputError("merge: run " + std::to_string(r.index) + " appears in two shards with different results");
-    }
+SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
+  RowColumns c;
+  SweepTable t = execute(spec, opt, &c);
+  t.rows.reserve(c.size());
+  for (std::size_t k = 0; k < c.size(); ++k) t.rows.push_back(row_of(c, k, t.joints));
+  return t;
+}
+
+void Merger::add(const SweepTable& s, RowColumns rows) {
+  if (!any_) {
+    head_ = s;
+    head_.rows.clear();
+    head_.shard = "1/1";
+    any_ = true;
   }
-  for (auto& [i, r] : rows) m.rows.push_back(std::move(r));
+  const SweepTable& m = head_;
+  if (s.id != m.id)
+    throw InputError("merge: shard " + s.shard + " belongs to another sweep (id " + s.id + ", the first is " + m.id + ")");
+  if (s.total != m.total || s.joints != m.joints || s.paths != m.paths || s.seeds != m.seeds || s.margin != m.margin)
+    throw InputError("merge: shard " + s.shard + " has the sweep's id but not its total_runs, joints, paths or seeds "
+                     "(a file that racsim did not write so)");
+  append_rows(rows_, std::move(rows));
+}
+
+SweepTable Merger::finish(RowColumns* rows, std::vector<std::size_t>* missing) {
+  if (!any_) throw InputError("merge: no shards given");
+  RowColumns& c = rows_;
+  const SweepTable& m = head_;
+  // In index order (a run in two shards: in the order of the shards), each run once.
+  std::vector<std::size_t> order(c.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return c.index[a] < c.index[b]; });
+  std::vector<std::size_t> keep;
+  keep.reserve(order.size());
+  for (const auto k : order) {
+    if (!keep.empty() && c.index[keep.back()] == c.index[k]) {
+      if (csv_line(row_of(c, keep.back(), m.joints), m.joints, m.margin) != csv_line(row_of(c, k, m.joints), m.joints, m.margin))
+        throw InputError("merge: run " + std::to_string(c.index[k]) + " appears in two shards with different results");
+      continue;
+    }
+    keep.push_back(k);
+  }
+  order.clear();
+  order.shrink_to_fit();
+  select_rows(c, keep);
   if (missing) {
     missing->clear();
-    for (std::size_t i = 0; i < m.total; ++i)
-      if (!rows.count(i)) missing->push_back(i);
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < m.total; ++i) {
+      if (k < c.size() && c.index[k] == i) ++k;
+      else missing->push_back(i);
+    }
   }
+  *rows = std::move(c);
+  c = RowColumns{};
+  return m;
+}
+
+SweepTable merge_tables(const std::vector<SweepTable>& shards, std::vector<std::size_t>* missing) {
+  Merger merger;
+  for (const auto& s : shards) merger.add(s, columns_of(s));
+  RowColumns c;
+  SweepTable m = merger.finish(&c, missing);
+  m.rows.reserve(c.size());
+  for (std::size_t k = 0; k < c.size(); ++k) m.rows.push_back(row_of(c, k, m.joints));
   return m;
 }
 

@@ -75,6 +75,28 @@ struct SweepTable {
   std::vector<SweepRow> rows;      ///< sorted by index
 };
 
+/// A table's rows as columns, the form of the summary's datasets: about 250 bytes a row for two
+/// joints and three swept keys, where a SweepRow takes some 800 (its metrics have room for
+/// kMaxJoints), so that a merge of 10^6 rows fits in well under 1 GiB (docs/scale.md).
+struct RowColumns {
+  std::vector<std::uint64_t> index, seed;
+  std::vector<RunStatus> status;
+  std::vector<std::string> reason;
+  std::vector<double> diverged_time;                  ///< as the row's outcome has it
+  std::vector<double> wall_time, lambda_star, resolution, rho_max;
+  std::vector<std::vector<double>> metrics;           ///< per metric in table order, rows x width (NaN: failed)
+  std::vector<std::vector<std::string>> values;       ///< per swept key
+  std::size_t size() const { return index.size(); }
+};
+/// The rows of t as columns (t.joints wide), and back.
+RowColumns columns_of(const SweepTable& t);
+/// Appends one row (its metrics `joints` wide), or all the rows of `from` (which is left empty).
+void append_row(RowColumns& c, const SweepRow& r, int joints);
+void append_rows(RowColumns& c, RowColumns&& from);
+SweepRow row_of(const RowColumns& c, std::size_t k, int joints);
+/// Keeps the rows at the positions `order`, in that order (one column copied at a time).
+void select_rows(RowColumns& c, const std::vector<std::size_t>& order);
+
 /// The rows of t as the column datasets of a new group `name` under the HDF5 object `parent`
 /// (an hid_t): the layout of a sweep summary's /runs (docs/sweeps.md).
 void write_rows_h5(std::int64_t parent, const char* name, const SweepTable& t);
@@ -86,9 +108,21 @@ inline std::size_t point_of(const SweepTable& t, const SweepRow& r) { return t.s
 /// gets each point's first row (its values).
 std::vector<sim::EnsembleStats> point_stats(const SweepTable& t, std::vector<const SweepRow*>* first_rows = nullptr);
 
+/// What a table's summary line states: its rows, by status (completed, diverged, failed,
+/// timed_out), and with seeds each point's statistics.
+struct Tally {
+  std::size_t rows = 0;
+  std::size_t status[4] = {0, 0, 0, 0};
+  std::vector<sim::EnsembleStats> points;
+};
+Tally tally(const SweepTable& t);
+Tally tally(const SweepTable& head, const RowColumns& rows);
+
 /// HDF5 summary (layout in docs/sweeps.md), written to a temporary name and renamed.
 /// With seeds, /points holds one row of ensemble statistics per grid point in the table.
 void write_table_h5(const std::string& path, const SweepTable& t);
+/// The same of the table `head` (its rows unused) with the rows `rows`, sorted by index.
+void write_table_h5(const std::string& path, const SweepTable& head, const RowColumns& rows);
 /// Reads a summary (or a shard) written by write_table_h5, as hostile data: every object checked
 /// before it is read (io::H5Reader); total_runs at most max_runs. InputError names the file and
 /// the object.
@@ -106,6 +140,7 @@ struct CsvColumn {
 /// e_unit and inputs in u_unit.
 std::vector<CsvColumn> csv_columns(const std::vector<std::string>& paths, int joints, bool margin = false,
                                    const std::string& e_unit = "rad", const std::string& u_unit = "N*m");
+void write_table_csv(const std::string& path, const SweepTable& head, const RowColumns& rows);
 /// Journal: the CSV lines of finished runs, appended and flushed one by one,
 /// so an interrupted sweep can be resumed.
 /// With `margin`, three more columns at the end: lambda_star, resolution, rho_max.
@@ -114,6 +149,13 @@ std::string csv_header(const std::vector<std::string>& paths, int joints, bool m
 std::string csv_line(const SweepRow& r, int joints, bool margin = false);
 /// Rows of a CSV summary or journal (lines that do not parse are skipped: an interrupted write).
 std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths, int joints, bool margin = false);
+/// The same, each row handed to `each` as it is read (a journal of 10^6 rows).
+void for_each_csv_row(const std::string& path, std::size_t n_paths, int joints, bool margin,
+                      const std::function<void(SweepRow&&)>& each);
+/// `head`, then line(0) .. line(n - 1) each with a newline, written to a temporary file in pieces
+/// of about 1 MiB and renamed onto `path` (io::AtomicFile).
+void write_lines_atomically(const std::string& path, const std::string& head, std::size_t n,
+                            const std::function<std::string(std::size_t)>& line);
 
 }  // namespace racsim::sweep
 
@@ -133,6 +175,9 @@ struct ExecuteOptions {
 /// index. The caller writes it (write_table_h5, write_table_csv) and then
 /// removes the journal.
 SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt);
+/// The same, the rows as columns in `rows` (the table's rows left empty): a sweep of 10^6 runs
+/// holds about 250 bytes a run (docs/scale.md).
+SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt, RowColumns* rows);
 
 /// The journal file of a sweep written to `out`.
 std::string journal_path(const std::string& out);
@@ -144,6 +189,9 @@ std::string journal_path(const std::string& out);
 class JournalAppender {
  public:
   JournalAppender(std::string path, const std::string& head, std::function<void(const std::string&)> on_warning);
+  /// The same with head followed by the lines line(0) .. line(n - 1), written in pieces.
+  JournalAppender(std::string path, const std::string& head, std::size_t n,
+                  const std::function<std::string(std::size_t)>& line, std::function<void(const std::string&)> on_warning);
   ~JournalAppender();
   JournalAppender(const JournalAppender&) = delete;
   JournalAppender& operator=(const JournalAppender&) = delete;
@@ -160,5 +208,25 @@ class JournalAppender {
 /// Joins shards of one sweep: refuses different sweep ids and runs that appear
 /// twice with different results; `missing` gets the indices no shard has.
 SweepTable merge_tables(const std::vector<SweepTable>& shards, std::vector<std::size_t>* missing);
+
+/// The same, one shard at a time, as columns (racsim merge of 1000 shards of 1000 runs: the rows
+/// of one shard as SweepRows at once, the merged ones as columns).
+class Merger {
+ public:
+  /// Adds a shard: `head` its table (rows unused), `rows` its rows. Throws InputError for a shard
+  /// of another sweep.
+  void add(const SweepTable& head, RowColumns rows);
+  /// The merged table (rows empty) and its rows sorted by index; throws InputError for a run
+  /// that two shards hold with different results; `missing` as merge_tables'.
+  SweepTable finish(RowColumns* rows, std::vector<std::size_t>* missing);
+
+ private:
+  SweepTable head_;
+  bool any_ = false;
+  RowColumns rows_;
+};
+
+/// Reads a summary (or a shard) as read_table_h5 does, its rows as columns in `rows`.
+SweepTable read_table_h5(const std::string& path, std::size_t max_runs, RowColumns* rows);
 
 }  // namespace racsim::sweep
