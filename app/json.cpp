@@ -175,11 +175,10 @@ std::string analysis(const analysis::Analysis& a, const std::string& output) {
   return finish(o);
 }
 
-std::string sweep(const sweep::SweepTable& t, const std::string& output, const std::string& csv) {
-  std::size_t n[4] = {0, 0, 0, 0};
-  for (const auto& r : t.rows) ++n[static_cast<int>(r.outcome.status)];
+std::string sweep(const sweep::SweepTable& t, const sweep::Tally& y, const std::string& output, const std::string& csv) {
+  const std::size_t* n = y.status;
   Json o;
-  o["runs"] = t.rows.size();
+  o["runs"] = y.rows;
   o["completed"] = n[0];
   o["diverged"] = n[1];
   o["failed"] = n[2];
@@ -190,7 +189,7 @@ std::string sweep(const sweep::SweepTable& t, const std::string& output, const s
   o["seeds"] = t.seeds;
   if (t.seeds) {  // P(diverged) per point: its range, as the text line gives it
     double lo = HUGE_VAL, hi = -HUGE_VAL;
-    const auto st = sweep::point_stats(t);
+    const auto& st = y.points;
     for (const auto& p : st)
       if (!std::isnan(p.p_diverged)) lo = std::min(lo, p.p_diverged), hi = std::max(hi, p.p_diverged);
     o["points"] = st.size();
@@ -201,6 +200,28 @@ std::string sweep(const sweep::SweepTable& t, const std::string& output, const s
   o["output"] = output;
   o["csv"] = csv;
   return finish(o);
+}
+
+std::string csv_metadata(const sweep::SweepTable& t, const std::string& csv_name) {
+  Json o;
+  o["@context"] = "http://www.w3.org/ns/csvw";
+  o["url"] = csv_name;
+  o["dc:title"] = "racsim sweep summary, one row per run";
+  o["dc:source"] = t.source;
+  o["dc:identifier"] = t.id;  // the sweep id, as the HDF5 summary's sweep_id
+  o["dialect"] = {{"header", true}};
+  Json cols = Json::array();
+  for (const auto& c : sweep::csv_columns(t.paths, t.joints, t.margin, t.e_unit, t.u_unit)) {
+    Json col;
+    col["titles"] = c.name;
+    col["dc:description"] = c.description;
+    if (!c.datatype.empty()) col["datatype"] = c.datatype;
+    if (!c.units.empty()) col["schema:unitText"] = c.units;  // a UDUNITS-2 string, as the HDF5 units
+    cols.push_back(std::move(col));
+  }
+  o["tableSchema"] = {{"columns", std::move(cols)}};
+  o["racsim_version"] = t.version.empty() ? version() : t.version;
+  return o.dump(1, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
 std::string dry_run(std::size_t checked, std::size_t total, const std::string& shard, const std::string& output) {
@@ -308,10 +329,19 @@ std::string ablate(const design::AblateSpec& spec, const design::AblateResult& r
       r.erase("status");
       o.update(r);
     }
-    o["controller_time"] = std::isnan(v.time.median)
-                               ? Json(nullptr)
-                               : Json{{"median", number(v.time.median)}, {"min", number(v.time.min)},
-                                      {"max", number(v.time.max)}, {"units", "s per control step"}};
+    // The timing (design/ablate.h): an unresolved difference is null (NaN), never a number below
+    // the resolution; "resolved" says which.
+    const auto& t = v.time;
+    o["timing"] = std::isnan(t.run_median)
+                      ? Json(nullptr)
+                      : Json{{"run_per_step", number(t.run_median)},
+                             {"saved_per_step", {{"median", number(t.saved_median)},
+                                                 {"lo", number(t.saved_lo)},
+                                                 {"hi", number(t.saved_hi)}}},
+                             {"resolved", t.resolved},
+                             {"resolution", number(t.resolution)},
+                             {"repeats", t.repeats},
+                             {"units", "s of CPU time per control step"}};
     return o;
   };
   Json o;

@@ -20,6 +20,7 @@ struct Analysis;
 namespace racsim::sweep {
 struct SweepSpec;
 struct SweepTable;
+struct Tally;
 struct BoundSpec;
 struct BoundRow;
 struct PredictRow;
@@ -33,6 +34,11 @@ struct AblateResult;
 
 namespace racsim::app::json {
 
+/// The CSVW metadata of a CSV summary (the sidecar <csv>-metadata.json, W3C "CSV on the Web"):
+/// each column's title, description, datatype and unit (schema:unitText, a UDUNITS-2 string as the
+/// HDF5 summary's `units`); csv_name is the CSV's file name, relative to the sidecar. Indented,
+/// for people, with its newline.
+std::string csv_metadata(const sweep::SweepTable& t, const std::string& csv_name);
 /// racsim run: status, divergence, every metric, steps, seed, scenario, output, expect (null
 /// without an expect: section, else passed and the failed statements), source.
 std::string run(const sim::Scenario& s, const sim::RunResult& r, const std::vector<std::string>& fails,
@@ -48,7 +54,7 @@ std::string check(const sim::Scenario& s, const std::string& source, const std::
 /// racsim analyze: the verdict, λ*, the margin, ρ max, the exponents, ... (output: "" gives null).
 std::string analysis(const analysis::Analysis& a, const std::string& output);
 /// racsim sweep and merge: the runs' counts by status, the points over seeds, the outputs.
-std::string sweep(const sweep::SweepTable& t, const std::string& output, const std::string& csv);
+std::string sweep(const sweep::SweepTable& t, const sweep::Tally& y, const std::string& output, const std::string& csv);
 /// racsim sweep --dry-run: the runs checked of the shard and of the sweep.
 std::string dry_run(std::size_t checked, std::size_t total, const std::string& shard, const std::string& output);
 /// racsim bound: the searched keys and grid, one object per grid point (measured, and

@@ -27,3 +27,9 @@ endif()
 add_executable(racsim_bench_floor bench_floor.cpp floor_two_link.cpp)
 target_link_libraries(racsim_bench_floor PRIVATE racsim_lib)
 set_target_properties(racsim_bench_floor PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# A sweep point's CPU against its in-process simulation (bench/sweep_point.cpp; docs/performance.md).
+add_executable(racsim_sweep_point sweep_point.cpp)
+target_link_libraries(racsim_sweep_point PRIVATE racsim_lib)
+target_compile_definitions(racsim_sweep_point PRIVATE RACSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+set_target_properties(racsim_sweep_point PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

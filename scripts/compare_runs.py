@@ -8,7 +8,8 @@ estimate is itself a rounding-level quantity).
 
 Prints, per file, the largest absolute difference over every dataset, and the largest relative
 to its dataset's largest magnitude, with the dataset where each occurs, then the largest over all files. Attributes are not compared (the
-version differs between two builds); the metrics group's attributes are.
+version differs between two builds); the metrics are (datasets of /metrics, or the attributes of
+files of racsim up to 0.1.0+8645def).
 """
 import os
 import sys
@@ -20,10 +21,10 @@ import numpy as np
 def datasets(f):
     out = {}
     f.visititems(lambda name, obj: out.__setitem__(name, obj[()]) if isinstance(obj, h5py.Dataset) else None)
-    if "metrics" in f:
+    if "metrics" in f:  # files of racsim up to 0.1.0+8645def: the metrics as attributes, named as the datasets now
         for k, v in f["metrics"].attrs.items():
             if np.asarray(v).dtype.kind == "f":
-                out["metrics@" + k] = np.asarray(v)
+                out["metrics/" + k] = np.asarray(v)
     return out
 
 
@@ -37,6 +38,10 @@ def compare(a_path, b_path, skip=None):
         worst_abs, worst_rel, where_abs, where_rel, identical = 0.0, 0.0, "", "", True
         for k in a:
             if skip and skip in k:
+                continue
+            if np.asarray(a[k]).dtype.kind not in "fiub" or np.asarray(b[k]).dtype.kind not in "fiub":
+                if not np.array_equal(np.asarray(a[k]), np.asarray(b[k])):  # column names, labels: equal or not
+                    return None, "%s: the texts differ" % k
                 continue
             x, y = np.atleast_1d(np.asarray(a[k], dtype=float)), np.atleast_1d(np.asarray(b[k], dtype=float))
             if x.shape != y.shape:

@@ -51,6 +51,11 @@ add_test(NAME plot_run_script_six_joints
           sh ${CMAKE_CURRENT_BINARY_DIR} $<TARGET_FILE:racsim>
           ${CMAKE_SOURCE_DIR}/scenarios/serial/puma560_slotine_li.yaml ${CMAKE_SOURCE_DIR}/scripts/plot_run.py)
 
+# Every committed figure is current (issue 21): its scripts and data are those scripts/make_figures.sh
+# drew it from (docs/figures/MANIFEST, scripts/figure_manifest.py). A script or data file changed
+# without the figure fails, naming the figure and the command that regenerates it.
+add_test(NAME figures_are_current COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/figure_manifest.py --check)
+
 # The hostile-input corpus (tests/hostile, docs/reliability.md): every case exits as stated,
 # says what it should, where, and writes nothing. Two shards run side by side.
 foreach(shard 1 2)
@@ -115,6 +120,13 @@ add_test(NAME slurm_single_node
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_single_node.sh $<TARGET_FILE:racsim>
                  ${CMAKE_SOURCE_DIR}/scenarios/thesis/ch3_slotine_dual_zero_P5.yaml ${CMAKE_SOURCE_DIR}/scripts/slurm_sweep.sh)
 set_tests_properties(slurm_single_node PROPERTIES RUN_SERIAL TRUE TIMEOUT 300)
+# The same at 100 array tasks (two runs each) and their merge: the largest array this 2-core
+# machine runs in reasonable time (docs/scale.md).
+add_test(NAME slurm_single_node_100_tasks
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_single_node.sh $<TARGET_FILE:racsim>
+                 ${CMAKE_SOURCE_DIR}/scenarios/thesis/ch3_slotine_dual_zero_P5.yaml ${CMAKE_SOURCE_DIR}/scripts/slurm_sweep.sh
+                 0-99 "lin(15,25,40)")
+set_tests_properties(slurm_single_node_100_tasks PROPERTIES RUN_SERIAL TRUE TIMEOUT 900)
 # cmake --install, find_package(racsim) from another project, and the .deb from cpack.
 add_test(NAME install_and_package
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_package.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})

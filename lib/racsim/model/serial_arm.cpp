@@ -90,33 +90,47 @@ Matrix3d skew(const Vector3d& a) {
   accr = to_child(R, p, accr) + S * a + cross(velr, S * qd);
 }
 
-// x = M⁻¹ b for a symmetric positive definite M, by Cholesky M = L L^T (small n: written out).
-void cholesky_solve(JMat& M, const JVec& b, JVec& x) {
-  const int n = static_cast<int>(M.rows());
+// x = M⁻¹ b with the factor cholesky_solve left in M and inv: L y = b, then L^T x = y.
+template <int N>
+void cholesky_substitute(const double* M, int ld, int n_runtime, const double* inv, const double* b, double* x) {
+  const int n = N > 0 ? N : n_runtime;
+  auto at = [M, ld](int i, int j) { return M[i + j * ld]; };
+  for (int i = 0; i < n; ++i) x[i] = b[i];
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < i; ++k) x[i] -= at(i, k) * x[k];
+    x[i] *= inv[i];
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    for (int k = i + 1; k < n; ++k) x[i] -= at(k, i) * x[k];
+    x[i] *= inv[i];
+  }
+}
+
+// x = M⁻¹ b for a symmetric positive definite M (column-major, leading dimension ld), by
+// Cholesky M = L L^T, L left in M's lower triangle and the inverses of its diagonal in inv (the
+// solves multiply by them: one division per joint, not one per entry). N: the joint count fixed
+// at compile time (the loops unrolled), or 0 for n. Not positive definite: x and inv are NaN.
+template <int N>
+void cholesky_solve(double* M, int ld, int n_runtime, const double* b, double* x, double* inv) {
+  const int n = N > 0 ? N : n_runtime;
+  auto at = [M, ld](int i, int j) -> double& { return M[i + j * ld]; };
   for (int j = 0; j < n; ++j) {  // L in the lower triangle of M
-    double d = M(j, j);
-    for (int k = 0; k < j; ++k) d -= M(j, k) * M(j, k);
+    double d = at(j, j);
+    for (int k = 0; k < j; ++k) d -= at(j, k) * at(j, k);
     if (!(d > 0)) {  // not positive definite
-      x.setConstant(n, std::numeric_limits<double>::quiet_NaN());
+      for (int i = 0; i < n; ++i) x[i] = inv[i] = std::numeric_limits<double>::quiet_NaN();
       return;
     }
     const double l = std::sqrt(d);
-    M(j, j) = l;
+    at(j, j) = l;
+    inv[j] = 1.0 / l;
     for (int i = j + 1; i < n; ++i) {
-      double s = M(i, j);
-      for (int k = 0; k < j; ++k) s -= M(i, k) * M(j, k);
-      M(i, j) = s / l;
+      double s = at(i, j);
+      for (int k = 0; k < j; ++k) s -= at(i, k) * at(j, k);
+      at(i, j) = s * inv[j];
     }
   }
-  x = b;
-  for (int i = 0; i < n; ++i) {  // L y = b
-    for (int k = 0; k < i; ++k) x(i) -= M(i, k) * x(k);
-    x(i) /= M(i, i);
-  }
-  for (int i = n - 1; i >= 0; --i) {  // L^T x = y
-    for (int k = i + 1; k < n; ++k) x(i) -= M(k, i) * x(k);
-    x(i) /= M(i, i);
-  }
+  cholesky_substitute<N>(M, ld, n, inv, b, x);
 }
 
 }  // namespace
@@ -131,11 +145,63 @@ DriveTerms SerialDescription::drive_terms() const {
   return t;
 }
 
+namespace {
+
 // The pose of every body frame in its parent's at one configuration.
-struct SerialArm::Frames {
+struct BodyFrames {
   Matrix3d R[kMaxJoints];
   Vector3d p[kMaxJoints];
+  // A standard DH link's R = Rz(θ) Rx(α) as its two plane rotations (dh): cos and sin of θ and α.
+  bool dh[kMaxJoints] = {};
+  double c[kMaxJoints], s[kMaxJoints], ca[kMaxJoints], sa[kMaxJoints];
 };
+
+}  // namespace
+
+struct SerialArm::Frames : BodyFrames {};
+
+namespace {
+
+// R^T x and R x for body i's rotation: a DH link's by its two plane rotations (8 products, not 9,
+// and shorter chains), any other's as the matrix.
+[[gnu::always_inline]] inline Vector3d rot_t(const BodyFrames& f, int i, const Vector3d& x) {
+  if (!f.dh[i]) return mul_t(f.R[i], x);
+  const double y1 = f.c[i] * x(1) - f.s[i] * x(0);  // Rz(θ)^T, then Rx(α)^T
+  return Vector3d(f.c[i] * x(0) + f.s[i] * x(1), f.ca[i] * y1 + f.sa[i] * x(2), f.ca[i] * x(2) - f.sa[i] * y1);
+}
+[[gnu::always_inline]] inline Vector3d rot(const BodyFrames& f, int i, const Vector3d& x) {
+  if (!f.dh[i]) return mul(f.R[i], x);
+  const double y1 = f.ca[i] * x(1) - f.sa[i] * x(2), y2 = f.sa[i] * x(1) + f.ca[i] * x(2);  // Rx(α), then Rz(θ)
+  return Vector3d(f.c[i] * x(0) - f.s[i] * y1, f.s[i] * x(0) + f.c[i] * y1, y2);
+}
+[[gnu::always_inline]] inline Motion to_child(const BodyFrames& f, int i, const Motion& x) {
+  return {rot_t(f, i, x.w), rot_t(f, i, add(x.v, crossv(x.w, f.p[i])))};
+}
+[[gnu::always_inline]] inline Force to_parent(const BodyFrames& f, int i, const Force& x) {
+  const Vector3d fp = rot(f, i, x.f);
+  return {add(rot(f, i, x.n), crossv(f.p[i], fp)), fp};
+}
+
+// R A R^T for a symmetric A (the composite inertia carried to the parent): a DH link's by its two
+// plane rotations, each on the two rows and columns it turns.
+Matrix3d similar(const BodyFrames& f, int i, const Matrix3d& A) {
+  if (!f.dh[i]) return f.R[i] * A * f.R[i].transpose();
+  auto turn = [](double c, double s, double& a00, double& a01, double& a11, double& a02, double& a12) {
+    // rows/columns (0, 1) of a symmetric matrix turned by [[c, -s], [s, c]]; a02, a12: the third column's
+    const double b00 = c * c * a00 - 2 * c * s * a01 + s * s * a11, b11 = s * s * a00 + 2 * c * s * a01 + c * c * a11;
+    const double b01 = c * s * (a00 - a11) + (c * c - s * s) * a01;
+    const double b02 = c * a02 - s * a12, b12 = s * a02 + c * a12;
+    a00 = b00, a01 = b01, a11 = b11, a02 = b02, a12 = b12;
+  };
+  double a00 = A(0, 0), a01 = A(0, 1), a02 = A(0, 2), a11 = A(1, 1), a12 = A(1, 2), a22 = A(2, 2);
+  turn(f.ca[i], f.sa[i], a11, a12, a22, a01, a02);  // Rx(α): axes 1, 2 (the first column carried along)
+  turn(f.c[i], f.s[i], a00, a01, a11, a02, a12);    // Rz(θ): axes 0, 1
+  Matrix3d B;
+  B << a00, a01, a02, a01, a11, a12, a02, a12, a22;
+  return B;
+}
+
+}  // namespace
 
 SerialArm::SerialArm(std::shared_ptr<const SerialDescription> d, const DisturbanceConfig& dist,
                      std::optional<DriveTerms> terms)
@@ -192,14 +258,19 @@ void SerialArm::update_inertias() {
   }
 }
 
-void SerialArm::frames(const JVec& q, Frames& f) const {
-  for (int i = 0; i < n_; ++i) {
+void SerialArm::frames(const JVec& q, Frames& f) const { frames_n<0>(q.data(), f); }
+
+template <int N>
+void SerialArm::frames_n(const double* q, Frames& f) const {
+  const int n = N > 0 ? N : n_;
+  for (int i = 0; i < n; ++i) {
     const SerialLink& l = d_->links[static_cast<std::size_t>(i)];
-    const double x = q(i) + l.offset;
+    const double x = q[i] + l.offset;
     if (dh_[i]) {  // standard DH: Rz(x) Tz(d) Tx(a) Rx(α) written out
       const double c = std::cos(x), s = std::sin(x), ca = l.RP(1, 1), sa = l.RP(2, 1);
       f.R[i] << c, -s * ca, s * sa, s, c * ca, -c * sa, 0, sa, ca;
       f.p[i] << l.pP(0) * c, l.pP(0) * s, l.pP(2);
+      f.dh[i] = true, f.c[i] = c, f.s[i] = s, f.ca[i] = ca, f.sa[i] = sa;
     } else if (l.prismatic) {
       f.R[i] = l.RA * l.RP;
       f.p[i] = l.pA + l.RA * (l.pP + x * Vector3d::UnitZ());
@@ -239,20 +310,27 @@ void SerialArm::recursion(const Frames& fr, const JVec& qd, const JVec& v, const
 }
 
 void SerialArm::bias(const Frames& fr, const JVec& qd, JVec& tau) const {
+  tau.resize(n_);
+  newton_euler_n<0>(fr, qd.data(), nullptr, tau.data());
+}
+
+template <int N>
+void SerialArm::newton_euler_n(const Frames& fr, const double* qd, const double* qdd, double* tau) const {
+  const int n = N > 0 ? N : n_;
   Motion vel, acc;
   acc.v = Vector3d(0, 0, d_->g0);
   Force F[kMaxJoints];
-  for (int i = 0; i < n_; ++i) {
-    const Motion Sq = twist_of(S_, i) * qd(i);
-    vel = to_child(fr.R[i], fr.p[i], vel) + Sq;
-    acc = to_child(fr.R[i], fr.p[i], acc) + cross(vel, Sq);
+  for (int i = 0; i < n; ++i) {
+    const Motion S = twist_of(S_, i), Sq = S * qd[i];
+    vel = to_child(fr, i, vel) + Sq;
+    acc = to_child(fr, i, acc) + cross(vel, Sq);
+    if (qdd) acc = acc + S * qdd[i];
     F[i] = inertia_times(m_[i], h_[i], I_[i], acc);
     F[i] += cross_star(vel, inertia_times(m_[i], h_[i], I_[i], vel));
   }
-  tau.resize(n_);
-  for (int i = n_ - 1; i >= 0; --i) {
-    tau(i) = dot(twist_of(S_, i), F[i]);
-    if (i > 0) F[i - 1] += to_parent(fr.R[i], fr.p[i], F[i]);
+  for (int i = n - 1; i >= 0; --i) {
+    tau[i] = dot(twist_of(S_, i), F[i]);
+    if (i > 0) F[i - 1] += to_parent(fr, i, F[i]);
   }
 }
 
@@ -273,7 +351,26 @@ JVec SerialArm::slotine_li(const JVec& q, const JVec& qd, const JVec& v, const J
 }
 
 JVec SerialArm::inverse_dynamics(const JVec& q, const JVec& qd, const JVec& qdd) const {
-  return slotine_li(q, qd, qd, qdd);
+  switch (n_) {
+    case 2: return inverse_dynamics_n<2>(q, qd, qdd);
+    case 3: return inverse_dynamics_n<3>(q, qd, qdd);
+    case 6: return inverse_dynamics_n<6>(q, qd, qdd);
+    case 7: return inverse_dynamics_n<7>(q, qd, qdd);
+    default: return inverse_dynamics_n<0>(q, qd, qdd);
+  }
+}
+
+// The plain Newton–Euler recursion with q'': with v = q' the Slotine–Li form's symmetrized terms
+// are v x* I v (v x v = 0), so this equals slotine_li(q, q', q', q'') (tested) at a third less work.
+template <int N>
+JVec SerialArm::inverse_dynamics_n(const JVec& q, const JVec& qd, const JVec& qdd) const {
+  Frames fr;
+  frames_n<N>(q.data(), fr);
+  JVec tau(n_);
+  newton_euler_n<N>(fr, qd.data(), qdd.data(), tau.data());
+  for (int i = 0; i < (N > 0 ? N : n_); ++i)
+    tau(i) += armature_(i) * qdd(i) + (Fv_(i) * qd(i) + (qd(i) > 0 ? Fcp_(i) : qd(i) < 0 ? Fcn_(i) : 0.0));
+  return tau;
 }
 
 JVec SerialArm::gravity_torque(const JVec& q) const {
@@ -294,32 +391,43 @@ JMat SerialArm::mass_matrix(const JVec& q) const {
 }
 
 void SerialArm::mass_matrix(const Frames& fr, JMat& M) const {
+  M.resize(n_, n_);
+  mass_matrix_n<0>(fr, M.data(), n_);
+}
+
+template <int N>
+void SerialArm::mass_matrix_n(const Frames& fr, double* M, int ld) const {
+  const int n = N > 0 ? N : n_;
+  auto at = [M, ld](int i, int j) -> double& { return M[i + j * ld]; };
   // Composite inertias, tip to base, each in its own body frame.
   double mc[kMaxJoints];
   Vector3d hc[kMaxJoints];
   Matrix3d Icmp[kMaxJoints];
-  for (int i = 0; i < n_; ++i) mc[i] = m_[i], hc[i] = h_[i], Icmp[i] = I_[i];
-  for (int i = n_ - 1; i > 0; --i) {
+  for (int i = 0; i < n; ++i) mc[i] = m_[i], hc[i] = h_[i], Icmp[i] = I_[i];
+  for (int i = n - 1; i > 0; --i) {
     // The subtree's inertia in the parent's frame: I' = R I R^T − m [p]×² − [p]×[Rh]× − [Rh]×[p]×,
     // with [a]×[b]× = b a^T − (a·b) 1.
-    const Matrix3d& R = fr.R[i];
     const Vector3d& p = fr.p[i];
-    const Vector3d Rh = R * hc[i];
+    const Vector3d Rh = rot(fr, i, hc[i]);
     const double m = mc[i];
-    const Matrix3d outer = Rh * p.transpose();
-    Matrix3d add = R * Icmp[i] * R.transpose() - m * (p * p.transpose()) - outer - outer.transpose();
-    add.diagonal().array() += m * p.squaredNorm() + 2 * p.dot(Rh);
+    const Matrix3d S = similar(fr, i, Icmp[i]);
+    const double k = m * (p(0) * p(0) + p(1) * p(1) + p(2) * p(2)) + 2 * (p(0) * Rh(0) + p(1) * Rh(1) + p(2) * Rh(2));
+    Matrix3d& parent = Icmp[i - 1];
+    for (int a = 0; a < 3; ++a)  // the six entries of a symmetric matrix, each once
+      for (int b = a; b < 3; ++b) {
+        const double v = S(a, b) - m * (p(a) * p(b)) - Rh(a) * p(b) - Rh(b) * p(a) + (a == b ? k : 0.0);
+        parent(a, b) += v;
+        if (a != b) parent(b, a) += v;
+      }
     mc[i - 1] += m;
-    hc[i - 1] += Rh + m * p;
-    Icmp[i - 1] += add;
+    hc[i - 1] = Vector3d(hc[i - 1](0) + (Rh(0) + m * p(0)), hc[i - 1](1) + (Rh(1) + m * p(1)), hc[i - 1](2) + (Rh(2) + m * p(2)));
   }
-  M.resize(n_, n_);
-  for (int i = 0; i < n_; ++i) {
+  for (int i = 0; i < n; ++i) {
     Force F = inertia_times(mc[i], hc[i], Icmp[i], twist_of(S_, i));
-    M(i, i) = dot(twist_of(S_, i), F) + armature_(i);
+    at(i, i) = dot(twist_of(S_, i), F) + armature_(i);
     for (int j = i - 1; j >= 0; --j) {
-      F = to_parent(fr.R[j + 1], fr.p[j + 1], F);
-      M(i, j) = M(j, i) = dot(twist_of(S_, j), F);
+      F = to_parent(fr, j + 1, F);
+      at(i, j) = at(j, i) = dot(twist_of(S_, j), F);
     }
   }
 }
@@ -344,22 +452,39 @@ JVec SerialArm::disturbance(double t) const {
 }
 
 SerialArm::State SerialArm::derivatives(double t, const State& x, const JVec& u) const {
-  const JVec q = x.head(n_), qd = x.tail(n_);
+  // The joint count fixed at compile time for the arms people simulate: the recursions' and the
+  // Cholesky's loops unrolled (the same operations in the same order: the same bits).
+  switch (n_) {
+    case 2: return derivatives_n<2>(t, x, u);
+    case 3: return derivatives_n<3>(t, x, u);
+    case 4: return derivatives_n<4>(t, x, u);
+    case 5: return derivatives_n<5>(t, x, u);
+    case 6: return derivatives_n<6>(t, x, u);
+    case 7: return derivatives_n<7>(t, x, u);
+    default: return derivatives_n<0>(t, x, u);
+  }
+}
+
+template <int N>
+SerialArm::State SerialArm::derivatives_n(double t, const State& x, const JVec& u) const {
+  const int n = N > 0 ? N : n_;
+  double q[kMaxJoints], qd[kMaxJoints], b[kMaxJoints], rhs[kMaxJoints], qdd[kMaxJoints];
+  for (int i = 0; i < n; ++i) q[i] = x(i), qd[i] = x(n + i);
   Frames fr;
-  frames(q, fr);
+  frames_n<N>(q, fr);
   // Bias: C q' + g + f(q'); then M q'' = u − d − bias by Cholesky.
-  JVec b;
-  bias(fr, qd, b);
-  const JVec rhs = u - disturbance(t) - b - friction(qd);
-  JMat M;
-  mass_matrix(fr, M);
-  State out(2 * n_);
-  out.head(n_) = qd;
-  JVec qdd;
-  cholesky_solve(M, rhs, qdd);
-  out.tail(n_) = qdd;
-  last_.q = q;  // M's factor at q, for input_response
-  last_.L = M;
+  newton_euler_n<N>(fr, qd, nullptr, b);
+  const double sine = dist_.sine ? std::sin(dist_.sine->omega * t + dist_.sine->phase) : 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double d = dist_.sine ? d_const_(i) + d_amp_(i) * sine : d_const_(i);
+    const double f = Fv_(i) * qd[i] + (qd[i] > 0 ? Fcp_(i) : qd[i] < 0 ? Fcn_(i) : 0.0);
+    rhs[i] = u(i) - d - b[i] - f;
+  }
+  mass_matrix_n<N>(fr, last_.L.data(), kMaxJoints);  // M's factor at q is kept, for input_response
+  cholesky_solve<N>(last_.L.data(), kMaxJoints, n, rhs, qdd, last_.inv);
+  State out(2 * n);
+  for (int i = 0; i < n; ++i) out(i) = qd[i], out(n + i) = qdd[i];
+  last_.q = x.head(n);
   last_.valid = true;
   return out;
 }
@@ -369,23 +494,16 @@ void SerialArm::input_response(const State& x, const JVec& du, State& dk) const 
   if (!last_.valid || !(last_.q.array() == q.array()).all()) {  // the factor is not at x: compute it
     Frames fr;
     frames(q, fr);
-    mass_matrix(fr, last_.L);
-    JVec unused;
-    cholesky_solve(last_.L, du, unused);
+    mass_matrix_n<0>(fr, last_.L.data(), kMaxJoints);
+    double unused[kMaxJoints];
+    cholesky_solve<0>(last_.L.data(), kMaxJoints, n_, du.data(), unused, last_.inv);
     last_.q = q;
     last_.valid = true;
   }
   // M⁻¹ du with the factor L (M = L L^T in the lower triangle).
-  JVec y = du;
-  for (int i = 0; i < n_; ++i) {
-    for (int k = 0; k < i; ++k) y(i) -= last_.L(i, k) * y(k);
-    y(i) /= last_.L(i, i);
-  }
-  for (int i = n_ - 1; i >= 0; --i) {
-    for (int k = i + 1; k < n_; ++k) y(i) -= last_.L(k, i) * y(k);
-    y(i) /= last_.L(i, i);
-  }
-  for (int i = 0; i < n_; ++i) dk(n_ + i) += y(i);
+  double y[kMaxJoints];
+  cholesky_substitute<0>(last_.L.data(), kMaxJoints, n_, last_.inv, du.data(), y);
+  for (int i = 0; i < n_; ++i) dk(n_ + i) += y[i];
 }
 
 double SerialArm::energy(const JVec& q, const JVec& qd) const {
@@ -406,11 +524,19 @@ double SerialArm::energy(const JVec& q, const JVec& qd) const {
 }
 
 void SerialArm::regressor(const JVec& q, const JVec& qd_in, const JVec& v, const JVec& a_in, const JVec& fv,
-                          RegressorMat& Y, const ModelTerms& terms) const {
+                          RegressorMat& Y, const ModelTerms& terms, const int* columns, int width) const {
   Frames fr;
   frames(q, fr);
   const int p = parameter_count();
-  Y.setZero(n_, p);
+  Y.setZero(n_, columns ? width : p);
+  // Entry (j, c) of the standard regressor, into its column of Y (or nowhere).
+  const auto put = [&Y, columns](int j, int c, double x) {
+    if (!columns) {
+      Y(j, c) = x;
+    } else if (columns[c] >= 0) {
+      Y(j, columns[c]) = x;
+    }
+  };
   // Leaving out M a: a = 0; leaving out C(q, q') v: the velocity products of q' (q' = 0 there).
   const JVec zero = JVec::Zero(n_);
   const JVec& qd = terms.coriolis ? qd_in : zero;
@@ -446,27 +572,27 @@ void SerialArm::regressor(const JVec& q, const JVec& qd_in, const JVec& v, const
     for (int j = 0; j <= k; ++j) {
       const Vector3d& aw = axes[j].w;
       const Vector3d& av = axes[j].v;
-      Y(j, 10 * k) = av.dot(fm);
+      put(j, 10 * k, av.dot(fm));
       const Vector3d yh = Nh.transpose() * aw + Fh.transpose() * av;
       const Eigen::Matrix<double, 6, 1> yi = NI.transpose() * aw;
-      for (int c = 0; c < 3; ++c) Y(j, 10 * k + 1 + c) = yh(c);
-      for (int c = 0; c < 6; ++c) Y(j, 10 * k + 4 + c) = yi(c);
+      for (int c = 0; c < 3; ++c) put(j, 10 * k + 1 + c, yh(c));
+      for (int c = 0; c < 6; ++c) put(j, 10 * k + 4 + c, yi(c));
     }
   }
   int col = 10 * n_;
   if (terms_.armature) {
-    for (int j = 0; j < n_; ++j) Y(j, col + j) = a(j);
+    for (int j = 0; j < n_; ++j) put(j, col + j, a(j));
     col += n_;
   }
   if (!terms.friction) return;
   if (terms_.viscous) {
-    for (int j = 0; j < n_; ++j) Y(j, col + j) = fv(j);
+    for (int j = 0; j < n_; ++j) put(j, col + j, fv(j));
     col += n_;
   }
   if (terms_.coulomb) {
     for (int j = 0; j < n_; ++j) {
-      Y(j, col + j) = fv(j) > 0 ? 1.0 : 0.0;
-      Y(j, col + n_ + j) = fv(j) < 0 ? 1.0 : 0.0;
+      put(j, col + j, fv(j) > 0 ? 1.0 : 0.0);
+      put(j, col + n_ + j, fv(j) < 0 ? 1.0 : 0.0);
     }
   }
 }
