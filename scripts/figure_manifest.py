@@ -88,6 +88,7 @@ def _table():
         fig("ablate_" + n, "design", MAKE + ["scripts/plot_ablation.py", "docs/design/ablate_%s.csv" % n] + HELPERS)
     fig("six_dof_ablation", "six_dof", MAKE + ["scripts/six_dof_ablation.py", "docs/six_dof/ablation.csv"] + HELPERS)
     fig("puma560_slotine_li", "six_dof", MAKE + RUN + ["scenarios/serial/puma560_slotine_li.yaml"])
+    fig("atlas_1e5_map", "scale", MAKE + SWEEP + th("ch4_present_P50"))
     return t
 
 

@@ -11,6 +11,7 @@
 #   analysis  plot_analysis.py over the committed docs/analysis/*.csv
 #   design    plot_ablation.py over the committed docs/design/ablate_*.csv
 #   six_dof   six_dof_ablation.py over the committed docs/six_dof/ablation.csv, and the PUMA run
+#   scale     the 10^5-run chapter 4 sweep of docs/scale.md and its map (~3 min on 2 cores)
 # The long studies (racsim bound, analyze, ablate, the six-joint ablation) are drawn from their
 # committed CSVs; the commands that remake those are in docs/bounds.md, analysis.md, design.md
 # and six_dof.md. Runs go to build/figures_runs.
@@ -20,7 +21,7 @@ export RACSIM=${RACSIM:-$PWD/build/racsim}
 py=/usr/bin/python3
 figs=docs/figures
 runs=build/figures_runs
-all="thesis siso bounds analysis design six_dof"
+all="thesis siso bounds analysis design six_dof scale"
 groups=${*:-$all}
 for g in $groups; do
   case " $all " in *" $g "*) ;; *) echo "make_figures.sh: unknown group $g (expected: $all)" >&2; exit 2 ;; esac
@@ -78,6 +79,12 @@ six_dof() {
   $py scripts/six_dof_ablation.py --plot-only docs/six_dof/ablation.csv -o $figs/six_dof_ablation.png
   "$RACSIM" run scenarios/serial/puma560_slotine_li.yaml -q -o "$runs/puma560_slotine_li.h5"
   $py scripts/plot_run.py "$runs/puma560_slotine_li.h5" --deg -o $figs/puma560_slotine_li.png
+}
+scale() {  # the sweep of bench/sweep_memory.sh's 10^5 case: P x lambda x P2, 1-s runs
+  "$RACSIM" sweep scenarios/thesis/ch4_present_P50.yaml --set duration=1 --set 'expect={}' \
+    --grid "controller.adaptation.P=log(1,1000,50)" --grid "controller.lambda=lin(5,40,40)" \
+    --grid "controller.adaptation.P2=log(0.001,0.1,50)" -j 2 -q -o "$runs/real_100000.h5"
+  $py scripts/plot_sweep.py "$runs/real_100000.h5" -o $figs/atlas_1e5_map.png --logx
 }
 
 for g in $groups; do
