@@ -12,11 +12,11 @@ function(racsim_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-racsim_test(model_test model/rigid_arm_test.cpp model/regressor_test.cpp model/trajectory_test.cpp
+racsim_test(model_test model/rigid_arm_test.cpp model/regressor_test.cpp model/trajectory_test.cpp model/kinematics_test.cpp
             model/flexible_arm_test.cpp model/serial_arm_test.cpp)
 # An independent implementation of the serial arm's dynamics, for this test only.
 find_package(orocos_kdl REQUIRED)
-racsim_test(kdl_test model/serial_kdl_test.cpp)
+racsim_test(kdl_test model/serial_kdl_test.cpp model/kinematics_kdl_test.cpp)
 target_include_directories(kdl_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(kdl_test PRIVATE ${orocos_kdl_LIBRARIES})
 

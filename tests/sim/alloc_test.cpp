@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <new>
 
 #include "racsim/io/scenario_yaml.h"
+#include "racsim/model/kinematics.h"
 #include "racsim/sim/simulation.h"
 
 namespace {
@@ -143,6 +145,33 @@ TEST(Allocation, SerialArmStepLoopsDoNotTouchTheHeapForAnyJointCount) {
     EXPECT_GT(sink.at_begin, 0);
     EXPECT_EQ(sink.at_end - sink.at_begin, 0) << file << ": allocations inside the step loop";
   }
+}
+
+TEST(Allocation, KinematicsCallsDoNotTouchTheHeap) {
+  // Every kinematics call (model/kinematics.h) at every link of the PUMA, with a tool offset.
+  const Scenario s = io::load_scenario_file(RACSIM_SOURCE_DIR "/scenarios/serial/puma560_slotine_li.yaml");
+  const model::SerialArm arm(s.plant.arm);
+  JVec q(6), qd(6);
+  q << 0.1, 0.7, 2.9, -0.4, 0.6, 0.2;
+  qd << 0.5, -1.0, 0.3, 2.0, -1.5, 0.8;
+  model::Jacobian J;
+  model::Pose pose;
+  double sum = 0;
+  const long before = g_allocations.load();
+  for (int link = 0; link < 6; ++link) {
+    model::ToolFrame tool;
+    tool.link = link;
+    tool.p = Eigen::Vector3d(0, 0.01, 0.1);
+    sum += model::frame_pose(arm, q, tool).p.sum();
+    model::jacobian(arm, q, tool, J, &pose);
+    sum += J.sum() + model::jacobian_dot_qdot(arm, q, qd, tool).sum() + model::frame_motion(arm, q, qd, tool).velocity.sum();
+    for (auto rows : {model::JacobianRows::all, model::JacobianRows::linear, model::JacobianRows::angular})
+      sum += model::sigma_min(J, rows);
+  }
+  const long after = g_allocations.load();
+  EXPECT_TRUE(std::isfinite(sum));
+  EXPECT_GT(before, 0);  // the counter works: loading the scenario allocated
+  EXPECT_EQ(after - before, 0) << "allocations in the kinematics";
 }
 
 }  // namespace

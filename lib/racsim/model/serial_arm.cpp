@@ -260,6 +260,12 @@ void SerialArm::update_inertias() {
 
 void SerialArm::frames(const JVec& q, Frames& f) const { frames_n<0>(q.data(), f); }
 
+void SerialArm::body_poses(const JVec& q, Matrix3d* R, Vector3d* p) const {
+  Frames f;
+  frames_n<0>(q.data(), f);
+  for (int i = 0; i < n_; ++i) R[i] = f.R[i], p[i] = f.p[i];
+}
+
 template <int N>
 void SerialArm::frames_n(const double* q, Frames& f) const {
   const int n = N > 0 ? N : n_;

@@ -126,6 +126,14 @@ class SerialArm {
   /// d(t) per joint.
   JVec disturbance(double t) const;
 
+  /// The pose of every body frame B_i in its parent's B_{i−1} at q, the frames the dynamics use
+  /// (B_0 the world frame; the base pose is in link 1's): R[i] holds B_i's axes and p[i] its
+  /// origin in B_{i−1}'s coordinates, for i < dof(). For the kinematics (model/kinematics.h).
+  void body_poses(const JVec& q, Eigen::Matrix3d* R, Eigen::Vector3d* p) const;
+  /// Joint i's unit twist in its body frame B_i: (angular velocity; velocity of B_i's origin) per
+  /// unit q'_i — (axis; axis × r) for a revolute joint, (0; axis) for a prismatic one.
+  Eigen::Matrix<double, 6, 1> joint_twist(int i) const { return S_.col(i); }
+
   /// The standard parameter vector π (as the events leave it), and its names with units.
   const ParamVec& parameters() const { return pi_; }
   int parameter_count() const { return static_cast<int>(pi_.size()); }
