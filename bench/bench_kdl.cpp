@@ -1,6 +1,7 @@
 // KDL (Orocos) as the anchor of the serial arm's dynamics (issue 22): racsim's forward and inverse
 // dynamics of the 6-DOF PUMA 560 (SPEC 9, standard DH, drives off: KDL has none) against KDL's in
-// the same process, at the same states. The figure is the ratio of the pairs, read from one run:
+// the same process, at the same states; and its kinematics (issue 23: the end frame's Jacobian and
+// J'q', model/kinematics.h) against KDL's ChainJntToJacSolver and ChainJntToJacDotSolver. The figure is the ratio of the pairs, read from one run:
 //   build/racsim_bench_kdl --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
 // (docs/performance.md). A pair's states cycle through 64 random ones, so that no cache of the
 // last configuration answers.
@@ -9,11 +10,14 @@
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainfdsolver_recursive_newton_euler.hpp>
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
+#include <kdl/chainjnttojacdotsolver.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
 
 #include <random>
 #include <vector>
 
 #include "kdl_chain.h"
+#include "racsim/model/kinematics.h"
 #include "racsim/model/serial_arm.h"
 #include "racsim/model/serial_description.h"
 #include "serial_fixtures.h"
@@ -111,6 +115,103 @@ void BM_Kdl_InverseDynamics(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_Kdl_InverseDynamics);
+
+// The Jacobian of link 6's frame (KDL's chain tip), base coordinates, reference point at its origin.
+void BM_Racsim_Jacobian(benchmark::State& st) {
+  const model::SerialArm arm(model::serial_description(rigid_puma()));
+  const States& s = states();
+  model::ToolFrame tip;
+  tip.link = 5;
+  model::Jacobian J;
+  std::size_t k = 0;
+  for (auto _ : st) {
+    model::jacobian(arm, s.q[k], tip, J);
+    benchmark::DoNotOptimize(J.data());
+    k = (k + 1) & 63;
+  }
+}
+BENCHMARK(BM_Racsim_Jacobian);
+
+void BM_Kdl_Jacobian(benchmark::State& st) {
+  const KDL::Chain chain = testing_support::kdl_chain(rigid_puma());
+  KDL::ChainJntToJacSolver solver(chain);
+  const States& s = states();
+  std::vector<KDL::JntArray> q(64, KDL::JntArray(6));
+  for (int k = 0; k < 64; ++k) q[k].data = s.q[k];
+  KDL::Jacobian J(6);
+  {  // the same problem as racsim's
+    const model::SerialArm arm(model::serial_description(rigid_puma()));
+    model::ToolFrame tip;
+    tip.link = 5;
+    model::Jacobian Jr;
+    model::jacobian(arm, s.q[0], tip, Jr);
+    solver.JntToJac(q[0], J);
+    if (!((Jr - J.data).norm() < 1e-12)) st.SkipWithError("KDL and racsim disagree");
+  }
+  std::size_t k = 0;
+  for (auto _ : st) {
+    solver.JntToJac(q[k], J);
+    benchmark::DoNotOptimize(J.data.data());
+    k = (k + 1) & 63;
+  }
+}
+BENCHMARK(BM_Kdl_Jacobian);
+
+void BM_Racsim_JacobianDotQdot(benchmark::State& st) {
+  const model::SerialArm arm(model::serial_description(rigid_puma()));
+  const States& s = states();
+  model::ToolFrame tip;
+  tip.link = 5;
+  std::size_t k = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(model::jacobian_dot_qdot(arm, s.q[k], s.qd[k], tip));
+    k = (k + 1) & 63;
+  }
+}
+BENCHMARK(BM_Racsim_JacobianDotQdot);
+
+// KDL's default (HYBRID) representation: the tip's origin, base coordinates, as racsim's.
+void BM_Kdl_JacobianDotQdot(benchmark::State& st) {
+  const KDL::Chain chain = testing_support::kdl_chain(rigid_puma());
+  KDL::ChainJntToJacDotSolver solver(chain);
+  const States& s = states();
+  std::vector<KDL::JntArrayVel> x(64, KDL::JntArrayVel(6));
+  for (int k = 0; k < 64; ++k) x[k].q.data = s.q[k], x[k].qdot.data = s.qd[k];
+  KDL::Twist b;
+  {  // the same problem as racsim's
+    const model::SerialArm arm(model::serial_description(rigid_puma()));
+    model::ToolFrame tip;
+    tip.link = 5;
+    const model::Vector6d r = model::jacobian_dot_qdot(arm, s.q[0], s.qd[0], tip);
+    solver.JntToJacDot(x[0], b);
+    model::Vector6d kb;
+    kb << b.vel.x(), b.vel.y(), b.vel.z(), b.rot.x(), b.rot.y(), b.rot.z();
+    if (!((r - kb).norm() < 1e-10)) st.SkipWithError("KDL and racsim disagree");
+  }
+  std::size_t k = 0;
+  for (auto _ : st) {
+    solver.JntToJacDot(x[k], b);
+    benchmark::DoNotOptimize(b);
+    k = (k + 1) & 63;
+  }
+}
+BENCHMARK(BM_Kdl_JacobianDotQdot);
+
+// The smallest singular value of the 6 x 6 Jacobian (one-sided Jacobi SVD), for scale.
+void BM_Racsim_SigmaMin(benchmark::State& st) {
+  const model::SerialArm arm(model::serial_description(rigid_puma()));
+  const States& s = states();
+  model::ToolFrame tip;
+  tip.link = 5;
+  std::vector<model::Jacobian> J(64);
+  for (int k = 0; k < 64; ++k) model::jacobian(arm, s.q[k], tip, J[k]);
+  std::size_t k = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(model::sigma_min(J[k]));
+    k = (k + 1) & 63;
+  }
+}
+BENCHMARK(BM_Racsim_SigmaMin);
 
 }  // namespace
 
