@@ -145,6 +145,32 @@ TEST(Scenarios, EveryFileLoadsAndItsResolvedFormReadsBackToItself) {
   }
 }
 
+// plant.tool (model/kinematics.h): read, written back, and its link checked against the arm's.
+TEST(ScenarioTool, ATooledSerialPlantReadsAndWritesBack) {
+  const std::string dh = "plant:\n  type: serial\n  dh: [[0, 0.4, 0], [0, 0.3, 0]]\n  links: [{m: 1}, {m: 1, name: hand}]\n";
+  const auto s = load_scenario_text(dh + "  tool: {link: hand, xyz: [0.1, 0, 0], rpy: [0, 0, 1.5]}\n", "s.yaml");
+  ASSERT_TRUE(s.plant.tool);
+  EXPECT_EQ(s.plant.tool->link, "hand");
+  EXPECT_EQ(s.plant.tool->rpy, (std::vector<double>{0, 0, 1.5}));
+  const std::string y = to_yaml(s);
+  EXPECT_NE(y.find("tool:"), std::string::npos) << y;
+  EXPECT_EQ(to_yaml(load_scenario_text(y, "resolved")), y);
+  EXPECT_FALSE(load_scenario_text(dh, "s.yaml").plant.tool);
+  EXPECT_EQ(to_yaml(load_scenario_text(dh, "s.yaml")).find("tool:"), std::string::npos);
+
+  const std::string unknown = error_of(dh + "  tool: {link: hnd}\n");
+  EXPECT_EQ(unknown.rfind("s.yaml:5:16: plant.tool.link: ", 0), 0u) << unknown;
+  EXPECT_NE(unknown.find("no link \"hnd\" in plant.dh; did you mean \"hand\"? (the arm's links: link1, hand)"),
+            std::string::npos)
+      << unknown;
+  const std::string missing = error_of(dh + "  tool: {xyz: [0, 0, 0.1]}\n");
+  EXPECT_NE(missing.find("plant.tool.link: expected the name of the link"), std::string::npos) << missing;
+  const std::string length = error_of(dh + "  tool: {link: hand, xyz: [0, 0]}\n");
+  EXPECT_NE(length.find("plant.tool.xyz: expected 3 values"), std::string::npos) << length;
+  const std::string flexible = error_of("plant: {type: rigid2, tool: {link: a}}\n");
+  EXPECT_NE(flexible.find("not a key of plant type rigid2"), std::string::npos) << flexible;
+}
+
 TEST(Docs, ScenarioReferenceDocumentsEveryKey) {
   std::ifstream in(RACSIM_SOURCE_DIR "/docs/scenario.md");
   ASSERT_TRUE(in) << "docs/scenario.md missing";

@@ -481,7 +481,7 @@ TEST(SerialScenario, BadDhTablesAndSizesAreLocated) {
   bad.replace(bad.find("  links:"), 8, "  linkz:");
   msg = load_error(bad);
   EXPECT_NE(msg.find("plant.linkz: unknown key \"linkz\"; did you mean \"links\"? (known here: type, g0, urdf, "
-                     "convention, dh, links, drives, base)"),
+                     "convention, dh, links, drives, base, tool)"),
             std::string::npos)
       << msg;
   // Two links of one name: events could not tell them apart.

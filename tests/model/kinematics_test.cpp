@@ -108,7 +108,9 @@ TEST(Kinematics, JacobianIsTheDerivativeOfThePose) {
           const Eigen::Vector3d v = (a.p - b.p) / (2 * h), w = log_of(a.R * b.R.transpose()) / (2 * h);
           EXPECT_LT((J.col(i).head<3>() - v).norm(), 1e-8) << c.name << " link " << tool.link << " column " << i;
           EXPECT_LT((J.col(i).tail<3>() - w).norm(), 1e-8) << c.name << " link " << tool.link << " column " << i;
-          if (i > tool.link) EXPECT_EQ(J.col(i).norm(), 0.0);  // a joint past the tool's link does not move it
+          if (i > tool.link) {
+            EXPECT_EQ(J.col(i).norm(), 0.0);  // a joint past the tool's link does not move it
+          }
         }
       }
     }
@@ -223,7 +225,9 @@ TEST(Kinematics, SigmaMinVanishesAtThePumaSingularitiesOnly) {
       const double s = sigma_min(J);
       const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Eigen::MatrixXd(J.transpose() * J));
       EXPECT_NEAR(s, std::sqrt(eig.eigenvalues().minCoeff()), 1e-9) << q.transpose();
-      if (std::abs(puma_det(q)) > 1e-3) EXPECT_GT(s, 1e-4) << q.transpose();
+      if (std::abs(puma_det(q)) > 1e-3) {
+        EXPECT_GT(s, 1e-4) << q.transpose();
+      }
       // Wrist: q5 = 0 lines up the axes of joints 4 and 6 through the wrist centre.
       JVec qs = q;
       qs(4) = 0;
@@ -258,7 +262,7 @@ TEST(Kinematics, UnknownLinksAreNamedWithTheClosest) {
   } catch (const std::invalid_argument& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("plant.dh"), std::string::npos) << m;
-    EXPECT_NE(m.find("no link \"lnk6\""), std::string::npos) << m;
+    EXPECT_NE(m.find("no link \"lnk6\" in plant.dh"), std::string::npos) << m;
     EXPECT_NE(m.find("did you mean \"link6\"?"), std::string::npos) << m;
     EXPECT_NE(m.find("link1, link2"), std::string::npos) << m;
   }

@@ -9,6 +9,7 @@
 
 #include "../support/capture_sink.h"
 #include "racsim/io/scenario_yaml.h"
+#include "racsim/model/kinematics.h"
 #include "racsim/model/serial_arm.h"
 #include "racsim/sim/flex_report.h"
 #include "racsim/sim/integrator.h"
@@ -187,6 +188,38 @@ TEST(SerialSimulation, PayloadEventsActOnTheNamedLink) {
     const double want = (t[i][0] >= 2 && t[i][0] < 5) ? 2.09 : 0.09;
     ASSERT_NEAR(m[i][5], want, 1e-12) << "t = " << t[i][0];
     ASSERT_DOUBLE_EQ(m[i][1], 17.4);
+  }
+}
+
+TEST(SerialSimulation, ATooledArmLogsTheToolsPoseAndSigmaMin) {
+  // plant.tool on link 6: every row's logged pose and sigma_min are the kinematics' at that row's
+  // logged q; the other datasets are those of the run without the tool, bit for bit.
+  const std::vector<std::string> base = {"duration=1", "controller.adaptation.P=0.2"};
+  std::vector<std::string> tooled = base;
+  tooled.push_back("plant.tool={link: link6, xyz: [0, 0.02, 0.15], rpy: [0.1, -0.2, 0.3]}");
+  const Scenario s = load(kSerial + "puma560_slotine_li.yaml", tooled);
+  testing::CaptureSink sink, plain;
+  ASSERT_EQ(simulate(s, &sink).status, Status::completed);
+  ASSERT_EQ(simulate(load(kSerial + "puma560_slotine_li.yaml", base), &plain).status, Status::completed);
+  EXPECT_FALSE(plain.has("plant/tool_p"));
+  EXPECT_FALSE(plain.has("plant/sigma_min"));
+  for (const char* ch : {"plant/q", "plant/qd", "input/u", "error/e"}) EXPECT_EQ(sink[ch], plain[ch]) << ch;
+  const model::SerialArm arm(s.plant.arm);
+  const model::ToolFrame tool = model::tool_frame(*s.plant.arm, "link6", Eigen::Vector3d(0, 0.02, 0.15),
+                                                  Eigen::Vector3d(0.1, -0.2, 0.3));
+  ASSERT_GT(sink.rows(), 100u);
+  for (std::size_t r = 0; r < sink.rows(); ++r) {
+    JVec q(6);
+    for (int i = 0; i < 6; ++i) q(i) = sink["plant/q"][r][i];
+    model::Jacobian J;
+    model::Pose pose;
+    model::jacobian(arm, q, tool, J, &pose);
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_EQ(sink["plant/tool_p"][r][i], pose.p(i)) << "row " << r;
+      for (int k = 0; k < 3; ++k) ASSERT_EQ(sink["plant/tool_R"][r][3 * i + k], pose.R(i, k)) << "row " << r;
+    }
+    ASSERT_EQ(sink["plant/sigma_min"][r][0], model::sigma_min(J)) << "row " << r;
+    ASSERT_GT(sink["plant/sigma_min"][r][0], 0.0);
   }
 }
 

@@ -15,6 +15,7 @@
 #include "racsim/io/input_file.h"
 #include "racsim/io/urdf_reader.h"
 #include "racsim/io/yaml_guard.h"
+#include "racsim/model/kinematics.h"
 #include "racsim/model/serial_arm.h"
 #include "racsim/model/serial_description.h"
 #include "racsim/sim/plant_checks.h"
@@ -124,7 +125,7 @@ YAML::Node node_at(const YAML::Node& root, std::initializer_list<std::string> pa
 
 // The checks that need the arm's joint count, before its drives are applied: at most
 // kMaxJoints joints, one drive value per joint (or one for all), link names unique (events
-// name them).
+// name them), the tool on a link that exists.
 void check_arm(const model::PlantConfig& p, const model::SerialDescription& d, const YAML::Node& root,
                const Source& src) {
   const bool urdf = !p.urdf.empty();
@@ -156,6 +157,13 @@ void check_arm(const model::PlantConfig& p, const model::SerialDescription& d, c
         fail(node_at(plant, {"links", std::to_string(i)}), "plant.links." + std::to_string(i), src,
              what + " (the default name link" + std::to_string(i + 1) + ")");
       }
+  if (p.tool) {
+    try {
+      model::link_index(d, p.tool->link);
+    } catch (const std::invalid_argument& e) {
+      fail(node_at(plant, {"tool", "link"}), "plant.tool.link", src, e.what());
+    }
+  }
 }
 
 // Every derived quantity of the arm finite: each link's parallel-axis terms (m c, m |c|^2), the

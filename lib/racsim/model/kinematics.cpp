@@ -40,7 +40,7 @@ int link_index(const SerialDescription& d, const std::string& name) {
     if (d.links[i].name == name) return static_cast<int>(i);
     names.push_back(d.links[i].name);
   }
-  std::string msg = d.source + ": no link \"" + name + "\"";
+  std::string msg = "no link \"" + name + "\" in " + d.source;
   if (const std::string close = closest_match(name, names); !close.empty()) msg += "; did you mean \"" + close + "\"?";
   throw std::invalid_argument(msg + " (the arm's links: " + join(names, ", ") + ")");
 }

@@ -26,15 +26,13 @@
 
 namespace racsim::model {
 
-/// A frame fixed on one link of the arm: its pose in that link's body frame.
-struct ToolFrame {
-  int link = 0;                                     ///< the link's index, 0 to dof() − 1
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  ///< the tool's axes in the link's body frame
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();      ///< the tool's origin in the link's body frame, m
-};
+// ToolFrame (a frame fixed on one link: its link index, axes R and origin p in the link's body
+// frame) is declared in serial_arm.h, whose plant logs one (SerialArm::set_tool).
 
 /// The index of the link named `name` in d. Unknown: std::invalid_argument naming d.source,
-/// the closest link name ("did you mean") and the arm's links.
+/// the closest link name ("did you mean") and the arm's links:
+///   no link "lnk6" in plant.dh; did you mean "link6"? (the arm's links: link1, ..., link6)
+/// A set-up call: it allocates (the names, for the message).
 int link_index(const SerialDescription& d, const std::string& name);
 
 /// The tool on the link named `link` at origin xyz (m) with roll-pitch-yaw angles rpy (rad,

@@ -40,6 +40,7 @@ inline const std::vector<PlantKey>& plant_keys() {
       {"urdf", {"serial", "flexible_serial"}}, {"convention", {"serial", "flexible_serial"}},
       {"dh", {"serial", "flexible_serial"}}, {"links", {"serial", "flexible_serial"}},
       {"drives", {"serial", "flexible_serial"}}, {"base", {"serial", "flexible_serial"}},
+      {"tool", {"serial"}},
   };
   return k;
 }
@@ -141,6 +142,23 @@ struct BaseConfig {
   }
 };
 
+/// A tool frame fixed on a link of a serial arm (model/kinematics.h): the link, and the tool's
+/// origin and axes in the link's body frame. Given, the run logs the tool's pose and sigma_min.
+struct ToolConfig {
+  std::string link;                        ///< the link's name (plant.links[i].name, or the URDF's)
+  std::vector<double> xyz{0.0, 0.0, 0.0};  ///< m
+  std::vector<double> rpy{0.0, 0.0, 0.0};  ///< rad, roll-pitch-yaw (URDF's convention: Rz(y) Ry(p) Rx(r))
+  template <class A>
+  void visit(A& a) {
+    a("link", link);
+    a("xyz", xyz, Spec::any("m"));
+    a("rpy", rpy, Spec::any("rad"));
+    a.check(!link.empty(), "link", "expected the name of the link the tool is fixed on");
+    a.check(xyz.size() == 3, "xyz", "expected 3 values");
+    a.check(rpy.size() == 3, "rpy", "expected 3 values");
+  }
+};
+
 /// Plant description. type rigid2: the two-link arm (model/rigid_arm.h), either
 /// physical (m1, m2, l1, l2, damping, g0) or x1..x7 directly. flexible2: its
 /// flexible-joint form (model/flexible_arm.h). msd: the mass-spring-damper
@@ -172,6 +190,7 @@ struct PlantConfig {
   std::vector<LinkConfig> links;              ///< DH: one per row
   DrivesConfig drives;
   std::optional<BaseConfig> base;
+  std::optional<ToolConfig> tool;             ///< serial: a tool frame, its pose and sigma_min logged
   /// The arm described by urdf or dh, attached when the scenario is loaded (not a key).
   std::shared_ptr<const SerialDescription> arm;
 
@@ -226,6 +245,7 @@ struct PlantConfig {
       }
       a("drives", drives);
       a("base", base);
+      if (mine("tool")) a("tool", tool);
       if (A::kWriting && (type == "serial" || type == "flexible_serial")) a("g0", g0, Spec::nonnegative("m/s^2"));
       const bool serial = type == "serial" || type == "flexible_serial";
       if (serial) {

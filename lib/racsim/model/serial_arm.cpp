@@ -1,5 +1,7 @@
 #include "racsim/model/serial_arm.h"
 
+#include "racsim/model/kinematics.h"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -259,6 +261,40 @@ void SerialArm::update_inertias() {
 }
 
 void SerialArm::frames(const JVec& q, Frames& f) const { frames_n<0>(q.data(), f); }
+
+void SerialArm::channels(ChannelList& c) const {
+  c.push_back({"plant/m", "kg", "link masses (after events)", n_, mass_.data(), {}});
+  if (!tool_) return;
+  c.push_back({"plant/tool_p", "m", "tool frame's origin in the base (plant.tool)", 3, tool_log_, {}});
+  c.push_back({"plant/tool_R", "1", "tool frame's axes in the base, row-major (R11, R12, ..., R33)", 9, tool_log_ + 3, {}});
+  if (n_ >= 6)
+    c.push_back({"plant/sigma_min", "1",
+                 "smallest singular value of the tool's Jacobian (6 rows: m and rad mixed, lengths in m)", 1,
+                 tool_log_ + 12, {}});
+  else
+    c.push_back({"plant/sigma_min", "m", "smallest singular value of the position rows of the tool's Jacobian", 1,
+                 tool_log_ + 12, {}});
+}
+
+void SerialArm::set_tool(const ToolFrame& tool) {
+  if (tool.link < 0 || tool.link >= n_)
+    throw std::out_of_range(d_->source + ": a tool frame on link index " + std::to_string(tool.link) +
+                            "; the arm's links are 0 to " + std::to_string(n_ - 1));
+  tool_ = tool;
+}
+
+void SerialArm::refresh_logged(const State& x) const {
+  if (!tool_) return;
+  const JVec q = x.head(n_);
+  Jacobian J;
+  Pose pose;
+  jacobian(*this, q, *tool_, J, &pose);
+  for (int r = 0; r < 3; ++r) {
+    tool_log_[r] = pose.p(r);
+    for (int k = 0; k < 3; ++k) tool_log_[3 + 3 * r + k] = pose.R(r, k);
+  }
+  tool_log_[12] = sigma_min(J, n_ >= 6 ? JacobianRows::all : JacobianRows::linear);
+}
 
 void SerialArm::body_poses(const JVec& q, Matrix3d* R, Vector3d* p) const {
   Frames f;

@@ -89,6 +89,13 @@ struct SerialDescription {
   DriveTerms drive_terms() const;
 };
 
+/// A frame fixed on one link of the arm (model/kinematics.h): its pose in that link's body frame.
+struct ToolFrame {
+  int link = 0;                                     ///< the link's index, 0 to dof() − 1
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  ///< the tool's axes in the link's body frame
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();      ///< the tool's origin in the link's body frame, m
+};
+
 class SerialArm {
  public:
   static constexpr int kDof = Eigen::Dynamic;
@@ -152,8 +159,13 @@ class SerialArm {
   /// Event on "<link>.m": the mass changes, the centre of mass and the inertia about it stay
   /// (a payload lumped at the centre of mass).
   void apply(const std::string& name, ParamOp op, double value);
-  /// Its logged quantities: the link masses after the events.
-  void channels(ChannelList& c) const { c.push_back({"plant/m", "kg", "link masses (after events)", n_, mass_.data(), {}}); }
+  /// Its logged quantities: the link masses after the events; with a tool (set_tool), the tool's
+  /// pose and the smallest singular value of its Jacobian, which refresh_logged fills.
+  void channels(ChannelList& c) const;
+  /// A tool frame whose pose and sigma_min the run logs (plant.tool).
+  void set_tool(const ToolFrame& tool);
+  /// The logged tool quantities at the state x (before a log row; nothing without a tool).
+  void refresh_logged(const State& x) const;
 
  private:
   struct Frames;
@@ -196,6 +208,8 @@ class SerialArm {
   mutable Factor last_;
   JVec armature_, Fv_, Fcp_, Fcn_;  // link side, per joint
   ParamVec pi_;
+  std::optional<ToolFrame> tool_;
+  mutable double tool_log_[13] = {};  // logged: the tool's origin (3), axes row-major (9), sigma_min
 };
 
 }  // namespace racsim::model

@@ -10,6 +10,7 @@
 #include "racsim/model/flexible_arm.h"
 #include "racsim/model/msd.h"
 #include "racsim/model/flexible_serial_arm.h"
+#include "racsim/model/kinematics.h"
 #include "racsim/model/rigid_arm.h"
 #include "racsim/model/serial_description.h"
 #include "racsim/model/serial_regressors.h"
@@ -205,6 +206,16 @@ std::string serial_summary(const Scenario& s, const model::SerialArm& link) {
          "; masses " + format_vector(masses.data(), link.dof()) + " kg, g0 = " + format_number(d.g0) + " m/s^2";
 }
 
+// The rigid serial plant of a run: the arm under the scenario's disturbance, with its tool frame
+// (plant.tool: its pose and sigma_min logged) when one is given.
+model::SerialArm serial_plant(const Scenario& s, std::shared_ptr<const model::SerialDescription> arm) {
+  model::SerialArm plant(arm, s.disturbance);
+  if (const auto& t = s.plant.tool)
+    plant.set_tool(model::tool_frame(*arm, t->link, Eigen::Vector3d(t->xyz.at(0), t->xyz.at(1), t->xyz.at(2)),
+                                     Eigen::Vector3d(t->rpy.at(0), t->rpy.at(1), t->rpy.at(2))));
+  return plant;
+}
+
 PlantKind serial() {
   PlantKind k;
   k.type = "serial";
@@ -223,13 +234,13 @@ PlantKind serial() {
   k.simulate = [](const Scenario& s, LogSink* sink) {
     const auto arm = arm_of(s);
     const model::SerialRegressors family(arm, arm->drive_terms(), compensated(s));
-    return simulate_rigid(s, model::SerialArm(arm, s.disturbance), s.controller.feedforward ? &family : nullptr, sink);
+    return simulate_rigid(s, serial_plant(s, arm), s.controller.feedforward ? &family : nullptr, sink);
   };
   k.loop = [](const Scenario& s) {
     const auto arm = arm_of(s);
     auto family = std::make_shared<const model::SerialRegressors>(arm, arm->drive_terms(), compensated(s));
     return make_run_loop<RigidRun<model::SerialArm>>(s, arm->dof(), [arm, family](const Scenario& sc) {
-      return std::make_unique<RigidRun<model::SerialArm>>(sc, model::SerialArm(arm, sc.disturbance),
+      return std::make_unique<RigidRun<model::SerialArm>>(sc, serial_plant(sc, arm),
                                                           sc.controller.feedforward ? family.get() : nullptr);
     });
   };

@@ -14,6 +14,7 @@
 #include <memory>
 #include <type_traits>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "racsim/control/controller.h"
@@ -37,6 +38,14 @@ template <class Arm>
 struct ArmUnits<Arm, std::enable_if_t<Arm::kLinear>> {
   static constexpr JointUnits value{"m", "m/s", "m/s^2", "N", " m", " N"};
 };
+
+/// True when Arm logs quantities of its state (refresh_logged(x) before a log row: a serial
+/// arm's tool frame).
+template <class Arm, class = void>
+inline constexpr bool kLogsState = false;
+template <class Arm>
+inline constexpr bool kLogsState<Arm, std::void_t<decltype(std::declval<const Arm&>().refresh_logged(
+                                          std::declval<const typename Arm::State&>()))>> = true;
 
 /// The per-joint vector of a run on Arm: fixed-size when the arm's joint count is.
 template <class Arm>
@@ -158,6 +167,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     stepper_.invalidate();
   }
   void refresh_logged() {
+    if constexpr (kLogsState<Arm>) plant_.refresh_logged(x_);  // a serial arm's tool frame
     for (int b = 0; b < scheduler_.block_count(); ++b) parts_[static_cast<std::size_t>(b)] = scheduler_.held(b);
     if (ff_ && plant_changed_) x_true_ = ff_->regressor().true_parameters({plant_.parameters(), {}, {}});
     plant_changed_ = false;
