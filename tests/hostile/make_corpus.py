@@ -532,6 +532,16 @@ yaml_case("event-infinite-mass", base_with("{t: 2, param: m2, scale: 2}",
           "it must stay positive and finite")
 add("merge-run-file", {"s.yaml": BASE, "@run:r.h5": "s.yaml"}, ["merge", "r.h5", "-o", "m.h5"], 2,
     "not a racsim sweep summary (it is the file of one racsim run)", r"^racsim: error: r\.h5: ")
+# plant.tool (issue 23): a tool on a link the arm does not have, a misspelt one, a short offset.
+TWO = "plant: {type: serial, dh: [[0, 0.4, 0], [0, 0.3, 0]], links: [{m: 1}, {m: 1, name: hand}], tool: @}\n"
+yaml_case("tool-link-misspelt", TWO.replace("@", "{link: hnad}"),
+          'no link "hnad" in plant.dh; did you mean "hand"?', r"^racsim: error: s\.yaml:1:\d+: plant\.tool\.link: ")
+yaml_case("tool-link-absent", TWO.replace("@", "{link: gripper}"), 'no link "gripper" in plant.dh',
+          r"^racsim: error: s\.yaml:1:\d+: plant\.tool\.link: ")
+yaml_case("tool-no-link", TWO.replace("@", "{xyz: [0, 0, 0.1]}"), "expected the name of the link")
+yaml_case("tool-xyz-short", TWO.replace("@", "{link: hand, xyz: [0, 0.1]}"), "expected 3 values")
+yaml_case("tool-rpy-nonfinite", TWO.replace("@", "{link: hand, rpy: [0, .nan, 0]}"), "expected a finite number")
+yaml_case("tool-on-rigid2", "plant: {type: rigid2, tool: {link: a}}\n", "not a key of plant type rigid2")
 
 out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(HERE, "cases.jsonl")
 with open(out, "w", encoding="utf-8") as f:
