@@ -32,6 +32,13 @@ model::PlantConfig rigid_puma() {
   return c;
 }
 
+// Link 6's own frame: KDL's chain tip.
+model::ToolFrame puma_tip() {
+  model::ToolFrame t;
+  t.link = 5;
+  return t;
+}
+
 struct States {
   std::vector<JVec> q, qd, qdd, u;
   States() {
@@ -120,8 +127,7 @@ BENCHMARK(BM_Kdl_InverseDynamics);
 void BM_Racsim_Jacobian(benchmark::State& st) {
   const model::SerialArm arm(model::serial_description(rigid_puma()));
   const States& s = states();
-  model::ToolFrame tip;
-  tip.link = 5;
+  const model::ToolFrame tip = puma_tip();
   model::Jacobian J;
   std::size_t k = 0;
   for (auto _ : st) {
@@ -141,8 +147,7 @@ void BM_Kdl_Jacobian(benchmark::State& st) {
   KDL::Jacobian J(6);
   {  // the same problem as racsim's
     const model::SerialArm arm(model::serial_description(rigid_puma()));
-    model::ToolFrame tip;
-    tip.link = 5;
+    const model::ToolFrame tip = puma_tip();
     model::Jacobian Jr;
     model::jacobian(arm, s.q[0], tip, Jr);
     solver.JntToJac(q[0], J);
@@ -160,8 +165,7 @@ BENCHMARK(BM_Kdl_Jacobian);
 void BM_Racsim_JacobianDotQdot(benchmark::State& st) {
   const model::SerialArm arm(model::serial_description(rigid_puma()));
   const States& s = states();
-  model::ToolFrame tip;
-  tip.link = 5;
+  const model::ToolFrame tip = puma_tip();
   std::size_t k = 0;
   for (auto _ : st) {
     benchmark::DoNotOptimize(model::jacobian_dot_qdot(arm, s.q[k], s.qd[k], tip));
@@ -180,8 +184,7 @@ void BM_Kdl_JacobianDotQdot(benchmark::State& st) {
   KDL::Twist b;
   {  // the same problem as racsim's
     const model::SerialArm arm(model::serial_description(rigid_puma()));
-    model::ToolFrame tip;
-    tip.link = 5;
+    const model::ToolFrame tip = puma_tip();
     const model::Vector6d r = model::jacobian_dot_qdot(arm, s.q[0], s.qd[0], tip);
     solver.JntToJacDot(x[0], b);
     model::Vector6d kb;
@@ -201,8 +204,7 @@ BENCHMARK(BM_Kdl_JacobianDotQdot);
 void BM_Racsim_SigmaMin(benchmark::State& st) {
   const model::SerialArm arm(model::serial_description(rigid_puma()));
   const States& s = states();
-  model::ToolFrame tip;
-  tip.link = 5;
+  const model::ToolFrame tip = puma_tip();
   std::vector<model::Jacobian> J(64);
   for (int k = 0; k < 64; ++k) model::jacobian(arm, s.q[k], tip, J[k]);
   std::size_t k = 0;

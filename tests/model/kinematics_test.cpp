@@ -85,77 +85,68 @@ Eigen::Vector3d log_of(const Eigen::Matrix3d& R) {
   return aa.angle() * aa.axis();
 }
 
-TEST(Kinematics, JacobianIsTheDerivativeOfThePose) {
-  std::mt19937 rng(5);
-  const double h = 1e-6;
+// Calls check(name, arm, tool, q, q') at 20 random states per arm and tool.
+template <class Check>
+void at_random_states(unsigned seed, Check check) {
+  std::mt19937 rng(seed);
   for (const Case& c : arms()) {
     const SerialArm arm(c.d);
     const int n = arm.dof();
-    for (const ToolFrame& tool : tools(n)) {
+    for (const ToolFrame& tool : tools(n))
       for (int trial = 0; trial < 20; ++trial) {
-        const JVec q = random_vector(rng, n, M_PI);
-        Jacobian J;
-        Pose pose;
-        jacobian(arm, q, tool, J, &pose);
-        const Pose direct = frame_pose(arm, q, tool);
-        EXPECT_LT((pose.p - direct.p).norm(), 1e-14) << c.name;
-        EXPECT_LT((pose.R - direct.R).norm(), 1e-14) << c.name;
-        EXPECT_LT((pose.R.transpose() * pose.R - Eigen::Matrix3d::Identity()).norm(), 1e-13) << c.name;
-        for (int i = 0; i < n; ++i) {
-          JVec qp = q, qm = q;
-          qp(i) += h, qm(i) -= h;
-          const Pose a = frame_pose(arm, qp, tool), b = frame_pose(arm, qm, tool);
-          const Eigen::Vector3d v = (a.p - b.p) / (2 * h), w = log_of(a.R * b.R.transpose()) / (2 * h);
-          EXPECT_LT((J.col(i).head<3>() - v).norm(), 1e-8) << c.name << " link " << tool.link << " column " << i;
-          EXPECT_LT((J.col(i).tail<3>() - w).norm(), 1e-8) << c.name << " link " << tool.link << " column " << i;
-          if (i > tool.link) {
-            EXPECT_EQ(J.col(i).norm(), 0.0);  // a joint past the tool's link does not move it
-          }
-        }
+        const JVec q = random_vector(rng, n, M_PI), qd = random_vector(rng, n, 2);
+        SCOPED_TRACE(std::string(c.name) + ", tool on link " + std::to_string(tool.link));
+        check(arm, tool, q, qd);
+      }
+  }
+}
+
+TEST(Kinematics, JacobianIsTheDerivativeOfThePose) {
+  const double h = 1e-6;
+  at_random_states(5, [h](const SerialArm& arm, const ToolFrame& tool, const JVec& q, const JVec&) {
+    Jacobian J;
+    Pose pose;
+    jacobian(arm, q, tool, J, &pose);
+    const Pose direct = frame_pose(arm, q, tool);
+    EXPECT_LT((pose.p - direct.p).norm(), 1e-14);
+    EXPECT_LT((pose.R - direct.R).norm(), 1e-14);
+    EXPECT_LT((pose.R.transpose() * pose.R - Eigen::Matrix3d::Identity()).norm(), 1e-13);
+    for (int i = 0; i < arm.dof(); ++i) {
+      JVec qp = q, qm = q;
+      qp(i) += h, qm(i) -= h;
+      const Pose a = frame_pose(arm, qp, tool), b = frame_pose(arm, qm, tool);
+      const Eigen::Vector3d v = (a.p - b.p) / (2 * h), w = log_of(a.R * b.R.transpose()) / (2 * h);
+      EXPECT_LT((J.col(i).head<3>() - v).norm(), 1e-8) << "column " << i;
+      EXPECT_LT((J.col(i).tail<3>() - w).norm(), 1e-8) << "column " << i;
+      if (i > tool.link) {
+        EXPECT_EQ(J.col(i).norm(), 0.0);  // a joint past the tool's link does not move it
       }
     }
-  }
+  });
 }
 
 TEST(Kinematics, BiasIsTheDerivativeOfTheJacobianAlongTheVelocity) {
-  std::mt19937 rng(6);
   const double h = 1e-6;
-  for (const Case& c : arms()) {
-    const SerialArm arm(c.d);
-    const int n = arm.dof();
-    for (const ToolFrame& tool : tools(n)) {
-      for (int trial = 0; trial < 20; ++trial) {
-        const JVec q = random_vector(rng, n, M_PI), qd = random_vector(rng, n, 2);
-        Jacobian Jp, Jm;
-        jacobian(arm, q + h * qd, tool, Jp);
-        jacobian(arm, q - h * qd, tool, Jm);
-        const Vector6d fd = (Jp - Jm) / (2 * h) * qd, bias = jacobian_dot_qdot(arm, q, qd, tool);
-        EXPECT_LT((bias - fd).norm(), 1e-7 * (1 + fd.norm())) << c.name << " link " << tool.link << ": " << bias.transpose()
-                                                               << " vs " << fd.transpose();
-      }
-    }
-  }
+  at_random_states(6, [h](const SerialArm& arm, const ToolFrame& tool, const JVec& q, const JVec& qd) {
+    Jacobian Jp, Jm;
+    jacobian(arm, q + h * qd, tool, Jp);
+    jacobian(arm, q - h * qd, tool, Jm);
+    const Vector6d fd = (Jp - Jm) / (2 * h) * qd, bias = jacobian_dot_qdot(arm, q, qd, tool);
+    EXPECT_LT((bias - fd).norm(), 1e-7 * (1 + fd.norm())) << bias.transpose() << " vs " << fd.transpose();
+  });
 }
 
 TEST(Kinematics, JacobianTimesVelocityEqualsTheRecursiveBodyVelocity) {
-  std::mt19937 rng(7);
-  for (const Case& c : arms()) {
-    const SerialArm arm(c.d);
-    const int n = arm.dof();
-    for (const ToolFrame& tool : tools(n)) {
-      for (int trial = 0; trial < 20; ++trial) {
-        const JVec q = random_vector(rng, n, M_PI), qd = random_vector(rng, n, 2);
-        Jacobian J;
-        Pose pose;
-        jacobian(arm, q, tool, J, &pose);
-        const FrameMotion m = frame_motion(arm, q, qd, tool);
-        const Vector6d v = J * qd;
-        EXPECT_LT((m.velocity - v).norm(), 1e-13 * (1 + v.norm())) << c.name;
-        EXPECT_LT((m.pose.p - pose.p).norm(), 1e-14) << c.name;
-        EXPECT_LT((m.pose.R - pose.R).norm(), 1e-14) << c.name;
-      }
-    }
-  }
+  at_random_states(7, [](const SerialArm& arm, const ToolFrame& tool, const JVec& q, const JVec& qd) {
+    Jacobian J;
+    Pose pose;
+    jacobian(arm, q, tool, J, &pose);
+    const FrameMotion m = frame_motion(arm, q, qd, tool);
+    const Vector6d v = J * qd;
+    EXPECT_LT((m.velocity - v).norm(), 1e-13 * (1 + v.norm()));
+    EXPECT_LT((m.pose.p - pose.p).norm(), 1e-14);
+    EXPECT_LT((m.pose.R - pose.R).norm(), 1e-14);
+  });
 }
 
 // The thesis's two-link arm as a serial arm: the base turns it into the world's x-z plane, where
