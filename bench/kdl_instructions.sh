@@ -1,5 +1,5 @@
 #!/bin/bash
-# Instructions per call of racsim's and KDL's forward and inverse dynamics of the PUMA 560, counted
+# Instructions per call of racsim's and KDL's forward and inverse dynamics, Jacobian and J'q' of the PUMA 560, counted
 # by callgrind (deterministic: the machine's load does not enter), and their ratios. The time
 # ratios of the same pairs: build/racsim_bench_kdl --benchmark_repetitions=9 (docs/performance.md).
 #   bench/kdl_instructions.sh [build/racsim_bench_kdl]
@@ -32,4 +32,8 @@ fd, kfd = per_call("SerialArm::derivatives("), per_call("ChainFdSolver_RNE::Cart
 iv, kid = per_call("SerialArm::inverse_dynamics("), per_call("ChainIdSolver_RNE::CartToJnt")
 print("forward dynamics: racsim %.0f, KDL %.0f instructions per call: %.3f" % (fd, kfd, fd / kfd))
 print("inverse dynamics: racsim %.0f, KDL %.0f instructions per call: %.3f" % (iv, kid, iv / kid))
+jac, kjac = per_call("racsim::model::jacobian("), per_call("ChainJntToJacSolver::JntToJac")
+jd, kjd = per_call("racsim::model::jacobian_dot_qdot("), per_call("ChainJntToJacDotSolver::JntToJacDot")
+print("Jacobian: racsim %.0f, KDL %.0f instructions per call: %.3f" % (jac, kjac, jac / kjac))
+print("J'q': racsim %.0f, KDL %.0f instructions per call: %.3f" % (jd, kjd, jd / kjd))
 PY
