@@ -1,10 +1,10 @@
 #include "racsim/model/serial_arm.h"
 
-#include "racsim/model/kinematics.h"
-
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+
+#include "racsim/model/kinematics.h"
 
 namespace racsim::model {
 
