@@ -89,6 +89,13 @@ struct SerialDescription {
   DriveTerms drive_terms() const;
 };
 
+/// A frame fixed on one link of the arm (model/kinematics.h): its pose in that link's body frame.
+struct ToolFrame {
+  int link = 0;                                     ///< the link's index, 0 to dof() − 1
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  ///< the tool's axes in the link's body frame
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();      ///< the tool's origin in the link's body frame, m
+};
+
 class SerialArm {
  public:
   static constexpr int kDof = Eigen::Dynamic;
@@ -126,6 +133,14 @@ class SerialArm {
   /// d(t) per joint.
   JVec disturbance(double t) const;
 
+  /// The pose of every body frame B_i in its parent's B_{i−1} at q, the frames the dynamics use
+  /// (B_0 the world frame; the base pose is in link 1's): R[i] holds B_i's axes and p[i] its
+  /// origin in B_{i−1}'s coordinates, for i < dof(). For the kinematics (model/kinematics.h).
+  void body_poses(const JVec& q, Eigen::Matrix3d* R, Eigen::Vector3d* p) const;
+  /// Joint i's unit twist in its body frame B_i: (angular velocity; velocity of B_i's origin) per
+  /// unit q'_i — (axis; axis × r) for a revolute joint, (0; axis) for a prismatic one.
+  Eigen::Matrix<double, 6, 1> joint_twist(int i) const { return S_.col(i); }
+
   /// The standard parameter vector π (as the events leave it), and its names with units.
   const ParamVec& parameters() const { return pi_; }
   int parameter_count() const { return static_cast<int>(pi_.size()); }
@@ -144,8 +159,13 @@ class SerialArm {
   /// Event on "<link>.m": the mass changes, the centre of mass and the inertia about it stay
   /// (a payload lumped at the centre of mass).
   void apply(const std::string& name, ParamOp op, double value);
-  /// Its logged quantities: the link masses after the events.
-  void channels(ChannelList& c) const { c.push_back({"plant/m", "kg", "link masses (after events)", n_, mass_.data(), {}}); }
+  /// Its logged quantities: the link masses after the events; with a tool (set_tool), the tool's
+  /// pose and the smallest singular value of its Jacobian, which refresh_logged fills.
+  void channels(ChannelList& c) const;
+  /// A tool frame whose pose and sigma_min the run logs (plant.tool).
+  void set_tool(const ToolFrame& tool);
+  /// The logged tool quantities at the state x (before a log row; nothing without a tool).
+  void refresh_logged(const State& x) const;
 
  private:
   struct Frames;
@@ -188,6 +208,8 @@ class SerialArm {
   mutable Factor last_;
   JVec armature_, Fv_, Fcp_, Fcn_;  // link side, per joint
   ParamVec pi_;
+  std::optional<ToolFrame> tool_;
+  mutable double tool_log_[13] = {};  // logged: the tool's origin (3), axes row-major (9), sigma_min
 };
 
 }  // namespace racsim::model
