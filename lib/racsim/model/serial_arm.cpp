@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 #include "racsim/model/kinematics.h"
 
@@ -133,6 +134,21 @@ void cholesky_solve(double* M, int ld, int n_runtime, const double* b, double* x
     }
   }
   cholesky_substitute<N>(M, ld, n, inv, b, x);
+}
+
+// f(std::integral_constant<int, N>) with the joint count N fixed at compile time for the arms
+// people simulate (n = 2..7: the kernels' loops unrolled), N = 0 (n at run time) for any other.
+template <class F>
+decltype(auto) with_joint_count(int n, F&& f) {
+  switch (n) {
+    case 2: return f(std::integral_constant<int, 2>{});
+    case 3: return f(std::integral_constant<int, 3>{});
+    case 4: return f(std::integral_constant<int, 4>{});
+    case 5: return f(std::integral_constant<int, 5>{});
+    case 6: return f(std::integral_constant<int, 6>{});
+    case 7: return f(std::integral_constant<int, 7>{});
+    default: return f(std::integral_constant<int, 0>{});
+  }
 }
 
 }  // namespace
@@ -393,13 +409,7 @@ JVec SerialArm::slotine_li(const JVec& q, const JVec& qd, const JVec& v, const J
 }
 
 JVec SerialArm::inverse_dynamics(const JVec& q, const JVec& qd, const JVec& qdd) const {
-  switch (n_) {
-    case 2: return inverse_dynamics_n<2>(q, qd, qdd);
-    case 3: return inverse_dynamics_n<3>(q, qd, qdd);
-    case 6: return inverse_dynamics_n<6>(q, qd, qdd);
-    case 7: return inverse_dynamics_n<7>(q, qd, qdd);
-    default: return inverse_dynamics_n<0>(q, qd, qdd);
-  }
+  return with_joint_count(n_, [&](auto N) { return this->template inverse_dynamics_n<decltype(N)::value>(q, qd, qdd); });
 }
 
 // The plain Newton–Euler recursion with q'': with v = q' the Slotine–Li form's symmetrized terms
@@ -494,17 +504,7 @@ JVec SerialArm::disturbance(double t) const {
 }
 
 SerialArm::State SerialArm::derivatives(double t, const State& x, const JVec& u) const {
-  // The joint count fixed at compile time for the arms people simulate: the recursions' and the
-  // Cholesky's loops unrolled (the same operations in the same order: the same bits).
-  switch (n_) {
-    case 2: return derivatives_n<2>(t, x, u);
-    case 3: return derivatives_n<3>(t, x, u);
-    case 4: return derivatives_n<4>(t, x, u);
-    case 5: return derivatives_n<5>(t, x, u);
-    case 6: return derivatives_n<6>(t, x, u);
-    case 7: return derivatives_n<7>(t, x, u);
-    default: return derivatives_n<0>(t, x, u);
-  }
+  return with_joint_count(n_, [&](auto N) { return this->template derivatives_n<decltype(N)::value>(t, x, u); });
 }
 
 template <int N>
