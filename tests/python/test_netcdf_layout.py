@@ -408,3 +408,35 @@ def test_merge_writes_the_csv_sidecar(tmp_path):
     racsim("merge", str(tmp_path / "s1.h5"), str(tmp_path / "s2.h5"), "-o", str(tmp_path / "merged.h5"))
     whole, merged = (csv_units(str(tmp_path / n))[0] for n in ("whole.csv", "merged.csv"))
     assert merged == whole and any(c.get("schema:unitText") == "rad" for c in merged)
+
+
+TOOL_ARM = """name: tool{n}
+duration: 0.05
+plant:
+  type: serial
+  dh: [{dh}]
+  links: [{links}]
+  tool: {{link: link{n}, xyz: [0.1, 0, 0]}}
+trajectory: [{traj}]
+controller: {{scheme: pd, lambda: 20, feedback: {{K1: [{k1}]}}}}
+expect: {{}}
+"""
+
+
+@pytest.mark.parametrize("n", [1, 3])
+def test_tool_frame_series_are_not_on_the_joint_dimension(tmp_path, n):
+    """A tool's x, y, z (and R11..R33) have coordinates of their own: on a three-joint arm they
+    were put on `joint`, and a one-joint arm's run failed at its end (the metrics' joint count)."""
+    yaml = tmp_path / ("tool%d.yaml" % n)
+    yaml.write_text(TOOL_ARM.format(n=n, dh=", ".join(["[0, 0.4, 0]"] * n), links=", ".join(["{m: 5}"] * n),
+                                    traj=", ".join(["{cos: [{b: 1, omega: 3}]}"] * n), k1=", ".join(["100"] * n)))
+    out = str(tmp_path / ("tool%d.h5" % n))
+    racsim("run", str(yaml), "-q", "-o", out)
+    with h5py.File(out, "r") as f:
+        assert f["joint"].shape == (n,)
+        assert dims_of(f["plant/tool_p"]) == ["/time", "/plant/tool_p_column"]
+        assert [text(x) for x in f["plant/tool_p_column"][()]] == ["x", "y", "z"]
+        assert dims_of(f["plant/tool_R"]) == ["/time", "/plant/tool_R_column"]
+        assert dims_of(f["metrics/max_abs_e"]) == ["/joint"] and f["metrics/max_abs_e"].shape == (n,)
+        if n > 1:
+            assert dims_of(f["plant/q"]) == ["/time", "/joint"]

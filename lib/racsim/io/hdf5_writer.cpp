@@ -200,7 +200,11 @@ void Hdf5Writer::attach_dimensions() {
   std::vector<Dim> dims;
   DimensionLinks links;  // written at once below
   hid_t joint = -1;
+  // The joint count: error/e's width (every plant logs one error per joint). Only an unlabelled
+  // series of that width goes on `joint`; another unlabelled one gets numbered columns of its own.
   int joints = 0;
+  for (const Column& c : cols_)
+    if (c.ch->path == "error/e") joints = c.ch->width;
   auto dimension = [&](const std::string& path, std::vector<std::string> names, const std::string& long_name) {
     const std::string group = path.substr(0, path.rfind('/') + 1);
     for (const Dim& d : dims)
@@ -217,8 +221,8 @@ void Hdf5Writer::attach_dimensions() {
       const auto slash = ch.path.rfind('/');
       const std::string group = slash == std::string::npos ? "" : ch.path.substr(0, slash + 1);
       const std::string leaf = ch.path.substr(group.size());
-      if (ch.columns.empty() && (joint < 0 || ch.width == joints)) {
-        if (joint < 0) joint = h5_number_dimension(file_, "joint", static_cast<std::size_t>(joints = ch.width), "joint number");
+      if (ch.columns.empty() && ch.width == joints) {
+        if (joint < 0) joint = h5_number_dimension(file_, "joint", static_cast<std::size_t>(joints), "joint number");
         links.attach(c.dset, rank, joint, 1);
       } else if (ch.columns.empty()) {  // not one per joint: numbered columns of its own
         std::vector<std::string> numbers;
@@ -348,7 +352,10 @@ void Hdf5Writer::write_metrics(const sim::Metrics& m) {
     hsize_t len = 0;
     H5Sget_simple_extent_dims(sp, &len, nullptr);
     H5Sclose(sp);
-    if (len != n) throw std::logic_error("the joint dimension is not the metrics' joint count");
+    if (len != n) {  // not the metrics' joints (no plant logs so): a dimension of their own in /metrics
+      H5Dclose(joint);
+      joint = h5_number_dimension(g, "joint", n, "joint number");
+    }
   } else {
     joint = h5_number_dimension(file_, "joint", n, "joint number");
   }

@@ -281,8 +281,10 @@ void SerialArm::frames(const JVec& q, Frames& f) const { frames_n<0>(q.data(), f
 void SerialArm::channels(ChannelList& c) const {
   c.push_back({"plant/m", "kg", "link masses (after events)", n_, mass_.data(), {}});
   if (!tool_) return;
-  c.push_back({"plant/tool_p", "m", "tool frame's origin in the base (plant.tool)", 3, tool_log_, {}});
-  c.push_back({"plant/tool_R", "1", "tool frame's axes in the base, row-major (R11, R12, ..., R33)", 9, tool_log_ + 3, {}});
+  // Labelled columns: x, y, z are not joints (an arm of three joints must not put them on `joint`).
+  c.push_back({"plant/tool_p", "m", "tool frame's origin in the base (plant.tool)", 3, tool_log_, {"x", "y", "z"}});
+  c.push_back({"plant/tool_R", "1", "tool frame's axes in the base, row-major (R11, R12, ..., R33)", 9, tool_log_ + 3,
+               {"R11", "R12", "R13", "R21", "R22", "R23", "R31", "R32", "R33"}});
   if (n_ >= 6)
     c.push_back({"plant/sigma_min", "1",
                  "smallest singular value of the tool's Jacobian (6 rows: m and rad mixed, lengths in m)", 1,
