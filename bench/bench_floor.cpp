@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "racsim/core/cpu_time.h"
 #include "floor_two_link.h"
 #include "racsim/io/embedded.h"
 #include "racsim/io/scenario_yaml.h"
@@ -28,12 +29,6 @@
 namespace {
 
 using racsim::sim::RunResult;
-
-double cpu_now() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 std::uint64_t bits(double v) {
   std::uint64_t b;
@@ -108,14 +103,14 @@ int main(int argc, char** argv) {
     double a = 0, b = 0;
     for (int k = 0; k < 2; ++k) {
       if ((i + k) % 2 == 0) {
-        const double t0 = cpu_now();
+        const double t0 = racsim::thread_cpu_seconds();
         const RunResult rr = racsim::sim::simulate(s, nullptr);
-        a = cpu_now() - t0;
+        a = racsim::thread_cpu_seconds() - t0;
         sink += rr.metrics.max_abs_e(0);
       } else {
-        const double t0 = cpu_now();
+        const double t0 = racsim::thread_cpu_seconds();
         const floor2::Result ff = floor2::run();
-        b = cpu_now() - t0;
+        b = racsim::thread_cpu_seconds() - t0;
         sink += ff.max_abs_e[0];
       }
     }

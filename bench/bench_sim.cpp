@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <ctime>
 
+#include "racsim/core/cpu_time.h"
 #include "racsim/core/version.h"
 #include "racsim/io/hdf5_writer.h"
 #include "racsim/io/scenario_yaml.h"
@@ -186,12 +187,6 @@ class Recording final : public sim::LogSink {
   std::vector<double> values_;
 };
 
-double process_cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
 // The logging path alone: the default scenario's rows (51 columns, 5001 rows per 10 s) written
 // again through Hdf5Writer, `range(1)` rows (the recording repeated), compression none (0) or
 // deflate (1). Counters: wall and CPU time of the whole process (both threads) per row, µs.
@@ -216,7 +211,7 @@ void BM_Hdf5Rows(benchmark::State& st) {
     std::remove(out.c_str());
     st.ResumeTiming();
     const auto t0 = std::chrono::steady_clock::now();
-    const double c0 = process_cpu_seconds();
+    const double c0 = racsim::process_cpu_seconds();
     io::Hdf5Writer w(out, meta);
     w.begin(channels);
     for (std::size_t r = 0; r < rows; ++r) {
@@ -225,7 +220,7 @@ void BM_Hdf5Rows(benchmark::State& st) {
       w.row();
     }
     w.end(sim::RunResult{});
-    cpu += process_cpu_seconds() - c0;
+    cpu += racsim::process_cpu_seconds() - c0;
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   std::remove(out.c_str());

@@ -23,18 +23,13 @@
 #include <string>
 #include <vector>
 
+#include "racsim/core/cpu_time.h"
 #include "racsim/sweep/grid.h"
 #include "racsim/sweep/sweep.h"
 
 namespace {
 
 using racsim::sweep::SweepSpec;
-
-double cpu_now() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
 
 struct Case {
   const char* name;
@@ -54,10 +49,10 @@ std::string read_file(const std::string& p) {
 double in_process(const SweepSpec& spec) {
   std::vector<racsim::sim::Scenario> all;
   for (std::size_t i = 0; i < racsim::sweep::run_count(spec); ++i) all.push_back(racsim::sweep::scenario_of(spec, i));
-  const double t0 = cpu_now();
+  const double t0 = racsim::process_cpu_seconds();
   double sink = 0;
   for (const auto& s : all) sink += racsim::sweep::run_scenario(s).metrics.max_abs_e[0];
-  const double t = cpu_now() - t0;
+  const double t = racsim::process_cpu_seconds() - t0;
   if (sink == -1) std::puts("");  // keeps the runs
   return t;
 }

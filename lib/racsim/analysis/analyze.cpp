@@ -1,12 +1,11 @@
 #include "racsim/analysis/analyze.h"
 
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "racsim/analysis/linearize.h"
+#include "racsim/core/cpu_time.h"
 #include "racsim/core/error.h"
 #include "racsim/core/strings.h"
 
@@ -16,12 +15,6 @@ namespace {
 
 bool any_nonzero(const Diag& d) {
   return std::any_of(d.values.begin(), d.values.end(), [](double v) { return v != 0; });
-}
-
-double cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);  // this thread's: bound --predict runs analyses on threads
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 // 1 where the state vector holds a parameter estimate.
@@ -74,7 +67,7 @@ sim::Scenario without_noise(const sim::Scenario& s, bool* removed) {
 }
 
 Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
-  const double cpu0 = cpu_seconds();
+  const double cpu0 = thread_cpu_seconds();
   Analysis a;
   a.scenario = without_noise(resolved, &a.noise_removed);
   Linearization lin(a.scenario);
@@ -265,7 +258,7 @@ Analysis analyze(const sim::Scenario& resolved, const AnalyzeOptions& opt) {
   a.plant_steps = lin.plant_steps();
   a.kinks = lin.kinks();
   a.unresolved = lin.unresolved();
-  a.seconds = cpu_seconds() - cpu0;
+  a.seconds = thread_cpu_seconds() - cpu0;
   return a;
 }
 

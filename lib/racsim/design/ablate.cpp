@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "racsim/core/cpu_time.h"
 #include "racsim/core/error.h"
 #include "racsim/core/strings.h"
 #include "racsim/core/version.h"
@@ -198,9 +199,9 @@ struct TimedRun {
 
 TimedRun time_run(const sim::Scenario& s) {
   TimedRun r;
-  const double t0 = sim::thread_cpu_seconds();
+  const double t0 = thread_cpu_seconds();
   const sim::RunResult res = sim::simulate(s, nullptr);
-  r.seconds = sim::thread_cpu_seconds() - t0;
+  r.seconds = thread_cpu_seconds() - t0;
   r.steps = res.samples;  // the instants at which some task sampled: the control steps
   r.diverged = res.status != sim::Status::completed;
   return r;

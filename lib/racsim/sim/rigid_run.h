@@ -146,14 +146,13 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     constexpr JointUnits U = ArmUnits<Arm>::value;
     // The quick test of every instant, without input limits: each |e_i| within e_max (which a
     // non-finite q fails too, r being finite), the velocities finite, ‖x̄‖ finite and within
-    // its limit. Otherwise the whole test, and the reason only when it fails.
+    // its limit. Otherwise the whole test (arm_diverged: within_limits, the reason only when it fails).
     if (!input_limits_) {
       const LimitsConfig& lim = s_.limits;
       bool ok = std::isfinite(xbar_norm_) && xbar_norm_ <= lim.xbar_norm_max;
       for (int i = 0; i < n_; ++i) ok = ok && std::abs(e_(i)) <= lim.e_max && std::isfinite(x_(n_ + i));
       if (ok) return false;
     }
-    if (within_limits(x_, xbar_norm_, e_, u_, s_.limits, Base::last_input())) return false;
     return arm_diverged(x_, xbar_norm_, e_, u_, s_.limits, t, r, U.q_text, U.u_text, Base::last_input());
   }
   void add_metrics(double t) {

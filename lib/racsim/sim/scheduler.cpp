@@ -1,7 +1,5 @@
 #include "racsim/sim/scheduler.h"
 
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -9,17 +7,6 @@
 #include <string>
 
 namespace racsim::sim {
-
-ControllerClock& controller_clock() {
-  thread_local ControllerClock c;
-  return c;
-}
-
-double thread_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 Scheduler::Scheduler(control::Controller& controller, double tick) : controller_(controller) {
   const JVec zero = JVec::Zero(controller_.lambda.size());
@@ -84,18 +71,6 @@ bool Scheduler::due_slow(long n) const {
 }
 
 void Scheduler::run(long n, const control::Signals& s) {
-  ControllerClock& clock = controller_clock();
-  if (clock.enabled) {
-    const double t0 = thread_cpu_seconds();
-    compute(n, s);
-    clock.seconds += thread_cpu_seconds() - t0;
-    ++clock.samples;
-    return;
-  }
-  compute(n, s);
-}
-
-void Scheduler::compute(long n, const control::Signals& s) {
   bool changed = false;
   if (n != slow_n_) due_slow(n);  // each task's sample number at n (due() asked at n already: no division)
   for (auto& ts : tasks_) {

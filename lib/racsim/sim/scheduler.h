@@ -23,18 +23,6 @@
 
 namespace racsim::sim {
 
-/// The controller's computation time, measured only when `enabled` (racsim ablate): every
-/// Scheduler::run adds the thread's CPU time it took (the due tasks' blocks and the held sum;
-/// CPU time, so that the time the thread was preempted does not count; the two clock reads
-/// are included) and counts one sample. Off, the default, a run reads no clock. One per thread.
-struct ControllerClock {
-  bool enabled = false;
-  double seconds = 0;  ///< s of thread CPU time, summed
-  long samples = 0;    ///< Scheduler::run calls timed
-};
-ControllerClock& controller_clock();
-/// This thread's CPU time (CLOCK_THREAD_CPUTIME_ID), s.
-double thread_cpu_seconds();
 
 class Scheduler {
  public:
@@ -86,7 +74,6 @@ class Scheduler {
     int first_block;          // index into held_ and lines_
     mutable long k = -1;      // its sample number at tick slow_n_, −1 if it does not sample there
   };
-  void compute(long n, const control::Signals& s);
   bool due_slow(long n) const;
 
   control::Controller& controller_;
