@@ -9,11 +9,16 @@
 
 namespace racsim::control {
 
+struct TaskSignals;  // task_signals.h
+
 struct Signals {
   double t = 0;    ///< s, sample instant
   JVec q, qd;      ///< measured position (rad) and velocity (rad/s)
   JVec e, ed, y;   ///< rad, rad/s, rad/s
   JVec sd, sdd;    ///< σ' (rad/s), σ'' (rad/s²)
+  /// The task-space signals of the sample (task_signals.h); null unless the scenario has a
+  /// task-space reference or a force/torque sensor.
+  const TaskSignals* task = nullptr;
 };
 
 /// The signals of one sample into s (its vectors sized once, no copies of the reference): q, qd,

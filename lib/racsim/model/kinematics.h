@@ -50,6 +50,15 @@ using Vector6d = Eigen::Matrix<double, 6, 1>;
 /// 6 x n, n ≤ kMaxJoints, fixed storage.
 using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxJoints>;
 
+/// A point of a task-space reference (model/task_trajectory.h) or a measured tool frame: the pose,
+/// the velocity (v; ω) and the acceleration (a; α) of the frame's origin, base coordinates (a the
+/// classical acceleration, as in J'q' below).
+struct TaskPoint {
+  Pose pose;
+  Vector6d velocity = Vector6d::Zero();
+  Vector6d acceleration = Vector6d::Zero();
+};
+
 /// The pose of the tool frame in the base at q.
 Pose frame_pose(const SerialArm& arm, const JVec& q, const ToolFrame& tool);
 
