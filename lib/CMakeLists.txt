@@ -24,6 +24,8 @@ add_library(racsim_lib STATIC
   racsim/control/lyapunov.cpp
   racsim/control/flex_loop.cpp
   racsim/control/coupled_loop.cpp
+  racsim/control/task_space.cpp
+  racsim/control/force_blocks.cpp
   racsim/sim/noise.cpp
   racsim/sim/scheduler.cpp
   racsim/sim/plants.cpp
@@ -37,6 +39,7 @@ add_library(racsim_lib STATIC
   racsim/analysis/spectrum.cpp
   racsim/analysis/analyze.cpp
   racsim/analysis/report.cpp
+  racsim/analysis/force_loop.cpp
   racsim/io/input_file.cpp
   racsim/io/output_file.cpp
   racsim/io/yaml_guard.cpp

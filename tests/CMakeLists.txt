@@ -20,7 +20,7 @@ racsim_test(kdl_test model/serial_kdl_test.cpp model/kinematics_kdl_test.cpp)
 target_include_directories(kdl_test SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(kdl_test PRIVATE ${orocos_kdl_LIBRARIES})
 
-racsim_test(control_test control/tustin_test.cpp control/blocks_test.cpp control/siso_test.cpp
+racsim_test(control_test control/tustin_test.cpp control/blocks_test.cpp control/force_blocks_test.cpp control/siso_test.cpp
             control/flex_loop_test.cpp control/coupled_loop_test.cpp)
 racsim_test(sim_test sim/integrator_test.cpp sim/noise_test.cpp sim/scheduler_test.cpp sim/simulation_test.cpp
             sim/siso_simulation_test.cpp sim/flex_report_test.cpp sim/serial_simulation_test.cpp sim/ensemble_test.cpp)
@@ -30,7 +30,7 @@ racsim_test(io_test io/scenario_yaml_test.cpp io/hdf5_writer_test.cpp io/urdf_re
 racsim_test(cli_test app/cli_test.cpp)
 racsim_test(sweep_test sweep/sweep_test.cpp sweep/ensemble_sweep_test.cpp sweep/sample_test.cpp)
 racsim_test(design_test design/design_test.cpp)
-racsim_test(analysis_test analysis/analysis_test.cpp)
+racsim_test(analysis_test analysis/analysis_test.cpp analysis/force_loop_test.cpp)
 
 # The thesis's claims on the thesis scenarios (ctest -L thesis).
 add_executable(thesis_test thesis/thesis_claims_test.cpp)

@@ -147,6 +147,19 @@ TEST(Allocation, SerialArmStepLoopsDoNotTouchTheHeapForAnyJointCount) {
   }
 }
 
+TEST(Allocation, TaskSpaceLawsDoNotTouchTheHeap) {
+  // Impedance control of the PUMA's tool: the task-space signals (the tool's J and pose at the
+  // measured q, the reference's tool frame) at every sample, and the Jᵀ map.
+  io::LoadOptions o;
+  o.sets = {"duration=2", "noise={q: 5e-4, qd: 5e-4}"};
+  const Scenario s = io::load_scenario_file(RACSIM_SOURCE_DIR "/scenarios/contact/puma560_impedance_free.yaml", o);
+  CountingSink sink;
+  const RunResult r = simulate(s, &sink);
+  ASSERT_EQ(r.status, Status::completed) << r.reason;
+  EXPECT_GT(sink.at_begin, 0);
+  EXPECT_EQ(sink.at_end - sink.at_begin, 0) << "allocations inside the task-space step loop";
+}
+
 TEST(Allocation, KinematicsCallsDoNotTouchTheHeap) {
   // Every kinematics call (model/kinematics.h) at every link of the PUMA, with a tool offset.
   const Scenario s = io::load_scenario_file(RACSIM_SOURCE_DIR "/scenarios/serial/puma560_slotine_li.yaml");

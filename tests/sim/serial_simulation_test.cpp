@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 
 #include "../support/capture_sink.h"
 #include "racsim/io/scenario_yaml.h"
@@ -220,6 +222,38 @@ TEST(SerialSimulation, ATooledArmLogsTheToolsPoseAndSigmaMin) {
     }
     ASSERT_EQ(sink["plant/sigma_min"][r][0], model::sigma_min(J)) << "row " << r;
     ASSERT_GT(sink["plant/sigma_min"][r][0], 0.0);
+  }
+}
+
+TEST(SerialSimulation, ImpedanceControlDeflectsAsLoadOverStiffness) {
+  // The law is a spring: its error is the load (friction, inertia) over the stiffness, so doubling
+  // K (and D, keeping the damping's share) halves every joint's largest error. The loads do not
+  // depend on the gains to first order; the ratio is 1/2 within 20 %.
+  const std::string file = RACSIM_SOURCE_DIR "/scenarios/contact/puma560_impedance_free.yaml";
+  const Scenario s1 = load(file, {"duration=4"});
+  const Scenario s2 = load(file, {"duration=4", "controller.impedance.K=[20000, 20000, 20000, 400, 400, 400]",
+                                  "controller.impedance.D=[800, 800, 800, 16, 16, 16]"});
+  const RunResult r1 = simulate(s1, nullptr), r2 = simulate(s2, nullptr);
+  ASSERT_EQ(r1.status, Status::completed) << r1.reason;
+  ASSERT_EQ(r2.status, Status::completed) << r2.reason;
+  for (int i = 0; i < 6; ++i) {
+    const double ratio = r2.metrics.max_abs_e(i) / r1.metrics.max_abs_e(i);
+    EXPECT_GT(ratio, 0.4) << "joint " << i + 1;
+    EXPECT_LT(ratio, 0.6) << "joint " << i + 1;
+  }
+}
+
+TEST(SerialSimulation, TaskSpaceSchemesNeedASerialArmWithATool) {
+  std::ifstream in(RACSIM_SOURCE_DIR "/scenarios/contact/puma560_impedance_free.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = text.find("  tool: {link: link6");
+  ASSERT_NE(at, std::string::npos);
+  text.erase(at, text.find('\n', at) + 1 - at);  // the arm without its tool
+  try {
+    io::load_scenario_text(text, "untooled.yaml");
+    FAIL() << "loaded a task-space scheme without a tool";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("need plant type serial with a plant.tool"), std::string::npos) << e.what();
   }
 }
 

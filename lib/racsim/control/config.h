@@ -259,6 +259,85 @@ struct FlexibilityConfig {
   }
 };
 
+/// The task frame of the task-space blocks (force_blocks.h, task_space.h) and its selection: the
+/// frame's axes in base coordinates, and per direction (x, y, z, rx, ry, rz of those axes) 1 for
+/// motion or 0 for force. Any other entry would not make S a projection.
+struct TaskSpaceConfig {
+  std::vector<double> rpy{0.0, 0.0, 0.0};              ///< rad, roll-pitch-yaw (URDF's Rz(y) Ry(p) Rx(r))
+  std::vector<double> motion{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};  ///< 1 motion, 0 force, per direction
+  template <class A>
+  void visit(A& a) {
+    a("rpy", rpy, Spec::any("rad"));
+    a("motion", motion, Spec::any("1"));
+    a.check(rpy.size() == 3, "rpy", "expected 3 values (roll, pitch, yaw)");
+    a.check(motion.size() == 6, "motion", "expected 6 values, one per direction (x, y, z, rx, ry, rz)");
+    for (std::size_t i = 0; i < motion.size(); ++i)
+      a.check(motion[i] == 0.0 || motion[i] == 1.0, "motion." + std::to_string(i),
+              "expected 0 (a force direction) or 1 (a motion direction), found " + format_number(motion[i]) +
+                  ": the selection S = R diag(motion) R^T must be an orthogonal projection (S^2 = S)");
+  }
+};
+
+/// The motion directions' PD of a hybrid law: F = S (Kp e_x + Kd e_v), u = J^T F (force_blocks.h).
+/// Gains per direction of the task frame (a scalar for all six).
+struct TaskMotionConfig {
+  std::string task = "feedback";
+  Diag Kp;  ///< N/m (x, y, z), N*m/rad (rx, ry, rz)
+  Diag Kd;  ///< N*s/m, N*m*s/rad
+  template <class A>
+  void visit(A& a) {
+    a("task", task);
+    a("Kp", Kp, Spec::nonnegative("N/m, N*m/rad"));
+    a("Kd", Kd, Spec::nonnegative("N*s/m, N*m*s/rad"));
+    a.check(!Kp.empty() && !Kd.empty(), Kp.empty() ? "Kp" : "Kd", "required: Kp and Kd (no thesis values)");
+    a.check(Kp.fits(6), "Kp", "expected a scalar or 6 values (x, y, z, rx, ry, rz)");
+    a.check(Kd.fits(6), "Kd", "expected a scalar or 6 values (x, y, z, rx, ry, rz)");
+  }
+};
+
+/// The force directions' loop of a hybrid law: F = (I - S)(F_d + Kf e_F + Ki int e_F - Kd v),
+/// e_F = F_d - (the wrench the tool applies), v the tool's measured twist, u = J^T F (force_blocks.h).
+struct ForceConfig {
+  std::string task = "feedback";
+  std::vector<double> F_d{0.0, 0.0, 0.0, 0.0, 0.0, 0.0};  ///< N, N*m: the wrench to apply, task frame
+  Diag Kf = 0.0;        ///< 1: proportional gain on the force error
+  Diag Ki;              ///< 1/s: integral gain
+  Diag Kd = 0.0;        ///< N*s/m, N*m*s/rad: damping of the force directions (active damping)
+  Diag windup = HUGE_VAL;  ///< N*s, N*m*s: |int e_F| at most this, per direction
+  template <class A>
+  void visit(A& a) {
+    a("task", task);
+    a("F_d", F_d, Spec::any("N, N*m"));
+    a("Kf", Kf, Spec::nonnegative("1"));
+    a("Ki", Ki, Spec::nonnegative("1/s"));
+    a("Kd", Kd, Spec::nonnegative("N*s/m, N*m*s/rad"));
+    a("windup", windup, Spec::positive("N*s, N*m*s").inf_allowed());
+    a.check(F_d.size() == 6, "F_d", "expected 6 values (fx, fy, fz, nx, ny, nz)");
+    a.check(!Ki.empty(), "Ki", "required: the force loop's integral gain (0 for none)");
+    for (const auto& [k, d] : {std::pair<const char*, const Diag*>{"Kf", &Kf}, {"Ki", &Ki}, {"Kd", &Kd}, {"windup", &windup}})
+      a.check(d->empty() || d->fits(6), k, "expected a scalar or 6 values (x, y, z, rx, ry, rz)");
+  }
+};
+
+/// Impedance control: F = K e_x + D e_v + F_d in every direction of the task frame, u = J^T F.
+struct ImpedanceConfig {
+  std::string task = "feedback";
+  Diag K;  ///< N/m, N*m/rad
+  Diag D;  ///< N*s/m, N*m*s/rad
+  std::vector<double> F_d{0.0, 0.0, 0.0, 0.0, 0.0, 0.0};  ///< N, N*m, task frame
+  template <class A>
+  void visit(A& a) {
+    a("task", task);
+    a("K", K, Spec::nonnegative("N/m, N*m/rad"));
+    a("D", D, Spec::nonnegative("N*s/m, N*m*s/rad"));
+    a("F_d", F_d, Spec::any("N, N*m"));
+    a.check(!K.empty() && !D.empty(), K.empty() ? "K" : "D", "required: K and D");
+    a.check(K.fits(6), "K", "expected a scalar or 6 values (x, y, z, rx, ry, rz)");
+    a.check(D.fits(6), "D", "expected a scalar or 6 values (x, y, z, rx, ry, rz)");
+    a.check(F_d.size() == 6, "F_d", "expected 6 values (fx, fy, fz, nx, ny, nz)");
+  }
+};
+
 /// True for the single-input schemes of chapter 2 (they need plant type msd).
 inline bool is_siso_scheme(const std::string& s) { return s == "str" || s == "mrac"; }
 
@@ -281,6 +360,13 @@ struct ControllerConfig {
   std::optional<StrConfig> str;
   std::optional<MracConfig> mrac;
   std::optional<FlexibilityConfig> flexibility;
+  std::optional<TaskSpaceConfig> task_space;
+  std::optional<TaskMotionConfig> task_motion;
+  std::optional<ForceConfig> force;
+  std::optional<ImpedanceConfig> impedance;
+
+  /// True when a block acts in task space (it needs the run's task-space signals and a tool).
+  bool task_space_blocks() const { return task_motion || force || impedance; }
 
   /// The configuration of scheme `name` with the thesis's defaults.
   static ControllerConfig preset(const std::string& name);
@@ -303,10 +389,14 @@ struct ControllerConfig {
     a("str", str);
     a("mrac", mrac);
     a("flexibility", flexibility);
+    a("task_space", task_space);
+    a("task_motion", task_motion);
+    a("force", force);
+    a("impedance", impedance);
     // A named scheme takes only its own blocks (an empty list adds none).
     const auto allowed = scheme_sections(scheme);
     for (const char* s : {"feedforward", "adaptation", "extra_adaptation", "feedback", "integral", "adaptive_feedback",
-                          "str", "mrac", "flexibility"}) {
+                          "str", "mrac", "flexibility", "task_space", "task_motion", "force", "impedance"}) {
       const bool ok = std::find(allowed.begin(), allowed.end(), s) != allowed.end();
       const std::string k = s;
       const bool empty_list = (k == "extra_adaptation" && extra_adaptation.empty()) ||
@@ -349,7 +439,13 @@ struct ControllerConfig {
     }
     if (mrac) a.check_choice(mrac->task, task_names, "mrac.task");
     if (flexibility) a.check_choice(flexibility->task, task_names, "flexibility.task");
-    a.check(feedforward || feedback || integral || !adaptive_feedback.empty() || str || mrac, "scheme",
+    if (task_motion) a.check_choice(task_motion->task, task_names, "task_motion.task");
+    if (force) a.check_choice(force->task, task_names, "force.task");
+    if (impedance) a.check_choice(impedance->task, task_names, "impedance.task");
+    a.check(!(impedance && (task_motion || force)), "impedance",
+            "impedance control and a hybrid law's task_motion/force blocks act on the same directions: give one of them");
+    a.check(feedforward || feedback || integral || !adaptive_feedback.empty() || str || mrac || task_space_blocks(),
+            "scheme",
             "the controller has no blocks");
     // Every task the YAML names runs a block: one that no block names is misspelt (--set creates it).
     std::vector<std::string> used;
@@ -367,6 +463,9 @@ struct ControllerConfig {
     if (str) use(str->task);
     if (mrac) use(mrac->task);
     if (flexibility) use(flexibility->task);
+    if (task_motion) use(task_motion->task);
+    if (force) use(force->task);
+    if (impedance) use(impedance->task);
     for (const auto& name : task_names) {  // (a scheme's own default tasks may go unused)
       if (std::find(used.begin(), used.end(), name) != used.end() || !a.has_path("tasks." + name)) continue;
       std::string msg = "task \"" + name + "\" runs no block";

@@ -1,5 +1,8 @@
 #include "racsim/control/controller.h"
 
+#include "racsim/control/force_blocks.h"
+#include "racsim/model/serial_description.h"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -38,7 +41,8 @@ bool FeedbackConfig::plain_gain(int n) const {
 // ---- Named schemes and their thesis defaults -------------------------------
 
 std::vector<std::string> scheme_names() {
-  return {"pd", "pid", "slotine_li", "two_norm", "robust", "decentralized", "composite", "str", "mrac", "flexible"};
+  return {"pd",        "pid",  "slotine_li", "two_norm", "robust",   "decentralized", "composite", "str", "mrac",
+          "flexible", "hybrid", "impedance"};
 }
 
 std::vector<std::string> scheme_sections(const std::string& name) {
@@ -51,7 +55,10 @@ std::vector<std::string> scheme_sections(const std::string& name) {
   if (name == "flexible")
     return {"feedforward", "adaptation", "extra_adaptation", "feedback", "integral", "adaptive_feedback", "flexibility"};
   if (name == "mrac") return {"mrac"};
-  return {"feedforward", "adaptation", "extra_adaptation", "feedback", "integral", "adaptive_feedback", "flexibility"};
+  if (name == "hybrid") return {"feedforward", "adaptation", "task_space", "task_motion", "force"};
+  if (name == "impedance") return {"feedforward", "adaptation", "task_space", "impedance"};
+  return {"feedforward", "adaptation", "extra_adaptation", "feedback",   "integral",    "adaptive_feedback",
+          "flexibility", "task_space", "task_motion",      "force",      "impedance"};
 }
 
 namespace {
@@ -131,6 +138,21 @@ ControllerConfig ControllerConfig::preset(const std::string& name) {
     c.flexibility->Kcv = Diag(500.0);    // 5 Kc
     c.flexibility->Kcp = Diag(15000.0);  // 150 Kc
     c.flexibility->Knt = Diag(std::vector<double>{12e3, 6e3});
+  } else if (name == "hybrid" || name == "impedance") {  // task space (docs/contact.md): no thesis values
+    // Gravity compensated by the model at its true parameters (adapting when adaptation.P > 0).
+    c.feedforward = FeedforwardConfig{};
+    c.feedforward->task = "feedback";
+    c.feedforward->compensate = {"gravity"};
+    c.feedforward->x0.kind = InitialEstimate::Kind::true_values;
+    c.adaptation = AdaptationConfig{};
+    c.adaptation->P = Diag(0.0);
+    c.task_space = TaskSpaceConfig{};
+    if (name == "hybrid") {
+      c.task_motion = TaskMotionConfig{};  // Kp, Kd required
+      c.force = ForceConfig{};             // Ki required
+    } else {
+      c.impedance = ImpedanceConfig{};  // K, D required
+    }
   } else if (name == "decentralized") {  // ch. 5 present scheme: no W
     c.feedback = gain(400, 150);
     c.adaptive_feedback.push_back(ch4_block());
@@ -232,6 +254,22 @@ std::unique_ptr<Controller> build_controller(const ControllerConfig& cfg, int n,
     const auto g = ab.gains(n);
     t.blocks.push_back(std::make_unique<AdaptiveFeedbackBlock>(static_cast<int>(j + 1), g.cz, g.bz, g.ch, g.bh,
                                                                t.period));
+  }
+  if (cfg.task_space_blocks()) {
+    const TaskSpaceConfig ts = cfg.task_space.value_or(TaskSpaceConfig{});
+    const Eigen::Matrix3d R = model::rpy_rotation(ts.rpy.at(0), ts.rpy.at(1), ts.rpy.at(2));
+    const Vec6 s = Eigen::Map<const Vec6>(ts.motion.data());
+    auto six = [](const Diag& d) { return d.expand<Vec6>(6); };
+    if (const auto& m = cfg.task_motion)
+      task_of(m->task).blocks.push_back(std::make_unique<TaskMotionBlock>(R, s, six(m->Kp), six(m->Kd)));
+    if (const auto& f = cfg.force) {
+      Task& t = task_of(f->task);
+      t.blocks.push_back(std::make_unique<ForceBlock>(R, s, Eigen::Map<const Vec6>(f->F_d.data()), six(f->Kf),
+                                                      six(f->Ki), six(f->Kd), six(f->windup), t.period));
+    }
+    if (const auto& i = cfg.impedance)
+      task_of(i->task).blocks.push_back(
+          std::make_unique<ImpedanceBlock>(R, six(i->K), six(i->D), Eigen::Map<const Vec6>(i->F_d.data())));
   }
   return c;
 }

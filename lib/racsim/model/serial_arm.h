@@ -164,6 +164,8 @@ class SerialArm {
   void channels(ChannelList& c) const;
   /// A tool frame whose pose and sigma_min the run logs (plant.tool).
   void set_tool(const ToolFrame& tool);
+  /// The tool frame set, if any (the task-space laws act at it).
+  const std::optional<ToolFrame>& tool() const { return tool_; }
   /// The logged tool quantities at the state x (before a log row; nothing without a tool).
   void refresh_logged(const State& x) const;
 

@@ -61,6 +61,13 @@ std::vector<std::string> plant_checks(const Scenario& s, A& a) {
         {"plant.Kc", &s.plant.Kc}, {"plant.Fc", &s.plant.Fc}};
     for (const auto& [key, d] : flex) a.check(d->fits(n), key, diag);
   }
+  if (s.controller.task_space_blocks()) {  // task_motion, force, impedance act at a tool frame
+    const bool serial = s.plant.type == "serial";
+    a.check(serial && s.plant.tool, serial ? "plant" : "plant.type",
+            std::string("the task-space blocks (task_motion, force, impedance of scheme ") + s.controller.scheme +
+                ") act at a tool frame: they need plant type serial with a plant.tool" +
+                (serial ? "" : ", found plant type " + s.plant.type));
+  }
   const auto params = kind.event_parameters(s);
   for (std::size_t i = 0; i < s.events.size(); ++i)
     a.check_choice(s.events[i].param, params, "events." + std::to_string(i) + ".param");

@@ -19,6 +19,8 @@
 #include <vector>
 
 #include "racsim/control/controller.h"
+#include "racsim/control/task_signals.h"
+#include "racsim/model/kinematics.h"
 #include "racsim/sim/instant_loop.h"
 #include "racsim/sim/run_parts.h"
 #include "racsim/sim/scheduler.h"
@@ -47,6 +49,10 @@ inline constexpr bool kLogsState = false;
 template <class Arm>
 inline constexpr bool kLogsState<Arm, std::void_t<decltype(std::declval<const Arm&>().refresh_logged(
                                           std::declval<const typename Arm::State&>()))>> = true;
+
+/// True when Arm has a serial arm's kinematics (model/kinematics.h): the task-space laws run on it.
+template <class Arm>
+inline constexpr bool kToolKinematics = std::is_same_v<Arm, model::SerialArm>;
 
 /// The per-joint vector of a run on Arm: fixed-size when the arm's joint count is.
 template <class Arm>
@@ -80,6 +86,12 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     ff_ = controller_->feedforward();
     if (ff_) x_true_.resize(ff_->regressor().size());
     parts_.resize(static_cast<std::size_t>(scheduler_.block_count()), JVec::Zero(n_));
+    if constexpr (kToolKinematics<Arm>)
+      if (s.controller.task_space_blocks()) {
+        if (!plant_.tool()) throw std::invalid_argument("simulate: the task-space blocks need a plant.tool");
+        task_on_ = true;
+        sig_.task = &task_;
+      }
   }
 
   int dof() const { return n_; }
@@ -122,6 +134,8 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     for (int i = 0; i < n_; ++i) meas_q_(i) = sensors_.angle(x_(i), i);
     for (int i = 0; i < n_; ++i) meas_qd_(i) = sensors_.rate(x_(n_ + i), i);
     control::set_signals(sig_, t, meas_q_, meas_qd_, r_, rd_, rdd_, controller_->lambda);  // in place: no copies
+    if constexpr (kToolKinematics<Arm>)
+      if (task_on_) task_signals();
     scheduler_.run(n, sig_);
     xbar_norm_ = controller_->estimate_norm();
     ++r.samples;
@@ -194,6 +208,21 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     plant_changed_ = false;
   }
 
+  /// The task-space signals of the sample (control/task_signals.h): the tool frame at the measured
+  /// q, q' (pose, twist J q', J), and the reference's tool frame from the joint reference r, r', r''
+  /// (pose, J r', J r'' + J' r').
+  void task_signals() {
+    const model::ToolFrame& tool = *plant_.tool();
+    model::jacobian(plant_, meas_q_, tool, task_.J, &task_.measured.pose);
+    task_.measured.velocity.noalias() = task_.J * meas_qd_;
+    task_.has_measured = true;
+    model::jacobian(plant_, r_, tool, J_ref_, &task_.ref.pose);
+    task_.ref.velocity.noalias() = J_ref_ * rd_;
+    task_.ref.acceleration.noalias() = J_ref_ * rdd_;
+    task_.ref.acceleration += model::jacobian_dot_qdot(plant_, r_, rd_, tool);
+    task_.has_ref = true;
+  }
+
   // ---- the loop's state (sim/loop.h): what the analysis layer perturbs ----
   /// The plant's q, q', every block's state, the held outputs and delay lines.
   void visit_state(StateVisitor& v) {
@@ -239,6 +268,9 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   bool event_now_ = false;      // an event acted at this instant (the plant itself changed)
   bool input_changed_ = false;  // a sample at this instant may have changed the input
   JV u_last_;                   // the input of the last step
+  bool task_on_ = false;        // a task-space block runs: the samples fill task_
+  control::TaskSignals task_;
+  model::Jacobian J_ref_;       // J at the reference (task_signals)
 
   // Current values, read by the log channels.
   double xbar_norm_ = 0;

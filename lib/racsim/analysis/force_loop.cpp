@@ -1,0 +1,96 @@
+#include "racsim/analysis/force_loop.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace racsim::analysis {
+
+namespace {
+using cd = std::complex<double>;
+
+// Φ = e^{AT} and Γ = A⁻¹(Φ − I)B of A = [0 1; −K/m −c/m], B = [0; 1/m], c = b + B_e:
+// with α = c/(2m), ω₀² = K/m, ω_d = √(ω₀² − α²) (imaginary when over-damped),
+//   e^{AT} = e^{−αT} [cos ω_dT + α s, s; −ω₀² s, cos ω_dT − α s],  s = sin(ω_d T)/ω_d.
+struct Zoh {
+  double P[2][2];  // Φ
+  double G[2];     // Γ
+};
+Zoh zoh(const ForceLoop& f) {
+  const double c = f.b + f.B_e, alpha = c / (2 * f.m), w02 = f.K_e / f.m, T = f.T;
+  const cd wd = std::sqrt(cd(w02 - alpha * alpha));
+  // sin(ω_d T)/ω_d → T as ω_d → 0 (critically damped): its series below a tiny |ω_d T|.
+  const cd x = wd * T;
+  const cd s = std::abs(x) < 1e-4 ? T * (1.0 - x * x / 6.0) : std::sin(x) / wd;
+  const double co = std::cos(x).real(), sn = s.real(), e = std::exp(-alpha * T);
+  Zoh z;
+  z.P[0][0] = e * (co + alpha * sn);
+  z.P[0][1] = e * sn;
+  z.P[1][0] = -e * w02 * sn;
+  z.P[1][1] = e * (co - alpha * sn);
+  // A⁻¹ = [−c/K −m/K; 1 0]; (Φ − I)B = [Φ01; Φ11 − 1]/m.
+  const double u0 = z.P[0][1] / f.m, u1 = (z.P[1][1] - 1) / f.m;
+  z.G[0] = -(c / f.K_e) * u0 - (f.m / f.K_e) * u1;
+  z.G[1] = u0;
+  return z;
+}
+
+// G(z) = C (zI − Φ)⁻¹ Γ with C = [K_e, B_e]: the adjugate of the 2 x 2 over its determinant.
+cd plant(const ForceLoop& f, const Zoh& h, cd z) {
+  const cd det = (z - h.P[0][0]) * (z - h.P[1][1]) - h.P[0][1] * h.P[1][0];
+  const cd x0 = ((z - h.P[1][1]) * h.G[0] + h.P[0][1] * h.G[1]) / det;
+  const cd x1 = (h.P[1][0] * h.G[0] + (z - h.P[0][0]) * h.G[1]) / det;
+  return f.K_e * x0 + f.B_e * x1;
+}
+// L(z)/Ki.
+cd loop_per_gain(const ForceLoop& f, const Zoh& h, cd z) {
+  return (f.T / 2) * (z + 1.0) / (z - 1.0) * std::pow(z, -f.delay) * plant(f, h, z);
+}
+
+void check(const ForceLoop& f) {
+  if (!(f.m > 0 && f.K_e > 0 && f.T > 0 && f.b >= 0 && f.B_e >= 0 && f.delay >= 0))
+    throw std::invalid_argument("force loop: needs m, K_e, T > 0, b, B_e >= 0 and delay >= 0");
+}
+}  // namespace
+
+std::complex<double> force_plant_zoh(const ForceLoop& f, std::complex<double> z) {
+  check(f);
+  return plant(f, zoh(f), z);
+}
+
+CriticalGain critical_force_integral_gain(const ForceLoop& f) {
+  check(f);
+  const Zoh h = zoh(f);
+  // The phase of L along the upper unit circle, unwrapped from ω → 0 (where the integrator
+  // gives −π/2 and G(1) its DC gain 1) on a log-spaced grid up to the Nyquist frequency: the first
+  // crossing of −π, refined by bisection.
+  const int N = 200000;
+  const double w_nyq = M_PI / f.T;
+  auto phase_at = [&](double w) { return std::arg(loop_per_gain(f, h, std::polar(1.0, w * f.T))); };
+  double w_prev = w_nyq * 1e-6, ph_prev = phase_at(w_prev), unwrapped_prev = ph_prev;
+  for (int i = 1; i <= N; ++i) {
+    const double w = w_nyq * std::pow(1e-6, 1.0 - static_cast<double>(i) / N) * (1 - 1e-9);  // log-spaced
+    const double ph = phase_at(w);
+    double d = ph - ph_prev;
+    while (d > M_PI) d -= 2 * M_PI;
+    while (d < -M_PI) d += 2 * M_PI;
+    const double unwrapped = unwrapped_prev + d;
+    if (unwrapped <= -M_PI) {
+      // Bisect on the unwrapped phase + π between w_prev and w (a continuous function there).
+      double lo = w_prev, hi = w;
+      const double base = unwrapped_prev - ph_prev;  // the wrap offset at lo
+      for (int k = 0; k < 200 && hi - lo > 1e-15 * hi; ++k) {
+        const double mid = (lo + hi) / 2;
+        double pm = phase_at(mid) + base;
+        if (pm - unwrapped_prev > M_PI) pm -= 2 * M_PI;  // stay on lo's branch
+        if (pm - unwrapped_prev < -M_PI) pm += 2 * M_PI;
+        (pm > -M_PI ? lo : hi) = mid;
+      }
+      const double ws = (lo + hi) / 2;
+      return {1.0 / std::abs(loop_per_gain(f, h, std::polar(1.0, ws * f.T))), ws};
+    }
+    w_prev = w, ph_prev = ph, unwrapped_prev = unwrapped;
+  }
+  return {HUGE_VAL, 0.0};
+}
+
+}  // namespace racsim::analysis

@@ -1,0 +1,117 @@
+#include "racsim/control/force_blocks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace racsim::control {
+
+namespace {
+// The task frame's six directions, for the logged wrenches' columns.
+std::vector<std::string> wrench_columns() {
+  return {"fx [N]", "fy [N]", "fz [N]", "nx [N*m]", "ny [N*m]", "nz [N*m]"};
+}
+}  // namespace
+
+TaskFrameBlock::TaskFrameBlock(std::string name, const Eigen::Matrix3d& R_t, const Vec6& motion)
+    : Block(std::move(name)), Rb_(twist_rotation(R_t)), s_(motion), F_(Vec6::Zero()) {}
+
+const TaskSignals& TaskFrameBlock::task_of(const Signals& s, bool wrench) const {
+  // The scenario's checks make the run fill what these blocks need; reaching here without is a defect.
+  if (!s.task || !s.task->has_ref || !s.task->has_measured || (wrench && !s.task->has_wrench))
+    throw std::logic_error("block " + name() + ": the run gave no task-space signals" +
+                           (wrench ? " or no force/torque sensor" : ""));
+  return *s.task;
+}
+
+const JVec& TaskFrameBlock::torque(const TaskSignals& ts, const Vec6& F_task) {
+  F_ = F_task;
+  const Vec6 F = Rb_ * F_task;
+  const auto n = ts.J.cols();
+  out_.resize(n);
+  out_.noalias() = ts.J.transpose() * F;
+  return out_;
+}
+
+void TaskFrameBlock::errors(const TaskSignals& ts, Vec6& ex, Vec6& ev) const {
+  ex.noalias() = Rb_.transpose() * pose_error(ts.ref.pose, ts.measured.pose);
+  ev.noalias() = Rb_.transpose() * (ts.ref.velocity - ts.measured.velocity);
+}
+
+// ---- task_motion -------------------------------------------------------------------------
+
+TaskMotionBlock::TaskMotionBlock(const Eigen::Matrix3d& R_t, const Vec6& motion, const Vec6& Kp, const Vec6& Kd)
+    : TaskFrameBlock("task_motion", R_t, motion), Kp_(Kp), Kd_(Kd) {}
+
+const JVec& TaskMotionBlock::update(const Signals& s) {
+  const TaskSignals& ts = task_of(s, false);
+  Vec6 ex, ev;
+  errors(ts, ex, ev);
+  return torque(ts, s_.cwiseProduct(Kp_.cwiseProduct(ex) + Kd_.cwiseProduct(ev)));
+}
+
+void TaskMotionBlock::channels(ChannelList& out) const {
+  out.push_back({"controller/task_motion/F", "", "task-frame wrench S (Kp e_x + Kd e_v) of the motion directions", 6,
+                 F_.data(), wrench_columns()});
+}
+
+// ---- force -------------------------------------------------------------------------------
+
+ForceBlock::ForceBlock(const Eigen::Matrix3d& R_t, const Vec6& motion, const Vec6& F_d, const Vec6& Kf,
+                       const Vec6& Ki, const Vec6& Kd, const Vec6& windup, double T)
+    : TaskFrameBlock("force", R_t, motion), Fd_(F_d), Kf_(Kf), Ki_(Ki), Kd_(Kd), windup_(windup), half_T_(T / 2) {
+  reset();
+}
+
+void ForceBlock::reset() {
+  I_.setZero();
+  e_prev_.setZero();
+  e_.setZero();
+  F_.setZero();
+}
+
+const JVec& ForceBlock::update(const Signals& s) {
+  const TaskSignals& ts = task_of(s, true);
+  // The wrench the tool applies, in the task frame; the error on the force directions only.
+  const Vec6 Fa = -(Rb_.transpose() * ts.wrench);
+  const Vec6 v = Rb_.transpose() * ts.measured.velocity;
+  Vec6 F;
+  for (int i = 0; i < 6; ++i) {
+    const double force_dir = 1.0 - s_(i);
+    e_(i) = force_dir * (Fd_(i) - Fa(i));
+    I_(i) = std::clamp(I_(i) + half_T_ * (e_(i) + e_prev_(i)), -windup_(i), windup_(i));
+    e_prev_(i) = e_(i);
+    F(i) = force_dir * (Fd_(i) + Kf_(i) * e_(i) + Ki_(i) * I_(i) - Kd_(i) * v(i));
+  }
+  return torque(ts, F);
+}
+
+void ForceBlock::channels(ChannelList& out) const {
+  out.push_back({"controller/force/F", "", "task-frame wrench (I - S)(F_d + Kf e_F + Ki int e_F - Kd v) of the force directions",
+                 6, F_.data(), wrench_columns()});
+  out.push_back({"controller/force/error", "", "force error e_F = F_d - F_applied, task frame (0 in motion directions)",
+                 6, e_.data(), wrench_columns()});
+}
+
+void ForceBlock::visit_state(StateVisitor& v) {
+  v(name(), "integral", I_.data(), 6, StateKind::other);
+  v(name(), "error_prev", e_prev_.data(), 6, StateKind::other);
+}
+
+// ---- impedance ---------------------------------------------------------------------------
+
+ImpedanceBlock::ImpedanceBlock(const Eigen::Matrix3d& R_t, const Vec6& K, const Vec6& D, const Vec6& F_d)
+    : TaskFrameBlock("impedance", R_t, Vec6::Ones()), K_(K), D_(D), Fd_(F_d) {}
+
+const JVec& ImpedanceBlock::update(const Signals& s) {
+  const TaskSignals& ts = task_of(s, false);
+  Vec6 ex, ev;
+  errors(ts, ex, ev);
+  return torque(ts, K_.cwiseProduct(ex) + D_.cwiseProduct(ev) + Fd_);
+}
+
+void ImpedanceBlock::channels(ChannelList& out) const {
+  out.push_back({"controller/impedance/F", "", "task-frame wrench K e_x + D e_v + F_d", 6, F_.data(), wrench_columns()});
+}
+
+}  // namespace racsim::control

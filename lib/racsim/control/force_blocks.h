@@ -1,0 +1,91 @@
+#pragma once
+// Blocks of the laws that act in the tool's frame (docs/contact.md): hybrid position/force control
+// in the manner of Raibert and Craig, and impedance control, in the Jacobian-transpose form. They
+// read the sample's task-space signals (task_signals.h: the reference, the measured tool frame, J,
+// the force/torque sensor's wrench) and output joint torques u = Jᵀ F for a wrench F at the tool
+// (base coordinates). Gains are diagonal in the task frame (task_space.h).
+//
+//   task_motion  F = S (Kp e_x + Kd e_v)                          motion directions
+//   force        F = (I − S)(F_d + Kf e_F + Ki ∫ e_F dt − Kd v)   force directions
+//   impedance    F = K e_x + D e_v + F_d                          every direction
+//
+// with e_x the pose error (reference − measured: m, rad), e_v = twist_ref − twist (m/s, rad/s),
+// v the measured twist (the force directions' active damping), and e_F = F_d − F_a, F_a = −w the wrench the tool applies to the environment (w: the
+// environment's on the tool, as the sensor delivers it). F_d is the wrench to apply, in the task
+// frame. ∫ is the trapezoid rule at the task's period, started at 0, on the force directions only.
+// Gravity is not in these blocks: a feedforward block compensates it (feedforward.compensate:
+// [gravity]), adaptively or not.
+
+#include <string>
+
+#include "racsim/control/blocks.h"
+#include "racsim/control/task_signals.h"
+#include "racsim/control/task_space.h"
+
+namespace racsim::control {
+
+/// Shared by the task-space blocks: the task frame, the selection, u = Jᵀ R̄ F_task.
+class TaskFrameBlock : public Block {
+ public:
+  TaskFrameBlock(std::string name, const Eigen::Matrix3d& R_t, const Vec6& motion);
+  /// The selection diagonal s (1: motion, 0: force) in the task frame.
+  const Vec6& motion() const { return s_; }
+
+ protected:
+  /// The task signals of s, which this block needs (std::logic_error when the run gave none).
+  const TaskSignals& task_of(const Signals& s, bool wrench) const;
+  /// u = Jᵀ R̄ F for the task-frame wrench F (into out_, n joints).
+  const JVec& torque(const TaskSignals& ts, const Vec6& F_task);
+  /// The pose and twist errors in the task frame.
+  void errors(const TaskSignals& ts, Vec6& ex, Vec6& ev) const;
+
+  Mat6 Rb_;     // blkdiag(R_t, R_t)
+  Vec6 s_;      // selection diagonal
+  Vec6 F_;      // the last task-frame wrench command (logged)
+  JVec out_;
+};
+
+/// F = S (Kp e_x + Kd e_v): the motion directions' PD.
+class TaskMotionBlock final : public TaskFrameBlock {
+ public:
+  TaskMotionBlock(const Eigen::Matrix3d& R_t, const Vec6& motion, const Vec6& Kp, const Vec6& Kd);
+  const JVec& update(const Signals& s) override;
+  void reset() override { F_.setZero(); }
+  void channels(ChannelList& out) const override;
+
+ private:
+  Vec6 Kp_, Kd_;
+};
+
+/// F = (I − S)(F_d + Kf e_F + Ki ∫ e_F − Kd v): the force directions' PI with the wrench's
+/// feedforward and active damping.
+/// |∫ e_F| is clamped to windup per direction (N·s, N·m·s; ∞: none).
+class ForceBlock final : public TaskFrameBlock {
+ public:
+  ForceBlock(const Eigen::Matrix3d& R_t, const Vec6& motion, const Vec6& F_d, const Vec6& Kf, const Vec6& Ki,
+             const Vec6& Kd, const Vec6& windup, double T);
+  const JVec& update(const Signals& s) override;
+  void reset() override;
+  void channels(ChannelList& out) const override;
+  void visit_state(StateVisitor& v) override;
+
+ private:
+  Vec6 Fd_, Kf_, Ki_, Kd_, windup_;
+  double half_T_;
+  Vec6 I_, e_prev_, e_;  // ∫ e_F, the last sample's e_F (trapezoid), this sample's (logged)
+};
+
+/// F = K e_x + D e_v + F_d in every direction: a spring and damper between the reference and the
+/// tool, with the arm's own inertia (no force feedback).
+class ImpedanceBlock final : public TaskFrameBlock {
+ public:
+  ImpedanceBlock(const Eigen::Matrix3d& R_t, const Vec6& K, const Vec6& D, const Vec6& F_d);
+  const JVec& update(const Signals& s) override;
+  void reset() override { F_.setZero(); }
+  void channels(ChannelList& out) const override;
+
+ private:
+  Vec6 K_, D_, Fd_;
+};
+
+}  // namespace racsim::control

@@ -1,0 +1,97 @@
+// The force loop's critical integral gain (analysis/force_loop.h) against an independent
+// computation: the sampled-data closed loop written as one linear map of its whole state (the
+// plant's x, x', the integral, the last error, the delay line), with the plant's e^{AT} and its
+// held-input response integrated by RK4 in fine steps rather than from the closed form, and the
+// map's spectral radius below 1 just under the critical gain and above 1 just over it. Also: the
+// continuous-time limit (T → 0 without delay) tends to the Routh bound, and G(1) is the DC gain 1.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "racsim/analysis/force_loop.h"
+
+namespace racsim::analysis {
+namespace {
+
+// The loop's map over one period, for the integral gain Ki (state z = [x, x', I_{k-1}, e_{k-1},
+// v_{k-1} .. v_{k-d}], v the controller's output, F_d = 0 for the perturbation).
+Eigen::MatrixXd closed_loop_map(const ForceLoop& f, double Ki) {
+  // Φ, Γ of the plant by RK4 on x' = A x + B u over T in 2000 steps (u = 0 for Φ's columns, 1 for Γ).
+  const double c = f.b + f.B_e;
+  auto flow = [&](Eigen::Vector2d x, double u) {
+    auto rhs = [&](const Eigen::Vector2d& y) { return Eigen::Vector2d(y(1), (u - c * y(1) - f.K_e * y(0)) / f.m); };
+    const int N = 2000;
+    const double h = f.T / N;
+    for (int i = 0; i < N; ++i) {
+      const Eigen::Vector2d k1 = rhs(x), k2 = rhs(x + h / 2 * k1), k3 = rhs(x + h / 2 * k2), k4 = rhs(x + h * k3);
+      x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    }
+    return x;
+  };
+  Eigen::Matrix2d Phi;
+  Phi.col(0) = flow(Eigen::Vector2d(1, 0), 0);
+  Phi.col(1) = flow(Eigen::Vector2d(0, 1), 0);
+  const Eigen::Vector2d Gam = flow(Eigen::Vector2d(0, 0), 1);
+  const int d = f.delay, n = 4 + d;
+  Eigen::MatrixXd M(n, n);
+  for (int j = 0; j < n; ++j) {
+    Eigen::VectorXd z = Eigen::VectorXd::Zero(n), out(n);
+    z(j) = 1;
+    const double F = f.K_e * z(0) + f.B_e * z(1), e = -F;
+    const double I = z(2) + f.T / 2 * (e + z(3));
+    const double v = Ki * I;
+    const double u = d == 0 ? v : z(4 + d - 1);  // applied now: the output of d samples ago
+    out.head<2>() = Phi * z.head<2>() + Gam * u;
+    out(2) = I;
+    out(3) = e;
+    if (d > 0) {
+      out(4) = v;
+      for (int i = 1; i < d; ++i) out(4 + i) = z(4 + i - 1);
+    }
+    M.col(j) = out;
+  }
+  return M;
+}
+
+double spectral_radius(const Eigen::MatrixXd& M) { return M.eigenvalues().cwiseAbs().maxCoeff(); }
+
+TEST(ForceLoop, CriticalIntegralGainIsWhereTheSampledLoopLosesStability) {
+  const ForceLoop cases[] = {
+      {2.0, 20.0, 1e4, 0.0, 0.002, 1},    // under-damped, one-sample delay
+      {2.0, 20.0, 1e5, 0.0, 0.002, 1},    // stiffer
+      {2.0, 20.0, 1e5, 0.0, 0.001, 2},    // two samples
+      {2.0, 400.0, 1e4, 0.0, 0.002, 1},   // over-damped
+      {5.0, 10.0, 1e5, 50.0, 0.002, 1},   // a damped surface
+      {2.0, 80.0, 1e4, 0.0, 0.001, 0},    // no delay
+  };
+  for (const auto& f : cases) {
+    const CriticalGain k = critical_force_integral_gain(f);
+    ASSERT_TRUE(std::isfinite(k.Ki) && k.Ki > 0) << f.K_e;
+    EXPECT_LT(spectral_radius(closed_loop_map(f, 0.99 * k.Ki)), 1.0) << f.K_e << " " << f.delay << " Ki* " << k.Ki;
+    EXPECT_GT(spectral_radius(closed_loop_map(f, 1.01 * k.Ki)), 1.0) << f.K_e << " " << f.delay << " Ki* " << k.Ki;
+    // At the critical gain the loop's dominant pole pair sits on the unit circle at e^{±jω*T}.
+    const auto ev = closed_loop_map(f, k.Ki).eigenvalues();
+    double best = HUGE_VAL;
+    for (int i = 0; i < ev.size(); ++i) best = std::min(best, std::abs(ev(i) - std::polar(1.0, k.omega * f.T)));
+    EXPECT_LT(best, 1e-5) << f.K_e;
+  }
+}
+
+TEST(ForceLoop, ContinuousLimitIsTheRouthBound) {
+  // m s³ + c s² + K s + Ki K = 0 is stable for Ki < c/m (Routh, B_e = 0): the sampled loop without
+  // delay approaches it as T → 0 (its Tustin integrator keeps the integrator's phase exact).
+  ForceLoop f{2.0, 40.0, 1e4, 0.0, 1e-6, 0};
+  EXPECT_NEAR(critical_force_integral_gain(f).Ki, 40.0 / 2.0, 0.01 * 20.0);
+  // The held plant's DC gain is the spring's own 1 (F = K_e x = u at rest).
+  EXPECT_NEAR(std::abs(force_plant_zoh({2.0, 40.0, 1e4, 0.0, 0.002, 1}, 1.0)), 1.0, 1e-12);
+}
+
+TEST(ForceLoop, BadDataIsRefused) {
+  EXPECT_THROW(critical_force_integral_gain({0.0, 1.0, 1e4, 0.0, 0.001, 1}), std::invalid_argument);
+  EXPECT_THROW(critical_force_integral_gain({1.0, 1.0, -1e4, 0.0, 0.001, 1}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace racsim::analysis

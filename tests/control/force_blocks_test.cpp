@@ -1,0 +1,166 @@
+// The task-space blocks (control/force_blocks.h) and their geometry (control/task_space.h): the
+// selection matrices are orthogonal projections that sum to I; the orientation error is the
+// rotation vector that takes the measured axes to the reference's; each block's wrench, mapped back
+// from its joint torques through Jᵀ, is the law of its header written out by hand, with the force
+// integral the trapezoid rule at the task's period.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "racsim/control/force_blocks.h"
+#include "racsim/control/task_space.h"
+
+namespace racsim::control {
+namespace {
+
+Eigen::Matrix3d random_rotation(std::mt19937& g) {
+  std::normal_distribution<double> n(0, 1);
+  return Eigen::Quaterniond(n(g), n(g), n(g), n(g)).normalized().toRotationMatrix();
+}
+
+TEST(TaskSpace, SelectionsAreOrthogonalProjectionsThatSumToIdentity) {
+  std::mt19937 g(7);
+  for (int trial = 0; trial < 64; ++trial) {
+    const Eigen::Matrix3d R = random_rotation(g);
+    Vec6 s;
+    for (int i = 0; i < 6; ++i) s(i) = (trial >> i) & 1;
+    const Mat6 S = selection(R, s), Sf = selection(R, Vec6::Ones() - s);
+    EXPECT_TRUE(is_orthogonal_projection(S));
+    EXPECT_TRUE(is_orthogonal_projection(Sf));
+    EXPECT_LT((S + Sf - Mat6::Identity()).cwiseAbs().maxCoeff(), 1e-14);
+    EXPECT_LT((S * Sf).cwiseAbs().maxCoeff(), 1e-14);
+    EXPECT_NEAR(S.trace(), s.sum(), 1e-12);  // the rank: the number of motion directions
+  }
+  // An entry other than 0 and 1 is not a projection (the scenario reader refuses it).
+  Vec6 half = Vec6::Ones();
+  half(2) = 0.5;
+  EXPECT_FALSE(is_orthogonal_projection(selection(Eigen::Matrix3d::Identity(), half)));
+}
+
+TEST(TaskSpace, OrientationErrorIsTheRotationVectorFromMeasuredToReference) {
+  std::mt19937 g(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (const double theta : {0.0, 1e-10, 1e-5, 0.3, 1.5, 3.0, M_PI - 1e-7, M_PI - 1e-10}) {
+    for (int trial = 0; trial < 8; ++trial) {
+      const Eigen::Matrix3d R = random_rotation(g);
+      const Eigen::Vector3d k = random_rotation(g).col(0);
+      const Eigen::Matrix3d Rr = Eigen::AngleAxisd(theta, k).toRotationMatrix() * R;
+      const Eigen::Vector3d e = orientation_error(Rr, R);
+      // Near π the axis's sense is ambiguous (θ k̂ and −θ k̂ are one rotation): compare as rotations.
+      const Eigen::Matrix3d back = Eigen::AngleAxisd(e.norm(), e.norm() > 0 ? e.normalized() : k).toRotationMatrix();
+      EXPECT_LT((back * R - Rr).cwiseAbs().maxCoeff(), 1e-9) << theta;
+      EXPECT_NEAR(e.norm(), theta, 1e-9 + 1e-9 * theta) << theta;
+      if (theta < 3.0) {
+        EXPECT_LT((e - theta * k).norm(), 1e-9) << theta;
+      }
+    }
+  }
+}
+
+// A sample's task signals with an invertible J (6 joints), so a block's wrench is J⁻ᵀ u.
+struct Fixture {
+  TaskSignals ts;
+  Signals s;
+  Fixture() {
+    std::mt19937 g(3);
+    std::uniform_real_distribution<double> u(-1, 1);
+    ts.J.resize(6, 6);
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j) ts.J(i, j) = u(g) + (i == j ? 3.0 : 0.0);
+    ts.ref.pose.R = random_rotation(g);
+    ts.ref.pose.p = Eigen::Vector3d(0.4, -0.1, 0.3);
+    ts.measured.pose.R = Eigen::AngleAxisd(0.02, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix() * ts.ref.pose.R;
+    ts.measured.pose.p = ts.ref.pose.p + Eigen::Vector3d(0.003, -0.002, 0.001);
+    for (int i = 0; i < 6; ++i) ts.ref.velocity(i) = u(g), ts.measured.velocity(i) = u(g);
+    ts.has_ref = ts.has_measured = true;
+    s.task = &ts;
+  }
+  Vec6 wrench_of(const JVec& u) const { return ts.J.transpose().lu().solve(Vec6(u)); }
+};
+
+TEST(ForceBlocks, TaskMotionIsThePdOfTheMotionDirectionsInTheTaskFrame) {
+  Fixture f;
+  std::mt19937 g(5);
+  const Eigen::Matrix3d Rt = random_rotation(g);
+  Vec6 s, Kp, Kd;
+  s << 1, 0, 1, 1, 0, 1;
+  Kp << 2000, 3000, 4000, 50, 60, 70;
+  Kd << 100, 110, 120, 5, 6, 7;
+  TaskMotionBlock b(Rt, s, Kp, Kd);
+  const Vec6 F = f.wrench_of(b.update(f.s));
+  // By hand: the errors in the task frame, then back to the base.
+  const Mat6 Rb = twist_rotation(Rt);
+  Vec6 ex;
+  ex << f.ts.ref.pose.p - f.ts.measured.pose.p, orientation_error(f.ts.ref.pose.R, f.ts.measured.pose.R);
+  const Vec6 ev = f.ts.ref.velocity - f.ts.measured.velocity;
+  const Vec6 want = Rb * s.cwiseProduct(Kp.cwiseProduct(Rb.transpose() * ex) + Kd.cwiseProduct(Rb.transpose() * ev));
+  EXPECT_LT((F - want).cwiseAbs().maxCoeff(), 1e-9 * want.cwiseAbs().maxCoeff());
+  // Nothing in a force direction: the task-frame wrench's y and ry are zero.
+  const Vec6 Ft = Rb.transpose() * F;
+  EXPECT_NEAR(Ft(1), 0, 1e-9);
+  EXPECT_NEAR(Ft(4), 0, 1e-9);
+  // Isotropic gains in every direction do not depend on the task frame.
+  TaskMotionBlock iso1(Rt, Vec6::Ones(), Vec6::Constant(1000), Vec6::Constant(50));
+  TaskMotionBlock iso2(Eigen::Matrix3d::Identity(), Vec6::Ones(), Vec6::Constant(1000), Vec6::Constant(50));
+  EXPECT_LT((iso1.update(f.s) - iso2.update(f.s)).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(ForceBlocks, ForceIntegralIsTheTrapezoidRuleOnTheForceDirectionsOnly) {
+  Fixture f;
+  const double T = 0.002;
+  Vec6 s, Fd, Ki, zero = Vec6::Zero(), none = Vec6::Constant(HUGE_VAL);
+  s << 1, 1, 0, 1, 1, 1;  // force along z
+  Fd << 0, 0, 20, 0, 0, 0;
+  Ki << 7, 7, 5, 7, 7, 7;
+  ForceBlock b(Eigen::Matrix3d::Identity(), s, Fd, zero, Ki, zero, none, T);
+  // The tool applies 12 N along z and 3 N along x: the environment's wrench on it is the opposite.
+  f.ts.wrench << -3, 0, -12, 0, 0, 0;
+  f.ts.has_wrench = true;
+  const double e = 20 - 12;
+  for (int k = 0; k < 5; ++k) {
+    const Vec6 F = f.wrench_of(b.update(f.s));
+    // I_k = T e (k + 1/2): the trapezoid from rest (e_{-1} = 0).
+    const double I = T * e * (k + 0.5);
+    EXPECT_NEAR(F(2), 20 + 5 * I, 1e-9) << k;
+    for (int i : {0, 1, 3, 4, 5}) EXPECT_NEAR(F(i), 0, 1e-9) << k << " " << i;
+  }
+  // Proportional gain, active damping and the windup clamp.
+  Vec6 Kf = Vec6::Constant(0.5), Kd = Vec6::Constant(30), w = Vec6::Constant(1e-3);
+  ForceBlock c(Eigen::Matrix3d::Identity(), s, Fd, Kf, Ki, Kd, w, T);
+  for (int k = 0; k < 3; ++k) {
+    const Vec6 F = f.wrench_of(c.update(f.s));
+    const double I = std::min(T * e * (k + 0.5), 1e-3);
+    EXPECT_NEAR(F(2), 20 + 0.5 * e + 5 * I - 30 * f.ts.measured.velocity(2), 1e-9) << k;
+  }
+  c.reset();
+  const Vec6 F0 = f.wrench_of(c.update(f.s));
+  EXPECT_NEAR(F0(2), 20 + 0.5 * e + 5 * std::min(T * e / 2, 1e-3) - 30 * f.ts.measured.velocity(2), 1e-9);
+}
+
+TEST(ForceBlocks, ImpedanceIsASpringAndDamperToTheReferencePlusTheWrench) {
+  Fixture f;
+  Vec6 K, D, Fd;
+  K << 1000, 1500, 2000, 20, 30, 40;
+  D << 50, 60, 70, 2, 3, 4;
+  Fd << 0, 0, -10, 0, 0, 0.5;
+  ImpedanceBlock b(Eigen::Matrix3d::Identity(), K, D, Fd);
+  Vec6 ex;
+  ex << f.ts.ref.pose.p - f.ts.measured.pose.p, orientation_error(f.ts.ref.pose.R, f.ts.measured.pose.R);
+  const Vec6 want = K.cwiseProduct(ex) + D.cwiseProduct(f.ts.ref.velocity - f.ts.measured.velocity) + Fd;
+  EXPECT_LT((f.wrench_of(b.update(f.s)) - want).cwiseAbs().maxCoeff(), 1e-9 * want.cwiseAbs().maxCoeff());
+}
+
+TEST(ForceBlocks, WithoutTaskSignalsABlockRefusesToRun) {
+  Signals s;
+  TaskMotionBlock b(Eigen::Matrix3d::Identity(), Vec6::Ones(), Vec6::Ones(), Vec6::Ones());
+  EXPECT_THROW(b.update(s), std::logic_error);
+  Fixture f;  // task signals, but no sensor: the force block needs one
+  ForceBlock c(Eigen::Matrix3d::Identity(), Vec6::Zero(), Vec6::Zero(), Vec6::Zero(), Vec6::Ones(), Vec6::Zero(),
+               Vec6::Constant(HUGE_VAL), 0.001);
+  EXPECT_THROW(c.update(f.s), std::logic_error);
+}
+
+}  // namespace
+}  // namespace racsim::control
