@@ -152,6 +152,62 @@ TEST(ForceBlocks, ImpedanceIsASpringAndDamperToTheReferencePlusTheWrench) {
   EXPECT_LT((f.wrench_of(b.update(f.s)) - want).cwiseAbs().maxCoeff(), 1e-9 * want.cwiseAbs().maxCoeff());
 }
 
+TEST(TaskSpace, MotionProjectionKeepsTheMotionDirectionsAndIsAProjection) {
+  Fixture f;  // an invertible 6 x 6 J
+  std::mt19937 g(9);
+  Vec6 s;
+  s << 1, 0, 1, 1, 1, 0;
+  const Mat6 S = selection(random_rotation(g), s);
+  const JMat P = motion_projection(f.ts.J, S);
+  EXPECT_LT((P * P - P).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT((f.ts.J * P - S * f.ts.J).cwiseAbs().maxCoeff(), 1e-6);  // J P = S J
+  EXPECT_NEAR(P.trace(), s.sum(), 1e-6);
+  // On an arm of two joints (a planar one's J: rows x, z and ry), the least-squares realization:
+  // the residual J P e − S J e is orthogonal to J's range, and S = I gives P = I.
+  model::Jacobian J2 = model::Jacobian::Zero(6, 2);
+  J2(0, 0) = 0.8, J2(0, 1) = 0.3, J2(2, 0) = -0.2, J2(2, 1) = 0.5, J2(4, 0) = 1, J2(4, 1) = 1;
+  Vec6 only_x = Vec6::Zero();
+  only_x(0) = 1;
+  const Mat6 Sx = selection(Eigen::Matrix3d::Identity(), only_x);
+  const JMat P2 = motion_projection(J2, Sx);
+  const JVec e = JVec::LinSpaced(2, 0.3, -0.7);
+  EXPECT_LT((J2.transpose() * (J2 * (P2 * e) - Sx * (J2 * e))).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT((motion_projection(J2, Mat6::Identity()) - JMat::Identity(2, 2)).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+TEST(ForceBlocks, AdmittanceMovesTheReferenceByTheForceErrorsIntegral) {
+  // M = 0, K = 0: D dx' = e_F, so dx is the trapezoid integral of e_F / D and dx' = e_F / D;
+  // the joints' offset dq = J⁻¹ dx (J square), and u = K1 (y + dq' + Λ dq).
+  Fixture f;
+  const double T = 0.001, D = 500;
+  Vec6 Fd;
+  Fd << 0, 0, -20, 0, 0, 0;  // press down with 20 N
+  f.ts.wrench << 0, 0, 8, 0, 0, 0;  // the surface pushes back 8 N: e_F = -20 + 8 = -12 along z
+  f.ts.has_wrench = true;
+  f.s.y = JVec::LinSpaced(6, 0.01, 0.06);
+  const JVec K1 = JVec::Constant(6, 40), lambda = JVec::Constant(6, 20);
+  AdmittanceBlock b(Eigen::Matrix3d::Identity(), Vec6::Zero(), Vec6::Constant(D), Vec6::Zero(), Fd, K1, lambda, T);
+  const double e = -12;
+  for (int k = 0; k < 4; ++k) {
+    const JVec u = b.update(f.s);
+    Vec6 dx = Vec6::Zero(), dv = Vec6::Zero();
+    dx(2) = T * e / D * (k + 0.5);
+    dv(2) = e / D;
+    const JVec dq = f.ts.J.lu().solve(dx), dqd = f.ts.J.lu().solve(dv);
+    const JVec want = K1.cwiseProduct(f.s.y + dqd + lambda.cwiseProduct(dq));
+    EXPECT_LT((u - want).cwiseAbs().maxCoeff(), 1e-6 * want.cwiseAbs().maxCoeff()) << k;
+  }
+  // Second order with a spring: the offset settles at e_F / K (the DC gain 1/K).
+  AdmittanceBlock c(Eigen::Matrix3d::Identity(), Vec6::Constant(2), Vec6::Constant(D), Vec6::Constant(4000), Fd, K1,
+                    lambda, T);
+  ChannelList ch;
+  c.channels(ch);
+  for (int k = 0; k < 20000; ++k) c.update(f.s);
+  ASSERT_EQ(ch[0].path, "controller/admittance/dx");
+  EXPECT_NEAR(ch[0].data[2], e / 4000, 1e-9);
+  EXPECT_NEAR(ch[0].data[0], 0, 1e-15);
+}
+
 TEST(ForceBlocks, WithoutTaskSignalsABlockRefusesToRun) {
   Signals s;
   TaskMotionBlock b(Eigen::Matrix3d::Identity(), Vec6::Ones(), Vec6::Ones(), Vec6::Ones());

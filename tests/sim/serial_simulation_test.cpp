@@ -243,6 +243,32 @@ TEST(SerialSimulation, ImpedanceControlDeflectsAsLoadOverStiffness) {
   }
 }
 
+TEST(SerialSimulation, ProjectedJointSignalsKeepTheMotionDirectionsOnly) {
+  // controller.task_space.project: with every direction a motion direction, P = J⁻¹ I J = I (to the
+  // damping's 1e-8, on a path away from the wrist's singularity): the run is the plain Slotine-Li
+  // run; with z a force direction and no force loop, nothing corrects the tool's height: the
+  // errors grow.
+  const std::string file = RACSIM_SOURCE_DIR "/scenarios/contact/puma560_impedance_free.yaml";
+  const std::vector<std::string> base = {"duration=2", "expect={}"};
+  auto with = [&](const std::string& motion) {
+    std::vector<std::string> sets = base;
+    sets.push_back("controller={scheme: composite, tasks: {feedback: {period: 0.001}, feedforward: {period: 0.001}}, "
+                   "feedforward: {regressor: base}, adaptation: {P: 0.2}, feedback: {K1: [100, 150, 50, 4, 4, 2]}, "
+                   "task_space: {project: true, motion: " + motion + "}}");
+    return simulate(load(file, sets), nullptr);
+  };
+  std::vector<std::string> plain = base;
+  plain.push_back("controller={scheme: composite, tasks: {feedback: {period: 0.001}, feedforward: {period: 0.001}}, "
+                  "feedforward: {regressor: base}, adaptation: {P: 0.2}, feedback: {K1: [100, 150, 50, 4, 4, 2]}}");
+  const RunResult r0 = simulate(load(file, plain), nullptr);
+  const RunResult all = with("[1, 1, 1, 1, 1, 1]"), no_z = with("[1, 1, 0, 1, 1, 1]");
+  ASSERT_EQ(r0.status, Status::completed) << r0.reason;
+  ASSERT_EQ(all.status, Status::completed) << all.reason;
+  for (int i = 0; i < 6; ++i)
+    EXPECT_NEAR(all.metrics.max_abs_e(i), r0.metrics.max_abs_e(i), 1e-4 * r0.metrics.max_abs_e(i)) << i;
+  EXPECT_GT(no_z.metrics.max_abs_e.maxCoeff(), 2 * r0.metrics.max_abs_e.maxCoeff());
+}
+
 TEST(SerialSimulation, TaskSpaceSchemesNeedASerialArmWithATool) {
   std::ifstream in(RACSIM_SOURCE_DIR "/scenarios/contact/puma560_impedance_free.yaml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -265,10 +265,15 @@ struct FlexibilityConfig {
 struct TaskSpaceConfig {
   std::vector<double> rpy{0.0, 0.0, 0.0};              ///< rad, roll-pitch-yaw (URDF's Rz(y) Ry(p) Rx(r))
   std::vector<double> motion{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};  ///< 1 motion, 0 force, per direction
+  /// true: every joint-space block sees the joint signals of the motion directions only: e, e'
+  /// projected by P = J+ S J (J+ by damped least squares), y = P e' + Lambda P e, sigma' = q' + y,
+  /// sigma'' = P r'' + Lambda P e' (the adaptive hybrid law's motion part; docs/force_control.md).
+  bool project = false;
   template <class A>
   void visit(A& a) {
     a("rpy", rpy, Spec::any("rad"));
     a("motion", motion, Spec::any("1"));
+    a("project", project);
     a.check(rpy.size() == 3, "rpy", "expected 3 values (roll, pitch, yaw)");
     a.check(motion.size() == 6, "motion", "expected 6 values, one per direction (x, y, z, rx, ry, rz)");
     for (std::size_t i = 0; i < motion.size(); ++i)
@@ -338,6 +343,31 @@ struct ImpedanceConfig {
   }
 };
 
+/// Admittance control: the reference's offset per direction, M dx'' + D dx' + K dx = e_F, moves the
+/// joint reference by J+ dx; the block's own joint PD u = K1 (y + dq' + Lambda dq) tracks it.
+struct AdmittanceConfig {
+  std::string task = "feedback";
+  Diag M = 0.0;  ///< kg, kg*m^2: the admittance's mass (0: first order)
+  Diag D;        ///< N*s/m, N*m*s/rad (> 0)
+  Diag K = 0.0;  ///< N/m, N*m/rad
+  std::vector<double> F_d{0.0, 0.0, 0.0, 0.0, 0.0, 0.0};  ///< N, N*m: the wrench to apply, task frame
+  Diag K1;       ///< N*m*s/rad per joint: the joint position loop's gain on y
+  template <class A>
+  void visit(A& a) {
+    a("task", task);
+    a("M", M, Spec::nonnegative("kg, kg*m^2"));
+    a("D", D, Spec::positive("N*s/m, N*m*s/rad"));
+    a("K", K, Spec::nonnegative("N/m, N*m/rad"));
+    a("F_d", F_d, Spec::any("N, N*m"));
+    a("K1", K1, Spec::nonnegative("N*m*s/rad"));
+    a.check(!D.empty(), "D", "required: the admittance's damping (> 0)");
+    a.check(!K1.empty(), "K1", "required: the joint position loop's gain");
+    for (const auto& [k, d] : {std::pair<const char*, const Diag*>{"M", &M}, {"D", &D}, {"K", &K}})
+      a.check(d->empty() || d->fits(6), k, "expected a scalar or 6 values (x, y, z, rx, ry, rz)");
+    a.check(F_d.size() == 6, "F_d", "expected 6 values (fx, fy, fz, nx, ny, nz)");
+  }
+};
+
 /// True for the single-input schemes of chapter 2 (they need plant type msd).
 inline bool is_siso_scheme(const std::string& s) { return s == "str" || s == "mrac"; }
 
@@ -364,9 +394,15 @@ struct ControllerConfig {
   std::optional<TaskMotionConfig> task_motion;
   std::optional<ForceConfig> force;
   std::optional<ImpedanceConfig> impedance;
+  std::optional<AdmittanceConfig> admittance;
 
   /// True when a block acts in task space (it needs the run's task-space signals and a tool).
-  bool task_space_blocks() const { return task_motion || force || impedance; }
+  bool task_space_blocks() const { return task_motion || force || impedance || admittance; }
+  /// True when the run must fill the task-space signals: a task-space block, or joint signals
+  /// projected onto the motion directions.
+  bool needs_task_signals() const { return task_space_blocks() || (task_space && task_space->project); }
+  /// True when a block reads the force/torque sensor.
+  bool force_blocks() const { return force || admittance; }
 
   /// The configuration of scheme `name` with the thesis's defaults.
   static ControllerConfig preset(const std::string& name);
@@ -393,10 +429,11 @@ struct ControllerConfig {
     a("task_motion", task_motion);
     a("force", force);
     a("impedance", impedance);
+    a("admittance", admittance);
     // A named scheme takes only its own blocks (an empty list adds none).
     const auto allowed = scheme_sections(scheme);
     for (const char* s : {"feedforward", "adaptation", "extra_adaptation", "feedback", "integral", "adaptive_feedback",
-                          "str", "mrac", "flexibility", "task_space", "task_motion", "force", "impedance"}) {
+                          "str", "mrac", "flexibility", "task_space", "task_motion", "force", "impedance", "admittance"}) {
       const bool ok = std::find(allowed.begin(), allowed.end(), s) != allowed.end();
       const std::string k = s;
       const bool empty_list = (k == "extra_adaptation" && extra_adaptation.empty()) ||
@@ -442,8 +479,10 @@ struct ControllerConfig {
     if (task_motion) a.check_choice(task_motion->task, task_names, "task_motion.task");
     if (force) a.check_choice(force->task, task_names, "force.task");
     if (impedance) a.check_choice(impedance->task, task_names, "impedance.task");
-    a.check(!(impedance && (task_motion || force)), "impedance",
-            "impedance control and a hybrid law's task_motion/force blocks act on the same directions: give one of them");
+    if (admittance) a.check_choice(admittance->task, task_names, "admittance.task");
+    const int task_laws = (impedance ? 1 : 0) + (admittance ? 1 : 0) + (task_motion || force ? 1 : 0);
+    a.check(task_laws <= 1, impedance ? "impedance" : "admittance",
+            "impedance, admittance and a hybrid law (task_motion, force) act on the same directions: give one of them");
     a.check(feedforward || feedback || integral || !adaptive_feedback.empty() || str || mrac || task_space_blocks(),
             "scheme",
             "the controller has no blocks");
@@ -466,6 +505,7 @@ struct ControllerConfig {
     if (task_motion) use(task_motion->task);
     if (force) use(force->task);
     if (impedance) use(impedance->task);
+    if (admittance) use(admittance->task);
     for (const auto& name : task_names) {  // (a scheme's own default tasks may go unused)
       if (std::find(used.begin(), used.end(), name) != used.end() || !a.has_path("tasks." + name)) continue;
       std::string msg = "task \"" + name + "\" runs no block";
@@ -489,6 +529,7 @@ struct ControllerConfig {
               thesis_default ? per_joint + "; the default is the thesis's two-link value, give this key" : per_joint);
     };
     joint(lambda, "lambda");
+    if (admittance) joint(admittance->K1, "admittance.K1");
     if (feedback) {
       const std::pair<const char*, const Diag*> gains[] = {
           {"K1", &feedback->K1}, {"beta", &feedback->beta}, {"gamma", &feedback->gamma}, {"delta", &feedback->delta}};

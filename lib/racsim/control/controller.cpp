@@ -42,7 +42,7 @@ bool FeedbackConfig::plain_gain(int n) const {
 
 std::vector<std::string> scheme_names() {
   return {"pd",        "pid",  "slotine_li", "two_norm", "robust",   "decentralized", "composite", "str", "mrac",
-          "flexible", "hybrid", "impedance"};
+          "flexible", "hybrid", "adaptive_hybrid", "impedance", "admittance"};
 }
 
 std::vector<std::string> scheme_sections(const std::string& name) {
@@ -56,9 +56,11 @@ std::vector<std::string> scheme_sections(const std::string& name) {
     return {"feedforward", "adaptation", "extra_adaptation", "feedback", "integral", "adaptive_feedback", "flexibility"};
   if (name == "mrac") return {"mrac"};
   if (name == "hybrid") return {"feedforward", "adaptation", "task_space", "task_motion", "force"};
+  if (name == "adaptive_hybrid") return {"feedforward", "adaptation", "feedback", "task_space", "force"};
   if (name == "impedance") return {"feedforward", "adaptation", "task_space", "impedance"};
-  return {"feedforward", "adaptation", "extra_adaptation", "feedback",   "integral",    "adaptive_feedback",
-          "flexibility", "task_space", "task_motion",      "force",      "impedance"};
+  if (name == "admittance") return {"feedforward", "adaptation", "task_space", "admittance"};
+  return {"feedforward", "adaptation", "extra_adaptation", "feedback",   "integral",  "adaptive_feedback",
+          "flexibility", "task_space", "task_motion",      "force",      "impedance", "admittance"};
 }
 
 namespace {
@@ -138,7 +140,15 @@ ControllerConfig ControllerConfig::preset(const std::string& name) {
     c.flexibility->Kcv = Diag(500.0);    // 5 Kc
     c.flexibility->Kcp = Diag(15000.0);  // 150 Kc
     c.flexibility->Knt = Diag(std::vector<double>{12e3, 6e3});
-  } else if (name == "hybrid" || name == "impedance") {  // task space (docs/contact.md): no thesis values
+  } else if (name == "adaptive_hybrid") {  // Slotine-Li on the motion directions + the force loop
+    c.feedforward = FeedforwardConfig{};
+    c.feedforward->task = "feedback";
+    c.adaptation = AdaptationConfig{};  // P required
+    c.feedback = FeedbackConfig{};      // K1 required
+    c.task_space = TaskSpaceConfig{};
+    c.task_space->project = true;
+    c.force = ForceConfig{};  // Ki required
+  } else if (name == "hybrid" || name == "impedance" || name == "admittance") {  // task space: no thesis values
     // Gravity compensated by the model at its true parameters (adapting when adaptation.P > 0).
     c.feedforward = FeedforwardConfig{};
     c.feedforward->task = "feedback";
@@ -150,8 +160,10 @@ ControllerConfig ControllerConfig::preset(const std::string& name) {
     if (name == "hybrid") {
       c.task_motion = TaskMotionConfig{};  // Kp, Kd required
       c.force = ForceConfig{};             // Ki required
-    } else {
+    } else if (name == "impedance") {
       c.impedance = ImpedanceConfig{};  // K, D required
+    } else {
+      c.admittance = AdmittanceConfig{};  // D, K1 required
     }
   } else if (name == "decentralized") {  // ch. 5 present scheme: no W
     c.feedback = gain(400, 150);
@@ -270,6 +282,12 @@ std::unique_ptr<Controller> build_controller(const ControllerConfig& cfg, int n,
     if (const auto& i = cfg.impedance)
       task_of(i->task).blocks.push_back(
           std::make_unique<ImpedanceBlock>(R, six(i->K), six(i->D), Eigen::Map<const Vec6>(i->F_d.data())));
+    if (const auto& a = cfg.admittance) {
+      Task& t = task_of(a->task);
+      t.blocks.push_back(std::make_unique<AdmittanceBlock>(R, six(a->M), six(a->D), six(a->K),
+                                                           Eigen::Map<const Vec6>(a->F_d.data()),
+                                                           a->K1.expand<JVec>(n), c->lambda, t.period));
+    }
   }
   return c;
 }

@@ -114,4 +114,72 @@ void ImpedanceBlock::channels(ChannelList& out) const {
   out.push_back({"controller/impedance/F", "", "task-frame wrench K e_x + D e_v + F_d", 6, F_.data(), wrench_columns()});
 }
 
+// ---- admittance --------------------------------------------------------------------------
+
+namespace {
+// The offset's filters per direction: Δx = H[e_F], Δx' = s H[e_F], H = 1/(M s² + D s + K) as
+// (n1 s + n0)/(s² + d1 s + d0) when M > 0, else (n1 s + n0)/(s + d0) with 1/D.
+TustinBiquad<Vec6> offset_filter(const Vec6& M, const Vec6& D, const Vec6& K, bool velocity, double T) {
+  Vec6 n1, n0, d1, d0;
+  for (int i = 0; i < 6; ++i) {
+    const double lead = M(i) > 0 ? M(i) : D(i);
+    n1(i) = velocity ? 1 / lead : 0;
+    n0(i) = velocity ? 0 : 1 / lead;
+    d1(i) = M(i) > 0 ? D(i) / M(i) : 0;
+    d0(i) = K(i) / lead;
+  }
+  return TustinBiquad<Vec6>(n1, n0, d1, d0, [&](int i) { return M(i) > 0; }, T);
+}
+}  // namespace
+
+AdmittanceBlock::AdmittanceBlock(const Eigen::Matrix3d& R_t, const Vec6& M, const Vec6& D, const Vec6& K,
+                                 const Vec6& F_d, const JVec& K1, const JVec& lambda, double T)
+    : TaskFrameBlock("admittance", R_t, Vec6::Ones()),
+      Fd_(F_d),
+      K1_(K1),
+      lambda_(lambda),
+      x_(offset_filter(M, D, K, false, T)),
+      v_(offset_filter(M, D, K, true, T)) {
+  reset();
+}
+
+void AdmittanceBlock::reset() {
+  x_.reset();
+  v_.reset();
+  dx_.setZero();
+  e_.setZero();
+}
+
+const JVec& AdmittanceBlock::update(const Signals& s) {
+  const TaskSignals& ts = task_of(s, true);
+  e_ = Fd_ + Rb_.transpose() * ts.wrench;  // F_d − F_a, F_a = −R̄ᵀ w
+  dx_ = x_.update(e_);
+  const Vec6& dv = v_.update(e_);
+  // Δq, Δq' by damped least squares on (J Jᵀ + λ² I), 6 x 6 whatever n.
+  const auto& J = ts.J;
+  Mat6 A = J * J.transpose();
+  A.diagonal().array() += 1e-8;
+  const Eigen::LDLT<Mat6> ldlt(A);
+  const Vec6 wx = ldlt.solve(Rb_ * dx_), wv = ldlt.solve(Rb_ * Vec6(dv));
+  const auto n = J.cols();
+  out_.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double dq = J.col(i).dot(wx), dqd = J.col(i).dot(wv);
+    out_(i) = K1_(i) * (s.y(i) + dqd + lambda_(i) * dq);
+  }
+  return out_;
+}
+
+void AdmittanceBlock::channels(ChannelList& out) const {
+  out.push_back({"controller/admittance/dx", "", "offset of the reference, task frame (M dx'' + D dx' + K dx = e_F)", 6,
+                 dx_.data(), {"x [m]", "y [m]", "z [m]", "rx [rad]", "ry [rad]", "rz [rad]"}});
+  out.push_back({"controller/admittance/error", "", "force error e_F = F_d - F_applied, task frame", 6, e_.data(),
+                 wrench_columns()});
+}
+
+void AdmittanceBlock::visit_state(StateVisitor& v) {
+  x_.visit_state(v, name(), StateKind::other, "dx.");
+  v_.visit_state(v, name(), StateKind::other, "dv.");
+}
+
 }  // namespace racsim::control

@@ -8,6 +8,8 @@
 //   task_motion  F = S (Kp e_x + Kd e_v)                          motion directions
 //   force        F = (I − S)(F_d + Kf e_F + Ki ∫ e_F dt − Kd v)   force directions
 //   impedance    F = K e_x + D e_v + F_d                          every direction
+//   admittance   M Δx'' + D Δx' + K Δx = e_F moves the joint reference by Δq = J⁺ Δx; the
+//                block's own joint position loop u = K1 (y + Δq' + Λ Δq) tracks it
 //
 // with e_x the pose error (reference − measured: m, rad), e_v = twist_ref − twist (m/s, rad/s),
 // v the measured twist (the force directions' active damping), and e_F = F_d − F_a, F_a = −w the wrench the tool applies to the environment (w: the
@@ -86,6 +88,28 @@ class ImpedanceBlock final : public TaskFrameBlock {
 
  private:
   Vec6 K_, D_, Fd_;
+};
+
+/// Admittance control: an outer loop that moves the joint position loop's reference. Per direction
+/// of the task frame, the offset Δx of the reference obeys M Δx'' + D Δx' + K Δx = e_F (Tustin at
+/// the task's period, started at rest; M = 0: first order), e_F = F_d − F_a; the joints' offset is
+/// Δq = J⁺ R̄ Δx, Δq' = J⁺ R̄ Δx' (J⁺ = Jᵀ (J Jᵀ + λ² I)⁻¹, damped least squares, λ = 1e-4, J at the
+/// measured q), and the position loop is the PD u = K1 ∘ (y + Δq' + Λ Δq): K1 y with the reference
+/// r + Δq.
+class AdmittanceBlock final : public TaskFrameBlock {
+ public:
+  AdmittanceBlock(const Eigen::Matrix3d& R_t, const Vec6& M, const Vec6& D, const Vec6& K, const Vec6& F_d,
+                  const JVec& K1, const JVec& lambda, double T);
+  const JVec& update(const Signals& s) override;
+  void reset() override;
+  void channels(ChannelList& out) const override;
+  void visit_state(StateVisitor& v) override;
+
+ private:
+  Vec6 Fd_;
+  JVec K1_, lambda_;
+  TustinBiquad<Vec6> x_, v_;  // Δx and Δx' from e_F
+  Vec6 dx_, e_;                // the last offset, task frame (logged), and force error
 };
 
 }  // namespace racsim::control

@@ -23,6 +23,15 @@ bool is_orthogonal_projection(const Mat6& P, double tol) {
   return (P * P - P).cwiseAbs().maxCoeff() <= tol && (P - P.transpose()).cwiseAbs().maxCoeff() <= tol;
 }
 
+JMat motion_projection(const model::Jacobian& J, const Mat6& S) {
+  Mat6 A = J * J.transpose();
+  A.diagonal().array() += 1e-8;
+  const Eigen::LDLT<Mat6> ldlt(A);
+  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxJoints> SJ = S * J;
+  SJ = ldlt.solve(SJ);
+  return J.transpose() * SJ;
+}
+
 Eigen::Vector3d orientation_error(const Eigen::Matrix3d& R_r, const Eigen::Matrix3d& R) {
   // The rotation vector of E = R_r Rᵀ. Away from θ = π from its skew part: sin θ k̂ = vee(E − Eᵀ)/2,
   // cos θ = (tr E − 1)/2, θ = atan2 (accurate at small angles, where acos is not). Near π the

@@ -32,6 +32,13 @@ inline Mat6 selection(const Eigen::Matrix3d& R_t, const Vec6& s) { return task_g
 /// True when P is an orthogonal projection: ‖P² − P‖ and ‖P − Pᵀ‖ (max norm) within tol.
 bool is_orthogonal_projection(const Mat6& P, double tol = 1e-12);
 
+/// The joint-space projection onto the motion directions, P = J⁺ S J (n x n), J⁺ = Jᵀ (J Jᵀ + λ² I)⁻¹
+/// with λ = 1e-4 (damped least squares: defined for any n and at singularities). For an invertible
+/// square J, P = J⁻¹ S J: a projection (P² = P) with J P = S J. With fewer than six joints, P e is
+/// the joint vector whose tool motion is closest to S J e (least squares): a projection only when
+/// S maps J's range into itself.
+JMat motion_projection(const model::Jacobian& J, const Mat6& S);
+
 /// The orientation error of R against R_r: the rotation vector θ k̂ of R_r Rᵀ (base coordinates,
 /// 0 ≤ θ ≤ π), the rotation that takes R to R_r. Small errors: ≈ ½ Σ_i r_i × r_ri (the columns).
 Eigen::Vector3d orientation_error(const Eigen::Matrix3d& R_r, const Eigen::Matrix3d& R);

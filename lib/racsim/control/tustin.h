@@ -6,6 +6,7 @@
 //
 // started at rest: u_{−1} = 0, x_{−1} = x0. b = 0 is the trapezoid integrator.
 
+#include <string>
 #include <string_view>
 
 #include <Eigen/Dense>
@@ -116,13 +117,14 @@ class TustinBiquad {
   void reset() {
     u1_ = u2_ = y1_ = y2_ = Vec::Zero(B0_.size());
   }
-  /// Its state: the last two inputs and outputs.
-  void visit_state(StateVisitor& v, std::string_view owner) {
+  /// Its state: the last two inputs and outputs (as `prefix`u_1, ...; per joint unless told).
+  void visit_state(StateVisitor& v, std::string_view owner, StateKind kind = StateKind::joints,
+                   const std::string& prefix = "") {
     const int n = static_cast<int>(u1_.size());
-    v(owner, "u_1", u1_.data(), n, StateKind::joints);
-    v(owner, "u_2", u2_.data(), n, StateKind::joints);
-    v(owner, "y_1", y1_.data(), n, StateKind::joints);
-    v(owner, "y_2", y2_.data(), n, StateKind::joints);
+    v(owner, prefix + "u_1", u1_.data(), n, kind);
+    v(owner, prefix + "u_2", u2_.data(), n, kind);
+    v(owner, prefix + "y_1", y1_.data(), n, kind);
+    v(owner, prefix + "y_2", y2_.data(), n, kind);
   }
 
  private:

@@ -61,11 +61,11 @@ std::vector<std::string> plant_checks(const Scenario& s, A& a) {
         {"plant.Kc", &s.plant.Kc}, {"plant.Fc", &s.plant.Fc}};
     for (const auto& [key, d] : flex) a.check(d->fits(n), key, diag);
   }
-  if (s.controller.task_space_blocks()) {  // task_motion, force, impedance act at a tool frame
+  if (s.controller.needs_task_signals()) {  // task_motion, force, impedance, admittance, project: at a tool
     const bool serial = s.plant.type == "serial";
     a.check(serial && s.plant.tool, serial ? "plant" : "plant.type",
-            std::string("the task-space blocks (task_motion, force, impedance of scheme ") + s.controller.scheme +
-                ") act at a tool frame: they need plant type serial with a plant.tool" +
+            std::string("the task-space laws (task_motion, force, impedance, admittance, task_space.project; scheme ") +
+                s.controller.scheme + ") act at a tool frame: they need plant type serial with a plant.tool" +
                 (serial ? "" : ", found plant type " + s.plant.type));
   }
   const auto params = kind.event_parameters(s);

@@ -20,6 +20,8 @@
 
 #include "racsim/control/controller.h"
 #include "racsim/control/task_signals.h"
+#include "racsim/control/task_space.h"
+#include "racsim/model/serial_description.h"
 #include "racsim/model/kinematics.h"
 #include "racsim/sim/instant_loop.h"
 #include "racsim/sim/run_parts.h"
@@ -87,10 +89,16 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     if (ff_) x_true_.resize(ff_->regressor().size());
     parts_.resize(static_cast<std::size_t>(scheduler_.block_count()), JVec::Zero(n_));
     if constexpr (kToolKinematics<Arm>)
-      if (s.controller.task_space_blocks()) {
+      if (s.controller.needs_task_signals()) {
         if (!plant_.tool()) throw std::invalid_argument("simulate: the task-space blocks need a plant.tool");
         task_on_ = true;
         sig_.task = &task_;
+        const auto ts = s.controller.task_space.value_or(control::TaskSpaceConfig{});
+        if (ts.project) {
+          project_ = true;
+          const Eigen::Matrix3d R = model::rpy_rotation(ts.rpy.at(0), ts.rpy.at(1), ts.rpy.at(2));
+          S_ = control::selection(R, Eigen::Map<const control::Vec6>(ts.motion.data()));
+        }
       }
   }
 
@@ -135,7 +143,10 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     for (int i = 0; i < n_; ++i) meas_qd_(i) = sensors_.rate(x_(n_ + i), i);
     control::set_signals(sig_, t, meas_q_, meas_qd_, r_, rd_, rdd_, controller_->lambda);  // in place: no copies
     if constexpr (kToolKinematics<Arm>)
-      if (task_on_) task_signals();
+      if (task_on_) {
+        task_signals();
+        if (project_) project_signals();
+      }
     scheduler_.run(n, sig_);
     xbar_norm_ = controller_->estimate_norm();
     ++r.samples;
@@ -223,6 +234,21 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     task_.has_ref = true;
   }
 
+  /// The joint signals of the motion directions (controller.task_space.project): e, e' and r'' by
+  /// P = J⁺ S J (control/task_space.h), then y, σ', σ'' from them.
+  void project_signals() {
+    P_ = control::motion_projection(task_.J, S_);
+    sig_.e = P_ * sig_.e;
+    sig_.ed = P_ * sig_.ed;
+    a_.noalias() = P_ * rdd_;
+    const JVec& lambda = controller_->lambda;
+    for (int i = 0; i < n_; ++i) {
+      sig_.y(i) = sig_.ed(i) + lambda(i) * sig_.e(i);
+      sig_.sd(i) = meas_qd_(i) + sig_.y(i);
+      sig_.sdd(i) = a_(i) + lambda(i) * sig_.ed(i);
+    }
+  }
+
   // ---- the loop's state (sim/loop.h): what the analysis layer perturbs ----
   /// The plant's q, q', every block's state, the held outputs and delay lines.
   void visit_state(StateVisitor& v) {
@@ -269,6 +295,10 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   bool input_changed_ = false;  // a sample at this instant may have changed the input
   JV u_last_;                   // the input of the last step
   bool task_on_ = false;        // a task-space block runs: the samples fill task_
+  bool project_ = false;        // the joint signals are the motion directions' (project_signals)
+  control::Mat6 S_;             // the motion selection, base coordinates
+  JMat P_;                      // its joint-space projection at the last sample
+  JVec a_;                      // P r''
   control::TaskSignals task_;
   model::Jacobian J_ref_;       // J at the reference (task_signals)
 
