@@ -300,6 +300,38 @@ TEST(Ablate, VariantsEqualTheScenariosWrittenWithoutTheBlock) {
   EXPECT_THROW(without_blocks(resolved, {"adaptive_feedback.0"}), InputError);
 }
 
+// The task-space blocks are blocks like the others: the full variant (scheme composite with every
+// section as resolved: task_space, impedance, the gravity feedforward) is the original run to the
+// bit, and without the projection the joint signals are the plain ones.
+TEST(Ablate, TaskSpaceBlocksAreRemovableAndTheFullVariantIsTheRun) {
+  const std::string file = RACSIM_SOURCE_DIR "/scenarios/contact/puma560_impedance_free.yaml";
+  const sim::Scenario base = load(file, {"duration=1", "expect={}"});
+  std::vector<std::string> names;
+  for (const auto& b : removable_blocks(base)) names.push_back(b.name);
+  for (const char* n : {"impedance", "feedforward", "gravity"})
+    EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+  const std::string resolved = io::to_yaml(base);
+  expect_same(run_yaml(without_blocks(resolved, {})), sim::simulate(base, nullptr).metrics, "full");
+  EXPECT_EQ(without_blocks(resolved, {"impedance"}).find("impedance:"), std::string::npos);
+  // The projection: ablating it is the run with task_space.project false.
+  const std::string ctl =
+      "controller={scheme: composite, tasks: {feedback: {period: 0.001}, feedforward: {period: 0.001}}, "
+      "feedforward: {regressor: base}, adaptation: {P: 0.2}, feedback: {K1: [100, 150, 50, 4, 4, 2]}, "
+      "task_space: {project: PROJECT, motion: [1, 1, 0, 1, 1, 1]}}";
+  auto with = [&](const std::string& p) {
+    std::string c = ctl;
+    c.replace(c.find("PROJECT"), 7, p);
+    return load(file, {"duration=1", "expect={}", c});
+  };
+  const sim::Scenario projected = with("true");
+  names.clear();
+  for (const auto& b : removable_blocks(projected)) names.push_back(b.name);
+  EXPECT_NE(std::find(names.begin(), names.end(), "projection"), names.end());
+  const std::string variant = without_blocks(io::to_yaml(projected), {"projection"});
+  expect_same(run_yaml(variant), sim::simulate(with("false"), nullptr).metrics, "-projection");
+  EXPECT_NE(run_yaml(variant).max_abs_e, sim::simulate(projected, nullptr).metrics.max_abs_e);
+}
+
 // The numbered blocks are named as the run file names them (issue 21: adaptive_feedback.0 in
 // ablate, adaptive_feedback_1 in the file): the first adaptive feedback block is the file's
 // input/adaptive_feedback_1, the first extra adaptation filter the one whose estimate is x_bar_2;

@@ -86,6 +86,12 @@ std::vector<AblateBlock> removable_blocks(const sim::Scenario& s) {
     b.push_back({"adaptive_feedback_" + std::to_string(j + kFirstAdaptiveFeedback),
                  "adaptive feedback block " + std::to_string(j + kFirstAdaptiveFeedback)});
   if (c.flexibility) b.push_back({"flexibility", "the flexibility compensator"});
+  if (c.task_motion) b.push_back({"task_motion", "the motion directions' PD S (Kp e_x + Kd e_v)"});
+  if (c.force) b.push_back({"force", "the force loop (I - S)(F_d + Kf e_F + Ki int e_F - Kd v)"});
+  if (c.impedance) b.push_back({"impedance", "the impedance K e_x + D e_v + F_d"});
+  if (c.admittance) b.push_back({"admittance", "the admittance and its joint PD"});
+  if (c.task_space && c.task_space->project)
+    b.push_back({"projection", "the joint signals' projection onto the motion directions (task_space.project)"});
   return b;
 }
 
@@ -121,9 +127,13 @@ std::string without_blocks(const std::string& resolved_yaml, const std::vector<s
     } else if (is_part(b)) {
       need("feedforward");
       parts_removed.push_back(b);
-    } else if (b == "feedback" || b == "integral" || b == "flexibility") {
+    } else if (b == "feedback" || b == "integral" || b == "flexibility" || b == "task_motion" || b == "force" ||
+               b == "impedance" || b == "admittance") {
       need(b.c_str());
       ctl.remove(b);
+    } else if (b == "projection") {
+      need("task_space");
+      ctl["task_space"]["project"] = false;
     } else {
       throw InputError("ablate: unknown block \"" + b + "\"");
     }
@@ -152,6 +162,7 @@ std::string without_blocks(const std::string& resolved_yaml, const std::vector<s
   use(ctl["feedback"], "task", "feedback");
   use(ctl["integral"], "task", "feedback");
   use(ctl["flexibility"], "task", "flexibility");
+  for (const char* k : {"task_motion", "force", "impedance", "admittance"}) use(ctl[k], "task", "feedback");
   if (ctl["adaptive_feedback"])
     for (const auto& af : ctl["adaptive_feedback"]) use(af, "task", "feedback");
   if (ctl["tasks"] && ctl["tasks"].IsMap()) {
