@@ -208,6 +208,37 @@ TEST(ForceBlocks, AdmittanceMovesTheReferenceByTheForceErrorsIntegral) {
   EXPECT_NEAR(ch[0].data[0], 0, 1e-15);
 }
 
+TEST(ForceBlocks, StiffnessEstimateFindsTheSpringAndScalesTheForceGains) {
+  // The tool pressed along −z on a spring of K = 3e4 N/m whose surface is at z_s: the applied force
+  // F_a,z = K (z − z_s) (downward pushing is negative). Samples at varying depths, noise-free: the
+  // recursive least squares recovers K from K0 = 1e5; outside contact (|F| < F_min) nothing moves.
+  Fixture f;
+  f.ts.has_wrench = true;
+  const double K = 3e4, zs = 0.62;
+  StiffnessEstimateBlock est(Eigen::Matrix3d::Identity(), 2, 1e5, 1e5, 0.995, 1.0);
+  f.ts.measured.pose.p.z() = 0.70;  // above the surface: no force
+  f.ts.wrench.setZero();
+  est.update(f.s);
+  EXPECT_DOUBLE_EQ(est.estimate(), 1e5);
+  for (int k = 0; k < 400; ++k) {
+    const double z = zs - 1e-3 - 5e-4 * std::sin(0.05 * k);  // 0.5 to 1.5 mm deep
+    f.ts.measured.pose.p.z() = z;
+    f.ts.wrench << 0, 0, -K * (z - zs), 0, 0, 0;  // the surface pushes up
+    est.update(f.s);
+  }
+  EXPECT_NEAR(est.estimate(), K, 1e-3 * K);
+  // The force block's Ki and Kf at K_ref / K_hat: with K_hat = K, Ki's share is (1e5 / 3e4) times
+  // the unscaled block's.
+  Vec6 s, Fd, Ki = Vec6::Constant(10), zero = Vec6::Zero(), none = Vec6::Constant(HUGE_VAL);
+  s << 1, 1, 0, 1, 1, 1;
+  Fd << 0, 0, -20, 0, 0, 0;
+  ForceBlock plain(Eigen::Matrix3d::Identity(), s, Fd, zero, Ki, zero, none, 0.001);
+  ForceBlock scaled(Eigen::Matrix3d::Identity(), s, Fd, zero, Ki, zero, none, 0.001);
+  scaled.set_stiffness_estimate(&est);
+  const double Fp = f.wrench_of(plain.update(f.s))(2), Fs = f.wrench_of(scaled.update(f.s))(2);
+  EXPECT_NEAR(Fs - (-20), (1e5 / est.estimate()) * (Fp - (-20)), 1e-9);
+}
+
 TEST(ForceBlocks, WithoutTaskSignalsABlockRefusesToRun) {
   Signals s;
   TaskMotionBlock b(Eigen::Matrix3d::Identity(), Vec6::Ones(), Vec6::Ones(), Vec6::Ones());

@@ -300,6 +300,28 @@ struct TaskMotionConfig {
   }
 };
 
+/// The environment's stiffness estimated along one force direction (force_blocks.h): the force
+/// block's Kf and Ki are designed for K_ref and scaled by K_ref / K_hat.
+struct StiffnessConfig {
+  std::string task = "feedback";
+  double K_ref = 0;         ///< N/m: the stiffness the force gains are designed for (required)
+  double K0 = 0;            ///< N/m: the first estimate (0: K_ref)
+  double forgetting = 0.995;  ///< rho of the recursive least squares, (0, 1]
+  double F_min = 1.0;       ///< N: samples with a smaller applied force (no contact) do not update
+  std::optional<int> direction;  ///< 0, 1, 2 (x, y, z of the task frame); default: the first force one
+  template <class A>
+  void visit(A& a) {
+    a("task", task);
+    a("K_ref", K_ref, Spec::positive("N/m"));
+    a("K0", K0, Spec::nonnegative("N/m"));
+    a("forgetting", forgetting, Spec::positive().at_most(1.0));
+    a("F_min", F_min, Spec::nonnegative("N"));
+    a("direction", direction);
+    a.check(K_ref > 0, "K_ref", "required: the stiffness the force gains are designed for (> 0)");
+    a.check(!direction || (*direction >= 0 && *direction <= 2), "direction", "expected 0, 1 or 2 (x, y, z)");
+  }
+};
+
 /// The force directions' loop of a hybrid law: F = (I - S)(F_d + Kf e_F + Ki int e_F - Kd v),
 /// e_F = F_d - (the wrench the tool applies), v the tool's measured twist, u = J^T F (force_blocks.h).
 struct ForceConfig {
@@ -309,6 +331,7 @@ struct ForceConfig {
   Diag Ki;              ///< 1/s: integral gain
   Diag Kd = 0.0;        ///< N*s/m, N*m*s/rad: damping of the force directions (active damping)
   Diag windup = HUGE_VAL;  ///< N*s, N*m*s: |int e_F| at most this, per direction
+  std::optional<StiffnessConfig> stiffness;  ///< Kf, Ki scaled by K_ref / K_hat
   template <class A>
   void visit(A& a) {
     a("task", task);
@@ -317,6 +340,7 @@ struct ForceConfig {
     a("Ki", Ki, Spec::nonnegative("1/s"));
     a("Kd", Kd, Spec::nonnegative("N*s/m, N*m*s/rad"));
     a("windup", windup, Spec::positive("N*s, N*m*s").inf_allowed());
+    a("stiffness", stiffness);
     a.check(F_d.size() == 6, "F_d", "expected 6 values (fx, fy, fz, nx, ny, nz)");
     a.check(!Ki.empty(), "Ki", "required: the force loop's integral gain (0 for none)");
     for (const auto& [k, d] : {std::pair<const char*, const Diag*>{"Kf", &Kf}, {"Ki", &Ki}, {"Kd", &Kd}, {"windup", &windup}})
@@ -478,6 +502,7 @@ struct ControllerConfig {
     if (flexibility) a.check_choice(flexibility->task, task_names, "flexibility.task");
     if (task_motion) a.check_choice(task_motion->task, task_names, "task_motion.task");
     if (force) a.check_choice(force->task, task_names, "force.task");
+    if (force && force->stiffness) a.check_choice(force->stiffness->task, task_names, "force.stiffness.task");
     if (impedance) a.check_choice(impedance->task, task_names, "impedance.task");
     if (admittance) a.check_choice(admittance->task, task_names, "admittance.task");
     const int task_laws = (impedance ? 1 : 0) + (admittance ? 1 : 0) + (task_motion || force ? 1 : 0);
@@ -504,6 +529,7 @@ struct ControllerConfig {
     if (flexibility) use(flexibility->task);
     if (task_motion) use(task_motion->task);
     if (force) use(force->task);
+    if (force && force->stiffness) use(force->stiffness->task);
     if (impedance) use(impedance->task);
     if (admittance) use(admittance->task);
     for (const auto& name : task_names) {  // (a scheme's own default tasks may go unused)

@@ -275,9 +275,24 @@ std::unique_ptr<Controller> build_controller(const ControllerConfig& cfg, int n,
     if (const auto& m = cfg.task_motion)
       task_of(m->task).blocks.push_back(std::make_unique<TaskMotionBlock>(R, s, six(m->Kp), six(m->Kd)));
     if (const auto& f = cfg.force) {
+      // The estimate first (its task first, or before the force block on a shared one): the force
+      // block's gains at a sample use that sample's K_hat.
+      StiffnessEstimateBlock* k = nullptr;
+      if (const auto& st = f->stiffness) {
+        int dir = st->direction.value_or(-1);
+        for (int i = 0; i < 3 && dir < 0; ++i)
+          if (s(i) == 0) dir = i;
+        if (dir < 0) throw std::invalid_argument("force.stiffness: the task frame has no force direction among x, y, z");
+        auto est = std::make_unique<StiffnessEstimateBlock>(R, dir, st->K_ref, st->K0 > 0 ? st->K0 : st->K_ref,
+                                                            st->forgetting, st->F_min);
+        k = est.get();
+        task_of(st->task).blocks.push_back(std::move(est));
+      }
       Task& t = task_of(f->task);
-      t.blocks.push_back(std::make_unique<ForceBlock>(R, s, Eigen::Map<const Vec6>(f->F_d.data()), six(f->Kf),
-                                                      six(f->Ki), six(f->Kd), six(f->windup), t.period));
+      auto fb = std::make_unique<ForceBlock>(R, s, Eigen::Map<const Vec6>(f->F_d.data()), six(f->Kf), six(f->Ki),
+                                             six(f->Kd), six(f->windup), t.period);
+      fb->set_stiffness_estimate(k);
+      t.blocks.push_back(std::move(fb));
     }
     if (const auto& i = cfg.impedance)
       task_of(i->task).blocks.push_back(

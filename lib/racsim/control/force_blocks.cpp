@@ -75,13 +75,14 @@ const JVec& ForceBlock::update(const Signals& s) {
   // The wrench the tool applies, in the task frame; the error on the force directions only.
   const Vec6 Fa = -(Rb_.transpose() * ts.wrench);
   const Vec6 v = Rb_.transpose() * ts.measured.velocity;
+  const double scale = stiffness_ ? stiffness_->reference() / stiffness_->estimate() : 1.0;
   Vec6 F;
   for (int i = 0; i < 6; ++i) {
     const double force_dir = 1.0 - s_(i);
     e_(i) = force_dir * (Fd_(i) - Fa(i));
     I_(i) = std::clamp(I_(i) + half_T_ * (e_(i) + e_prev_(i)), -windup_(i), windup_(i));
     e_prev_(i) = e_(i);
-    F(i) = force_dir * (Fd_(i) + Kf_(i) * e_(i) + Ki_(i) * I_(i) - Kd_(i) * v(i));
+    F(i) = force_dir * (Fd_(i) + scale * (Kf_(i) * e_(i) + Ki_(i) * I_(i)) - Kd_(i) * v(i));
   }
   return torque(ts, F);
 }
@@ -96,6 +97,53 @@ void ForceBlock::channels(ChannelList& out) const {
 void ForceBlock::visit_state(StateVisitor& v) {
   v(name(), "integral", I_.data(), 6, StateKind::other);
   v(name(), "error_prev", e_prev_.data(), 6, StateKind::other);
+}
+
+// ---- stiffness_estimate ------------------------------------------------------------------
+
+StiffnessEstimateBlock::StiffnessEstimateBlock(const Eigen::Matrix3d& R_t, int direction, double K_ref, double K0,
+                                               double forgetting, double F_min)
+    : Block("stiffness_estimate"), R_(R_t), i_(direction), K_ref_(K_ref), K0_(K0), rho_(forgetting), F_min_(F_min) {
+  reset();
+}
+
+void StiffnessEstimateBlock::reset() {
+  // θ = (F at x_c, K), φ = (1, x − x_c): the prior's standard deviations are 100 N for the offset
+  // and K0 itself for K (per unit of the residual's noise, 1 N): weak beside a few samples in contact.
+  theta_ = Eigen::Vector2d(0, K0_);
+  P_ = Eigen::Vector2d(1e4, K0_ * K0_).asDiagonal();
+  x_c_ = in_contact_ = 0;
+  K_log_ = estimate();
+}
+
+double StiffnessEstimateBlock::estimate() const { return std::clamp(theta_(1), K_ref_ / 100, 100 * K_ref_); }
+
+const JVec& StiffnessEstimateBlock::update(const Signals& s) {
+  zero_.setZero(s.y.size());
+  if (!s.task || !s.task->has_wrench || !s.task->has_measured) return zero_;
+  const double Fa = -(R_.col(i_).dot(s.task->wrench.head<3>()));  // the applied force along the axis
+  const double x = R_.col(i_).dot(s.task->measured.pose.p);
+  if (std::abs(Fa) < F_min_) return zero_;  // not in contact: nothing to learn from
+  if (in_contact_ == 0) x_c_ = x, in_contact_ = 1;
+  const Eigen::Vector2d phi(1, x - x_c_);
+  const Eigen::Vector2d Pphi = P_ * phi;
+  const Eigen::Vector2d k = Pphi / (rho_ + phi.dot(Pphi));
+  theta_ += k * (Fa - phi.dot(theta_));
+  P_ = (P_ - k * Pphi.transpose()) / rho_;
+  K_log_ = estimate();
+  return zero_;
+}
+
+void StiffnessEstimateBlock::channels(ChannelList& out) const {
+  out.push_back({"controller/stiffness_estimate/K_hat", "N/m", "estimate of the environment's stiffness (clamped)", 1,
+                 &K_log_, {}});
+}
+
+void StiffnessEstimateBlock::visit_state(StateVisitor& v) {
+  v(name(), "theta", theta_.data(), 2, StateKind::estimate);
+  v(name(), "P", P_.data(), 4, StateKind::other);
+  v(name(), "x_c", &x_c_, 1, StateKind::other);
+  v(name(), "in_contact", &in_contact_, 1, StateKind::other);
 }
 
 // ---- impedance ---------------------------------------------------------------------------

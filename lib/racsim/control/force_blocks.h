@@ -59,9 +59,39 @@ class TaskMotionBlock final : public TaskFrameBlock {
   Vec6 Kp_, Kd_;
 };
 
+/// The environment's stiffness along one force direction i of the task frame, by recursive least
+/// squares with forgetting ρ on the applied force against the tool's position along that axis,
+/// F_a = θ0 + K (x − x_c) (x_c the position at the first sample in contact, |F_a| ≥ F_min; only
+/// such samples update): K̂ = θ1, clamped to [K_ref/100, 100 K_ref]. No output of its own: a
+/// ForceBlock reads K̂ and scales its Kf and Ki by K_ref / K̂, so the loop gain Ki K_e stays the
+/// one designed for K_ref (the adaptive hybrid law's third block; docs/force_control.md).
+class StiffnessEstimateBlock final : public Block {
+ public:
+  StiffnessEstimateBlock(const Eigen::Matrix3d& R_t, int direction, double K_ref, double K0, double forgetting,
+                         double F_min);
+  const JVec& update(const Signals& s) override;
+  void reset() override;
+  bool has_output() const override { return false; }
+  void channels(ChannelList& out) const override;
+  void visit_state(StateVisitor& v) override;
+  /// K̂ (N/m), clamped; and K_ref.
+  double estimate() const;
+  double reference() const { return K_ref_; }
+
+ private:
+  Eigen::Matrix3d R_;
+  int i_;
+  double K_ref_, K0_, rho_, F_min_;
+  Eigen::Vector2d theta_;
+  Eigen::Matrix2d P_;
+  double x_c_ = 0, in_contact_ = 0, K_log_ = 0;  // x_c, whether set (1/0), K̂ as logged
+  JVec zero_;
+};
+
 /// F = (I − S)(F_d + Kf e_F + Ki ∫ e_F − Kd v): the force directions' PI with the wrench's
 /// feedforward and active damping.
-/// |∫ e_F| is clamped to windup per direction (N·s, N·m·s; ∞: none).
+/// |∫ e_F| is clamped to windup per direction (N·s, N·m·s; ∞: none). With a stiffness estimate,
+/// Kf and Ki are scaled by K_ref / K̂ at each sample.
 class ForceBlock final : public TaskFrameBlock {
  public:
   ForceBlock(const Eigen::Matrix3d& R_t, const Vec6& motion, const Vec6& F_d, const Vec6& Kf, const Vec6& Ki,
@@ -70,8 +100,11 @@ class ForceBlock final : public TaskFrameBlock {
   void reset() override;
   void channels(ChannelList& out) const override;
   void visit_state(StateVisitor& v) override;
+  /// Scale Kf and Ki by this estimator's K_ref / K̂ (it runs first, on the same or another task).
+  void set_stiffness_estimate(const StiffnessEstimateBlock* k) { stiffness_ = k; }
 
  private:
+  const StiffnessEstimateBlock* stiffness_ = nullptr;
   Vec6 Fd_, Kf_, Ki_, Kd_, windup_;
   double half_T_;
   Vec6 I_, e_prev_, e_;  // ∫ e_F, the last sample's e_F (trapezoid), this sample's (logged)

@@ -88,6 +88,8 @@ std::vector<AblateBlock> removable_blocks(const sim::Scenario& s) {
   if (c.flexibility) b.push_back({"flexibility", "the flexibility compensator"});
   if (c.task_motion) b.push_back({"task_motion", "the motion directions' PD S (Kp e_x + Kd e_v)"});
   if (c.force) b.push_back({"force", "the force loop (I - S)(F_d + Kf e_F + Ki int e_F - Kd v)"});
+  if (c.force && c.force->stiffness)
+    b.push_back({"stiffness_estimate", "the estimate of the environment's stiffness (gains at K_ref)"});
   if (c.impedance) b.push_back({"impedance", "the impedance K e_x + D e_v + F_d"});
   if (c.admittance) b.push_back({"admittance", "the admittance and its joint PD"});
   if (c.task_space && c.task_space->project)
@@ -131,6 +133,10 @@ std::string without_blocks(const std::string& resolved_yaml, const std::vector<s
                b == "impedance" || b == "admittance") {
       need(b.c_str());
       ctl.remove(b);
+    } else if (b == "stiffness_estimate") {
+      if (!ctl["force"] || !ctl["force"]["stiffness"])
+        throw InputError("ablate: stiffness_estimate is not a block of the controller (it has no force.stiffness)");
+      ctl["force"].remove("stiffness");
     } else if (b == "projection") {
       need("task_space");
       ctl["task_space"]["project"] = false;
@@ -192,6 +198,7 @@ bool subsumed(const std::string& b, const std::vector<std::string>& removed) {
     const bool extra = split_index(b).first == "extra_adaptation";
     if (r == "feedforward" && (b == "adaptation" || b == "rho" || is_part(b) || extra)) return true;
     if (r == "adaptation" && extra) return true;
+    if (r == "force" && b == "stiffness_estimate") return true;
   }
   return false;
 }
