@@ -17,6 +17,7 @@ add_library(racsim_lib STATIC
   racsim/model/serial_regressors.cpp
   racsim/model/flexible_serial_arm.cpp
   racsim/model/kinematics.cpp
+  racsim/model/environment.cpp
   racsim/control/adaptation.cpp
   racsim/control/blocks.cpp
   racsim/control/controller.cpp

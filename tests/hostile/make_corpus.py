@@ -542,6 +542,34 @@ yaml_case("tool-no-link", TWO.replace("@", "{xyz: [0, 0, 0.1]}"), "expected the 
 yaml_case("tool-xyz-short", TWO.replace("@", "{link: hand, xyz: [0, 0.1]}"), "expected 3 values")
 yaml_case("tool-rpy-nonfinite", TWO.replace("@", "{link: hand, rpy: [0, .nan, 0]}"), "expected a finite number")
 yaml_case("tool-on-rigid2", "plant: {type: rigid2, tool: {link: a}}\n", "not a key of plant type rigid2")
+# environment and ft_sensor (issue 23, item 3: docs/contact.md).
+TOOLED = TWO.replace("@", "{link: hand, xyz: [0.1, 0, 0]}") + "controller: {scheme: pd, feedback: {K1: 100}}\n"
+PLANE = "environment: {plane: @}\n"
+yaml_case("contact-ok", TOOLED + PLANE.replace("@", "{point: [0, 0, -0.1], K_e: 1e5}") + "ft_sensor: {period: 0.001}\n",
+          "", at=None, exit_code=0)
+yaml_case("contact-negative-stiffness", TOOLED + PLANE.replace("@", "{K_e: -1e4}"), "expected a positive number (N/m), found -1e4",
+          r"^racsim: error: s\.yaml:3:\d+: environment\.plane\.K_e: ")
+yaml_case("contact-zero-normal", TOOLED + PLANE.replace("@", "{normal: [0, 0, 0]}"), "expected a nonzero finite vector",
+          r"^racsim: error: s\.yaml:3:\d+: environment\.plane\.normal: ")
+yaml_case("contact-negative-damping", TOOLED + PLANE.replace("@", "{B_e: -1}"), "expected a number >= 0",
+          r"^racsim: error: s\.yaml:3:\d+: environment\.plane\.B_e: ")
+yaml_case("contact-no-tool", TWO.replace(", tool: @", "") + "controller: {scheme: pd, feedback: {K1: 100}}\n" +
+          PLANE.replace("@", "{K_e: 1e5}"), "an environment acts on the tool frame",
+          r"^racsim: error: s\.yaml:3:\d+: environment: ")
+yaml_case("contact-on-rigid2", "plant: {type: rigid2}\n" + PLANE.replace("@", "{K_e: 1e5}"),
+          "an environment is for plant type serial", r"^racsim: error: s\.yaml:2:\d+: environment: ")
+yaml_case("contact-misspelt-key", TOOLED + PLANE.replace("@", "{K_e: 1e5, mu: 0.2, slip_velocty: 0.01}"),
+          'did you mean "slip_velocity"?', r"^racsim: error: s\.yaml:3:\d+: environment\.plane\.slip_velocty: ")
+yaml_case("contact-no-surface", TOOLED + "environment: {}\n", "expected a surface: plane")
+yaml_case("ft-sensor-period-off-step", TOOLED + PLANE.replace("@", "{K_e: 1e5}") + "ft_sensor: {period: 0.00075}\n",
+          "expected a positive multiple of integrator.step", r"^racsim: error: s\.yaml:4:\d+: ft_sensor\.period: ")
+yaml_case("ft-sensor-without-environment", TOOLED + "ft_sensor: {period: 0.001}\n",
+          "a force/torque sensor measures the contact", r"^racsim: error: s\.yaml:3:\d+: ft_sensor: ")
+yaml_case("ft-sensor-cutoff-above-nyquist", TOOLED + PLANE.replace("@", "{K_e: 1e5}") +
+          "ft_sensor: {period: 0.001, cutoff: 600}\n", "below the sensor's Nyquist frequency",
+          r"^racsim: error: s\.yaml:4:\d+: ft_sensor\.cutoff: ")
+yaml_case("ft-sensor-misspelt-frame", TOOLED + PLANE.replace("@", "{K_e: 1e5}") + "ft_sensor: {frame: wrist}\n",
+          "tool", r"^racsim: error: s\.yaml:4:\d+: ft_sensor\.frame: ")
 
 out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(HERE, "cases.jsonl")
 with open(out, "w", encoding="utf-8") as f:

@@ -147,6 +147,20 @@ TEST(Allocation, SerialArmStepLoopsDoNotTouchTheHeapForAnyJointCount) {
   }
 }
 
+TEST(Allocation, AContactRunWithItsSensorDoesNotTouchTheHeap) {
+  // The PUMA pressed on a table (scenarios/contact): the contact in every stage, its transitions
+  // located inside the steps, the F/T sensor's noise, filter and delay line (docs/contact.md).
+  io::LoadOptions o;
+  o.sets = {"duration=3", "expect={}"};
+  const Scenario s = io::load_scenario_file(RACSIM_SOURCE_DIR "/scenarios/contact/puma560_press.yaml", o);
+  CountingSink sink;
+  const RunResult r = simulate(s, &sink);
+  ASSERT_EQ(r.status, Status::completed) << r.reason;
+  ASSERT_GT(r.substeps, r.steps);  // transitions were located (split steps)
+  EXPECT_GT(sink.at_begin, 0);
+  EXPECT_EQ(sink.at_end - sink.at_begin, 0) << "allocations inside the contact step loop";
+}
+
 TEST(Allocation, KinematicsCallsDoNotTouchTheHeap) {
   // Every kinematics call (model/kinematics.h) at every link of the PUMA, with a tool offset.
   const Scenario s = io::load_scenario_file(RACSIM_SOURCE_DIR "/scenarios/serial/puma560_slotine_li.yaml");

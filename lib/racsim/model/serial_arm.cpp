@@ -292,6 +292,13 @@ void SerialArm::channels(ChannelList& c) const {
   else
     c.push_back({"plant/sigma_min", "m", "smallest singular value of the position rows of the tool's Jacobian", 1,
                  tool_log_ + 12, {}});
+  if (!env_) return;
+  c.push_back({"plant/contact_force", "",
+               "the environment's wrench on the tool at its origin, base coordinates (f; n), n = 0 (point contact)", 6,
+               contact_log_, {"fx [N]", "fy [N]", "fz [N]", "nx [N*m]", "ny [N*m]", "nz [N*m]"}});
+  c.push_back({"plant/penetration", "m", "the tool's penetration into the surface (negative above it)", 1,
+               contact_log_ + 6, {}});
+  c.push_back({"plant/in_contact", "1", "1 while the contact pushes, else 0", 1, contact_log_ + 7, {}});
 }
 
 void SerialArm::set_tool(const ToolFrame& tool) {
@@ -303,6 +310,13 @@ void SerialArm::set_tool(const ToolFrame& tool) {
 
 void SerialArm::refresh_logged(const State& x) const {
   if (!tool_) return;
+  if (env_) {
+    Vector6d w;
+    const Contact c = contact(x, &w);
+    for (int k = 0; k < 6; ++k) contact_log_[k] = w(k);
+    contact_log_[6] = c.penetration;
+    contact_log_[7] = c.active ? 1.0 : 0.0;
+  }
   const JVec q = x.head(n_);
   Jacobian J;
   Pose pose;
@@ -312,6 +326,54 @@ void SerialArm::refresh_logged(const State& x) const {
     for (int k = 0; k < 3; ++k) tool_log_[3 + 3 * r + k] = pose.R(r, k);
   }
   tool_log_[12] = sigma_min(J, n_ >= 6 ? JacobianRows::all : JacobianRows::linear);
+}
+
+void SerialArm::set_environment(const PlaneEnvironment& env) {
+  if (!tool_) throw std::invalid_argument(d_->source + ": an environment needs a tool frame (plant.tool)");
+  env_ = env;
+}
+
+// The contact in base coordinates at x: the tool's pose and velocity J q', the plane's law.
+Contact SerialArm::contact(const State& x, Vector6d* wrench, Matrix3d* R) const {
+  const JVec q = x.head(n_), qd = x.segment(n_, n_);
+  Jacobian J;
+  Pose pose;
+  jacobian(*this, q, *tool_, J, &pose);
+  const Vector3d v = J.topRows<3>() * qd;
+  const Contact c = env_->contact(pose.p, v);
+  if (wrench) {
+    wrench->head<3>() = c.force;
+    wrench->tail<3>().setZero();
+  }
+  if (R) *R = pose.R;
+  return c;
+}
+
+double SerialArm::contact_switching(const State& x) const {
+  const JVec q = x.head(n_), qd = x.segment(n_, n_);
+  Jacobian J;
+  Pose pose;
+  jacobian(*this, q, *tool_, J, &pose);
+  return env_->switching(pose.p, J.topRows<3>() * qd);
+}
+
+void SerialArm::contact_torque(const State& x, JVec& tau) const {
+  const JVec q = x.head(n_), qd = x.segment(n_, n_);
+  Jacobian J;
+  Pose pose;
+  jacobian(*this, q, *tool_, J, &pose);
+  const Vector3d v = J.topRows<3>() * qd;
+  const Contact c = env_->contact(pose.p, v);
+  tau = J.topRows<3>().transpose() * c.force;  // the moment part of the wrench is 0 (a point contact)
+}
+
+// M q'' + C q' + g + f + d = u + Jᵀ F_e: the contact's joint torque joins the held input (it does
+// not depend on u, so input_response stays exact).
+SerialArm::State SerialArm::derivatives_in_contact(double t, const State& x, const JVec& u) const {
+  JVec ue(n_);
+  contact_torque(x, ue);
+  ue += u;
+  return with_joint_count(n_, [&](auto N) { return this->template derivatives_n<decltype(N)::value>(t, x, ue); });
 }
 
 void SerialArm::body_poses(const JVec& q, Matrix3d* R, Vector3d* p) const {
@@ -506,6 +568,7 @@ JVec SerialArm::disturbance(double t) const {
 }
 
 SerialArm::State SerialArm::derivatives(double t, const State& x, const JVec& u) const {
+  if (env_) return derivatives_in_contact(t, x, u);  // one branch per call: the free arm's path is unchanged
   return with_joint_count(n_, [&](auto N) { return this->template derivatives_n<decltype(N)::value>(t, x, u); });
 }
 

@@ -42,6 +42,7 @@
 #include "racsim/core/channel.h"
 #include "racsim/core/types.h"
 #include "racsim/model/config_spec.h"
+#include "racsim/model/environment.h"
 #include "racsim/model/plant_config.h"
 #include "racsim/model/regressor.h"
 
@@ -167,6 +168,20 @@ class SerialArm {
   /// The logged tool quantities at the state x (before a log row; nothing without a tool).
   void refresh_logged(const State& x) const;
 
+  /// A surface the tool touches (model/environment.h, docs/contact.md; set_tool first): from then
+  /// on derivatives() solves M q'' + C q' + g + f + d = u + Jᵀ (f; n), the contact's wrench at the
+  /// tool's origin. Without one, derivatives() is the free arm's, bit for bit.
+  void set_environment(const PlaneEnvironment& env);
+  bool has_environment() const { return env_.has_value(); }
+  /// The contact's switching function at x (m; > 0 free, ≤ 0 in contact), for the integrator's
+  /// event location (sim/integrator.h).
+  double contact_switching(const State& x) const;
+  /// The contact at x; `wrench` (f; n) on the tool at its origin in base coordinates (n = 0: a
+  /// point contact), `R` the tool's axes in the base.
+  Contact contact(const State& x, Vector6d* wrench = nullptr, Eigen::Matrix3d* R = nullptr) const;
+  /// τ_ext = Jᵀ (f; n) at x, n entries.
+  void contact_torque(const State& x, JVec& tau) const;
+
  private:
   struct Frames;
   void frames(const JVec& q, Frames& f) const;
@@ -183,6 +198,7 @@ class SerialArm {
   template <int N> void newton_euler_n(const Frames& f, const double* qd, const double* qdd, double* tau) const;
   template <int N> void mass_matrix_n(const Frames& f, double* M, int ld) const;
   template <int N> State derivatives_n(double t, const State& x, const JVec& u) const;
+  State derivatives_in_contact(double t, const State& x, const JVec& u) const;
   template <int N> JVec inverse_dynamics_n(const JVec& q, const JVec& qd, const JVec& qdd) const;
   void update_inertias();
 
@@ -210,6 +226,8 @@ class SerialArm {
   ParamVec pi_;
   std::optional<ToolFrame> tool_;
   mutable double tool_log_[13] = {};  // logged: the tool's origin (3), axes row-major (9), sigma_min
+  std::optional<PlaneEnvironment> env_;
+  mutable double contact_log_[8] = {};  // logged: the contact wrench (6), penetration, in contact (1/0)
 };
 
 }  // namespace racsim::model

@@ -16,6 +16,15 @@
 //         plant parameters change).
 //
 // Coefficients: Dormand & Prince, J. Comp. Appl. Math. 6 (1980) 19–26.
+//
+// Event location (step_located, docs/contact.md): for a right-hand side that switches where a
+// function s(x) changes sign (a contact: s > 0 free, s ≤ 0 touching), a step whose end lies on
+// the other side of s = 0 is redone in pieces: the crossing's fraction θ of the step is found by
+// the Illinois method (regula falsi that halves the stale end's value), each trial a single
+// step of θ h from the step's start; the step then goes on from the crossing (just past it) to
+// t + h, where further crossings are located the same way. Each piece is one step of the method
+// on a smooth right-hand side, so the order of the method holds across the switch. The step
+// still ends exactly at t + h: the instants (SPEC 8) never move.
 
 #include <algorithm>
 #include <cmath>
@@ -48,6 +57,62 @@ class Stepper {
     if (k1_valid_) g(k1_);
   }
 
+  /// Advances x from t to t + h as step() does, locating the crossings of s(x) = 0 inside it (the
+  /// header). rk45_adaptive is not split: its error control takes the switch (docs/contact.md).
+  template <class F, class S>
+  double step_located(F&& f, S&& s, double t, State& x, double h) {
+    if (method_ == Method::rk45_adaptive) return step_adaptive(f, t, x, h);
+    double err = 0, tau = t;
+    const double t_end = t + h;
+    for (int crossing = 0;; ++crossing) {
+      const double H = t_end - tau;
+      const State x0 = x;
+      const bool free0 = s(x0) > 0;
+      if (method_ == Method::rk45 && !k1_valid_) {
+        k1_ = f(tau, x0);
+        k1_valid_ = true;
+      }
+      const State k10 = k1_;
+      const bool k1v = k1_valid_;
+      const double e_full = fixed_step(f, tau, x, H);
+      double sb = s(x);
+      if ((sb > 0) == free0 || crossing >= kMaxCrossings) return std::max(err, e_full);
+      // The bracket [a, b] of the step's fraction: a on the start's side, b past the crossing.
+      double a = 0, b = 1, sa = s(x0);
+      State xb = x;
+      double err_b = e_full;
+      int stale = 0;  // the end that moved last: 1 b, −1 a (Illinois halves the other's value)
+      for (int it = 0; it < 60 && b - a > 4e-16; ++it) {
+        double c = b - sb * (b - a) / (sb - sa);
+        if (!(c > a && c < b)) c = (a + b) / 2;
+        State xc = x0;
+        k1_ = k10;
+        k1_valid_ = k1v;
+        const double ec = fixed_step(f, tau, xc, c * H);
+        const double sc = s(xc);
+        if ((sc > 0) == free0) {
+          a = c, sa = sc;
+          if (stale < 0) sb /= 2;
+          stale = -1;
+        } else {
+          b = c, sb = sc, xb = xc, err_b = ec;
+          if (stale > 0) sa /= 2;
+          stale = 1;
+          if (sc == 0) break;
+        }
+      }
+      // The step to the crossing is the trial that ended at b; the step goes on from there.
+      x = xb;
+      err = std::max(err, err_b);
+      tau += b * H;
+      k1_valid_ = false;  // the stage kept may be another trial's
+      ++crossings_;
+      if (!(tau < t_end)) return err;
+    }
+  }
+  /// Crossings step_located found so far.
+  long crossings() const { return crossings_; }
+
   /// Advances x from t to t + h. Returns the local error estimate (0 for rk4).
   template <class F>
   double step(F&& f, double t, State& x, double h) {
@@ -57,6 +122,14 @@ class Stepper {
   }
 
  private:
+  static constexpr int kMaxCrossings = 16;  // per step: more are left to the error of the last piece
+
+  template <class F>
+  double fixed_step(F& f, double t, State& x, double h) {
+    ++substeps_;
+    return method_ == Method::rk4 ? step_rk4(f, t, x, h) : step_dp45(f, t, x, h);
+  }
+
   template <class F>
   double step_rk4(F& f, double t, State& x, double h) {
     const State k1 = f(t, x);
@@ -158,6 +231,7 @@ class Stepper {
   double h_ = 0, err_ratio_ = 0;
   double stage_h_ = 0, c2h_ = 0, c3h_ = 0, c4h_ = 0, c5h_ = 0;  // h and h/5, 3h/10, 4h/5, 8h/9
   long substeps_ = 0;
+  long crossings_ = 0;
 };
 
 }  // namespace racsim::sim

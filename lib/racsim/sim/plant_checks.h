@@ -32,6 +32,15 @@ std::vector<std::string> plant_checks(const Scenario& s, A& a) {
                                 " (plant type " + s.plant.type + " has " + joints + ")";
   const std::string diag = "expected a scalar or " + std::to_string(n) + " values, one per joint (plant type " +
                            s.plant.type + " has " + joints + ")";
+  // The contact (docs/contact.md): a surface for a serial arm's tool frame, a sensor for the contact.
+  if (s.environment) {
+    a.check(s.plant.type == "serial", "environment",
+            "an environment is for plant type serial (found plant type " + s.plant.type + ")");
+    a.check(s.plant.type != "serial" || s.plant.tool.has_value(), "environment",
+            "an environment acts on the tool frame: give plant.tool {link, xyz, rpy}");
+  }
+  a.check(!s.ft_sensor || s.environment.has_value(), "ft_sensor",
+          "a force/torque sensor measures the contact: give an environment");
   a.check(!a.has_path("trajectory") || s.trajectory.size() == un, "trajectory",
           "expected one entry per joint (plant type " + s.plant.type + " has " + joints + ")");
   a.check(!s.initial.q || s.initial.q->size() == un, "initial.q", per_joint);

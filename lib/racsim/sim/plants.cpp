@@ -213,6 +213,7 @@ model::SerialArm serial_plant(const Scenario& s, std::shared_ptr<const model::Se
   if (const auto& t = s.plant.tool)
     plant.set_tool(model::tool_frame(*arm, t->link, Eigen::Vector3d(t->xyz.at(0), t->xyz.at(1), t->xyz.at(2)),
                                      Eigen::Vector3d(t->rpy.at(0), t->rpy.at(1), t->rpy.at(2))));
+  if (s.environment && s.environment->plane) plant.set_environment(model::PlaneEnvironment(*s.environment->plane));
   return plant;
 }
 

@@ -19,6 +19,8 @@
 #include <vector>
 
 #include "racsim/control/controller.h"
+#include "racsim/control/task_signals.h"
+#include "racsim/sim/contact_run.h"
 #include "racsim/sim/instant_loop.h"
 #include "racsim/sim/run_parts.h"
 #include "racsim/sim/scheduler.h"
@@ -47,6 +49,13 @@ inline constexpr bool kLogsState = false;
 template <class Arm>
 inline constexpr bool kLogsState<Arm, std::void_t<decltype(std::declval<const Arm&>().refresh_logged(
                                           std::declval<const typename Arm::State&>()))>> = true;
+
+/// True when Arm can touch an environment (a serial arm: has_environment(), contact(x, w, R),
+/// contact_switching(x); docs/contact.md).
+template <class Arm, class = void>
+inline constexpr bool kHasContact = false;
+template <class Arm>
+inline constexpr bool kHasContact<Arm, std::void_t<decltype(std::declval<const Arm&>().has_environment())>> = true;
 
 /// The per-joint vector of a run on Arm: fixed-size when the arm's joint count is.
 template <class Arm>
@@ -80,6 +89,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     ff_ = controller_->feedforward();
     if (ff_) x_true_.resize(ff_->regressor().size());
     parts_.resize(static_cast<std::size_t>(scheduler_.block_count()), JVec::Zero(n_));
+    if constexpr (kHasContact<Arm>) contact_.start(s, plant_, task_, sig_);
   }
 
   int dof() const { return n_; }
@@ -105,6 +115,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     controller_channels(c, scheduler_, *controller_, parts_, ff_, x_true_, "held output",
                         "true parameter vector of the regressor (follows the events)", U.u);
     integrator_channel(c, "local error estimate of the step ending at this row (rk45)");
+    if constexpr (kHasContact<Arm>) contact_.channels(c, task_);
     return c;
   }
 
@@ -117,6 +128,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   }
   bool sample(long n, double t, RunResult& r) {
     traj_.at(t, r_, rd_, rdd_);
+    if constexpr (kHasContact<Arm>) contact_.sense(n, plant_, x_, task_);  // the F/T sensor's sample, if due
     if (!scheduler_.due(n)) return false;
     // One draw per signal per instant, in the order q1..qn, q1'..qn'.
     for (int i = 0; i < n_; ++i) meas_q_(i) = sensors_.angle(x_(i), i);
@@ -157,6 +169,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   }
   void add_metrics(double t) {
     add_arm_metrics(t, e_, u_, xbar_norm_, saturates_ && sat_.sum() > 0);
+    if constexpr (kHasContact<Arm>) contact_.add_metrics(plant_, x_);
     Base::remember_input(u_);
   }
   void step(double t) {
@@ -172,6 +185,12 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     // x' = f(t, x) under the held input u_ (the integrator never sees the controller).
     // Inlined into the integrator's stages: the stage states stay in registers, no call per stage
     // on the chain of seven evaluations (which sets the step's time).
+    if constexpr (kHasContact<Arm>)
+      if (contact_.on()) {  // the contact's transitions located inside the step (sim/integrator.h)
+        integrate_located([this](double tt, const State& x) { return plant_.derivatives(tt, x, u_); },
+                          [this](const State& x) { return plant_.contact_switching(x); }, t, x_);
+        return;
+      }
     integrate([this](double tt, const State& x) __attribute__((always_inline)) { return plant_.derivatives(tt, x, u_); },
               t, x_);
   }
@@ -218,12 +237,14 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     plant_changed_ = o.plant_changed_;
     event_now_ = o.event_now_;
     input_changed_ = o.input_changed_;
+    contact_ = o.contact_;
+    task_ = o.task_;
     u_last_ = o.u_last_;
     xbar_norm_ = o.xbar_norm_;
   }
 
  private:
-  using Base::apply_events, Base::integrate, Base::add_arm_metrics, Base::time_channel, Base::integrator_channel;
+  using Base::apply_events, Base::integrate, Base::integrate_located, Base::add_arm_metrics, Base::time_channel, Base::integrator_channel;
   using Base::s_, Base::h_, Base::traj_, Base::stepper_, Base::sensors_;
 
   Arm plant_;
@@ -248,6 +269,8 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   JV e_, ed_, y_, u_, sat_;
   std::vector<JVec> parts_;
   model::ParamVec x_true_;
+  control::TaskSignals task_;  // the task-space signals (the F/T sensor's wrench), when sig_.task points here
+  ContactPart contact_;        // the environment's part: the F/T sensor, the contact's log (contact_run.h)
 };
 
 /// Runs a resolved scenario on `arm` (whose regressors are `family`).

@@ -14,8 +14,10 @@
 #include "racsim/control/config.h"
 #include "racsim/core/diag.h"
 #include "racsim/core/strings.h"
+#include "racsim/model/environment.h"
 #include "racsim/model/plant_config.h"
 #include "racsim/model/trajectory.h"
+#include "racsim/sim/ft_sensor.h"
 
 namespace racsim::sim {
 
@@ -268,6 +270,8 @@ struct Scenario {
   LimitsConfig limits;
   MetricsConfig metrics;
   std::optional<ExpectConfig> expect;
+  std::optional<model::EnvironmentConfig> environment;  ///< a surface the tool touches (docs/contact.md)
+  std::optional<FtSensorConfig> ft_sensor;              ///< a wrist force/torque sensor (docs/contact.md)
   /// The plant's warnings found when the scenario was loaded (not a key).
   std::vector<std::string> warnings;
 
@@ -288,6 +292,8 @@ struct Scenario {
     a("logging", logging);
     a("limits", limits);
     a("metrics", metrics);
+    a("environment", environment);
+    a("ft_sensor", ft_sensor);
     a("expect", expect);
     cross_checks(a);
   }
@@ -317,6 +323,7 @@ struct Scenario {
     for (std::size_t i = 0; i < events.size(); ++i)
       steps_check(events[i].t, "events." + std::to_string(i) + ".t", " (events act at instants)", 0);
     a.check(metrics.settle_time < duration, "metrics.settle_time", "expected less than duration");
+    if (ft_sensor) steps_check(ft_sensor->period, "ft_sensor.period", " (the sensor samples at instants)", 1);
   }
 
  public:
