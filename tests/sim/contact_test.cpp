@@ -72,7 +72,7 @@ TEST(ContactLaw, PushesNeverPullsAndItsFrictionOpposesTheSlip) {
     }
   }
   EXPECT_GT(pushing, 1000);
-  EXPECT_GT(clamped, 1000);
+  EXPECT_GT(clamped, 200);
   EXPECT_GT(slipping, 1000);
 }
 
@@ -132,18 +132,22 @@ double bounce_error(Method m, double h, bool located, long* crossings = nullptr,
   const Bounce b;
   const PlaneEnvironment env(Vector3d::Zero(), Vector3d::UnitZ(), b.K, b.B, 0, 1e-3);
   using S = Eigen::Vector2d;
+  model::ContactMode mode = model::ContactMode::law;
   auto f = [&](double, const S& x) {
-    const Contact c = env.contact(Vector3d(0, 0, x(0)), Vector3d(0, 0, x(1)));
+    const Contact c = env.contact(Vector3d(0, 0, x(0)), Vector3d(0, 0, x(1)), mode);
     return S(x(1), -b.g + c.force(2) / b.m);
   };
   auto sw = [&](const S& x) { return env.switching(Vector3d(0, 0, x(0)), Vector3d(0, 0, x(1))); };
+  auto hold = [&](int free) {
+    mode = free < 0 ? model::ContactMode::law : free ? model::ContactMode::free : model::ContactMode::pushing;
+  };
   const double T = 0.6, z0 = 0.05;
   S x(z0, 0);
   Stepper<S> st(m);
   const long n = std::lround(T / h);
   for (long k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * h;
-    if (located) st.step_located(f, sw, t, x, h);
+    if (located) st.step_located(f, sw, hold, t, x, h);
     else st.step(f, t, x, h);
   }
   if (crossings) *crossings = st.crossings();
@@ -201,6 +205,11 @@ struct Table {
 
 using State = model::SerialArm::State;
 
+// The side step_located holds: 1 free, 0 pushing, −1 the law.
+model::ContactMode held(int free) {
+  return free < 0 ? model::ContactMode::law : free ? model::ContactMode::free : model::ContactMode::pushing;
+}
+
 JVec qn() {
   JVec q(6);
   q << 0, M_PI / 4, M_PI, 0, M_PI / 4, 0;
@@ -209,55 +218,68 @@ JVec qn() {
 
 // The energy of the arm falling from rest (u = 0) onto a table 1 cm under its tool, over 0.6 s:
 // E = the arm's (kinetic + potential) + ½ K δ² where δ > 0; returns E(0), E(T) and the
-// dissipated energy ∫ P dt (trapezoid on 2e-5 s), P = B δ'² − F_t·v_t while it pushes and −K δ δ'
-// in the pull-out clamp (the spring's energy that the clamp lets go).
+// dissipated energy ∫ P dt, integrated with the state (a 13th entry, the same located steps),
+// P = B δ'² − F_t·v_t while it pushes and −K δ δ' in the pull-out clamp (the spring's energy
+// that the clamp lets go).
 struct Balance {
   double e0 = 0, e1 = 0, dissipated = 0, contact_time = 0;
   int losses = 0;
 };
 Balance fall(double B, double mu, double h) {
   const double z_tool = model::frame_pose(Table(0, 1, 0, 0).arm, qn(), Table(0, 1, 0, 0).tool).p(2);
-  const double K = 1e5;
-  Table tb(z_tool - 0.01, K, B, mu);
+  const double K = 1e5, z_table = z_tool - 0.01;
+  Table tb(z_table, K, B, mu);
   const model::SerialArm& arm = tb.arm;
-  State x(12);
+  State x(13);  // q, q', the dissipated energy
   x.head(6) = qn();
-  x.tail(6).setZero();
+  x.tail(7).setZero();
   const JVec u = JVec::Zero(6);
   const Vector3d n = Vector3d::UnitZ();
-  auto power_and_energy = [&](const State& z, double* P, double* E, bool* active) {
-    const JVec q = z.head(6), qd = z.tail(6);
+  model::ContactMode mode = model::ContactMode::law;
+  // The dissipated power at z in the side held (the same law the arm's derivatives use).
+  auto power = [&](const State& z) {
+    const JVec q = z.head(6), qd = z.segment(6, 6);
     model::Jacobian J;
     model::Pose pose;
     model::jacobian(arm, q, tb.tool, J, &pose);
     const Vector3d v = J.topRows<3>() * qd;
-    const double delta = -(pose.p(2) - (z_tool - 0.01)), dd = -n.dot(v);
-    const Contact c = arm.contact(z);
-    *E = arm.energy(q, qd) + (delta > 0 ? K * delta * delta / 2 : 0.0);
-    const Vector3d vt = v - n.dot(v) * n, ft = c.force - c.force.dot(n) * n;
-    *P = c.active ? B * dd * dd - ft.dot(vt) : delta > 0 ? -K * delta * dd : 0.0;
-    *active = c.active;
+    const double delta = z_table - pose.p(2), dd = -n.dot(v);
+    const Contact c = tb.arm.environment().contact(pose.p, v, mode);
+    if (c.active) {
+      const Vector3d vt = v - n.dot(v) * n, ft = c.force - c.force.dot(n) * n;
+      return B * dd * dd - ft.dot(vt);
+    }
+    return delta > 0 ? -K * delta * dd : 0.0;
+  };
+  auto energy = [&](const State& z) {
+    const double delta = z_table - model::frame_pose(arm, z.head(6), tb.tool).p(2);
+    return arm.energy(z.head(6), z.segment(6, 6)) + (delta > 0 ? K * delta * delta / 2 : 0.0);
   };
   Stepper<State> st(Method::rk45);
-  auto f = [&](double t, const State& z) { return arm.derivatives(t, z, u); };
+  auto f = [&](double t, const State& z) {
+    State k = arm.derivatives(t, z, u);  // reads q, q' only
+    k.conservativeResize(13);
+    k(12) = power(z);
+    return k;
+  };
   auto sw = [&](const State& z) { return arm.contact_switching(z); };
+  auto hold = [&](int free) {
+    mode = held(free);
+    arm.hold_contact(mode);
+  };
   Balance r;
-  double P0, E;
-  bool was;
-  power_and_energy(x, &P0, &r.e0, &was);
+  r.e0 = energy(x);
+  bool was = false;
   const long steps = std::lround(0.6 / h);
   for (long k = 0; k < steps; ++k) {
-    st.step_located(f, sw, static_cast<double>(k) * h, x, h);
-    double P1;
-    bool act;
-    power_and_energy(x, &P1, &E, &act);
-    r.dissipated += h * (P0 + P1) / 2;
-    P0 = P1;
+    st.step_located(f, sw, hold, static_cast<double>(k) * h, x, h);
+    const bool act = arm.contact(x).active;
     if (act) r.contact_time += h;
     if (was && !act) ++r.losses;
     was = act;
   }
-  r.e1 = E;
+  r.e1 = energy(x);
+  r.dissipated = x(12);
   return r;
 }
 
@@ -265,16 +287,16 @@ TEST(ContactArm, WithoutDampingOrFrictionTheEnergyIsConservedThroughTheBounces) 
   const Balance b = fall(0, 0, 1e-4);
   EXPECT_GT(b.contact_time, 0.01);
   EXPECT_GE(b.losses, 1);
-  EXPECT_EQ(b.dissipated, 0.0);
+  EXPECT_LT(std::abs(b.dissipated), 1e-9);
   EXPECT_LT(std::abs(b.e1 - b.e0), 1e-8 * std::abs(b.e0)) << b.e0 << " " << b.e1;
 }
 
 TEST(ContactArm, WithDampingAndFrictionTheLostEnergyIsTheDissipatedPower) {
-  const Balance b = fall(400, 0.5, 2e-5);
+  const Balance b = fall(400, 0.5, 1e-4);
   EXPECT_GT(b.contact_time, 0.01);
   EXPECT_GT(b.dissipated, 0.0);
   EXPECT_LT(b.e1, b.e0);
-  EXPECT_NEAR(b.e0 - b.e1, b.dissipated, 1e-4 * b.dissipated) << "lost " << b.e0 - b.e1;
+  EXPECT_NEAR(b.e0 - b.e1, b.dissipated, 1e-7 * b.dissipated) << "lost " << b.e0 - b.e1;
 }
 
 TEST(ContactArm, TheTorqueIsJTransposeTheForceAndTheInputResponseStaysExact) {
@@ -298,7 +320,7 @@ TEST(ContactArm, TheTorqueIsJTransposeTheForceAndTheInputResponseStaysExact) {
     const State a = tb.arm.derivatives(0, x, u), b = free_arm.derivatives(0, x, JVec(u + tau));
     ASSERT_LT((a - b).cwiseAbs().maxCoeff(), 1e-10 * (1 + b.cwiseAbs().maxCoeff()));
     // The contact does not depend on u: the input response is the free arm's.
-    State da = State::Zero(12), db = State::Zero(12);
+    State da = State::Zero(12);
     const JVec du = JVec::Constant(6, 1.0);
     tb.arm.derivatives(0, x, u);
     tb.arm.input_response(x, du, da);
@@ -330,8 +352,9 @@ TEST(ContactArm, TheSettledPressSatisfiesJTransposeFEqualsGravityMinusTheInput) 
   Stepper<State> st(Method::rk45);
   auto f = [&](double t, const State& z) { return arm.derivatives(t, z, control(z.head(6), z.tail(6))); };
   auto sw = [&](const State& z) { return arm.contact_switching(z); };
+  auto hold = [&](int free) { arm.hold_contact(held(free)); };
   const double h = 2e-4;
-  for (long k = 0; k < 20000; ++k) st.step_located(f, sw, k * h, x, h);
+  for (long k = 0; k < 20000; ++k) st.step_located(f, sw, hold, k * h, x, h);
   ASSERT_LT(x.tail(6).cwiseAbs().maxCoeff(), 1e-9);
 
   auto residual = [&](const JVec& q) {

@@ -19,13 +19,16 @@ PlaneEnvironment::PlaneEnvironment(const PlaneConfig& c)
                        Eigen::Vector3d(c.normal.at(0), c.normal.at(1), c.normal.at(2)), c.K_e, c.B_e, c.mu,
                        c.slip_velocity) {}
 
-Contact PlaneEnvironment::contact(const Eigen::Vector3d& p, const Eigen::Vector3d& v) const {
+Contact PlaneEnvironment::contact(const Eigen::Vector3d& p, const Eigen::Vector3d& v, ContactMode mode) const {
   Contact c;
   const double vn = n_.dot(v);
   c.penetration = -n_.dot(p - p0_);
-  if (!(c.penetration > 0)) return c;  // above the surface (or touching it): free
+  if (mode == ContactMode::free) return c;
   const double push = K_ * c.penetration - B_ * vn;  // K_e δ + B_e δ'
-  if (!(push > 0)) return c;                          // pulling out faster than the surface follows: clamped
+  if (mode == ContactMode::law) {
+    if (!(c.penetration > 0)) return c;  // above the surface (or touching it): free
+    if (!(push > 0)) return c;           // pulling out faster than the surface follows: clamped
+  }
   c.active = true;
   c.normal_force = push;
   c.force = push * n_;

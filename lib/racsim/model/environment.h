@@ -20,7 +20,9 @@
 // integrator's event location (sim/integrator.h), is
 //   s = max(d, d + (B_e/K_e) d')   (m; > 0 free, ≤ 0 in contact),
 // the signed distance when B_e = 0; its two parts are where the force jumps (impact, B_e δ' ≠ 0)
-// and where it leaves with a kink (the pull-out clamp).
+// and where it leaves with a kink (the pull-out clamp). Between the located crossings the
+// integrator holds the side (ContactMode): free (no force) or pushing (the law's smooth
+// extension, K_e δ + B_e δ' and its friction unclamped), so that no stage of a step sees the switch.
 
 #include <cmath>
 #include <optional>
@@ -70,6 +72,9 @@ struct EnvironmentConfig {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
+/// Which law the contact evaluates: the unilateral one, or a side held between events.
+enum class ContactMode { law, free, pushing };
+
 /// The contact at one state of the tool (base coordinates).
 struct Contact {
   double penetration = 0;  ///< δ, m (negative above the surface)
@@ -87,7 +92,9 @@ class PlaneEnvironment {
   /// d = n·(p − point), m.
   double distance(const Eigen::Vector3d& p) const { return n_.dot(p - p0_); }
   /// The contact force on the tool's origin at p moving at v (the law above).
-  Contact contact(const Eigen::Vector3d& p, const Eigen::Vector3d& v) const;
+  Contact contact(const Eigen::Vector3d& p, const Eigen::Vector3d& v) const { return contact(p, v, ContactMode::law); }
+  /// The same with a side held: free, 0; pushing, F_n = K_e δ + B_e δ' whatever its sign.
+  Contact contact(const Eigen::Vector3d& p, const Eigen::Vector3d& v, ContactMode mode) const;
   /// s = max(d, d + (B_e/K_e) d'), m: > 0 free, ≤ 0 in contact.
   double switching(const Eigen::Vector3d& p, const Eigen::Vector3d& v) const {
     const double d = distance(p);

@@ -363,7 +363,7 @@ void SerialArm::contact_torque(const State& x, JVec& tau) const {
   Pose pose;
   jacobian(*this, q, *tool_, J, &pose);
   const Vector3d v = J.topRows<3>() * qd;
-  const Contact c = env_->contact(pose.p, v);
+  const Contact c = env_->contact(pose.p, v, contact_mode_);
   tau = J.topRows<3>().transpose() * c.force;  // the moment part of the wrench is 0 (a point contact)
 }
 

@@ -173,14 +173,18 @@ class SerialArm {
   /// tool's origin. Without one, derivatives() is the free arm's, bit for bit.
   void set_environment(const PlaneEnvironment& env);
   bool has_environment() const { return env_.has_value(); }
+  const PlaneEnvironment& environment() const { return *env_; }
   /// The contact's switching function at x (m; > 0 free, ≤ 0 in contact), for the integrator's
   /// event location (sim/integrator.h).
   double contact_switching(const State& x) const;
   /// The contact at x; `wrench` (f; n) on the tool at its origin in base coordinates (n = 0: a
   /// point contact), `R` the tool's axes in the base.
   Contact contact(const State& x, Vector6d* wrench = nullptr, Eigen::Matrix3d* R = nullptr) const;
-  /// τ_ext = Jᵀ (f; n) at x, n entries.
+  /// τ_ext = Jᵀ (f; n) at x, n entries (in the mode held by hold_contact).
   void contact_torque(const State& x, JVec& tau) const;
+  /// The side derivatives() holds between the integrator's located crossings (sim/integrator.h):
+  /// ContactMode::law (the default) evaluates the unilateral law itself.
+  void hold_contact(ContactMode m) const { contact_mode_ = m; }
 
  private:
   struct Frames;
@@ -227,6 +231,7 @@ class SerialArm {
   std::optional<ToolFrame> tool_;
   mutable double tool_log_[13] = {};  // logged: the tool's origin (3), axes row-major (9), sigma_min
   std::optional<PlaneEnvironment> env_;
+  mutable ContactMode contact_mode_ = ContactMode::law;  // the side held inside a step (a cache: not thread-safe)
   mutable double contact_log_[8] = {};  // logged: the contact wrench (6), penetration, in contact (1/0)
 };
 

@@ -18,13 +18,16 @@
 // Coefficients: Dormand & Prince, J. Comp. Appl. Math. 6 (1980) 19–26.
 //
 // Event location (step_located, docs/contact.md): for a right-hand side that switches where a
-// function s(x) changes sign (a contact: s > 0 free, s ≤ 0 touching), a step whose end lies on
-// the other side of s = 0 is redone in pieces: the crossing's fraction θ of the step is found by
-// the Illinois method (regula falsi that halves the stale end's value), each trial a single
-// step of θ h from the step's start; the step then goes on from the crossing (just past it) to
-// t + h, where further crossings are located the same way. Each piece is one step of the method
-// on a smooth right-hand side, so the order of the method holds across the switch. The step
-// still ends exactly at t + h: the instants (SPEC 8) never move.
+// function s(x) changes sign (a contact: s > 0 free, s ≤ 0 touching), each piece of a step is
+// integrated with the side of its start held (hold(true) free, hold(false) touching: the
+// right-hand side of that side, smoothly extended past s = 0, so that no stage sees the switch);
+// a step whose end lies on the other side of s = 0 is redone in pieces: the crossing's fraction
+// θ of the step is found by the Illinois method (regula falsi that halves the stale end's
+// value), each trial a single step of θ h from the step's start; the step then goes on from the
+// crossing (just past it) with the other side held, to t + h, where further crossings are
+// located the same way. Each piece is one step of the method on a smooth right-hand side, so the
+// order of the method holds across the switch. The step still ends exactly at t + h: the
+// instants (SPEC 8) never move. The side is released at the step's end.
 
 #include <algorithm>
 #include <cmath>
@@ -58,16 +61,22 @@ class Stepper {
   }
 
   /// Advances x from t to t + h as step() does, locating the crossings of s(x) = 0 inside it (the
-  /// header). rk45_adaptive is not split: its error control takes the switch (docs/contact.md).
-  template <class F, class S>
-  double step_located(F&& f, S&& s, double t, State& x, double h) {
+  /// header); hold(1) holds the free side, hold(0) the other, hold(−1) releases it. rk45_adaptive
+  /// is not split: its error control takes the switch (docs/contact.md).
+  template <class F, class S, class Hold>
+  double step_located(F&& f, S&& s, Hold&& hold, double t, State& x, double h) {
     if (method_ == Method::rk45_adaptive) return step_adaptive(f, t, x, h);
+    struct Release {  // the side is held inside this step only
+      Hold& hold;
+      ~Release() { hold(-1); }
+    } release{hold};
     double err = 0, tau = t;
     const double t_end = t + h;
     for (int crossing = 0;; ++crossing) {
-      const double H = t_end - tau;
+      const double H = crossing == 0 ? h : t_end - tau;  // h itself while nothing crossed: step()'s bits
       const State x0 = x;
       const bool free0 = s(x0) > 0;
+      hold(free0 ? 1 : 0);
       if (method_ == Method::rk45 && !k1_valid_) {
         k1_ = f(tau, x0);
         k1_valid_ = true;

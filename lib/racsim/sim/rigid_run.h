@@ -188,7 +188,11 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     if constexpr (kHasContact<Arm>)
       if (contact_.on()) {  // the contact's transitions located inside the step (sim/integrator.h)
         integrate_located([this](double tt, const State& x) { return plant_.derivatives(tt, x, u_); },
-                          [this](const State& x) { return plant_.contact_switching(x); }, t, x_);
+                          [this](const State& x) { return plant_.contact_switching(x); },
+                          [this](int free) { plant_.hold_contact(free < 0 ? model::ContactMode::law
+                                                                 : free ? model::ContactMode::free
+                                                                        : model::ContactMode::pushing); },
+                          t, x_);
         return;
       }
     integrate([this](double tt, const State& x) __attribute__((always_inline)) { return plant_.derivatives(tt, x, u_); },

@@ -145,10 +145,11 @@ class RunBase {
     step_err_ = stepper_.step(f, t, x, h_);
     metrics_.add_integrator_error(step_err_);
   }
-  /// integrate() with the crossings of s(x) = 0 located inside the step (a contact, sim/integrator.h).
-  template <class F, class S>
-  void integrate_located(F&& f, S&& s, double t, State& x) {
-    step_err_ = stepper_.step_located(f, s, t, x, h_);
+  /// integrate() with the crossings of s(x) = 0 located inside the step, the side held by `hold`
+  /// (a contact, sim/integrator.h).
+  template <class F, class S, class Hold>
+  void integrate_located(F&& f, S&& s, Hold&& hold, double t, State& x) {
+    step_err_ = stepper_.step_located(f, s, hold, t, x, h_);
     metrics_.add_integrator_error(step_err_);
   }
   /// The error metrics of an arm's instant (a NaN would poison the RMS: such instants are left out).
