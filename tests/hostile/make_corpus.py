@@ -547,7 +547,7 @@ TOOLED = TWO.replace("@", "{link: hand, xyz: [0.1, 0, 0]}") + "controller: {sche
 PLANE = "environment: {plane: @}\n"
 yaml_case("contact-ok", TOOLED + PLANE.replace("@", "{point: [0, 0, -0.1], K_e: 1e5}") + "ft_sensor: {period: 0.001}\n",
           "", at=None, exit_code=0)
-yaml_case("contact-negative-stiffness", TOOLED + PLANE.replace("@", "{K_e: -1e4}"), "expected a positive number (N/m), found -1e4",
+yaml_case("contact-negative-stiffness", TOOLED + PLANE.replace("@", "{K_e: -1e4}"), "expected a positive number (N/m), found \"-1e4\"",
           r"^racsim: error: s\.yaml:3:\d+: environment\.plane\.K_e: ")
 yaml_case("contact-zero-normal", TOOLED + PLANE.replace("@", "{normal: [0, 0, 0]}"), "expected a nonzero finite vector",
           r"^racsim: error: s\.yaml:3:\d+: environment\.plane\.normal: ")
