@@ -333,13 +333,19 @@ void SerialArm::set_environment(const PlaneEnvironment& env) {
   env_ = env;
 }
 
-// The contact in base coordinates at x: the tool's pose and velocity J q', the plane's law.
-Contact SerialArm::contact(const State& x, Vector6d* wrench, Matrix3d* R) const {
+// The tool at x: its Jacobian, pose and velocity J_v q' (base coordinates).
+void SerialArm::tool_motion(const State& x, Jacobian& J, Pose& pose, Vector3d& v) const {
   const JVec q = x.head(n_), qd = x.segment(n_, n_);
+  jacobian(*this, q, *tool_, J, &pose);
+  v = J.topRows<3>() * qd;
+}
+
+// The contact in base coordinates at x: the tool's pose and velocity, the plane's law.
+Contact SerialArm::contact(const State& x, Vector6d* wrench, Matrix3d* R) const {
   Jacobian J;
   Pose pose;
-  jacobian(*this, q, *tool_, J, &pose);
-  const Vector3d v = J.topRows<3>() * qd;
+  Vector3d v;
+  tool_motion(x, J, pose, v);
   const Contact c = env_->contact(pose.p, v);
   if (wrench) {
     wrench->head<3>() = c.force;
@@ -350,19 +356,18 @@ Contact SerialArm::contact(const State& x, Vector6d* wrench, Matrix3d* R) const 
 }
 
 double SerialArm::contact_switching(const State& x) const {
-  const JVec q = x.head(n_), qd = x.segment(n_, n_);
   Jacobian J;
   Pose pose;
-  jacobian(*this, q, *tool_, J, &pose);
-  return env_->switching(pose.p, J.topRows<3>() * qd);
+  Vector3d v;
+  tool_motion(x, J, pose, v);
+  return env_->switching(pose.p, v);
 }
 
 void SerialArm::contact_torque(const State& x, JVec& tau) const {
-  const JVec q = x.head(n_), qd = x.segment(n_, n_);
   Jacobian J;
   Pose pose;
-  jacobian(*this, q, *tool_, J, &pose);
-  const Vector3d v = J.topRows<3>() * qd;
+  Vector3d v;
+  tool_motion(x, J, pose, v);
   const Contact c = env_->contact(pose.p, v, contact_mode_);
   tau = J.topRows<3>().transpose() * c.force;  // the moment part of the wrench is 0 (a point contact)
 }

@@ -90,6 +90,8 @@ struct SerialDescription {
   DriveTerms drive_terms() const;
 };
 
+struct Pose;  // model/kinematics.h
+
 /// A frame fixed on one link of the arm (model/kinematics.h): its pose in that link's body frame.
 struct ToolFrame {
   int link = 0;                                     ///< the link's index, 0 to dof() − 1
@@ -203,6 +205,9 @@ class SerialArm {
   template <int N> void mass_matrix_n(const Frames& f, double* M, int ld) const;
   template <int N> State derivatives_n(double t, const State& x, const JVec& u) const;
   State derivatives_in_contact(double t, const State& x, const JVec& u) const;
+  // The tool at x: its Jacobian (model/kinematics.h's Jacobian), pose and velocity J_v q'.
+  void tool_motion(const State& x, Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxJoints>& J, Pose& pose,
+                   Eigen::Vector3d& v) const;
   template <int N> JVec inverse_dynamics_n(const JVec& q, const JVec& qd, const JVec& qdd) const;
   void update_inertias();
 

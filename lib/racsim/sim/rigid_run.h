@@ -182,9 +182,6 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
       }
       u_last_ = u_;
     }
-    // x' = f(t, x) under the held input u_ (the integrator never sees the controller).
-    // Inlined into the integrator's stages: the stage states stay in registers, no call per stage
-    // on the chain of seven evaluations (which sets the step's time).
     if constexpr (kHasContact<Arm>)
       if (contact_.on()) {  // the contact's transitions located inside the step (sim/integrator.h)
         integrate_located([this](double tt, const State& x) { return plant_.derivatives(tt, x, u_); },
@@ -195,6 +192,9 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
                           t, x_);
         return;
       }
+    // x' = f(t, x) under the held input u_ (the integrator never sees the controller).
+    // Inlined into the integrator's stages: the stage states stay in registers, no call per stage
+    // on the chain of seven evaluations (which sets the step's time).
     integrate([this](double tt, const State& x) __attribute__((always_inline)) { return plant_.derivatives(tt, x, u_); },
               t, x_);
   }
