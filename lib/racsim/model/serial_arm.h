@@ -42,6 +42,7 @@
 #include "racsim/core/channel.h"
 #include "racsim/core/types.h"
 #include "racsim/model/config_spec.h"
+#include "racsim/model/environment.h"
 #include "racsim/model/plant_config.h"
 #include "racsim/model/regressor.h"
 
@@ -88,6 +89,8 @@ struct SerialDescription {
   /// The drive terms any link has (reflected: a flexible arm adds armature and viscous).
   DriveTerms drive_terms() const;
 };
+
+struct Pose;  // model/kinematics.h
 
 /// A frame fixed on one link of the arm (model/kinematics.h): its pose in that link's body frame.
 struct ToolFrame {
@@ -169,6 +172,24 @@ class SerialArm {
   /// The logged tool quantities at the state x (before a log row; nothing without a tool).
   void refresh_logged(const State& x) const;
 
+  /// A surface the tool touches (model/environment.h, docs/contact.md; set_tool first): from then
+  /// on derivatives() solves M q'' + C q' + g + f + d = u + Jᵀ (f; n), the contact's wrench at the
+  /// tool's origin. Without one, derivatives() is the free arm's, bit for bit.
+  void set_environment(const PlaneEnvironment& env);
+  bool has_environment() const { return env_.has_value(); }
+  const PlaneEnvironment& environment() const { return *env_; }
+  /// The contact's switching function at x (m; > 0 free, ≤ 0 in contact), for the integrator's
+  /// event location (sim/integrator.h).
+  double contact_switching(const State& x) const;
+  /// The contact at x; `wrench` (f; n) on the tool at its origin in base coordinates (n = 0: a
+  /// point contact), `R` the tool's axes in the base.
+  Contact contact(const State& x, Vector6d* wrench = nullptr, Eigen::Matrix3d* R = nullptr) const;
+  /// τ_ext = Jᵀ (f; n) at x, n entries (in the mode held by hold_contact).
+  void contact_torque(const State& x, JVec& tau) const;
+  /// The side derivatives() holds between the integrator's located crossings (sim/integrator.h):
+  /// ContactMode::law (the default) evaluates the unilateral law itself.
+  void hold_contact(ContactMode m) const { contact_mode_ = m; }
+
  private:
   struct Frames;
   void frames(const JVec& q, Frames& f) const;
@@ -185,6 +206,10 @@ class SerialArm {
   template <int N> void newton_euler_n(const Frames& f, const double* qd, const double* qdd, double* tau) const;
   template <int N> void mass_matrix_n(const Frames& f, double* M, int ld) const;
   template <int N> State derivatives_n(double t, const State& x, const JVec& u) const;
+  State derivatives_in_contact(double t, const State& x, const JVec& u) const;
+  // The tool at x: its Jacobian (model/kinematics.h's Jacobian), pose and velocity J_v q'.
+  void tool_motion(const State& x, Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxJoints>& J, Pose& pose,
+                   Eigen::Vector3d& v) const;
   template <int N> JVec inverse_dynamics_n(const JVec& q, const JVec& qd, const JVec& qdd) const;
   void update_inertias();
 
@@ -212,6 +237,9 @@ class SerialArm {
   ParamVec pi_;
   std::optional<ToolFrame> tool_;
   mutable double tool_log_[13] = {};  // logged: the tool's origin (3), axes row-major (9), sigma_min
+  std::optional<PlaneEnvironment> env_;
+  mutable ContactMode contact_mode_ = ContactMode::law;  // the side held inside a step (a cache: not thread-safe)
+  mutable double contact_log_[8] = {};  // logged: the contact wrench (6), penetration, in contact (1/0)
 };
 
 }  // namespace racsim::model

@@ -21,8 +21,9 @@
 #include "racsim/control/controller.h"
 #include "racsim/control/task_signals.h"
 #include "racsim/control/task_space.h"
-#include "racsim/model/serial_description.h"
 #include "racsim/model/kinematics.h"
+#include "racsim/model/serial_description.h"
+#include "racsim/sim/contact_run.h"
 #include "racsim/sim/instant_loop.h"
 #include "racsim/sim/run_parts.h"
 #include "racsim/sim/scheduler.h"
@@ -56,6 +57,13 @@ inline constexpr bool kLogsState<Arm, std::void_t<decltype(std::declval<const Ar
 template <class Arm>
 inline constexpr bool kToolKinematics = std::is_same_v<Arm, model::SerialArm>;
 
+/// True when Arm can touch an environment (a serial arm: has_environment(), contact(x, w, R),
+/// contact_switching(x); docs/contact.md).
+template <class Arm, class = void>
+inline constexpr bool kHasContact = false;
+template <class Arm>
+inline constexpr bool kHasContact<Arm, std::void_t<decltype(std::declval<const Arm&>().has_environment())>> = true;
+
 /// The per-joint vector of a run on Arm: fixed-size when the arm's joint count is.
 template <class Arm>
 using JointVector = Eigen::Matrix<double, Arm::kDof, 1, 0, Arm::kDof == Eigen::Dynamic ? kMaxJoints : Arm::kDof, 1>;
@@ -88,6 +96,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     ff_ = controller_->feedforward();
     if (ff_) x_true_.resize(ff_->regressor().size());
     parts_.resize(static_cast<std::size_t>(scheduler_.block_count()), JVec::Zero(n_));
+    if constexpr (kHasContact<Arm>) contact_.start(s, plant_);
     if constexpr (kToolKinematics<Arm>)
       if (s.controller.needs_task_signals()) {
         if (!plant_.tool()) throw std::invalid_argument("simulate: the task-space blocks need a plant.tool");
@@ -125,6 +134,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     controller_channels(c, scheduler_, *controller_, parts_, ff_, x_true_, "held output",
                         "true parameter vector of the regressor (follows the events)", U.u);
     integrator_channel(c, "local error estimate of the step ending at this row (rk45)");
+    if constexpr (kHasContact<Arm>) contact_.channels(c);
     return c;
   }
 
@@ -137,6 +147,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   }
   bool sample(long n, double t, RunResult& r) {
     traj_.at(t, r_, rd_, rdd_);
+    if constexpr (kHasContact<Arm>) contact_.sense(n, plant_, x_);  // the F/T sensor's sample, if due
     if (!scheduler_.due(n)) return false;
     // One draw per signal per instant, in the order q1..qn, q1'..qn'.
     for (int i = 0; i < n_; ++i) meas_q_(i) = sensors_.angle(x_(i), i);
@@ -182,6 +193,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   }
   void add_metrics(double t) {
     add_arm_metrics(t, e_, u_, xbar_norm_, saturates_ && sat_.sum() > 0);
+    if constexpr (kHasContact<Arm>) contact_.add_metrics(plant_, x_);
     Base::remember_input(u_);
   }
   void step(double t) {
@@ -194,6 +206,16 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
       }
       u_last_ = u_;
     }
+    if constexpr (kHasContact<Arm>)
+      if (contact_.on()) {  // the contact's transitions located inside the step (sim/integrator.h)
+        integrate_located([this](double tt, const State& x) { return plant_.derivatives(tt, x, u_); },
+                          [this](const State& x) { return plant_.contact_switching(x); },
+                          [this](int free) { plant_.hold_contact(free < 0 ? model::ContactMode::law
+                                                                 : free ? model::ContactMode::free
+                                                                        : model::ContactMode::pushing); },
+                          t, x_);
+        return;
+      }
     // x' = f(t, x) under the held input u_ (the integrator never sees the controller).
     // Inlined into the integrator's stages: the stage states stay in registers, no call per stage
     // on the chain of seven evaluations (which sets the step's time).
@@ -227,6 +249,9 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     model::jacobian(plant_, meas_q_, tool, task_.J, &task_.measured.pose);
     task_.measured.velocity.noalias() = task_.J * meas_qd_;
     task_.has_measured = true;
+    // The F/T sensor's last delivery, in base coordinates (a tool-frame reading turned by the
+    // measured tool axes, as the controller would).
+    if constexpr (kHasContact<Arm>) contact_.deliver(task_, task_.measured.pose.R);
     model::jacobian(plant_, r_, tool, J_ref_, &task_.ref.pose);
     task_.ref.velocity.noalias() = J_ref_ * rd_;
     task_.ref.acceleration.noalias() = J_ref_ * rdd_;
@@ -273,12 +298,14 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     plant_changed_ = o.plant_changed_;
     event_now_ = o.event_now_;
     input_changed_ = o.input_changed_;
+    contact_ = o.contact_;
+    task_ = o.task_;
     u_last_ = o.u_last_;
     xbar_norm_ = o.xbar_norm_;
   }
 
  private:
-  using Base::apply_events, Base::integrate, Base::add_arm_metrics, Base::time_channel, Base::integrator_channel;
+  using Base::apply_events, Base::integrate, Base::integrate_located, Base::add_arm_metrics, Base::time_channel, Base::integrator_channel;
   using Base::s_, Base::h_, Base::traj_, Base::stepper_, Base::sensors_;
 
   Arm plant_;
@@ -299,7 +326,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   control::Mat6 S_;             // the motion selection, base coordinates
   JMat P_;                      // its joint-space projection at the last sample
   JVec a_;                      // P r''
-  control::TaskSignals task_;
+  control::TaskSignals task_;   // the task-space signals (sig_.task points here when task_on_)
   model::Jacobian J_ref_;       // J at the reference (task_signals)
 
   // Current values, read by the log channels.
@@ -310,6 +337,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   JV e_, ed_, y_, u_, sat_;
   std::vector<JVec> parts_;
   model::ParamVec x_true_;
+  ContactPart contact_;        // the environment's part: the F/T sensor, the contact's log (contact_run.h)
 };
 
 /// Runs a resolved scenario on `arm` (whose regressors are `family`).
