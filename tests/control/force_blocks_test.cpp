@@ -239,6 +239,29 @@ TEST(ForceBlocks, StiffnessEstimateFindsTheSpringAndScalesTheForceGains) {
   EXPECT_NEAR(Fs - (-20), (1e5 / est.estimate()) * (Fp - (-20)), 1e-9);
 }
 
+TEST(ForceBlocks, PhasesSwitchTheSelectionAtTheirSamples) {
+  // z in motion until 1 s, in force from then on: the force block outputs nothing before (and its
+  // integral stays 0), its press from the sample at t = 1 s; the motion block the reverse along z.
+  Fixture f;
+  f.ts.has_wrench = true;
+  f.ts.wrench.setZero();
+  Vec6 all = Vec6::Ones(), press = Vec6::Ones();
+  press(2) = 0;
+  Vec6 Fd = Vec6::Zero(), Ki = Vec6::Constant(5), zero = Vec6::Zero(), none = Vec6::Constant(HUGE_VAL);
+  Fd(2) = -20;
+  ForceBlock b(Eigen::Matrix3d::Identity(), all, Fd, zero, Ki, zero, none, 0.5);
+  b.set_phases({{1.0, press}});
+  TaskMotionBlock m(Eigen::Matrix3d::Identity(), all, Vec6::Constant(1000), Vec6::Zero());
+  m.set_phases({{1.0, press}});
+  f.s.t = 0.5;
+  EXPECT_LT(f.wrench_of(b.update(f.s)).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_GT(std::abs(f.wrench_of(m.update(f.s))(2)), 1.0);
+  f.s.t = 1.0;
+  // e_F = -20 from rest: I = (T/2)(e + 0) = -5, F = -20 + 5 (-5).
+  EXPECT_NEAR(f.wrench_of(b.update(f.s))(2), -20 + 5 * (0.25 * -20), 1e-9);
+  EXPECT_NEAR(f.wrench_of(m.update(f.s))(2), 0, 1e-9);
+}
+
 TEST(ForceBlocks, WithoutTaskSignalsABlockRefusesToRun) {
   Signals s;
   TaskMotionBlock b(Eigen::Matrix3d::Identity(), Vec6::Ones(), Vec6::Ones(), Vec6::Ones());

@@ -259,6 +259,22 @@ struct FlexibilityConfig {
   }
 };
 
+/// From time t on, the selection `motion` (a phase of a task: approach, press, lift-off).
+struct TaskPhaseConfig {
+  double t = 0;  ///< s
+  std::vector<double> motion{1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+  template <class A>
+  void visit(A& a) {
+    a("t", t, Spec::nonnegative("s"));
+    a("motion", motion, Spec::any("1"));
+    a.check(motion.size() == 6, "motion", "expected 6 values, one per direction (x, y, z, rx, ry, rz)");
+    for (std::size_t i = 0; i < motion.size(); ++i)
+      a.check(motion[i] == 0.0 || motion[i] == 1.0, "motion." + std::to_string(i),
+              "expected 0 (a force direction) or 1 (a motion direction), found " + format_number(motion[i]) +
+                  ": the selection S = R diag(motion) R^T must be an orthogonal projection (S^2 = S)");
+  }
+};
+
 /// The task frame of the task-space blocks (force_blocks.h, task_space.h) and its selection: the
 /// frame's axes in base coordinates, and per direction (x, y, z, rx, ry, rz of those axes) 1 for
 /// motion or 0 for force. Any other entry would not make S a projection.
@@ -269,11 +285,17 @@ struct TaskSpaceConfig {
   /// projected by P = J+ S J (J+ by damped least squares), y = P e' + Lambda P e, sigma' = q' + y,
   /// sigma'' = P r'' + Lambda P e' (the adaptive hybrid law's motion part; docs/force_control.md).
   bool project = false;
+  /// Later selections, in time order: from phases[i].t on (at the samples), motion is phases[i].motion.
+  std::vector<TaskPhaseConfig> phases;
   template <class A>
   void visit(A& a) {
     a("rpy", rpy, Spec::any("rad"));
     a("motion", motion, Spec::any("1"));
     a("project", project);
+    a("phases", phases);
+    for (std::size_t i = 1; i < phases.size(); ++i)
+      a.check(phases[i].t > phases[i - 1].t, "phases." + std::to_string(i) + ".t",
+              "expected the phases in time order (after " + format_number(phases[i - 1].t) + " s)");
     a.check(rpy.size() == 3, "rpy", "expected 3 values (roll, pitch, yaw)");
     a.check(motion.size() == 6, "motion", "expected 6 values, one per direction (x, y, z, rx, ry, rz)");
     for (std::size_t i = 0; i < motion.size(); ++i)

@@ -272,16 +272,24 @@ std::unique_ptr<Controller> build_controller(const ControllerConfig& cfg, int n,
     const Eigen::Matrix3d R = model::rpy_rotation(ts.rpy.at(0), ts.rpy.at(1), ts.rpy.at(2));
     const Vec6 s = Eigen::Map<const Vec6>(ts.motion.data());
     auto six = [](const Diag& d) { return d.expand<Vec6>(6); };
-    if (const auto& m = cfg.task_motion)
-      task_of(m->task).blocks.push_back(std::make_unique<TaskMotionBlock>(R, s, six(m->Kp), six(m->Kd)));
+    std::vector<std::pair<double, Vec6>> phases;
+    for (const auto& p : ts.phases) phases.emplace_back(p.t, Eigen::Map<const Vec6>(p.motion.data()));
+    if (const auto& m = cfg.task_motion) {
+      auto b = std::make_unique<TaskMotionBlock>(R, s, six(m->Kp), six(m->Kd));
+      b->set_phases(phases);
+      task_of(m->task).blocks.push_back(std::move(b));
+    }
     if (const auto& f = cfg.force) {
       // The estimate first (its task first, or before the force block on a shared one): the force
       // block's gains at a sample use that sample's K_hat.
       StiffnessEstimateBlock* k = nullptr;
       if (const auto& st = f->stiffness) {
-        int dir = st->direction.value_or(-1);
-        for (int i = 0; i < 3 && dir < 0; ++i)
+        int dir = st->direction.value_or(-1);  // default: the first of x, y, z that is ever a force direction
+        for (int i = 0; i < 3 && dir < 0; ++i) {
           if (s(i) == 0) dir = i;
+          for (const auto& p : phases)
+            if (dir < 0 && p.second(i) == 0) dir = i;
+        }
         if (dir < 0) throw std::invalid_argument("force.stiffness: the task frame has no force direction among x, y, z");
         auto est = std::make_unique<StiffnessEstimateBlock>(R, dir, st->K_ref, st->K0 > 0 ? st->K0 : st->K_ref,
                                                             st->forgetting, st->F_min);
@@ -292,6 +300,7 @@ std::unique_ptr<Controller> build_controller(const ControllerConfig& cfg, int n,
       auto fb = std::make_unique<ForceBlock>(R, s, Eigen::Map<const Vec6>(f->F_d.data()), six(f->Kf), six(f->Ki),
                                              six(f->Kd), six(f->windup), t.period);
       fb->set_stiffness_estimate(k);
+      fb->set_phases(phases);
       t.blocks.push_back(std::move(fb));
     }
     if (const auto& i = cfg.impedance)

@@ -47,7 +47,7 @@ const JVec& TaskMotionBlock::update(const Signals& s) {
   const TaskSignals& ts = task_of(s, false);
   Vec6 ex, ev;
   errors(ts, ex, ev);
-  return torque(ts, s_.cwiseProduct(Kp_.cwiseProduct(ex) + Kd_.cwiseProduct(ev)));
+  return torque(ts, motion_at(s.t).cwiseProduct(Kp_.cwiseProduct(ex) + Kd_.cwiseProduct(ev)));
 }
 
 void TaskMotionBlock::channels(ChannelList& out) const {
@@ -76,9 +76,10 @@ const JVec& ForceBlock::update(const Signals& s) {
   const Vec6 Fa = -(Rb_.transpose() * ts.wrench);
   const Vec6 v = Rb_.transpose() * ts.measured.velocity;
   const double scale = stiffness_ ? stiffness_->reference() / stiffness_->estimate() : 1.0;
+  const Vec6& sel = motion_at(s.t);
   Vec6 F;
   for (int i = 0; i < 6; ++i) {
-    const double force_dir = 1.0 - s_(i);
+    const double force_dir = 1.0 - sel(i);
     e_(i) = force_dir * (Fd_(i) - Fa(i));
     I_(i) = std::clamp(I_(i) + half_T_ * (e_(i) + e_prev_(i)), -windup_(i), windup_(i));
     e_prev_(i) = e_(i);

@@ -18,7 +18,10 @@
 // Gravity is not in these blocks: a feedforward block compensates it (feedforward.compensate:
 // [gravity]), adaptively or not.
 
+#include <algorithm>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "racsim/control/blocks.h"
 #include "racsim/control/task_signals.h"
@@ -30,10 +33,19 @@ namespace racsim::control {
 class TaskFrameBlock : public Block {
  public:
   TaskFrameBlock(std::string name, const Eigen::Matrix3d& R_t, const Vec6& motion);
-  /// The selection diagonal s (1: motion, 0: force) in the task frame.
+  /// The selection diagonal s (1: motion, 0: force) in the task frame, before any phase.
   const Vec6& motion() const { return s_; }
+  /// The selection from time t_i on (in time order): s_i.
+  void set_phases(std::vector<std::pair<double, Vec6>> phases) { phases_ = std::move(phases); }
 
  protected:
+  /// The selection at the sample instant t.
+  const Vec6& motion_at(double t) const {
+    const Vec6* s = &s_;
+    for (const auto& [ti, si] : phases_)
+      if (t >= ti - 1e-9 * std::max(1.0, ti)) s = &si;
+    return *s;
+  }
   /// The task signals of s, which this block needs (std::logic_error when the run gave none).
   const TaskSignals& task_of(const Signals& s, bool wrench) const;
   /// u = Jᵀ R̄ F for the task-frame wrench F (into out_, n joints).
@@ -43,6 +55,7 @@ class TaskFrameBlock : public Block {
 
   Mat6 Rb_;     // blkdiag(R_t, R_t)
   Vec6 s_;      // selection diagonal
+  std::vector<std::pair<double, Vec6>> phases_;
   Vec6 F_;      // the last task-frame wrench command (logged)
   JVec out_;
 };

@@ -107,6 +107,8 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
           project_ = true;
           const Eigen::Matrix3d R = model::rpy_rotation(ts.rpy.at(0), ts.rpy.at(1), ts.rpy.at(2));
           S_ = control::selection(R, Eigen::Map<const control::Vec6>(ts.motion.data()));
+          for (const auto& p : ts.phases)
+            S_phases_.emplace_back(p.t, control::selection(R, Eigen::Map<const control::Vec6>(p.motion.data())));
         }
       }
   }
@@ -262,7 +264,10 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   /// The joint signals of the motion directions (controller.task_space.project): e, e' and r'' by
   /// P = J⁺ S J (control/task_space.h), then y, σ', σ'' from them.
   void project_signals() {
-    P_ = control::motion_projection(task_.J, S_);
+    const control::Mat6* S = &S_;  // the phase of the sample (controller.task_space.phases)
+    for (const auto& [ti, Si] : S_phases_)
+      if (sig_.t >= ti - 1e-9 * std::max(1.0, ti)) S = &Si;
+    P_ = control::motion_projection(task_.J, *S);
     sig_.e = P_ * sig_.e;
     sig_.ed = P_ * sig_.ed;
     a_.noalias() = P_ * rdd_;
@@ -324,6 +329,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   bool task_on_ = false;        // a task-space block runs: the samples fill task_
   bool project_ = false;        // the joint signals are the motion directions' (project_signals)
   control::Mat6 S_;             // the motion selection, base coordinates
+  std::vector<std::pair<double, control::Mat6>> S_phases_;  // later ones, from their times on
   JMat P_;                      // its joint-space projection at the last sample
   JVec a_;                      // P r''
   control::TaskSignals task_;   // the task-space signals (sig_.task points here when task_on_)
