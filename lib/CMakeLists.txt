@@ -17,6 +17,8 @@ add_library(racsim_lib STATIC
   racsim/model/serial_regressors.cpp
   racsim/model/flexible_serial_arm.cpp
   racsim/model/kinematics.cpp
+  racsim/model/task_trajectory.cpp
+  racsim/model/inverse_kinematics.cpp
   racsim/control/adaptation.cpp
   racsim/control/blocks.cpp
   racsim/control/controller.cpp
@@ -33,6 +35,7 @@ add_library(racsim_lib STATIC
   racsim/sim/check_report.cpp
   racsim/sim/expect.cpp
   racsim/sim/ensemble.cpp
+  racsim/sim/task_reference.cpp
   racsim/analysis/linearize.cpp
   racsim/analysis/spectrum.cpp
   racsim/analysis/analyze.cpp

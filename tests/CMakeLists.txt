@@ -13,6 +13,7 @@ function(racsim_test name)
 endfunction()
 
 racsim_test(model_test model/rigid_arm_test.cpp model/regressor_test.cpp model/trajectory_test.cpp model/kinematics_test.cpp
+            model/task_space_test.cpp
             model/flexible_arm_test.cpp model/serial_arm_test.cpp)
 # An independent implementation of the serial arm's dynamics, for this test only.
 find_package(orocos_kdl REQUIRED)

@@ -542,6 +542,34 @@ yaml_case("tool-no-link", TWO.replace("@", "{xyz: [0, 0, 0.1]}"), "expected the 
 yaml_case("tool-xyz-short", TWO.replace("@", "{link: hand, xyz: [0, 0.1]}"), "expected 3 values")
 yaml_case("tool-rpy-nonfinite", TWO.replace("@", "{link: hand, rpy: [0, .nan, 0]}"), "expected a finite number")
 yaml_case("tool-on-rigid2", "plant: {type: rigid2, tool: {link: a}}\n", "not a key of plant type rigid2")
+# task_trajectory (issue 23, item 2): the thesis's two-link arm in its x-z plane (reach 0.864 m
+# plus the tool), a task trajectory of its tool: an unreachable pose, a path that passes the
+# stretched-out singularity, no tool, together with a joint trajectory, a misspelt segment key.
+ARM2 = ("plant: {type: serial, base: {rpy: [1.5707963267948966, 0, 0]}, dh: [[0, 0.432, 0], [0, 0.432, 0]], "
+        "links: [{m: 15.91}, {m: 11.36}]@}\ncontroller: {scheme: pd, feedback: {K1: [360, 105]}}\nduration: 1\n")
+TOOL2 = ", tool: {link: link2, xyz: [0.05, 0, 0]}"
+SEG = "task_trajectory:\n  components: [x, z]\n  segments:\n    - {type: line, t0: 0, t1: 1, from: {xyz: [0.5, 0, 0.3]}, to: {xyz: @}}\n"
+TASK_AT = r"^racsim: error: s\.yaml:\d+:\d+: task_trajectory\.segments\.0: "
+yaml_case("task-unreachable-pose", ARM2.replace("@", TOOL2) +
+          "task_trajectory:\n  components: [x, z]\n  segments:\n    - {type: hold, t0: 0, t1: 1, pose: {xyz: [1.2, 0, 0.3]}}\n",
+          "is not reachable: the inverse kinematics (x, z) did not converge", TASK_AT)
+# The line ends 4 mm inside the reach (0.914 m): sigma_min of (x, z) falls to 0.034 m there.
+yaml_case("task-singular-path", ARM2.replace("@", TOOL2) + SEG.replace("@", "[0.8593, 0, 0.3]") + "  ik: {sigma_min: 0.05}\n",
+          "the path passes a singularity at t = ", TASK_AT)
+yaml_case("task-without-tool", ARM2.replace("@", "") + SEG.replace("@", "[0.6, 0, 0.3]"),
+          "a task trajectory needs plant.tool", r"^racsim: error: s\.yaml:\d+:\d+: task_trajectory: ")
+yaml_case("task-with-trajectory", ARM2.replace("@", TOOL2) + SEG.replace("@", "[0.6, 0, 0.3]") +
+          "trajectory:\n  - cos: [{b: 1, omega: 5}]\n  - cos: [{b: 1, omega: 3}]\n",
+          "give trajectory (joint space) or task_trajectory, not both", r"^racsim: error: s\.yaml:\d+:\d+: task_trajectory: ")
+yaml_case("task-segment-key-misspelt", ARM2.replace("@", TOOL2) +
+          "task_trajectory:\n  components: [x, z]\n  segments:\n    - {type: line, t0: 0, t1: 1, form: {xyz: [0.5, 0, 0.3]}, to: {xyz: [0.6, 0, 0.3]}}\n",
+          'did you mean "from"?', r"^racsim: error: s\.yaml:\d+:\d+: task_trajectory\.segments\.0\.form: ")
+yaml_case("task-segment-discontinuous", ARM2.replace("@", TOOL2) + SEG.replace("@", "[0.6, 0, 0.3]") +
+          "    - {type: line, t0: 1, t1: 2, from: {xyz: [0.6, 0, 0.32]}, to: {xyz: [0.5, 0, 0.3]}}\n",
+          "the segment starts 0.02 m away from the previous segment's end",
+          r"^racsim: error: s\.yaml:\d+:\d+: task_trajectory\.segments\.1\.from: ")
+yaml_case("task-components-too-few", ARM2.replace("@", TOOL2) + SEG.replace("@", "[0.6, 0, 0.3]").replace("[x, z]", "[x]"),
+          "1 task components (x) for an arm of 2 joints", r"^racsim: error: s\.yaml:\d+:\d+: task_trajectory\.components: ")
 
 out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(HERE, "cases.jsonl")
 with open(out, "w", encoding="utf-8") as f:

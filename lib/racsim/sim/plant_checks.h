@@ -7,13 +7,38 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "racsim/sim/plants.h"
 #include "racsim/sim/scenario.h"
+#include "racsim/sim/task_reference.h"
 
 namespace racsim::sim {
+
+/// A task trajectory's checks (docs/task_space.md): plant type serial with a tool, the task rows
+/// (as many as the n joints), the seed's size; then the whole path, every integrator step (the
+/// IK converges, the task rows of J stay above ik.sigma_min).
+template <class A>
+void task_checks(const Scenario& s, A& a, int n) {
+  const auto& tt = *s.task_trajectory;
+  a.check(s.plant.type == "serial", "task_trajectory",
+          "a task trajectory is for plant type serial (found " + s.plant.type + ")");
+  a.check(s.plant.tool.has_value(), "task_trajectory",
+          "a task trajectory needs plant.tool (the frame it moves: plant.tool: {link: ..., xyz: [...]})");
+  bool rows_ok = true;
+  try {
+    model::task_rows(tt.components, n);
+  } catch (const std::invalid_argument& e) {
+    rows_ok = false;
+    a.check(false, tt.components.empty() ? "task_trajectory" : "task_trajectory.components", e.what());
+  }
+  const bool seed_ok = !tt.ik.q_seed || tt.ik.q_seed->size() == static_cast<std::size_t>(n);
+  a.check(seed_ok, "task_trajectory.ik.q_seed", "expected " + std::to_string(n) + " values, one per joint");
+  if (s.plant.type != "serial" || !s.plant.tool || !rows_ok || !seed_ok) return;  // an archive that only collects
+  if (const auto p = task_path_problem(s)) a.check(false, p->key, p->message);
+}
 
 /// Returns the plant's warnings (usable but physically odd data).
 template <class A>
@@ -110,6 +135,7 @@ std::vector<std::string> plant_checks(const Scenario& s, A& a) {
             a.check(!*d || (*d)->fits(n), std::string("expect.ensemble.") + m.name + "." + level, diag);
       }
   }
+  if (s.task_trajectory) task_checks(s, a, n);
   return warnings;
 }
 

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "racsim/control/controller.h"
+#include "racsim/control/task_signals.h"
 #include "racsim/sim/instant_loop.h"
 #include "racsim/sim/run_parts.h"
 #include "racsim/sim/scheduler.h"
@@ -80,6 +81,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     ff_ = controller_->feedforward();
     if (ff_) x_true_.resize(ff_->regressor().size());
     parts_.resize(static_cast<std::size_t>(scheduler_.block_count()), JVec::Zero(n_));
+    if (traj_.task()) sig_.task = &task_;  // a task trajectory: its reference at every sample
   }
 
   int dof() const { return n_; }
@@ -97,6 +99,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     c.push_back({"reference/r", U.q, "desired positions r", n_, r_.data(), {}});
     c.push_back({"reference/rd", U.qd, "desired velocities r'", n_, rd_.data(), {}});
     c.push_back({"reference/rdd", U.qdd, "desired accelerations r''", n_, rdd_.data(), {}});
+    if (traj_.task()) task_log_.channels(c, *traj_.task());
     c.push_back({"error/e", U.q, "tracking error e = r - q (true q)", n_, e_.data(), {}});
     c.push_back({"error/ed", U.qd, "velocity error e' = r' - q' (true)", n_, ed_.data(), {}});
     c.push_back({"error/y", U.qd, "filtered error y = e' + Lambda e (true)", n_, y_.data(), {}});
@@ -118,6 +121,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   bool sample(long n, double t, RunResult& r) {
     traj_.at(t, r_, rd_, rdd_);
     if (!scheduler_.due(n)) return false;
+    if (sig_.task) task_.ref = traj_.task()->point(), task_.has_ref = true;
     // One draw per signal per instant, in the order q1..qn, q1'..qn'.
     for (int i = 0; i < n_; ++i) meas_q_(i) = sensors_.angle(x_(i), i);
     for (int i = 0; i < n_; ++i) meas_qd_(i) = sensors_.rate(x_(n_ + i), i);
@@ -189,6 +193,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     ed_ = rd_ - x_.template segment<K>(n_, n_);
     y_ = ed_ + lambda.cwiseProduct(e_);
     if constexpr (kLogsState<Arm>) plant_.refresh_logged(x_);  // a serial arm's tool frame
+    if (traj_.task()) task_log_.refresh(*traj_.task(), x_.head(n_));
     for (int b = 0; b < scheduler_.block_count(); ++b) parts_[static_cast<std::size_t>(b)] = scheduler_.held(b);
     if (ff_ && plant_changed_) x_true_ = ff_->regressor().true_parameters({plant_.parameters(), {}, {}});
     plant_changed_ = false;
@@ -235,6 +240,8 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   bool saturates_ = true;       // some joint's saturation is finite
   bool input_limits_ = true;    // limits.u_max or du_max given
   control::Signals sig_;        // the signals of the last sample (filled in place)
+  control::TaskSignals task_;   // their task-space part (sig_.task points here when there is one)
+  TaskLog task_log_;            // a task trajectory's logged channels
   bool plant_changed_ = true;  // the true parameter vector is recomputed after events only
   bool event_now_ = false;      // an event acted at this instant (the plant itself changed)
   bool input_changed_ = false;  // a sample at this instant may have changed the input

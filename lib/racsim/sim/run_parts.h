@@ -17,6 +17,7 @@
 #include "racsim/sim/metrics.h"
 #include "racsim/sim/scheduler.h"
 #include "racsim/sim/sensors.h"
+#include "racsim/sim/task_reference.h"
 #include "racsim/sim/simulation.h"
 
 namespace racsim::sim {
@@ -102,7 +103,7 @@ class RunBase {
   RunBase(const Scenario& s, int n)
       : s_(s),
         h_(s.integrator.step),
-        traj_(s.trajectory),
+        traj_(s),
         stepper_(method_from_name(s.integrator.method), s.integrator.rtol, s.integrator.atol),
         sensors_(s.noise, n),
         metrics_(n, s.metrics.settle_time, s.duration * (1.0 - s.metrics.drift_window)),
@@ -118,6 +119,7 @@ class RunBase {
       plant = o_plant;  // the plant changes through events only
       events_.set_cursor(o.events_.cursor());
     }
+    traj_.copy_state_from(o.traj_);  // a task reference's warm start
     t_ = o.t_;
     step_err_ = o.step_err_;
     u_prev_ = o.u_prev_;
@@ -158,7 +160,7 @@ class RunBase {
 
   const Scenario& s_;
   double h_;
-  model::Trajectory traj_;
+  ReferenceSource traj_;  // the joint trajectory, or the task trajectory through the IK
   Stepper<State> stepper_;
   Sensors sensors_;
   MetricsAccumulator<V> metrics_;

@@ -6,6 +6,7 @@
 #include "racsim/model/flexible_arm.h"
 #include "racsim/model/regressor.h"
 #include "racsim/sim/plants.h"
+#include "racsim/sim/task_reference.h"
 
 namespace racsim::sim {
 
@@ -45,11 +46,19 @@ void resolve(Scenario& s) {
       const int m = W->size();
       const model::Trajectory traj(s.trajectory.empty() ? std::vector<model::JointTrajectoryConfig>(static_cast<std::size_t>(n))
                                                         : s.trajectory);
+      // A task trajectory: its joint reference, through the IK.
+      const auto task = s.task_trajectory ? make_task_reference(s, task_start(s)) : nullptr;
       std::vector<double> scale(static_cast<std::size_t>(m), 0.0);
       const int samples = 400;
       model::RegressorMat Wk;
       for (int k = 0; k < samples; ++k) {
-        const auto ref = traj.at(s.duration * k / samples);
+        model::Reference ref;
+        if (task) {
+          ref = {JVec(n), JVec(n), JVec(n)};
+          task->at(s.duration * k / samples, ref.r, ref.rd, ref.rdd);
+        } else {
+          ref = traj.at(s.duration * k / samples);
+        }
         W->evaluate(ref.r, ref.rd, ref.rd, ref.rdd, Wk);
         for (int i = 0; i < m; ++i) scale[static_cast<std::size_t>(i)] += Wk.col(i).squaredNorm() / samples;
       }
@@ -80,7 +89,12 @@ void resolve(Scenario& s) {
   if (s.initial.qd.empty()) s.initial.qd.assign(static_cast<std::size_t>(n), 0.0);
   per_joint(s.disturbance.constant, n);
   if (s.disturbance.sine) per_joint(s.disturbance.sine->amplitude, n);
-  // q(0) = r(0) unless given.
+  // q(0) = r(0) unless given (a task trajectory's: the IK's at t = 0 from ik.q_seed).
+  if (!s.initial.q && s.task_trajectory) {
+    JVec r(n), rd(n), rdd(n);
+    make_task_reference(s, task_start(s))->at(0.0, r, rd, rdd);
+    s.initial.q = std::vector<double>(r.data(), r.data() + n);
+  }
   if (!s.initial.q) {
     const auto ref = model::Trajectory(s.trajectory).at(0.0);
     s.initial.q = std::vector<double>(ref.r.data(), ref.r.data() + n);

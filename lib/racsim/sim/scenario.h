@@ -14,6 +14,7 @@
 #include "racsim/control/config.h"
 #include "racsim/core/diag.h"
 #include "racsim/core/strings.h"
+#include "racsim/model/inverse_kinematics.h"
 #include "racsim/model/plant_config.h"
 #include "racsim/model/trajectory.h"
 
@@ -258,6 +259,9 @@ struct Scenario {
   InitialConfig initial;
   /// One entry per joint; not given: the zero reference for every joint (resolve() sizes it).
   std::vector<model::JointTrajectoryConfig> trajectory{2};
+  /// The tool frame's reference, turned into the joint reference by the IK (docs/task_space.md);
+  /// instead of `trajectory`, plant type serial with a plant.tool.
+  std::optional<model::TaskReferenceConfig> task_trajectory;
   std::vector<EventConfig> events;
   model::DisturbanceConfig disturbance;
   Diag saturation = HUGE_VAL;  ///< N·m per joint, .inf = none
@@ -278,7 +282,8 @@ struct Scenario {
     a("duration", duration, Spec::positive("s"));
     a("plant", plant);
     a("initial", initial);
-    a("trajectory", trajectory);
+    if (!A::kWriting || !task_trajectory) a("trajectory", trajectory);  // with a task trajectory: the IK's
+    a("task_trajectory", task_trajectory);
     a("events", events);
     a("disturbance", disturbance);
     a("saturation", saturation, Spec::positive("N*m").inf_allowed());
@@ -317,6 +322,8 @@ struct Scenario {
     for (std::size_t i = 0; i < events.size(); ++i)
       steps_check(events[i].t, "events." + std::to_string(i) + ".t", " (events act at instants)", 0);
     a.check(metrics.settle_time < duration, "metrics.settle_time", "expected less than duration");
+    a.check(!task_trajectory || !a.has("trajectory"), "task_trajectory",
+            "give trajectory (joint space) or task_trajectory, not both");
   }
 
  public:

@@ -1,0 +1,88 @@
+#include "racsim/sim/task_reference.h"
+
+#include <stdexcept>
+
+#include "racsim/core/strings.h"
+#include "racsim/model/serial_description.h"
+
+namespace racsim::sim {
+
+JVec task_start(const Scenario& s) {
+  const int n = joints(s);
+  JVec q = JVec::Zero(n);
+  const std::vector<double>* from = s.initial.q ? &*s.initial.q
+                                    : (s.task_trajectory && s.task_trajectory->ik.q_seed) ? &*s.task_trajectory->ik.q_seed
+                                                                                          : nullptr;
+  if (from)
+    for (int i = 0; i < n && i < static_cast<int>(from->size()); ++i) q(i) = (*from)[static_cast<std::size_t>(i)];
+  return q;
+}
+
+std::unique_ptr<model::TaskReference> make_task_reference(const Scenario& s, const JVec& q_start) {
+  if (!s.task_trajectory || !s.plant.tool) throw std::invalid_argument("the scenario has no task_trajectory and plant.tool");
+  const auto arm = model::serial_description(s.plant);
+  const auto& t = *s.plant.tool;
+  const model::ToolFrame tool =
+      model::tool_frame(*arm, t.link, Eigen::Vector3d(t.xyz.at(0), t.xyz.at(1), t.xyz.at(2)),
+                        Eigen::Vector3d(t.rpy.at(0), t.rpy.at(1), t.rpy.at(2)));
+  const model::TaskRows rows = model::task_rows(s.task_trajectory->components, arm->dof());
+  model::InverseKinematics ik(model::SerialArm(arm), tool, rows, s.task_trajectory->ik);
+  return std::make_unique<model::TaskReference>(model::TaskTrajectory(s.task_trajectory->segments), std::move(ik),
+                                                q_start);
+}
+
+std::optional<TaskProblem> task_path_problem(const Scenario& s) {
+  auto ref = make_task_reference(s, task_start(s));
+  const double h = s.integrator.step;
+  const long n_end = ticks(s.duration, h);
+  const int n = ref->ik().dof();
+  const auto& cfg = s.task_trajectory->ik;
+  JVec r(n), rd(n), rdd(n);
+  for (long k = 0; k <= n_end; ++k) {
+    const double t = static_cast<double>(k) * h;
+    const auto res = ref->at(t, r, rd, rdd);
+    const int seg = ref->trajectory().segment_at(t);
+    const std::string key = "task_trajectory.segments." + std::to_string(seg);
+    const Eigen::Vector3d& p = ref->point().pose.p;
+    const std::string where = "at t = " + format_number(t) + " s (segment " + std::to_string(seg) + ", tool at " +
+                              format_vector(p.data(), 3) + " m)";
+    if (!res.converged)
+      return TaskProblem{key, "the pose " + where + " is not reachable: the inverse kinematics (" +
+                                  ref->ik().rows().names() + ") did not converge in " +
+                                  std::to_string(cfg.max_iterations) + " iterations, residual " +
+                                  format_short(res.residual, 3) + " (m, rad) above ik.tolerance " +
+                                  format_short(cfg.tolerance, 3) + "; it stopped at q = " +
+                                  format_vector(r.data(), n) + " rad"};
+    const double sigma = ref->ik().sigma_min_rows();
+    if (sigma < cfg.sigma_min)
+      return TaskProblem{key, "the path passes a singularity " + where + ": sigma_min of the task rows (" +
+                                  ref->ik().rows().names() + ") of J is " + format_short(sigma, 3) +
+                                  ", below ik.sigma_min = " + format_short(cfg.sigma_min, 3) + ", at q = " +
+                                  format_vector(r.data(), n) + " rad"};
+  }
+  return std::nullopt;
+}
+
+ReferenceSource::ReferenceSource(const Scenario& s) : joint_(s.trajectory) {
+  if (s.task_trajectory) task_ = make_task_reference(s, task_start(s));
+}
+
+void TaskLog::channels(ChannelList& c, const model::TaskReference&) {
+  const std::vector<std::string> xyz = {"x", "y", "z"};
+  c.push_back({"reference/tool_p", "m", "the task-space reference: the tool frame's origin (base coordinates)", 3,
+               p_ref_.data(), xyz});
+  c.push_back({"reference/tool_R", "1", "the task-space reference: the tool frame's axes, the rotation matrix row by row",
+               9, R_, {"R11", "R12", "R13", "R21", "R22", "R23", "R31", "R32", "R33"}});
+  c.push_back({"error/tool_p", "m", "the reference minus the true tool position (base coordinates)", 3, err_.data(),
+               xyz});
+}
+
+void TaskLog::refresh(const model::TaskReference& ref, const JVec& q_true) {
+  const model::Pose& X = ref.point().pose;
+  p_ref_ = X.p;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) R_[3 * i + j] = X.R(i, j);
+  err_ = X.p - ref.ik().pose(q_true).p;
+}
+
+}  // namespace racsim::sim
