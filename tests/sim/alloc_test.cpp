@@ -147,6 +147,22 @@ TEST(Allocation, SerialArmStepLoopsDoNotTouchTheHeapForAnyJointCount) {
   }
 }
 
+TEST(Allocation, TaskTrajectoryStepLoopsDoNotTouchTheHeap) {
+  // A task-space reference: the IK at every instant (Newton steps, the exact derivatives), the
+  // task signals at every sample, the tool's logged channels at every row.
+  for (const char* file : {"puma560_task_line_circle.yaml", "two_link_task_circle.yaml"}) {
+    io::LoadOptions o;
+    o.sets = {"duration=3", "noise={q: 5e-4, qd: 5e-4}"};
+    const Scenario s = io::load_scenario_file(std::string(RACSIM_SOURCE_DIR "/scenarios/serial/") + file, o);
+    ASSERT_TRUE(s.task_trajectory) << file;
+    CountingSink sink;
+    const RunResult r = simulate(s, &sink);
+    ASSERT_EQ(r.status, Status::completed) << file << ": " << r.reason;
+    EXPECT_GT(sink.at_begin, 0);
+    EXPECT_EQ(sink.at_end - sink.at_begin, 0) << file << ": allocations inside the step loop";
+  }
+}
+
 TEST(Allocation, KinematicsCallsDoNotTouchTheHeap) {
   // Every kinematics call (model/kinematics.h) at every link of the PUMA, with a tool offset.
   const Scenario s = io::load_scenario_file(RACSIM_SOURCE_DIR "/scenarios/serial/puma560_slotine_li.yaml");

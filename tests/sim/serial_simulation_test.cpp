@@ -9,10 +9,13 @@
 
 #include "../support/capture_sink.h"
 #include "racsim/io/scenario_yaml.h"
+#include "racsim/model/inverse_kinematics.h"
 #include "racsim/model/kinematics.h"
+#include "racsim/model/task_trajectory.h"
 #include "racsim/model/serial_arm.h"
 #include "racsim/sim/flex_report.h"
 #include "racsim/sim/integrator.h"
+#include "racsim/sim/loop.h"
 #include "racsim/sim/simulation.h"
 
 namespace racsim::sim {
@@ -221,6 +224,60 @@ TEST(SerialSimulation, ATooledArmLogsTheToolsPoseAndSigmaMin) {
     ASSERT_EQ(sink["plant/sigma_min"][r][0], model::sigma_min(J)) << "row " << r;
     ASSERT_GT(sink["plant/sigma_min"][r][0], 0.0);
   }
+}
+
+// task_trajectory (docs/task_space.md): the run's reference is the IK's. Every logged row: the
+// reference pose is the task trajectory's at the row's time; the forward kinematics of the
+// logged r is that pose; error/tool_p is the reference minus the true tool position (plant/tool_p);
+// and the tool follows its path within 1.5 mm once the estimate has learnt gravity.
+TEST(TaskTrajectory, TheRunFollowsTheToolsPathThroughTheInverseKinematics) {
+  const Scenario s = load(kSerial + "two_link_task_circle.yaml", {"duration=2"});
+  ASSERT_TRUE(s.task_trajectory);
+  testing::CaptureSink sink;
+  ASSERT_EQ(simulate(s, &sink).status, Status::completed);
+  for (const char* ch : {"reference/tool_p", "reference/tool_R", "error/tool_p"}) ASSERT_TRUE(sink.has(ch)) << ch;
+  const model::TaskTrajectory traj(s.task_trajectory->segments);
+  const model::SerialArm arm(s.plant.arm);
+  const model::ToolFrame tool = model::tool_frame(*s.plant.arm, "link2", Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  double worst_fk = 0, worst_tool = 0;
+  ASSERT_GT(sink.rows(), 900u);
+  for (std::size_t r = 0; r < sink.rows(); ++r) {
+    const double t = sink["time"][r][0];
+    const model::TaskPoint X = traj.at(t);
+    JVec ref(2);
+    ref << sink["reference/r"][r][0], sink["reference/r"][r][1];
+    const model::Pose fk = model::frame_pose(arm, ref, tool);
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_EQ(sink["reference/tool_p"][r][static_cast<std::size_t>(i)], X.pose.p(i)) << "row " << r;
+      ASSERT_NEAR(sink["error/tool_p"][r][static_cast<std::size_t>(i)],
+                  sink["reference/tool_p"][r][static_cast<std::size_t>(i)] - sink["plant/tool_p"][r][static_cast<std::size_t>(i)],
+                  1e-15);
+    }
+    worst_fk = std::max(worst_fk, std::max(std::abs(fk.p.x() - X.pose.p.x()), std::abs(fk.p.z() - X.pose.p.z())));
+    if (t >= 0.5) {
+      const auto& e = sink["error/tool_p"][r];
+      worst_tool = std::max(worst_tool, std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]));
+    }
+  }
+  EXPECT_LT(worst_fk, 1e-12);
+  EXPECT_LT(worst_tool, 1.5e-3);
+  EXPECT_GT(worst_tool, 1e-5);  // the arm is not on its reference exactly: the channel measures
+}
+
+// The analysis layer's twin loops (sim/loop.h): a loop assigned from another mid-run (the IK's
+// warm start copied with the rest) continues with the same bits as the original.
+TEST(TaskTrajectory, AnAssignedLoopContinuesWithTheSameBits) {
+  const Scenario s = load(kSerial + "two_link_task_circle.yaml", {"duration=1.5"});
+  auto a = make_loop(s);
+  ASSERT_TRUE(a->advance(0, 1200, true));
+  auto b = a->twin();
+  b->assign(*a);
+  ASSERT_TRUE(a->advance(1200, 600, true));
+  ASSERT_TRUE(b->advance(1200, 600, true));
+  std::vector<double> xa(static_cast<std::size_t>(a->size())), xb(xa.size());
+  a->get(xa.data());
+  b->get(xb.data());
+  EXPECT_EQ(xa, xb);
 }
 
 }  // namespace
