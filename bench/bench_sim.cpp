@@ -18,6 +18,7 @@
 #include "racsim/model/serial_regressors.h"
 #include "racsim/sim/integrator.h"
 #include "racsim/sim/simulation.h"
+#include "racsim/sim/task_reference.h"
 
 namespace {
 
@@ -145,6 +146,32 @@ BENCHMARK_CAPTURE(BM_Run10s, flexible_case_b, "ch6_case_b_tuned.yaml")->Unit(ben
 BENCHMARK_CAPTURE(BM_Run10s, puma560_slotine_li, "serial/puma560_slotine_li.yaml")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Run10s, puma560_robust, "serial/puma560_robust.yaml")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Run10s, two_link_serial, "serial/two_link_thesis_slotine_li.yaml")->Unit(benchmark::kMillisecond);
+
+// A task-space reference (issue 23, item 2): the PUMA's tool on a line and a circle, six task rows.
+BENCHMARK_CAPTURE(BM_Run10s, puma560_task_line_circle, "serial/puma560_task_line_circle.yaml")->Unit(benchmark::kMillisecond);
+
+// The inverse kinematics of one integrator tick of that run (docs/task_space.md): the task
+// trajectory's point, the warm-started Newton-DLS solve, q' and q'' (two LU solves and J'q'),
+// t stepping by the scenario's 0.5 ms along its whole path (then again from the start).
+void BM_TaskReferenceTick(benchmark::State& st) {
+  const sim::Scenario s =
+      io::load_scenario_file(RACSIM_SOURCE_DIR "/scenarios/serial/puma560_task_line_circle.yaml");
+  JVec q0(6);
+  for (int i = 0; i < 6; ++i) q0(i) = s.initial.q->at(static_cast<std::size_t>(i));
+  auto ref = sim::make_task_reference(s, q0);
+  const double h = s.integrator.step;
+  const long n_end = sim::ticks(s.duration, h);
+  JVec r(6), rd(6), rdd(6);
+  long k = 0, iterations = 0, ticks = 0;
+  for (auto _ : st) {
+    if (k > n_end) ref->reset(q0), k = 0;
+    iterations += ref->at(static_cast<double>(k++) * h, r, rd, rdd).iterations;
+    ++ticks;
+    benchmark::DoNotOptimize(rdd.data());
+  }
+  st.counters["newton_per_tick"] = static_cast<double>(iterations) / static_cast<double>(std::max(1L, ticks));
+}
+BENCHMARK(BM_TaskReferenceTick);
 
 // The 10-s Slotine–Li case with the HDF5 file written (the issue's target: < 30 ms).
 void BM_Run10sWithHdf5(benchmark::State& st) {
