@@ -9,6 +9,8 @@
 
 #include "racsim/core/error.h"
 #include "racsim/io/scenario_yaml.h"
+#include "racsim/model/kinematics.h"
+#include "racsim/model/serial_arm.h"
 
 namespace racsim::io {
 namespace {
@@ -169,6 +171,96 @@ TEST(ScenarioTool, ATooledSerialPlantReadsAndWritesBack) {
   EXPECT_NE(length.find("plant.tool.xyz: expected 3 values"), std::string::npos) << length;
   const std::string flexible = error_of("plant: {type: rigid2, tool: {link: a}}\n");
   EXPECT_NE(flexible.find("not a key of plant type rigid2"), std::string::npos) << flexible;
+}
+
+// task_trajectory (docs/task_space.md): read, written back and read again to the same text;
+// the errors located before the run: an unreachable pose, a path through a singularity (at the
+// segment and the time where it happens), no tool, with a joint trajectory, a misspelt key, a
+// start away from the previous end, too few components.
+const std::string kTwoLink =
+    "plant: {type: serial, base: {rpy: [1.5707963267948966, 0, 0]}, dh: [[0, 0.432, 0], [0, 0.432, 0]], "
+    "links: [{m: 15.91}, {m: 11.36}]TOOL}\ncontroller: {scheme: pd, feedback: {K1: [360, 105]}}\nduration: 2\n";
+std::string two_link(bool tool = true) {
+  std::string s = kTwoLink;
+  s.replace(s.find("TOOL"), 4, tool ? ", tool: {link: link2}" : "");
+  return s;
+}
+
+TEST(TaskTrajectory, ReadsWritesBackAndStartsTheArmAtTheIkSolution) {
+  const std::string yaml = two_link() +
+                           "task_trajectory:\n  components: [z, x]\n  ik: {q_seed: [-0.3, 1.4]}\n  segments:\n"
+                           "    - {type: hold, t0: 0, t1: 0.5, pose: {xyz: [0.6, 0, 0.25]}}\n"
+                           "    - {type: circle, t0: 0.5, t1: 1.5, centre: [0.5, 0, 0.25], radius: 0.1, normal: [0, 1, 0], "
+                           "angle: 3.14, scaling: quintic}\n";
+  const auto s = load_scenario_text(yaml, "s.yaml");
+  ASSERT_TRUE(s.task_trajectory);
+  EXPECT_EQ(s.task_trajectory->segments.size(), 2u);
+  EXPECT_EQ(s.task_trajectory->segments[1].type, "circle");
+  // initial.q resolved to the IK's solution at t = 0: the tool at the first pose.
+  ASSERT_TRUE(s.initial.q);
+  JVec q(2);
+  q << (*s.initial.q)[0], (*s.initial.q)[1];
+  const model::SerialArm arm(s.plant.arm);
+  const model::Pose X = model::frame_pose(arm, q, model::tool_frame(*s.plant.arm, "link2", {0, 0, 0}, {0, 0, 0}));
+  EXPECT_NEAR(X.p.x(), 0.6, 1e-12);
+  EXPECT_NEAR(X.p.z(), 0.25, 1e-12);
+  EXPECT_NEAR(q(0), -0.3, 0.2);  // the branch near the seed
+  const std::string y1 = to_yaml(s);
+  EXPECT_EQ(y1.find("\ntrajectory:"), std::string::npos) << y1;  // the IK's reference, not a joint one
+  EXPECT_EQ(to_yaml(load_scenario_text(y1, "resolved")), y1);
+}
+
+TEST(TaskTrajectory, ErrorsAreLocatedBeforeTheRun) {
+  const std::string seg = "task_trajectory:\n  components: [x, z]\n  segments:\n"
+                          "    - {type: line, t0: 0, t1: 1, from: {xyz: [0.5, 0, 0.3]}, to: {xyz: @}}\n";
+  auto with = [&](const std::string& to) { return std::string(seg).replace(seg.find('@'), 1, to); };
+  // 1.2 m away: beyond the reach (0.864 m).
+  const std::string far = error_of(two_link() + with("[1.2, 0, 0.3]"));
+  EXPECT_EQ(far.rfind("s.yaml:7:7: task_trajectory.segments.0: the pose at t = ", 0), 0u) << far;
+  EXPECT_NE(far.find("is not reachable: the inverse kinematics (x, z) did not converge in 50 iterations, residual"),
+            std::string::npos)
+      << far;
+  // Towards the reach: sigma_min of (x, z) falls below the threshold before the end.
+  const std::string singular = error_of(two_link() + with("[0.80, 0, 0.3]") + "  ik: {sigma_min: 0.1}\n");
+  EXPECT_EQ(singular.rfind("s.yaml:7:7: task_trajectory.segments.0: the path passes a singularity at t = ", 0), 0u)
+      << singular;
+  EXPECT_NE(singular.find("below ik.sigma_min = 0.1"), std::string::npos) << singular;
+  // The same path with the default threshold passes.
+  EXPECT_EQ(error_of(two_link() + with("[0.80, 0, 0.3]")), "(no error)");
+  // The time reported is the first instant below the threshold, on the integrator's grid.
+  const auto t_at = [](const std::string& m) { return std::stod(m.substr(m.find("at t = ") + 7)); };
+  const double t1 = t_at(singular);
+  EXPECT_GT(t1, 0.0);
+  EXPECT_LT(t1, 1.0);
+  EXPECT_NEAR(t1 / 0.0005, std::round(t1 / 0.0005), 1e-6);
+  const std::string no_tool = error_of(two_link(false) + with("[0.6, 0, 0.3]"));
+  EXPECT_NE(no_tool.find("task_trajectory: a task trajectory needs plant.tool"), std::string::npos) << no_tool;
+  const std::string both = error_of(two_link() + with("[0.6, 0, 0.3]") + "trajectory:\n  - cos: [{b: 1}]\n  - cos: [{b: 1}]\n");
+  EXPECT_NE(both.find("task_trajectory: give trajectory (joint space) or task_trajectory, not both"), std::string::npos)
+      << both;
+  const std::string rigid2 = error_of("task_trajectory:\n  components: [x, z]\n  segments:\n"
+                                      "    - {type: hold, t0: 0, t1: 1, pose: {xyz: [0.5, 0, 0.3]}}\n");
+  EXPECT_NE(rigid2.find("a task trajectory is for plant type serial (found rigid2)"), std::string::npos) << rigid2;
+  std::string misspelt = with("[0.6, 0, 0.3]");
+  misspelt.replace(misspelt.find("from:"), 5, "form:");
+  const std::string key = error_of(two_link() + misspelt);
+  EXPECT_NE(key.find("task_trajectory.segments.0.form: unknown key \"form\"; did you mean \"from\"?"), std::string::npos)
+      << key;
+  const std::string gap = error_of(two_link() + with("[0.6, 0, 0.3]") +
+                                   "    - {type: line, t0: 1, t1: 2, from: {xyz: [0.6, 0, 0.32]}, to: {xyz: [0.5, 0, 0.3]}}\n");
+  EXPECT_NE(gap.find("task_trajectory.segments.1.from: the segment starts 0.02 m away"), std::string::npos) << gap;
+  std::string one = with("[0.6, 0, 0.3]");
+  one.replace(one.find("[x, z]"), 6, "[x]");
+  const std::string rows = error_of(two_link() + one);
+  EXPECT_NE(rows.find("task_trajectory.components: 1 task components (x) for an arm of 2 joints"), std::string::npos)
+      << rows;
+  std::string no_rows = with("[0.6, 0, 0.3]");
+  no_rows.replace(no_rows.find("  components: [x, z]\n"), 21, "");
+  const std::string dflt = error_of(two_link() + no_rows);
+  EXPECT_NE(dflt.find("task_trajectory: an arm of 2 joints has no default task rows"), std::string::npos) << dflt;
+  const std::string circle_key = error_of(two_link() + with("[0.6, 0, 0.3]").replace(seg.find("t1: 1,"), 6, "t1: 1, radius: 2,"));
+  EXPECT_NE(circle_key.find("task_trajectory.segments.0.radius: not a key of a line segment"), std::string::npos)
+      << circle_key;
 }
 
 TEST(Docs, ScenarioReferenceDocumentsEveryKey) {
