@@ -340,6 +340,11 @@ TEST(InverseKinematics, ConvergesFromAFarSeedAndFailsOnAnUnreachablePose) {
   ASSERT_TRUE(res.converged) << res.residual;
   EXPECT_LT((ik.pose(q).p - X.p).norm(), 1e-12);
   EXPECT_GT(ik.sigma_min_rows(), 1e-2);
+  // The check's shortcut |det A| / ‖A‖_F^(m−1) is a lower bound of σ_min (and not zero here);
+  // above it, the SVD's value itself.
+  EXPECT_LE(ik.sigma_min_rows_if_below(0.0), ik.sigma_min_rows() * (1 + 1e-12));
+  EXPECT_GT(ik.sigma_min_rows_if_below(0.0), 1e-6);
+  EXPECT_EQ(ik.sigma_min_rows_if_below(1e9), ik.sigma_min_rows());
   // From the zero configuration (the PUMA's wrist singularity, q5 = 0): the damped step.
   JVec z = JVec::Zero(6);
   EXPECT_TRUE(ik.solve(X, z).converged);

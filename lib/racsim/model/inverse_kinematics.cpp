@@ -124,6 +124,12 @@ double InverseKinematics::sigma_min_rows() const {
   return svd.singularValues()(svd.singularValues().size() - 1);
 }
 
+double InverseKinematics::sigma_min_rows_if_below(double threshold) const {
+  // σ_min = |det A| / ∏_{i<m} σ_i ≥ |det A| / σ_max^(m−1) ≥ |det A| / ‖A‖_F^(m−1).
+  const double bound = std::abs(lu_.determinant()) / std::pow(A_.norm(), rows_.count - 1);
+  return bound >= threshold ? bound : sigma_min_rows();
+}
+
 TaskReference::TaskReference(TaskTrajectory traj, InverseKinematics ik, const JVec& q_start)
     : traj_(std::move(traj)), ik_(std::move(ik)) {
   reset(q_start);

@@ -94,6 +94,9 @@ class InverseKinematics {
   void derivatives(const JVec& q, const TaskPoint& x, JVec& qd, JVec& qdd);
   /// σ_min of the task rows of J at the last solve's q.
   double sigma_min_rows() const;
+  /// The same where it may be below `threshold`; elsewhere a lower bound of it that is at least
+  /// the threshold (|det A| / ‖A‖_F^(m−1), from the solve's LU: no SVD).
+  double sigma_min_rows_if_below(double threshold) const;
   /// The tool's pose at q.
   Pose pose(const JVec& q) const { return frame_pose(arm_, q, tool_); }
   const TaskRows& rows() const { return rows_; }

@@ -41,6 +41,11 @@ std::optional<TaskProblem> task_path_problem(const Scenario& s) {
   for (long k = 0; k <= n_end; ++k) {
     const double t = static_cast<double>(k) * h;
     const auto res = ref->at(t, r, rd, rdd);
+    // The singular values only where a problem is possible: σ_min ≥ |det A| / σ_max^(m−1) ≥
+    // |det A| / ‖A‖_F^(m−1) (skipping the SVD where that bound already clears the threshold).
+    const double sigma = res.converged ? ref->ik().sigma_min_rows_if_below(cfg.sigma_min) : 0.0;
+    if (res.converged && sigma >= cfg.sigma_min) continue;
+    // The messages (built only for the instant that fails).
     const int seg = ref->trajectory().segment_at(t);
     const std::string key = "task_trajectory.segments." + std::to_string(seg);
     const Eigen::Vector3d& p = ref->point().pose.p;
@@ -53,12 +58,10 @@ std::optional<TaskProblem> task_path_problem(const Scenario& s) {
                                   format_short(res.residual, 3) + " (m, rad) above ik.tolerance " +
                                   format_short(cfg.tolerance, 3) + "; it stopped at q = " +
                                   format_vector(r.data(), n) + " rad"};
-    const double sigma = ref->ik().sigma_min_rows();
-    if (sigma < cfg.sigma_min)
-      return TaskProblem{key, "the path passes a singularity " + where + ": sigma_min of the task rows (" +
-                                  ref->ik().rows().names() + ") of J is " + format_short(sigma, 3) +
-                                  ", below ik.sigma_min = " + format_short(cfg.sigma_min, 3) + ", at q = " +
-                                  format_vector(r.data(), n) + " rad"};
+    return TaskProblem{key, "the path passes a singularity " + where + ": sigma_min of the task rows (" +
+                                ref->ik().rows().names() + ") of J is " + format_short(sigma, 3) +
+                                ", below ik.sigma_min = " + format_short(cfg.sigma_min, 3) + ", at q = " +
+                                format_vector(r.data(), n) + " rad"};
   }
   return std::nullopt;
 }
