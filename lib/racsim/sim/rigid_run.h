@@ -99,7 +99,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     c.push_back({"reference/r", U.q, "desired positions r", n_, r_.data(), {}});
     c.push_back({"reference/rd", U.qd, "desired velocities r'", n_, rd_.data(), {}});
     c.push_back({"reference/rdd", U.qdd, "desired accelerations r''", n_, rdd_.data(), {}});
-    if (traj_.task()) task_log_.channels(c, *traj_.task());
+    if (traj_.task()) task_log_.channels(c);
     c.push_back({"error/e", U.q, "tracking error e = r - q (true q)", n_, e_.data(), {}});
     c.push_back({"error/ed", U.qd, "velocity error e' = r' - q' (true)", n_, ed_.data(), {}});
     c.push_back({"error/y", U.qd, "filtered error y = e' + Lambda e (true)", n_, y_.data(), {}});

@@ -70,7 +70,7 @@ ReferenceSource::ReferenceSource(const Scenario& s) : joint_(s.trajectory) {
   if (s.task_trajectory) task_ = make_task_reference(s, task_start(s));
 }
 
-void TaskLog::channels(ChannelList& c, const model::TaskReference&) {
+void TaskLog::channels(ChannelList& c) {
   const std::vector<std::string> xyz = {"x", "y", "z"};
   c.push_back({"reference/tool_p", "m", "the task-space reference: the tool frame's origin (base coordinates)", 3,
                p_ref_.data(), xyz});

@@ -65,7 +65,7 @@ class ReferenceSource {
 /// refreshed at the log's rows only.
 class TaskLog {
  public:
-  void channels(ChannelList& c, const model::TaskReference& ref);
+  void channels(ChannelList& c);
   /// From the reference's last point and the true q.
   void refresh(const model::TaskReference& ref, const JVec& q_true);
 
