@@ -97,6 +97,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     if (ff_) x_true_.resize(ff_->regressor().size());
     parts_.resize(static_cast<std::size_t>(scheduler_.block_count()), JVec::Zero(n_));
     if constexpr (kHasContact<Arm>) contact_.start(s, plant_);
+    if (traj_.task()) sig_.task = &task_;  // a task trajectory: its reference at every sample
     if constexpr (kToolKinematics<Arm>)
       if (s.controller.needs_task_signals()) {
         if (!plant_.tool()) throw std::invalid_argument("simulate: the task-space blocks need a plant.tool");
@@ -128,6 +129,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     c.push_back({"reference/r", U.q, "desired positions r", n_, r_.data(), {}});
     c.push_back({"reference/rd", U.qd, "desired velocities r'", n_, rd_.data(), {}});
     c.push_back({"reference/rdd", U.qdd, "desired accelerations r''", n_, rdd_.data(), {}});
+    if (traj_.task()) task_log_.channels(c);
     c.push_back({"error/e", U.q, "tracking error e = r - q (true q)", n_, e_.data(), {}});
     c.push_back({"error/ed", U.qd, "velocity error e' = r' - q' (true)", n_, ed_.data(), {}});
     c.push_back({"error/y", U.qd, "filtered error y = e' + Lambda e (true)", n_, y_.data(), {}});
@@ -151,6 +153,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     traj_.at(t, r_, rd_, rdd_);
     if constexpr (kHasContact<Arm>) contact_.sense(n, plant_, x_);  // the F/T sensor's sample, if due
     if (!scheduler_.due(n)) return false;
+    if (traj_.task()) task_.ref = traj_.task()->point(), task_.has_ref = true;
     // One draw per signal per instant, in the order q1..qn, q1'..qn'.
     for (int i = 0; i < n_; ++i) meas_q_(i) = sensors_.angle(x_(i), i);
     for (int i = 0; i < n_; ++i) meas_qd_(i) = sensors_.rate(x_(n_ + i), i);
@@ -238,13 +241,14 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     ed_ = rd_ - x_.template segment<K>(n_, n_);
     y_ = ed_ + lambda.cwiseProduct(e_);
     if constexpr (kLogsState<Arm>) plant_.refresh_logged(x_);  // a serial arm's tool frame
+    if (traj_.task()) task_log_.refresh(*traj_.task(), x_.head(n_));
     for (int b = 0; b < scheduler_.block_count(); ++b) parts_[static_cast<std::size_t>(b)] = scheduler_.held(b);
     if (ff_ && plant_changed_) x_true_ = ff_->regressor().true_parameters({plant_.parameters(), {}, {}});
     plant_changed_ = false;
   }
 
   /// The task-space signals of the sample (control/task_signals.h): the tool frame at the measured
-  /// q, q' (pose, twist J q', J), and the reference's tool frame from the joint reference r, r', r''
+  /// q, q' (pose, twist J q', J), and, without a task trajectory, the reference's tool frame from r, r', r''
   /// (pose, J r', J r'' + J' r').
   void task_signals() {
     const model::ToolFrame& tool = *plant_.tool();
@@ -254,6 +258,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
     // The F/T sensor's last delivery, in base coordinates (a tool-frame reading turned by the
     // measured tool axes, as the controller would).
     if constexpr (kHasContact<Arm>) contact_.deliver(task_, task_.measured.pose.R);
+    if (traj_.task()) return;  // the task trajectory's own point (sample())
     model::jacobian(plant_, r_, tool, J_ref_, &task_.ref.pose);
     task_.ref.velocity.noalias() = J_ref_ * rd_;
     task_.ref.acceleration.noalias() = J_ref_ * rdd_;
@@ -322,6 +327,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   bool saturates_ = true;       // some joint's saturation is finite
   bool input_limits_ = true;    // limits.u_max or du_max given
   control::Signals sig_;        // the signals of the last sample (filled in place)
+  TaskLog task_log_;            // a task trajectory's logged channels
   bool plant_changed_ = true;  // the true parameter vector is recomputed after events only
   bool event_now_ = false;      // an event acted at this instant (the plant itself changed)
   bool input_changed_ = false;  // a sample at this instant may have changed the input
@@ -332,7 +338,7 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   std::vector<std::pair<double, control::Mat6>> S_phases_;  // later ones, from their times on
   JMat P_;                      // its joint-space projection at the last sample
   JVec a_;                      // P r''
-  control::TaskSignals task_;   // the task-space signals (sig_.task points here when task_on_)
+  control::TaskSignals task_;   // the task-space signals (sig_.task points here with a task trajectory or task_on_)
   model::Jacobian J_ref_;       // J at the reference (task_signals)
 
   // Current values, read by the log channels.
