@@ -69,6 +69,16 @@ void BM_Racsim_ForwardDynamics(benchmark::State& st) {
 }
 BENCHMARK(BM_Racsim_ForwardDynamics);
 
+// The same with the baseline x86-64 kernels (SerialArm::set_avx2(false)): what a CPU without AVX2
+// runs, and the AVX2 kernels' gain (the same bits).
+void BM_Racsim_ForwardDynamicsBaselineKernels(benchmark::State& st) {
+  const bool avx2 = model::SerialArm::avx2();
+  model::SerialArm::set_avx2(false);
+  BM_Racsim_ForwardDynamics(st);
+  model::SerialArm::set_avx2(avx2);
+}
+BENCHMARK(BM_Racsim_ForwardDynamicsBaselineKernels);
+
 // KDL's own forward dynamics: its mass matrix (CRBA), the bias by RNE, and an LDL solve.
 void BM_Kdl_ForwardDynamics(benchmark::State& st) {
   const KDL::Chain chain = testing_support::kdl_chain(rigid_puma());

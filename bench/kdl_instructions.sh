@@ -7,12 +7,20 @@ set -euo pipefail
 b=${1:-build/racsim_bench_kdl}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-valgrind --tool=callgrind --callgrind-out-file="$out/cg" "$b" --benchmark_min_time=0.05 >/dev/null 2>&1
+# Two runs: every pair as the CPU runs it (the AVX2 kernels where it has AVX2: valgrind reports
+# the host's AVX2), then racsim's forward dynamics with the baseline x86-64 kernels alone.
+valgrind --tool=callgrind --callgrind-out-file="$out/cg" "$b" --benchmark_min_time=0.05 \
+  --benchmark_filter='-BaselineKernels' >/dev/null 2>&1
 callgrind_annotate --inclusive=yes --tree=caller "$out/cg" > "$out/cg.txt" 2>/dev/null
-/usr/bin/python3 - "$out/cg.txt" <<'PY'
-import re, sys
+if "$b" --benchmark_list_tests | grep -q BaselineKernels; then
+  valgrind --tool=callgrind --callgrind-out-file="$out/cg0" "$b" --benchmark_min_time=0.05 \
+    --benchmark_filter='BaselineKernels' >/dev/null 2>&1
+  callgrind_annotate --inclusive=yes --tree=caller "$out/cg0" > "$out/cg0.txt" 2>/dev/null
+fi
+/usr/bin/python3 - "$out/cg.txt" "$out/cg0.txt" <<'PY'
+import os, re, sys
 lines = open(sys.argv[1]).read().split("\n")
-def per_call(name):
+def per_call(name, lines=lines):
     """The function's inclusive Ir over the calls its callers' lines count (callgrind's caller tree)."""
     calls = 0
     for l in lines:
@@ -31,6 +39,9 @@ def per_call(name):
 fd, kfd = per_call("SerialArm::derivatives("), per_call("ChainFdSolver_RNE::CartToJnt")
 iv, kid = per_call("SerialArm::inverse_dynamics("), per_call("ChainIdSolver_RNE::CartToJnt")
 print("forward dynamics: racsim %.0f, KDL %.0f instructions per call: %.3f" % (fd, kfd, fd / kfd))
+if os.path.exists(sys.argv[2]):
+    fd0 = per_call("SerialArm::derivatives(", open(sys.argv[2]).read().split("\n"))
+    print("forward dynamics, baseline x86-64 kernels: racsim %.0f instructions per call: %.3f of KDL's" % (fd0, fd0 / kfd))
 print("inverse dynamics: racsim %.0f, KDL %.0f instructions per call: %.3f" % (iv, kid, iv / kid))
 jac, kjac = per_call("racsim::model::jacobian("), per_call("ChainJntToJacSolver::JntToJac")
 jd, kjd = per_call("racsim::model::jacobian_dot_qdot("), per_call("ChainJntToJacDotSolver::JntToJacDot")

@@ -8,9 +8,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
+#include <string>
+#include <vector>
 
+#include "racsim/io/scenario_yaml.h"
 #include "racsim/model/rigid_arm.h"
 #include "racsim/model/serial_arm.h"
 #include "racsim/model/serial_description.h"
@@ -226,6 +230,47 @@ TEST_F(Puma, ForwardDynamicsInvertsTheInverseDynamics) {
     const SerialArm::State dx = arm_.derivatives(0, x, u);
     EXPECT_EQ(JVec(dx.head(6)), qd);
     EXPECT_LT(rel(arm_.inverse_dynamics(q, qd, dx.tail(6)), u), 1e-10);
+  }
+}
+
+// The forward dynamics' AVX2 kernels (chosen at run time where the CPU has AVX2) give the bits of
+// the baseline x86-64 ones: the same operations in the same order, no fused multiply-add. On arms
+// of 1 to kMaxJoints standard-DH joints, with drives (the PUMA), and on the modified-DH and URDF
+// PUMAs (the general link transform), at random states.
+TEST(SerialSimd, Avx2KernelsGiveTheBaselineBits) {
+  if (!SerialArm::avx2()) GTEST_SKIP() << "no AVX2 dispatch on this CPU or build";
+  std::vector<std::shared_ptr<const SerialDescription>> arms;
+  for (int n = 1; n <= kMaxJoints; ++n) {
+    PlantConfig c = puma560_dh();
+    const std::vector<double> extra_dh[] = {{0.1, 0.3, 0.7}, {0.05, 0.2, -1.1}};
+    while (static_cast<int>(c.dh.size()) < n) {
+      c.dh.push_back(extra_dh[c.dh.size() % 2]);
+      c.links.push_back(c.links[2]);
+    }
+    c.dh.resize(static_cast<std::size_t>(n)), c.links.resize(static_cast<std::size_t>(n));
+    if (n != 6) c.drives = DrivesConfig{};
+    arms.push_back(serial_description(c));
+  }
+  for (const char* f : {"puma560_akb_slotine_li.yaml", "puma560_urdf_slotine_li.yaml"})
+    arms.push_back(serial_description(io::load_scenario_file(std::string(RACSIM_SOURCE_DIR "/scenarios/serial/") + f).plant));
+  std::mt19937 rng(23);
+  for (const auto& d : arms) {
+    const SerialArm arm(d);
+    const int n = arm.dof();
+    for (int trial = 0; trial < 50; ++trial) {
+      SerialArm::State x(2 * n);
+      x << random_vec(rng, n, M_PI), random_vec(rng, n, 2);
+      const JVec u = random_vec(rng, n, 50);
+      SerialArm::set_avx2(false);
+      const SerialArm::State base = arm.derivatives(0.3, x, u);
+      SerialArm::set_avx2(true);
+      ASSERT_TRUE(SerialArm::avx2());
+      const SerialArm::State simd = arm.derivatives(0.3, x, u);
+      ASSERT_TRUE(base.allFinite());
+      for (int i = 0; i < 2 * n; ++i)
+        ASSERT_EQ(std::memcmp(&base(i), &simd(i), sizeof(double)), 0)
+            << d->source << ", " << n << " joints, entry " << i << ": " << base(i) << " vs " << simd(i);
+    }
   }
 }
 

@@ -1,5 +1,6 @@
 #include "racsim/model/serial_arm.h"
 
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -95,7 +96,7 @@ Matrix3d skew(const Vector3d& a) {
 
 // x = M⁻¹ b with the factor cholesky_solve left in M and inv: L y = b, then L^T x = y.
 template <int N>
-void cholesky_substitute(const double* M, int ld, int n_runtime, const double* inv, const double* b, double* x) {
+[[gnu::always_inline]] inline void cholesky_substitute(const double* M, int ld, int n_runtime, const double* inv, const double* b, double* x) {
   const int n = N > 0 ? N : n_runtime;
   auto at = [M, ld](int i, int j) { return M[i + j * ld]; };
   for (int i = 0; i < n; ++i) x[i] = b[i];
@@ -114,7 +115,7 @@ void cholesky_substitute(const double* M, int ld, int n_runtime, const double* i
 // solves multiply by them: one division per joint, not one per entry). N: the joint count fixed
 // at compile time (the loops unrolled), or 0 for n. Not positive definite: x and inv are NaN.
 template <int N>
-void cholesky_solve(double* M, int ld, int n_runtime, const double* b, double* x, double* inv) {
+[[gnu::always_inline]] inline void cholesky_solve(double* M, int ld, int n_runtime, const double* b, double* x, double* inv) {
   const int n = N > 0 ? N : n_runtime;
   auto at = [M, ld](int i, int j) -> double& { return M[i + j * ld]; };
   for (int j = 0; j < n; ++j) {  // L in the lower triangle of M
@@ -151,7 +152,25 @@ decltype(auto) with_joint_count(int n, F&& f) {
   }
 }
 
+// Run-time dispatch of the forward dynamics' kernels (SerialArm::avx2): built where the compiler
+// targets x86-64 below AVX2 (Debian's baseline), used where the CPU has AVX2.
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX2__)
+#define RACSIM_SERIAL_AVX2 1
+bool cpu_has_avx2() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx2");
+}
+std::atomic<bool> g_avx2{cpu_has_avx2()};
+#else
+#define RACSIM_SERIAL_AVX2 0
+bool cpu_has_avx2() { return false; }
+std::atomic<bool> g_avx2{false};
+#endif
+
 }  // namespace
+
+bool SerialArm::avx2() { return g_avx2.load(std::memory_order_relaxed); }
+void SerialArm::set_avx2(bool on) { g_avx2.store(on && cpu_has_avx2(), std::memory_order_relaxed); }
 
 DriveTerms SerialDescription::drive_terms() const {
   DriveTerms t;
@@ -202,7 +221,7 @@ namespace {
 
 // R A R^T for a symmetric A (the composite inertia carried to the parent): a DH link's by its two
 // plane rotations, each on the two rows and columns it turns.
-Matrix3d similar(const BodyFrames& f, int i, const Matrix3d& A) {
+[[gnu::always_inline]] inline Matrix3d similar(const BodyFrames& f, int i, const Matrix3d& A) {
   if (!f.dh[i]) return f.R[i] * A * f.R[i].transpose();
   auto turn = [](double c, double s, double& a00, double& a01, double& a11, double& a02, double& a12) {
     // rows/columns (0, 1) of a symmetric matrix turned by [[c, -s], [s, c]]; a02, a12: the third column's
@@ -321,7 +340,7 @@ void SerialArm::body_poses(const JVec& q, Matrix3d* R, Vector3d* p) const {
 }
 
 template <int N>
-void SerialArm::frames_n(const double* q, Frames& f) const {
+[[gnu::always_inline]] inline void SerialArm::frames_n(const double* q, Frames& f) const {
   const int n = N > 0 ? N : n_;
   for (int i = 0; i < n; ++i) {
     const SerialLink& l = d_->links[static_cast<std::size_t>(i)];
@@ -375,7 +394,7 @@ void SerialArm::bias(const Frames& fr, const JVec& qd, JVec& tau) const {
 }
 
 template <int N>
-void SerialArm::newton_euler_n(const Frames& fr, const double* qd, const double* qdd, double* tau) const {
+[[gnu::always_inline]] inline void SerialArm::newton_euler_n(const Frames& fr, const double* qd, const double* qdd, double* tau) const {
   const int n = N > 0 ? N : n_;
   Motion vel, acc;
   acc.v = Vector3d(0, 0, d_->g0);
@@ -450,7 +469,7 @@ void SerialArm::mass_matrix(const Frames& fr, JMat& M) const {
 }
 
 template <int N>
-void SerialArm::mass_matrix_n(const Frames& fr, double* M, int ld) const {
+[[gnu::always_inline]] inline void SerialArm::mass_matrix_n(const Frames& fr, double* M, int ld) const {
   const int n = N > 0 ? N : n_;
   auto at = [M, ld](int i, int j) -> double& { return M[i + j * ld]; };
   // Composite inertias, tip to base, each in its own body frame.
@@ -509,8 +528,29 @@ SerialArm::State SerialArm::derivatives(double t, const State& x, const JVec& u)
   return with_joint_count(n_, [&](auto N) { return this->template derivatives_n<decltype(N)::value>(t, x, u); });
 }
 
+// The forward dynamics' kernels, compiled twice: for the baseline x86-64 (SSE2) and, chosen at
+// run time where the CPU has it, for AVX2 (VEX's three-operand forms: fewer register copies).
+// Their operations and their order are the same (-ffp-contract=off: no fused multiply-add, no
+// reassociation), so the two give the same bits (tested: SerialArm.Avx2KernelsSameBits).
 template <int N>
 SerialArm::State SerialArm::derivatives_n(double t, const State& x, const JVec& u) const {
+#if RACSIM_SERIAL_AVX2
+  if (g_avx2.load(std::memory_order_relaxed)) return derivatives_avx2_n<N>(t, x, u);
+#endif
+  return derivatives_body<N>(t, x, u);
+}
+
+#if RACSIM_SERIAL_AVX2
+template <int N>
+[[gnu::target("avx2")]] SerialArm::State SerialArm::derivatives_avx2_n(double t, const State& x,
+                                                                      const JVec& u) const {
+  return derivatives_body<N>(t, x, u);
+}
+#endif
+
+template <int N>
+[[gnu::always_inline]] inline SerialArm::State SerialArm::derivatives_body(double t, const State& x,
+                                                                          const JVec& u) const {
   const int n = N > 0 ? N : n_;
   double q[kMaxJoints], qd[kMaxJoints], b[kMaxJoints], rhs[kMaxJoints], qdd[kMaxJoints];
   for (int i = 0; i < n; ++i) q[i] = x(i), qd[i] = x(n + i);

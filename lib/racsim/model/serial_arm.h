@@ -110,6 +110,13 @@ class SerialArm {
 
   /// State derivative under the held input u.
   State derivatives(double t, const State& x, const JVec& u) const;
+  /// Whether derivatives() runs its kernels compiled for AVX2, chosen at run time where the CPU
+  /// has it; they give the same bits as the baseline x86-64 ones (no fused multiply-add, the same
+  /// order of operations). set_avx2(false) makes every arm use the baseline ones (tests and
+  /// benchmarks compare the two; process-wide, set it before runs start); set_avx2(true) turns
+  /// them back on where the CPU has AVX2.
+  static bool avx2();
+  static void set_avx2(bool on);
   /// The derivative is affine in u: dk += (0, M(q)⁻¹ du), the change of f(t, x, u) for an input
   /// change du (with the factor of M kept from the last derivatives() at this x).
   static constexpr bool kInputAffine = true;
@@ -183,6 +190,11 @@ class SerialArm {
   template <int N> void newton_euler_n(const Frames& f, const double* qd, const double* qdd, double* tau) const;
   template <int N> void mass_matrix_n(const Frames& f, double* M, int ld) const;
   template <int N> State derivatives_n(double t, const State& x, const JVec& u) const;
+  template <int N> State derivatives_body(double t, const State& x, const JVec& u) const;
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX2__)
+  // derivatives_body compiled for AVX2 (dispatched at run time; model/serial_arm.cpp).
+  template <int N> [[gnu::target("avx2")]] State derivatives_avx2_n(double t, const State& x, const JVec& u) const;
+#endif
   template <int N> JVec inverse_dynamics_n(const JVec& q, const JVec& qd, const JVec& qdd) const;
   void update_inertias();
 
