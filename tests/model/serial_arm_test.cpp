@@ -233,12 +233,10 @@ TEST_F(Puma, ForwardDynamicsInvertsTheInverseDynamics) {
   }
 }
 
-// The forward dynamics' AVX2 kernels (chosen at run time where the CPU has AVX2) give the bits of
-// the baseline x86-64 ones: the same operations in the same order, no fused multiply-add. On arms
-// of 1 to kMaxJoints standard-DH joints, with drives (the PUMA), and on the modified-DH and URDF
-// PUMAs (the general link transform), at random states.
-TEST(SerialSimd, Avx2KernelsGiveTheBaselineBits) {
-  if (!SerialArm::avx2()) GTEST_SKIP() << "no AVX2 dispatch on this CPU or build";
+// Arms of every kind of link: 1 to kMaxJoints standard-DH joints (the PUMA's rows, with its drives
+// at 6), the modified-DH and URDF PUMAs, and three general links (turned joint origins, a prismatic
+// joint, offset centres of mass and full inertia tensors, armatures).
+std::vector<std::shared_ptr<const SerialDescription>> every_kind_of_arm() {
   std::vector<std::shared_ptr<const SerialDescription>> arms;
   for (int n = 1; n <= kMaxJoints; ++n) {
     PlantConfig c = puma560_dh();
@@ -252,7 +250,59 @@ TEST(SerialSimd, Avx2KernelsGiveTheBaselineBits) {
     arms.push_back(serial_description(c));
   }
   for (const char* f : {"puma560_akb_slotine_li.yaml", "puma560_urdf_slotine_li.yaml"})
-    arms.push_back(serial_description(io::load_scenario_file(std::string(RACSIM_SOURCE_DIR "/scenarios/serial/") + f).plant));
+    arms.push_back(io::load_scenario_file(std::string(RACSIM_SOURCE_DIR "/scenarios/serial/") + f).plant.arm);
+  auto general = std::make_shared<SerialDescription>();
+  general->source = "three general links";
+  const Eigen::Matrix3d R1 = (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()) *
+                              Eigen::AngleAxisd(-0.4, Eigen::Vector3d(0.6, 0, 0.8))).toRotationMatrix();
+  const Eigen::Matrix3d R2 = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0, 0.6, 0.8)).toRotationMatrix();
+  for (int i = 0; i < 3; ++i) {
+    SerialLink l;
+    l.name = "l" + std::to_string(i);
+    l.prismatic = i == 1;
+    l.RA = i == 1 ? R2 : R1, l.pA = Eigen::Vector3d(0.1, -0.2 * i, 0.3);
+    l.RP = i == 1 ? R1 : R2.transpose(), l.pP = Eigen::Vector3d(0.05 * i, 0.15, -0.1);
+    l.offset = 0.2 * i, l.m = 1.5 + i, l.c = Eigen::Vector3d(0.02, -0.05 * i, 0.1);
+    l.Ic << 0.05, 0.004, -0.003, 0.004, 0.04, 0.002, -0.003, 0.002, 0.03;
+    l.Jm = 1e-4 * (i + 1), l.G = 20 + i;
+    general->links.push_back(l);
+  }
+  arms.push_back(general);
+  return arms;
+}
+
+TEST(SerialArms, ForwardDynamicsInvertsTheInverseDynamicsOnEveryKindOfLink) {
+  // derivatives() runs its own kernels (in the joints' frames); inverse_dynamics the body frames'.
+  std::mt19937 rng(29);
+  for (const auto& d : every_kind_of_arm()) {
+    const SerialArm arm(d);
+    const int n = arm.dof();
+    for (int trial = 0; trial < 50; ++trial) {
+      const JVec q = random_vec(rng, n, M_PI), qd = random_vec(rng, n, 2), u = random_vec(rng, n, 50);
+      SerialArm::State x(2 * n);
+      x << q, qd;
+      const SerialArm::State dx = arm.derivatives(0, x, u);
+      ASSERT_LT(rel(arm.inverse_dynamics(q, qd, dx.tail(n)), u), 1e-10) << d->source << ", " << n << " joints";
+      // The factor kept for input_response is M's: M⁻¹ du against M from the body frames' CRBA.
+      const JVec du = random_vec(rng, n, 5);
+      SerialArm::State dk = SerialArm::State::Zero(2 * n);
+      arm.input_response(x, du, dk);
+      ASSERT_LT(rel(JVec(arm.mass_matrix(q) * dk.tail(n)), du), 1e-10) << d->source;
+      // And the factor made afresh at a state derivatives() has not seen.
+      SerialArm::State y(2 * n);
+      y << random_vec(rng, n, M_PI), qd;
+      dk.setZero();
+      arm.input_response(y, du, dk);
+      ASSERT_LT(rel(JVec(arm.mass_matrix(y.head(n)) * dk.tail(n)), du), 1e-10) << d->source;
+    }
+  }
+}
+
+// The forward dynamics' AVX2 kernels (chosen at run time where the CPU has AVX2) give the bits of
+// the baseline x86-64 ones: the same operations in the same order, no fused multiply-add.
+TEST(SerialSimd, Avx2KernelsGiveTheBaselineBits) {
+  if (!SerialArm::avx2()) GTEST_SKIP() << "no AVX2 dispatch on this CPU or build";
+  const auto arms = every_kind_of_arm();
   std::mt19937 rng(23);
   for (const auto& d : arms) {
     const SerialArm arm(d);

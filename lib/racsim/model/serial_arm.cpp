@@ -238,7 +238,57 @@ namespace {
   return B;
 }
 
+// ---- The forward dynamics in joint frames -------------------------------------------------
+// Link i's joint frame J_i = B_{i−1} A_i Z_i(q_i), the body frame before P_i: the joint's axis is
+// its z, so the joint's twist is a unit vector (revolute (e_z, 0), prismatic (0, e_z)) and every
+// product with it a selection. J_{i−1} -> J_i is P_{i−1} A_i Z_i: a constant rotation C_i (a plane
+// rotation Rx(β) after a standard DH link) then Rz(q_i), and a constant offset (a prismatic joint
+// adds q_i along C_i's z). The links' inertias are carried into their joint frames once
+// (update_inertias).
+struct JointFramesData {
+  Matrix3d R[kMaxJoints];  // J_i's axes in J_{i−1} (not filled where rx: the two plane rotations)
+  Vector3d p[kMaxJoints];  // J_i's origin in J_{i−1}
+  bool rx[kMaxJoints] = {};
+  double c[kMaxJoints], s[kMaxJoints], cb[kMaxJoints], sb[kMaxJoints];  // R = Rx(β) Rz(θ)
+};
+
+[[gnu::always_inline]] inline Vector3d rot_t(const JointFramesData& f, int i, const Vector3d& x) {
+  if (!f.rx[i]) return mul_t(f.R[i], x);
+  const double y1 = f.cb[i] * x(1) + f.sb[i] * x(2), y2 = f.cb[i] * x(2) - f.sb[i] * x(1);  // Rx(β)^T, then Rz(θ)^T
+  return Vector3d(f.c[i] * x(0) + f.s[i] * y1, f.c[i] * y1 - f.s[i] * x(0), y2);
+}
+[[gnu::always_inline]] inline Vector3d rot(const JointFramesData& f, int i, const Vector3d& x) {
+  if (!f.rx[i]) return mul(f.R[i], x);
+  const double y0 = f.c[i] * x(0) - f.s[i] * x(1), y1 = f.s[i] * x(0) + f.c[i] * x(1);  // Rz(θ), then Rx(β)
+  return Vector3d(y0, f.cb[i] * y1 - f.sb[i] * x(2), f.sb[i] * y1 + f.cb[i] * x(2));
+}
+[[gnu::always_inline]] inline Motion to_child(const JointFramesData& f, int i, const Motion& x) {
+  return {rot_t(f, i, x.w), rot_t(f, i, add(x.v, crossv(x.w, f.p[i])))};
+}
+[[gnu::always_inline]] inline Force to_parent(const JointFramesData& f, int i, const Force& x) {
+  const Vector3d fp = rot(f, i, x.f);
+  return {add(rot(f, i, x.n), crossv(f.p[i], fp)), fp};
+}
+// R A R^T for a symmetric A: where R = Rx(β) Rz(θ), Rz's turn of axes 0, 1 first, then Rx's of 1, 2.
+[[gnu::always_inline]] inline Matrix3d similar(const JointFramesData& f, int i, const Matrix3d& A) {
+  if (!f.rx[i]) return f.R[i] * A * f.R[i].transpose();
+  auto turn = [](double c, double s, double& a00, double& a01, double& a11, double& a02, double& a12) {
+    const double b00 = c * c * a00 - 2 * c * s * a01 + s * s * a11, b11 = s * s * a00 + 2 * c * s * a01 + c * c * a11;
+    const double b01 = c * s * (a00 - a11) + (c * c - s * s) * a01;
+    const double b02 = c * a02 - s * a12, b12 = s * a02 + c * a12;
+    a00 = b00, a01 = b01, a11 = b11, a02 = b02, a12 = b12;
+  };
+  double a00 = A(0, 0), a01 = A(0, 1), a02 = A(0, 2), a11 = A(1, 1), a12 = A(1, 2), a22 = A(2, 2);
+  turn(f.c[i], f.s[i], a00, a01, a11, a02, a12);     // Rz(θ): axes 0, 1
+  turn(f.cb[i], f.sb[i], a11, a12, a22, a01, a02);   // Rx(β): axes 1, 2 (the first column carried along)
+  Matrix3d B;
+  B << a00, a01, a02, a01, a11, a12, a02, a12, a22;
+  return B;
+}
+
 }  // namespace
+
+struct SerialArm::JointFrames : JointFramesData {};
 
 SerialArm::SerialArm(std::shared_ptr<const SerialDescription> d, const DisturbanceConfig& dist,
                      std::optional<DriveTerms> terms)
@@ -262,6 +312,16 @@ SerialArm::SerialArm(std::shared_ptr<const SerialDescription> d, const Disturban
     mass_(i) = l.m;
     dh_[i] = !l.prismatic && l.RA == Matrix3d::Identity() && l.pA.isZero(0) && l.RP(0, 0) == 1 && l.RP(0, 1) == 0 &&
              l.RP(0, 2) == 0 && l.RP(1, 0) == 0 && l.RP(2, 0) == 0 && l.pP(1) == 0;
+    // J_{i−1} -> J_i: P_{i−1} A_i, then Z_i (P_{−1} = the identity: J_0's parent is the world).
+    const Matrix3d RPp = i > 0 ? d_->links[static_cast<std::size_t>(i - 1)].RP : Matrix3d::Identity();
+    const Vector3d pPp = i > 0 ? d_->links[static_cast<std::size_t>(i - 1)].pP : Vector3d::Zero();
+    jC_[i] = RPp * l.RA;
+    jc_[i] = pPp + RPp * l.pA;
+    jrx_[i] = !l.prismatic && jC_[i](0, 0) == 1 && jC_[i](0, 1) == 0 && jC_[i](0, 2) == 0 && jC_[i](1, 0) == 0 &&
+              jC_[i](2, 0) == 0;
+    jcb_[i] = jC_[i](1, 1), jsb_[i] = jC_[i](2, 1);
+    jprism_[i] = l.prismatic;
+    joff_[i] = l.offset;
     armature_(i) = l.Jm * l.G * l.G;
     Fv_(i) = l.B * l.G * l.G + l.damping;
     Fcp_(i) = std::abs(l.G) * l.Tc_pos + l.friction;
@@ -285,6 +345,11 @@ void SerialArm::update_inertias() {
     I_[i] = l.Ic + m * (l.c.squaredNorm() * Matrix3d::Identity() - l.c * l.c.transpose());
     pi_.segment<10>(10 * i) << m, h_[i](0), h_[i](1), h_[i](2), I_[i](0, 0), I_[i](0, 1), I_[i](0, 2), I_[i](1, 1),
         I_[i](1, 2), I_[i](2, 2);
+    // About J_i's origin in its axes (B_i = J_i P_i): h' = R h + m p, I' = R I R^T − m [p]×² − [p]×[R h]× − [R h]×[p]×.
+    const Vector3d Rh = l.RP * h_[i], pp = l.pP;
+    hJ_[i] = Rh + m * pp;
+    IJ_[i] = l.RP * I_[i] * l.RP.transpose() - m * (pp * pp.transpose() - pp.squaredNorm() * Matrix3d::Identity()) -
+             (Rh * pp.transpose() + pp * Rh.transpose()) + 2 * pp.dot(Rh) * Matrix3d::Identity();
   }
   int k = 10 * n_;
   if (terms_.armature) pi_.segment(k, n_) = armature_, k += n_;
@@ -410,6 +475,103 @@ template <int N>
   for (int i = n - 1; i >= 0; --i) {
     tau[i] = dot(twist_of(S_, i), F[i]);
     if (i > 0) F[i - 1] += to_parent(fr, i, F[i]);
+  }
+}
+
+template <int N>
+[[gnu::always_inline]] inline void SerialArm::joint_frames_n(const double* q, JointFrames& f) const {
+  const int n = N > 0 ? N : n_;
+  for (int i = 0; i < n; ++i) {
+    const double x = q[i] + joff_[i];
+    f.rx[i] = jrx_[i];
+    if (jprism_[i]) {  // J_i's origin moves along C_i's z
+      f.R[i] = jC_[i];
+      f.p[i] = jc_[i] + x * jC_[i].col(2);
+      continue;
+    }
+    const double c = std::cos(x), s = std::sin(x);
+    f.p[i] = jc_[i];
+    if (jrx_[i]) {
+      f.c[i] = c, f.s[i] = s, f.cb[i] = jcb_[i], f.sb[i] = jsb_[i];
+    } else {  // C_i Rz(x): C_i's first two columns turned about its third
+      f.R[i].col(0) = c * jC_[i].col(0) + s * jC_[i].col(1);
+      f.R[i].col(1) = c * jC_[i].col(1) - s * jC_[i].col(0);
+      f.R[i].col(2) = jC_[i].col(2);
+    }
+  }
+}
+
+// C(q, q') q' + g(q) by Newton–Euler in the joint frames: the joint's twist S is e_z (revolute) or
+// (0, e_z) (prismatic), so S q' is one addition, v × S q' two products per 3-vector and S·F one
+// component.
+template <int N>
+[[gnu::always_inline]] inline void SerialArm::joint_bias_n(const JointFrames& f, const double* qd, double* tau) const {
+  const int n = N > 0 ? N : n_;
+  Motion vel, acc;
+  acc.v = Vector3d(0, 0, d_->g0);  // the base accelerates up: gravity on every link
+  Force F[kMaxJoints];
+  for (int i = 0; i < n; ++i) {
+    vel = to_child(f, i, vel);
+    acc = to_child(f, i, acc);
+    const double w = qd[i];
+    if (!jprism_[i]) {  // v += e_z q'; a += (ω × e_z, v × e_z) q'
+      vel.w(2) += w;
+      acc.w(0) += vel.w(1) * w, acc.w(1) -= vel.w(0) * w;
+      acc.v(0) += vel.v(1) * w, acc.v(1) -= vel.v(0) * w;
+    } else {  // v += (0, e_z q'); a += (0, ω × e_z q')
+      vel.v(2) += w;
+      acc.v(0) += vel.w(1) * w, acc.v(1) -= vel.w(0) * w;
+    }
+    F[i] = inertia_times(m_[i], hJ_[i], IJ_[i], acc);
+    F[i] += cross_star(vel, inertia_times(m_[i], hJ_[i], IJ_[i], vel));
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    tau[i] = jprism_[i] ? F[i].f(2) : F[i].n(2);
+    if (i > 0) F[i - 1] += to_parent(f, i, F[i]);
+  }
+}
+
+// M(q) with the armatures by the composite-rigid-body algorithm in the joint frames (column-major,
+// leading dimension ld): the composite inertia times S is a column of it, S·F one component.
+template <int N>
+[[gnu::always_inline]] inline void SerialArm::joint_mass_matrix_n(const JointFrames& fr, double* M, int ld) const {
+  const int n = N > 0 ? N : n_;
+  auto at = [M, ld](int i, int j) -> double& { return M[i + j * ld]; };
+  double mc[kMaxJoints];
+  Vector3d hc[kMaxJoints];
+  Matrix3d Icmp[kMaxJoints];
+  for (int i = 0; i < n; ++i) mc[i] = m_[i], hc[i] = hJ_[i], Icmp[i] = IJ_[i];
+  for (int i = n - 1; i > 0; --i) {  // the subtree's inertia carried to the parent's joint frame, as mass_matrix_n
+    const Vector3d& p = fr.p[i];
+    const Vector3d Rh = rot(fr, i, hc[i]);
+    const double m = mc[i];
+    const Matrix3d S = similar(fr, i, Icmp[i]);
+    const double k = m * (p(0) * p(0) + p(1) * p(1) + p(2) * p(2)) + 2 * (p(0) * Rh(0) + p(1) * Rh(1) + p(2) * Rh(2));
+    Matrix3d& parent = Icmp[i - 1];
+    for (int a = 0; a < 3; ++a)
+      for (int b = a; b < 3; ++b) {
+        const double v = S(a, b) - m * (p(a) * p(b)) - Rh(a) * p(b) - Rh(b) * p(a) + (a == b ? k : 0.0);
+        parent(a, b) += v;
+        if (a != b) parent(b, a) += v;
+      }
+    mc[i - 1] += m;
+    hc[i - 1] = Vector3d(hc[i - 1](0) + (Rh(0) + m * p(0)), hc[i - 1](1) + (Rh(1) + m * p(1)), hc[i - 1](2) + (Rh(2) + m * p(2)));
+  }
+  for (int i = 0; i < n; ++i) {
+    // The composite inertia times S_i: revolute (I e_z, −h × e_z), prismatic (h × e_z, m e_z).
+    Force F;
+    const Vector3d& h = hc[i];
+    if (!jprism_[i]) {
+      F.n = Icmp[i].col(2), F.f = Vector3d(-h(1), h(0), 0);
+      at(i, i) = F.n(2) + armature_(i);
+    } else {
+      F.n = Vector3d(h(1), -h(0), 0), F.f = Vector3d(0, 0, mc[i]);
+      at(i, i) = mc[i] + armature_(i);
+    }
+    for (int j = i - 1; j >= 0; --j) {
+      F = to_parent(fr, j + 1, F);
+      at(i, j) = at(j, i) = jprism_[j] ? F.f(2) : F.n(2);
+    }
   }
 }
 
@@ -554,17 +716,17 @@ template <int N>
   const int n = N > 0 ? N : n_;
   double q[kMaxJoints], qd[kMaxJoints], b[kMaxJoints], rhs[kMaxJoints], qdd[kMaxJoints];
   for (int i = 0; i < n; ++i) q[i] = x(i), qd[i] = x(n + i);
-  Frames fr;
-  frames_n<N>(q, fr);
+  JointFrames fr;
+  joint_frames_n<N>(q, fr);
   // Bias: C q' + g + f(q'); then M q'' = u − d − bias by Cholesky.
-  newton_euler_n<N>(fr, qd, nullptr, b);
+  joint_bias_n<N>(fr, qd, b);
   const double sine = dist_.sine ? std::sin(dist_.sine->omega * t + dist_.sine->phase) : 0.0;
   for (int i = 0; i < n; ++i) {
     const double d = dist_.sine ? d_const_(i) + d_amp_(i) * sine : d_const_(i);
     const double f = Fv_(i) * qd[i] + (qd[i] > 0 ? Fcp_(i) : qd[i] < 0 ? Fcn_(i) : 0.0);
     rhs[i] = u(i) - d - b[i] - f;
   }
-  mass_matrix_n<N>(fr, last_.L.data(), kMaxJoints);  // M's factor at q is kept, for input_response
+  joint_mass_matrix_n<N>(fr, last_.L.data(), kMaxJoints);  // M's factor at q is kept, for input_response
   cholesky_solve<N>(last_.L.data(), kMaxJoints, n, rhs, qdd, last_.inv);
   State out(2 * n);
   for (int i = 0; i < n; ++i) out(i) = qd[i], out(n + i) = qdd[i];
@@ -576,9 +738,9 @@ template <int N>
 void SerialArm::input_response(const State& x, const JVec& du, State& dk) const {
   const JVec q = x.head(n_);
   if (!last_.valid || !(last_.q.array() == q.array()).all()) {  // the factor is not at x: compute it
-    Frames fr;
-    frames(q, fr);
-    mass_matrix_n<0>(fr, last_.L.data(), kMaxJoints);
+    JointFrames fr;
+    joint_frames_n<0>(q.data(), fr);
+    joint_mass_matrix_n<0>(fr, last_.L.data(), kMaxJoints);
     double unused[kMaxJoints];
     cholesky_solve<0>(last_.L.data(), kMaxJoints, n_, du.data(), unused, last_.inv);
     last_.q = q;

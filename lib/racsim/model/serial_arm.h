@@ -197,6 +197,12 @@ class SerialArm {
 #endif
   template <int N> JVec inverse_dynamics_n(const JVec& q, const JVec& qd, const JVec& qdd) const;
   void update_inertias();
+  // The forward dynamics' kernels in the joint frames (J_i: link i's frame before P_i, z along the
+  // joint's axis; model/serial_arm.cpp): the poses J_{i−1} -> J_i, the bias C q' + g, and M.
+  struct JointFrames;
+  template <int N> void joint_frames_n(const double* q, JointFrames& f) const;
+  template <int N> void joint_bias_n(const JointFrames& f, const double* qd, double* tau) const;
+  template <int N> void joint_mass_matrix_n(const JointFrames& f, double* M, int ld) const;
 
   std::shared_ptr<const SerialDescription> d_;
   int n_;
@@ -210,6 +216,13 @@ class SerialArm {
   Eigen::Vector3d h_[kMaxJoints];
   Eigen::Matrix3d I_[kMaxJoints];
   JVec mass_;  // logged
+  // Per link, for the joint-frame kernels: J_{i−1} -> J_i's constant rotation C and offset c, C
+  // as Rx(β) (rx: cos β, sin β), the joint's kind and zero; the link's h and I about J_i's origin.
+  Eigen::Matrix3d jC_[kMaxJoints];
+  Eigen::Vector3d jc_[kMaxJoints], hJ_[kMaxJoints];
+  Eigen::Matrix3d IJ_[kMaxJoints];
+  bool jrx_[kMaxJoints] = {}, jprism_[kMaxJoints] = {};
+  double jcb_[kMaxJoints] = {}, jsb_[kMaxJoints] = {}, joff_[kMaxJoints] = {};
   // The Cholesky factor of M at the last configuration derivatives() saw (a cache: not thread-safe).
   struct Factor {
     JVec q;
