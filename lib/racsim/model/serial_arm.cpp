@@ -94,47 +94,50 @@ Matrix3d skew(const Vector3d& a) {
   accr = to_child(R, p, accr) + S * a + cross(velr, S * qd);
 }
 
-// x = M⁻¹ b with the factor cholesky_solve left in M and inv: L y = b, then L^T x = y.
+// x = M⁻¹ b with the factor ldl_solve left in M and inv: L y = b, z = D⁻¹ y, then L^T x = z.
 template <int N>
-[[gnu::always_inline]] inline void cholesky_substitute(const double* M, int ld, int n_runtime, const double* inv, const double* b, double* x) {
+[[gnu::always_inline]] inline void ldl_substitute(const double* M, int ld, int n_runtime, const double* inv, const double* b, double* x) {
   const int n = N > 0 ? N : n_runtime;
   auto at = [M, ld](int i, int j) { return M[i + j * ld]; };
   for (int i = 0; i < n; ++i) x[i] = b[i];
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < n; ++i)
     for (int k = 0; k < i; ++k) x[i] -= at(i, k) * x[k];
-    x[i] *= inv[i];
-  }
-  for (int i = n - 1; i >= 0; --i) {
+  for (int i = 0; i < n; ++i) x[i] *= inv[i];
+  for (int i = n - 1; i >= 0; --i)
     for (int k = i + 1; k < n; ++k) x[i] -= at(k, i) * x[k];
-    x[i] *= inv[i];
-  }
 }
 
 // x = M⁻¹ b for a symmetric positive definite M (column-major, leading dimension ld), by
-// Cholesky M = L L^T, L left in M's lower triangle and the inverses of its diagonal in inv (the
-// solves multiply by them: one division per joint, not one per entry). N: the joint count fixed
-// at compile time (the loops unrolled), or 0 for n. Not positive definite: x and inv are NaN.
+// M = L D L^T: the unit lower triangle L left below M's diagonal, the inverses of D in inv. No
+// square root, one division per joint: the factor's chain of dependent operations (each column
+// waits for the one before) is the solve's latency, and a square root was half of each link of it.
+// The upper triangle is overwritten (with L D). N: the joint count fixed at compile time (the
+// loops unrolled), or 0 for n. Not positive definite: x and inv are NaN.
 template <int N>
-[[gnu::always_inline]] inline void cholesky_solve(double* M, int ld, int n_runtime, const double* b, double* x, double* inv) {
+[[gnu::always_inline]] inline void ldl_solve(double* M, int ld, int n_runtime, const double* b, double* x, double* inv) {
   const int n = N > 0 ? N : n_runtime;
   auto at = [M, ld](int i, int j) -> double& { return M[i + j * ld]; };
-  for (int j = 0; j < n; ++j) {  // L in the lower triangle of M
+  double D[kMaxJoints];
+  for (int j = 0; j < n; ++j) {
     double d = at(j, j);
-    for (int k = 0; k < j; ++k) d -= at(j, k) * at(j, k);
+    for (int k = 0; k < j; ++k) {  // w_k = L(j, k) D_k, kept above the diagonal (row k, column j)
+      const double w = at(j, k) * D[k];
+      at(k, j) = w;
+      d -= at(j, k) * w;
+    }
     if (!(d > 0)) {  // not positive definite
       for (int i = 0; i < n; ++i) x[i] = inv[i] = std::numeric_limits<double>::quiet_NaN();
       return;
     }
-    const double l = std::sqrt(d);
-    at(j, j) = l;
-    inv[j] = 1.0 / l;
+    D[j] = d;
+    inv[j] = 1.0 / d;
     for (int i = j + 1; i < n; ++i) {
       double s = at(i, j);
-      for (int k = 0; k < j; ++k) s -= at(i, k) * at(j, k);
+      for (int k = 0; k < j; ++k) s -= at(i, k) * at(k, j);
       at(i, j) = s * inv[j];
     }
   }
-  cholesky_substitute<N>(M, ld, n, inv, b, x);
+  ldl_substitute<N>(M, ld, n, inv, b, x);
 }
 
 // f(std::integral_constant<int, N>) with the joint count N fixed at compile time for the arms
@@ -269,6 +272,25 @@ struct JointFramesData {
   const Vector3d fp = rot(f, i, x.f);
   return {add(rot(f, i, x.n), crossv(f.p[i], fp)), fp};
 }
+// S_{i−1}·F for F = to_parent(f, i, x), the one component of it the parent's joint takes (n_z
+// for a revolute joint, f_z for a prismatic one), by the same operations as to_parent's.
+[[gnu::always_inline]] inline double parent_component(const JointFramesData& f, int i, const Force& x, bool prismatic) {
+  const Vector3d& p = f.p[i];
+  if (f.rx[i]) {  // rot's rows as written there
+    const double y1f = f.s[i] * x.f(0) + f.c[i] * x.f(1);
+    const double fz = f.sb[i] * y1f + f.cb[i] * x.f(2);
+    if (prismatic) return fz;
+    const double fp0 = f.c[i] * x.f(0) - f.s[i] * x.f(1), fp1 = f.cb[i] * y1f - f.sb[i] * x.f(2);
+    const double y1n = f.s[i] * x.n(0) + f.c[i] * x.n(1);
+    return (f.sb[i] * y1n + f.cb[i] * x.n(2)) + (p(0) * fp1 - p(1) * fp0);
+  }
+  const Matrix3d& R = f.R[i];
+  if (prismatic) return R(2, 0) * x.f(0) + R(2, 1) * x.f(1) + R(2, 2) * x.f(2);
+  const double fp0 = R(0, 0) * x.f(0) + R(0, 1) * x.f(1) + R(0, 2) * x.f(2);
+  const double fp1 = R(1, 0) * x.f(0) + R(1, 1) * x.f(1) + R(1, 2) * x.f(2);
+  return (R(2, 0) * x.n(0) + R(2, 1) * x.n(1) + R(2, 2) * x.n(2)) + (p(0) * fp1 - p(1) * fp0);
+}
+
 // R A R^T for a symmetric A: where R = Rx(β) Rz(θ), Rz's turn of axes 0, 1 first, then Rx's of 1, 2.
 [[gnu::always_inline]] inline Matrix3d similar(const JointFramesData& f, int i, const Matrix3d& A) {
   if (!f.rx[i]) return f.R[i] * A * f.R[i].transpose();
@@ -525,9 +547,15 @@ template <int N>
     F[i] = inertia_times(m_[i], hJ_[i], IJ_[i], acc);
     F[i] += cross_star(vel, inertia_times(m_[i], hJ_[i], IJ_[i], vel));
   }
-  for (int i = n - 1; i >= 0; --i) {
+  for (int i = n - 1; i > 1; --i) {
     tau[i] = jprism_[i] ? F[i].f(2) : F[i].n(2);
-    if (i > 0) F[i - 1] += to_parent(f, i, F[i]);
+    F[i - 1] += to_parent(f, i, F[i]);
+  }
+  if (n > 1) {  // the base joint takes one component of its link's force
+    tau[1] = jprism_[1] ? F[1].f(2) : F[1].n(2);
+    tau[0] = (jprism_[0] ? F[0].f(2) : F[0].n(2)) + parent_component(f, 1, F[1], jprism_[0]);
+  } else {
+    tau[0] = jprism_[0] ? F[0].f(2) : F[0].n(2);
   }
 }
 
@@ -568,10 +596,11 @@ template <int N>
       F.n = Vector3d(h(1), -h(0), 0), F.f = Vector3d(0, 0, mc[i]);
       at(i, i) = mc[i] + armature_(i);
     }
-    for (int j = i - 1; j >= 0; --j) {
+    for (int j = i - 1; j > 0; --j) {
       F = to_parent(fr, j + 1, F);
       at(i, j) = at(j, i) = jprism_[j] ? F.f(2) : F.n(2);
     }
+    if (i > 0) at(i, 0) = at(0, i) = parent_component(fr, 1, F, jprism_[0]);  // the base joint's component alone
   }
 }
 
@@ -718,7 +747,7 @@ template <int N>
   for (int i = 0; i < n; ++i) q[i] = x(i), qd[i] = x(n + i);
   JointFrames fr;
   joint_frames_n<N>(q, fr);
-  // Bias: C q' + g + f(q'); then M q'' = u − d − bias by Cholesky.
+  // Bias: C q' + g + f(q'); then M q'' = u − d − bias by M = L D L^T.
   joint_bias_n<N>(fr, qd, b);
   const double sine = dist_.sine ? std::sin(dist_.sine->omega * t + dist_.sine->phase) : 0.0;
   for (int i = 0; i < n; ++i) {
@@ -727,7 +756,7 @@ template <int N>
     rhs[i] = u(i) - d - b[i] - f;
   }
   joint_mass_matrix_n<N>(fr, last_.L.data(), kMaxJoints);  // M's factor at q is kept, for input_response
-  cholesky_solve<N>(last_.L.data(), kMaxJoints, n, rhs, qdd, last_.inv);
+  ldl_solve<N>(last_.L.data(), kMaxJoints, n, rhs, qdd, last_.inv);
   State out(2 * n);
   for (int i = 0; i < n; ++i) out(i) = qd[i], out(n + i) = qdd[i];
   last_.q = x.head(n);
@@ -742,13 +771,13 @@ void SerialArm::input_response(const State& x, const JVec& du, State& dk) const 
     joint_frames_n<0>(q.data(), fr);
     joint_mass_matrix_n<0>(fr, last_.L.data(), kMaxJoints);
     double unused[kMaxJoints];
-    cholesky_solve<0>(last_.L.data(), kMaxJoints, n_, du.data(), unused, last_.inv);
+    ldl_solve<0>(last_.L.data(), kMaxJoints, n_, du.data(), unused, last_.inv);
     last_.q = q;
     last_.valid = true;
   }
-  // M⁻¹ du with the factor L (M = L L^T in the lower triangle).
+  // M⁻¹ du with the factor (M = L D L^T: L below the diagonal, D⁻¹ in inv).
   double y[kMaxJoints];
-  cholesky_substitute<0>(last_.L.data(), kMaxJoints, n_, last_.inv, du.data(), y);
+  ldl_substitute<0>(last_.L.data(), kMaxJoints, n_, last_.inv, du.data(), y);
   for (int i = 0; i < n_; ++i) dk(n_ + i) += y[i];
 }
 

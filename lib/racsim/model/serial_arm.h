@@ -22,8 +22,9 @@
 //     whose C is the Christoffel-consistent one (M' − 2C skew, C(q, x) y = C(q, y) x);
 //     with v = q', a = q'' it is the Newton–Euler inverse dynamics;
 //   - M(q) by the composite-rigid-body algorithm; the forward dynamics
-//     q'' = M⁻¹ (u − d − τ(q, q', q', 0)) by Cholesky (see docs/serial.md for why
-//     CRBA + Cholesky rather than ABA);
+//     q'' = M⁻¹ (u − d − τ(q, q', q', 0)) by M = L D Lᵀ, Cholesky's factorization without
+//     square roots (see docs/serial.md for why CRBA + Cholesky rather than ABA); its kernels
+//     work in the joint frames (the body frame before P_i, z along the joint's axis);
 //   - the regressor Y with τ = Y π over the standard parameters π: per link
 //     (m, m cx, m cy, m cz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz), the inertia about the
 //     body frame's origin in its axes; then per joint, for the drive terms the
@@ -223,11 +224,11 @@ class SerialArm {
   Eigen::Matrix3d IJ_[kMaxJoints];
   bool jrx_[kMaxJoints] = {}, jprism_[kMaxJoints] = {};
   double jcb_[kMaxJoints] = {}, jsb_[kMaxJoints] = {}, joff_[kMaxJoints] = {};
-  // The Cholesky factor of M at the last configuration derivatives() saw (a cache: not thread-safe).
+  // The factor M = L D L^T at the last configuration derivatives() saw (a cache: not thread-safe).
   struct Factor {
     JVec q;
     Eigen::Matrix<double, kMaxJoints, kMaxJoints> L;  // the leading n x n block
-    double inv[kMaxJoints] = {};                      // 1 / L(i, i)
+    double inv[kMaxJoints] = {};                      // 1 / D(i, i)
     bool valid = false;
   };
   mutable Factor last_;
