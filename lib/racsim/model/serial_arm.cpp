@@ -222,23 +222,51 @@ namespace {
   return {add(rot(f, i, x.n), crossv(f.p[i], fp)), fp};
 }
 
+// Rows and columns (0, 1) of a symmetric matrix turned by [[c, -s], [s, c]]; a02, a12: the third
+// column's (for another pair of axes, the entries named in that pair's order).
+[[gnu::always_inline]] inline void turn(double c, double s, double& a00, double& a01, double& a11, double& a02,
+                                        double& a12) {
+  const double b00 = c * c * a00 - 2 * c * s * a01 + s * s * a11, b11 = s * s * a00 + 2 * c * s * a01 + c * c * a11;
+  const double b01 = c * s * (a00 - a11) + (c * c - s * s) * a01;
+  const double b02 = c * a02 - s * a12, b12 = s * a02 + c * a12;
+  a00 = b00, a01 = b01, a11 = b11, a02 = b02, a12 = b12;
+}
+[[gnu::always_inline]] inline Matrix3d symmetric(double a00, double a01, double a02, double a11, double a12, double a22) {
+  Matrix3d B;
+  B << a00, a01, a02, a01, a11, a12, a02, a12, a22;
+  return B;
+}
+
+// The composite-rigid-body algorithm's step from link i to its parent, in either frames' form
+// (BodyFrames, JointFramesData: rot, similar and p of the pose of i in its parent): the subtree's
+// mass mc, first moment hc and inertia Icmp carried to the parent's frame and added to its own,
+// I' = R I R^T − m [p]×² − [p]×[Rh]× − [Rh]×[p]× with [a]×[b]× = b a^T − (a·b) 1.
+template <class Poses>
+[[gnu::always_inline]] inline void carry_composite(const Poses& fr, int i, double* mc, Vector3d* hc, Matrix3d* Icmp) {
+  const Vector3d& p = fr.p[i];
+  const Vector3d Rh = rot(fr, i, hc[i]);
+  const double m = mc[i];
+  const Matrix3d S = similar(fr, i, Icmp[i]);
+  const double k = m * (p(0) * p(0) + p(1) * p(1) + p(2) * p(2)) + 2 * (p(0) * Rh(0) + p(1) * Rh(1) + p(2) * Rh(2));
+  Matrix3d& parent = Icmp[i - 1];
+  for (int a = 0; a < 3; ++a)  // the six entries of a symmetric matrix, each once
+    for (int b = a; b < 3; ++b) {
+      const double v = S(a, b) - m * (p(a) * p(b)) - Rh(a) * p(b) - Rh(b) * p(a) + (a == b ? k : 0.0);
+      parent(a, b) += v;
+      if (a != b) parent(b, a) += v;
+    }
+  mc[i - 1] += m;
+  hc[i - 1] = Vector3d(hc[i - 1](0) + (Rh(0) + m * p(0)), hc[i - 1](1) + (Rh(1) + m * p(1)), hc[i - 1](2) + (Rh(2) + m * p(2)));
+}
+
 // R A R^T for a symmetric A (the composite inertia carried to the parent): a DH link's by its two
 // plane rotations, each on the two rows and columns it turns.
 [[gnu::always_inline]] inline Matrix3d similar(const BodyFrames& f, int i, const Matrix3d& A) {
   if (!f.dh[i]) return f.R[i] * A * f.R[i].transpose();
-  auto turn = [](double c, double s, double& a00, double& a01, double& a11, double& a02, double& a12) {
-    // rows/columns (0, 1) of a symmetric matrix turned by [[c, -s], [s, c]]; a02, a12: the third column's
-    const double b00 = c * c * a00 - 2 * c * s * a01 + s * s * a11, b11 = s * s * a00 + 2 * c * s * a01 + c * c * a11;
-    const double b01 = c * s * (a00 - a11) + (c * c - s * s) * a01;
-    const double b02 = c * a02 - s * a12, b12 = s * a02 + c * a12;
-    a00 = b00, a01 = b01, a11 = b11, a02 = b02, a12 = b12;
-  };
   double a00 = A(0, 0), a01 = A(0, 1), a02 = A(0, 2), a11 = A(1, 1), a12 = A(1, 2), a22 = A(2, 2);
   turn(f.ca[i], f.sa[i], a11, a12, a22, a01, a02);  // Rx(α): axes 1, 2 (the first column carried along)
   turn(f.c[i], f.s[i], a00, a01, a11, a02, a12);    // Rz(θ): axes 0, 1
-  Matrix3d B;
-  B << a00, a01, a02, a01, a11, a12, a02, a12, a22;
-  return B;
+  return symmetric(a00, a01, a02, a11, a12, a22);
 }
 
 // ---- The forward dynamics in joint frames -------------------------------------------------
@@ -294,18 +322,10 @@ struct JointFramesData {
 // R A R^T for a symmetric A: where R = Rx(β) Rz(θ), Rz's turn of axes 0, 1 first, then Rx's of 1, 2.
 [[gnu::always_inline]] inline Matrix3d similar(const JointFramesData& f, int i, const Matrix3d& A) {
   if (!f.rx[i]) return f.R[i] * A * f.R[i].transpose();
-  auto turn = [](double c, double s, double& a00, double& a01, double& a11, double& a02, double& a12) {
-    const double b00 = c * c * a00 - 2 * c * s * a01 + s * s * a11, b11 = s * s * a00 + 2 * c * s * a01 + c * c * a11;
-    const double b01 = c * s * (a00 - a11) + (c * c - s * s) * a01;
-    const double b02 = c * a02 - s * a12, b12 = s * a02 + c * a12;
-    a00 = b00, a01 = b01, a11 = b11, a02 = b02, a12 = b12;
-  };
   double a00 = A(0, 0), a01 = A(0, 1), a02 = A(0, 2), a11 = A(1, 1), a12 = A(1, 2), a22 = A(2, 2);
   turn(f.c[i], f.s[i], a00, a01, a11, a02, a12);     // Rz(θ): axes 0, 1
   turn(f.cb[i], f.sb[i], a11, a12, a22, a01, a02);   // Rx(β): axes 1, 2 (the first column carried along)
-  Matrix3d B;
-  B << a00, a01, a02, a01, a11, a12, a02, a12, a22;
-  return B;
+  return symmetric(a00, a01, a02, a11, a12, a22);
 }
 
 }  // namespace
@@ -569,22 +589,7 @@ template <int N>
   Vector3d hc[kMaxJoints];
   Matrix3d Icmp[kMaxJoints];
   for (int i = 0; i < n; ++i) mc[i] = m_[i], hc[i] = hJ_[i], Icmp[i] = IJ_[i];
-  for (int i = n - 1; i > 0; --i) {  // the subtree's inertia carried to the parent's joint frame, as mass_matrix_n
-    const Vector3d& p = fr.p[i];
-    const Vector3d Rh = rot(fr, i, hc[i]);
-    const double m = mc[i];
-    const Matrix3d S = similar(fr, i, Icmp[i]);
-    const double k = m * (p(0) * p(0) + p(1) * p(1) + p(2) * p(2)) + 2 * (p(0) * Rh(0) + p(1) * Rh(1) + p(2) * Rh(2));
-    Matrix3d& parent = Icmp[i - 1];
-    for (int a = 0; a < 3; ++a)
-      for (int b = a; b < 3; ++b) {
-        const double v = S(a, b) - m * (p(a) * p(b)) - Rh(a) * p(b) - Rh(b) * p(a) + (a == b ? k : 0.0);
-        parent(a, b) += v;
-        if (a != b) parent(b, a) += v;
-      }
-    mc[i - 1] += m;
-    hc[i - 1] = Vector3d(hc[i - 1](0) + (Rh(0) + m * p(0)), hc[i - 1](1) + (Rh(1) + m * p(1)), hc[i - 1](2) + (Rh(2) + m * p(2)));
-  }
+  for (int i = n - 1; i > 0; --i) carry_composite(fr, i, mc, hc, Icmp);  // the subtrees, tip to base
   for (int i = 0; i < n; ++i) {
     // The composite inertia times S_i: revolute (I e_z, −h × e_z), prismatic (h × e_z, m e_z).
     Force F;
@@ -668,24 +673,7 @@ template <int N>
   Vector3d hc[kMaxJoints];
   Matrix3d Icmp[kMaxJoints];
   for (int i = 0; i < n; ++i) mc[i] = m_[i], hc[i] = h_[i], Icmp[i] = I_[i];
-  for (int i = n - 1; i > 0; --i) {
-    // The subtree's inertia in the parent's frame: I' = R I R^T − m [p]×² − [p]×[Rh]× − [Rh]×[p]×,
-    // with [a]×[b]× = b a^T − (a·b) 1.
-    const Vector3d& p = fr.p[i];
-    const Vector3d Rh = rot(fr, i, hc[i]);
-    const double m = mc[i];
-    const Matrix3d S = similar(fr, i, Icmp[i]);
-    const double k = m * (p(0) * p(0) + p(1) * p(1) + p(2) * p(2)) + 2 * (p(0) * Rh(0) + p(1) * Rh(1) + p(2) * Rh(2));
-    Matrix3d& parent = Icmp[i - 1];
-    for (int a = 0; a < 3; ++a)  // the six entries of a symmetric matrix, each once
-      for (int b = a; b < 3; ++b) {
-        const double v = S(a, b) - m * (p(a) * p(b)) - Rh(a) * p(b) - Rh(b) * p(a) + (a == b ? k : 0.0);
-        parent(a, b) += v;
-        if (a != b) parent(b, a) += v;
-      }
-    mc[i - 1] += m;
-    hc[i - 1] = Vector3d(hc[i - 1](0) + (Rh(0) + m * p(0)), hc[i - 1](1) + (Rh(1) + m * p(1)), hc[i - 1](2) + (Rh(2) + m * p(2)));
-  }
+  for (int i = n - 1; i > 0; --i) carry_composite(fr, i, mc, hc, Icmp);  // the subtrees, tip to base
   for (int i = 0; i < n; ++i) {
     Force F = inertia_times(mc[i], hc[i], Icmp[i], twist_of(S_, i));
     at(i, i) = dot(twist_of(S_, i), F) + armature_(i);
