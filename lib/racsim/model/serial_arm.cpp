@@ -224,14 +224,14 @@ namespace {
 
 // Rows and columns (0, 1) of a symmetric matrix turned by [[c, -s], [s, c]]; a02, a12: the third
 // column's (for another pair of axes, the entries named in that pair's order).
-[[gnu::always_inline]] inline void turn(double c, double s, double& a00, double& a01, double& a11, double& a02,
+[[gnu::always_inline]] inline void turn_plane(double c, double s, double& a00, double& a01, double& a11, double& a02,
                                         double& a12) {
   const double b00 = c * c * a00 - 2 * c * s * a01 + s * s * a11, b11 = s * s * a00 + 2 * c * s * a01 + c * c * a11;
   const double b01 = c * s * (a00 - a11) + (c * c - s * s) * a01;
   const double b02 = c * a02 - s * a12, b12 = s * a02 + c * a12;
   a00 = b00, a01 = b01, a11 = b11, a02 = b02, a12 = b12;
 }
-[[gnu::always_inline]] inline Matrix3d symmetric(double a00, double a01, double a02, double a11, double a12, double a22) {
+[[gnu::always_inline]] inline Matrix3d symmetric_of(double a00, double a01, double a02, double a11, double a12, double a22) {
   Matrix3d B;
   B << a00, a01, a02, a01, a11, a12, a02, a12, a22;
   return B;
@@ -264,9 +264,9 @@ template <class Poses>
 [[gnu::always_inline]] inline Matrix3d similar(const BodyFrames& f, int i, const Matrix3d& A) {
   if (!f.dh[i]) return f.R[i] * A * f.R[i].transpose();
   double a00 = A(0, 0), a01 = A(0, 1), a02 = A(0, 2), a11 = A(1, 1), a12 = A(1, 2), a22 = A(2, 2);
-  turn(f.ca[i], f.sa[i], a11, a12, a22, a01, a02);  // Rx(α): axes 1, 2 (the first column carried along)
-  turn(f.c[i], f.s[i], a00, a01, a11, a02, a12);    // Rz(θ): axes 0, 1
-  return symmetric(a00, a01, a02, a11, a12, a22);
+  turn_plane(f.ca[i], f.sa[i], a11, a12, a22, a01, a02);  // Rx(α): axes 1, 2 (the first column carried along)
+  turn_plane(f.c[i], f.s[i], a00, a01, a11, a02, a12);    // Rz(θ): axes 0, 1
+  return symmetric_of(a00, a01, a02, a11, a12, a22);
 }
 
 // ---- The forward dynamics in joint frames -------------------------------------------------
@@ -323,9 +323,9 @@ struct JointFramesData {
 [[gnu::always_inline]] inline Matrix3d similar(const JointFramesData& f, int i, const Matrix3d& A) {
   if (!f.rx[i]) return f.R[i] * A * f.R[i].transpose();
   double a00 = A(0, 0), a01 = A(0, 1), a02 = A(0, 2), a11 = A(1, 1), a12 = A(1, 2), a22 = A(2, 2);
-  turn(f.c[i], f.s[i], a00, a01, a11, a02, a12);     // Rz(θ): axes 0, 1
-  turn(f.cb[i], f.sb[i], a11, a12, a22, a01, a02);   // Rx(β): axes 1, 2 (the first column carried along)
-  return symmetric(a00, a01, a02, a11, a12, a22);
+  turn_plane(f.c[i], f.s[i], a00, a01, a11, a02, a12);     // Rz(θ): axes 0, 1
+  turn_plane(f.cb[i], f.sb[i], a11, a12, a22, a01, a02);   // Rx(β): axes 1, 2 (the first column carried along)
+  return symmetric_of(a00, a01, a02, a11, a12, a22);
 }
 
 }  // namespace
