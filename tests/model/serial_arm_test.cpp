@@ -8,9 +8,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
+#include <string>
+#include <vector>
 
+#include "racsim/io/scenario_yaml.h"
 #include "racsim/model/rigid_arm.h"
 #include "racsim/model/serial_arm.h"
 #include "racsim/model/serial_description.h"
@@ -226,6 +230,97 @@ TEST_F(Puma, ForwardDynamicsInvertsTheInverseDynamics) {
     const SerialArm::State dx = arm_.derivatives(0, x, u);
     EXPECT_EQ(JVec(dx.head(6)), qd);
     EXPECT_LT(rel(arm_.inverse_dynamics(q, qd, dx.tail(6)), u), 1e-10);
+  }
+}
+
+// Arms of every kind of link: 1 to kMaxJoints standard-DH joints (the PUMA's rows, with its drives
+// at 6), the modified-DH and URDF PUMAs, and three general links (turned joint origins, a prismatic
+// joint, offset centres of mass and full inertia tensors, armatures).
+std::vector<std::shared_ptr<const SerialDescription>> every_kind_of_arm() {
+  std::vector<std::shared_ptr<const SerialDescription>> arms;
+  for (int n = 1; n <= kMaxJoints; ++n) {
+    PlantConfig c = puma560_dh();
+    const std::vector<double> extra_dh[] = {{0.1, 0.3, 0.7}, {0.05, 0.2, -1.1}};
+    while (static_cast<int>(c.dh.size()) < n) {
+      c.dh.push_back(extra_dh[c.dh.size() % 2]);
+      c.links.push_back(c.links[2]);
+    }
+    c.dh.resize(static_cast<std::size_t>(n)), c.links.resize(static_cast<std::size_t>(n));
+    if (n != 6) c.drives = DrivesConfig{};
+    arms.push_back(serial_description(c));
+  }
+  for (const char* f : {"puma560_akb_slotine_li.yaml", "puma560_urdf_slotine_li.yaml"})
+    arms.push_back(io::load_scenario_file(std::string(RACSIM_SOURCE_DIR "/scenarios/serial/") + f).plant.arm);
+  auto general = std::make_shared<SerialDescription>();
+  general->source = "three general links";
+  const Eigen::Matrix3d R1 = (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()) *
+                              Eigen::AngleAxisd(-0.4, Eigen::Vector3d(0.6, 0, 0.8))).toRotationMatrix();
+  const Eigen::Matrix3d R2 = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0, 0.6, 0.8)).toRotationMatrix();
+  for (int i = 0; i < 3; ++i) {
+    SerialLink l;
+    l.name = "l" + std::to_string(i);
+    l.prismatic = i == 1;
+    l.RA = i == 1 ? R2 : R1, l.pA = Eigen::Vector3d(0.1, -0.2 * i, 0.3);
+    l.RP = i == 1 ? R1 : R2.transpose(), l.pP = Eigen::Vector3d(0.05 * i, 0.15, -0.1);
+    l.offset = 0.2 * i, l.m = 1.5 + i, l.c = Eigen::Vector3d(0.02, -0.05 * i, 0.1);
+    l.Ic << 0.05, 0.004, -0.003, 0.004, 0.04, 0.002, -0.003, 0.002, 0.03;
+    l.Jm = 1e-4 * (i + 1), l.G = 20 + i;
+    general->links.push_back(l);
+  }
+  arms.push_back(general);
+  return arms;
+}
+
+TEST(SerialArms, ForwardDynamicsInvertsTheInverseDynamicsOnEveryKindOfLink) {
+  // derivatives() runs its own kernels (in the joints' frames); inverse_dynamics the body frames'.
+  std::mt19937 rng(29);
+  for (const auto& d : every_kind_of_arm()) {
+    const SerialArm arm(d);
+    const int n = arm.dof();
+    for (int trial = 0; trial < 50; ++trial) {
+      const JVec q = random_vec(rng, n, M_PI), qd = random_vec(rng, n, 2), u = random_vec(rng, n, 50);
+      SerialArm::State x(2 * n);
+      x << q, qd;
+      const SerialArm::State dx = arm.derivatives(0, x, u);
+      ASSERT_LT(rel(arm.inverse_dynamics(q, qd, dx.tail(n)), u), 1e-10) << d->source << ", " << n << " joints";
+      // The factor kept for input_response is M's: M⁻¹ du against M from the body frames' CRBA.
+      const JVec du = random_vec(rng, n, 5);
+      SerialArm::State dk = SerialArm::State::Zero(2 * n);
+      arm.input_response(x, du, dk);
+      ASSERT_LT(rel(JVec(arm.mass_matrix(q) * dk.tail(n)), du), 1e-10) << d->source;
+      // And the factor made afresh at a state derivatives() has not seen.
+      SerialArm::State y(2 * n);
+      y << random_vec(rng, n, M_PI), qd;
+      dk.setZero();
+      arm.input_response(y, du, dk);
+      ASSERT_LT(rel(JVec(arm.mass_matrix(y.head(n)) * dk.tail(n)), du), 1e-10) << d->source;
+    }
+  }
+}
+
+// The forward dynamics' AVX2 kernels (chosen at run time where the CPU has AVX2) give the bits of
+// the baseline x86-64 ones: the same operations in the same order, no fused multiply-add.
+TEST(SerialSimd, Avx2KernelsGiveTheBaselineBits) {
+  if (!SerialArm::avx2()) GTEST_SKIP() << "no AVX2 dispatch on this CPU or build";
+  const auto arms = every_kind_of_arm();
+  std::mt19937 rng(23);
+  for (const auto& d : arms) {
+    const SerialArm arm(d);
+    const int n = arm.dof();
+    for (int trial = 0; trial < 50; ++trial) {
+      SerialArm::State x(2 * n);
+      x << random_vec(rng, n, M_PI), random_vec(rng, n, 2);
+      const JVec u = random_vec(rng, n, 50);
+      SerialArm::set_avx2(false);
+      const SerialArm::State base = arm.derivatives(0.3, x, u);
+      SerialArm::set_avx2(true);
+      ASSERT_TRUE(SerialArm::avx2());
+      const SerialArm::State simd = arm.derivatives(0.3, x, u);
+      ASSERT_TRUE(base.allFinite());
+      for (int i = 0; i < 2 * n; ++i)
+        ASSERT_EQ(std::memcmp(&base(i), &simd(i), sizeof(double)), 0)
+            << d->source << ", " << n << " joints, entry " << i << ": " << base(i) << " vs " << simd(i);
+    }
   }
 }
 

@@ -22,8 +22,9 @@
 //     whose C is the Christoffel-consistent one (M' − 2C skew, C(q, x) y = C(q, y) x);
 //     with v = q', a = q'' it is the Newton–Euler inverse dynamics;
 //   - M(q) by the composite-rigid-body algorithm; the forward dynamics
-//     q'' = M⁻¹ (u − d − τ(q, q', q', 0)) by Cholesky (see docs/serial.md for why
-//     CRBA + Cholesky rather than ABA);
+//     q'' = M⁻¹ (u − d − τ(q, q', q', 0)) by M = L D Lᵀ, Cholesky's factorization without
+//     square roots (see docs/serial.md for why CRBA + Cholesky rather than ABA); its kernels
+//     work in the joint frames (the body frame before P_i, z along the joint's axis);
 //   - the regressor Y with τ = Y π over the standard parameters π: per link
 //     (m, m cx, m cy, m cz, Ixx, Ixy, Ixz, Iyy, Iyz, Izz), the inertia about the
 //     body frame's origin in its axes; then per joint, for the drive terms the
@@ -113,6 +114,13 @@ class SerialArm {
 
   /// State derivative under the held input u.
   State derivatives(double t, const State& x, const JVec& u) const;
+  /// Whether derivatives() runs its kernels compiled for AVX2, chosen at run time where the CPU
+  /// has it; they give the same bits as the baseline x86-64 ones (no fused multiply-add, the same
+  /// order of operations). set_avx2(false) makes every arm use the baseline ones (tests and
+  /// benchmarks compare the two; process-wide, set it before runs start); set_avx2(true) turns
+  /// them back on where the CPU has AVX2.
+  static bool avx2();
+  static void set_avx2(bool on);
   /// The derivative is affine in u: dk += (0, M(q)⁻¹ du), the change of f(t, x, u) for an input
   /// change du (with the factor of M kept from the last derivatives() at this x).
   static constexpr bool kInputAffine = true;
@@ -210,8 +218,19 @@ class SerialArm {
   // The tool at x: its Jacobian (model/kinematics.h's Jacobian), pose and velocity J_v q'.
   void tool_motion(const State& x, Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxJoints>& J, Pose& pose,
                    Eigen::Vector3d& v) const;
+  template <int N> State derivatives_body(double t, const State& x, const JVec& u) const;
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX2__)
+  // derivatives_body compiled for AVX2 (dispatched at run time; model/serial_arm.cpp).
+  template <int N> [[gnu::target("avx2")]] State derivatives_avx2_n(double t, const State& x, const JVec& u) const;
+#endif
   template <int N> JVec inverse_dynamics_n(const JVec& q, const JVec& qd, const JVec& qdd) const;
   void update_inertias();
+  // The forward dynamics' kernels in the joint frames (J_i: link i's frame before P_i, z along the
+  // joint's axis; model/serial_arm.cpp): the poses J_{i−1} -> J_i, the bias C q' + g, and M.
+  struct JointFrames;
+  template <int N> void joint_frames_n(const double* q, JointFrames& f) const;
+  template <int N> void joint_bias_n(const JointFrames& f, const double* qd, double* tau) const;
+  template <int N> void joint_mass_matrix_n(const JointFrames& f, double* M, int ld) const;
 
   std::shared_ptr<const SerialDescription> d_;
   int n_;
@@ -225,11 +244,18 @@ class SerialArm {
   Eigen::Vector3d h_[kMaxJoints];
   Eigen::Matrix3d I_[kMaxJoints];
   JVec mass_;  // logged
-  // The Cholesky factor of M at the last configuration derivatives() saw (a cache: not thread-safe).
+  // Per link, for the joint-frame kernels: J_{i−1} -> J_i's constant rotation C and offset c, C
+  // as Rx(β) (rx: cos β, sin β), the joint's kind and zero; the link's h and I about J_i's origin.
+  Eigen::Matrix3d jC_[kMaxJoints];
+  Eigen::Vector3d jc_[kMaxJoints], hJ_[kMaxJoints];
+  Eigen::Matrix3d IJ_[kMaxJoints];
+  bool jrx_[kMaxJoints] = {}, jprism_[kMaxJoints] = {};
+  double jcb_[kMaxJoints] = {}, jsb_[kMaxJoints] = {}, joff_[kMaxJoints] = {};
+  // The factor M = L D L^T at the last configuration derivatives() saw (a cache: not thread-safe).
   struct Factor {
     JVec q;
     Eigen::Matrix<double, kMaxJoints, kMaxJoints> L;  // the leading n x n block
-    double inv[kMaxJoints] = {};                      // 1 / L(i, i)
+    double inv[kMaxJoints] = {};                      // 1 / D(i, i)
     bool valid = false;
   };
   mutable Factor last_;
