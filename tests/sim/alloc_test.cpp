@@ -148,16 +148,19 @@ TEST(Allocation, SerialArmStepLoopsDoNotTouchTheHeapForAnyJointCount) {
 }
 
 TEST(Allocation, TaskSpaceLawsDoNotTouchTheHeap) {
-  // Impedance control of the PUMA's tool: the task-space signals (the tool's J and pose at the
-  // measured q, the reference's tool frame) at every sample, and the Jᵀ map.
-  io::LoadOptions o;
-  o.sets = {"duration=2", "noise={q: 5e-4, qd: 5e-4}"};
-  const Scenario s = io::load_scenario_file(RACSIM_SOURCE_DIR "/scenarios/contact/puma560_impedance_free.yaml", o);
-  CountingSink sink;
-  const RunResult r = simulate(s, &sink);
-  ASSERT_EQ(r.status, Status::completed) << r.reason;
-  EXPECT_GT(sink.at_begin, 0);
-  EXPECT_EQ(sink.at_end - sink.at_begin, 0) << "allocations inside the task-space step loop";
+  // Impedance control of the PUMA's tool, and hybrid control pressing it on a table (the task
+  // trajectory's IK, the task-space signals at every sample, the phases' selections, the force
+  // block on the F/T sensor's wrench, the Jᵀ map; the touch is at 2.04 s).
+  for (const char* file : {"puma560_impedance_free.yaml", "puma560_hybrid_press_circle.yaml"}) {
+    io::LoadOptions o;
+    o.sets = {"duration=2.5", "noise={q: 5e-4, qd: 5e-4}"};
+    const Scenario s = io::load_scenario_file(std::string(RACSIM_SOURCE_DIR "/scenarios/contact/") + file, o);
+    CountingSink sink;
+    const RunResult r = simulate(s, &sink);
+    ASSERT_EQ(r.status, Status::completed) << file << ": " << r.reason;
+    EXPECT_GT(sink.at_begin, 0);
+    EXPECT_EQ(sink.at_end - sink.at_begin, 0) << file << ": allocations inside the task-space step loop";
+  }
 }
 
 TEST(Allocation, AContactRunWithItsSensorDoesNotTouchTheHeap) {

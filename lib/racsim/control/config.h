@@ -259,6 +259,17 @@ struct FlexibilityConfig {
   }
 };
 
+/// A selection's checks at key `motion`: 6 entries, each 0 (force) or 1 (motion), so that
+/// S = R diag(motion) Rᵀ is an orthogonal projection.
+template <class A>
+void check_selection(A& a, const std::vector<double>& motion) {
+  a.check(motion.size() == 6, "motion", "expected 6 values, one per direction (x, y, z, rx, ry, rz)");
+  for (std::size_t i = 0; i < motion.size(); ++i)
+    a.check(motion[i] == 0.0 || motion[i] == 1.0, "motion." + std::to_string(i),
+            "expected 0 (a force direction) or 1 (a motion direction), found " + format_number(motion[i]) +
+                ": the selection S = R diag(motion) R^T must be an orthogonal projection (S^2 = S)");
+}
+
 /// From time t on, the selection `motion` (a phase of a task: approach, press, lift-off).
 struct TaskPhaseConfig {
   double t = 0;  ///< s
@@ -267,11 +278,7 @@ struct TaskPhaseConfig {
   void visit(A& a) {
     a("t", t, Spec::nonnegative("s"));
     a("motion", motion, Spec::any("1"));
-    a.check(motion.size() == 6, "motion", "expected 6 values, one per direction (x, y, z, rx, ry, rz)");
-    for (std::size_t i = 0; i < motion.size(); ++i)
-      a.check(motion[i] == 0.0 || motion[i] == 1.0, "motion." + std::to_string(i),
-              "expected 0 (a force direction) or 1 (a motion direction), found " + format_number(motion[i]) +
-                  ": the selection S = R diag(motion) R^T must be an orthogonal projection (S^2 = S)");
+    check_selection(a, motion);
   }
 };
 
@@ -297,11 +304,7 @@ struct TaskSpaceConfig {
       a.check(phases[i].t > phases[i - 1].t, "phases." + std::to_string(i) + ".t",
               "expected the phases in time order (after " + format_number(phases[i - 1].t) + " s)");
     a.check(rpy.size() == 3, "rpy", "expected 3 values (roll, pitch, yaw)");
-    a.check(motion.size() == 6, "motion", "expected 6 values, one per direction (x, y, z, rx, ry, rz)");
-    for (std::size_t i = 0; i < motion.size(); ++i)
-      a.check(motion[i] == 0.0 || motion[i] == 1.0, "motion." + std::to_string(i),
-              "expected 0 (a force direction) or 1 (a motion direction), found " + format_number(motion[i]) +
-                  ": the selection S = R diag(motion) R^T must be an orthogonal projection (S^2 = S)");
+    check_selection(a, motion);
   }
 };
 
