@@ -598,6 +598,19 @@ yaml_case("task-segment-discontinuous", ARM2.replace("@", TOOL2) + SEG.replace("
           r"^racsim: error: s\.yaml:\d+:\d+: task_trajectory\.segments\.1\.from: ")
 yaml_case("task-components-too-few", ARM2.replace("@", TOOL2) + SEG.replace("@", "[0.6, 0, 0.3]").replace("[x, z]", "[x]"),
           "1 task components (x) for an arm of 2 joints", r"^racsim: error: s\.yaml:\d+:\d+: task_trajectory\.components: ")
+# The task-space laws (issue 23, item 4; docs/force_control.md): a selection that is not a
+# projection, a force loop without a sensor to read, a task-space law without a tool.
+HYBRID = TWO.replace("@", "{link: hand, xyz: [0.1, 0, 0]}") + PLANE.replace("@", "{point: [0, 0, -0.1], K_e: 1e5}")
+yaml_case("hybrid-selection-not-a-projection", HYBRID + "ft_sensor: {period: 0.001}\n"
+          "controller: {scheme: hybrid, task_space: {motion: [1, 1, 0.5, 1, 1, 1]}, task_motion: {Kp: 1, Kd: 1}, force: {Ki: 1}}\n",
+          "found 0.5: the selection S = R diag(motion) R^T must be an orthogonal projection",
+          r"^racsim: error: s\.yaml:\d+:\d+: controller\.task_space\.motion\.2: ")
+yaml_case("hybrid-force-without-sensor", HYBRID +
+          "controller: {scheme: hybrid, task_space: {motion: [1, 1, 0, 1, 1, 1]}, task_motion: {Kp: 1, Kd: 1}, force: {Ki: 1}}\n",
+          "reads a force/torque sensor: it needs an ft_sensor and an environment", r"^racsim: error: s\.yaml:\d+:\d+: ft_sensor: ")
+yaml_case("impedance-without-tool", TWO.replace(", tool: @", "").replace("tool: @", "") +
+          "controller: {scheme: impedance, impedance: {K: 1000, D: 50}}\n",
+          "they need plant type serial with a plant.tool", r"^racsim: error: s\.yaml:\d+:\d+: plant: ")
 
 out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(HERE, "cases.jsonl")
 with open(out, "w", encoding="utf-8") as f:
