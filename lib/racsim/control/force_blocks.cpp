@@ -81,7 +81,9 @@ const JVec& ForceBlock::update(const Signals& s) {
   for (int i = 0; i < 6; ++i) {
     const double force_dir = 1.0 - sel(i);
     e_(i) = force_dir * (Fd_(i) - Fa(i));
-    I_(i) = std::clamp(I_(i) + half_T_ * (e_(i) + e_prev_(i)), -windup_(i), windup_(i));
+    // A motion direction's integral and memory are 0 (so it starts from rest when the direction
+    // turns to force, and a perturbation of it, which nothing would read, does not linger).
+    I_(i) = force_dir * std::clamp(I_(i) + half_T_ * (e_(i) + e_prev_(i)), -windup_(i), windup_(i));
     e_prev_(i) = e_(i);
     F(i) = force_dir * (Fd_(i) + scale * (Kf_(i) * e_(i) + Ki_(i) * I_(i)) - Kd_(i) * v(i));
   }
