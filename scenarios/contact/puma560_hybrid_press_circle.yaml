@@ -13,9 +13,10 @@
 # motion control, whose reference 1 mm above the surface lifts the tool off; a quintic back up.
 # F/T sensor at 1 ms, no delay, 0.2 N noise, 100 Hz low-pass, in the tool's axes.
 #
-# Gains. Along z the arm is ~10 kg with the force block's Kd = 400 N*s/m of active damping; at
-# T = 1 ms and one sample of delay the closed form (analysis/force_loop.h, Kf = 0) puts the integral
-# loop's critical gain near 40 1/s on this table. The PUMA's joint friction is as large as the press
+# Gains. Taking the arm as 10 kg along z (an assumption, not computed) with the force block's
+# Kd = 400 N*s/m of active damping, the closed form (analysis/force_loop.h, Kf = 0: m = 10, b = 400,
+# K_e = 1e5, B_e = 100, T = 1 ms, one sample of delay) puts the integral loop's critical gain at
+# 48.7 1/s on this table. The PUMA's joint friction is as large as the press
 # (|G| Tc at joints 2 and 3: ~35 N at the tool, flipping sign when a joint reverses on the circle):
 # with Ki = 10 alone the tool leaves the table twice on the circle; Kf = 2 (three times the force
 # error's share of the command) and Ki = 20 keep it on.

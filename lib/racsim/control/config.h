@@ -270,6 +270,17 @@ void check_selection(A& a, const std::vector<double>& motion) {
                 ": the selection S = R diag(motion) R^T must be an orthogonal projection (S^2 = S)");
 }
 
+/// A per-direction gain at key `key`: unset (when `optional`), a scalar, or 6 values.
+template <class A>
+void check_six(A& a, const char* key, const Diag& d, bool optional = false) {
+  a.check((optional && d.empty()) || d.fits(6), key, "expected a scalar or 6 values (x, y, z, rx, ry, rz)");
+}
+/// A wrench at key `key`: 6 values.
+template <class A>
+void check_wrench(A& a, const char* key, const std::vector<double>& w) {
+  a.check(w.size() == 6, key, "expected 6 values (fx, fy, fz, nx, ny, nz)");
+}
+
 /// From time t on, the selection `motion` (a phase of a task: approach, press, lift-off).
 struct TaskPhaseConfig {
   double t = 0;  ///< s
@@ -320,8 +331,8 @@ struct TaskMotionConfig {
     a("Kp", Kp, Spec::nonnegative("N/m, N*m/rad"));
     a("Kd", Kd, Spec::nonnegative("N*s/m, N*m*s/rad"));
     a.check(!Kp.empty() && !Kd.empty(), Kp.empty() ? "Kp" : "Kd", "required: Kp and Kd (no thesis values)");
-    a.check(Kp.fits(6), "Kp", "expected a scalar or 6 values (x, y, z, rx, ry, rz)");
-    a.check(Kd.fits(6), "Kd", "expected a scalar or 6 values (x, y, z, rx, ry, rz)");
+    check_six(a, "Kp", Kp);
+    check_six(a, "Kd", Kd);
   }
 };
 
@@ -366,10 +377,10 @@ struct ForceConfig {
     a("Kd", Kd, Spec::nonnegative("N*s/m, N*m*s/rad"));
     a("windup", windup, Spec::positive("N*s, N*m*s").inf_allowed());
     a("stiffness", stiffness);
-    a.check(F_d.size() == 6, "F_d", "expected 6 values (fx, fy, fz, nx, ny, nz)");
+    check_wrench(a, "F_d", F_d);
     a.check(!Ki.empty(), "Ki", "required: the force loop's integral gain (0 for none)");
     for (const auto& [k, d] : {std::pair<const char*, const Diag*>{"Kf", &Kf}, {"Ki", &Ki}, {"Kd", &Kd}, {"windup", &windup}})
-      a.check(d->empty() || d->fits(6), k, "expected a scalar or 6 values (x, y, z, rx, ry, rz)");
+      check_six(a, k, *d, true);
   }
 };
 
@@ -386,9 +397,9 @@ struct ImpedanceConfig {
     a("D", D, Spec::nonnegative("N*s/m, N*m*s/rad"));
     a("F_d", F_d, Spec::any("N, N*m"));
     a.check(!K.empty() && !D.empty(), K.empty() ? "K" : "D", "required: K and D");
-    a.check(K.fits(6), "K", "expected a scalar or 6 values (x, y, z, rx, ry, rz)");
-    a.check(D.fits(6), "D", "expected a scalar or 6 values (x, y, z, rx, ry, rz)");
-    a.check(F_d.size() == 6, "F_d", "expected 6 values (fx, fy, fz, nx, ny, nz)");
+    check_six(a, "K", K);
+    check_six(a, "D", D);
+    check_wrench(a, "F_d", F_d);
   }
 };
 
@@ -412,8 +423,8 @@ struct AdmittanceConfig {
     a.check(!D.empty(), "D", "required: the admittance's damping (> 0)");
     a.check(!K1.empty(), "K1", "required: the joint position loop's gain");
     for (const auto& [k, d] : {std::pair<const char*, const Diag*>{"M", &M}, {"D", &D}, {"K", &K}})
-      a.check(d->empty() || d->fits(6), k, "expected a scalar or 6 values (x, y, z, rx, ry, rz)");
-    a.check(F_d.size() == 6, "F_d", "expected 6 values (fx, fy, fz, nx, ny, nz)");
+      check_six(a, k, *d, true);
+    check_wrench(a, "F_d", F_d);
   }
 };
 

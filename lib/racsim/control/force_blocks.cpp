@@ -206,18 +206,12 @@ const JVec& AdmittanceBlock::update(const Signals& s) {
   e_ = Fd_ + Rb_.transpose() * ts.wrench;  // F_d − F_a, F_a = −R̄ᵀ w
   dx_ = x_.update(e_);
   const Vec6& dv = v_.update(e_);
-  // Δq, Δq' by damped least squares on (J Jᵀ + λ² I), 6 x 6 whatever n.
-  const auto& J = ts.J;
-  Mat6 A = J * J.transpose();
-  A.diagonal().array() += 1e-8;
-  const Eigen::LDLT<Mat6> ldlt(A);
-  const Vec6 wx = ldlt.solve(Rb_ * dx_), wv = ldlt.solve(Rb_ * Vec6(dv));
-  const auto n = J.cols();
+  // Δq, Δq' by damped least squares (task_space.h), whatever n.
+  const DampedPseudoInverse pinv(ts.J);
+  const JVec dq = pinv.apply(Rb_ * dx_), dqd = pinv.apply(Rb_ * Vec6(dv));
+  const auto n = ts.J.cols();
   out_.resize(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double dq = J.col(i).dot(wx), dqd = J.col(i).dot(wv);
-    out_(i) = K1_(i) * (s.y(i) + dqd + lambda_(i) * dq);
-  }
+  for (Eigen::Index i = 0; i < n; ++i) out_(i) = K1_(i) * (s.y(i) + dqd(i) + lambda_(i) * dq(i));
   return out_;
 }
 

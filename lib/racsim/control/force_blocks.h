@@ -40,12 +40,7 @@ class TaskFrameBlock : public Block {
 
  protected:
   /// The selection at the sample instant t.
-  const Vec6& motion_at(double t) const {
-    const Vec6* s = &s_;
-    for (const auto& [ti, si] : phases_)
-      if (t >= ti - 1e-9 * std::max(1.0, ti)) s = &si;
-    return *s;
-  }
+  const Vec6& motion_at(double t) const { return selection_at(phases_, s_, t); }
   /// The task signals of s, which this block needs (std::logic_error when the run gave none).
   const TaskSignals& task_of(const Signals& s, bool wrench) const;
   /// u = Jᵀ R̄ F for the task-frame wrench F (into out_, n joints).

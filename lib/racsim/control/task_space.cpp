@@ -23,13 +23,19 @@ bool is_orthogonal_projection(const Mat6& P, double tol) {
   return (P * P - P).cwiseAbs().maxCoeff() <= tol && (P - P.transpose()).cwiseAbs().maxCoeff() <= tol;
 }
 
-JMat motion_projection(const model::Jacobian& J, const Mat6& S) {
+DampedPseudoInverse::DampedPseudoInverse(const model::Jacobian& J) : J_(J) {
   Mat6 A = J * J.transpose();
   A.diagonal().array() += 1e-8;
-  const Eigen::LDLT<Mat6> ldlt(A);
-  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxJoints> SJ = S * J;
-  SJ = ldlt.solve(SJ);
-  return J.transpose() * SJ;
+  ldlt_.compute(A);
+}
+
+JMat motion_projection(const model::Jacobian& J, const Mat6& S) {
+  // P = Jᵀ (J Jᵀ + λ² I)⁻¹ S J, column by column of S J.
+  const DampedPseudoInverse pinv(J);
+  const Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxJoints> SJ = S * J;
+  JMat P(J.cols(), J.cols());
+  for (Eigen::Index j = 0; j < J.cols(); ++j) P.col(j) = pinv.apply(SJ.col(j));
+  return P;
 }
 
 Eigen::Vector3d orientation_error(const Eigen::Matrix3d& R_r, const Eigen::Matrix3d& R) {

@@ -12,7 +12,9 @@
 // for a force direction; the force directions' selection is I − S. Both are orthogonal projections
 // (S² = S = Sᵀ) that sum to I and annihilate each other.
 
-#include <array>
+#include <algorithm>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -31,6 +33,29 @@ Mat6 task_gain(const Eigen::Matrix3d& R_t, const Vec6& k);
 inline Mat6 selection(const Eigen::Matrix3d& R_t, const Vec6& s) { return task_gain(R_t, s); }
 /// True when P is an orthogonal projection: ‖P² − P‖ and ‖P − Pᵀ‖ (max norm) within tol.
 bool is_orthogonal_projection(const Mat6& P, double tol = 1e-12);
+
+/// Damped least squares on J (6 x n, any n): J⁺ w = Jᵀ (J Jᵀ + λ² I)⁻¹ w with λ = 1e-4, defined at
+/// singularities and for n < 6. Factor once per J, then apply to several w.
+class DampedPseudoInverse {
+ public:
+  explicit DampedPseudoInverse(const model::Jacobian& J);
+  /// J⁺ w (n entries).
+  JVec apply(const Vec6& w) const { return J_.transpose() * ldlt_.solve(w); }
+
+ private:
+  const model::Jacobian& J_;
+  Eigen::LDLT<Mat6> ldlt_;
+};
+
+/// The selection of time t among phases (t_i, selection_i) in time order, `first` before them: the
+/// last phase begun by t (a sample at t_i is in phase i, to the round-off of t = n h).
+template <class S>
+const S& selection_at(const std::vector<std::pair<double, S>>& phases, const S& first, double t) {
+  const S* s = &first;
+  for (const auto& [ti, si] : phases)
+    if (t >= ti - 1e-9 * std::max(1.0, ti)) s = &si;
+  return *s;
+}
 
 /// The joint-space projection onto the motion directions, P = J⁺ S J (n x n), J⁺ = Jᵀ (J Jᵀ + λ² I)⁻¹
 /// with λ = 1e-4 (damped least squares: defined for any n and at singularities). For an invertible

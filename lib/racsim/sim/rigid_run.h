@@ -269,10 +269,8 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   /// The joint signals of the motion directions (controller.task_space.project): e, e' and r'' by
   /// P = J⁺ S J (control/task_space.h), then y, σ', σ'' from them.
   void project_signals() {
-    const control::Mat6* S = &S_;  // the phase of the sample (controller.task_space.phases)
-    for (const auto& [ti, Si] : S_phases_)
-      if (sig_.t >= ti - 1e-9 * std::max(1.0, ti)) S = &Si;
-    P_ = control::motion_projection(task_.J, *S);
+    // The selection of the sample's phase (controller.task_space.phases).
+    P_ = control::motion_projection(task_.J, control::selection_at(S_phases_, S_, sig_.t));
     sig_.e = P_ * sig_.e;
     sig_.ed = P_ * sig_.ed;
     a_.noalias() = P_ * rdd_;
