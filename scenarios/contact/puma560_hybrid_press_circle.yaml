@@ -24,7 +24,8 @@
 # press at 20 N within 1 N (the integral removes the friction's offset; racsim: 20.17 N); no contact
 # loss from 2.5 s to the lift-off, which is the run's one loss, at 5.03 s. racsim also finds: the
 # force error 4.3 N RMS and 14 N at most on [2.5, 5) s, the tool within 8.3 mm of its x-y path (the
-# circle's speed jump at 3 s, then the friction), max |u| = (54, 47, 16, 7.3, 4.7, 1.9) N*m.
+# circle's speed jump at 3 s, then the friction), max |u| = (54, 47, 16, 7.3, 4.7, 1.9) N*m
+# (scripts/contact_stats.py out.h5 --target 20 --window 2.5 5 --static 2.5 3 --impact 2 2.5).
 name: puma560_hybrid_press_circle
 description: PUMA 560, hybrid position/force control, 20 N press and a 0.1 m circle at 0.2 m/s on a table (K_e = 1e5 N/m)
 duration: 8
