@@ -65,7 +65,7 @@ int cmd_bound(const std::vector<std::string>& args) {
   std::string predict;
   bool predict_only = false;
   analysis::AnalyzeOptions predict_opt;
-  double u_max = NAN, u_ratio = NAN, du_max = NAN, hf_max = NAN, hf_ratio = NAN;
+  double u_max = NAN, u_ratio = NAN, du_max = NAN, hf_max = NAN, hf_ratio = NAN, losses_max = NAN;
   po::options_description onset("onset of instability (docs/analysis.md)");
   onset.add_options()("u-max", po::value(&u_max), "a run whose max |u_i| exceeds this (N*m) counts as unbounded")(
       "du-max", po::value(&du_max),
@@ -78,7 +78,10 @@ int cmd_bound(const std::vector<std::string>& args) {
       "a run whose input's high-frequency power (the metric hf_u: the power of u's change between instants, "
       "(N*m)^2/s, its largest joint) exceeds this counts as unbounded")(
       "hf-ratio", po::value(&hf_ratio),
-      "a run whose hf_u exceeds this many times that of the point's run at --lo (the stable end) counts as unbounded");
+      "a run whose hf_u exceeds this many times that of the point's run at --lo (the stable end) counts as unbounded")(
+      "losses-max", po::value(&losses_max),
+      "a run whose tool loses contact more than this many times (the metric contact_losses; a plant with an "
+      "environment) counts as unbounded: a force loop's onset of bouncing");
   desc.add(onset);
   po::options_description pred("predicted critical values (docs/analysis.md)");
   pred.add_options()("predict", po::value(&predict)->implicit_value("lyapunov"),
@@ -137,6 +140,13 @@ int cmd_bound(const std::vector<std::string>& args) {
                        format_number(value));
     if (b.probability) throw InputError(std::string("bound: ") + flag + " does not go with --seeds (yet)");
     *target = value;
+  }
+  if (!std::isnan(losses_max)) {
+    if (!(losses_max >= 0 && std::isfinite(losses_max)))
+      throw InputError("bound: --losses-max must be a finite number >= 0, found " + format_number(losses_max));
+    if (!sweep::scenario_of(b.sweep, 0).environment)
+      throw InputError("bound: --losses-max counts contact losses: the scenario has no environment to touch");
+    b.losses_max = losses_max;
   }
   // --du-max acts on the measured runs only (a limit would stop the analysis's nominal run).
   sweep::BoundSpec measured = b;

@@ -248,6 +248,9 @@ int cmd_run(const std::vector<std::string>& args) {
               << (s.integrator.method == "rk4" ? std::string("n/a (rk4)") : "<= " + format_short(m.max_integrator_error, 2))
               << (r.substeps > r.steps ? " (" + std::to_string(r.substeps) + " sub-steps)" : std::string())
               << (m.saturated > 0 ? "  input clipped " + format_short(100 * m.saturated, 2) + " % of the time" : std::string())
+              << (m.contact ? "  contact: peak " + format_short(m.impact_peak, 4) + " N, force error RMS " +
+                                  format_short(m.force_error_rms, 3) + " N, " + format_number(m.contact_losses) + " losses"
+                            : std::string())
               << "  -> wrote " << out << "\n";
     // The step is too coarse when its local error is not small against the
     // errors under study (1e-3 of the smallest max |e|, and at least 1e-8).

@@ -136,6 +136,11 @@ TEST(Linearization, TheStateVectorIsTheWholeStateOnEveryPlantKind) {
   expect_state_is_complete(load(path("scenarios/analysis/msd_pd_delay.yaml")), 1.0);
   expect_state_is_complete(load(path("scenarios/serial/puma560_slotine_li.yaml"), {"duration=0.5"}), 0.2);
   expect_state_is_complete(load(path("scenarios/serial/two_link_flexible.yaml"), {"duration=0.5"}), 0.2);
+  // The F/T sensor's filter, delay line and held delivery, at a period of its own (4 ms, twice the
+  // controller's: the loop's hyperperiod is its).
+  expect_state_is_complete(load(path("scenarios/contact/slider_force_loop.yaml"),
+                                {"ft_sensor={period: 0.004, delay_samples: 1, cutoff: 40}", "duration=0.5"}),
+                           0.2);
 }
 
 TEST(Linearization, SecondOrderOnEveryPlantKind) {

@@ -1,22 +1,26 @@
 // The force loop's critical integral gain (analysis/force_loop.h) against an independent
 // computation: the sampled-data closed loop written as one linear map of its whole state (the
-// plant's x, x', the integral, the last error, the delay line), with the plant's e^{AT} and its
+// plant's x, x', the integral, the last error, the sensor filter, the delay line), with the plant's e^{AT} and its
 // held-input response integrated by RK4 in fine steps rather than from the closed form, and the
 // map's spectral radius below 1 just under the critical gain and above 1 just over it. Also: the
 // continuous-time limit (T → 0 without delay) tends to the Routh bound, and G(1) is the DC gain 1.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include <Eigen/Dense>
 
+#include "racsim/analysis/analyze.h"
 #include "racsim/analysis/force_loop.h"
+#include "racsim/io/scenario_yaml.h"
 
 namespace racsim::analysis {
 namespace {
 
 // The loop's map over one period, for the integral gain Ki (state z = [x, x', I_{k-1}, e_{k-1},
-// v_{k-1} .. v_{k-d}], v the controller's output, F_d = 0 for the perturbation).
+// y_{k-1}, F_{k-1}, v_{k-1} .. v_{k-d}], v the controller's output, y the sensor's filtered reading,
+// F_d = 0 for the perturbation). The filter is the recursion of sim/ft_sensor.h written out.
 Eigen::MatrixXd closed_loop_map(const ForceLoop& f, double Ki) {
   // Φ, Γ of the plant by RK4 on x' = A x + B u over T in 2000 steps (u = 0 for Φ's columns, 1 for Γ).
   const double c = f.b + f.B_e;
@@ -34,21 +38,26 @@ Eigen::MatrixXd closed_loop_map(const ForceLoop& f, double Ki) {
   Phi.col(0) = flow(Eigen::Vector2d(1, 0), 0);
   Phi.col(1) = flow(Eigen::Vector2d(0, 1), 0);
   const Eigen::Vector2d Gam = flow(Eigen::Vector2d(0, 0), 1);
-  const int d = f.delay, n = 4 + d;
+  const double wT2 = 2 * M_PI * f.cutoff * f.T / 2, fa = (1 - wT2) / (1 + wT2), fb = wT2 / (1 + wT2);
+  const int d = f.delay, n = 6 + d;
   Eigen::MatrixXd M(n, n);
   for (int j = 0; j < n; ++j) {
     Eigen::VectorXd z = Eigen::VectorXd::Zero(n), out(n);
     z(j) = 1;
-    const double F = f.K_e * z(0) + f.B_e * z(1), e = -F;
+    const double F = f.K_e * z(0) + f.B_e * z(1);
+    const double y = f.cutoff > 0 ? fa * z(4) + fb * (F + z(5)) : F;
+    const double e = -y;
     const double I = z(2) + f.T / 2 * (e + z(3));
     const double v = Ki * I;
-    const double u = d == 0 ? v : z(4 + d - 1);  // applied now: the output of d samples ago
+    const double u = d == 0 ? v : z(6 + d - 1);  // applied now: the output of d samples ago
     out.head<2>() = Phi * z.head<2>() + Gam * u;
     out(2) = I;
     out(3) = e;
+    out(4) = y;
+    out(5) = F;
     if (d > 0) {
-      out(4) = v;
-      for (int i = 1; i < d; ++i) out(4 + i) = z(4 + i - 1);
+      out(6) = v;
+      for (int i = 1; i < d; ++i) out(6 + i) = z(6 + i - 1);
     }
     M.col(j) = out;
   }
@@ -65,6 +74,8 @@ TEST(ForceLoop, CriticalIntegralGainIsWhereTheSampledLoopLosesStability) {
       {2.0, 400.0, 1e4, 0.0, 0.002, 1},   // over-damped
       {5.0, 10.0, 1e5, 50.0, 0.002, 1},   // a damped surface
       {2.0, 80.0, 1e4, 0.0, 0.001, 0},    // no delay
+      {2.0, 20.0, 1e5, 0.0, 0.002, 2, 50.0},   // the sensor's delay and a 50 Hz low-pass
+      {2.0, 20.0, 1e4, 0.0, 0.001, 1, 100.0},  // a 100 Hz low-pass
   };
   for (const auto& f : cases) {
     const CriticalGain k = critical_force_integral_gain(f);
@@ -77,6 +88,34 @@ TEST(ForceLoop, CriticalIntegralGainIsWhereTheSampledLoopLosesStability) {
     for (int i = 0; i < ev.size(); ++i) best = std::min(best, std::abs(ev(i) - std::polar(1.0, k.omega * f.T)));
     EXPECT_LT(best, 1e-5) << f.K_e;
   }
+}
+
+// The whole loop's analysis (analysis/analyze.h) with the F/T sensor one sample late and through a
+// 40 Hz low-pass, on the 1-DOF carriage of scenarios/contact/slider_force_loop.yaml: in contact the
+// loop is linear, so every frozen-time spectral radius after the start-up is the map's above, whose
+// state holds the sensor's filter and the longer delay; an analysis that left the sensor's state out
+// of its state vector would find the bare loop's. At half the critical gain (the carriage stays on
+// the wall through the start-up: limits.e_max 1 mm, the press 0.2 mm deep).
+TEST(ForceLoop, TheAnalysisOfTheLoopWithItsSensorIsTheClosedLoopMap) {
+  io::LoadOptions o;
+  o.sets = {"ft_sensor={period: 0.002, delay_samples: 1, cutoff: 40}", "limits.e_max=0.001", "duration=0.5",
+            "expect={}"};
+  const sim::Scenario base = io::load_scenario_file(RACSIM_SOURCE_DIR "/scenarios/contact/slider_force_loop.yaml", o);
+  const auto& task = *base.controller.tasks.find("feedback");
+  const auto& wall = *base.environment->plane;
+  const ForceLoop loop{2.0, 20.0, wall.K_e, wall.B_e, task.period, task.delay_samples + base.ft_sensor->delay_samples,
+                       base.ft_sensor->cutoff};  // m, b of slider.urdf
+  const double Ki = 0.5 * critical_force_integral_gain(loop).Ki;
+  ForceLoop bare = loop;
+  bare.delay = task.delay_samples, bare.cutoff = 0;
+  const double rho = spectral_radius(closed_loop_map(loop, Ki)), rho_bare = spectral_radius(closed_loop_map(bare, Ki));
+  ASSERT_GT(std::abs(rho - rho_bare), 1e-3);  // the sensor's state shows in ρ
+  o.sets.push_back("controller.force.Ki=" + std::to_string(Ki));
+  const Analysis a = analyze(io::load_scenario_file(RACSIM_SOURCE_DIR "/scenarios/contact/slider_force_loop.yaml", o),
+                             AnalyzeOptions{});
+  ASSERT_FALSE(a.diverged);
+  ASSERT_GT(a.frozen.size(), 100u);
+  for (std::size_t i = 10; i < a.frozen.size(); ++i) ASSERT_NEAR(a.frozen[i].rho, rho, 1e-6) << a.frozen[i].t;
 }
 
 TEST(ForceLoop, ContinuousLimitIsTheRouthBound) {

@@ -6,12 +6,16 @@
 // claims of its header: the integral's zero static force error, and contact kept on the circle.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include "../support/capture_sink.h"
 #include "racsim/analysis/force_loop.h"
 #include "racsim/io/scenario_yaml.h"
+#include "racsim/core/error.h"
+#include "racsim/sim/expect.h"
 #include "racsim/sim/simulation.h"
 
 namespace racsim::sim {
@@ -72,6 +76,70 @@ TEST(ForceControl, ThePumasPressHoldsTwentyNewtonsAndKeepsContactOnTheCircle) {
   EXPECT_NEAR(sum / n, 20.0, 1.0);
   EXPECT_EQ(losses_before_lift, 0);
   EXPECT_EQ(losses, 1);  // the lift-off
+}
+
+// The contact metrics (sim/metrics.h) are their definitions evaluated on the log: with a row at
+// every integrator instant, the force error |F_d,z + f_z| over the rows in contact while z is a
+// force direction (2 s to 5 s), the free directions' error |S (p_r − p)| over every row, the peak
+// |f| and the 1 → 0 transitions of plant/in_contact, all recomputed here from the logged channels.
+TEST(ForceControl, TheContactMetricsAreTheirDefinitionsOnTheLoggedRows) {
+  io::LoadOptions o;
+  o.sets = {"logging.period=0.0005", "duration=5.8", "metrics.settle_time=0.25"};
+  const Scenario s = io::load_scenario_file(RACSIM_SOURCE_DIR "/scenarios/contact/puma560_hybrid_press_circle.yaml", o);
+  testing::CaptureSink sink;
+  const RunResult r = simulate(s, &sink);
+  ASSERT_EQ(r.status, Status::completed) << r.reason;
+  ASSERT_TRUE(r.metrics.contact);
+  const auto &t = sink["time"], &F = sink["plant/contact_force"], &in = sink["plant/in_contact"];
+  const auto &p = sink["plant/tool_p"], &pr = sink["reference/tool_p"];
+  ASSERT_EQ(t.size(), static_cast<std::size_t>(std::lround(5.8 / 0.0005)) + 1);  // every instant is a row
+  double f_max = 0, f_sum = 0, x_max = 0, x_sum = 0, peak = 0, losses = 0;
+  long f_n = 0, x_n = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double ti = t[i][0];
+    peak = std::max(peak, std::sqrt(F[i][0] * F[i][0] + F[i][1] * F[i][1] + F[i][2] * F[i][2]));
+    if (i > 0 && in[i - 1][0] > 0 && in[i][0] == 0) ++losses;
+    if (ti < 0.25) continue;
+    const bool z_force = ti >= 2.0 - 2e-9 && ti < 5.0 - 5e-9;  // the phases' instants (control/task_space.h)
+    double e2 = 0;
+    for (int k = 0; k < (z_force ? 2 : 3); ++k) e2 += (pr[i][k] - p[i][k]) * (pr[i][k] - p[i][k]);
+    x_max = std::max(x_max, std::sqrt(e2)), x_sum += e2, ++x_n;
+    if (z_force && in[i][0] > 0) {
+      const double e = std::abs(-20.0 + F[i][2]);  // F_d,z − F_a,z with F_a = −f
+      f_max = std::max(f_max, e), f_sum += e * e, ++f_n;
+    }
+  }
+  ASSERT_GT(f_n, 4000);
+  const auto& m = r.metrics;
+  EXPECT_NEAR(m.force_error_max, f_max, 1e-9 * f_max);
+  EXPECT_NEAR(m.force_error_rms, std::sqrt(f_sum / static_cast<double>(f_n)), 1e-9 * f_max);
+  EXPECT_NEAR(m.free_error_max, x_max, 1e-9 * x_max);
+  EXPECT_NEAR(m.free_error_rms, std::sqrt(x_sum / static_cast<double>(x_n)), 1e-9 * x_max);
+  EXPECT_NEAR(m.impact_peak, peak, 1e-9 * peak);
+  EXPECT_EQ(m.contact_losses, losses);
+  EXPECT_EQ(losses, 1);  // the lift-off
+  // A run without an environment has no contact metrics in its table.
+  io::LoadOptions free;
+  free.sets = {"duration=0.2"};
+  EXPECT_FALSE(simulate(io::load_scenario_file(RACSIM_SOURCE_DIR "/scenarios/serial/puma560_slotine_li.yaml", free),
+                        nullptr).metrics.contact);
+}
+
+TEST(ForceControl, AContactMetricsExpectationNeedsAnEnvironment) {
+  io::LoadOptions o;
+  o.sets = {"expect={contact_losses: {below: 1}}"};
+  try {
+    io::load_scenario_file(RACSIM_SOURCE_DIR "/scenarios/serial/puma560_slotine_li.yaml", o);
+    FAIL() << "loaded a contact expectation without an environment";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("expect.contact_losses"), std::string::npos) << m;
+    EXPECT_NE(m.find("needs an environment"), std::string::npos) << m;
+  }
+  // With one, the statement is checked: the slider never leaves its wall, and its loop is not exact.
+  const RunResult r = simulate(load({}), nullptr);
+  EXPECT_TRUE(check_expectations(*load({"expect={contact_losses: {below: 0.5}}"}).expect, r).empty());
+  EXPECT_EQ(check_expectations(*load({"expect={force_error_rms: {below: 1e-9}}"}).expect, r).size(), 1u);
 }
 
 }  // namespace

@@ -59,6 +59,10 @@ sim::Scenario without_noise(const sim::Scenario& s, bool* removed) {
   sim::Scenario out = s;
   const auto& n = s.noise;
   *removed = any_nonzero(n.q) || any_nonzero(n.qd) || any_nonzero(n.quantization.q) || any_nonzero(n.quantization.qd);
+  if (s.ft_sensor) {  // the F/T sensor's noise too (its filter and delay stay: they are the loop's)
+    *removed = *removed || s.ft_sensor->noise.force > 0 || s.ft_sensor->noise.torque > 0;
+    out.ft_sensor->noise.force = out.ft_sensor->noise.torque = 0;
+  }
   out.noise.q = Diag(0.0);
   out.noise.qd = Diag(0.0);
   out.noise.quantization.q = Diag(0.0);

@@ -41,14 +41,22 @@ cd plant(const ForceLoop& f, const Zoh& h, cd z) {
   const cd x1 = (h.P[1][0] * h.G[0] + (z - h.P[0][0]) * h.G[1]) / det;
   return f.K_e * x0 + f.B_e * x1;
 }
+// The sensor's Tustin low-pass H(z) (1 without one).
+cd sensor(const ForceLoop& f, cd z) {
+  if (f.cutoff == 0) return 1.0;
+  const double wT2 = M_PI * f.cutoff * f.T, alpha = (1 - wT2) / (1 + wT2), beta = wT2 / (1 + wT2);
+  return beta * (z + 1.0) / (z - alpha);
+}
 // L(z)/Ki.
 cd loop_per_gain(const ForceLoop& f, const Zoh& h, cd z) {
-  return (f.T / 2) * (z + 1.0) / (z - 1.0) * std::pow(z, -f.delay) * plant(f, h, z);
+  return (f.T / 2) * (z + 1.0) / (z - 1.0) * std::pow(z, -f.delay) * sensor(f, z) * plant(f, h, z);
 }
 
 void check(const ForceLoop& f) {
   if (!(f.m > 0 && f.K_e > 0 && f.T > 0 && f.b >= 0 && f.B_e >= 0 && f.delay >= 0))
     throw std::invalid_argument("force loop: needs m, K_e, T > 0, b, B_e >= 0 and delay >= 0");
+  if (!(f.cutoff >= 0 && 2 * f.cutoff * f.T < 1))
+    throw std::invalid_argument("force loop: needs the sensor's cutoff >= 0 and below 1/(2T)");
 }
 }  // namespace
 
@@ -60,12 +68,18 @@ std::complex<double> force_plant_zoh(const ForceLoop& f, std::complex<double> z)
 CriticalGain critical_force_integral_gain(const ForceLoop& f) {
   check(f);
   const Zoh h = zoh(f);
-  // The phase of L along the upper unit circle, unwrapped from ω → 0 (where the integrator
-  // gives −π/2 and G(1) its DC gain 1) on a log-spaced grid up to the Nyquist frequency: the first
-  // crossing of −π, refined by bisection.
+  // A closed-loop pole reaches the unit circle at e^{jωT} when 1 + Ki L1 = 0 there (L1 = L/Ki):
+  // where L1 is real and negative, at Ki = 1/|L1|. The loop is stable for small Ki, so the critical
+  // gain is the least such Ki over (0, the Nyquist frequency]. The phase of L1 is unwrapped from
+  // ω → 0 (the integrator's −π/2, H(1) G(1) = 1) on a log-spaced grid; every crossing of an odd
+  // multiple of π is refined by bisection. (With a low-pass the first crossing is not always the
+  // least gain: the filter can sink the resonance's crossing below a later one.)
   const int N = 200000;
   const double w_nyq = M_PI / f.T;
   auto phase_at = [&](double w) { return std::arg(loop_per_gain(f, h, std::polar(1.0, w * f.T))); };
+  // Which band of width 2π around the odd multiples of π the unwrapped phase u is in.
+  auto band = [](double u) { return std::floor((u + M_PI) / (2 * M_PI)); };
+  CriticalGain best{HUGE_VAL, 0.0};
   double w_prev = w_nyq * 1e-6, ph_prev = phase_at(w_prev), unwrapped_prev = ph_prev;
   for (int i = 1; i <= N; ++i) {
     const double w = w_nyq * std::pow(1e-6, 1.0 - static_cast<double>(i) / N) * (1 - 1e-9);  // log-spaced
@@ -74,8 +88,10 @@ CriticalGain critical_force_integral_gain(const ForceLoop& f) {
     while (d > M_PI) d -= 2 * M_PI;
     while (d < -M_PI) d += 2 * M_PI;
     const double unwrapped = unwrapped_prev + d;
-    if (unwrapped <= -M_PI) {
-      // Bisect on the unwrapped phase + π between w_prev and w (a continuous function there).
+    if (band(unwrapped) != band(unwrapped_prev)) {
+      // The odd multiple of π crossed, and a bisection on the unwrapped phase between w_prev and w.
+      const double target = (unwrapped < unwrapped_prev ? band(unwrapped_prev) : band(unwrapped)) * 2 * M_PI - M_PI;
+      const bool falling = unwrapped < unwrapped_prev;
       double lo = w_prev, hi = w;
       const double base = unwrapped_prev - ph_prev;  // the wrap offset at lo
       for (int k = 0; k < 200 && hi - lo > 1e-15 * hi; ++k) {
@@ -83,14 +99,15 @@ CriticalGain critical_force_integral_gain(const ForceLoop& f) {
         double pm = phase_at(mid) + base;
         if (pm - unwrapped_prev > M_PI) pm -= 2 * M_PI;  // stay on lo's branch
         if (pm - unwrapped_prev < -M_PI) pm += 2 * M_PI;
-        (pm > -M_PI ? lo : hi) = mid;
+        ((falling ? pm > target : pm < target) ? lo : hi) = mid;
       }
       const double ws = (lo + hi) / 2;
-      return {1.0 / std::abs(loop_per_gain(f, h, std::polar(1.0, ws * f.T))), ws};
+      const double Ki = 1.0 / std::abs(loop_per_gain(f, h, std::polar(1.0, ws * f.T)));
+      if (Ki < best.Ki) best = {Ki, ws};
     }
     w_prev = w, ph_prev = ph, unwrapped_prev = unwrapped;
   }
-  return {HUGE_VAL, 0.0};
+  return best;
 }
 
 }  // namespace racsim::analysis

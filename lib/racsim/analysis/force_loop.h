@@ -8,10 +8,14 @@
 //   hold       u held over each period T (zero-order hold): G(z) = C (zI − Φ)⁻¹ Γ, Φ = e^{AT}, Γ = ∫₀ᵀ e^{Aτ} dτ B
 //   control    u_k = F_d + Ki I_k,  I_k = I_{k−1} + (T/2)(e_k + e_{k−1}),  e_k = F_d − F_k
 //   delay      the output of sample k applied d periods later (task delay_samples + the sensor's)
+//   sensor     F_k read through the F/T sensor's first-order low-pass at T (sim/ft_sensor.h), if any:
+//              H(z) = β (z + 1)/(z − α), α = (1 − ω_c T/2)/(1 + ω_c T/2), β = (ω_c T/2)/(1 + ω_c T/2)
 //
-// The loop gain is L(z) = Ki (T/2) (z + 1)/(z − 1) z^{−d} G(z). Stable for small Ki (the loop's only
-// open-loop pole on the unit circle is the integrator's, which a small gain pulls inside), it loses
-// stability at the first phase crossover ω* (arg L = −π): Ki* = 1/|L(e^{jω*T})|_{Ki=1}, the gain margin.
+// The loop gain is L(z) = Ki (T/2) (z + 1)/(z − 1) z^{−d} H(z) G(z) (H = 1 without a filter).
+// Stable for small Ki (the loop's only open-loop pole on the unit circle is the integrator's, which
+// a small gain pulls inside), it loses
+// stability at the least gain that puts L(e^{jωT}) on −1: over the phase crossovers ω (arg L = −π
+// mod 2π) below the Nyquist frequency, Ki* = min 1/|L(e^{jωT})|_{Ki=1}, the gain margin.
 // Φ and Γ are written in closed form (under-, critically and over-damped alike, through complex
 // arithmetic), so nothing here simulates.
 
@@ -26,6 +30,7 @@ struct ForceLoop {
   double B_e = 0;  ///< N·s/m: the surface's damping
   double T = 0;    ///< s: the force loop's period (> 0)
   int delay = 1;   ///< samples between a sample and the period its output is applied in
+  double cutoff = 0;  ///< Hz: the sensor's low-pass at T (0: none), below 1/(2T)
 };
 
 /// G(z) of the loop's plant at the complex z (zero-order hold at T).

@@ -467,7 +467,7 @@ void SerialArm::tool_motion(const State& x, Jacobian& J, Pose& pose, Vector3d& v
 }
 
 // The contact in base coordinates at x: the tool's pose and velocity, the plane's law.
-Contact SerialArm::contact(const State& x, Vector6d* wrench, Matrix3d* R) const {
+Contact SerialArm::contact(const State& x, Vector6d* wrench, Matrix3d* R, Vector3d* p) const {
   Jacobian J;
   Pose pose;
   Vector3d v;
@@ -478,6 +478,7 @@ Contact SerialArm::contact(const State& x, Vector6d* wrench, Matrix3d* R) const 
     wrench->tail<3>().setZero();
   }
   if (R) *R = pose.R;
+  if (p) *p = pose.p;
   return c;
 }
 

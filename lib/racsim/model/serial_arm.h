@@ -190,8 +190,9 @@ class SerialArm {
   /// event location (sim/integrator.h).
   double contact_switching(const State& x) const;
   /// The contact at x; `wrench` (f; n) on the tool at its origin in base coordinates (n = 0: a
-  /// point contact), `R` the tool's axes in the base.
-  Contact contact(const State& x, Vector6d* wrench = nullptr, Eigen::Matrix3d* R = nullptr) const;
+  /// point contact), `R` the tool's axes in the base, `p` its origin.
+  Contact contact(const State& x, Vector6d* wrench = nullptr, Eigen::Matrix3d* R = nullptr,
+                  Eigen::Vector3d* p = nullptr) const;
   /// τ_ext = Jᵀ (f; n) at x, n entries (in the mode held by hold_contact).
   void contact_torque(const State& x, JVec& tau) const;
   /// The side derivatives() holds between the integrator's located crossings (sim/integrator.h):

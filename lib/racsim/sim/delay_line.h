@@ -31,17 +31,19 @@ class DelayLine {
     return prestart_ ? ring_[0] : zero_;
   }
 
+  int delay() const { return delay_; }
+
   /// Its state (core/state_visitor.h): the d outputs waiting to take effect, newest first
   /// ("u_k-1", ..., "u_k-d" for the next sample k); the slot the next sample overwrites is
-  /// not state. T is a double or an Eigen vector.
-  void visit_state(StateVisitor& v, std::string_view owner) {
+  /// not state. T is a double or an Eigen vector (of the given kind: per joint by default).
+  void visit_state(StateVisitor& v, std::string_view owner, StateKind kind = StateKind::joints) {
     static constexpr const char* kAges[] = {"u_k-1", "u_k-2", "u_k-3", "u_k-4", "u_k-5", "u_k-6", "u_k-7", "u_k-8"};
     const long slots = static_cast<long>(ring_.size());
     for (long i = 0; i < delay_; ++i) {
       const auto at = static_cast<std::size_t>((((last_ - i) % slots) + slots) % slots);
       const std::string_view f = i < 8 ? std::string_view(kAges[i]) : std::string_view("u_k-older");
       if constexpr (std::is_arithmetic_v<T>) v(owner, f, &ring_[at], 1, StateKind::other);
-      else v(owner, f, ring_[at].data(), static_cast<int>(ring_[at].size()), StateKind::joints);
+      else v(owner, f, ring_[at].data(), static_cast<int>(ring_[at].size()), kind);
     }
   }
 

@@ -47,9 +47,12 @@ EnsembleStats ensemble_stats(const std::vector<Member>& members, int joints) {
   if (s.members() > 0) s.p_diverged = static_cast<double>(s.diverged) / static_cast<double>(s.members());
   s.p_interval = wilson_interval(s.diverged, s.members());
   std::sort(td.begin(), td.end());
+  // The members' table: with the contact metrics when theirs have them.
+  const bool contact = std::any_of(members.begin(), members.end(),
+                                   [](const Member& m) { return m.kind != Member::failed && m.metrics.contact; });
   for (std::size_t q = 0; q < kQuantileLevels.size(); ++q) {
     s.diverged_time[q] = quantile_sorted(td, kQuantileLevels[q]);
-    s.quantile[q] = Metrics(joints);
+    s.quantile[q] = Metrics(joints, contact);
   }
   // Metric by metric, entry by entry: the sorted values over the completed members.
   std::size_t metric = 0;

@@ -49,6 +49,14 @@ std::vector<std::string> check_expectations(const ExpectConfig& x, const RunResu
   // A completed run never diverged: its divergence time is +inf.
   const double td = r.status == Status::diverged ? r.diverged_time : HUGE_VAL;
   check_bound("diverged_time", x.diverged_time, &td, 1, fails);
+  if (m.contact) {  // the contact's (plant_checks refuses them without an environment)
+    check_bound("force_error_max", x.force_error_max, &m.force_error_max, 1, fails);
+    check_bound("force_error_rms", x.force_error_rms, &m.force_error_rms, 1, fails);
+    check_bound("free_error_max", x.free_error_max, &m.free_error_max, 1, fails);
+    check_bound("free_error_rms", x.free_error_rms, &m.free_error_rms, 1, fails);
+    check_bound("impact_peak", x.impact_peak, &m.impact_peak, 1, fails);
+    check_bound("contact_losses", x.contact_losses, &m.contact_losses, 1, fails);
+  }
   return fails;
 }
 

@@ -26,6 +26,7 @@
 
 #include <Eigen/Dense>
 
+#include "racsim/core/state_visitor.h"
 #include "racsim/model/config_spec.h"
 #include "racsim/sim/delay_line.h"
 #include "racsim/sim/noise.h"
@@ -96,6 +97,20 @@ class FtSensor {
     return delivered_;
   }
   const Wrench& delivered() const { return delivered_; }
+  /// Its period in ticks, and the ticks before its first delivery.
+  long period_ticks() const { return every_; }
+  long startup_ticks() const { return every_ * line_.delay(); }
+
+  /// Its state across samples (core/state_visitor.h): the filter's last output and input (when it
+  /// filters) and the deliveries waiting in its delay line. The noise stream is not state the
+  /// analysis perturbs (the analysis runs the noise-free loop).
+  void visit_state(StateVisitor& v) {
+    if (filtered_) {
+      v("ft_sensor", "y_prev", y_.data(), 6, StateKind::other);
+      v("ft_sensor", "x_prev", x_prev_.data(), 6, StateKind::other);
+    }
+    line_.visit_state(v, "delay/ft_sensor", StateKind::other);
+  }
 
  private:
   long every_;

@@ -22,6 +22,16 @@
 //                          sample-rate chatter of a burst passes, a smooth input's increments
 //                          (u' Δt) nearly vanish. The input is held, so instants between
 //                          control updates add nothing (the same with any integrator step).
+// and, for a plant with an environment (docs/contact.md), the contact's, from the true contact
+// wrench and the true tool frame at the same instants:
+//   force_error_max/_rms   |(I − S) (F_d − F_a)| over the force directions of the task frame (N:
+//                          its force part), F_a the force the tool applies, at the instants in
+//                          contact with some force direction selected, t ≥ settle_time (NaN: none)
+//   free_error_max/_rms    |S (p_r − p)| over the motion directions' translations (m), p_r the
+//                          reference's tool origin, t ≥ settle_time (NaN without a task-space law)
+//   impact_peak            largest |f| of the contact, whole run (N)
+//   contact_losses         transitions from contact to free, whole run
+// S is the selection of the instant's phase (controller.task_space), F_d the force law's.
 
 #include <algorithm>
 #include <cmath>
@@ -34,7 +44,7 @@ namespace racsim::sim {
 
 struct Metrics {
   Metrics() : Metrics(0) {}
-  explicit Metrics(int joints)
+  explicit Metrics(int joints, bool with_contact = false)
       : dof(joints),
         max_abs_e(JVec::Zero(joints)),
         rms_e(JVec::Zero(joints)),
@@ -42,7 +52,8 @@ struct Metrics {
         rms_u(JVec::Zero(joints)),
         int_e2(JVec::Zero(joints)),
         int_u2(JVec::Zero(joints)),
-        hf_u(JVec::Zero(joints)) {}
+        hf_u(JVec::Zero(joints)),
+        contact(with_contact) {}
   int dof;          ///< entries of the per-joint metrics
   JVec max_abs_e;   ///< rad
   JVec rms_e;       ///< rad
@@ -55,7 +66,19 @@ struct Metrics {
   JVec int_e2;      ///< rad²·s
   JVec int_u2;      ///< (N·m)²·s
   JVec hf_u;        ///< (N·m)²/s
+  // The contact's (a plant with an environment: `contact`), in the table after the others.
+  bool contact = false;
+  double force_error_max = NAN;  ///< N
+  double force_error_rms = NAN;  ///< N
+  double free_error_max = NAN;   ///< m
+  double free_error_rms = NAN;   ///< m
+  double impact_peak = 0;        ///< N
+  double contact_losses = 0;     ///< 1
 };
+
+/// The contact metrics' names, in their table order.
+inline constexpr const char* kContactMetrics[] = {"force_error_max", "force_error_rms", "free_error_max",
+                                                  "free_error_rms", "impact_peak", "contact_losses"};
 
 /// Every metric in its table order (the sweep's CSV columns, its HDF5 datasets,
 /// the --json summary, a run file's attributes): f(name, width, per_joint, units,
@@ -77,6 +100,13 @@ void for_each_metric(M& m, F&& f) {
   f("int_e2", m.dof, true, "rad^2*s", m.int_e2.data());
   f("int_u2", m.dof, true, "(N*m)^2*s", m.int_u2.data());
   f("hf_u", m.dof, true, "(N*m)^2/s", m.hf_u.data());
+  if (!m.contact) return;
+  f("force_error_max", 1, false, "N", &m.force_error_max);
+  f("force_error_rms", 1, false, "N", &m.force_error_rms);
+  f("free_error_max", 1, false, "m", &m.free_error_max);
+  f("free_error_rms", 1, false, "m", &m.free_error_rms);
+  f("impact_peak", 1, false, "N", &m.impact_peak);
+  f("contact_losses", 1, false, "1", &m.contact_losses);
 }
 
 /// A metric's name for people (CF's long_name of the variable it is written as: the run file's
@@ -94,6 +124,12 @@ inline std::string metric_long_name(const std::string& name) {
       {"int_e2", "integral of e^2 over t >= metrics.settle_time"},
       {"int_u2", "integral of u^2 over t >= metrics.settle_time"},
       {"hf_u", "high-frequency power of the input: sum of (u_k - u_k-1)^2 per second"},
+      {"force_error_max", "max |force error| in the force directions, in contact, t >= metrics.settle_time"},
+      {"force_error_rms", "RMS of |force error| in the force directions, in contact, t >= metrics.settle_time"},
+      {"free_error_max", "max |position error| in the motion directions, t >= metrics.settle_time"},
+      {"free_error_rms", "RMS of |position error| in the motion directions, t >= metrics.settle_time"},
+      {"impact_peak", "largest contact force"},
+      {"contact_losses", "transitions from contact to free"},
   };
   for (const auto& [n, text] : kNames)
     if (name == n) return text;
@@ -113,8 +149,8 @@ inline std::string metric_unit(const char* arm_unit, const std::string& e_unit, 
   return u == "rad" ? e_unit : u == "N*m" ? u_unit : u;
 }
 
-/// How many numbers the metrics of n joints take (the sweep's pipe and CSV).
-inline int metric_values(int joints) { return 7 * joints + 4; }
+/// How many numbers the metrics of n joints take (the sweep's pipe and CSV), with the contact's.
+inline int metric_values(int joints, bool contact = false) { return 7 * joints + 4 + (contact ? 6 : 0); }
 
 /// Accumulates the metrics of `joints` joints; V is the run's per-joint vector type
 /// (fixed-size for a plant whose joint count is known at compile time).

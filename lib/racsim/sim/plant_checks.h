@@ -140,6 +140,15 @@ std::vector<std::string> plant_checks(const Scenario& s, A& a) {
   }
   s.controller.size_checks(a, "controller.", n, m);
   if (s.expect) {
+    for (const char* c : kContactMetrics) {
+      for (const auto& m : s.expect->entries())
+        a.check(!*m.bounds || std::string(m.name) != c || s.environment.has_value(), std::string("expect.") + c,
+                "a contact metric: the run needs an environment to touch");
+      if (const auto& x = s.expect->ensemble)
+        for (const auto& m : x->entries())
+          a.check(!*m.bounds || std::string(m.name) != c || s.environment.has_value(),
+                  std::string("expect.ensemble.") + c, "a contact metric: the run needs an environment to touch");
+    }
     for (const auto& m : s.expect->entries()) {
       if (!m.per_joint || !*m.bounds) continue;
       for (const char* which : {"below", "above"}) {

@@ -11,6 +11,7 @@
 // of the arm's own size (fixed for the two-link arm: its speed stays); the
 // controller, which runs at the samples, works on JVec.
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <type_traits>
@@ -198,8 +199,18 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   }
   void add_metrics(double t) {
     add_arm_metrics(t, e_, u_, xbar_norm_, saturates_ && sat_.sum() > 0);
-    if constexpr (kHasContact<Arm>) contact_.add_metrics(plant_, x_);
+    if constexpr (kHasContact<Arm>)  // the reference's tool origin: the task trajectory's, or r's
+      contact_.add_metrics(t, plant_, x_, [this]() -> Eigen::Vector3d {
+        if (traj_.task()) return traj_.task()->point().pose.p;
+        return model::frame_pose(plant_, r_, *plant_.tool()).p;
+      });
     Base::remember_input(u_);
+  }
+  /// The run's metrics: the arm's, and the contact's (sim/metrics.h).
+  Metrics metrics() const {
+    Metrics m = Base::metrics();
+    if constexpr (kHasContact<Arm>) contact_.fill(m);
+    return m;
   }
   void step(double t) {
     // A new input on a plant affine in it: the kept first stage is corrected, not re-evaluated.
@@ -283,15 +294,25 @@ class RigidRun : public RunBase<typename Arm::State, JointVector<Arm>> {
   }
 
   // ---- the loop's state (sim/loop.h): what the analysis layer perturbs ----
-  /// The plant's q, q', every block's state, the held outputs and delay lines.
+  /// The plant's q, q', every block's state, the held outputs and delay lines, the F/T sensor's.
   void visit_state(StateVisitor& v) {
     v("plant", "q", x_.data(), n_, StateKind::joints);
     v("plant", "qd", x_.data() + n_, n_, StateKind::joints);
     controller_->visit_state(v);
     scheduler_.visit_state(v);
+    if constexpr (kHasContact<Arm>) contact_.visit_state(v);  // the F/T sensor's filter, delay line, delivery
   }
-  std::vector<long> task_periods() const { return scheduler_.periods(); }
-  long startup_ticks() const { return scheduler_.startup_ticks(); }
+  /// The controller's task periods (ticks), and the F/T sensor's: the loop's hyperperiod is their lcm.
+  std::vector<long> task_periods() const {
+    std::vector<long> p = scheduler_.periods();
+    if constexpr (kHasContact<Arm>) contact_.add_period(p);
+    return p;
+  }
+  long startup_ticks() const {
+    long n = scheduler_.startup_ticks();
+    if constexpr (kHasContact<Arm>) n = std::max(n, contact_.startup_ticks());
+    return n;
+  }
   /// After a visitor wrote the state: what follows from it is recomputed.
   void after_state_set() {
     xbar_norm_ = controller_->estimate_norm();

@@ -175,13 +175,15 @@ template <class B>
 struct MetricBounds {
   std::optional<B> max_abs_e, rms_e, max_abs_u, peak_xbar_norm, max_integrator_error, drift, saturated, rms_u, int_e2,
       int_u2, diverged_time;
+  /// The contact's (a plant with an environment, sim/metrics.h).
+  std::optional<B> force_error_max, force_error_rms, free_error_max, free_error_rms, impact_peak, contact_losses;
   /// Every metric, by name, in metrics.h's order (the divergence time last), and whether it is per joint.
   struct Entry {
     const char* name;
     const std::optional<B>* bounds;
     bool per_joint;
   };
-  std::array<Entry, 11> entries() const {
+  std::array<Entry, 17> entries() const {
     return {{{"max_abs_e", &max_abs_e, true},
              {"rms_e", &rms_e, true},
              {"max_abs_u", &max_abs_u, true},
@@ -192,7 +194,13 @@ struct MetricBounds {
              {"rms_u", &rms_u, true},
              {"int_e2", &int_e2, true},
              {"int_u2", &int_u2, true},
-             {"diverged_time", &diverged_time, false}}};
+             {"diverged_time", &diverged_time, false},
+             {"force_error_max", &force_error_max, false},
+             {"force_error_rms", &force_error_rms, false},
+             {"free_error_max", &free_error_max, false},
+             {"free_error_rms", &free_error_rms, false},
+             {"impact_peak", &impact_peak, false},
+             {"contact_losses", &contact_losses, false}}};
   }
   template <class A>
   void visit_metrics(A& a) {
@@ -207,6 +215,12 @@ struct MetricBounds {
     a("int_e2", int_e2);
     a("int_u2", int_u2);
     a("diverged_time", diverged_time);
+    a("force_error_max", force_error_max);
+    a("force_error_rms", force_error_rms);
+    a("free_error_max", free_error_max);
+    a("free_error_rms", free_error_rms);
+    a("impact_peak", impact_peak);
+    a("contact_losses", contact_losses);
   }
 };
 

@@ -37,6 +37,8 @@ std::string unbounded_reason(const RunOutcome& o, const BoundSpec& spec, const O
   if (onset.hf < HUGE_VAL)
     if (const double hf = largest(o.metrics.hf_u, n); !(hf <= onset.hf))
       return "the input's high-frequency power " + format_short(hf, 4) + " > " + format_short(onset.hf, 4);
+  if (spec.losses_max && o.metrics.contact && !(o.metrics.contact_losses <= *spec.losses_max))
+    return "contact lost " + format_number(o.metrics.contact_losses) + " times > " + format_number(*spec.losses_max);
   return {};
 }
 

@@ -44,6 +44,9 @@ struct BoundSpec {
   /// The same on the input's high-frequency power (the metric hf_u, (N*m)^2/s, its largest
   /// joint): above hf_max, or above hf_ratio times that of the point's run at lo.
   std::optional<double> hf_max, hf_ratio;
+  /// A run whose tool loses contact more than this many times (the metric contact_losses) is
+  /// unbounded too: a force loop's instability shows first as bouncing (a plant with an environment).
+  std::optional<double> losses_max;
 };
 
 /// A point's onset thresholds (u_max, u_ratio; hf_max, hf_ratio resolved against its run at lo).

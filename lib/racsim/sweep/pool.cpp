@@ -37,8 +37,9 @@ using Clock = std::chrono::steady_clock;
 struct Wire {
   int status;
   int joints;  // of the per-joint metrics
+  int contact;  // the contact metrics follow the arm's
   double diverged_time;
-  double m[7 * kMaxJoints + 4 + 1];  // the metrics in their table order (sim::for_each_metric), wall time
+  double m[7 * kMaxJoints + 4 + 6 + 1];  // the metrics in their table order (sim::for_each_metric), wall time
   double margin[3];  // lambda_star, resolution, rho_max
   std::uint64_t seed;
   char reason[256];
@@ -50,6 +51,7 @@ Wire to_wire(const RunOutcome& o) {
   w.status = static_cast<int>(o.status);
   w.diverged_time = o.diverged_time;
   w.joints = o.metrics.dof;
+  w.contact = o.metrics.contact;
   std::size_t k = 0;
   sim::for_each_metric(o.metrics, [&](const char*, int width, bool, const char*, const double* v) {
     for (int j = 0; j < width; ++j) w.m[k++] = v[j];
@@ -65,7 +67,7 @@ RunOutcome from_wire(const Wire& w) {
   RunOutcome o;
   o.status = static_cast<RunStatus>(w.status);
   o.diverged_time = w.diverged_time;
-  o.metrics = sim::Metrics(w.joints);
+  o.metrics = sim::Metrics(w.joints, w.contact != 0);
   std::size_t k = 0;
   sim::for_each_metric(o.metrics, [&](const char*, int width, bool, const char*, double* v) {
     for (int j = 0; j < width; ++j) v[j] = w.m[k++];

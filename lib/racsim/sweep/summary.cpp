@@ -125,9 +125,14 @@ std::string csv_header(const std::vector<std::string>& paths, int joints, bool m
 
 namespace {
 // The row's metrics with `joints` per-joint entries. A run that failed or timed out has none:
-// NaN (the HDF5 datasets' _FillValue, an empty CSV field).
+// NaN (the HDF5 datasets' _FillValue, an empty CSV field). The sweep's tables hold the arm's
+// metrics; a contact run's own (sim/metrics.h) are in its run file, not yet in a sweep's columns.
 sim::Metrics metrics_of(const RunOutcome& o, int joints) {
-  if (o.metrics.dof == joints && o.status != RunStatus::failed && o.status != RunStatus::timed_out) return o.metrics;
+  if (o.metrics.dof == joints && o.status != RunStatus::failed && o.status != RunStatus::timed_out) {
+    sim::Metrics m = o.metrics;
+    m.contact = false;
+    return m;
+  }
   sim::Metrics m(joints);
   sim::for_each_metric(m, [](const char*, int width, bool, const char*, double* v) {
     for (int j = 0; j < width; ++j) v[j] = std::nan("");
