@@ -119,6 +119,16 @@ TEST(Objective, ParsesWeightedSumsAndRefusesUnknownTerms) {
   EXPECT_THROW(parse_objective("rms_e +"), InputError);
 }
 
+TEST(Objective, ContactTermsAreTheContactMetricsAndNeedAnEnvironment) {
+  const Objective o = parse_objective("force_error_rms + 100*free_error_max + 0.5*contact_losses");
+  sim::Metrics m(6, true);
+  m.force_error_rms = 1.5, m.free_error_max = 0.002, m.contact_losses = 4;
+  EXPECT_DOUBLE_EQ(o.value(m), 1.5 + 100 * 0.002 + 0.5 * 4);
+  m.force_error_rms = NAN;  // never in contact with a force direction: the worst
+  EXPECT_EQ(o.value(m), HUGE_VAL);
+  EXPECT_THROW(o.value(sim::Metrics(6)), InputError);  // a plant without an environment
+}
+
 sweep::RunOutcome outcome(sweep::RunStatus st, double rms, double sat, double t_div = 0) {
   sweep::RunOutcome o;
   o.status = st;

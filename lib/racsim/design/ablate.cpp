@@ -349,7 +349,8 @@ AblateResult ablate(const AblateSpec& spec, const sweep::PoolOptions& pool) {
   res.scenario_yaml = io::to_yaml(base);
   res.joints = sim::joints(base);
   res.blocks = removable_blocks(base);
-  spec.objective.value(sim::Metrics(res.joints));  // --Q and --R fit the plant's joints (InputError)
+  // --Q and --R fit the plant's joints, a contact term its environment (InputError).
+  spec.objective.value(sim::Metrics(res.joints, base.environment.has_value()));
   const std::string& source = spec.base.source;
 
   std::map<std::string, Variant> cache;  // by the sorted removed set

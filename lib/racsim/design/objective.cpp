@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdlib>
 
 #include "racsim/core/error.h"
@@ -37,7 +38,9 @@ double weight_of(const std::vector<double>& w, int i, int n, const char* flag) {
 }  // namespace
 
 const std::vector<std::string>& objective_terms() {
-  static const std::vector<std::string> t{"max_abs_e", "rms_e", "max_abs_u", "rms_u", "quadratic"};
+  static const std::vector<std::string> t{"max_abs_e",       "rms_e",           "max_abs_u",      "rms_u",
+                                          "quadratic",       "force_error_max", "force_error_rms", "free_error_max",
+                                          "free_error_rms",  "impact_peak",     "contact_losses"};
   return t;
 }
 
@@ -49,7 +52,12 @@ double Objective::value(const sim::Metrics& m) const {
     else if (t.name == "rms_e") v = rms_over_joints(m.rms_e);
     else if (t.name == "max_abs_u") v = m.max_abs_u.size() ? m.max_abs_u.maxCoeff() : 0.0;
     else if (t.name == "rms_u") v = rms_over_joints(m.rms_u);
-    else {  // quadratic
+    else if (t.name != "quadratic") {  // a contact metric
+      if (!m.contact) throw InputError("objective term " + t.name + ": a contact metric, the plant has no environment");
+      sim::for_each_metric(m, [&](const char* name, int, bool, const char*, const double* x) {
+        if (t.name == name) v = std::isnan(*x) ? HUGE_VAL : *x;  // NaN: never in contact with a force direction
+      });
+    } else {
       for (int i = 0; i < m.dof; ++i)
         v += weight_of(Q, i, m.dof, "--Q") * m.int_e2(i) + weight_of(R, i, m.dof, "--R") * m.int_u2(i);
     }

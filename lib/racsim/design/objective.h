@@ -13,6 +13,11 @@
 //   quadratic   Σ_i Q_i ∫ e_i² dt + R_i ∫ u_i² dt      the thesis's ∫ (eᵀQe + uᵀRu) dt, Q and R
 //                                                      diagonal (one value for all joints or one
 //                                                      per joint)
+// and a contact's (a plant with an environment: sim/metrics.h), each as its metric:
+//   force_error_max, force_error_rms   N   (+inf for a run never in contact with a force direction)
+//   free_error_max, free_error_rms     m
+//   impact_peak                        N
+//   contact_losses                     1
 //
 // Constraints: every member run completes; its input is clipped at most
 // saturated_max of the time; its drift metric is at most drift_max (the

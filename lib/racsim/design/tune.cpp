@@ -138,7 +138,7 @@ void validate(const TuneSpec& spec) {
     const auto v = values_at(spec, u);
     try {
       const sim::Scenario s = member_scenario(spec, v, 0);
-      spec.objective.value(sim::Metrics(sim::joints(s)));  // --Q and --R fit the plant's joints
+      spec.objective.value(sim::Metrics(sim::joints(s), s.environment.has_value()));  // --Q, --R, contact terms fit
     } catch (const InputError& e) {
       throw InputError("tune at " + join(assignments(spec, v), " ") + ": " + e.what());
     }
