@@ -28,7 +28,7 @@
 //                          its force part), F_a the force the tool applies, at the instants in
 //                          contact with some force direction selected, t ≥ settle_time (NaN: none)
 //   free_error_max/_rms    |S (p_r − p)| over the motion directions' translations (m), p_r the
-//                          reference's tool origin, t ≥ settle_time (NaN without a task-space law)
+//                          reference's tool origin, t ≥ settle_time (S = I without a selection)
 //   impact_peak            largest |f| of the contact, whole run (N)
 //   contact_losses         transitions from contact to free, whole run
 // S is the selection of the instant's phase (controller.task_space), F_d the force law's.
