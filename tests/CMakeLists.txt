@@ -25,7 +25,7 @@ racsim_test(control_test control/tustin_test.cpp control/blocks_test.cpp control
             control/flex_loop_test.cpp control/coupled_loop_test.cpp)
 racsim_test(sim_test sim/integrator_test.cpp sim/noise_test.cpp sim/scheduler_test.cpp sim/simulation_test.cpp
             sim/siso_simulation_test.cpp sim/flex_report_test.cpp sim/serial_simulation_test.cpp sim/ensemble_test.cpp
-            sim/contact_test.cpp sim/force_control_test.cpp)
+            sim/contact_test.cpp sim/force_control_test.cpp sim/contact_scenarios_test.cpp)
 racsim_test(alloc_test sim/alloc_test.cpp)
 racsim_test(io_test io/scenario_yaml_test.cpp io/hdf5_writer_test.cpp io/urdf_reader_test.cpp io/output_file_test.cpp
                    io/hdf5_reader_test.cpp)

@@ -611,6 +611,16 @@ yaml_case("hybrid-force-without-sensor", HYBRID +
 yaml_case("impedance-without-tool", TWO.replace(", tool: @", "").replace("tool: @", "") +
           "controller: {scheme: impedance, impedance: {K: 1000, D: 50}}\n",
           "they need plant type serial with a plant.tool", r"^racsim: error: s\.yaml:\d+:\d+: plant: ")
+# A force loop whose reference never reaches its surface (the tool held 0.1 m above the table):
+# located at the reference's key before the run, with the closest approach.
+yaml_case("force-surface-never-reached", ARM2.replace("@", TOOL2).replace(
+              "controller: {scheme: pd, feedback: {K1: [360, 105]}}",
+              "controller: {scheme: hybrid, task_space: {motion: [1, 1, 0, 1, 1, 1]}, task_motion: {Kp: 1, Kd: 1}, force: {Ki: 1}}") +
+          PLANE.replace("@", "{point: [0, 0, 0.2], K_e: 1e5}") + "ft_sensor: {period: 0.001}\n" +
+          "task_trajectory:\n  components: [x, z]\n  segments:\n    - {type: hold, t0: 0, t1: 1, pose: {xyz: [0.6, 0, 0.3]}}\n",
+          "the reference never reaches the surface (environment.plane) that the force loop (scheme hybrid) is to press on: "
+          "its tool point stays above the plane at every integrator step (0 <= t <= 1 s); its closest approach is 0.1 m",
+          r"^racsim: error: s\.yaml:\d+:\d+: task_trajectory: ")
 
 out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(HERE, "cases.jsonl")
 with open(out, "w", encoding="utf-8") as f:

@@ -263,6 +263,60 @@ TEST(TaskTrajectory, ErrorsAreLocatedBeforeTheRun) {
       << circle_key;
 }
 
+// A force loop whose reference never reaches its surface (sim/task_reference.h): located at the
+// reference's key before the run, with the closest approach, which equals the geometry's own
+// minimum: a circle's distance to a tilted plane is n.(c - p0) - rho |projection of n on the
+// circle's plane|; a held joint reference's tool point is the two-link arm's forward kinematics.
+TEST(TaskTrajectory, AForceLoopWhoseReferenceNeverReachesItsSurfaceIsLocated) {
+  const double a = 0.3;  // the plane's tilt about y: n = (sin a, 0, cos a)
+  const Eigen::Vector3d n(std::sin(a), 0, std::cos(a)), c(0.5, 0, 0.25);
+  const double rho = 0.1;
+  // The circle lies in the x-z plane (its normal y), so n lies in it: the minimum is n.(c - p0) - rho.
+  auto scenario = [&](double gap, const std::string& controller, bool task) {
+    const Eigen::Vector3d p0 = c - (gap + rho) * n;  // the circle's lowest point is gap above the plane
+    std::string y =
+        "plant: {type: serial, base: {rpy: [1.5707963267948966, 0, 0]}, dh: [[0, 0.432, 0], [0, 0.432, 0]], "
+        "links: [{m: 15.91}, {m: 11.36}], tool: {link: link2}}\nduration: 2\n" + controller + "\n" +
+        "environment: {plane: {point: [" + std::to_string(p0.x()) + ", 0, " + std::to_string(p0.z()) +
+        "], normal: [" + std::to_string(n.x()) + ", 0, " + std::to_string(n.z()) + "], K_e: 1e5}}\n" +
+        "ft_sensor: {period: 0.001}\n";
+    if (task)
+      y += "task_trajectory:\n  components: [x, z]\n  ik: {q_seed: [-0.3, 1.4]}\n  segments:\n"
+           "    - {type: circle, t0: 0.2, t1: 1.8, centre: [0.5, 0, 0.25], radius: 0.1, normal: [0, 1, 0], "
+           "angle: 6.283185307179586, scaling: quintic}\n";
+    else
+      y += "trajectory:\n  - cos: [{a: -0.5, b: 0, omega: 0}]\n  - cos: [{a: 1.4, b: 0, omega: 0}]\n";
+    return y;
+  };
+  const std::string hybrid =
+      "controller: {scheme: hybrid, task_space: {motion: [1, 1, 0, 1, 1, 1]}, task_motion: {Kp: 100, Kd: 10}, force: {Ki: 1}}";
+  const auto approach = [](const std::string& m) {
+    const auto i = m.find("its closest approach is ");
+    return i == std::string::npos ? -1.0 : std::stod(m.substr(i + 24));
+  };
+  // std::to_string keeps 6 decimals of p0: the plane as written is within 1e-6 m of the one meant.
+  const std::string far = error_of(scenario(0.03, hybrid, true));
+  EXPECT_EQ(far.rfind("s.yaml:10:1: task_trajectory: the reference never reaches the surface (environment.plane)", 0), 0u)
+      << far;
+  EXPECT_NEAR(approach(far), 0.03, 2e-6) << far;
+  EXPECT_NE(far.find("more than the tolerance of 0.01 m"), std::string::npos) << far;
+  // Within the tolerance (a reference that stops short of the surface: the force loop closes the gap).
+  EXPECT_EQ(error_of(scenario(0.009, hybrid, true)), "(no error)");
+  EXPECT_EQ(error_of(scenario(-0.02, hybrid, true)), "(no error)");  // through the surface
+  // No force loop: a surface that the reference misses is no mistake of the controller's.
+  EXPECT_EQ(error_of(scenario(0.03, "controller: {scheme: pd, feedback: {K1: [360, 105]}}", true)), "(no error)");
+
+  // A joint reference held at q = (-0.5, 1.4): the tool at the forward kinematics in the x-z plane.
+  const double q1 = -0.5, q2 = 1.4, l = 0.432;
+  const Eigen::Vector3d tool(l * std::cos(q1) + l * std::cos(q1 + q2), 0, l * std::sin(q1) + l * std::sin(q1 + q2));
+  const double gap_joint = n.dot(tool - (c - (0.03 + rho) * n));
+  ASSERT_GT(gap_joint, 0.01);
+  const std::string joint = error_of(scenario(0.03, hybrid, false));
+  EXPECT_EQ(joint.rfind("s.yaml:10:1: trajectory: the reference never reaches the surface", 0), 0u) << joint;
+  EXPECT_NEAR(approach(joint), gap_joint, 2e-6) << joint;
+  EXPECT_NE(joint.find("at t = 0 s"), std::string::npos) << joint;  // held: the first instant
+}
+
 TEST(Docs, ScenarioReferenceDocumentsEveryKey) {
   std::ifstream in(RACSIM_SOURCE_DIR "/docs/scenario.md");
   ASSERT_TRUE(in) << "docs/scenario.md missing";

@@ -156,6 +156,9 @@ std::vector<std::string> plant_checks(const Scenario& s, A& a) {
       }
   }
   if (s.task_trajectory) task_checks(s, a, n);
+  // A force loop presses on the surface where the reference brings the tool (docs/contact.md).
+  if (s.plant.type == "serial" && s.plant.tool && s.environment && s.environment->plane)
+    if (const auto p = surface_reach_problem(s)) a.check(false, p->key, p->message);
   return warnings;
 }
 

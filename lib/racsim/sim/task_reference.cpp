@@ -1,11 +1,26 @@
 #include "racsim/sim/task_reference.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "racsim/core/strings.h"
+#include "racsim/model/kinematics.h"
 #include "racsim/model/serial_description.h"
 
 namespace racsim::sim {
+
+namespace {
+
+/// plant.tool of a serial scenario.
+model::ToolFrame scenario_tool(const Scenario& s, const model::SerialDescription& arm) {
+  const auto& t = *s.plant.tool;
+  return model::tool_frame(arm, t.link, Eigen::Vector3d(t.xyz.at(0), t.xyz.at(1), t.xyz.at(2)),
+                           Eigen::Vector3d(t.rpy.at(0), t.rpy.at(1), t.rpy.at(2)));
+}
+
+}  // namespace
 
 JVec task_start(const Scenario& s) {
   const int n = joints(s);
@@ -21,10 +36,7 @@ JVec task_start(const Scenario& s) {
 std::unique_ptr<model::TaskReference> make_task_reference(const Scenario& s, const JVec& q_start) {
   if (!s.task_trajectory || !s.plant.tool) throw std::invalid_argument("the scenario has no task_trajectory and plant.tool");
   const auto arm = model::serial_description(s.plant);
-  const auto& t = *s.plant.tool;
-  const model::ToolFrame tool =
-      model::tool_frame(*arm, t.link, Eigen::Vector3d(t.xyz.at(0), t.xyz.at(1), t.xyz.at(2)),
-                        Eigen::Vector3d(t.rpy.at(0), t.rpy.at(1), t.rpy.at(2)));
+  const model::ToolFrame tool = scenario_tool(s, *arm);
   const model::TaskRows rows = model::task_rows(s.task_trajectory->components, arm->dof());
   model::InverseKinematics ik(model::SerialArm(arm), tool, rows, s.task_trajectory->ik);
   return std::make_unique<model::TaskReference>(model::TaskTrajectory(s.task_trajectory->segments), std::move(ik),
@@ -64,6 +76,64 @@ std::optional<TaskProblem> task_path_problem(const Scenario& s) {
                                 format_vector(r.data(), n) + " rad"};
   }
   return std::nullopt;
+}
+
+SurfaceApproach surface_approach(const Scenario& s) {
+  if (!s.environment || !s.environment->plane || !s.plant.tool)
+    throw std::invalid_argument("the scenario has no environment.plane and plant.tool");
+  const auto& plane = *s.environment->plane;
+  const Eigen::Vector3d p0(plane.point.at(0), plane.point.at(1), plane.point.at(2));
+  const Eigen::Vector3d n = Eigen::Vector3d(plane.normal.at(0), plane.normal.at(1), plane.normal.at(2)).normalized();
+  const double h = s.integrator.step;
+  const long n_end = ticks(s.duration, h);
+  SurfaceApproach best;
+  best.distance = HUGE_VAL;
+  auto consider = [&](double t, const Eigen::Vector3d& p) {
+    const double d = n.dot(p - p0);
+    if (d < best.distance) best = {d, t, p};
+  };
+  if (s.task_trajectory) {  // the task trajectory's own point: no IK needed
+    const model::TaskTrajectory path(s.task_trajectory->segments);
+    model::TaskPoint X;
+    for (long k = 0; k <= n_end; ++k) {
+      const double t = static_cast<double>(k) * h;
+      path.at(t, X);
+      consider(t, X.pose.p);
+    }
+    return best;
+  }
+  // The tool frame at the joint reference (joints without an entry: the zero reference).
+  const auto desc = model::serial_description(s.plant);
+  const model::SerialArm arm(desc);
+  const model::ToolFrame tool = scenario_tool(s, *desc);
+  const int dof = desc->dof();
+  const int given = std::min(dof, static_cast<int>(s.trajectory.size()));
+  const model::Trajectory joint(std::vector<model::JointTrajectoryConfig>(s.trajectory.begin(), s.trajectory.begin() + given));
+  JVec q = JVec::Zero(dof), r(given), rd(given), rdd(given);
+  for (long k = 0; k <= n_end; ++k) {
+    const double t = static_cast<double>(k) * h;
+    if (given > 0) {
+      joint.at(t, r, rd, rdd);
+      q.head(given) = r;
+    }
+    consider(t, model::frame_pose(arm, q, tool).p);
+  }
+  return best;
+}
+
+std::optional<TaskProblem> surface_reach_problem(const Scenario& s) {
+  if (!s.environment || !s.environment->plane || !s.plant.tool || !s.controller.force_blocks()) return std::nullopt;
+  const SurfaceApproach a = surface_approach(s);
+  if (a.distance <= kSurfaceReachTolerance) return std::nullopt;
+  const bool task = s.task_trajectory.has_value();
+  return TaskProblem{
+      task ? "task_trajectory" : "trajectory",
+      std::string("the reference never reaches the surface (environment.plane) that the force loop (scheme ") +
+          s.controller.scheme + ") is to press on: its tool point stays above the plane at every integrator step " +
+          "(0 <= t <= " + format_number(s.duration) + " s); its closest approach is " + format_short(a.distance, 4) +
+          " m above it at t = " + format_number(a.t) + " s (tool at " + format_vector(a.p.data(), 3) +
+          " m), more than the tolerance of " + format_number(kSurfaceReachTolerance) + " m; bring the " +
+          (task ? "task trajectory" : "trajectory") + " down to the surface, or move environment.plane.point"};
 }
 
 ReferenceSource::ReferenceSource(const Scenario& s) : joint_(s.trajectory) {

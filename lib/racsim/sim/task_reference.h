@@ -2,7 +2,8 @@
 // The reference of a run (docs/task_space.md): the joint trajectory (model/trajectory.h), or the
 // scenario's task_trajectory turned into joint references by the inverse kinematics
 // (model/inverse_kinematics.h). And the checks of a task trajectory before the run: every
-// instant's pose reachable, no instant near a singularity.
+// instant's pose reachable, no instant near a singularity; and, for a force loop, that the
+// reference brings the tool to the surface it is to press on.
 
 #include <memory>
 #include <optional>
@@ -32,6 +33,28 @@ struct TaskProblem {
 /// starts, so the run meets the same solutions): the IK does not converge, or σ_min of the task
 /// rows of J at the solution is below ik.sigma_min. Nothing when all is well.
 std::optional<TaskProblem> task_path_problem(const Scenario& s);
+
+/// How far above the plane the reference's tool point may stay and still count as reaching it
+/// (m): a force loop presses along the normal on its own, so a reference that stops a few mm
+/// short of the surface (puma560_hybrid_press_circle.yaml: 1 mm) still meets it.
+inline constexpr double kSurfaceReachTolerance = 0.01;
+
+/// The reference's closest approach to the environment's plane: the least signed distance
+/// n·(p_r(t) − p0) of the reference's tool point over the integrator steps t = k h, 0 ≤ t ≤
+/// duration (p_r the task trajectory's point, or the tool frame at the joint reference r(t)), and
+/// the first instant it is taken, and that point. The scenario needs an environment, a serial plant
+/// and a plant.tool.
+struct SurfaceApproach {
+  double distance = 0;  ///< m, > 0 above the surface
+  double t = 0;         ///< s
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+};
+SurfaceApproach surface_approach(const Scenario& s);
+
+/// A force loop (force or admittance blocks) with an environment whose reference never comes
+/// within kSurfaceReachTolerance of the plane: key (task_trajectory or trajectory) and message
+/// with the closest approach. Nothing when it reaches, or when the scenario has no force loop.
+std::optional<TaskProblem> surface_reach_problem(const Scenario& s);
 
 /// What a run follows: the joint trajectory, or the task trajectory through the IK.
 class ReferenceSource {
