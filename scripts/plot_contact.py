@@ -3,7 +3,8 @@
 "Scenarios of the contact task"): one panel per --panel, one line per run file in it.
 
     scripts/plot_contact.py -o fig.png --panel a.h5=label [b.h5=label ...] [--panel ...]
-        [--target 20] [--mark 3.5=payload] [--xlim 1.5 6] [--ylim 0 60] [--title TEXT]
+        [--panel-title TEXT ...] [--target 20] [--mark 3.5=payload] [--xlim 1.5 6]
+        [--ylim 0 60 [--ylim ...]] [--title TEXT]
 
 The force is plant/contact_force's column --axis (0 fx, 1 fy, 2 fz: the normal of a horizontal
 table), in newtons, against time in seconds. --target draws the force to hold; --mark draws a
@@ -36,7 +37,8 @@ def main():
     p.add_argument("--target", type=float, help="N: the force to hold, drawn dotted")
     p.add_argument("--mark", action="append", default=[], metavar="T=LABEL", help="s: a vertical line")
     p.add_argument("--xlim", type=float, nargs=2, metavar=("T0", "T1"))
-    p.add_argument("--ylim", type=float, nargs=2, metavar=("F0", "F1"), help="N, every panel")
+    p.add_argument("--ylim", type=float, nargs=2, action="append", default=[], metavar=("F0", "F1"),
+                   help="N: once for every panel, or once per panel in order")
     p.add_argument("--title", default="")
     a = p.parse_args()
 
@@ -58,12 +60,12 @@ def main():
         if i < len(a.panel_title):
             ax.set_title(a.panel_title[i], fontsize=10)
         if a.ylim:
-            ax.set_ylim(*a.ylim)
+            ax.set_ylim(*a.ylim[i if len(a.ylim) > 1 else 0])
         if a.xlim:
             ax.set_xlim(*a.xlim)
         ax.set_ylabel("normal contact force (N)")
         ax.grid(True, linewidth=0.3)
-        ax.legend(loc="upper right", fontsize=8)
+        ax.legend(loc="center right", fontsize=8)
     axes[-1, 0].set_xlabel("time (s)")
     if a.title:
         fig.suptitle(a.title, fontsize=11)

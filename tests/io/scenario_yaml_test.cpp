@@ -296,7 +296,10 @@ TEST(TaskTrajectory, AForceLoopWhoseReferenceNeverReachesItsSurfaceIsLocated) {
   };
   // std::to_string keeps 6 decimals of p0: the plane as written is within 1e-6 m of the one meant.
   const std::string far = error_of(scenario(0.03, hybrid, true));
-  EXPECT_EQ(far.rfind("s.yaml:10:1: task_trajectory: the reference never reaches the surface (environment.plane)", 0), 0u)
+  EXPECT_EQ(far.rfind("s.yaml:7:", 0), 0u) << far;  // the task_trajectory key's line
+  EXPECT_NE(far.find(": task_trajectory: the reference never reaches the surface (environment.plane) that the force "
+                     "loop (scheme hybrid) is to press on"),
+            std::string::npos)
       << far;
   EXPECT_NEAR(approach(far), 0.03, 2e-6) << far;
   EXPECT_NE(far.find("more than the tolerance of 0.01 m"), std::string::npos) << far;
@@ -312,7 +315,8 @@ TEST(TaskTrajectory, AForceLoopWhoseReferenceNeverReachesItsSurfaceIsLocated) {
   const double gap_joint = n.dot(tool - (c - (0.03 + rho) * n));
   ASSERT_GT(gap_joint, 0.01);
   const std::string joint = error_of(scenario(0.03, hybrid, false));
-  EXPECT_EQ(joint.rfind("s.yaml:10:1: trajectory: the reference never reaches the surface", 0), 0u) << joint;
+  EXPECT_EQ(joint.rfind("s.yaml:7:", 0), 0u) << joint;
+  EXPECT_NE(joint.find(": trajectory: the reference never reaches the surface"), std::string::npos) << joint;
   EXPECT_NEAR(approach(joint), gap_joint, 2e-6) << joint;
   EXPECT_NE(joint.find("at t = 0 s"), std::string::npos) << joint;  // held: the first instant
 }

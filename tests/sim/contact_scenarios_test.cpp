@@ -41,7 +41,8 @@ TEST(ContactScenarios, ThePumaVariantsAreThe1e5FileWithTheirStatedChangesOnly) {
        {"environment.plane.K_e=1e6", "controller.force.stiffness={K_ref: 1e5}"}},
       {"puma560_hybrid_press_circle_payload.yaml", {"events=[{t: 3.5, param: link6.m, add: 2}]"}},
   };
-  const std::vector<std::string> unnamed = {"name=x", "description=x"};  // what may differ
+  // What may differ: the name, the description and the claim (expect).
+  const std::vector<std::string> unnamed = {"name=x", "description=x", "expect={}"};
   const std::string base = io::to_yaml(load("puma560_hybrid_press_circle.yaml", unnamed));
   for (const auto& v : variants) {
     const std::string file = io::to_yaml(load(v.file, unnamed));
