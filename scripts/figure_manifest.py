@@ -89,6 +89,13 @@ def _table():
     fig("six_dof_ablation", "six_dof", MAKE + ["scripts/six_dof_ablation.py", "docs/six_dof/ablation.csv"] + HELPERS)
     fig("puma560_slotine_li", "six_dof", MAKE + RUN + ["scenarios/serial/puma560_slotine_li.yaml"])
     fig("atlas_1e5_map", "scale", MAKE + SWEEP + th("ch4_present_P50"))
+    C = "scenarios/contact/"
+    CONTACT = MAKE + ["scripts/plot_contact.py"]
+    fig("contact_press_circle_stiffness", "contact", CONTACT + [
+        C + "puma560_hybrid_press_circle%s.yaml" % v for v in ("", "_ke1e4", "_ke1e4_estimate", "_ke1e6", "_ke1e6_estimate")])
+    fig("contact_press_circle_payload", "contact", CONTACT + [C + "puma560_hybrid_press_circle.yaml",
+                                                              C + "puma560_hybrid_press_circle_payload.yaml"])
+    fig("contact_two_link_press_line", "contact", CONTACT + [C + "two_link_press_line.yaml"])
     return t
 
 

@@ -12,6 +12,8 @@
 #   design    plot_ablation.py over the committed docs/design/ablate_*.csv
 #   six_dof   six_dof_ablation.py over the committed docs/six_dof/ablation.csv, and the PUMA run
 #   scale     the 10^5-run chapter 4 sweep of docs/scale.md and its map (~3 min on 2 cores)
+#   contact   the contact task's scenarios (scenarios/contact/, docs/contact.md) and plot_contact.py
+#             over their runs (seconds)
 # The long studies (racsim bound, analyze, ablate, the six-joint ablation) are drawn from their
 # committed CSVs; the commands that remake those are in docs/bounds.md, analysis.md, design.md
 # and six_dof.md. Runs go to build/figures_runs.
@@ -21,7 +23,7 @@ export RACSIM=${RACSIM:-$PWD/build/racsim}
 py=/usr/bin/python3
 figs=docs/figures
 runs=build/figures_runs
-all="thesis siso bounds analysis design six_dof scale"
+all="thesis siso bounds analysis design six_dof scale contact"
 groups=${*:-$all}
 for g in $groups; do
   case " $all " in *" $g "*) ;; *) echo "make_figures.sh: unknown group $g (expected: $all)" >&2; exit 2 ;; esac
@@ -85,6 +87,25 @@ scale() {  # the sweep of bench/sweep_memory.sh's 10^5 case: P x lambda x P2, 1-
     --grid "controller.adaptation.P=log(1,1000,50)" --grid "controller.lambda=lin(5,40,40)" \
     --grid "controller.adaptation.P2=log(0.001,0.1,50)" -j 2 -q -o "$runs/real_100000.h5"
   $py scripts/plot_sweep.py "$runs/real_100000.h5" -o $figs/atlas_1e5_map.png --logx
+}
+contact() {  # docs/contact.md, "Scenarios of the contact task": the normal force of each run
+  C=scenarios/contact/puma560_hybrid_press_circle
+  r="$runs/contact"
+  mkdir -p "$r"
+  for v in ke1e4 ke1e4_estimate ke1e6 ke1e6_estimate payload; do "$RACSIM" run ${C}_$v.yaml -q -o "$r/$v.h5"; done
+  "$RACSIM" run $C.yaml -q -o "$r/ke1e5.h5"
+  "$RACSIM" run scenarios/contact/two_link_press_line.yaml -q -o "$r/two_link_press_line.h5"
+  (cd "$r" && $py "$OLDPWD/scripts/plot_contact.py" -o "$OLDPWD/$figs/contact_press_circle_stiffness.png" --target 20 --xlim 1.8 6 \
+    --panel ke1e4.h5="fixed gains" ke1e4_estimate.h5="stiffness estimate" --panel ke1e5.h5="fixed gains" \
+    --panel ke1e6.h5="fixed gains" ke1e6_estimate.h5="stiffness estimate" \
+    --panel-title "K_e = 1e4 N/m" --panel-title "K_e = 1e5 N/m" --panel-title "K_e = 1e6 N/m" \
+    --ylim 0 50 --ylim 0 50 --ylim 0 250 --title "PUMA 560: 20 N press and 0.1 m circle (z under force control 2-5 s)"
+  $py "$OLDPWD/scripts/plot_contact.py" -o "$OLDPWD/$figs/contact_press_circle_payload.png" --target 20 --xlim 1.8 6.5 \
+    --panel ke1e5.h5="no payload" payload.h5="2 kg payload on link 6 at 3.5 s" --mark "3.5=payload" \
+    --ylim 0 50 --title "PUMA 560, K_e = 1e5 N/m: a payload step in contact"
+  $py "$OLDPWD/scripts/plot_contact.py" -o "$OLDPWD/$figs/contact_two_link_press_line.png" --target 20 --xlim 1 6 \
+    --panel two_link_press_line.h5="two-link arm" --mark "1.5=force control" --mark "2.5=slide" \
+    --mark "5=lift-off" --ylim 0 50 --title "Two-link arm in its plane: 20 N press, 0.2 m slide (K_e = 1e5 N/m)")
 }
 
 for g in $groups; do
