@@ -19,7 +19,7 @@
 # the drives' damping (J^-T B J^-1)_zz 35 to 64 N*s/m. With Kd = 800 N*s/m of active damping, the
 # closed form of analysis/force_loop.h (integral action alone: m = 20.7 / 28.7 kg, b = 835 N*s/m,
 # K_e = 1e5, B_e = 100, T = 2 ms, one sample of delay) puts the critical Ki at 41.8 / 30.8 1/s:
-# Ki = 20 is inside. Kf = 1. Motion: Kp = 1e4 N/m, Kd = 600 N*s/m on x and z (omega ~ 20-26 rad/s).
+# Ki = 20 is inside. Kf = 1. Motion: Kp = 1e4 N/m, Kd = 600 N*s/m on x and z (omega ~ 19-27 rad/s).
 # F/T sensor at 2 ms, no delay, no noise, no filter (the closed form's assumptions); the controller
 # at 2 ms with one sample of delay, as the thesis's.
 #
