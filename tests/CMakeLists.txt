@@ -31,7 +31,7 @@ racsim_test(io_test io/scenario_yaml_test.cpp io/hdf5_writer_test.cpp io/urdf_re
                    io/hdf5_reader_test.cpp)
 racsim_test(cli_test app/cli_test.cpp)
 racsim_test(sweep_test sweep/sweep_test.cpp sweep/ensemble_sweep_test.cpp sweep/sample_test.cpp)
-racsim_test(design_test design/design_test.cpp)
+racsim_test(design_test design/design_test.cpp design/contact_ablation_test.cpp)
 racsim_test(analysis_test analysis/analysis_test.cpp analysis/force_loop_test.cpp)
 
 # The thesis's claims on the thesis scenarios (ctest -L thesis).
