@@ -131,7 +131,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("scenario")
     ap.add_argument("--dir", required=True, help="the variants' scenarios and run files go here")
-    ap.add_argument("--racsim", default=os.path.join(ROOT, "build", "racsim"))
+    ap.add_argument("--racsim", default=os.environ.get("RACSIM", os.path.join(ROOT, "build", "racsim")))
     ap.add_argument("--set", action="append", default=[], help="as racsim's --set (the ablate's and every run's)")
     ap.add_argument("--target", type=float, required=True, help="N: the force to hold (its magnitude)")
     ap.add_argument("--window", type=float, nargs=2, required=True, metavar=("T0", "T1"), help="s: the contact")
@@ -201,7 +201,7 @@ def main():
             if r is None:
                 sys.exit(f"ablate_contact: --show {name}: no such variant with a run file")
             col, ls, lw = styles[k % len(styles)]
-            label = name if name == "full" else name + " removed"
+            label = "full law" if name == "full" else "without " + name.lstrip("-")
             ax1.plot(r["t"], r["F"], color=col, ls=ls, lw=lw, label=label)
             ax2.plot(r["t"], 1e3 * r["e_free"], color=col, ls=ls, lw=lw, label=label)
         ax1.axhline(a.target, color="grey", lw=0.6)
@@ -214,7 +214,7 @@ def main():
         if a.xlim:
             ax2.set_xlim(*a.xlim)
         legend_outside(ax1)
-        fig.suptitle(os.path.basename(a.scenario) + ": the full law and its ablations", fontsize=10)
+        fig.suptitle(os.path.basename(a.scenario) + ": the full law and single removals (grey: the contact window)", fontsize=10)
         fig.savefig(a.figure, dpi=a.dpi, bbox_inches="tight")
         print(f"-> wrote {a.figure}")
 

@@ -1,3 +1,39 @@
+# Issue 23, items 4-6: the press and circle of puma560_hybrid_press_circle.yaml (its arm, tool, table
+# position, sensor and phases: approach in motion control, z under force control from 2 s to 5 s
+# pressing with 20 N, a circle of 0.1 m diameter, the lift-off) under the adaptive hybrid law
+# (scheme adaptive_hybrid, docs/force_control.md): chapter 3's Slotine-Li (W x_bar with its
+# adaptation, K1 y) on the motion directions (task_space.project: true, e and e' projected by
+# P = J^+ S J), the force loop F = F_d + Kf e_F + Ki int e_F - Kd v on z, and the stiffness estimate.
+# The ablation of docs/contact.md ("Ablation of the adaptive hybrid law") is of this file.
+#
+# What the blocks have to do:
+# - the model: x_bar(0) is half of every true parameter (fraction_of_true 0.5), and a 2 kg payload on
+#   link 6 at 3.5 s (halfway round the circle) that it is not told of;
+# - the force loop's gains (Kf = 2, Ki = 20: puma560_hybrid_press_circle.yaml's) are designed for
+#   K_ref = 1e5 N/m, but this table is ten times softer (K_e = 1e4 N/m: a rubber pad, 2 mm deep at
+#   20 N). The loop gain is Ki K_e: fixed gains are ten times too slow here; the estimate K_hat
+#   scales Kf and Ki by K_ref / K_hat.
+# Gains: K1 and lambda of puma560_slotine_li.yaml (about 60 rad/s of velocity loop per joint),
+# P = 50 normalized. Kd = 800 N*s/m on z, twice the hybrid file's: the tool descends on it at
+# 20 N / Kd = 2.5 cm/s; on a table of 3e5 N/m (--set environment.plane.K_e=3e5) Kd = 400 gives an
+# impact of 118 N, joint 5 at 27 N*m (over its 20.1 N*m peak) and a contact loss, Kd = 800 84 N,
+# 16 N*m and none. The circle has the quintic scaling (at rest at both ends, 0.2 m/s on average,
+# 0.375 m/s at most), not the hybrid file's constant 0.2 m/s: the speed jump at its start is a step
+# in e' that K1 y and the adaptation take in full; with it (speed: 0.2) this law diverges at 3.07 s
+# (|x_bar| > 1e4).
+#
+# racsim finds (racsim run scenarios/contact/puma560_adaptive_hybrid_press.yaml -o out.h5;
+# scripts/contact_stats.py out.h5 --target 20 --window 2.5 5 --static 2.5 3 --impact 2 2.5):
+# completed; touch at 2.019 s, impact peak 24.6 N; the static press 19.99 N on [2.5, 3) s; on
+# [2.5, 5) s the force error 0.24 N RMS, 1.0 N at most, no contact loss (the run's one loss is the
+# lift-off at 5.68 s: after 5 s the joint PD alone lifts the payload); the tool's x-y error 0.78 mm
+# RMS, 1.65 mm at most (reference/tool_p - plant/tool_p); K_hat 6.2e3 N/m at 2.5 s, 8.9e3 at 3.5 s,
+# 1.12e4 at 4.9 s; max |u| = (55, 82, 23, 2.3, 10, 1.4) N*m, within the PUMA's peaks.
+# The ablation (scripts/ablate_contact.py, docs/contact.md): without the estimate the force error
+# RMS is 1.26 N (5.2 x), without the projection 0.96 N (4.0 x), without the adaptation the x-y error
+# 1.66 mm RMS (2.1 x); tests/design/contact_ablation_test.cpp checks these with margins (3 x, 2.5 x,
+# 1.5 x) and that the estimate's margin fails on the table the gains were tuned for (1e5 N/m).
+# Adaptation gain: P = 20 completes (0.22 N, 1.08 mm), P = 100 diverges at 2.93 s (|x_bar| > 1e4).
 name: puma560_adaptive_hybrid_press
 description: PUMA 560, adaptive hybrid law (Slotine-Li on the motion directions, force loop, stiffness estimate), 20 N press and a 0.1 m circle on a soft table (K_e = 1e4 N/m, gains for 1e5), half the parameters known, a 2 kg payload at 3.5 s
 duration: 8
