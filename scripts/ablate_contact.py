@@ -17,8 +17,9 @@ window [T0, T1) (the contact):
   free error       RMS and max of the tool's position error |p_r − p| in the other two axes (mm;
                    reference/tool_p − plant/tool_p), the directions in motion control while pressing
   impact peak      the largest F on the --impact window
-  contact losses   contact-to-free transitions of plant/in_contact before T1 (and after T0 −
-                   the impact: every loss from the first touch on)
+  contact losses   contact-to-free transitions of plant/in_contact before T1 (every one from the
+                   first touch on: the impact's bounces count)
+  RMS e            ablate's own index: the joints' RMS error, the RMS over the joints (mrad)
 
 as scripts/contact_stats.py computes them (the same columns and windows). Prints the table as
 Markdown. The figure: F and the free error against time for the variants of --show.

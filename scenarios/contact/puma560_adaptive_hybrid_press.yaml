@@ -97,9 +97,9 @@ controller:
     Ki: 20
     Kd: [0, 0, 800, 0, 0, 0]
     stiffness: {K_ref: 1e5}
+events:  # a 2 kg payload at link 6's centre of mass, halfway round the circle: the model is not told
+  - {t: 3.5, param: link6.m, add: 2}
 integrator: {method: rk45, step: 0.0005}
 expect:
   status: completed
   max_abs_u: {below: [97.6, 186.4, 89.4, 24.2, 20.1, 21.3]}  # the PUMA 560's peak joint torques
-events:
-  - {t: 3.5, param: link6.m, add: 2}
