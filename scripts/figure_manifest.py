@@ -89,6 +89,8 @@ def _table():
     fig("six_dof_ablation", "six_dof", MAKE + ["scripts/six_dof_ablation.py", "docs/six_dof/ablation.csv"] + HELPERS)
     fig("puma560_slotine_li", "six_dof", MAKE + RUN + ["scenarios/serial/puma560_slotine_li.yaml"])
     fig("atlas_1e5_map", "scale", MAKE + SWEEP + th("ch4_present_P50"))
+    fig("contact_ablation", "contact", MAKE + ["scripts/ablate_contact.py",
+                                               "scenarios/contact/puma560_adaptive_hybrid_press.yaml"] + HELPERS)
     return t
 
 

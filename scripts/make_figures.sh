@@ -12,6 +12,7 @@
 #   design    plot_ablation.py over the committed docs/design/ablate_*.csv
 #   six_dof   six_dof_ablation.py over the committed docs/six_dof/ablation.csv, and the PUMA run
 #   scale     the 10^5-run chapter 4 sweep of docs/scale.md and its map (~3 min on 2 cores)
+#   contact   ablate_contact.py: the adaptive hybrid law's ablation of docs/contact.md (11 PUMA runs, ~30 s)
 # The long studies (racsim bound, analyze, ablate, the six-joint ablation) are drawn from their
 # committed CSVs; the commands that remake those are in docs/bounds.md, analysis.md, design.md
 # and six_dof.md. Runs go to build/figures_runs.
@@ -21,7 +22,7 @@ export RACSIM=${RACSIM:-$PWD/build/racsim}
 py=/usr/bin/python3
 figs=docs/figures
 runs=build/figures_runs
-all="thesis siso bounds analysis design six_dof scale"
+all="thesis siso bounds analysis design six_dof scale contact"
 groups=${*:-$all}
 for g in $groups; do
   case " $all " in *" $g "*) ;; *) echo "make_figures.sh: unknown group $g (expected: $all)" >&2; exit 2 ;; esac
@@ -85,6 +86,11 @@ scale() {  # the sweep of bench/sweep_memory.sh's 10^5 case: P x lambda x P2, 1-
     --grid "controller.adaptation.P=log(1,1000,50)" --grid "controller.lambda=lin(5,40,40)" \
     --grid "controller.adaptation.P2=log(0.001,0.1,50)" -j 2 -q -o "$runs/real_100000.h5"
   $py scripts/plot_sweep.py "$runs/real_100000.h5" -o $figs/atlas_1e5_map.png --logx
+}
+contact() {  # the table of docs/contact.md's "Ablation of the adaptive hybrid law" is its output
+  $py scripts/ablate_contact.py scenarios/contact/puma560_adaptive_hybrid_press.yaml --dir "$runs/contact_ablation" \
+    --target 20 --window 2.5 5 --impact 2 2.5 --figure $figs/contact_ablation.png \
+    --show full,-stiffness_estimate,-projection,-adaptation --xlim 1.8 6.2
 }
 
 for g in $groups; do
