@@ -98,6 +98,8 @@ def _table():
     fig("contact_two_link_press_line", "contact", CONTACT + [C + "two_link_press_line.yaml"])
     fig("contact_force_Ki_Ke", "contact", MAKE + ["scripts/plot_force_bounds.py", "docs/bounds/force_Ki_Ke_sensor.csv"]
         + HELPERS)
+    fig("contact_ablation", "contact", MAKE + ["scripts/ablate_contact.py",
+                                               "scenarios/contact/puma560_adaptive_hybrid_press.yaml"] + HELPERS)
     return t
 
 

@@ -14,6 +14,7 @@
 #   scale     the 10^5-run chapter 4 sweep of docs/scale.md and its map (~3 min on 2 cores)
 #   contact   the contact task's scenarios (scenarios/contact/, docs/contact.md) and plot_contact.py
 #             over their runs (seconds); plot_force_bounds.py over docs/bounds/force_Ki_Ke_sensor.csv
+#             and ablate_contact.py: the adaptive hybrid law's ablation (11 PUMA runs, ~30 s)
 # The long studies (racsim bound, analyze, ablate, the six-joint ablation) are drawn from their
 # committed CSVs; the commands that remake those are in docs/bounds.md, analysis.md, design.md
 # and six_dof.md. Runs go to build/figures_runs.
@@ -108,6 +109,10 @@ contact() {  # docs/contact.md, "Scenarios of the contact task": the normal forc
     --mark "5=lift-off" --ylim 0 50 --title "Two-link arm in its plane: 20 N press, 0.2 m slide (K_e = 1e5 N/m)")
   # "Critical force gain": the CSV from scripts/measure_force_bounds.sh
   $py scripts/plot_force_bounds.py docs/bounds/force_Ki_Ke_sensor.csv -o $figs/contact_force_Ki_Ke.png >/dev/null
+  # "Ablation of the adaptive hybrid law": its table is the script's output
+  $py scripts/ablate_contact.py scenarios/contact/puma560_adaptive_hybrid_press.yaml --dir "$runs/contact_ablation" \
+    --target 20 --window 2.5 5 --impact 2 2.5 --figure $figs/contact_ablation.png \
+    --show full,-stiffness_estimate,-projection,-adaptation --xlim 1.8 6.2
 }
 
 for g in $groups; do
