@@ -89,3 +89,7 @@ integrator: {method: rk45, step: 0.0005}
 expect:
   status: completed
   max_abs_u: {below: [97.6, 186.4, 89.4, 24.2, 20.1, 21.3]}  # the PUMA 560's peak joint torques
+  # The contact (sim/metrics.h, t >= 0 with the impact): racsim 4.18 N RMS, peak 47.1 N, 1 loss (the lift-off).
+  force_error_rms: {below: 5.0}
+  impact_peak: {below: 55}
+  contact_losses: {below: 1.5}

@@ -79,3 +79,6 @@ integrator: {method: rk45, step: 0.0005}
 expect:
   status: completed
   max_abs_u: {below: [97.6, 186.4, 89.4, 24.2, 20.1, 21.3]}  # the PUMA 560's peak joint torques
+  # Sluggish fixed gains on the soft table: racsim 4.15 N RMS (the estimate's file: 1.13), 1 loss (the lift-off).
+  force_error_rms: {above: 3.0}
+  contact_losses: {below: 1.5}

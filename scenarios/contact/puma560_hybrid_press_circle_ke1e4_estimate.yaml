@@ -76,3 +76,6 @@ integrator: {method: rk45, step: 0.0005}
 expect:
   status: completed
   max_abs_u: {below: [97.6, 186.4, 89.4, 24.2, 20.1, 21.3]}  # the PUMA 560's peak joint torques
+  # The estimate on the soft table: racsim 1.13 N RMS (fixed gains: 4.15), 1 loss (the lift-off).
+  force_error_rms: {below: 1.5}
+  contact_losses: {below: 1.5}

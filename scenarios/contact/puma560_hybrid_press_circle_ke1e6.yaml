@@ -88,3 +88,6 @@ expect:
   max_abs_u: {above: [0, 186.4, 0, 0, 20.1, 0]}
   # The chatter: rms_u of joints 3 and 5 above 1.5 times the 1e5 run's (8.2, 1.39 N*m).
   rms_u: {above: [0, 0, 12.3, 0, 2.08, 0]}
+  # The chatter in the contact metrics: racsim 89.3 N RMS, 117 contact losses.
+  force_error_rms: {above: 50}
+  contact_losses: {above: 100}

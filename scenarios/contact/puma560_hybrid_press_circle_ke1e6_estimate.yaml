@@ -80,3 +80,6 @@ expect:
   max_abs_u: {below: [97.6, 186.4, 89.4, 24.2, 20.1, 21.3]}  # the PUMA 560's peak joint torques
   # No chatter: every joint's rms_u below 1.5 times the 1e5 run's (14.9, 31.9, 8.2, 0.77, 1.39, 0.37 N*m).
   rms_u: {below: [22.3, 47.8, 12.3, 1.15, 2.08, 0.56]}
+  # The estimate stops most of it: racsim 14.2 N RMS, 7 contact losses (fixed gains: 89.3 N, 117).
+  force_error_rms: {below: 20}
+  contact_losses: {below: 10}

@@ -76,3 +76,6 @@ integrator: {method: rk45, step: 0.0005}
 expect:
   status: completed
   max_abs_u: {below: [97.6, 186.4, 89.4, 24.2, 20.1, 21.3]}  # the PUMA 560's peak joint torques
+  # The contact holds through the payload step: racsim 4.20 N RMS, 1 loss (the lift-off).
+  force_error_rms: {below: 5.0}
+  contact_losses: {below: 1.5}

@@ -36,3 +36,5 @@ integrator: {method: rk45, step: 0.0005}
 limits: {e_max: 0.0001}
 expect:
   status: completed
+  # The carriage never leaves its wall (racsim: 0 losses, force error 1.23 N RMS from the start's kick).
+  contact_losses: {below: 0.5}

@@ -82,3 +82,6 @@ integrator: {method: rk45, step: 0.0005}
 expect:
   status: completed
   max_abs_e: {below: [0.012, 0.012]}   # |e| <= |tool error| / sigma_min(J): 2.9 mm / 0.235 m
+  # The contact (sim/metrics.h, t >= 0 with the impact): racsim 1.98 N RMS, 1 loss (the lift-off).
+  force_error_rms: {below: 2.5}
+  contact_losses: {below: 1.5}
