@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The critical force-integral gain of docs/contact.md ("Critical force gain"): racsim bound of
-# controller.force.Ki on the 1-DOF slider (scenarios/contact/slider_force_loop.yaml) against the
+# The critical force gains of docs/contact.md ("Critical force gain"): racsim bound of
+# controller.force.Ki, and of Kf, on the 1-DOF slider (scenarios/contact/slider_force_loop.yaml) against the
 # surface's stiffness K_e and the F/T sensor's period, measured (nonlinear runs: unbounded once the
 # carriage leaves the wall) and predicted (--predict frozen: the loop's frozen-time spectral radius
 # reaches 1, analysis/analyze.h).
@@ -19,4 +19,9 @@ $R bound scenarios/contact/slider_force_loop.yaml --set 'expect={}' --set contro
   --set limits.e_max=0.01 --losses-max 0 --param controller.force.Ki --lo 1 --hi 2000 --log --rtol 0.01 \
   --zip environment.plane.K_e="$zipK" --zip initial.q="$zipq" \
   --grid ft_sensor.period=0.002,0.004,0.008 --predict frozen -q -o "$o/force_Ki_Ke_sensor.csv"
-echo "bounds in $o/force_Ki_Ke_sensor.csv"
+# The proportional gain Kf beside a small integral gain (Ki = 2 1/s, below every K_e's Ki*).
+$R bound scenarios/contact/slider_force_loop.yaml --set 'expect={}' --set controller.prestart=true \
+  --set limits.e_max=0.01 --set controller.force.Ki=2 --losses-max 0 --param controller.force.Kf --lo 1e-4 --hi 10 \
+  --log --rtol 0.01 --zip environment.plane.K_e="$zipK" --zip initial.q="$zipq" \
+  --grid ft_sensor.period=0.002,0.004,0.008 --predict frozen -q -o "$o/force_Kf_Ke_sensor.csv"
+echo "bounds in $o/force_Ki_Ke_sensor.csv, $o/force_Kf_Ke_sensor.csv"

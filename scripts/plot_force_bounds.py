@@ -27,23 +27,25 @@ import numpy as np  # noqa: E402
 M, B, T, DELAY = 2.0, 20.0, 0.002, 1  # the slider's carriage and its controller (the scenario's)
 
 
-def closed_form_ki(K_e, m=M, b=B, T=T, d=DELAY):
-    """Ki* = min 1/|L(e^{jwT})| over the phase crossovers of L/Ki = (T/2)(z+1)/(z-1) z^-d G(z), G the
-    zero-order hold of K_e/(m s^2 + b s + K_e), below the Nyquist frequency."""
+def closed_form(K_e, Ki=None, m=M, b=B, T=T, d=DELAY):
+    """The critical gain of the loop with P(z) = z^-d G(z), G the zero-order hold of
+    K_e/(m s^2 + b s + K_e), and Q(z) = (T/2)(z+1)/(z-1) P(z), at the least gain over the phase
+    crossovers below the Nyquist frequency: Ki* of Ki Q (Ki=None), or Kf* beside a fixed Ki, of
+    Kf P/(1 + Ki Q)."""
     A = np.array([[0.0, 1.0], [-K_e / m, -b / m]])
     lam, V = np.linalg.eig(A)
     Phi = (V @ np.diag(np.exp(lam * T)) @ np.linalg.inv(V)).real
     Gam = np.linalg.solve(A, (Phi - np.eye(2)) @ np.array([0.0, 1.0 / m]))
 
-    def loop(w):  # L/Ki on the unit circle; G(z) = C (zI - Phi)^-1 Gam, C = [K_e, 0], by the adjugate
+    def loop(w):  # on the unit circle; G(z) = C (zI - Phi)^-1 Gam, C = [K_e, 0], by the adjugate
         z = np.exp(1j * w * T)
         det = (z - Phi[0, 0]) * (z - Phi[1, 1]) - Phi[0, 1] * Phi[1, 0]
-        G = K_e * ((z - Phi[1, 1]) * Gam[0] + Phi[0, 1] * Gam[1]) / det
-        return (T / 2) * (z + 1) / (z - 1) * z ** (-d) * G
+        P = z ** (-d) * K_e * ((z - Phi[1, 1]) * Gam[0] + Phi[0, 1] * Gam[1]) / det
+        Q = (T / 2) * (z + 1) / (z - 1) * P
+        return Q if Ki is None else P / (1 + Ki * Q)
 
     w = np.pi / T * np.logspace(-6, 0, 200000) * (1 - 1e-9)
-    L = loop(w)
-    U = np.unwrap(np.angle(L))
+    U = np.unwrap(np.angle(loop(w)))
     band = np.floor((U + np.pi) / (2 * np.pi))
     best = np.inf
     for i in np.nonzero(np.diff(band))[0]:  # each crossing of an odd multiple of pi, refined
@@ -62,44 +64,54 @@ def closed_form_ki(K_e, m=M, b=B, T=T, d=DELAY):
     return best
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("csv")
-    ap.add_argument("-o", "--output", required=True)
-    add_dpi_option(ap)
-    a = ap.parse_args(argv)
-    rows = list(csv.DictReader(open(a.csv)))
+def panel(ax, rows, key, fixed_Ki, ylabel):
     periods = sorted({float(r["ft_sensor.period"]) for r in rows})
-    fig, ax = plt.subplots(figsize=(7.0, 4.6))
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     markers = "osD^v"
     num = lambda s: float(s) if s not in ("", None) else np.nan  # noqa: E731
+    out = []
     for k, P in enumerate(periods):
         sel = sorted((r for r in rows if float(r["ft_sensor.period"]) == P), key=lambda r: float(r["environment.plane.K_e"]))
         Ke = np.array([float(r["environment.plane.K_e"]) for r in sel])
         c = colours[k % len(colours)]
-        ax.plot(Ke, [num(r["critical"]) for r in sel], "-", marker=markers[k % 5], color=c,
-                label="sensor every %g ms: measured (runs)" % (1e3 * P))
-        ax.plot(Ke, [num(r["predicted"]) for r in sel], "--", color=c, lw=1.6,
-                label="sensor every %g ms: predicted (frozen ρ = 1)" % (1e3 * P))
+        meas, pred = [num(r["critical"]) for r in sel], [num(r["predicted"]) for r in sel]
+        ax.plot(Ke, meas, "-", marker=markers[k % 5], color=c, label="sensor every %g ms: measured (runs)" % (1e3 * P))
+        ax.plot(Ke, pred, "--", color=c, lw=1.6, label="sensor every %g ms: predicted (frozen ρ = 1)" % (1e3 * P))
+        cf = [closed_form(x, fixed_Ki) for x in Ke] if abs(P - T) < 1e-12 else [np.nan] * len(Ke)
         if abs(P - T) < 1e-12:
-            ax.plot(Ke, [closed_form_ki(x) for x in Ke], "k:", marker=".", ms=9, lw=1.2,
-                    label="closed form, sensor with the controller")
+            ax.plot(Ke, cf, "k:", marker=".", ms=9, lw=1.2, label="closed form, sensor with the controller")
+        out += [(key, 1e3 * P, x, mv, pv, cv) for x, mv, pv, cv in zip(Ke, meas, pred, cf)]
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("surface stiffness K_e [N/m]")
-    ax.set_ylabel("critical integral force gain Ki [1/s]")
-    ax.set_title("1-DOF slider, m = 2 kg, b = 20 N·s/m, controller at 2 ms, one sample late", fontsize=10)
+    ax.set_ylabel(ylabel)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
+    return out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("ki_csv", help="the bound of controller.force.Ki")
+    ap.add_argument("kf_csv", nargs="?", help="the bound of controller.force.Kf (at Ki = --kf-ki)")
+    ap.add_argument("--kf-ki", type=float, default=2.0, help="the Ki (1/s) of the Kf bound (default 2)")
+    ap.add_argument("-o", "--output", required=True)
+    add_dpi_option(ap)
+    a = ap.parse_args(argv)
+    n = 2 if a.kf_csv else 1
+    fig, axes = plt.subplots(1, n, figsize=(6.4 * n, 4.8), squeeze=False)
+    table = panel(axes[0][0], list(csv.DictReader(open(a.ki_csv))), "Ki", None,
+                  "critical integral force gain Ki [1/s]")
+    axes[0][0].set_title("integral gain Ki (Kf = 0)", fontsize=10)
+    axes[0][0].legend(fontsize=7)
+    if a.kf_csv:
+        table += panel(axes[0][1], list(csv.DictReader(open(a.kf_csv))), "Kf", a.kf_ki,
+                       "critical proportional force gain Kf [1]")
+        axes[0][1].set_title("proportional gain Kf (Ki = %g 1/s)" % a.kf_ki, fontsize=10)
+    fig.suptitle("1-DOF slider, m = 2 kg, b = 20 N·s/m, controller at 2 ms, its output one sample late", fontsize=11)
     fig.tight_layout()
     fig.savefig(a.output, dpi=a.dpi)
-    for P in periods:
-        for r in sorted((r for r in rows if float(r["ft_sensor.period"]) == P), key=lambda r: float(r["environment.plane.K_e"])):
-            Ke = float(r["environment.plane.K_e"])
-            cf = closed_form_ki(Ke) if abs(P - T) < 1e-12 else np.nan
-            print("period %g ms  K_e %8.0e  measured %8.3f  predicted %8.3f  closed form %8.3f" %
-                  (1e3 * P, Ke, num(r["critical"]), num(r["predicted"]), cf))
+    for key, P, Ke, meas, pred, cf in table:
+        print("%s  period %g ms  K_e %8.0e  measured %9.4g  predicted %9.4g  closed form %9.4g" % (key, P, Ke, meas, pred, cf))
 
 
 if __name__ == "__main__":

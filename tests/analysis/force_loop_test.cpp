@@ -21,7 +21,7 @@ namespace {
 // The loop's map over one period, for the integral gain Ki (state z = [x, x', I_{k-1}, e_{k-1},
 // y_{k-1}, F_{k-1}, v_{k-1} .. v_{k-d}], v the controller's output, y the sensor's filtered reading,
 // F_d = 0 for the perturbation). The filter is the recursion of sim/ft_sensor.h written out.
-Eigen::MatrixXd closed_loop_map(const ForceLoop& f, double Ki) {
+Eigen::MatrixXd closed_loop_map(const ForceLoop& f, double Ki, double Kf = 0) {
   // Φ, Γ of the plant by RK4 on x' = A x + B u over T in 2000 steps (u = 0 for Φ's columns, 1 for Γ).
   const double c = f.b + f.B_e;
   auto flow = [&](Eigen::Vector2d x, double u) {
@@ -48,7 +48,7 @@ Eigen::MatrixXd closed_loop_map(const ForceLoop& f, double Ki) {
     const double y = f.cutoff > 0 ? fa * z(4) + fb * (F + z(5)) : F;
     const double e = -y;
     const double I = z(2) + f.T / 2 * (e + z(3));
-    const double v = Ki * I;
+    const double v = Kf * e + Ki * I;
     const double u = d == 0 ? v : z(6 + d - 1);  // applied now: the output of d samples ago
     out.head<2>() = Phi * z.head<2>() + Gam * u;
     out(2) = I;
@@ -66,6 +66,20 @@ Eigen::MatrixXd closed_loop_map(const ForceLoop& f, double Ki) {
 
 double spectral_radius(const Eigen::MatrixXd& M) { return M.eigenvalues().cwiseAbs().maxCoeff(); }
 
+// The same without the integral's state (index 2), which feeds nothing when Ki = 0 (its eigenvalue
+// 1 is then not the loop's).
+double spectral_radius_without_integral(const Eigen::MatrixXd& M) {
+  const Eigen::Index n = M.rows();
+  Eigen::MatrixXd R(n - 1, n - 1);
+  for (Eigen::Index i = 0, r = 0; i < n; ++i) {
+    if (i == 2) continue;
+    for (Eigen::Index j = 0, c = 0; j < n; ++j)
+      if (j != 2) R(r, c++) = M(i, j);
+    ++r;
+  }
+  return spectral_radius(R);
+}
+
 TEST(ForceLoop, CriticalIntegralGainIsWhereTheSampledLoopLosesStability) {
   const ForceLoop cases[] = {
       {2.0, 20.0, 1e4, 0.0, 0.002, 1},    // under-damped, one-sample delay
@@ -79,11 +93,11 @@ TEST(ForceLoop, CriticalIntegralGainIsWhereTheSampledLoopLosesStability) {
   };
   for (const auto& f : cases) {
     const CriticalGain k = critical_force_integral_gain(f);
-    ASSERT_TRUE(std::isfinite(k.Ki) && k.Ki > 0) << f.K_e;
-    EXPECT_LT(spectral_radius(closed_loop_map(f, 0.99 * k.Ki)), 1.0) << f.K_e << " " << f.delay << " Ki* " << k.Ki;
-    EXPECT_GT(spectral_radius(closed_loop_map(f, 1.01 * k.Ki)), 1.0) << f.K_e << " " << f.delay << " Ki* " << k.Ki;
+    ASSERT_TRUE(std::isfinite(k.gain) && k.gain > 0) << f.K_e;
+    EXPECT_LT(spectral_radius(closed_loop_map(f, 0.99 * k.gain)), 1.0) << f.K_e << " " << f.delay << " Ki* " << k.gain;
+    EXPECT_GT(spectral_radius(closed_loop_map(f, 1.01 * k.gain)), 1.0) << f.K_e << " " << f.delay << " Ki* " << k.gain;
     // At the critical gain the loop's dominant pole pair sits on the unit circle at e^{±jω*T}.
-    const auto ev = closed_loop_map(f, k.Ki).eigenvalues();
+    const auto ev = closed_loop_map(f, k.gain).eigenvalues();
     double best = HUGE_VAL;
     for (int i = 0; i < ev.size(); ++i) best = std::min(best, std::abs(ev(i) - std::polar(1.0, k.omega * f.T)));
     EXPECT_LT(best, 1e-5) << f.K_e;
@@ -105,7 +119,7 @@ TEST(ForceLoop, TheAnalysisOfTheLoopWithItsSensorIsTheClosedLoopMap) {
   const auto& wall = *base.environment->plane;
   const ForceLoop loop{2.0, 20.0, wall.K_e, wall.B_e, task.period, task.delay_samples + base.ft_sensor->delay_samples,
                        base.ft_sensor->cutoff};  // m, b of slider.urdf
-  const double Ki = 0.5 * critical_force_integral_gain(loop).Ki;
+  const double Ki = 0.5 * critical_force_integral_gain(loop).gain;
   ForceLoop bare = loop;
   bare.delay = task.delay_samples, bare.cutoff = 0;
   const double rho = spectral_radius(closed_loop_map(loop, Ki)), rho_bare = spectral_radius(closed_loop_map(bare, Ki));
@@ -118,11 +132,39 @@ TEST(ForceLoop, TheAnalysisOfTheLoopWithItsSensorIsTheClosedLoopMap) {
   for (std::size_t i = 10; i < a.frozen.size(); ++i) ASSERT_NEAR(a.frozen[i].rho, rho, 1e-6) << a.frozen[i].t;
 }
 
+// The proportional gain (the force block's Kf): its own limit with Ki = 0, and the integral's limit
+// with a fixed Kf beside it, against the same independent map.
+TEST(ForceLoop, CriticalGainsWithTheProportionalPartAreWhereTheSampledLoopLosesStability) {
+  const ForceLoop cases[] = {
+      {2.0, 20.0, 1e5, 0.0, 0.002, 1},
+      {10.0, 400.0, 1e6, 100.0, 0.001, 1},   // the hybrid PUMA file's assumptions on the stiff table
+      {2.0, 20.0, 1e5, 0.0, 0.002, 2, 40.0},
+  };
+  for (const auto& f : cases) {
+    const double Kf = critical_force_proportional_gain(f).gain;
+    ASSERT_TRUE(std::isfinite(Kf) && Kf > 0) << f.K_e;
+    EXPECT_LT(spectral_radius_without_integral(closed_loop_map(f, 0, 0.99 * Kf)), 1.0) << f.K_e << " Kf* " << Kf;
+    EXPECT_GT(spectral_radius_without_integral(closed_loop_map(f, 0, 1.01 * Kf)), 1.0) << f.K_e << " Kf* " << Kf;
+    const double Ki = critical_force_integral_gain(f, 0.5 * Kf).gain;
+    ASSERT_TRUE(std::isfinite(Ki) && Ki > 0) << f.K_e;
+    EXPECT_LT(spectral_radius(closed_loop_map(f, 0.99 * Ki, 0.5 * Kf)), 1.0) << f.K_e << " Ki* " << Ki;
+    EXPECT_GT(spectral_radius(closed_loop_map(f, 1.01 * Ki, 0.5 * Kf)), 1.0) << f.K_e << " Ki* " << Ki;
+    EXPECT_EQ(critical_force_integral_gain(f, 1.01 * Kf).gain, 0.0);  // past Kf*, no Ki is stable
+    // And the other way: Kf's limit beside half the integral's.
+    const double Ki0 = critical_force_integral_gain(f).gain;
+    const double Kf2 = critical_force_proportional_gain(f, 0.5 * Ki0).gain;
+    ASSERT_TRUE(std::isfinite(Kf2) && Kf2 > 0) << f.K_e;
+    EXPECT_LT(spectral_radius(closed_loop_map(f, 0.5 * Ki0, 0.99 * Kf2)), 1.0) << f.K_e << " Kf* " << Kf2;
+    EXPECT_GT(spectral_radius(closed_loop_map(f, 0.5 * Ki0, 1.01 * Kf2)), 1.0) << f.K_e << " Kf* " << Kf2;
+    EXPECT_EQ(critical_force_proportional_gain(f, 1.01 * Ki0).gain, 0.0);
+  }
+}
+
 TEST(ForceLoop, ContinuousLimitIsTheRouthBound) {
   // m s³ + c s² + K s + Ki K = 0 is stable for Ki < c/m (Routh, B_e = 0): the sampled loop without
   // delay approaches it as T → 0 (its Tustin integrator keeps the integrator's phase exact).
   ForceLoop f{2.0, 40.0, 1e4, 0.0, 1e-6, 0};
-  EXPECT_NEAR(critical_force_integral_gain(f).Ki, 40.0 / 2.0, 0.01 * 20.0);
+  EXPECT_NEAR(critical_force_integral_gain(f).gain, 40.0 / 2.0, 0.01 * 20.0);
   // The held plant's DC gain is the spring's own 1 (F = K_e x = u at rest).
   EXPECT_NEAR(std::abs(force_plant_zoh({2.0, 40.0, 1e4, 0.0, 0.002, 1}, 1.0)), 1.0, 1e-12);
 }

@@ -41,13 +41,13 @@ TEST(ForceControl, IntegralForceLoopsCriticalGainIsTheClosedFormsOnASpringWall) 
   const analysis::ForceLoop loop{2.0, 20.0, wall->K_e, wall->B_e, task.period,
                                  task.delay_samples + s.ft_sensor->delay_samples};
   const analysis::CriticalGain k = analysis::critical_force_integral_gain(loop);
-  ASSERT_GT(k.Ki, 10.0);  // above the continuous loop's Routh bound b/m = 10 1/s: the hold moves it
+  ASSERT_GT(k.gain, 10.0);  // above the continuous loop's Routh bound b/m = 10 1/s: the hold moves it
   for (const double f : {0.5, 0.99}) {
-    const RunResult r = simulate(load({"controller.force.Ki=" + std::to_string(f * k.Ki), "expect={}"}), nullptr);
-    EXPECT_EQ(r.status, Status::completed) << f << " Ki* = " << f * k.Ki << ": " << r.reason;
+    const RunResult r = simulate(load({"controller.force.Ki=" + std::to_string(f * k.gain), "expect={}"}), nullptr);
+    EXPECT_EQ(r.status, Status::completed) << f << " Ki* = " << f * k.gain << ": " << r.reason;
   }
-  const RunResult r = simulate(load({"controller.force.Ki=" + std::to_string(1.01 * k.Ki), "expect={}"}), nullptr);
-  EXPECT_EQ(r.status, Status::diverged) << "1.01 Ki* = " << 1.01 * k.Ki;
+  const RunResult r = simulate(load({"controller.force.Ki=" + std::to_string(1.01 * k.gain), "expect={}"}), nullptr);
+  EXPECT_EQ(r.status, Status::diverged) << "1.01 Ki* = " << 1.01 * k.gain;
 }
 
 TEST(ForceControl, ThePumasPressHoldsTwentyNewtonsAndKeepsContactOnTheCircle) {

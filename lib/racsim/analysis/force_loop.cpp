@@ -47,9 +47,53 @@ cd sensor(const ForceLoop& f, cd z) {
   const double wT2 = M_PI * f.cutoff * f.T, alpha = (1 - wT2) / (1 + wT2), beta = wT2 / (1 + wT2);
   return beta * (z + 1.0) / (z - alpha);
 }
-// L(z)/Ki.
-cd loop_per_gain(const ForceLoop& f, const Zoh& h, cd z) {
-  return (f.T / 2) * (z + 1.0) / (z - 1.0) * std::pow(z, -f.delay) * sensor(f, z) * plant(f, h, z);
+// The proportional path's loop per unit gain, P(z) = z^{−d} H(z) G(z), and the integral's,
+// Q(z) = (T/2) (z + 1)/(z − 1) P(z).
+cd proportional_path(const ForceLoop& f, const Zoh& h, cd z) { return std::pow(z, -f.delay) * sensor(f, z) * plant(f, h, z); }
+cd integral_path(const ForceLoop& f, const Zoh& h, cd z) {
+  return (f.T / 2) * (z + 1.0) / (z - 1.0) * proportional_path(f, h, z);
+}
+
+// The gain margin of a loop l(ω) per unit gain on the upper unit circle z = e^{jωT}: a closed-loop
+// pole reaches the circle where 1 + k l = 0, i.e. where l is real and negative, at k = 1/|l|. The
+// loop is stable for small k, so the critical gain is the least such k over (0, the Nyquist
+// frequency]. The phase of l is unwrapped from ω → 0 on a log-spaced grid and every crossing of an
+// odd multiple of π refined by bisection (the first crossing is not always the least gain: a
+// low-pass can sink the resonance's crossing below a later one).
+template <class Loop>
+CriticalGain gain_margin(const ForceLoop& f, Loop&& l) {
+  const int N = 200000;
+  const double w_nyq = M_PI / f.T;
+  auto phase_at = [&](double w) { return std::arg(l(w)); };
+  auto band = [](double u) { return std::floor((u + M_PI) / (2 * M_PI)); };  // between odd multiples of π
+  CriticalGain best{HUGE_VAL, 0.0};
+  double w_prev = w_nyq * 1e-6, ph_prev = phase_at(w_prev), unwrapped_prev = ph_prev;
+  for (int i = 1; i <= N; ++i) {
+    const double w = w_nyq * std::pow(1e-6, 1.0 - static_cast<double>(i) / N) * (1 - 1e-9);  // log-spaced
+    const double ph = phase_at(w);
+    double d = ph - ph_prev;
+    while (d > M_PI) d -= 2 * M_PI;
+    while (d < -M_PI) d += 2 * M_PI;
+    const double unwrapped = unwrapped_prev + d;
+    if (band(unwrapped) != band(unwrapped_prev)) {
+      // The odd multiple of π crossed, and a bisection on the unwrapped phase between w_prev and w.
+      const bool falling = unwrapped < unwrapped_prev;
+      const double target = (falling ? band(unwrapped_prev) : band(unwrapped)) * 2 * M_PI - M_PI;
+      double lo = w_prev, hi = w;
+      const double base = unwrapped_prev - ph_prev;  // the wrap offset at lo
+      for (int k = 0; k < 200 && hi - lo > 1e-15 * hi; ++k) {
+        const double mid = (lo + hi) / 2;
+        double pm = phase_at(mid) + base;
+        if (pm - unwrapped_prev > M_PI) pm -= 2 * M_PI;  // stay on lo's branch
+        if (pm - unwrapped_prev < -M_PI) pm += 2 * M_PI;
+        ((falling ? pm > target : pm < target) ? lo : hi) = mid;
+      }
+      const double ws = (lo + hi) / 2, k = 1.0 / std::abs(l(ws));
+      if (k < best.gain) best = {k, ws};
+    }
+    w_prev = w, ph_prev = ph, unwrapped_prev = unwrapped;
+  }
+  return best;
 }
 
 void check(const ForceLoop& f) {
@@ -65,49 +109,32 @@ std::complex<double> force_plant_zoh(const ForceLoop& f, std::complex<double> z)
   return plant(f, zoh(f), z);
 }
 
-CriticalGain critical_force_integral_gain(const ForceLoop& f) {
+CriticalGain critical_force_integral_gain(const ForceLoop& f, double Kf) {
   check(f);
+  if (!(Kf >= 0 && std::isfinite(Kf))) throw std::invalid_argument("force loop: needs Kf >= 0");
   const Zoh h = zoh(f);
-  // A closed-loop pole reaches the unit circle at e^{jωT} when 1 + Ki L1 = 0 there (L1 = L/Ki):
-  // where L1 is real and negative, at Ki = 1/|L1|. The loop is stable for small Ki, so the critical
-  // gain is the least such Ki over (0, the Nyquist frequency]. The phase of L1 is unwrapped from
-  // ω → 0 (the integrator's −π/2, H(1) G(1) = 1) on a log-spaced grid; every crossing of an odd
-  // multiple of π is refined by bisection. (With a low-pass the first crossing is not always the
-  // least gain: the filter can sink the resonance's crossing below a later one.)
-  const int N = 200000;
-  const double w_nyq = M_PI / f.T;
-  auto phase_at = [&](double w) { return std::arg(loop_per_gain(f, h, std::polar(1.0, w * f.T))); };
-  // Which band of width 2π around the odd multiples of π the unwrapped phase u is in.
-  auto band = [](double u) { return std::floor((u + M_PI) / (2 * M_PI)); };
-  CriticalGain best{HUGE_VAL, 0.0};
-  double w_prev = w_nyq * 1e-6, ph_prev = phase_at(w_prev), unwrapped_prev = ph_prev;
-  for (int i = 1; i <= N; ++i) {
-    const double w = w_nyq * std::pow(1e-6, 1.0 - static_cast<double>(i) / N) * (1 - 1e-9);  // log-spaced
-    const double ph = phase_at(w);
-    double d = ph - ph_prev;
-    while (d > M_PI) d -= 2 * M_PI;
-    while (d < -M_PI) d += 2 * M_PI;
-    const double unwrapped = unwrapped_prev + d;
-    if (band(unwrapped) != band(unwrapped_prev)) {
-      // The odd multiple of π crossed, and a bisection on the unwrapped phase between w_prev and w.
-      const double target = (unwrapped < unwrapped_prev ? band(unwrapped_prev) : band(unwrapped)) * 2 * M_PI - M_PI;
-      const bool falling = unwrapped < unwrapped_prev;
-      double lo = w_prev, hi = w;
-      const double base = unwrapped_prev - ph_prev;  // the wrap offset at lo
-      for (int k = 0; k < 200 && hi - lo > 1e-15 * hi; ++k) {
-        const double mid = (lo + hi) / 2;
-        double pm = phase_at(mid) + base;
-        if (pm - unwrapped_prev > M_PI) pm -= 2 * M_PI;  // stay on lo's branch
-        if (pm - unwrapped_prev < -M_PI) pm += 2 * M_PI;
-        ((falling ? pm > target : pm < target) ? lo : hi) = mid;
-      }
-      const double ws = (lo + hi) / 2;
-      const double Ki = 1.0 / std::abs(loop_per_gain(f, h, std::polar(1.0, ws * f.T)));
-      if (Ki < best.Ki) best = {Ki, ws};
-    }
-    w_prev = w, ph_prev = ph, unwrapped_prev = unwrapped;
-  }
-  return best;
+  if (Kf == 0)  // L/Ki = Q: from ω → 0 its phase is the integrator's −π/2 (H(1) G(1) = 1)
+    return gain_margin(f, [&](double w) { return integral_path(f, h, std::polar(1.0, w * f.T)); });
+  // With Kf: 1 + Kf P + Ki Q = 0, i.e. Ki Q/(1 + Kf P) = −1, the margin of Q/(1 + Kf P), provided
+  // the proportional loop alone is stable (else no Ki is: 0).
+  if (!(Kf < critical_force_proportional_gain(f).gain)) return {0.0, 0.0};
+  return gain_margin(f, [&](double w) {
+    const cd z = std::polar(1.0, w * f.T);
+    return integral_path(f, h, z) / (1.0 + Kf * proportional_path(f, h, z));
+  });
+}
+
+CriticalGain critical_force_proportional_gain(const ForceLoop& f, double Ki) {
+  check(f);
+  if (!(Ki >= 0 && std::isfinite(Ki))) throw std::invalid_argument("force loop: needs Ki >= 0");
+  const Zoh h = zoh(f);
+  if (Ki == 0) return gain_margin(f, [&](double w) { return proportional_path(f, h, std::polar(1.0, w * f.T)); });
+  // With Ki: Kf P/(1 + Ki Q) = −1, provided the integral loop alone is stable (else no Kf is: 0).
+  if (!(Ki < critical_force_integral_gain(f).gain)) return {0.0, 0.0};
+  return gain_margin(f, [&](double w) {
+    const cd z = std::polar(1.0, w * f.T);
+    return proportional_path(f, h, z) / (1.0 + Ki * integral_path(f, h, z));
+  });
 }
 
 }  // namespace racsim::analysis

@@ -6,7 +6,7 @@
 //
 //   plant      m x'' + (b + B_e) x' + K_e x = u,   G(s) = F/u = (B_e s + K_e)/(m s² + (b + B_e) s + K_e)
 //   hold       u held over each period T (zero-order hold): G(z) = C (zI − Φ)⁻¹ Γ, Φ = e^{AT}, Γ = ∫₀ᵀ e^{Aτ} dτ B
-//   control    u_k = F_d + Ki I_k,  I_k = I_{k−1} + (T/2)(e_k + e_{k−1}),  e_k = F_d − F_k
+//   control    u_k = F_d + Kf e_k + Ki I_k,  I_k = I_{k−1} + (T/2)(e_k + e_{k−1}),  e_k = F_d − F_k
 //   delay      the output of sample k applied d periods later (task delay_samples + the sensor's)
 //   sensor     F_k read through the F/T sensor's first-order low-pass at T (sim/ft_sensor.h), if any:
 //              H(z) = β (z + 1)/(z − α), α = (1 − ω_c T/2)/(1 + ω_c T/2), β = (ω_c T/2)/(1 + ω_c T/2)
@@ -35,12 +35,19 @@ struct ForceLoop {
 
 /// G(z) of the loop's plant at the complex z (zero-order hold at T).
 std::complex<double> force_plant_zoh(const ForceLoop& f, std::complex<double> z);
-/// The critical integral gain Ki* (1/s) and the frequency ω* (rad/s) at which the loop oscillates
-/// there; Ki* = +inf when the phase never reaches −π below the Nyquist frequency.
+/// A critical gain (Ki* in 1/s, Kf* in 1) and the frequency ω* (rad/s) at which the loop oscillates
+/// there; +inf when the phase never reaches −π below the Nyquist frequency.
 struct CriticalGain {
-  double Ki = 0;
+  double gain = 0;
   double omega = 0;
 };
-CriticalGain critical_force_integral_gain(const ForceLoop& f);
+/// With a proportional gain Kf beside the integral (u = F_d + Kf e + Ki I, the force block's Kf):
+/// the least Ki at which 1 + Kf P + Ki Q has a root on the unit circle, P = z^{−d} H G and
+/// Q = (T/2)(z + 1)/(z − 1) P; 0 when Kf alone already destabilizes the loop.
+CriticalGain critical_force_integral_gain(const ForceLoop& f, double Kf = 0);
+/// Kf* beside a fixed integral gain Ki (Ki = 0: the proportional loop alone, the gain margin of P):
+/// the least Kf at which 1 + Kf P + Ki Q has a root on the unit circle; 0 when Ki alone already
+/// destabilizes the loop.
+CriticalGain critical_force_proportional_gain(const ForceLoop& f, double Ki = 0);
 
 }  // namespace racsim::analysis
