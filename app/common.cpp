@@ -349,14 +349,23 @@ void write_summary(const std::string& target, const std::string& csv, const swee
   std::remove(sweep::journal_path(target).c_str());
 }
 
+void finish_summary(sweep::SummaryWriter& summary, const std::string& target, const std::string& csv,
+                    const sweep::SweepTable& t) {
+  try {
+    summary.finish();
+    io::write_file_atomically(csv_metadata_path_of(csv), json::csv_metadata(t, std::filesystem::path(csv).filename().string()));
+  } catch (const OutputError& e) {
+    throw OutputError(std::string(e.what()) + " (the finished runs are kept in " + sweep::journal_path(target) +
+                      ": make room, then rerun with --resume)");
+  }
+  std::remove(sweep::journal_path(target).c_str());
+}
+
 void print_counts(const sweep::SweepTable& t, const sweep::Tally& y, const std::string& out) {
   const std::size_t* n = y.status;
   if (t.seeds) {
-    double lo = HUGE_VAL, hi = -HUGE_VAL;
-    const auto& st = y.points;
-    for (const auto& p : st)
-      if (!std::isnan(p.p_diverged)) lo = std::min(lo, p.p_diverged), hi = std::max(hi, p.p_diverged);
-    std::cout << st.size() << " points x " << t.seeds << " seeds: P(diverged) per point from "
+    const double lo = y.p_diverged_min, hi = y.p_diverged_max;
+    std::cout << y.points << " points x " << t.seeds << " seeds: P(diverged) per point from "
               << (lo <= hi ? format_short(lo, 3) + " to " + format_short(hi, 3) : std::string("n/a")) << " (/points of "
               << out << ")\n";
   }

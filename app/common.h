@@ -133,6 +133,10 @@ void write_csv(const std::string& csv, const sweep::SweepTable& head, const swee
 void write_summary(const std::string& target, const std::string& csv, const sweep::SweepTable& t);
 void write_summary(const std::string& target, const std::string& csv, const sweep::SweepTable& head,
                    const sweep::RowColumns& rows);
+/// The same for a summary written as the sweep ran: finishes `summary` (both files), writes the
+/// sidecar, removes the journal.
+void finish_summary(sweep::SummaryWriter& summary, const std::string& target, const std::string& csv,
+                    const sweep::SweepTable& t);
 /// "N runs: ... completed, ... diverged, ... -> wrote" (and the points' P(diverged) over seeds).
 void print_counts(const sweep::SweepTable& t, const sweep::Tally& y, const std::string& out);
 

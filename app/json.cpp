@@ -188,11 +188,8 @@ std::string sweep(const sweep::SweepTable& t, const sweep::Tally& y, const std::
   o["paths"] = t.paths;
   o["seeds"] = t.seeds;
   if (t.seeds) {  // P(diverged) per point: its range, as the text line gives it
-    double lo = HUGE_VAL, hi = -HUGE_VAL;
-    const auto& st = y.points;
-    for (const auto& p : st)
-      if (!std::isnan(p.p_diverged)) lo = std::min(lo, p.p_diverged), hi = std::max(hi, p.p_diverged);
-    o["points"] = st.size();
+    const double lo = y.p_diverged_min, hi = y.p_diverged_max;
+    o["points"] = y.points;
     o["p_diverged_min"] = lo <= hi ? number(lo) : Json(nullptr);
     o["p_diverged_max"] = lo <= hi ? number(hi) : Json(nullptr);
   }

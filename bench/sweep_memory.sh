@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # A sweep's peak memory and CPU against its number of runs (docs/scale.md):
-#   bench/sweep_memory.sh [RACSIM] [N...]      (default build/racsim; N = 1000 10000 100000)
-# N runs of the 1-s chapter 4 case over three keys (P, lambda, P2), -j 2, summary only; GNU
-# time's peak RSS is the largest of the sweep's processes (the parent, which keeps the rows).
+#   [DURATION=s] bench/sweep_memory.sh [RACSIM] [N...]   (default build/racsim; N = 1000 10000 100000)
+# N runs of the chapter 4 case (DURATION long: 1 s unless given; 0.001 for the memory alone) over
+# three keys (P, lambda, P2), -j 2, summary only; GNU time's peak RSS is the largest of the
+# sweep's processes (the parent).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 racsim=$(realpath "${1:-build/racsim}")
@@ -18,7 +19,7 @@ for n in "${@:-1000 10000 100000}"; do
       *) echo "N is 1000, 10000 or 100000"; exit 2 ;;
     esac
     /usr/bin/time -f "$k runs: %e s wall, %U s user, %S s sys, peak RSS %M KB" "$racsim" sweep \
-      scenarios/thesis/ch4_present_P50.yaml --set duration=1 --set 'expect={}' \
+      scenarios/thesis/ch4_present_P50.yaml --set duration=${DURATION:-1} --set 'expect={}' \
       --grid "controller.adaptation.P=log(1,1000,${g[0]})" --grid "controller.lambda=lin(5,40,${g[1]})" \
       --grid "controller.adaptation.P2=log(0.001,0.1,${g[2]})" -j 2 -q -o "$out/s$k.h5" 2>&1 | tail -1
   done

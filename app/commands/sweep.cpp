@@ -219,15 +219,16 @@ int cmd_sweep(const std::vector<std::string>& args) {
   eo.pool.timeout = a.timeout;
   eo.pool.on_progress = progress_printer(a.quiet, "sweep");
   eo.on_warning = [](const std::string& w) { std::cerr << "racsim: warning: " << w << "\n"; };
-  sweep::RowColumns rows;  // as columns: 10^6 runs in about 250 MB (docs/scale.md)
-  sweep::SweepTable t = sweep::execute(spec, eo, &rows);
+  // The summary written as the rows come, a block at a time: memory flat in the runs (docs/scale.md).
+  sweep::SummaryWriter summary(target, csv);
+  sweep::SweepTable t = sweep::execute(spec, eo, summary);
   if (!keep.empty()) io::remove_stale_temps(keep);  // of runs killed for their timeout
-  write_summary(target, csv, t, rows);
-  const sweep::Tally y = sweep::tally(t, rows);
+  finish_summary(summary, target, csv, t);
+  const sweep::Tally y = summary.tally();
   if (json) std::cout << json::sweep(t, y, out, csv_path_of(out)) << "\n";
   else if (!a.quiet) print_counts(t, y, out);
-  if (!keys.empty() && !json && !a.quiet && rows.size() == t.total) {
-    for (std::size_t k = 0; k < rows.size(); ++k) t.rows.push_back(sweep::row_of(rows, k, t.joints));
+  if (!keys.empty() && !json && !a.quiet && y.rows == t.total) {
+    t = sweep::read_table_h5(target, t.total);  // its rows, read back
     std::cout << sensitivity_line(t, keys, unit, sensitivity) << "\n";
   }
   return runs_failed(y, out);

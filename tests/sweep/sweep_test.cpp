@@ -14,6 +14,7 @@
 
 #include "racsim/core/error.h"
 #include "racsim/core/strings.h"
+#include "racsim/io/hdf5_reader.h"
 #include "racsim/sweep/bound.h"
 #include "racsim/sweep/sweep.h"
 
@@ -275,6 +276,80 @@ TEST(Sweep, ResumeFromALargeJournalEqualsTheUninterruptedSweep) {
   for (std::size_t i = 0; i < t.rows.size(); ++i) ASSERT_EQ(csv_line(t.rows[i], 2), csv_line(full.rows[i], 2)) << i;
   // The journal now holds every row once.
   EXPECT_EQ(read_csv_rows(journal_path(o.out), 2, 2).size(), 5000u);
+}
+
+// The summary written as the sweep runs (SummaryWriter, a block of rows at a time, rows finishing
+// out of order on two workers) is the summary written at the end from all the rows: the CSV byte
+// for byte (write_table_csv, its own writer), every row read back from the HDF5 file, and with
+// seeds every point's /points row against point_stats of the whole table. 9000 runs: the rows
+// cross two of the writer's blocks (4096) and the points nine of its blocks of points (1024).
+TEST(Sweep, SummaryWrittenAsTheRunsFinishIsTheSummaryOfAllTheRows) {
+  TempDir tmp;
+  SweepSpec spec = dual_timing({parse_axis("controller.adaptation.P=lin(1,6,60)", false),
+                                parse_axis("controller.lambda=lin(10,30,50)", false)});
+  spec.seeds = 3;
+  auto job = [&](std::size_t i) {
+    if (i % 997 == 3) std::this_thread::sleep_for(std::chrono::milliseconds(30));  // later rows finish first
+    RunOutcome r;
+    r.status = i % 13 == 0 ? RunStatus::diverged : i % 101 == 7 ? RunStatus::failed : RunStatus::completed;
+    r.diverged_time = r.status == RunStatus::diverged ? 0.001 * static_cast<double>(i) : 0;
+    r.reason = r.status == RunStatus::diverged ? "|x| > 1e6, a \"quoted\", reason" : r.status == RunStatus::failed ? "error: x" : "";
+    r.metrics = sim::Metrics(2);
+    r.metrics.max_abs_e << 1e-3 * std::sqrt(static_cast<double>(i)), 1.0 / (1.0 + static_cast<double>(i));
+    r.metrics.drift = std::exp(-static_cast<double>(i) / 1000.0);
+    r.seed = seed_of(spec, i);
+    r.wall_time = 1e-6 * static_cast<double>(i % 7);
+    return r;
+  };
+  ExecuteOptions o;
+  o.out = tmp / "streamed.h5";
+  o.pool.jobs = 2;
+  o.job = job;
+  std::vector<std::size_t> order;
+  o.pool.on_done = [&](std::size_t i, const RunOutcome&) { order.push_back(i); };
+  SummaryWriter w(o.out, tmp / "streamed.csv");
+  const SweepTable head = execute(spec, o, w);
+  w.finish();
+  ASSERT_EQ(order.size(), 9000u);
+  EXPECT_FALSE(std::is_sorted(order.begin(), order.end()));  // the window was used
+  EXPECT_EQ(w.tally().rows, 9000u);
+  EXPECT_EQ(w.tally().points, 3000u);
+
+  o.out = tmp / "whole.h5";
+  o.pool.on_done = nullptr;
+  const SweepTable whole = execute(spec, o);
+  ASSERT_EQ(whole.rows.size(), 9000u);
+  write_table_h5(o.out, whole);
+  write_table_csv(tmp / "whole.csv", whole);
+  EXPECT_EQ(read_file(tmp / "streamed.csv"), read_file(tmp / "whole.csv"));
+  const SweepTable back = read_table_h5(tmp / "streamed.h5");
+  EXPECT_EQ(back.id, head.id);
+  ASSERT_EQ(back.rows.size(), whole.rows.size());
+  for (std::size_t i = 0; i < whole.rows.size(); ++i)
+    ASSERT_EQ(csv_line(back.rows[i], 2), csv_line(whole.rows[i], 2)) << i;
+  const Tally y = tally(whole);
+  EXPECT_EQ(w.tally().status[0], y.status[0]);
+  EXPECT_EQ(w.tally().status[1], y.status[1]);
+  EXPECT_EQ(w.tally().status[2], y.status[2]);
+  EXPECT_EQ(w.tally().p_diverged_min, y.p_diverged_min);
+  EXPECT_EQ(w.tally().p_diverged_max, y.p_diverged_max);
+  const auto st = point_stats(whole);
+  ASSERT_EQ(st.size(), 3000u);
+  const io::H5Reader h(tmp / "streamed.h5");
+  const auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+  const auto p = h.doubles("/points", "p_diverged", 3000);
+  const auto index = h.u64s("/points", "point", 3000), done = h.u64s("/points", "completed", 3000);
+  const std::size_t nq = sim::kQuantileLevels.size();
+  const auto drift = h.doubles("/points", "drift", 3000, nq), dt = h.doubles("/points", "diverged_time", 3000, nq);
+  for (std::size_t k = 0; k < 3000; ++k) {
+    ASSERT_EQ(index[k], k);
+    EXPECT_EQ(done[k], st[k].completed) << k;
+    EXPECT_TRUE(same(p[k], st[k].p_diverged)) << k;
+    for (std::size_t q = 0; q < nq; ++q) {
+      EXPECT_TRUE(same(drift[k * nq + q], st[k].quantile[q].drift)) << k;
+      EXPECT_TRUE(same(dt[k * nq + q], st[k].diverged_time[q])) << k;
+    }
+  }
 }
 
 // A seed ensemble's members: a member whose sibling was loaded last is that load with its own

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
+#include <memory>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -333,7 +335,13 @@ Tally tally(const SweepTable& head, const RowColumns& rows) {
   y.rows = rows.size();
   for (const auto s : rows.status) ++y.status[static_cast<int>(s)];
   std::vector<std::size_t> firsts;
-  if (head.seeds) y.points = point_stats_of(rows, head.seeds, head.joints, &firsts);
+  if (!head.seeds) return y;
+  for (const auto& st : point_stats_of(rows, head.seeds, head.joints, &firsts)) {
+    ++y.points;
+    if (std::isnan(st.p_diverged)) continue;
+    y.p_diverged_min = std::isnan(y.p_diverged_min) ? st.p_diverged : std::min(y.p_diverged_min, st.p_diverged);
+    y.p_diverged_max = std::isnan(y.p_diverged_max) ? st.p_diverged : std::max(y.p_diverged_max, st.p_diverged);
+  }
   return y;
 }
 
@@ -362,33 +370,63 @@ void write_table_csv(const std::string& path, const SweepTable& head, const RowC
 
 namespace {
 
-/// The swept values of the rows `rows` (positions in c) under g/values, on the dimensions `dims`:
-/// numbers as doubles, anything else as strings.
-void put_values(hid_t g, const std::vector<std::string>& paths, const RowColumns& c, const std::vector<std::size_t>& rows,
-                const Dims& dims) {
-  const std::size_t n = rows.size();
-  const hid_t vg = check(H5Gcreate2(g, "values", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group values");
-  for (std::size_t p = 0; p < paths.size(); ++p) {
-    const auto& col = c.values.at(p);
-    bool all_num = true;
-    for (std::size_t i = 0; i < n && all_num; ++i) all_num = numeric(col[rows[i]]);
-    const std::string what = "the value of " + paths[p];
-    if (all_num) {
-      std::vector<double> dv(n);
-      for (std::size_t i = 0; i < n; ++i) dv[i] = std::strtod(col[rows[i]].c_str(), nullptr);
-      const std::string unit = swept_unit(paths[p]);  // the swept key's unit, from the schema
-      const std::string prose = io::key_unit(paths[p]);
-      h5_put_doubles(vg, paths[p], dv, 0,
-                  {unit.empty() ? nullptr : unit.c_str(), unit.empty() && !prose.empty() ? what + " (" + prose + ")" : what,
-                   false},
-                  dims);
-    } else {
-      std::vector<std::string> sv(n);
-      for (std::size_t i = 0; i < n; ++i) sv[i] = col[rows[i]];
-      h5_put_strings(vg, paths[p], sv, {nullptr, what, false}, dims);
-    }
+/// A dataset of `shape` under g with the meta and dimension scales h5_put gives one (axis k on
+/// scales[k], -1 or absent: none), created contiguous and empty: its rows are written later,
+/// block by block (write_rows).
+hid_t create_dataset(hid_t g, const std::string& name, hid_t file_type, const std::vector<hsize_t>& shape,
+                     const io::H5Meta& meta, const std::vector<hid_t>& scales) {
+  const hid_t sp = H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr);
+  const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  if (meta.nan_fill) io::h5_nan_fill(dcpl);
+  const hid_t d = check(H5Dcreate2(g, name.c_str(), file_type, sp, H5P_DEFAULT, dcpl, H5P_DEFAULT), name);
+  H5Pclose(dcpl), H5Sclose(sp);
+  if (meta.units) h5_attr(d, "units", std::string(meta.units));
+  if (!meta.description.empty()) {
+    h5_attr(d, "description", meta.description);
+    h5_attr(d, "long_name", meta.description);  // CF's name of the variable for people
   }
-  H5Gclose(vg);
+  if (meta.nan_fill) io::h5_nan_fill_attr(d);
+  for (std::size_t axis = 0; axis < shape.size() && axis < scales.size(); ++axis)
+    if (scales[axis] >= 0) io::h5_attach_dimension(d, scales[axis], static_cast<unsigned>(axis));
+  return d;
+}
+
+/// Rows [first, first + count) of the dataset d (rows, then the rest of its shape) from `data`.
+void write_rows(hid_t d, hid_t mem_type, hsize_t first, hsize_t count, const void* data, hid_t xfer = H5P_DEFAULT) {
+  if (count == 0) return;
+  const hid_t fs = check(H5Dget_space(d), "dataspace");
+  const int rank = H5Sget_simple_extent_ndims(fs);
+  std::vector<hsize_t> extent(static_cast<std::size_t>(rank)), start(static_cast<std::size_t>(rank), 0);
+  H5Sget_simple_extent_dims(fs, extent.data(), nullptr);
+  start[0] = first;
+  extent[0] = count;
+  H5Sselect_hyperslab(fs, H5S_SELECT_SET, start.data(), nullptr, extent.data(), nullptr);
+  const hid_t ms = H5Screate_simple(rank, extent.data(), nullptr);
+  const herr_t e = H5Dwrite(d, mem_type, ms, fs, xfer, data);
+  H5Sclose(ms), H5Sclose(fs);
+  if (e < 0) {
+    char name[256] = "";
+    H5Iget_name(d, name, sizeof name);
+    io::h5_fail(std::string("write ") + name);
+  }
+}
+
+void write_strings(hid_t d, hsize_t first, const std::vector<const char*>& p) {
+  const hid_t t = io::h5_vlen_string(), xfer = io::h5_string_xfer(p.size());
+  try {
+    write_rows(d, t, first, p.size(), p.data(), xfer);
+  } catch (...) {
+    H5Tclose(t), H5Pclose(xfer);
+    throw;
+  }
+  H5Tclose(t), H5Pclose(xfer);
+}
+
+hid_t vlen_dataset(hid_t g, const std::string& name, hsize_t n, const io::H5Meta& meta, const std::vector<hid_t>& scales) {
+  const hid_t t = io::h5_vlen_string();
+  const hid_t d = create_dataset(g, name, t, {n}, meta, scales);
+  H5Tclose(t);
+  return d;
 }
 
 /// The `joint` dimension (1..joints) under `parent`: made by the first table written there.
@@ -397,154 +435,407 @@ hid_t joint_dimension(hid_t parent, int joints) {
   return io::h5_number_dimension(parent, "joint", static_cast<std::size_t>(joints), "joint number");
 }
 
-/// One dataset per metric, rows x joints for a per-joint one (on `dims`' row dimension and
-/// joint), a scalar one rows, in the metrics' table order: cols[c] is metric c's (rows x width).
-void put_metrics(hid_t g, const std::vector<std::vector<double>>& cols, const SweepTable& t, const Dims& dims,
-                 const std::string& what, const std::string& nan_note) {
-  std::size_t c = 0;
-  const sim::Metrics shape(t.joints);
-  sim::for_each_metric(shape, [&](const char* name, int width, bool per_joint, const char* arm_units, const double*) {
-    const std::string units = sim::metric_unit(arm_units, t.e_unit, t.u_unit);
-    h5_put_doubles(g, name, c < cols.size() ? cols[c] : std::vector<double>{}, per_joint ? static_cast<hsize_t>(width) : 0,
-                {units.c_str(), what + name + " (docs/output.md; NaN " + nan_note + ")", true}, dims);
-    ++c;
-  });
+/// The swept values under g/values, one dataset of n rows per key on the dimension `rows`:
+/// numbers as doubles (numeric[p]), anything else as strings; returned open, in key order.
+std::vector<hid_t> values_datasets(hid_t g, const std::vector<std::string>& paths, const std::vector<bool>& numeric,
+                                   hsize_t n, hid_t rows) {
+  const hid_t vg = check(H5Gcreate2(g, "values", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group values");
+  std::vector<hid_t> out;
+  for (std::size_t p = 0; p < paths.size(); ++p) {
+    const std::string what = "the value of " + paths[p];
+    if (numeric.at(p)) {
+      const std::string unit = swept_unit(paths[p]);  // the swept key's unit, from the schema
+      const std::string prose = io::key_unit(paths[p]);
+      out.push_back(create_dataset(
+          vg, paths[p], H5T_IEEE_F64LE, {n},
+          {unit.empty() ? nullptr : unit.c_str(), unit.empty() && !prose.empty() ? what + " (" + prose + ")" : what, false},
+          {rows}));
+    } else {
+      out.push_back(vlen_dataset(vg, paths[p], n, {nullptr, what, false}, {rows}));
+    }
+  }
+  H5Gclose(vg);
+  return out;
 }
 
-/// /points: one row per grid point present in the rows, the statistics of its members, on the
-/// dimension `point` (/points/point, the grid point's index).
-void write_points(hid_t f, const SweepTable& t, const RowColumns& rows) {
-  std::vector<std::size_t> firsts;
-  const std::vector<sim::EnsembleStats> st = point_stats_of(rows, t.seeds, t.joints, &firsts);
-  const std::size_t n = st.size();
-  const hid_t g = check(H5Gcreate2(f, "points", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group points");
-  h5_attr(g, "description",
-          std::string("Seed-ensemble statistics, one row per grid point: P(diverged) over the completed and "
-                      "diverged members with its Wilson 95 % score interval; quantiles (the dimension quantile: min, q05, "
-                      "q50, q95, max; Hyndman-Fan type 7, numpy's default) of each metric over the completed members and of "
-                      "the divergence time over all members (+inf: completed). NaN where no member enters."));
-  std::vector<std::uint64_t> index(n), done(n), div(n), failed(n);
-  std::vector<double> p(n), lo(n), hi(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    index[i] = rows.index[firsts[i]] / t.seeds, done[i] = st[i].completed, div[i] = st[i].diverged, failed[i] = st[i].failed;
-    p[i] = st[i].p_diverged, lo[i] = st[i].p_interval.lo, hi[i] = st[i].p_interval.hi;
-    if (st[i].members() == 0) lo[i] = hi[i] = NAN;
+/// Rows [first, first + values[0].size()) of the values datasets.
+void write_values(const std::vector<hid_t>& ds, const std::vector<bool>& numeric, hsize_t first,
+                  const std::vector<std::vector<std::string>>& values, std::size_t count) {
+  for (std::size_t p = 0; p < ds.size(); ++p) {
+    const auto& col = values.at(p);
+    if (numeric[p]) {
+      std::vector<double> dv(count);
+      for (std::size_t i = 0; i < count; ++i) dv[i] = std::strtod(col[i].c_str(), nullptr);
+      write_rows(ds[p], H5T_NATIVE_DOUBLE, first, count, dv.data());
+    } else {
+      std::vector<const char*> sv(count);
+      for (std::size_t i = 0; i < count; ++i) sv[i] = col[i].c_str();
+      write_strings(ds[p], first, sv);
+    }
   }
-  Dims dims;
-  dims.rows = h5_put_open(g, "point", H5T_STD_U64LE, H5T_NATIVE_UINT64, index.data(), n, 0,
-                      {nullptr, "the grid point (/runs/point)", false}, {});
-  io::h5_make_dimension(dims.rows, "point");
-  dims.cols = joint_dimension(f, t.joints);
-  const auto u64 = [&](const char* name, const std::vector<std::uint64_t>& v, const char* what) {
-    h5_put(g, name, H5T_STD_U64LE, H5T_NATIVE_UINT64, v.data(), n, 0, {nullptr, what, false}, dims);
-  };
-  u64("completed", done, "members that completed");
-  u64("diverged", div, "members that diverged");
-  u64("failed", failed, "members that failed or timed out (not in the statistics)");
-  h5_put_doubles(g, "p_diverged", p, 0, {"1", "diverged / (completed + diverged)", true}, dims);
-  h5_put_doubles(g, "p_diverged_lo", lo, 0, {"1", "lower end of the Wilson 95 % score interval of P(diverged)", true}, dims);
-  h5_put_doubles(g, "p_diverged_hi", hi, 0, {"1", "upper end of the Wilson 95 % score interval of P(diverged)", true}, dims);
-  put_values(g, t.paths, rows, firsts, dims);
-  // The quantiles, a dimension: /points/quantile (the levels) with quantile_name beside it; every
-  // metric on (point, quantile[, joint]), the divergence time on (point, quantile).
-  constexpr std::size_t nq = sim::kQuantileLevels.size();
-  const hid_t quantile = h5_put_open(g, "quantile", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, sim::kQuantileLevels.data(), nq, 0,
-                                     {"1", "quantile level over the members (Hyndman-Fan type 7)", false}, {});
-  io::h5_make_dimension(quantile, "quantile");
-  const std::vector<std::string> qnames(sim::kQuantileNames.begin(), sim::kQuantileNames.end());
-  h5_put_strings(g, "quantile_name", qnames, {nullptr, "the quantile's name", false}, {quantile, -1});
-  const sim::Metrics shape(t.joints);
-  sim::for_each_metric(shape, [&](const char* name, int width, bool per_joint, const char* arm_units, const double*) {
-    const auto w = static_cast<std::size_t>(width);
-    std::vector<double> v;  // point-major, then quantile, then joint
-    v.reserve(n * nq * w);
-    for (const auto& stat : st)
-      for (std::size_t q = 0; q < nq; ++q)
-        sim::for_each_metric(stat.quantile[q], [&](const char* other, int, bool, const char*, const double* x) {
-          if (std::strcmp(other, name) == 0) v.insert(v.end(), x, x + w);
-        });
-    const std::string units = sim::metric_unit(arm_units, t.e_unit, t.u_unit);
-    std::vector<hsize_t> extent{n, nq};
-    if (per_joint) extent.push_back(w);
-    io::h5_put_array(g, name, extent, v.data(),
-                     {units.c_str(),
-                      "quantiles over the completed members of the run metric " + std::string(name) +
-                          " (docs/output.md; NaN where no member completed)",
-                      true},
-                     {dims.rows, quantile, dims.cols});
-  });
-  std::vector<double> td;
-  td.reserve(n * nq);
-  for (const auto& stat : st) td.insert(td.end(), stat.diverged_time.begin(), stat.diverged_time.end());
-  io::h5_put_array(g, "diverged_time", {n, nq}, td.data(),
-                   {"s", "quantiles of the divergence time over all members (+inf: the member completed)", true},
-                   {dims.rows, quantile});
-  H5Dclose(quantile);
-  H5Dclose(dims.rows), H5Dclose(dims.cols);
-  H5Gclose(g);
 }
 
-/// write_rows_h5 of the rows c.
-void write_columns_h5(hid_t parent, const char* name, const SweepTable& t, const RowColumns& c) {
-  const hid_t g = check(H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), std::string("group ") + name);
-  const std::size_t n = c.size();
-  // The run dimension: <name>/run, each row's index in the grid (rows of a shard or of a merge
-  // need not be 0..n-1); every dataset below the group (its own and values') is on it.
-  Dims dims;
-  dims.rows = h5_put_open(g, "run", H5T_STD_U64LE, H5T_NATIVE_UINT64, c.index.data(), n, 0,
-                      {nullptr, "index of the run in the grid (the last axis varies fastest, docs/sweeps.md)", false}, {});
-  io::h5_make_dimension(dims.rows, "run");
-  dims.cols = joint_dimension(parent, t.joints);
-  h5_put(g, "seed", H5T_STD_U64LE, H5T_NATIVE_UINT64, c.seed.data(), n, 0, {nullptr, "the run's noise seed", false}, dims);
-  {
-    std::vector<std::string> status(n);
-    for (std::size_t i = 0; i < n; ++i) status[i] = run_status_name(c.status[i]);
-    h5_put_strings(g, "status", status, {nullptr, "completed, diverged, failed or timed_out", false}, dims);
-  }
-  h5_put_strings(g, "reason", c.reason, {nullptr, "why the run diverged or failed (empty otherwise)", false}, dims);
-  {
-    std::vector<double> dt(n);
-    for (std::size_t i = 0; i < n; ++i) dt[i] = c.status[i] == RunStatus::diverged ? c.diverged_time[i] : NAN;
-    h5_put_doubles(g, "diverged_time", dt, 0, {"s", "when the run diverged (NaN unless diverged)", true}, dims);
-  }
-  put_metrics(g, c.metrics, t, dims, "run metric ", "for a run that failed or timed out");
-  h5_put_doubles(g, "wall_time", c.wall_time, 0, {"s", "the run's wall-clock time", false}, dims);
-  if (t.margin) {
-    h5_put_doubles(g, "lambda_star", c.lambda_star, 0,
-                   {"1/s", "the run's largest non-neutral Lyapunov exponent (racsim analyze; the margin is its negative)", true},
-                   dims);
-    h5_put_doubles(g, "resolution", c.resolution, 0, {"1/s", "the analysis window's resolution of lambda_star", true}, dims);
-    h5_put_doubles(g, "rho_max", c.rho_max, 0, {"1", "the run's largest frozen-time spectral radius (racsim analyze)", true}, dims);
-  }
-  std::vector<std::size_t> all(n);
-  for (std::size_t i = 0; i < n; ++i) all[i] = i;
-  put_values(g, t.paths, c, all, dims);
-  if (t.seeds) {
-    std::vector<std::uint64_t> point(n), member(n);
-    for (std::size_t i = 0; i < n; ++i) point[i] = c.index[i] / t.seeds, member[i] = c.index[i] % t.seeds;
-    h5_put(g, "point", H5T_STD_U64LE, H5T_NATIVE_UINT64, point.data(), n, 0,
-        {nullptr, "the grid point of the run (a row of /points)", false}, dims);
-    h5_put(g, "member", H5T_STD_U64LE, H5T_NATIVE_UINT64, member.data(), n, 0,
-        {nullptr, "the run's member of its point's seed ensemble: its seed is splitmix64(base + member)", false}, dims);
-  }
-  H5Dclose(dims.rows), H5Dclose(dims.cols);
-  H5Gclose(g);
+void close_all(std::vector<hid_t>& ids) {
+  for (hid_t& d : ids)
+    if (d >= 0) H5Dclose(d), d = -1;
 }
 
 }  // namespace
 
-void write_rows_h5(std::int64_t parent_id, const char* name, const SweepTable& t) {
-  static_assert(sizeof(hid_t) == sizeof(std::int64_t), "hid_t is 64 bits (HDF5 >= 1.10)");
-  write_columns_h5(static_cast<hid_t>(parent_id), name, t, columns_of(t));
+// The writer's parts (not in the anonymous namespace: SummaryWriter::Impl holds them).
+namespace summary_h5 {
+
+/// A summary's /runs (or tune's): the layout of docs/sweeps.md, every dataset created at once
+/// with its rows, filled block by block.
+struct RunsGroup {
+  hid_t g = -1;
+  Dims dims;
+  hid_t seed = -1, status = -1, reason = -1, diverged_time = -1, wall_time = -1;
+  hid_t lambda_star = -1, resolution = -1, rho_max = -1, point = -1, member = -1;
+  std::vector<hid_t> metrics, values;
+  std::vector<bool> numeric;
+  std::size_t seeds = 0, written = 0, n = 0;
+
+  RunsGroup(hid_t parent, const char* name, const SweepTable& t, std::size_t rows, const std::vector<bool>& num)
+      : numeric(num), seeds(t.seeds), n(rows) {
+    g = check(H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), std::string("group ") + name);
+    // The run dimension: <name>/run, each row's index in the grid (rows of a shard or of a merge
+    // need not be 0..n-1); every dataset below the group (its own and values') is on it.
+    dims.rows = create_dataset(g, "run", H5T_STD_U64LE, {n},
+                               {nullptr, "index of the run in the grid (the last axis varies fastest, docs/sweeps.md)", false}, {});
+    io::h5_make_dimension(dims.rows, "run");
+    dims.cols = joint_dimension(parent, t.joints);
+    const std::vector<hid_t> on{dims.rows, dims.cols};
+    seed = create_dataset(g, "seed", H5T_STD_U64LE, {n}, {nullptr, "the run's noise seed", false}, on);
+    status = vlen_dataset(g, "status", n, {nullptr, "completed, diverged, failed or timed_out", false}, on);
+    reason = vlen_dataset(g, "reason", n, {nullptr, "why the run diverged or failed (empty otherwise)", false}, on);
+    diverged_time = create_dataset(g, "diverged_time", H5T_IEEE_F64LE, {n},
+                                   {"s", "when the run diverged (NaN unless diverged)", true}, on);
+    const sim::Metrics shape(t.joints);
+    sim::for_each_metric(shape, [&](const char* metric, int width, bool per_joint, const char* arm_units, const double*) {
+      const std::string units = sim::metric_unit(arm_units, t.e_unit, t.u_unit);
+      metrics.push_back(create_dataset(
+          g, metric, H5T_IEEE_F64LE, per_joint ? std::vector<hsize_t>{n, static_cast<hsize_t>(width)} : std::vector<hsize_t>{n},
+          {units.c_str(), std::string("run metric ") + metric + " (docs/output.md; NaN for a run that failed or timed out)", true},
+          on));
+    });
+    wall_time = create_dataset(g, "wall_time", H5T_IEEE_F64LE, {n}, {"s", "the run's wall-clock time", false}, on);
+    if (t.margin) {
+      lambda_star = create_dataset(
+          g, "lambda_star", H5T_IEEE_F64LE, {n},
+          {"1/s", "the run's largest non-neutral Lyapunov exponent (racsim analyze; the margin is its negative)", true}, on);
+      resolution = create_dataset(g, "resolution", H5T_IEEE_F64LE, {n},
+                                  {"1/s", "the analysis window's resolution of lambda_star", true}, on);
+      rho_max = create_dataset(g, "rho_max", H5T_IEEE_F64LE, {n},
+                               {"1", "the run's largest frozen-time spectral radius (racsim analyze)", true}, on);
+    }
+    values = values_datasets(g, t.paths, numeric, n, dims.rows);
+    if (seeds) {
+      point = create_dataset(g, "point", H5T_STD_U64LE, {n}, {nullptr, "the grid point of the run (a row of /points)", false}, on);
+      member = create_dataset(
+          g, "member", H5T_STD_U64LE, {n},
+          {nullptr, "the run's member of its point's seed ensemble: its seed is splitmix64(base + member)", false}, on);
+    }
+  }
+  RunsGroup(const RunsGroup&) = delete;
+  RunsGroup& operator=(const RunsGroup&) = delete;
+  ~RunsGroup() { close(); }
+
+  /// The rows c, after those written.
+  void write(const RowColumns& c) {
+    const std::size_t k = c.size();
+    if (k == 0) return;
+    if (written + k > n) throw std::logic_error("sweep summary: more rows than announced");
+    const hsize_t at = written;
+    write_rows(dims.rows, H5T_NATIVE_UINT64, at, k, c.index.data());
+    write_rows(seed, H5T_NATIVE_UINT64, at, k, c.seed.data());
+    std::vector<const char*> p(k);
+    for (std::size_t i = 0; i < k; ++i) p[i] = run_status_name(c.status[i]);
+    write_strings(status, at, p);
+    for (std::size_t i = 0; i < k; ++i) p[i] = c.reason[i].c_str();
+    write_strings(reason, at, p);
+    std::vector<double> dt(k);
+    for (std::size_t i = 0; i < k; ++i) dt[i] = c.status[i] == RunStatus::diverged ? c.diverged_time[i] : NAN;
+    write_rows(diverged_time, H5T_NATIVE_DOUBLE, at, k, dt.data());
+    for (std::size_t m = 0; m < metrics.size(); ++m) write_rows(metrics[m], H5T_NATIVE_DOUBLE, at, k, c.metrics.at(m).data());
+    write_rows(wall_time, H5T_NATIVE_DOUBLE, at, k, c.wall_time.data());
+    if (lambda_star >= 0) {
+      write_rows(lambda_star, H5T_NATIVE_DOUBLE, at, k, c.lambda_star.data());
+      write_rows(resolution, H5T_NATIVE_DOUBLE, at, k, c.resolution.data());
+      write_rows(rho_max, H5T_NATIVE_DOUBLE, at, k, c.rho_max.data());
+    }
+    write_values(values, numeric, at, c.values, k);
+    if (seeds) {
+      std::vector<std::uint64_t> pt(k), mb(k);
+      for (std::size_t i = 0; i < k; ++i) pt[i] = c.index[i] / seeds, mb[i] = c.index[i] % seeds;
+      write_rows(point, H5T_NATIVE_UINT64, at, k, pt.data());
+      write_rows(member, H5T_NATIVE_UINT64, at, k, mb.data());
+    }
+    written += k;
+  }
+
+  void close() {
+    if (g < 0) return;
+    std::vector<hid_t> ids{seed, status, reason, diverged_time, wall_time, lambda_star, resolution, rho_max, point, member};
+    close_all(ids), close_all(metrics), close_all(values);
+    H5Dclose(dims.rows), H5Dclose(dims.cols);
+    H5Gclose(g);
+    g = -1;
+  }
+};
+
+/// /points: one row per grid point, the statistics of its members, on the dimension `point`
+/// (/points/point, the grid point's index); written a block of points at a time.
+struct PointsGroup {
+  static constexpr std::size_t nq = sim::kQuantileLevels.size();
+  hid_t g = -1, quantile = -1;
+  Dims dims;
+  hid_t completed = -1, diverged = -1, failed = -1, p = -1, lo = -1, hi = -1, diverged_time = -1;
+  std::vector<hid_t> metrics, values;
+  std::vector<std::size_t> widths;
+  std::vector<bool> numeric;
+  int joints = 2;
+  std::size_t written = 0;
+  // The block being filled.
+  std::vector<std::uint64_t> b_index, b_done, b_div, b_failed;
+  std::vector<double> b_p, b_lo, b_hi, b_dt;
+  std::vector<std::vector<double>> b_metrics;  // per metric: point-major, then quantile, then joint
+  std::vector<std::vector<std::string>> b_values;
+
+  PointsGroup(hid_t f, const SweepTable& t, std::size_t n, const std::vector<bool>& num) : numeric(num), joints(t.joints) {
+    g = check(H5Gcreate2(f, "points", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group points");
+    h5_attr(g, "description",
+            std::string("Seed-ensemble statistics, one row per grid point: P(diverged) over the completed and "
+                        "diverged members with its Wilson 95 % score interval; quantiles (the dimension quantile: min, q05, "
+                        "q50, q95, max; Hyndman-Fan type 7, numpy's default) of each metric over the completed members and of "
+                        "the divergence time over all members (+inf: completed). NaN where no member enters."));
+    dims.rows = create_dataset(g, "point", H5T_STD_U64LE, {n}, {nullptr, "the grid point (/runs/point)", false}, {});
+    io::h5_make_dimension(dims.rows, "point");
+    dims.cols = joint_dimension(f, t.joints);
+    const std::vector<hid_t> on{dims.rows, dims.cols};
+    completed = create_dataset(g, "completed", H5T_STD_U64LE, {n}, {nullptr, "members that completed", false}, on);
+    diverged = create_dataset(g, "diverged", H5T_STD_U64LE, {n}, {nullptr, "members that diverged", false}, on);
+    failed = create_dataset(g, "failed", H5T_STD_U64LE, {n},
+                            {nullptr, "members that failed or timed out (not in the statistics)", false}, on);
+    p = create_dataset(g, "p_diverged", H5T_IEEE_F64LE, {n}, {"1", "diverged / (completed + diverged)", true}, on);
+    lo = create_dataset(g, "p_diverged_lo", H5T_IEEE_F64LE, {n},
+                        {"1", "lower end of the Wilson 95 % score interval of P(diverged)", true}, on);
+    hi = create_dataset(g, "p_diverged_hi", H5T_IEEE_F64LE, {n},
+                        {"1", "upper end of the Wilson 95 % score interval of P(diverged)", true}, on);
+    values = values_datasets(g, t.paths, numeric, n, dims.rows);
+    b_values.resize(t.paths.size());
+    // The quantiles, a dimension: /points/quantile (the levels) with quantile_name beside it; every
+    // metric on (point, quantile[, joint]), the divergence time on (point, quantile).
+    quantile = h5_put_open(g, "quantile", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, sim::kQuantileLevels.data(), nq, 0,
+                           {"1", "quantile level over the members (Hyndman-Fan type 7)", false}, {});
+    io::h5_make_dimension(quantile, "quantile");
+    const std::vector<std::string> qnames(sim::kQuantileNames.begin(), sim::kQuantileNames.end());
+    h5_put_strings(g, "quantile_name", qnames, {nullptr, "the quantile's name", false}, {quantile, -1});
+    const sim::Metrics shape(t.joints);
+    sim::for_each_metric(shape, [&](const char* name, int width, bool per_joint, const char* arm_units, const double*) {
+      const auto w = static_cast<hsize_t>(width);
+      const std::string units = sim::metric_unit(arm_units, t.e_unit, t.u_unit);
+      std::vector<hsize_t> extent{n, nq};
+      if (per_joint) extent.push_back(w);
+      metrics.push_back(create_dataset(g, name, H5T_IEEE_F64LE, extent,
+                                       {units.c_str(),
+                                        "quantiles over the completed members of the run metric " + std::string(name) +
+                                            " (docs/output.md; NaN where no member completed)",
+                                        true},
+                                       {dims.rows, quantile, dims.cols}));
+      widths.push_back(static_cast<std::size_t>(width));
+    });
+    b_metrics.resize(metrics.size());
+    diverged_time = create_dataset(g, "diverged_time", H5T_IEEE_F64LE, {n, nq},
+                                   {"s", "quantiles of the divergence time over all members (+inf: the member completed)", true},
+                                   {dims.rows, quantile});
+  }
+  PointsGroup(const PointsGroup&) = delete;
+  PointsGroup& operator=(const PointsGroup&) = delete;
+  ~PointsGroup() { close(); }
+
+  /// Point `point`'s statistics; `values` its (first member's) swept values.
+  void add(std::uint64_t point, const sim::EnsembleStats& st, const std::vector<std::string>& vals) {
+    b_index.push_back(point), b_done.push_back(st.completed), b_div.push_back(st.diverged), b_failed.push_back(st.failed);
+    const bool none = st.members() == 0;
+    b_p.push_back(st.p_diverged), b_lo.push_back(none ? NAN : st.p_interval.lo), b_hi.push_back(none ? NAN : st.p_interval.hi);
+    for (std::size_t q = 0; q < nq; ++q) {
+      std::size_t m = 0;
+      sim::for_each_metric(st.quantile[q], [&](const char*, int, bool, const char*, const double* x) {
+        if (m < b_metrics.size()) b_metrics[m].insert(b_metrics[m].end(), x, x + widths[m]);
+        ++m;
+      });
+    }
+    b_dt.insert(b_dt.end(), st.diverged_time.begin(), st.diverged_time.end());
+    for (std::size_t k = 0; k < b_values.size(); ++k) b_values[k].push_back(vals.at(k));
+    if (b_index.size() >= 1024) flush();
+  }
+
+  void flush() {
+    const std::size_t k = b_index.size();
+    if (k == 0) return;
+    const hsize_t at = written;
+    write_rows(dims.rows, H5T_NATIVE_UINT64, at, k, b_index.data());
+    write_rows(completed, H5T_NATIVE_UINT64, at, k, b_done.data());
+    write_rows(diverged, H5T_NATIVE_UINT64, at, k, b_div.data());
+    write_rows(failed, H5T_NATIVE_UINT64, at, k, b_failed.data());
+    write_rows(p, H5T_NATIVE_DOUBLE, at, k, b_p.data());
+    write_rows(lo, H5T_NATIVE_DOUBLE, at, k, b_lo.data());
+    write_rows(hi, H5T_NATIVE_DOUBLE, at, k, b_hi.data());
+    write_values(values, numeric, at, b_values, k);
+    for (std::size_t m = 0; m < metrics.size(); ++m) write_rows(metrics[m], H5T_NATIVE_DOUBLE, at, k, b_metrics[m].data());
+    write_rows(diverged_time, H5T_NATIVE_DOUBLE, at, k, b_dt.data());
+    written += k;
+    for (auto* v : {&b_index, &b_done, &b_div, &b_failed}) v->clear();
+    for (auto* v : {&b_p, &b_lo, &b_hi, &b_dt}) v->clear();
+    for (auto& v : b_metrics) v.clear();
+    for (auto& v : b_values) v.clear();
+  }
+
+  void close() {
+    if (g < 0) return;
+    std::vector<hid_t> ids{completed, diverged, failed, p, lo, hi, diverged_time, quantile};
+    close_all(ids), close_all(metrics), close_all(values);
+    H5Dclose(dims.rows), H5Dclose(dims.cols);
+    H5Gclose(g);
+    g = -1;
+  }
+};
+
+/// Rows a SummaryWriter holds before it writes them.
+constexpr std::size_t kSummaryBlock = 4096;
+
+}  // namespace summary_h5
+
+using summary_h5::PointsGroup;
+using summary_h5::RunsGroup;
+using summary_h5::kSummaryBlock;
+
+std::vector<bool> numeric_values(const RowColumns& rows, std::size_t keys) {
+  std::vector<bool> out(keys, true);
+  for (std::size_t p = 0; p < keys; ++p)
+    for (const auto& v : rows.values.at(p))
+      if (!numeric(v)) {
+        out[p] = false;
+        break;
+      }
+  return out;
 }
 
-void write_table_h5(const std::string& path, const SweepTable& t) { write_table_h5(path, t, columns_of(t)); }
+std::vector<bool> numeric_values(const SweepSpec& spec, const std::vector<std::size_t>& runs) {
+  const auto& axes = spec.grid.axes();
+  std::vector<bool> out(axes.size(), true);
+  bool all = true;
+  for (std::size_t p = 0; p < axes.size(); ++p)
+    for (const auto& v : axes[p].values)
+      if (!numeric(v)) out[p] = false, all = false;
+  if (all) return out;  // every value a number: so are those of any runs
+  // A key with a value that is not a number: is one of these runs' values not a number?
+  std::vector<bool> unknown(out.size());
+  for (std::size_t p = 0; p < out.size(); ++p) unknown[p] = !out[p], out[p] = true;
+  std::size_t left = static_cast<std::size_t>(std::count(unknown.begin(), unknown.end(), true));
+  for (std::size_t k = 0; k < runs.size() && left > 0; ++k) {
+    const std::vector<std::string> v = spec.grid.values(point_of(spec, runs[k]));
+    for (std::size_t p = 0; p < out.size(); ++p)
+      if (unknown[p] && !numeric(v[p])) out[p] = false, unknown[p] = false, --left;
+  }
+  return out;
+}
 
-void write_table_h5(const std::string& path, const SweepTable& t, const RowColumns& rows) {
+struct SummaryWriter::Impl {
+  std::string h5_path, csv_path;
+  SweepTable head;
+  std::size_t n = 0;
+  std::unique_ptr<io::AtomicFile> h5_file, csv_file;
+  hid_t f = -1;
+  std::unique_ptr<RunsGroup> runs;
+  std::unique_ptr<PointsGroup> points;
+  RowColumns block;
+  std::string csv_text;
+  Tally y;
+  // The grid point being gathered (with seeds): its members and its first row's values.
+  std::vector<sim::Member> members;
+  std::uint64_t point = 0;
+  std::vector<std::string> point_values;
+  std::exception_ptr error;
+  bool finished = false;
+
+  /// Each row, in order: its CSV line, its count, its point's statistics.
+  void observe(const SweepRow& r) {
+    if (csv_file) {
+      csv_text += csv_line(r, head.joints, head.margin);
+      csv_text += '\n';
+      if (csv_text.size() >= (1u << 20)) csv_file->write(csv_text), csv_text.clear();
+    }
+    ++y.rows;
+    ++y.status[static_cast<int>(r.outcome.status)];
+    if (!head.seeds) return;
+    const std::uint64_t pt = r.index / head.seeds;
+    if (!members.empty() && pt != point) close_point();
+    if (members.empty()) point = pt, point_values = r.values;
+    sim::Member m;
+    const auto s = r.outcome.status;
+    m.kind = s == RunStatus::completed ? sim::Member::completed
+             : s == RunStatus::diverged ? sim::Member::diverged
+                                        : sim::Member::failed;
+    m.metrics = metrics_of(r.outcome, head.joints);
+    m.diverged_time = r.outcome.diverged_time;
+    members.push_back(std::move(m));
+  }
+
+  void close_point() {
+    if (members.empty()) return;
+    const sim::EnsembleStats st = sim::ensemble_stats(members, head.joints);
+    ++y.points;
+    if (!std::isnan(st.p_diverged)) {
+      y.p_diverged_min = std::isnan(y.p_diverged_min) ? st.p_diverged : std::min(y.p_diverged_min, st.p_diverged);
+      y.p_diverged_max = std::isnan(y.p_diverged_max) ? st.p_diverged : std::max(y.p_diverged_max, st.p_diverged);
+    }
+    if (points) points->add(point, st, point_values);
+    members.clear();
+  }
+
+  void flush() {
+    runs->write(block);
+    block = RowColumns{};
+    block.values.resize(head.paths.size());
+  }
+
+  void close_h5() {
+    points.reset();
+    runs.reset();
+    if (f >= 0) {
+      const hid_t id = f;
+      f = -1;
+      if (H5Fclose(id) < 0) io::h5_fail("close " + h5_path);  // the metadata is written here
+    }
+  }
+
+  ~Impl() {
+    try {
+      close_h5();
+    } catch (...) {
+    }
+  }
+};
+
+SummaryWriter::SummaryWriter(std::string h5_path, std::string csv_path) : impl_(std::make_unique<Impl>()) {
+  impl_->h5_path = std::move(h5_path);
+  impl_->csv_path = std::move(csv_path);
+}
+
+SummaryWriter::~SummaryWriter() = default;
+
+void SummaryWriter::begin(const SweepTable& t, std::size_t rows, const std::vector<bool>& numeric) {
+  Impl& w = *impl_;
+  w.head = t;
+  w.head.rows.clear();
+  w.n = rows;
+  w.block.values.resize(t.paths.size());
   io::h5_init();
-  io::AtomicFile out(path);
-  const std::string& tmp = out.temp_path();
-  const hid_t f = io::h5_create_private(tmp);
+  w.h5_file = std::make_unique<io::AtomicFile>(w.h5_path);
+  w.f = io::h5_create_private(w.h5_file->temp_path());
+  const hid_t f = w.f;
   h5_attr(f, "kind", std::string("racsim sweep"));
   h5_attr(f, "Conventions", std::string(io::kCfConventions));
   h5_attr(f, "racsim_version", t.version);
@@ -557,13 +848,87 @@ void write_table_h5(const std::string& path, const SweepTable& t, const RowColum
   if (t.seeds) h5_attr(f, "seeds", static_cast<std::uint64_t>(t.seeds));
   h5_attr(f, "joints", static_cast<std::uint64_t>(t.joints));
   h5_attr(f, "shard", t.shard);
-  h5_attr(f, "rows", static_cast<std::uint64_t>(rows.size()));
-  write_columns_h5(f, "runs", t, rows);
+  h5_attr(f, "rows", static_cast<std::uint64_t>(rows));
+  w.runs = std::make_unique<RunsGroup>(f, "runs", t, rows, numeric);
   // /points only over every member of every point: a shard's file has part of each point's members,
   // whose statistics would read as the point's (the merge of the shards writes them).
-  if (t.seeds && rows.size() == t.total) write_points(f, t, rows);
-  if (H5Fclose(f) < 0) io::h5_fail("close " + path);  // the metadata is written here
-  out.commit();
+  if (t.seeds && rows == t.total) w.points = std::make_unique<PointsGroup>(f, t, t.total / t.seeds, numeric);
+  if (!w.csv_path.empty()) {
+    w.csv_file = std::make_unique<io::AtomicFile>(w.csv_path);
+    w.csv_text = csv_header(t.paths, t.joints, t.margin) + "\n";
+  }
+}
+
+void SummaryWriter::add(const SweepRow& r) {
+  Impl& w = *impl_;
+  if (w.error) return;
+  try {
+    append_row(w.block, r, w.head.joints);
+    w.observe(r);
+    if (w.block.size() >= kSummaryBlock) w.flush();
+  } catch (...) {
+    w.error = std::current_exception();
+  }
+}
+
+void SummaryWriter::add(const RowColumns& rows) {
+  Impl& w = *impl_;
+  if (w.error) return;
+  try {
+    w.flush();
+    for (std::size_t k = 0; k < rows.size(); ++k) w.observe(row_of(rows, k, w.head.joints));
+    w.runs->write(rows);
+  } catch (...) {
+    w.error = std::current_exception();
+  }
+}
+
+void SummaryWriter::finish() {
+  Impl& w = *impl_;
+  if (!w.error) {
+    try {
+      w.flush();
+      w.close_point();
+      if (w.points) w.points->flush();
+      if (w.runs->written != w.n)
+        throw std::logic_error("sweep summary: " + std::to_string(w.runs->written) + " rows written of " +
+                               std::to_string(w.n));
+      w.close_h5();
+      w.h5_file->commit();
+      if (w.csv_file) {
+        w.csv_file->write(w.csv_text);
+        w.csv_text.clear();
+        w.csv_file->commit();
+      }
+    } catch (...) {
+      w.error = std::current_exception();
+    }
+  }
+  if (w.error) {
+    try {
+      w.close_h5();
+    } catch (...) {
+    }
+    std::rethrow_exception(w.error);
+  }
+}
+
+const Tally& SummaryWriter::tally() const { return impl_->y; }
+
+void write_rows_h5(std::int64_t parent_id, const char* name, const SweepTable& t) {
+  static_assert(sizeof(hid_t) == sizeof(std::int64_t), "hid_t is 64 bits (HDF5 >= 1.10)");
+  const RowColumns c = columns_of(t);
+  RunsGroup g(static_cast<hid_t>(parent_id), name, t, c.size(), numeric_values(c, t.paths.size()));
+  g.write(c);
+}
+
+void write_table_h5(const std::string& path, const SweepTable& t) { write_table_h5(path, t, columns_of(t)); }
+
+void write_table_h5(const std::string& path, const SweepTable& t, const RowColumns& rows) {
+  SummaryWriter w(path, "");
+  w.begin(t, rows.size(), numeric_values(rows, t.paths.size()));
+  w.add(rows);
+  w.finish();
 }
 
 SweepTable read_table_h5(const std::string& path, std::size_t max_runs, RowColumns* rows) {

@@ -129,73 +129,77 @@ std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& all,
     int joints = -1;
     std::exception_ptr error;
   };
-  std::vector<Check> checks(indices.size());
   std::vector<std::optional<sim::Scenario>> loaded(std::min(indices.size(), kKeptPoints));  // kept for the runs
-  // The first position known to fail: every stripe checks all the points before it, none after.
-  std::atomic<std::size_t> first_failure{indices.size()};
-  const std::size_t n = std::clamp<std::size_t>(threads < 1 ? 1 : static_cast<std::size_t>(threads), 1,
-                                                std::max<std::size_t>(indices.size(), 1));
-  auto stripe = [&](std::size_t first) {
-    for (std::size_t k = first; k < first_failure.load(); k += n) {
-      Check& c = checks[k];
-      try {
-        // The text parsed once per thread; a point that fails is loaded again from the text
-        // itself, whose error (file, line, column, key path) is the one reported.
-        sim::Scenario s;
-        try {
-          s = validated_scenario_of(spec, indices[k]);
-        } catch (const InputError&) {
-          s = scenario_of(spec, indices[k]);
-        }
-        c.warning = sim::stiffness_warning(s);
-        c.joints = sim::joints(s);
-        if (k < loaded.size()) loaded[k] = std::move(s);
-      } catch (...) {
-        c.error = std::current_exception();
-        std::size_t seen = first_failure.load();
-        while (k < seen && !first_failure.compare_exchange_weak(seen, k)) {
-        }
-      }
-      c.done = true;
-    }
-  };
-  std::vector<std::thread> helpers;
-  for (std::size_t t = 1; t < n; ++t) helpers.emplace_back(stripe, t);
-  stripe(0);
-  for (auto& h : helpers) h.join();
-
-  // Every point valid: the first ones' scenarios kept for their runs (run_point).
   ValidatedPoints& kept = validated_points();
   kept = ValidatedPoints{};
-  if (first_failure.load() == indices.size()) {
-    kept.text = spec.scenario_text, kept.source = spec.source, kept.grid = spec.grid.canonical(), kept.sets = spec.sets;
-    kept.seeds = spec.seeds, kept.max_steps = spec.limits.max_steps, kept.max_log_bytes = spec.limits.max_log_bytes;
-    kept.keep_runs_dir = spec.keep_runs_dir;
-    for (std::size_t k = 0; k < loaded.size(); ++k)
-      if (loaded[k]) kept.points.emplace_back(point_of(spec, indices[k]), std::move(*loaded[k]));
-    std::sort(kept.points.begin(), kept.points.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  }
-
+  const std::size_t n = std::clamp<std::size_t>(threads < 1 ? 1 : static_cast<std::size_t>(threads), 1,
+                                                std::max<std::size_t>(indices.size(), 1));
   std::size_t warned = 0;
   std::string first;
   int joints = -1;
-  for (std::size_t k = 0; k < indices.size(); ++k) {
-    const Check& c = checks[k];
-    if (!c.done) continue;  // only after the first failure, which stops the loop first
-    const std::size_t i = indices[k];
-    const std::string which = "run " + std::to_string(i) + " (" + join(spec.grid.assignments(point_of(spec, i)), " ") + ")";
-    try {
-      if (c.error) std::rethrow_exception(c.error);
-      if (joints >= 0 && c.joints != joints)
-        throw InputError("its plant has " + std::to_string(c.joints) + " joints, the sweep's first run " +
-                         std::to_string(joints) + ": one sweep keeps the number of joints");
-      joints = c.joints;
-    } catch (const InputError& e) {
-      throw InputError(which + ": " + e.what());
+  // A block of points at a time (its checks held, then judged): memory flat in the points.
+  constexpr std::size_t kBlock = std::size_t{1} << 16;
+  for (std::size_t b0 = 0; b0 < indices.size(); b0 += kBlock) {
+    const std::size_t b1 = std::min(indices.size(), b0 + kBlock);
+    std::vector<Check> checks(b1 - b0);
+    // The first position known to fail: every stripe checks all the points before it, none after.
+    std::atomic<std::size_t> first_failure{b1};
+    auto stripe = [&](std::size_t offset) {
+      for (std::size_t k = b0 + offset; k < first_failure.load(); k += n) {
+        Check& c = checks[k - b0];
+        try {
+          // The text parsed once per thread; a point that fails is loaded again from the text
+          // itself, whose error (file, line, column, key path) is the one reported.
+          sim::Scenario s;
+          try {
+            s = validated_scenario_of(spec, indices[k]);
+          } catch (const InputError&) {
+            s = scenario_of(spec, indices[k]);
+          }
+          c.warning = sim::stiffness_warning(s);
+          c.joints = sim::joints(s);
+          if (k < loaded.size()) loaded[k] = std::move(s);
+        } catch (...) {
+          c.error = std::current_exception();
+          std::size_t seen = first_failure.load();
+          while (k < seen && !first_failure.compare_exchange_weak(seen, k)) {
+          }
+        }
+        c.done = true;
+      }
+    };
+    std::vector<std::thread> helpers;
+    for (std::size_t t = 1; t < n; ++t) helpers.emplace_back(stripe, t);
+    stripe(0);
+    for (auto& h : helpers) h.join();
+
+    for (std::size_t k = b0; k < b1; ++k) {
+      const Check& c = checks[k - b0];
+      if (!c.done) continue;  // only after the first failure, which stops the loop first
+      const std::size_t i = indices[k];
+      try {
+        if (c.error) std::rethrow_exception(c.error);
+        if (joints >= 0 && c.joints != joints)
+          throw InputError("its plant has " + std::to_string(c.joints) + " joints, the sweep's first run " +
+                           std::to_string(joints) + ": one sweep keeps the number of joints");
+        joints = c.joints;
+      } catch (const InputError& e) {
+        throw InputError("run " + std::to_string(i) + " (" + join(spec.grid.assignments(point_of(spec, i)), " ") + "): " +
+                         e.what());
+      }
+      if (c.warning.empty()) continue;
+      if (warned++ == 0) first = "run " + std::to_string(i) + ": " + c.warning;
     }
-    if (c.warning.empty()) continue;
-    if (warned++ == 0) first = "run " + std::to_string(i) + ": " + c.warning;
   }
+
+  // Every point valid: the first ones' scenarios kept for their runs (run_point).
+  kept.text = spec.scenario_text, kept.source = spec.source, kept.grid = spec.grid.canonical(), kept.sets = spec.sets;
+  kept.seeds = spec.seeds, kept.max_steps = spec.limits.max_steps, kept.max_log_bytes = spec.limits.max_log_bytes;
+  kept.keep_runs_dir = spec.keep_runs_dir;
+  for (std::size_t k = 0; k < loaded.size(); ++k)
+    if (loaded[k]) kept.points.emplace_back(point_of(spec, indices[k]), std::move(*loaded[k]));
+  std::sort(kept.points.begin(), kept.points.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+
   if (warned == 0) return {};
   return std::to_string(warned) + " of " + std::to_string(indices.size()) + " runs have a step too coarse for the plant (" +
          first + ")";
@@ -278,6 +282,8 @@ std::string sweep_id(const SweepSpec& spec) {
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <map>
+#include <stdexcept>
 
 #include "racsim/io/output_file.h"
 
@@ -319,7 +325,7 @@ void JournalAppender::append(const std::string& row) {
   }
 }
 
-SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt, RowColumns* rows) {
+SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt, RowSink& sink) {
   SweepTable t;
   t.id = sweep_id(spec);
   t.version = version();
@@ -390,32 +396,72 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt, RowColumns*
   JournalAppender appender(
       journal, csv_header(t.paths, t.joints, t.margin) + "\n", kept.size(),
       [&](std::size_t k) { return csv_line(row_of(kept, k, t.joints), t.joints, t.margin); }, opt.on_warning);
-  RowColumns fresh;
+  // This shard's rows, in index order: the kept ones of its runs, and the fresh ones as soon as
+  // every run before them is done (held until then: a window of the runs finished while the
+  // oldest ran, not the sweep).
+  {
+    std::vector<std::size_t> own;
+    for (std::size_t k = 0; k < kept.size(); ++k)
+      if (is_mine(kept.index[k])) own.push_back(k);
+    select_rows(kept, own);
+  }
+  sink.begin(t, mine.size(), numeric_values(spec, mine));
+  std::size_t next = 0, kept_at = 0;  // in mine, in kept
+  std::map<std::size_t, SweepRow> waiting;
+  auto drain = [&] {
+    while (next < mine.size()) {
+      const std::size_t i = mine[next];
+      if (kept_at < kept.size() && kept.index[kept_at] == i) {
+        sink.add(row_of(kept, kept_at++, t.joints));
+      } else {
+        const auto it = waiting.find(i);
+        if (it == waiting.end()) return;
+        sink.add(it->second);
+        waiting.erase(it);
+      }
+      ++next;
+    }
+  };
+  drain();
   PoolOptions pool = opt.pool;
   pool.keep = false;
   auto user_done = pool.on_done;
   pool.on_done = [&](std::size_t i, const RunOutcome& o) {
-    const SweepRow r{i, spec.grid.values(point_of(spec, i)), o};
+    SweepRow r{i, spec.grid.values(point_of(spec, i)), o};
     appender.append(csv_line(r, t.joints, t.margin));
-    append_row(fresh, r, t.joints);
+    waiting.emplace(i, std::move(r));
+    drain();
     if (user_done) user_done(i, o);
   };
   const JobFn job = opt.job ? opt.job : JobFn([&spec](std::size_t i) { return run_point(spec, i); });
   run_pool(todo, job, pool);
-  // This shard's rows: the kept ones of its runs and the fresh ones, by index.
-  std::vector<std::size_t> own;
-  for (std::size_t k = 0; k < kept.size(); ++k)
-    if (is_mine(kept.index[k])) own.push_back(k);
-  select_rows(kept, own);
-  append_rows(kept, std::move(fresh));
-  if (kept.metrics.empty()) {  // no rows: still one column per metric
-    const sim::Metrics m(t.joints);
-    sim::for_each_metric(m, [&](const char*, int, bool, const char*, const double*) { kept.metrics.emplace_back(); });
-  }
-  kept.values.resize(t.paths.size());
-  select_rows(kept, by_index(kept));
-  *rows = std::move(kept);
+  if (next < mine.size()) throw std::runtime_error("sweep: run " + std::to_string(mine[next]) + " gave no result");
   return t;
+}
+
+namespace {
+/// The rows as columns (execute's RowColumns form).
+class ColumnSink final : public RowSink {
+ public:
+  explicit ColumnSink(RowColumns* c) : c_(c) {}
+  void begin(const SweepTable& head, std::size_t, const std::vector<bool>&) override {
+    joints_ = head.joints;
+    *c_ = RowColumns{};
+    c_->values.resize(head.paths.size());
+    const sim::Metrics m(joints_);  // no rows: still one column per metric
+    sim::for_each_metric(m, [&](const char*, int, bool, const char*, const double*) { c_->metrics.emplace_back(); });
+  }
+  void add(const SweepRow& r) override { append_row(*c_, r, joints_); }
+
+ private:
+  RowColumns* c_;
+  int joints_ = 2;
+};
+}  // namespace
+
+SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt, RowColumns* rows) {
+  ColumnSink sink(rows);
+  return execute(spec, opt, sink);
 }
 
 SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <functional>
+#include <memory>
 
 #include "racsim/sim/ensemble.h"
 #include "racsim/sim/run_size.h"
@@ -113,7 +114,8 @@ std::vector<sim::EnsembleStats> point_stats(const SweepTable& t, std::vector<con
 struct Tally {
   std::size_t rows = 0;
   std::size_t status[4] = {0, 0, 0, 0};
-  std::vector<sim::EnsembleStats> points;
+  std::size_t points = 0;                             ///< with seeds: the grid points with rows
+  double p_diverged_min = NAN, p_diverged_max = NAN;  ///< over those points (NaN: none has members)
 };
 Tally tally(const SweepTable& t);
 Tally tally(const SweepTable& head, const RowColumns& rows);
@@ -141,6 +143,46 @@ struct CsvColumn {
 std::vector<CsvColumn> csv_columns(const std::vector<std::string>& paths, int joints, bool margin = false,
                                    const std::string& e_unit = "rad", const std::string& u_unit = "N*m");
 void write_table_csv(const std::string& path, const SweepTable& head, const RowColumns& rows);
+
+/// Where a sweep's rows go, in index order, as they become ready (execute).
+class RowSink {
+ public:
+  virtual ~RowSink() = default;
+  /// Before the first row: the table (its rows unused), how many rows will come, and per swept
+  /// key whether every value of it in those rows is a number (the summary's values datasets).
+  virtual void begin(const SweepTable& head, std::size_t rows, const std::vector<bool>& numeric) = 0;
+  virtual void add(const SweepRow& r) = 0;
+};
+
+/// The HDF5 summary (write_table_h5's file) and, unless csv_path is empty, the CSV summary
+/// (write_table_csv's), written from the rows as they come, a block of rows at a time, so that
+/// a sweep of any size holds one block (docs/scale.md): the datasets are created whole at
+/// begin() and filled block by block; /points (with seeds, every run present) one point at a
+/// time as its last member comes. Both files are written to temporary names and renamed by
+/// finish(). A failed write (disk full) stops the writing, not the sweep: finish() throws it.
+class SummaryWriter final : public RowSink {
+ public:
+  SummaryWriter(std::string h5_path, std::string csv_path);
+  ~SummaryWriter() override;
+  SummaryWriter(const SummaryWriter&) = delete;
+  SummaryWriter& operator=(const SummaryWriter&) = delete;
+  void begin(const SweepTable& head, std::size_t rows, const std::vector<bool>& numeric) override;
+  void add(const SweepRow& r) override;
+  /// Rows in index order, after any added before.
+  void add(const RowColumns& rows);
+  /// Every row given: writes what is left and renames both files (throws OutputError).
+  void finish();
+  /// The rows written, by status, and with seeds the points' P(diverged) range.
+  const Tally& tally() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+/// Per swept key (of `keys`), whether every value of it in `rows` is a number.
+std::vector<bool> numeric_values(const RowColumns& rows, std::size_t keys);
+/// The same for the rows of the runs `runs` of the sweep `spec` (before they are run).
+std::vector<bool> numeric_values(const SweepSpec& spec, const std::vector<std::size_t>& runs);
 /// Journal: the CSV lines of finished runs, appended and flushed one by one,
 /// so an interrupted sweep can be resumed.
 /// With `margin`, three more columns at the end: lambda_star, resolution, rho_max.
@@ -178,6 +220,10 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt);
 /// The same, the rows as columns in `rows` (the table's rows left empty): a sweep of 10^6 runs
 /// holds about 250 bytes a run (docs/scale.md).
 SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt, RowColumns* rows);
+/// The same, each row handed to `sink` in index order as soon as it and every row before it are
+/// done (a reordering window of the rows finished while the oldest still ran), nothing kept: a
+/// sweep's memory flat in its runs, with a SummaryWriter as the sink (docs/scale.md).
+SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt, RowSink& sink);
 
 /// The journal file of a sweep written to `out`.
 std::string journal_path(const std::string& out);
