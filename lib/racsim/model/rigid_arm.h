@@ -29,7 +29,8 @@ namespace detail {
 // evaluation (docs/performance.md). Agrees with std::cos(q1 + q2) to a few units in the last place.
 struct ArmAngles {
   double s1, c1, s2, c2, c12;
-  ArmAngles(double q1, double q2)
+  // Inline at every use: the plant's evaluation is on the integrator's chain, a call per stage costs time there.
+  [[gnu::always_inline]] ArmAngles(double q1, double q2)
       : s1(std::sin(q1)), c1(std::cos(q1)), s2(std::sin(q2)), c2(std::cos(q2)), c12(c1 * c2 - s1 * s2) {}
 };
 }  // namespace detail

@@ -117,10 +117,13 @@ sim::Scenario scenario_of(const SweepSpec& spec, std::size_t i) {
 }
 
 std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& all, int threads) {
-  // An ensemble's members differ in their seed only: one member per point is loaded.
-  std::vector<std::size_t> indices;
-  for (std::size_t k = 0; k < all.size(); ++k)
-    if (!spec.seeds || k == 0 || point_of(spec, all[k]) != point_of(spec, all[k - 1])) indices.push_back(all[k]);
+  // An ensemble's members differ in their seed only: one member per point is loaded (without
+  // one, every run is its own point: `all` itself, not a copy).
+  std::vector<std::size_t> firsts;
+  if (spec.seeds)
+    for (std::size_t k = 0; k < all.size(); ++k)
+      if (k == 0 || point_of(spec, all[k]) != point_of(spec, all[k - 1])) firsts.push_back(all[k]);
+  const std::vector<std::size_t>& indices = spec.seeds ? firsts : all;
   // Loading every point is most of a sweep's serial time (about 0.3 ms a point): the points are
   // loaded by `threads` threads at once, in stripes, then judged in order as one loop would.
   struct Check {
@@ -138,7 +141,7 @@ std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& all,
   std::string first;
   int joints = -1;
   // A block of points at a time (its checks held, then judged): memory flat in the points.
-  constexpr std::size_t kBlock = std::size_t{1} << 16;
+  constexpr std::size_t kBlock = 4096;
   for (std::size_t b0 = 0; b0 < indices.size(); b0 += kBlock) {
     const std::size_t b1 = std::min(indices.size(), b0 + kBlock);
     std::vector<Check> checks(b1 - b0);
@@ -382,12 +385,14 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt, RowSink& si
     }
     select_rows(kept, last);
   }
-  std::vector<std::size_t> todo;
+  std::vector<std::size_t> not_kept;  // with rows kept: the runs of mine without one
   std::size_t next_kept = 0;
-  for (const auto i : mine) {
-    while (next_kept < kept.size() && kept.index[next_kept] < i) ++next_kept;
-    if (next_kept == kept.size() || kept.index[next_kept] != i) todo.push_back(i);
-  }
+  if (kept.size())
+    for (const auto i : mine) {
+      while (next_kept < kept.size() && kept.index[next_kept] < i) ++next_kept;
+      if (next_kept == kept.size() || kept.index[next_kept] != i) not_kept.push_back(i);
+    }
+  const std::vector<std::size_t>& todo = kept.size() ? not_kept : mine;
   // The runs to do, checked before the first of them; a resume's finished runs were checked by
   // the sweep that ran them (of the same sweep id: text, sets, grid and seed).
   if (const std::string w = validate(spec, todo, opt.pool.jobs); !w.empty() && opt.on_warning) opt.on_warning(w);
