@@ -48,11 +48,34 @@ const char* kind_of(mode_t m) {
   return "not a regular file";
 }
 
-// The temporary file of this process being written (for the signal handler); one at a time.
-const char* volatile g_live_temp = nullptr;
+// The temporary files being written (for the signal handler), each with the process that
+// writes it: a sweep writes its summary's two while its forked workers write their runs'. A
+// worker inherits its parent's entries and removes them only once the parent is gone (the
+// worker's parent is then another process): a worker killed alone leaves them to the parent.
+struct LiveTemp {
+  const char* volatile path = nullptr;
+  volatile pid_t owner = 0;
+};
+constexpr int kLiveTemps = 8;
+LiveTemp g_live_temps[kLiveTemps];
+
+void register_temp(const char* path) {
+  for (auto& e : g_live_temps)
+    if (!e.path) {
+      e.owner = ::getpid();
+      e.path = path;
+      return;
+    }
+}
+void unregister_temp(const char* path) {
+  for (auto& e : g_live_temps)
+    if (e.path == path) e.path = nullptr;
+}
 
 extern "C" void remove_temp_and_die(int sig) {
-  if (const char* p = g_live_temp) ::unlink(p);
+  const pid_t self = ::getpid(), parent = ::getppid();  // both async-signal-safe
+  for (auto& e : g_live_temps)
+    if (const char* p = e.path; p && (e.owner == self || e.owner != parent)) ::unlink(p);
   std::signal(sig, SIG_DFL);
   std::raise(sig);
 }
@@ -142,12 +165,12 @@ AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
   // The lock says "alive" to other processes' cleaners (held while this fd is open; a dead
   // process's locks are gone, whatever its pid namespace).
   ::flock(fd_, LOCK_EX | LOCK_NB);
-  g_live_temp = temp_.c_str();
+  register_temp(temp_.c_str());
 }
 
 AtomicFile::~AtomicFile() {
   if (!committed_) ::unlink(temp_.c_str());
-  if (g_live_temp == temp_.c_str()) g_live_temp = nullptr;
+  unregister_temp(temp_.c_str());
   if (fd_ >= 0) ::close(fd_);
 }
 
@@ -173,7 +196,7 @@ void AtomicFile::commit() {
   if (closed != 0) throw_output_error("cannot write " + target_, close_errno);
   if (renamed != 0) throw_output_error("cannot rename onto " + target_, rename_errno);
   committed_ = true;
-  if (g_live_temp == temp_.c_str()) g_live_temp = nullptr;
+  unregister_temp(temp_.c_str());
 }
 
 void write_file_atomically(const std::string& target, const std::string& bytes) {

@@ -51,8 +51,9 @@ class AtomicFile {
   bool committed_ = false;
 };
 
-/// SIGINT, SIGTERM and SIGHUP remove the temporary file being written, then end the
-/// process as the signal would (a sweep's workers inherit it).
+/// SIGINT, SIGTERM and SIGHUP remove the temporary files being written, then end the
+/// process as the signal would (a sweep's workers inherit it: a worker removes its own, and
+/// its parent's once the parent is gone).
 void remove_temp_files_on_signals();
 
 /// Writes `bytes` to `target` through an AtomicFile.
