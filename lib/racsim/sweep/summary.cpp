@@ -458,7 +458,7 @@ std::vector<hid_t> values_datasets(hid_t g, const std::vector<std::string>& path
   return out;
 }
 
-/// Rows [first, first + values[0].size()) of the values datasets.
+/// Rows [first, first + count) of the values datasets, from the columns `values` (one per key).
 void write_values(const std::vector<hid_t>& ds, const std::vector<bool>& numeric, hsize_t first,
                   const std::vector<std::vector<std::string>>& values, std::size_t count) {
   for (std::size_t p = 0; p < ds.size(); ++p) {
