@@ -233,13 +233,16 @@ sweep::SweepSpec make_spec(const SweepArgs& a) {
   spec.base_seed = !a.c.seed.empty() ? parse_seed(a.c.seed) : base.noise.seed;
   if (spec.seeds) {  // an ensemble of a noiseless scenario is N copies of one run, not N trials
     bool varied = false;
-    for (const auto& ax : spec.grid.axes()) varied = varied || ax.path.rfind("noise.", 0) == 0;
+    for (const auto& ax : spec.grid.axes())
+      varied = varied || ax.path.rfind("noise.", 0) == 0 || ax.path.rfind("ft_sensor.noise.", 0) == 0;
     auto zero = [](const Diag& d) {
       return std::all_of(d.values.begin(), d.values.end(), [](double v) { return v == 0; });
     };
-    if (!varied && zero(base.noise.q) && zero(base.noise.qd))
-      std::cerr << "racsim: warning: --seeds " << spec.seeds << " on a scenario without noise (noise.q = noise.qd = 0): "
-                << "every member is the same run, and the Wilson interval takes them for independent trials\n";
+    const bool ft_noise = base.ft_sensor && (base.ft_sensor->noise.force > 0 || base.ft_sensor->noise.torque > 0);
+    if (!varied && zero(base.noise.q) && zero(base.noise.qd) && !ft_noise)
+      std::cerr << "racsim: warning: --seeds " << spec.seeds
+                << " on a scenario without noise (noise.q = noise.qd = 0, no F/T sensor noise): every member is the same "
+                   "run, and the Wilson interval takes them for independent trials\n";
   }
   return spec;
 }

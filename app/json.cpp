@@ -208,7 +208,7 @@ std::string csv_metadata(const sweep::SweepTable& t, const std::string& csv_name
   o["dc:identifier"] = t.id;  // the sweep id, as the HDF5 summary's sweep_id
   o["dialect"] = {{"header", true}};
   Json cols = Json::array();
-  for (const auto& c : sweep::csv_columns(t.paths, t.joints, t.margin, t.e_unit, t.u_unit)) {
+  for (const auto& c : sweep::csv_columns(t.paths, t.shape(), t.margin, t.e_unit, t.u_unit)) {
     Json col;
     col["titles"] = c.name;
     col["dc:description"] = c.description;

@@ -96,7 +96,8 @@ def _table():
     fig("contact_press_circle_payload", "contact", CONTACT + [C + "puma560_hybrid_press_circle.yaml",
                                                               C + "puma560_hybrid_press_circle_payload.yaml"])
     fig("contact_two_link_press_line", "contact", CONTACT + [C + "two_link_press_line.yaml"])
-    fig("contact_force_Ki_Ke", "contact", MAKE + ["scripts/plot_force_bounds.py", "docs/bounds/force_Ki_Ke_sensor.csv"]
+    fig("contact_force_Ki_Ke", "contact", MAKE + ["scripts/plot_force_bounds.py", "docs/bounds/force_Ki_Ke_sensor.csv",
+                                                  "docs/bounds/force_Kf_Ke_sensor.csv"]
         + HELPERS)
     fig("contact_ablation", "contact", MAKE + ["scripts/ablate_contact.py",
                                                "scenarios/contact/puma560_adaptive_hybrid_press.yaml"] + HELPERS)

@@ -108,7 +108,8 @@ contact() {  # docs/contact.md, "Scenarios of the contact task": the normal forc
     --panel two_link_press_line.h5="two-link arm" --mark "1.5=force control" --mark "2.5=slide" \
     --mark "5=lift-off" --ylim 0 50 --title "Two-link arm in its plane: 20 N press, 0.2 m slide (K_e = 1e5 N/m)")
   # "Critical force gain": the CSV from scripts/measure_force_bounds.sh
-  $py scripts/plot_force_bounds.py docs/bounds/force_Ki_Ke_sensor.csv -o $figs/contact_force_Ki_Ke.png >/dev/null
+  $py scripts/plot_force_bounds.py docs/bounds/force_Ki_Ke_sensor.csv docs/bounds/force_Kf_Ke_sensor.csv \
+    -o $figs/contact_force_Ki_Ke.png >/dev/null
   # "Ablation of the adaptive hybrid law": its table is the script's output
   $py scripts/ablate_contact.py scenarios/contact/puma560_adaptive_hybrid_press.yaml --dir "$runs/contact_ablation" \
     --target 20 --window 2.5 5 --impact 2 2.5 --figure $figs/contact_ablation.png \

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +16,7 @@
 #include "racsim/core/error.h"
 #include "racsim/core/strings.h"
 #include "racsim/io/hdf5_reader.h"
+#include "racsim/sim/metrics.h"
 #include "racsim/sweep/bound.h"
 #include "racsim/sweep/sweep.h"
 
@@ -104,6 +106,58 @@ TEST(Sweep, ThreeByThreeGridGivesNineRowsWithTheRightValuesAndStatuses) {
   ASSERT_EQ(back.rows.size(), 9u);
   for (std::size_t i = 0; i < 9; ++i) EXPECT_EQ(csv_line(back.rows[i], 2), csv_line(t.rows[i], 2));
   EXPECT_EQ(back.id, sweep_id(spec));
+}
+
+// A sweep of a plant with an environment has the contact metrics as columns (docs/output.md):
+// each row's are its run's, in the summary read back, in the CSV, and through a resume from the
+// journal; a sweep without an environment keeps its columns as they were.
+TEST(Sweep, AContactSweepHasTheContactMetricsAsColumns) {
+  TempDir tmp;
+  SweepSpec spec;
+  spec.source = RACSIM_SOURCE_DIR "/scenarios/contact/slider_force_loop.yaml";
+  spec.scenario_text = read_file(spec.source);
+  spec.sets = {"duration=1", "expect={}"};
+  spec.grid = Grid({parse_axis("controller.force.Ki=2,6,30", false)});  // 30: past Ki* = 12.5, diverges
+  ExecuteOptions o;
+  o.out = tmp / "c.h5";
+  o.pool.jobs = 2;
+  const SweepTable t = execute(spec, o);
+  ASSERT_TRUE(t.contact);
+  ASSERT_EQ(t.rows.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const RunOutcome direct = run_scenario(scenario_of(spec, i));
+    const auto& m = t.rows[i].outcome.metrics;
+    ASSERT_TRUE(m.contact) << i;
+    EXPECT_EQ(m.impact_peak, direct.metrics.impact_peak) << i;
+    EXPECT_EQ(m.contact_losses, direct.metrics.contact_losses) << i;
+    EXPECT_EQ(std::isnan(m.force_error_rms) ? -1.0 : m.force_error_rms,
+              std::isnan(direct.metrics.force_error_rms) ? -1.0 : direct.metrics.force_error_rms) << i;
+  }
+  EXPECT_EQ(t.rows[2].outcome.status, RunStatus::diverged);
+  write_table_h5(tmp / "back.h5", t);
+  write_table_csv(tmp / "c.csv", t);
+  const SweepTable back = read_table_h5(tmp / "back.h5");
+  ASSERT_TRUE(back.contact);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(csv_line(back.rows[i], back.shape()), csv_line(t.rows[i], t.shape()));
+  const std::string csv = read_file(tmp / "c.csv");
+  for (const char* c : sim::kContactMetrics) EXPECT_NE(csv.find(c), std::string::npos) << c;
+  // Resumed from a journal of row 0: the same rows, the contact columns read back from it.
+  {
+    std::ofstream j(journal_path(o.out));
+    j << csv_header(t.paths, t.shape()) << "\n" << csv_line(t.rows[0], t.shape()) << "\n";
+  }
+  std::vector<std::size_t> rerun;
+  o.resume = true;
+  o.pool.on_done = [&](std::size_t i, const RunOutcome&) { rerun.push_back(i); };
+  const SweepTable again = execute(spec, o);
+  std::sort(rerun.begin(), rerun.end());
+  EXPECT_EQ(rerun, (std::vector<std::size_t>{1, 2}));
+  // (Rows 1 and 2 ran again: the same line but for the wall time, its last field.)
+  auto no_wall = [](const std::string& l) { return l.substr(0, l.rfind(',')); };
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_EQ(no_wall(csv_line(again.rows[i], again.shape())), no_wall(csv_line(t.rows[i], t.shape()))) << i;
+  // Without an environment: no contact columns.
+  EXPECT_EQ(csv_header({"x"}, 2).find("impact_peak"), std::string::npos);
 }
 
 TEST(Sweep, CrashingAndHangingRunsDoNotStopTheSweepAndResumeCompletesIt) {

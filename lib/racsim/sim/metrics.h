@@ -42,8 +42,19 @@
 
 namespace racsim::sim {
 
+/// The shape of a metrics table: the per-joint metrics' width, and whether the contact's metrics
+/// are in it (a plant with an environment). An int is a shape without them.
+struct MetricShape {
+  int joints = 2;
+  bool contact = false;
+  MetricShape(int j = 2, bool c = false) : joints(j), contact(c) {}  // NOLINT(google-explicit-constructor)
+  bool operator==(const MetricShape& o) const { return joints == o.joints && contact == o.contact; }
+  bool operator!=(const MetricShape& o) const { return !(*this == o); }
+};
+
 struct Metrics {
   Metrics() : Metrics(0) {}
+  explicit Metrics(const MetricShape& s) : Metrics(s.joints, s.contact) {}
   explicit Metrics(int joints, bool with_contact = false)
       : dof(joints),
         max_abs_e(JVec::Zero(joints)),

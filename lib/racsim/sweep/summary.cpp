@@ -94,7 +94,7 @@ std::string num(double x) { return std::isnan(x) ? "" : format_number(x); }
 
 }  // namespace
 
-std::vector<CsvColumn> csv_columns(const std::vector<std::string>& paths, int joints, bool margin,
+std::vector<CsvColumn> csv_columns(const std::vector<std::string>& paths, sim::MetricShape shape, bool margin,
                                    const std::string& e_unit, const std::string& u_unit) {
   std::vector<CsvColumn> c;
   c.push_back({"index", "", "integer", "index of the run in the grid (the last axis varies fastest)"});
@@ -102,7 +102,7 @@ std::vector<CsvColumn> csv_columns(const std::vector<std::string>& paths, int jo
   c.push_back({"status", "", "string", "completed, diverged, failed or timed_out"});
   c.push_back({"diverged_time", "s", "number", "when the run diverged (empty unless diverged)"});
   c.push_back({"reason", "", "string", "why the run diverged or failed (empty otherwise)"});
-  const sim::Metrics m(joints);
+  const sim::Metrics m(shape);
   sim::for_each_metric(m, [&](const char* name, int width, bool per_joint, const char* arm_units, const double*) {
     const std::string unit = sim::metric_unit(arm_units, e_unit, u_unit), what = sim::metric_long_name(name);
     if (!per_joint) c.push_back({name, unit, "number", what});
@@ -119,23 +119,30 @@ std::vector<CsvColumn> csv_columns(const std::vector<std::string>& paths, int jo
   return c;
 }
 
-std::string csv_header(const std::vector<std::string>& paths, int joints, bool margin) {
+std::string csv_header(const std::vector<std::string>& paths, sim::MetricShape shape, bool margin) {
   std::string h;
-  for (const auto& c : csv_columns(paths, joints, margin)) h += (h.empty() ? "" : ",") + csv_field(c.name);
+  for (const auto& c : csv_columns(paths, shape, margin)) h += (h.empty() ? "" : ",") + csv_field(c.name);
   return h;
 }
 
 namespace {
 // The row's metrics with `joints` per-joint entries. A run that failed or timed out has none:
-// NaN (the HDF5 datasets' _FillValue, an empty CSV field). The sweep's tables hold the arm's
-// metrics; a contact run's own (sim/metrics.h) are in its run file, not yet in a sweep's columns.
-sim::Metrics metrics_of(const RunOutcome& o, int joints) {
-  if (o.metrics.dof == joints && o.status != RunStatus::failed && o.status != RunStatus::timed_out) {
+// NaN (the HDF5 datasets' _FillValue, an empty CSV field). The contact metrics are columns when
+// the table's shape has them (a plant with an environment).
+sim::Metrics metrics_of(const RunOutcome& o, sim::MetricShape shape) {
+  if (o.metrics.dof == shape.joints && o.status != RunStatus::failed && o.status != RunStatus::timed_out) {
     sim::Metrics m = o.metrics;
-    m.contact = false;
+    if (m.contact && !shape.contact) m.contact = false;  // a table without the contact's columns
+    if (!m.contact && shape.contact) {                   // a run without them in a table with them
+      m.contact = true;
+      sim::for_each_metric(m, [](const char* name, int, bool, const char*, double* v) {
+        for (const char* c : sim::kContactMetrics)
+          if (std::string(name) == c) *v = std::nan("");
+      });
+    }
     return m;
   }
-  sim::Metrics m(joints);
+  sim::Metrics m(shape);
   sim::for_each_metric(m, [](const char*, int width, bool, const char*, double* v) {
     for (int j = 0; j < width; ++j) v[j] = std::nan("");
   });
@@ -143,9 +150,9 @@ sim::Metrics metrics_of(const RunOutcome& o, int joints) {
 }
 }  // namespace
 
-std::string csv_line(const SweepRow& r, int joints, bool margin) {
+std::string csv_line(const SweepRow& r, sim::MetricShape shape, bool margin) {
   const auto& o = r.outcome;
-  const sim::Metrics m = metrics_of(o, joints);
+  const sim::Metrics m = metrics_of(o, shape);
   std::string l = std::to_string(r.index);
   for (const auto& v : r.values) l += "," + csv_field(v);
   l += std::string(",") + run_status_name(o.status) + "," + (o.status == RunStatus::diverged ? num(o.diverged_time) : "") +
@@ -158,18 +165,18 @@ std::string csv_line(const SweepRow& r, int joints, bool margin) {
   return l;
 }
 
-std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths, int joints, bool margin) {
+std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths, sim::MetricShape shape, bool margin) {
   std::vector<SweepRow> rows;
-  for_each_csv_row(path, n_paths, joints, margin, [&](SweepRow&& r) { rows.push_back(std::move(r)); });
+  for_each_csv_row(path, n_paths, shape, margin, [&](SweepRow&& r) { rows.push_back(std::move(r)); });
   return rows;
 }
 
-void for_each_csv_row(const std::string& path, std::size_t n_paths, int joints, bool margin,
+void for_each_csv_row(const std::string& path, std::size_t n_paths, sim::MetricShape shape, bool margin,
                       const std::function<void(SweepRow&&)>& each) {
   std::ifstream in(path);
   std::string line;
   std::getline(in, line);  // header
-  const std::size_t metric_columns = static_cast<std::size_t>(sim::metric_values(joints));
+  const std::size_t metric_columns = static_cast<std::size_t>(sim::metric_values(shape.joints, shape.contact));
   const std::size_t want = 1 + n_paths + 3 + metric_columns + 2 + (margin ? 3 : 0);
   while (std::getline(in, line)) {
     const auto f = csv_split(line);
@@ -184,7 +191,7 @@ void for_each_csv_row(const std::string& path, std::size_t n_paths, int joints, 
       const std::string dt = f[k++];
       o.diverged_time = dt.empty() ? 0 : std::stod(dt);
       o.reason = f[k++];
-      o.metrics = sim::Metrics(joints);
+      o.metrics = sim::Metrics(shape);
       sim::for_each_metric(o.metrics, [&](const char*, int width, bool, const char*, double* v) {
         for (int j = 0; j < width; ++j) {
           const std::string s = f[k++];
@@ -203,7 +210,7 @@ void for_each_csv_row(const std::string& path, std::size_t n_paths, int joints, 
   }
 }
 
-void append_row(RowColumns& c, const SweepRow& r, int joints) {
+void append_row(RowColumns& c, const SweepRow& r, sim::MetricShape shape) {
   const auto& o = r.outcome;
   c.index.push_back(r.index);
   c.seed.push_back(o.seed);
@@ -212,7 +219,7 @@ void append_row(RowColumns& c, const SweepRow& r, int joints) {
   c.diverged_time.push_back(o.diverged_time);
   c.wall_time.push_back(o.wall_time);
   c.lambda_star.push_back(o.lambda_star), c.resolution.push_back(o.resolution), c.rho_max.push_back(o.rho_max);
-  const sim::Metrics m = metrics_of(o, joints);
+  const sim::Metrics m = metrics_of(o, shape);
   std::size_t k = 0;
   sim::for_each_metric(m, [&](const char*, int width, bool, const char*, const double* v) {
     if (k == c.metrics.size()) c.metrics.emplace_back();
@@ -246,15 +253,15 @@ void append_rows(RowColumns& r, RowColumns&& from) {
 RowColumns columns_of(const SweepTable& t) {
   RowColumns c;
   c.values.resize(t.paths.size());
-  for (const auto& r : t.rows) append_row(c, r, t.joints);
+  for (const auto& r : t.rows) append_row(c, r, t.shape());
   if (c.metrics.empty()) {  // no rows: the columns still one per metric
-    const sim::Metrics m(t.joints);
+    const sim::Metrics m(t.shape());
     sim::for_each_metric(m, [&](const char*, int, bool, const char*, const double*) { c.metrics.emplace_back(); });
   }
   return c;
 }
 
-SweepRow row_of(const RowColumns& c, std::size_t k, int joints) {
+SweepRow row_of(const RowColumns& c, std::size_t k, sim::MetricShape shape) {
   SweepRow r;
   r.index = c.index[k];
   for (const auto& v : c.values) r.values.push_back(v[k]);
@@ -265,7 +272,7 @@ SweepRow row_of(const RowColumns& c, std::size_t k, int joints) {
   o.seed = c.seed[k];
   o.wall_time = c.wall_time[k];
   o.lambda_star = c.lambda_star[k], o.resolution = c.resolution[k], o.rho_max = c.rho_max[k];
-  o.metrics = sim::Metrics(joints);
+  o.metrics = sim::Metrics(shape);
   std::size_t m = 0;
   sim::for_each_metric(o.metrics, [&](const char*, int width, bool, const char*, double* v) {
     const auto w = static_cast<std::size_t>(width);
@@ -297,7 +304,7 @@ void select_rows(RowColumns& c, const std::vector<std::size_t>& order) {
 namespace {
 /// The ensemble statistics of every grid point with rows in c (sorted by index); firsts gets
 /// each point's first row.
-std::vector<sim::EnsembleStats> point_stats_of(const RowColumns& c, std::size_t seeds, int joints,
+std::vector<sim::EnsembleStats> point_stats_of(const RowColumns& c, std::size_t seeds, sim::MetricShape shape,
                                                std::vector<std::size_t>* firsts) {
   std::vector<sim::EnsembleStats> st;
   std::vector<sim::Member> members;
@@ -305,12 +312,12 @@ std::vector<sim::EnsembleStats> point_stats_of(const RowColumns& c, std::size_t 
   firsts->clear();
   for (std::size_t k = 0; k <= c.size(); ++k) {  // a point's members are together
     if (k == c.size() || (!firsts->empty() && point(firsts->back()) != point(k))) {
-      if (!members.empty()) st.push_back(sim::ensemble_stats(members, joints));
+      if (!members.empty()) st.push_back(sim::ensemble_stats(members, shape.joints));
       members.clear();
       if (k == c.size()) break;
     }
     if (members.empty()) firsts->push_back(k);
-    const SweepRow r = row_of(c, k, joints);
+    const SweepRow r = row_of(c, k, shape);
     sim::Member m;
     m.kind = r.outcome.status == RunStatus::completed  ? sim::Member::completed
              : r.outcome.status == RunStatus::diverged ? sim::Member::diverged
@@ -325,7 +332,7 @@ std::vector<sim::EnsembleStats> point_stats_of(const RowColumns& c, std::size_t 
 
 std::vector<sim::EnsembleStats> point_stats(const SweepTable& t, std::vector<const SweepRow*>* first_rows) {
   std::vector<std::size_t> firsts;
-  auto st = point_stats_of(columns_of(t), t.seeds, t.joints, &firsts);
+  auto st = point_stats_of(columns_of(t), t.seeds, t.shape(), &firsts);
   if (first_rows) {
     first_rows->clear();
     for (auto k : firsts) first_rows->push_back(&t.rows[k]);
@@ -341,7 +348,7 @@ Tally tally(const SweepTable& head, const RowColumns& rows) {
   for (const auto s : rows.status) ++y.status[static_cast<int>(s)];
   std::vector<std::size_t> firsts;
   if (!head.seeds) return y;
-  for (const auto& st : point_stats_of(rows, head.seeds, head.joints, &firsts)) {
+  for (const auto& st : point_stats_of(rows, head.seeds, head.shape(), &firsts)) {
     ++y.points;
     if (std::isnan(st.p_diverged)) continue;
     y.p_diverged_min = std::isnan(y.p_diverged_min) ? st.p_diverged : std::min(y.p_diverged_min, st.p_diverged);
@@ -364,13 +371,13 @@ void write_lines_atomically(const std::string& path, const std::string& head, st
 }
 
 void write_table_csv(const std::string& path, const SweepTable& t) {
-  write_lines_atomically(path, csv_header(t.paths, t.joints, t.margin) + "\n", t.rows.size(),
-                         [&](std::size_t k) { return csv_line(t.rows[k], t.joints, t.margin); });
+  write_lines_atomically(path, csv_header(t.paths, t.shape(), t.margin) + "\n", t.rows.size(),
+                         [&](std::size_t k) { return csv_line(t.rows[k], t.shape(), t.margin); });
 }
 
 void write_table_csv(const std::string& path, const SweepTable& head, const RowColumns& rows) {
-  write_lines_atomically(path, csv_header(head.paths, head.joints, head.margin) + "\n", rows.size(),
-                         [&](std::size_t k) { return csv_line(row_of(rows, k, head.joints), head.joints, head.margin); });
+  write_lines_atomically(path, csv_header(head.paths, head.shape(), head.margin) + "\n", rows.size(),
+                         [&](std::size_t k) { return csv_line(row_of(rows, k, head.shape()), head.shape(), head.margin); });
 }
 
 namespace {
@@ -516,7 +523,7 @@ struct RunsGroup {
     reason = vlen_dataset(g, "reason", n, {nullptr, "why the run diverged or failed (empty otherwise)", false}, on);
     diverged_time = create_dataset(g, "diverged_time", H5T_IEEE_F64LE, {n},
                                    {"s", "when the run diverged (NaN unless diverged)", true}, on);
-    const sim::Metrics shape(t.joints);
+    const sim::Metrics shape(t.shape());
     sim::for_each_metric(shape, [&](const char* metric, int width, bool per_joint, const char* arm_units, const double*) {
       const std::string units = sim::metric_unit(arm_units, t.e_unit, t.u_unit);
       metrics.push_back(create_dataset(
@@ -636,7 +643,7 @@ struct PointsGroup {
     io::h5_make_dimension(quantile, "quantile");
     const std::vector<std::string> qnames(sim::kQuantileNames.begin(), sim::kQuantileNames.end());
     h5_put_strings(g, "quantile_name", qnames, {nullptr, "the quantile's name", false}, {quantile, -1});
-    const sim::Metrics shape(t.joints);
+    const sim::Metrics shape(t.shape());
     sim::for_each_metric(shape, [&](const char* name, int width, bool per_joint, const char* arm_units, const double*) {
       const auto w = static_cast<hsize_t>(width);
       const std::string units = sim::metric_unit(arm_units, t.e_unit, t.u_unit);
@@ -768,7 +775,7 @@ struct SummaryWriter::Impl {
   /// Each row, in order: its CSV line, its count, its point's statistics.
   void observe(const SweepRow& r) {
     if (csv_file) {
-      csv_text += csv_line(r, head.joints, head.margin);
+      csv_text += csv_line(r, head.shape(), head.margin);
       csv_text += '\n';
       if (csv_text.size() >= (1u << 20)) csv_file->write(csv_text), csv_text.clear();
     }
@@ -783,7 +790,7 @@ struct SummaryWriter::Impl {
     m.kind = s == RunStatus::completed ? sim::Member::completed
              : s == RunStatus::diverged ? sim::Member::diverged
                                         : sim::Member::failed;
-    m.metrics = metrics_of(r.outcome, head.joints);
+    m.metrics = metrics_of(r.outcome, head.shape());
     m.diverged_time = r.outcome.diverged_time;
     members.push_back(std::move(m));
   }
@@ -870,6 +877,7 @@ void SummaryWriter::begin(const SweepTable& t, std::size_t rows, const std::vect
   h5_attr(f, "total_runs", static_cast<std::uint64_t>(t.total));
   if (t.seeds) h5_attr(f, "seeds", static_cast<std::uint64_t>(t.seeds));
   h5_attr(f, "joints", static_cast<std::uint64_t>(t.joints));
+  if (t.contact) h5_attr(f, "contact_metrics", std::uint64_t{1});  // only then: other files stay as they were
   h5_attr(f, "shard", t.shard);
   h5_attr(f, "rows", static_cast<std::uint64_t>(rows));
   w.runs = std::make_unique<RunsGroup>(f, "runs", t, rows, numeric);
@@ -878,7 +886,7 @@ void SummaryWriter::begin(const SweepTable& t, std::size_t rows, const std::vect
   if (t.seeds && rows == t.total) w.points = std::make_unique<PointsGroup>(f, t, t.total / t.seeds, numeric);
   if (!w.csv_path.empty()) {
     w.csv_file = std::make_unique<io::AtomicFile>(w.csv_path);
-    w.csv_text = csv_header(t.paths, t.joints, t.margin) + "\n";
+    w.csv_text = csv_header(t.paths, t.shape(), t.margin) + "\n";
   }
 }
 
@@ -886,7 +894,7 @@ void SummaryWriter::add(const SweepRow& r) {
   Impl& w = *impl_;
   if (w.error) return;
   try {
-    append_row(w.block, r, w.head.joints);
+    append_row(w.block, r, w.head.shape());
     w.observe(r);
     if (w.block.size() >= kSummaryBlock) w.flush();
   } catch (...) {
@@ -899,7 +907,7 @@ void SummaryWriter::add(const RowColumns& rows) {
   if (w.error) return;
   try {
     w.flush();
-    for (std::size_t k = 0; k < rows.size(); ++k) w.observe(row_of(rows, k, w.head.joints));
+    for (std::size_t k = 0; k < rows.size(); ++k) w.observe(row_of(rows, k, w.head.shape()));
     w.runs->write(rows);
   } catch (...) {
     w.error = std::current_exception();
@@ -983,6 +991,7 @@ SweepTable read_table_h5(const std::string& path, std::size_t max_runs, RowColum
                                       std::to_string(t.total));
   // files before n joints: 2
   t.joints = h.has_attr("/", "joints") ? static_cast<int>(h.attr_u64("/", "joints", 1, kMaxJoints)) : 2;
+  t.contact = h.has_attr("/", "contact_metrics") && h.attr_u64("/", "contact_metrics", 0, 1) == 1;
   t.shard = h.attr_string("/", "shard", 64);
   const std::size_t n = h.attr_u64("/", "rows", 0, t.total);
   if (!h.has("/", "runs")) h.refuse("/runs", "missing (the group of the runs' rows)");
@@ -997,7 +1006,7 @@ SweepTable read_table_h5(const std::string& path, std::size_t max_runs, RowColum
   if (t.margin) ls = h.doubles("/runs", "lambda_star", n), res = h.doubles("/runs", "resolution", n), rho = h.doubles("/runs", "rho_max", n);
   RowColumns& c = *rows;
   c = RowColumns{};
-  const sim::Metrics shape(t.joints);
+  const sim::Metrics shape(t.shape());
   sim::for_each_metric(shape, [&](const char* name, int width, bool per_joint, const char*, const double*) {
     const auto w = static_cast<std::size_t>(width);
     if (h.has("/runs", name)) c.metrics.push_back(h.doubles("/runs", name, n, per_joint ? w : 0));
@@ -1048,7 +1057,7 @@ SweepTable read_table_h5(const std::string& path, std::size_t max_runs) {
   RowColumns c;
   SweepTable t = read_table_h5(path, max_runs, &c);
   t.rows.reserve(c.size());
-  for (std::size_t k = 0; k < c.size(); ++k) t.rows.push_back(row_of(c, k, t.joints));
+  for (std::size_t k = 0; k < c.size(); ++k) t.rows.push_back(row_of(c, k, t.shape()));
   return t;
 }
 

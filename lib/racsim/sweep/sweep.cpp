@@ -346,6 +346,7 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt, RowSink& si
     const sim::Scenario base = io::load_scenario_text(spec.scenario_text, spec.source, o);
     t.scenario_yaml = io::to_yaml(base);
     t.joints = sim::joints(base);
+    t.contact = base.environment.has_value();
     if (sim::plant_kind(base.plant.type).siso) t.e_unit = "m", t.u_unit = "N";  // the mass-spring-damper's y, u
   }
   const auto mine = shard_indices(t.total, opt.shard_i, opt.shard_n);
@@ -369,13 +370,13 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt, RowSink& si
       const SweepTable old = read_table_h5(opt.out, t.total, &old_rows);
       if (old.id != t.id)
         throw InputError("--resume: " + opt.out + " holds another sweep (id " + old.id + ", this one " + t.id + ")");
-      if (old.total != t.total || old.joints != t.joints || old.paths != t.paths || old.seeds != t.seeds ||
+      if (old.total != t.total || old.joints != t.joints || old.contact != t.contact || old.paths != t.paths || old.seeds != t.seeds ||
           old.margin != t.margin)
         throw InputError("--resume: " + opt.out + ": its total_runs, joints, paths or seeds are not this sweep's "
                          "(a file of this sweep's id that was not written by it)");
       append_rows(kept, std::move(old_rows));
     }
-    for_each_csv_row(journal, t.paths.size(), t.joints, t.margin, [&](SweepRow&& r) { append_row(kept, r, t.joints); });
+    for_each_csv_row(journal, t.paths.size(), t.shape(), t.margin, [&](SweepRow&& r) { append_row(kept, r, t.shape()); });
     std::vector<std::size_t> last;
     for (const std::size_t k : by_index(kept)) {
       if (kept.index[k] >= t.total || (kept.status[k] != RunStatus::completed && kept.status[k] != RunStatus::diverged))
@@ -399,8 +400,8 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt, RowSink& si
 
   // The journal: the rows kept, then every finished row appended as it comes.
   JournalAppender appender(
-      journal, csv_header(t.paths, t.joints, t.margin) + "\n", kept.size(),
-      [&](std::size_t k) { return csv_line(row_of(kept, k, t.joints), t.joints, t.margin); }, opt.on_warning);
+      journal, csv_header(t.paths, t.shape(), t.margin) + "\n", kept.size(),
+      [&](std::size_t k) { return csv_line(row_of(kept, k, t.shape()), t.shape(), t.margin); }, opt.on_warning);
   // This shard's rows, in index order: the kept ones of its runs, and the fresh ones as soon as
   // every run before them is done (held until then: a window of the runs finished while the
   // oldest ran, not the sweep).
@@ -417,7 +418,7 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt, RowSink& si
     while (next < mine.size()) {
       const std::size_t i = mine[next];
       if (kept_at < kept.size() && kept.index[kept_at] == i) {
-        sink.add(row_of(kept, kept_at++, t.joints));
+        sink.add(row_of(kept, kept_at++, t.shape()));
       } else {
         const auto it = waiting.find(i);
         if (it == waiting.end()) return;
@@ -433,7 +434,7 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt, RowSink& si
   auto user_done = pool.on_done;
   pool.on_done = [&](std::size_t i, const RunOutcome& o) {
     SweepRow r{i, spec.grid.values(point_of(spec, i)), o};
-    appender.append(csv_line(r, t.joints, t.margin));
+    appender.append(csv_line(r, t.shape(), t.margin));
     waiting.emplace(i, std::move(r));
     drain();
     if (user_done) user_done(i, o);
@@ -450,17 +451,17 @@ class ColumnSink final : public RowSink {
  public:
   explicit ColumnSink(RowColumns* c) : c_(c) {}
   void begin(const SweepTable& head, std::size_t, const std::vector<bool>&) override {
-    joints_ = head.joints;
+    shape_ = head.shape();
     *c_ = RowColumns{};
     c_->values.resize(head.paths.size());
-    const sim::Metrics m(joints_);  // no rows: still one column per metric
+    const sim::Metrics m(shape_);  // no rows: still one column per metric
     sim::for_each_metric(m, [&](const char*, int, bool, const char*, const double*) { c_->metrics.emplace_back(); });
   }
-  void add(const SweepRow& r) override { append_row(*c_, r, joints_); }
+  void add(const SweepRow& r) override { append_row(*c_, r, shape_); }
 
  private:
   RowColumns* c_;
-  int joints_ = 2;
+  sim::MetricShape shape_;
 };
 }  // namespace
 
@@ -473,7 +474,7 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt) {
   RowColumns c;
   SweepTable t = execute(spec, opt, &c);
   t.rows.reserve(c.size());
-  for (std::size_t k = 0; k < c.size(); ++k) t.rows.push_back(row_of(c, k, t.joints));
+  for (std::size_t k = 0; k < c.size(); ++k) t.rows.push_back(row_of(c, k, t.shape()));
   return t;
 }
 
@@ -487,7 +488,7 @@ void Merger::add(const SweepTable& s, RowColumns rows) {
   const SweepTable& m = head_;
   if (s.id != m.id)
     throw InputError("merge: shard " + s.shard + " belongs to another sweep (id " + s.id + ", the first is " + m.id + ")");
-  if (s.total != m.total || s.joints != m.joints || s.paths != m.paths || s.seeds != m.seeds || s.margin != m.margin)
+  if (s.total != m.total || s.joints != m.joints || s.contact != m.contact || s.paths != m.paths || s.seeds != m.seeds || s.margin != m.margin)
     throw InputError("merge: shard " + s.shard + " has the sweep's id but not its total_runs, joints, paths or seeds "
                      "(a file that racsim did not write so)");
   append_rows(rows_, std::move(rows));
@@ -505,7 +506,7 @@ SweepTable Merger::finish(RowColumns* rows, std::vector<std::size_t>* missing) {
   keep.reserve(order.size());
   for (const auto k : order) {
     if (!keep.empty() && c.index[keep.back()] == c.index[k]) {
-      if (csv_line(row_of(c, keep.back(), m.joints), m.joints, m.margin) != csv_line(row_of(c, k, m.joints), m.joints, m.margin))
+      if (csv_line(row_of(c, keep.back(), m.shape()), m.shape(), m.margin) != csv_line(row_of(c, k, m.shape()), m.shape(), m.margin))
         throw InputError("merge: run " + std::to_string(c.index[k]) + " appears in two shards with different results");
       continue;
     }
@@ -533,7 +534,7 @@ SweepTable merge_tables(const std::vector<SweepTable>& shards, std::vector<std::
   RowColumns c;
   SweepTable m = merger.finish(&c, missing);
   m.rows.reserve(c.size());
-  for (std::size_t k = 0; k < c.size(); ++k) m.rows.push_back(row_of(c, k, m.joints));
+  for (std::size_t k = 0; k < c.size(); ++k) m.rows.push_back(row_of(c, k, m.shape()));
   return m;
 }
 

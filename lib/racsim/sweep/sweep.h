@@ -69,11 +69,14 @@ struct SweepTable {
   std::string id, version, scenario_yaml, source, grid_text, shard = "1/1";
   std::vector<std::string> paths;  ///< the swept keys
   int joints = 2;                  ///< of the plant: the per-joint metrics' width
+  bool contact = false;            ///< the contact metrics are columns too (a plant with an environment)
   std::string e_unit = "rad", u_unit = "N*m";  ///< the plant's errors' and inputs' (metric units)
   std::size_t total = 0;           ///< runs in the whole sweep
   std::size_t seeds = 0;           ///< members per grid point (0: no ensemble); run i is of point i / seeds
   bool margin = false;             ///< the rows carry their analysis (lambda_star, resolution, rho_max)
   std::vector<SweepRow> rows;      ///< sorted by index
+  /// Its metrics' shape (sim/metrics.h).
+  sim::MetricShape shape() const { return {joints, contact}; }
 };
 
 /// A table's rows as columns, the form of the summary's datasets: about 250 bytes a row for two
@@ -92,9 +95,9 @@ struct RowColumns {
 /// The rows of t as columns (t.joints wide), and back.
 RowColumns columns_of(const SweepTable& t);
 /// Appends one row (its metrics `joints` wide), or all the rows of `from` (which is left empty).
-void append_row(RowColumns& c, const SweepRow& r, int joints);
+void append_row(RowColumns& c, const SweepRow& r, sim::MetricShape shape);
 void append_rows(RowColumns& c, RowColumns&& from);
-SweepRow row_of(const RowColumns& c, std::size_t k, int joints);
+SweepRow row_of(const RowColumns& c, std::size_t k, sim::MetricShape shape);
 /// Keeps the rows at the positions `order`, in that order (one column copied at a time).
 void select_rows(RowColumns& c, const std::vector<std::size_t>& order);
 
@@ -140,7 +143,7 @@ struct CsvColumn {
 };
 /// The CSV summary's columns in order, the metrics' units those of a plant whose errors are in
 /// e_unit and inputs in u_unit.
-std::vector<CsvColumn> csv_columns(const std::vector<std::string>& paths, int joints, bool margin = false,
+std::vector<CsvColumn> csv_columns(const std::vector<std::string>& paths, sim::MetricShape shape, bool margin = false,
                                    const std::string& e_unit = "rad", const std::string& u_unit = "N*m");
 void write_table_csv(const std::string& path, const SweepTable& head, const RowColumns& rows);
 
@@ -186,13 +189,14 @@ std::vector<bool> numeric_values(const SweepSpec& spec, const std::vector<std::s
 /// Journal: the CSV lines of finished runs, appended and flushed one by one,
 /// so an interrupted sweep can be resumed.
 /// With `margin`, three more columns at the end: lambda_star, resolution, rho_max.
-std::string csv_header(const std::vector<std::string>& paths, int joints, bool margin = false);
+std::string csv_header(const std::vector<std::string>& paths, sim::MetricShape shape, bool margin = false);
 /// A row's line; its per-joint metrics take `joints` columns (a failed or timed-out run's are empty).
-std::string csv_line(const SweepRow& r, int joints, bool margin = false);
+std::string csv_line(const SweepRow& r, sim::MetricShape shape, bool margin = false);
 /// Rows of a CSV summary or journal (lines that do not parse are skipped: an interrupted write).
-std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths, int joints, bool margin = false);
+std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths, sim::MetricShape shape,
+                                    bool margin = false);
 /// The same, each row handed to `each` as it is read (a journal of 10^6 rows).
-void for_each_csv_row(const std::string& path, std::size_t n_paths, int joints, bool margin,
+void for_each_csv_row(const std::string& path, std::size_t n_paths, sim::MetricShape shape, bool margin,
                       const std::function<void(SweepRow&&)>& each);
 /// `head`, then line(0) .. line(n - 1) each with a newline, written to a temporary file in pieces
 /// of about 1 MiB and renamed onto `path` (io::AtomicFile).
