@@ -54,6 +54,20 @@ hid_t h5_create_private(const std::string& path, hid_t access) {
   return f;
 }
 
+hid_t h5_fixed_cache_access(std::size_t bytes) {
+  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5AC_cache_config_t mdc{};
+  mdc.version = H5AC__CURR_CACHE_CONFIG_VERSION;
+  H5Pget_mdc_config(fapl, &mdc);
+  mdc.set_initial_size = 1;
+  mdc.initial_size = mdc.min_size = mdc.max_size = bytes;
+  mdc.incr_mode = H5C_incr__off;
+  mdc.flash_incr_mode = H5C_flash_incr__off;
+  mdc.decr_mode = H5C_decr__off;
+  H5Pset_mdc_config(fapl, &mdc);
+  return fapl;
+}
+
 hid_t h5_check(hid_t id, const std::string& what) {
   if (id < 0) h5_fail(what);
   return id;

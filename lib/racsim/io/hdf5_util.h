@@ -30,6 +30,9 @@ std::string h5_system_error();
 /// HDF5's file locking off: HDF5's flock would collide with the AtomicFile's. `access`: file
 /// access properties to start from (e.g. the writer's metadata cache), copied.
 hid_t h5_create_private(const std::string& path, hid_t access = H5P_DEFAULT);
+/// File access properties with HDF5's metadata cache fixed at `bytes` (its default grows up to
+/// 32 MiB with what a long write leaves in it); the caller closes them (H5Pclose).
+hid_t h5_fixed_cache_access(std::size_t bytes);
 /// id, or h5_fail(what) when it is negative.
 hid_t h5_check(hid_t id, const std::string& what);
 /// A variable-length UTF-8 string type (close it with H5Tclose).

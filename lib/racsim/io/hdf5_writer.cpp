@@ -32,19 +32,7 @@ hid_t must_id(hid_t id, const char* what) { return h5_check(id, what); }
 // entries, 60 KB for the default scenario's 20 datasets), so a small cache evicts (writes out)
 // the old nodes at no cost in speed, and the memory they take stops growing at about 1 MB
 // (docs/performance.md).
-hid_t file_access() {
-  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
-  H5AC_cache_config_t mdc{};
-  mdc.version = H5AC__CURR_CACHE_CONFIG_VERSION;
-  H5Pget_mdc_config(fapl, &mdc);
-  mdc.set_initial_size = 1;
-  mdc.initial_size = mdc.min_size = mdc.max_size = 128 << 10;
-  mdc.incr_mode = H5C_incr__off;
-  mdc.flash_incr_mode = H5C_flash_incr__off;
-  mdc.decr_mode = H5C_decr__off;
-  H5Pset_mdc_config(fapl, &mdc);
-  return fapl;
-}
+hid_t file_access() { return h5_fixed_cache_access(128 << 10); }
 
 // A column label "x1 [kg*m^2]" or "link5.mcz [kg*m] (+ 1 regrouped)": its name (the label
 // without " [unit]") and unit ("re1": no unit).

@@ -848,16 +848,7 @@ void SummaryWriter::begin(const SweepTable& t, std::size_t rows, const std::vect
   w.h5_file = std::make_unique<io::AtomicFile>(w.h5_path);
   // HDF5's metadata cache at a fixed 1 MiB (its default grows to 32 MiB): the variable-length
   // strings' heap collections of every block written would otherwise stay in memory.
-  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
-  H5AC_cache_config_t mdc{};
-  mdc.version = H5AC__CURR_CACHE_CONFIG_VERSION;
-  H5Pget_mdc_config(fapl, &mdc);
-  mdc.set_initial_size = 1;
-  mdc.initial_size = mdc.min_size = mdc.max_size = 1 << 20;
-  mdc.incr_mode = H5C_incr__off;
-  mdc.flash_incr_mode = H5C_flash_incr__off;
-  mdc.decr_mode = H5C_decr__off;
-  H5Pset_mdc_config(fapl, &mdc);
+  const hid_t fapl = io::h5_fixed_cache_access(1 << 20);
   try {
     w.f = io::h5_create_private(w.h5_file->temp_path(), fapl);
   } catch (...) {
