@@ -156,7 +156,7 @@ int cmd_sweep(const std::vector<std::string>& args) {
                        " runs of --max-runs");
     samples = static_cast<std::size_t>(n);
     std::vector<std::string> metrics;
-    const sim::Metrics shape(1);
+    const sim::Metrics shape(1, true);  // the contact's too (checked against the scenario below)
     sim::for_each_metric(shape, [&](const char* name, int, bool, const char*, const double*) { metrics.push_back(name); });
     if (std::find(metrics.begin(), metrics.end(), sensitivity) == metrics.end()) {
       std::string msg = "sweep: --sensitivity " + sensitivity + ": not a run metric (" + join(metrics, ", ") + ")";
@@ -182,6 +182,11 @@ int cmd_sweep(const std::vector<std::string>& args) {
     a.zips = sample_zips(keys, method, samples, seed, &unit);
   }
   sweep::SweepSpec spec = make_spec(a);
+  if (samples > 0 &&
+      std::find(std::begin(sim::kContactMetrics), std::end(sim::kContactMetrics), sensitivity) !=
+          std::end(sim::kContactMetrics) &&
+      !sweep::scenario_of(spec, 0).environment)
+    throw InputError("sweep: --sensitivity " + sensitivity + ": a contact metric, and the scenario has no environment");
   spec.keep_runs_dir = keep;
   spec.limits = a.limits.limits(!keep.empty());
   spec.margin = margin;

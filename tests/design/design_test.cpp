@@ -260,6 +260,37 @@ TEST(Tune, ResumeReplaysTheJournalToTheSameResult) {
   EXPECT_THROW(tune(other, o), InputError);
 }
 
+// A tune of a force gain on the contact metrics: its journal carries them, so a resume replays
+// the runs to the same objective values (the slider's integral gain on the force error).
+TEST(Tune, AContactObjectiveResumesFromItsJournal) {
+  TempDir dir;
+  TuneSpec t;
+  t.base.source = RACSIM_SOURCE_DIR "/scenarios/contact/slider_force_loop.yaml";
+  t.base.scenario_text = read_file(t.base.source);
+  t.base.sets = {"duration=0.5", "expect={}"};
+  t.params = {parse_param("controller.force.Ki=log(0.5,10)")};
+  t.objective = parse_objective("force_error_rms");
+  t.max_evals = 12;
+  t.xtol = 1e-4;
+  TuneOptions o;
+  o.out = dir / "ki.h5";
+  o.pool.jobs = 2;
+  const TuneResult full = tune(t, o);
+  ASSERT_TRUE(full.contact);
+  std::ifstream in(sweep::journal_path(o.out));
+  std::string line, kept;
+  for (int i = 0; i < 7 && std::getline(in, line); ++i) kept += line + "\n";  // id, header, 5 runs
+  in.close();
+  EXPECT_NE(kept.find("force_error_rms"), std::string::npos);
+  std::ofstream(sweep::journal_path(o.out), std::ios::trunc) << kept;
+  o.resume = true;
+  const TuneResult resumed = tune(t, o);
+  EXPECT_EQ(resumed.runs_replayed, 5u);
+  ASSERT_EQ(resumed.evals.size(), full.evals.size());
+  for (std::size_t i = 0; i < full.evals.size(); ++i)
+    EXPECT_EQ(resumed.evals[i].score.objective, full.evals[i].score.objective) << i;
+}
+
 TEST(Tune, MisspeltKeyIsAnInputErrorBeforeAnyRun) {
   TuneSpec t = pd_tune(10);
   t.params[1] = parse_param("controller.lamda=log(0.1,100)");

@@ -160,6 +160,45 @@ TEST(Sweep, AContactSweepHasTheContactMetricsAsColumns) {
   EXPECT_EQ(csv_header({"x"}, 2).find("impact_peak"), std::string::npos);
 }
 
+// A seeded contact sweep, written as its runs finish, in which every member of one point fails:
+// /points keeps one row per point with the contact metrics' quantiles (NaN for the failed point,
+// the members' for the others), the same as the summary of all the rows written at once.
+TEST(Sweep, AContactEnsembleWithAFailedPointKeepsItsPointsTable) {
+  TempDir tmp;
+  SweepSpec spec;
+  spec.source = RACSIM_SOURCE_DIR "/scenarios/contact/slider_force_loop.yaml";
+  spec.scenario_text = read_file(spec.source);
+  spec.sets = {"duration=0.3", "expect={}"};
+  spec.grid = Grid({parse_axis("controller.force.Ki=2,6,9", false)});
+  spec.seeds = 2;
+  ExecuteOptions o;
+  o.out = tmp / "e.h5";
+  o.pool.jobs = 2;
+  o.job = [&](std::size_t i) {
+    if (i / 2 != 1) return run_point(spec, i);
+    RunOutcome r;  // point 1: both members fail (no metrics)
+    r.status = RunStatus::failed;
+    r.reason = "error: injected";
+    r.seed = seed_of(spec, i);
+    return r;
+  };
+  SummaryWriter w(o.out, tmp / "e.csv");
+  const SweepTable head = execute(spec, o, w);
+  w.finish();
+  ASSERT_TRUE(head.contact);
+  const SweepTable whole = execute(spec, o);
+  const auto st = point_stats(whole);
+  ASSERT_EQ(st.size(), 3u);
+  EXPECT_TRUE(std::isnan(st[1].quantile[2].impact_peak));      // no completed member
+  EXPECT_FALSE(std::isnan(st[0].quantile[2].impact_peak));
+  io::H5Reader h(o.out);
+  const std::vector<double> peak = h.doubles("/points", "impact_peak", 3, 5);  // 3 points x 5 quantiles
+  ASSERT_EQ(peak.size(), 3u * 5u);
+  EXPECT_EQ(peak[0], st[0].quantile[0].impact_peak);
+  EXPECT_TRUE(std::isnan(peak[5]));
+  EXPECT_EQ(peak[10 + 2], st[2].quantile[2].impact_peak);
+}
+
 TEST(Sweep, CrashingAndHangingRunsDoNotStopTheSweepAndResumeCompletesIt) {
   TempDir tmp;
   const SweepSpec spec = dual_timing({parse_axis("controller.adaptation.P=1,2,3,4,5,6", false)});

@@ -182,7 +182,9 @@ TuneResult tune(const TuneSpec& spec, const TuneOptions& opt) {
     const sim::Scenario base = io::load_scenario_text(spec.base.scenario_text, spec.base.source, o);
     res.scenario_yaml = io::to_yaml(base);
     res.joints = sim::joints(base);
+    res.contact = base.environment.has_value();
   }
+  const sim::MetricShape shape(res.joints, res.contact);  // the journal's metrics
   std::vector<std::string> paths;
   for (const auto& p : spec.params) paths.push_back(p.path);
 
@@ -198,12 +200,12 @@ TuneResult tune(const TuneSpec& spec, const TuneOptions& opt) {
     if (first != id_line)
       throw InputError("--resume: " + journal + " belongs to another tune (\"" + first.substr(0, 40) + "\", this one \"" +
                        id_line + "\"); remove it or choose another -o");
-    for (auto& r : sweep::read_csv_rows(journal, d, res.joints))
+    for (auto& r : sweep::read_csv_rows(journal, d, shape))
       if (r.outcome.status == sweep::RunStatus::completed || r.outcome.status == sweep::RunStatus::diverged)
         journaled[r.index] = std::move(r);
   }
-  std::string head = id_line + "\n" + sweep::csv_header(paths, res.joints) + "\n";
-  for (const auto& [i, r] : journaled) head += sweep::csv_line(r, res.joints) + "\n";
+  std::string head = id_line + "\n" + sweep::csv_header(paths, shape) + "\n";
+  for (const auto& [i, r] : journaled) head += sweep::csv_line(r, shape) + "\n";
   sweep::JournalAppender appender(journal, head, opt.on_warning);
 
   Eigen::VectorXd start = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(d), 0.5);
@@ -255,7 +257,7 @@ TuneResult tune(const TuneSpec& spec, const TuneOptions& opt) {
     pool.on_done = [&](std::size_t j, const sweep::RunOutcome& o) {
       const std::size_t p = j / K, k = j % K;
       res.evals[p].members[k] = o;
-      appender.append(sweep::csv_line(sweep::SweepRow{j, value_texts(res.evals[p].values), o}, res.joints));
+      appender.append(sweep::csv_line(sweep::SweepRow{j, value_texts(res.evals[p].values), o}, shape));
     };
     const int generation = es.generation();
     const double best_so_far = have_best ? res.evals[res.best].score.objective : NAN;
@@ -389,6 +391,7 @@ void write_tune_h5(const std::string& path, const TuneSpec& spec, const TuneResu
   // /runs: every member run, as a sweep's rows (index = point * seeds + member).
   sweep::SweepTable t;
   t.joints = r.joints;
+  t.contact = r.contact;
   for (const auto& p : spec.params) t.paths.push_back(p.path);
   for (const auto& e : r.evals)
     for (std::size_t k = 0; k < e.members.size(); ++k)

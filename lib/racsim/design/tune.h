@@ -70,6 +70,7 @@ struct Evaluation {
 struct TuneResult {
   std::string id, version, scenario_yaml, stop_reason;
   int joints = 0;
+  bool contact = false;          ///< the plant has an environment: its runs' contact metrics are journaled too
   std::vector<Evaluation> evals;
   std::size_t best = 0;          ///< index into evals
   std::size_t runs_run = 0;      ///< member runs this process ran

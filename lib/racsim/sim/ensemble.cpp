@@ -25,9 +25,9 @@ double quantile_sorted(const std::vector<double>& x, double p) {
   return x[j] + f * (x[j + 1] - x[j]);
 }
 
-EnsembleStats ensemble_stats(const std::vector<Member>& members, int joints) {
+EnsembleStats ensemble_stats(const std::vector<Member>& members, MetricShape shape) {
   EnsembleStats s;
-  s.joints = joints;
+  s.joints = shape.joints;
   std::vector<const Metrics*> done;
   std::vector<double> td;
   for (const auto& m : members) {
@@ -47,12 +47,9 @@ EnsembleStats ensemble_stats(const std::vector<Member>& members, int joints) {
   if (s.members() > 0) s.p_diverged = static_cast<double>(s.diverged) / static_cast<double>(s.members());
   s.p_interval = wilson_interval(s.diverged, s.members());
   std::sort(td.begin(), td.end());
-  // The members' table: with the contact metrics when theirs have them.
-  const bool contact = std::any_of(members.begin(), members.end(),
-                                   [](const Member& m) { return m.kind != Member::failed && m.metrics.contact; });
   for (std::size_t q = 0; q < kQuantileLevels.size(); ++q) {
     s.diverged_time[q] = quantile_sorted(td, kQuantileLevels[q]);
-    s.quantile[q] = Metrics(joints, contact);
+    s.quantile[q] = Metrics(shape);
   }
   // Metric by metric, entry by entry: the sorted values over the completed members.
   std::size_t metric = 0;
@@ -62,7 +59,7 @@ EnsembleStats ensemble_stats(const std::vector<Member>& members, int joints) {
       for (const Metrics* m : done) {
         std::size_t c = 0;
         for_each_metric(*m, [&](const char*, int, bool, const char*, const double* x) {
-          if (c++ == metric) v.push_back(x[j]);
+          if (c++ == metric && !std::isnan(x[j])) v.push_back(x[j]);  // NaN: no value (a contact metric never in contact)
         });
       }
       std::sort(v.begin(), v.end());

@@ -60,7 +60,9 @@ struct EnsembleStats {
   std::size_t members() const { return completed + diverged; }
 };
 
-EnsembleStats ensemble_stats(const std::vector<Member>& members, int joints);
+/// The statistics of members whose metrics have `shape` (the table's: the quantiles have it too,
+/// NaN-filled when no member completed).
+EnsembleStats ensemble_stats(const std::vector<Member>& members, MetricShape shape);
 
 /// Checks expect.ensemble against the statistics: one message per failed statement.
 /// P(diverged) bounds are stated on the whole Wilson interval (below: its upper end is below,

@@ -312,7 +312,7 @@ std::vector<sim::EnsembleStats> point_stats_of(const RowColumns& c, std::size_t 
   firsts->clear();
   for (std::size_t k = 0; k <= c.size(); ++k) {  // a point's members are together
     if (k == c.size() || (!firsts->empty() && point(firsts->back()) != point(k))) {
-      if (!members.empty()) st.push_back(sim::ensemble_stats(members, shape.joints));
+      if (!members.empty()) st.push_back(sim::ensemble_stats(members, shape));
       members.clear();
       if (k == c.size()) break;
     }
@@ -797,7 +797,7 @@ struct SummaryWriter::Impl {
 
   void close_point() {
     if (members.empty()) return;
-    const sim::EnsembleStats st = sim::ensemble_stats(members, head.joints);
+    const sim::EnsembleStats st = sim::ensemble_stats(members, head.shape());
     ++y.points;
     if (!std::isnan(st.p_diverged)) {
       y.p_diverged_min = std::isnan(y.p_diverged_min) ? st.p_diverged : std::min(y.p_diverged_min, st.p_diverged);
