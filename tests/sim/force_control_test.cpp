@@ -15,6 +15,8 @@
 #include "racsim/analysis/force_loop.h"
 #include "racsim/io/scenario_yaml.h"
 #include "racsim/core/error.h"
+#include "racsim/model/kinematics.h"
+#include "racsim/model/serial_arm.h"
 #include "racsim/sim/expect.h"
 #include "racsim/sim/simulation.h"
 
@@ -123,6 +125,35 @@ TEST(ForceControl, TheContactMetricsAreTheirDefinitionsOnTheLoggedRows) {
   free.sets = {"duration=0.2"};
   EXPECT_FALSE(simulate(io::load_scenario_file(RACSIM_SOURCE_DIR "/scenarios/serial/puma560_slotine_li.yaml", free),
                         nullptr).metrics.contact);
+}
+
+// The same for a joint reference without a task space (the PUMA pressed by its joint-space law,
+// scenarios/contact/puma560_press.yaml): the free error is the whole |p_r − p|, p_r the forward
+// kinematics of the logged r; no force direction, so no force error.
+TEST(ForceControl, TheContactMetricsOfAJointReferenceAreItsForwardKinematicsError) {
+  io::LoadOptions o;
+  o.sets = {"logging.period=0.0005", "duration=2", "metrics.settle_time=0.5"};
+  const Scenario s = io::load_scenario_file(RACSIM_SOURCE_DIR "/scenarios/contact/puma560_press.yaml", o);
+  testing::CaptureSink sink;
+  const RunResult r = simulate(s, &sink);
+  ASSERT_EQ(r.status, Status::completed) << r.reason;
+  const model::SerialArm arm(s.plant.arm);
+  const model::ToolFrame tool =
+      model::tool_frame(*s.plant.arm, "link6", Eigen::Vector3d(0, 0, 0.1), Eigen::Vector3d::Zero());
+  const auto &t = sink["time"], &p = sink["plant/tool_p"], &q_ref = sink["reference/r"];
+  double x_max = 0, x_sum = 0;
+  long n = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i][0] < 0.5) continue;
+    const JVec ref = Eigen::Map<const JVec>(q_ref[i].data(), 6);
+    const Eigen::Vector3d e = model::frame_pose(arm, ref, tool).p - Eigen::Vector3d(p[i][0], p[i][1], p[i][2]);
+    x_max = std::max(x_max, e.norm()), x_sum += e.squaredNorm(), ++n;
+  }
+  ASSERT_GT(n, 2000);
+  EXPECT_NEAR(r.metrics.free_error_max, x_max, 1e-9 * x_max);
+  EXPECT_NEAR(r.metrics.free_error_rms, std::sqrt(x_sum / static_cast<double>(n)), 1e-9 * x_max);
+  EXPECT_TRUE(std::isnan(r.metrics.force_error_rms));
+  EXPECT_GT(r.metrics.impact_peak, 20.0);  // pressed from 1.175 s
 }
 
 TEST(ForceControl, AContactMetricsExpectationNeedsAnEnvironment) {
