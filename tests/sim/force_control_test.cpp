@@ -31,6 +31,14 @@ Scenario load(std::vector<std::string> sets) {
   return io::load_scenario_file(kSlider, o);
 }
 
+// A contact scenario with a log row at every instant (the 0.5 ms integrator step), run to completion.
+Scenario logged(const char* file, std::vector<std::string> sets) {
+  io::LoadOptions o;
+  o.sets = std::move(sets);
+  o.sets.push_back("logging.period=0.0005");
+  return io::load_scenario_file(std::string(RACSIM_SOURCE_DIR "/scenarios/contact/") + file, o);
+}
+
 TEST(ForceControl, IntegralForceLoopsCriticalGainIsTheClosedFormsOnASpringWall) {
   // The scenario's data: m = 2 kg, b = 20 N*s/m (slider.urdf), K_e = 1e5 N/m, B_e = 0, T = 2 ms,
   // one sample of delay (the task's; the sensor delivers at once). Read back from the scenario so
@@ -85,9 +93,7 @@ TEST(ForceControl, ThePumasPressHoldsTwentyNewtonsAndKeepsContactOnTheCircle) {
 // force direction (2 s to 5 s), the free directions' error |S (p_r − p)| over every row, the peak
 // |f| and the 1 → 0 transitions of plant/in_contact, all recomputed here from the logged channels.
 TEST(ForceControl, TheContactMetricsAreTheirDefinitionsOnTheLoggedRows) {
-  io::LoadOptions o;
-  o.sets = {"logging.period=0.0005", "duration=5.8", "metrics.settle_time=0.25"};
-  const Scenario s = io::load_scenario_file(RACSIM_SOURCE_DIR "/scenarios/contact/puma560_hybrid_press_circle.yaml", o);
+  const Scenario s = logged("puma560_hybrid_press_circle.yaml", {"duration=5.8", "metrics.settle_time=0.25"});
   testing::CaptureSink sink;
   const RunResult r = simulate(s, &sink);
   ASSERT_EQ(r.status, Status::completed) << r.reason;
@@ -131,9 +137,7 @@ TEST(ForceControl, TheContactMetricsAreTheirDefinitionsOnTheLoggedRows) {
 // scenarios/contact/puma560_press.yaml): the free error is the whole |p_r − p|, p_r the forward
 // kinematics of the logged r; no force direction, so no force error.
 TEST(ForceControl, TheContactMetricsOfAJointReferenceAreItsForwardKinematicsError) {
-  io::LoadOptions o;
-  o.sets = {"logging.period=0.0005", "duration=2", "metrics.settle_time=0.5"};
-  const Scenario s = io::load_scenario_file(RACSIM_SOURCE_DIR "/scenarios/contact/puma560_press.yaml", o);
+  const Scenario s = logged("puma560_press.yaml", {"duration=2", "metrics.settle_time=0.5"});
   testing::CaptureSink sink;
   const RunResult r = simulate(s, &sink);
   ASSERT_EQ(r.status, Status::completed) << r.reason;

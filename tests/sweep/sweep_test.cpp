@@ -108,16 +108,22 @@ TEST(Sweep, ThreeByThreeGridGivesNineRowsWithTheRightValuesAndStatuses) {
   EXPECT_EQ(back.id, sweep_id(spec));
 }
 
+// The 1-DOF slider pressed on its wall (scenarios/contact/slider_force_loop.yaml) over the grid.
+SweepSpec slider(double duration, std::vector<Axis> axes) {
+  SweepSpec s;
+  s.source = RACSIM_SOURCE_DIR "/scenarios/contact/slider_force_loop.yaml";
+  s.scenario_text = read_file(s.source);
+  s.sets = {"duration=" + format_number(duration), "expect={}"};
+  s.grid = Grid(std::move(axes));
+  return s;
+}
+
 // A sweep of a plant with an environment has the contact metrics as columns (docs/output.md):
 // each row's are its run's, in the summary read back, in the CSV, and through a resume from the
 // journal; a sweep without an environment keeps its columns as they were.
 TEST(Sweep, AContactSweepHasTheContactMetricsAsColumns) {
   TempDir tmp;
-  SweepSpec spec;
-  spec.source = RACSIM_SOURCE_DIR "/scenarios/contact/slider_force_loop.yaml";
-  spec.scenario_text = read_file(spec.source);
-  spec.sets = {"duration=1", "expect={}"};
-  spec.grid = Grid({parse_axis("controller.force.Ki=2,6,30", false)});  // 30: past Ki* = 12.5, diverges
+  const SweepSpec spec = slider(1, {parse_axis("controller.force.Ki=2,6,30", false)});  // 30: past Ki* = 12.5
   ExecuteOptions o;
   o.out = tmp / "c.h5";
   o.pool.jobs = 2;
@@ -165,11 +171,7 @@ TEST(Sweep, AContactSweepHasTheContactMetricsAsColumns) {
 // the members' for the others), the same as the summary of all the rows written at once.
 TEST(Sweep, AContactEnsembleWithAFailedPointKeepsItsPointsTable) {
   TempDir tmp;
-  SweepSpec spec;
-  spec.source = RACSIM_SOURCE_DIR "/scenarios/contact/slider_force_loop.yaml";
-  spec.scenario_text = read_file(spec.source);
-  spec.sets = {"duration=0.3", "expect={}"};
-  spec.grid = Grid({parse_axis("controller.force.Ki=2,6,9", false)});
+  SweepSpec spec = slider(0.3, {parse_axis("controller.force.Ki=2,6,9", false)});
   spec.seeds = 2;
   ExecuteOptions o;
   o.out = tmp / "e.h5";

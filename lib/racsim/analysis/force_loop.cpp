@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace racsim::analysis {
 
@@ -109,32 +110,34 @@ std::complex<double> force_plant_zoh(const ForceLoop& f, std::complex<double> z)
   return plant(f, zoh(f), z);
 }
 
-CriticalGain critical_force_integral_gain(const ForceLoop& f, double Kf) {
+namespace {
+enum class Path { proportional, integral };
+cd path_at(const ForceLoop& f, const Zoh& h, Path p, cd z) {
+  return p == Path::integral ? integral_path(f, h, z) : proportional_path(f, h, z);
+}
+// The critical gain k of the path `own` beside the other at its fixed gain g: 1 + k Own + g Other = 0
+// on the unit circle, the gain margin of Own/(1 + g Other), provided the other loop alone is stable
+// (else no k is: 0). With g = 0 the margin of Own itself (from ω → 0 the integral path's phase is
+// the integrator's −π/2, H(1) G(1) = 1).
+CriticalGain critical_gain(const ForceLoop& f, Path own, double g, const char* g_name) {
   check(f);
-  if (!(Kf >= 0 && std::isfinite(Kf))) throw std::invalid_argument("force loop: needs Kf >= 0");
+  if (!(g >= 0 && std::isfinite(g))) throw std::invalid_argument(std::string("force loop: needs ") + g_name + " >= 0");
+  const Path other = own == Path::integral ? Path::proportional : Path::integral;
+  if (g > 0 && !(g < critical_gain(f, other, 0, "").gain)) return {0.0, 0.0};
   const Zoh h = zoh(f);
-  if (Kf == 0)  // L/Ki = Q: from ω → 0 its phase is the integrator's −π/2 (H(1) G(1) = 1)
-    return gain_margin(f, [&](double w) { return integral_path(f, h, std::polar(1.0, w * f.T)); });
-  // With Kf: 1 + Kf P + Ki Q = 0, i.e. Ki Q/(1 + Kf P) = −1, the margin of Q/(1 + Kf P), provided
-  // the proportional loop alone is stable (else no Ki is: 0).
-  if (!(Kf < critical_force_proportional_gain(f).gain)) return {0.0, 0.0};
   return gain_margin(f, [&](double w) {
     const cd z = std::polar(1.0, w * f.T);
-    return integral_path(f, h, z) / (1.0 + Kf * proportional_path(f, h, z));
+    return path_at(f, h, own, z) / (1.0 + g * path_at(f, h, other, z));
   });
+}
+}  // namespace
+
+CriticalGain critical_force_integral_gain(const ForceLoop& f, double Kf) {
+  return critical_gain(f, Path::integral, Kf, "Kf");
 }
 
 CriticalGain critical_force_proportional_gain(const ForceLoop& f, double Ki) {
-  check(f);
-  if (!(Ki >= 0 && std::isfinite(Ki))) throw std::invalid_argument("force loop: needs Ki >= 0");
-  const Zoh h = zoh(f);
-  if (Ki == 0) return gain_margin(f, [&](double w) { return proportional_path(f, h, std::polar(1.0, w * f.T)); });
-  // With Ki: Kf P/(1 + Ki Q) = −1, provided the integral loop alone is stable (else no Kf is: 0).
-  if (!(Ki < critical_force_integral_gain(f).gain)) return {0.0, 0.0};
-  return gain_margin(f, [&](double w) {
-    const cd z = std::polar(1.0, w * f.T);
-    return proportional_path(f, h, z) / (1.0 + Ki * integral_path(f, h, z));
-  });
+  return critical_gain(f, Path::proportional, Ki, "Ki");
 }
 
 }  // namespace racsim::analysis

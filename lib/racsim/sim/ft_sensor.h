@@ -83,8 +83,9 @@ class FtSensor {
   /// True when the sensor samples at tick n.
   bool due(long n) const { return n % every_ == 0; }
   bool tool_frame() const { return tool_frame_; }
-  /// Sample at tick n (due(n)) of the true wrench w (in the sensor's frame): the delivered value.
-  const Wrench& sample(long n, const Wrench& w) {
+  /// Sample at tick n (due(n)) of the true wrench w (in the sensor's frame): the value delivered
+  /// from now on (the caller holds it: the delay line's slot is overwritten later).
+  Wrench sample(long n, const Wrench& w) {
     Wrench x = w;
     if (a_f_ > 0 || a_n_ > 0)
       for (int i = 0; i < 6; ++i) x(i) += (i < 3 ? a_f_ : a_n_) * (gaussian_ ? noise_.gaussian(1.0) : noise_.uniform(1.0));
@@ -93,10 +94,8 @@ class FtSensor {
       x_prev_ = x;
       x = y_;
     }
-    delivered_ = line_.push(n / every_, x);
-    return delivered_;
+    return line_.push(n / every_, x);
   }
-  const Wrench& delivered() const { return delivered_; }
   /// Its period in ticks, and the ticks before its first delivery.
   long period_ticks() const { return every_; }
   long startup_ticks() const { return every_ * line_.delay(); }
@@ -121,7 +120,7 @@ class FtSensor {
   DelayLine<Wrench> line_;
   bool filtered_ = false;
   double fa_ = 0, fb_ = 0;
-  Wrench y_ = Wrench::Zero(), x_prev_ = Wrench::Zero(), delivered_ = Wrench::Zero();
+  Wrench y_ = Wrench::Zero(), x_prev_ = Wrench::Zero();
 };
 
 }  // namespace racsim::sim

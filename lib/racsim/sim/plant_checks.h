@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -140,15 +141,18 @@ std::vector<std::string> plant_checks(const Scenario& s, A& a) {
   }
   s.controller.size_checks(a, "controller.", n, m);
   if (s.expect) {
-    for (const char* c : kContactMetrics) {
-      for (const auto& m : s.expect->entries())
-        a.check(!*m.bounds || std::string(m.name) != c || s.environment.has_value(), std::string("expect.") + c,
-                "a contact metric: the run needs an environment to touch");
-      if (const auto& x = s.expect->ensemble)
-        for (const auto& m : x->entries())
-          a.check(!*m.bounds || std::string(m.name) != c || s.environment.has_value(),
-                  std::string("expect.ensemble.") + c, "a contact metric: the run needs an environment to touch");
-    }
+    // A contact metric's statement needs an environment.
+    auto contact = [](const char* name) {
+      return std::any_of(std::begin(kContactMetrics), std::end(kContactMetrics),
+                         [&](const char* c) { return std::string(name) == c; });
+    };
+    const std::string touch = "a contact metric: the run needs an environment to touch";
+    for (const auto& m : s.expect->entries())
+      a.check(!*m.bounds || !contact(m.name) || s.environment.has_value(), std::string("expect.") + m.name, touch);
+    if (const auto& x = s.expect->ensemble)
+      for (const auto& m : x->entries())
+        a.check(!*m.bounds || !contact(m.name) || s.environment.has_value(), std::string("expect.ensemble.") + m.name,
+                touch);
     for (const auto& m : s.expect->entries()) {
       if (!m.per_joint || !*m.bounds) continue;
       for (const char* which : {"below", "above"}) {
