@@ -298,6 +298,61 @@ TEST(SerialArms, ForwardDynamicsInvertsTheInverseDynamicsOnEveryKindOfLink) {
   }
 }
 
+// A DH α of ±π/2 or π as a double is the exact quarter or half turn (its cosine 6.1e-17 becomes 0);
+// a rotation a little off a signed permutation, or a reflection, is left as it is.
+TEST(SerialDescription, QuarterTurnsAreExact) {
+  PlantConfig c = puma560_dh();
+  c.dh[0][2] = M_PI / 2, c.dh[2][2] = -M_PI / 2, c.dh[3][2] = M_PI, c.dh[4][2] = 0.4;
+  const auto d = serial_description(c);
+  Eigen::Matrix3d quarter, minus_quarter, half;
+  quarter << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  minus_quarter << 1, 0, 0, 0, 0, 1, 0, -1, 0;
+  half << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+  EXPECT_EQ(d->links[0].RP, quarter);
+  EXPECT_EQ(d->links[2].RP, minus_quarter);
+  EXPECT_EQ(d->links[3].RP, half);
+  EXPECT_EQ(d->links[1].RP, Eigen::Matrix3d::Identity());
+  EXPECT_EQ(d->links[4].RP, Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX()).toRotationMatrix());
+  EXPECT_NE(std::cos(M_PI / 2), 0.0);  // what the snap is for
+  const Eigen::Matrix3d off = Eigen::AngleAxisd(M_PI / 2 + 1e-12, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  EXPECT_EQ(exact_quarter_turns(off), off);
+  const Eigen::Matrix3d reflection = Eigen::Vector3d(1, 1, -1).asDiagonal();
+  EXPECT_EQ(exact_quarter_turns(reflection), reflection);
+  // The URDF PUMA's joint origins (rpy = ±1.5707963267948966 through a quaternion) as well.
+  const auto urdf = io::load_scenario_file(RACSIM_SOURCE_DIR "/scenarios/serial/puma560_urdf_slotine_li.yaml").plant.arm;
+  for (const auto& l : urdf->links)
+    for (const Eigen::Matrix3d* R : {&l.RA, &l.RP})
+      for (int k = 0; k < 9; ++k) EXPECT_TRUE((*R)(k) == 0 || std::abs((*R)(k)) == 1) << l.name << ": " << *R;
+}
+
+// The forward dynamics' kernels for quarter and half turns (a permutation with signs) against their
+// plane rotation: the same arm with the turns as Eigen makes them (cos(π/2) = 6.1e-17, the general
+// kernel), at random states; a wrong sign or swap would be of the order of the torques.
+TEST(SerialArms, QuarterTurnKernelsAgreeWithThePlaneRotation) {
+  for (const char* convention : {"standard", "modified"}) {
+    PlantConfig c = puma560_dh();
+    c.convention = convention;
+    c.dh[1][2] = M_PI, c.dh[5][2] = -M_PI / 2;  // with the PUMA's ±π/2: every kind of turn
+    const auto exact = serial_description(c);
+    auto plain = std::make_shared<SerialDescription>(*exact);
+    for (std::size_t i = 0; i < plain->links.size(); ++i) {
+      const Eigen::Matrix3d R = Eigen::AngleAxisd(c.dh[i][2], Eigen::Vector3d::UnitX()).toRotationMatrix();
+      (c.convention == "modified" ? plain->links[i].RA : plain->links[i].RP) = R;
+    }
+    ASSERT_NE(plain->links[0].RA * plain->links[0].RP, exact->links[0].RA * exact->links[0].RP);
+    const SerialArm a(exact), b(plain);
+    std::mt19937 rng(31);
+    for (int trial = 0; trial < 100; ++trial) {
+      SerialArm::State x(12);
+      x << random_vec(rng, 6, M_PI), random_vec(rng, 6, 2);
+      const JVec u = random_vec(rng, 6, 50);
+      const SerialArm::State da = a.derivatives(0, x, u), db = b.derivatives(0, x, u);
+      ASSERT_LT(rel(JVec(da.tail(6)), JVec(db.tail(6))), 1e-11) << convention << ": " << da.transpose() << " vs "
+                                                               << db.transpose();
+    }
+  }
+}
+
 // The forward dynamics' AVX2 kernels (chosen at run time where the CPU has AVX2) give the bits of
 // the baseline x86-64 ones: the same operations in the same order, no fused multiply-add.
 TEST(SerialSimd, Avx2KernelsGiveTheBaselineBits) {

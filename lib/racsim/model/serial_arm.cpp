@@ -237,26 +237,48 @@ namespace {
   return B;
 }
 
+// Which components of a pose's offset p can be other than zero (bit k: p(k)), a constant of the
+// kernels: the joint-frame kernels leave the products with the zero ones out (the same bits for
+// finite values, but the sign of a zero).
+using OffsetMask = unsigned char;
+template <OffsetMask K>
+using Offsets = std::integral_constant<OffsetMask, K>;
+// f(Offsets<K>) for the pose of link i in its parent: a body frame's offset may be anything.
+template <class F>
+[[gnu::always_inline]] inline decltype(auto) with_offset(const BodyFrames&, int, F&& f) { return f(Offsets<7>{}); }
+
 // The composite-rigid-body algorithm's step from link i to its parent, in either frames' form
-// (BodyFrames, JointFramesData: rot, similar and p of the pose of i in its parent): the subtree's
-// mass mc, first moment hc and inertia Icmp carried to the parent's frame and added to its own,
-// I' = R I R^T − m [p]×² − [p]×[Rh]× − [Rh]×[p]× with [a]×[b]× = b a^T − (a·b) 1.
+// (BodyFrames, JointFramesData: rot, similar, p and offset_mask of the pose of i in its parent):
+// the subtree's mass mc, first moment hc and inertia Icmp carried to the parent's frame and added
+// to its own, I' = R I R^T − m [p]×² − [p]×[Rh]× − [Rh]×[p]× with [a]×[b]× = b a^T − (a·b) 1.
 template <class Poses>
 [[gnu::always_inline]] inline void carry_composite(const Poses& fr, int i, double* mc, Vector3d* hc, Matrix3d* Icmp) {
   const Vector3d& p = fr.p[i];
   const Vector3d Rh = rot(fr, i, hc[i]);
   const double m = mc[i];
   const Matrix3d S = similar(fr, i, Icmp[i]);
-  const double k = m * (p(0) * p(0) + p(1) * p(1) + p(2) * p(2)) + 2 * (p(0) * Rh(0) + p(1) * Rh(1) + p(2) * Rh(2));
   Matrix3d& parent = Icmp[i - 1];
-  for (int a = 0; a < 3; ++a)  // the six entries of a symmetric matrix, each once
-    for (int b = a; b < 3; ++b) {
-      const double v = S(a, b) - m * (p(a) * p(b)) - Rh(a) * p(b) - Rh(b) * p(a) + (a == b ? k : 0.0);
-      parent(a, b) += v;
-      if (a != b) parent(b, a) += v;
-    }
+  const Vector3d mp = with_offset(fr, i, [&](auto K) {
+    constexpr OffsetMask mask = decltype(K)::value;
+    constexpr bool nz[3] = {(mask & 1) != 0, (mask & 2) != 0, (mask & 4) != 0};
+    double pp = 0, pRh = 0;
+    for (int a = 0; a < 3; ++a)
+      if (nz[a]) pp += p(a) * p(a), pRh += p(a) * Rh(a);
+    const double k = m * pp + 2 * pRh;
+    for (int a = 0; a < 3; ++a)  // the six entries of a symmetric matrix, each once
+      for (int b = a; b < 3; ++b) {
+        double v = S(a, b);
+        if (nz[a] && nz[b]) v -= m * (p(a) * p(b));
+        if (nz[b]) v -= Rh(a) * p(b);
+        if (nz[a]) v -= Rh(b) * p(a);
+        if (a == b && mask != 0) v += k;
+        parent(a, b) += v;
+        if (a != b) parent(b, a) += v;
+      }
+    return Vector3d(nz[0] ? Rh(0) + m * p(0) : Rh(0), nz[1] ? Rh(1) + m * p(1) : Rh(1), nz[2] ? Rh(2) + m * p(2) : Rh(2));
+  });
   mc[i - 1] += m;
-  hc[i - 1] = Vector3d(hc[i - 1](0) + (Rh(0) + m * p(0)), hc[i - 1](1) + (Rh(1) + m * p(1)), hc[i - 1](2) + (Rh(2) + m * p(2)));
+  hc[i - 1] = Vector3d(hc[i - 1](0) + mp(0), hc[i - 1](1) + mp(1), hc[i - 1](2) + mp(2));
 }
 
 // R A R^T for a symmetric A (the composite inertia carried to the parent): a DH link's by its two
@@ -275,43 +297,123 @@ template <class Poses>
 // product with it a selection. J_{i−1} -> J_i is P_{i−1} A_i Z_i: a constant rotation C_i (a plane
 // rotation Rx(β) after a standard DH link) then Rz(q_i), and a constant offset (a prismatic joint
 // adds q_i along C_i's z). The links' inertias are carried into their joint frames once
-// (update_inertias).
+// (update_inertias). Where C_i is a plane rotation (rx), the offset is (a, 0, d), and a quarter or
+// half turn (cos β, sin β exactly 0 and ±1, as the description makes them:
+// model/serial_description.h) is a permutation of two components with a sign: the products with an
+// exact 0 or ±1 are left out, with the same bits for finite values (but the sign of a zero).
+enum class Turn : unsigned char { none, quarter, minus_quarter, half, other };
 struct JointFramesData {
   Matrix3d R[kMaxJoints];  // J_i's axes in J_{i−1} (not filled where rx: the two plane rotations)
   Vector3d p[kMaxJoints];  // J_i's origin in J_{i−1}
   bool rx[kMaxJoints] = {};
+  Turn turn[kMaxJoints] = {};
   double c[kMaxJoints], s[kMaxJoints], cb[kMaxJoints], sb[kMaxJoints];  // R = Rx(β) Rz(θ)
 };
 
+// (o1, o2) = Rx(β) (y1, y2) on components 1 and 2; Rx(β)^T with `transposed`.
+template <bool transposed>
+[[gnu::always_inline]] inline void turn_x(const JointFramesData& f, int i, double y1, double y2, double& o1, double& o2) {
+  switch (f.turn[i]) {
+    case Turn::none: o1 = y1, o2 = y2; return;
+    case Turn::quarter:  // cos β = 0, sin β = 1
+      if (transposed) o1 = y2, o2 = -y1; else o1 = -y2, o2 = y1;
+      return;
+    case Turn::minus_quarter:  // sin β = −1
+      if (transposed) o1 = -y2, o2 = y1; else o1 = y2, o2 = -y1;
+      return;
+    case Turn::half: o1 = -y1, o2 = -y2; return;
+    case Turn::other: break;
+  }
+  if (transposed) o1 = f.cb[i] * y1 + f.sb[i] * y2, o2 = f.cb[i] * y2 - f.sb[i] * y1;
+  else o1 = f.cb[i] * y1 - f.sb[i] * y2, o2 = f.sb[i] * y1 + f.cb[i] * y2;
+}
+
+// a × b with b's components outside the mask zero (the products with them left out), and the
+// mask's other order, b × a.
+template <OffsetMask K>
+[[gnu::always_inline]] inline Vector3d cross_masked(const Vector3d& a, const Vector3d& b) {
+  constexpr bool b0 = K & 1, b1 = K & 2, b2 = K & 4;
+  // x·y − u·v with each product present only where its factor of b is not zero.
+  auto diff = [](bool first, double x, double y, bool second, double u, double v) {
+    if (first && second) return x * y - u * v;
+    if (first) return x * y;
+    if (second) return -(u * v);
+    return 0.0;
+  };
+  return Vector3d(diff(b2, a(1), b(2), b1, a(2), b(1)), diff(b0, a(2), b(0), b2, a(0), b(2)),
+                  diff(b1, a(0), b(1), b0, a(1), b(0)));
+}
+template <OffsetMask K>
+[[gnu::always_inline]] inline Vector3d masked_cross(const Vector3d& b, const Vector3d& a) {  // b × a
+  constexpr bool b0 = K & 1, b1 = K & 2, b2 = K & 4;
+  auto diff = [](bool first, double x, double y, bool second, double u, double v) {
+    if (first && second) return x * y - u * v;
+    if (first) return x * y;
+    if (second) return -(u * v);
+    return 0.0;
+  };
+  return Vector3d(diff(b1, b(1), a(2), b2, b(2), a(1)), diff(b2, b(2), a(0), b0, b(0), a(2)),
+                  diff(b0, b(0), a(1), b1, b(1), a(0)));
+}
+// A joint frame after a standard DH link (rx) has its offset in the x-z plane (a, 0, d).
+template <class F>
+[[gnu::always_inline]] inline decltype(auto) with_offset(const JointFramesData& fr, int i, F&& f) {
+  if (fr.rx[i]) return f(Offsets<5>{});
+  return f(Offsets<7>{});
+}
+// x + (w × p) and x + (p × y) for joint i's offset p: the zero components' terms left out.
+[[gnu::always_inline]] inline Vector3d plus_cross_offset(const JointFramesData& f, int i, const Vector3d& x, const Vector3d& w) {
+  return with_offset(f, i, [&](auto K) {
+    constexpr OffsetMask k = decltype(K)::value;
+    if constexpr (k == 0) return x;
+    else return add(x, cross_masked<k>(w, f.p[i]));
+  });
+}
+[[gnu::always_inline]] inline Vector3d plus_offset_cross(const JointFramesData& f, int i, const Vector3d& x, const Vector3d& y) {
+  return with_offset(f, i, [&](auto K) {
+    constexpr OffsetMask k = decltype(K)::value;
+    if constexpr (k == 0) return x;
+    else return add(x, masked_cross<k>(f.p[i], y));
+  });
+}
+
 [[gnu::always_inline]] inline Vector3d rot_t(const JointFramesData& f, int i, const Vector3d& x) {
   if (!f.rx[i]) return mul_t(f.R[i], x);
-  const double y1 = f.cb[i] * x(1) + f.sb[i] * x(2), y2 = f.cb[i] * x(2) - f.sb[i] * x(1);  // Rx(β)^T, then Rz(θ)^T
+  double y1, y2;  // Rx(β)^T, then Rz(θ)^T
+  turn_x<true>(f, i, x(1), x(2), y1, y2);
   return Vector3d(f.c[i] * x(0) + f.s[i] * y1, f.c[i] * y1 - f.s[i] * x(0), y2);
 }
 [[gnu::always_inline]] inline Vector3d rot(const JointFramesData& f, int i, const Vector3d& x) {
   if (!f.rx[i]) return mul(f.R[i], x);
   const double y0 = f.c[i] * x(0) - f.s[i] * x(1), y1 = f.s[i] * x(0) + f.c[i] * x(1);  // Rz(θ), then Rx(β)
-  return Vector3d(y0, f.cb[i] * y1 - f.sb[i] * x(2), f.sb[i] * y1 + f.cb[i] * x(2));
+  double o1, o2;
+  turn_x<false>(f, i, y1, x(2), o1, o2);
+  return Vector3d(y0, o1, o2);
 }
 [[gnu::always_inline]] inline Motion to_child(const JointFramesData& f, int i, const Motion& x) {
-  return {rot_t(f, i, x.w), rot_t(f, i, add(x.v, crossv(x.w, f.p[i])))};
+  return {rot_t(f, i, x.w), rot_t(f, i, plus_cross_offset(f, i, x.v, x.w))};
 }
 [[gnu::always_inline]] inline Force to_parent(const JointFramesData& f, int i, const Force& x) {
   const Vector3d fp = rot(f, i, x.f);
-  return {add(rot(f, i, x.n), crossv(f.p[i], fp)), fp};
+  return {plus_offset_cross(f, i, rot(f, i, x.n), fp), fp};
 }
 // S_{i−1}·F for F = to_parent(f, i, x), the one component of it the parent's joint takes (n_z
 // for a revolute joint, f_z for a prismatic one), by the same operations as to_parent's.
 [[gnu::always_inline]] inline double parent_component(const JointFramesData& f, int i, const Force& x, bool prismatic) {
-  const Vector3d& p = f.p[i];
   if (f.rx[i]) {  // rot's rows as written there
     const double y1f = f.s[i] * x.f(0) + f.c[i] * x.f(1);
-    const double fz = f.sb[i] * y1f + f.cb[i] * x.f(2);
+    double fp1, fz;
+    turn_x<false>(f, i, y1f, x.f(2), fp1, fz);
     if (prismatic) return fz;
-    const double fp0 = f.c[i] * x.f(0) - f.s[i] * x.f(1), fp1 = f.cb[i] * y1f - f.sb[i] * x.f(2);
+    const double fp0 = f.c[i] * x.f(0) - f.s[i] * x.f(1);
     const double y1n = f.s[i] * x.n(0) + f.c[i] * x.n(1);
-    return (f.sb[i] * y1n + f.cb[i] * x.n(2)) + (p(0) * fp1 - p(1) * fp0);
+    double n1, nz;
+    turn_x<false>(f, i, y1n, x.n(2), n1, nz);
+    // nz + (p × fp)_z, p(0) fp1 − p(1) fp0 with the zero offsets' products left out.
+    const Vector3d fpv(fp0, fp1, fz);
+    return plus_offset_cross(f, i, Vector3d(0, 0, nz), fpv)(2);
   }
+  const Vector3d& p = f.p[i];
   const Matrix3d& R = f.R[i];
   if (prismatic) return R(2, 0) * x.f(0) + R(2, 1) * x.f(1) + R(2, 2) * x.f(2);
   const double fp0 = R(0, 0) * x.f(0) + R(0, 1) * x.f(1) + R(0, 2) * x.f(2);
@@ -323,8 +425,23 @@ struct JointFramesData {
 [[gnu::always_inline]] inline Matrix3d similar(const JointFramesData& f, int i, const Matrix3d& A) {
   if (!f.rx[i]) return f.R[i] * A * f.R[i].transpose();
   double a00 = A(0, 0), a01 = A(0, 1), a02 = A(0, 2), a11 = A(1, 1), a12 = A(1, 2), a22 = A(2, 2);
-  turn_plane(f.c[i], f.s[i], a00, a01, a11, a02, a12);     // Rz(θ): axes 0, 1
-  turn_plane(f.cb[i], f.sb[i], a11, a12, a22, a01, a02);   // Rx(β): axes 1, 2 (the first column carried along)
+  turn_plane(f.c[i], f.s[i], a00, a01, a11, a02, a12);  // Rz(θ): axes 0, 1
+  // Rx(β): axes 1, 2 (the first column carried along); a quarter or half turn swaps and signs.
+  switch (f.turn[i]) {
+    case Turn::none: break;
+    case Turn::quarter: {
+      const double b11 = a22, b12 = -a12, b22 = a11, b01 = -a02, b02 = a01;
+      a11 = b11, a12 = b12, a22 = b22, a01 = b01, a02 = b02;
+      break;
+    }
+    case Turn::minus_quarter: {
+      const double b11 = a22, b12 = -a12, b22 = a11, b01 = a02, b02 = -a01;
+      a11 = b11, a12 = b12, a22 = b22, a01 = b01, a02 = b02;
+      break;
+    }
+    case Turn::half: a01 = -a01, a02 = -a02; break;
+    case Turn::other: turn_plane(f.cb[i], f.sb[i], a11, a12, a22, a01, a02); break;
+  }
   return symmetric_of(a00, a01, a02, a11, a12, a22);
 }
 
@@ -360,8 +477,15 @@ SerialArm::SerialArm(std::shared_ptr<const SerialDescription> d, const Disturban
     jC_[i] = RPp * l.RA;
     jc_[i] = pPp + RPp * l.pA;
     jrx_[i] = !l.prismatic && jC_[i](0, 0) == 1 && jC_[i](0, 1) == 0 && jC_[i](0, 2) == 0 && jC_[i](1, 0) == 0 &&
-              jC_[i](2, 0) == 0;
+              jC_[i](2, 0) == 0 && jc_[i](1) == 0;
     jcb_[i] = jC_[i](1, 1), jsb_[i] = jC_[i](2, 1);
+    const double cb = jcb_[i], sb = jsb_[i];
+    const Turn turn = cb == 1 && sb == 0    ? Turn::none
+                      : cb == 0 && sb == 1  ? Turn::quarter
+                      : cb == 0 && sb == -1 ? Turn::minus_quarter
+                      : cb == -1 && sb == 0 ? Turn::half
+                                            : Turn::other;
+    jturn_[i] = static_cast<unsigned char>(turn);
     jprism_[i] = l.prismatic;
     joff_[i] = l.offset;
     armature_(i) = l.Jm * l.G * l.G;
@@ -594,6 +718,7 @@ template <int N>
   for (int i = 0; i < n; ++i) {
     const double x = q[i] + joff_[i];
     f.rx[i] = jrx_[i];
+    f.turn[i] = static_cast<Turn>(jturn_[i]);
     if (jprism_[i]) {  // J_i's origin moves along C_i's z
       f.R[i] = jC_[i];
       f.p[i] = jc_[i] + x * jC_[i].col(2);

@@ -251,6 +251,8 @@ class SerialArm {
   Eigen::Vector3d jc_[kMaxJoints], hJ_[kMaxJoints];
   Eigen::Matrix3d IJ_[kMaxJoints];
   bool jrx_[kMaxJoints] = {}, jprism_[kMaxJoints] = {};
+  // Rx(β)'s kind where rx: a quarter or half turn (a permutation with signs) or another.
+  unsigned char jturn_[kMaxJoints] = {};
   double jcb_[kMaxJoints] = {}, jsb_[kMaxJoints] = {}, joff_[kMaxJoints] = {};
   // The factor M = L D L^T at the last configuration derivatives() saw (a cache: not thread-safe).
   struct Factor {

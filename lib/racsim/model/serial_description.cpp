@@ -1,6 +1,7 @@
 #include "racsim/model/serial_description.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <Eigen/Eigenvalues>
@@ -74,6 +75,27 @@ void apply_drives_and_base(const PlantConfig& cfg, SerialDescription& d) {
     first.pA = p + R * first.pA;
     first.RA = R * first.RA;
   }
+  for (auto& l : d.links) l.RA = exact_quarter_turns(l.RA), l.RP = exact_quarter_turns(l.RP);
+}
+
+Matrix3d exact_quarter_turns(const Matrix3d& R) {
+  constexpr double tol = 4 * std::numeric_limits<double>::epsilon();
+  Matrix3d P;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) {
+      const double x = R(r, c);
+      if (std::abs(x) <= tol) {
+        P(r, c) = 0;
+      } else if (std::abs(std::abs(x) - 1) <= tol) {
+        P(r, c) = x > 0 ? 1 : -1;
+      } else {
+        return R;  // not near a signed permutation
+      }
+    }
+  // One ±1 in every row and column, and the determinant +1 (a rotation, not a reflection).
+  for (int k = 0; k < 3; ++k)
+    if (P.row(k).cwiseAbs().sum() != 1 || P.col(k).cwiseAbs().sum() != 1) return R;
+  return P.determinant() == 1 ? P : R;
 }
 
 void check_link_physics(const SerialLink& l, std::string* error, std::vector<std::string>* warnings) {

@@ -15,8 +15,15 @@ namespace racsim::model {
 /// The arm of a DH table (cfg.dh, cfg.links, cfg.convention), without drives or base.
 SerialDescription serial_from_dh(const PlantConfig& cfg);
 
-/// Sets every link's drive (cfg.drives, per joint) and places the base (cfg.base).
+/// Sets every link's drive (cfg.drives, per joint) and places the base (cfg.base); then every
+/// link's fixed rotations A_i and P_i go through exact_quarter_turns.
 void apply_drives_and_base(const PlantConfig& cfg, SerialDescription& d);
+
+/// A rotation within 4 ulp (8.9e-16), entry by entry, of a signed permutation (a product of quarter
+/// turns: a DH α of ±π/2 as a double, whose cosine is 6.1e-17, or the same angles in a URDF's rpy)
+/// as that permutation exactly; any other rotation unchanged. The arm is then the one its author
+/// wrote, and the kernels skip its products with 0 and ±1 (model/serial_arm.cpp).
+Eigen::Matrix3d exact_quarter_turns(const Eigen::Matrix3d& R);
 
 /// Rotation of roll-pitch-yaw angles, URDF's convention Rz(yaw) Ry(pitch) Rx(roll).
 Eigen::Matrix3d rpy_rotation(double roll, double pitch, double yaw);
