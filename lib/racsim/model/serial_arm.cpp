@@ -188,11 +188,43 @@ DriveTerms SerialDescription::drive_terms() const {
 namespace {
 
 // The pose of every body frame in its parent's at one configuration.
+// A plane rotation Rx(β) (cos β, sin β) by its kind: a quarter or half turn (cos β and sin β
+// exactly 0 and ±1, as the description makes them: model/serial_description.h) is a permutation of
+// two components with a sign. The products with an exact 0 or ±1 are left out: the same bits for
+// finite values (but the sign of a zero).
+enum class Turn : unsigned char { none, quarter, minus_quarter, half, other };
+Turn turn_of(double cb, double sb) {
+  if (cb == 1 && sb == 0) return Turn::none;
+  if (cb == 0 && sb == 1) return Turn::quarter;
+  if (cb == 0 && sb == -1) return Turn::minus_quarter;
+  if (cb == -1 && sb == 0) return Turn::half;
+  return Turn::other;
+}
+
+// (o1, o2) = Rx(β) (y1, y2) on components 1 and 2; Rx(β)^T with `transposed`.
+template <bool transposed>
+[[gnu::always_inline]] inline void turn_x(Turn t, double cb, double sb, double y1, double y2, double& o1, double& o2) {
+  switch (t) {
+    case Turn::none: o1 = y1, o2 = y2; return;
+    case Turn::quarter:  // cos β = 0, sin β = 1
+      if (transposed) o1 = y2, o2 = -y1; else o1 = -y2, o2 = y1;
+      return;
+    case Turn::minus_quarter:  // sin β = −1
+      if (transposed) o1 = -y2, o2 = y1; else o1 = y2, o2 = -y1;
+      return;
+    case Turn::half: o1 = -y1, o2 = -y2; return;
+    case Turn::other: break;
+  }
+  if (transposed) o1 = cb * y1 + sb * y2, o2 = cb * y2 - sb * y1;
+  else o1 = cb * y1 - sb * y2, o2 = sb * y1 + cb * y2;
+}
+
 struct BodyFrames {
   Matrix3d R[kMaxJoints];
   Vector3d p[kMaxJoints];
   // A standard DH link's R = Rz(θ) Rx(α) as its two plane rotations (dh): cos and sin of θ and α.
   bool dh[kMaxJoints] = {};
+  Turn turn[kMaxJoints] = {};  // Rx(α)'s kind
   double c[kMaxJoints], s[kMaxJoints], ca[kMaxJoints], sa[kMaxJoints];
 };
 
@@ -207,11 +239,14 @@ namespace {
 [[gnu::always_inline]] inline Vector3d rot_t(const BodyFrames& f, int i, const Vector3d& x) {
   if (!f.dh[i]) return mul_t(f.R[i], x);
   const double y1 = f.c[i] * x(1) - f.s[i] * x(0);  // Rz(θ)^T, then Rx(α)^T
-  return Vector3d(f.c[i] * x(0) + f.s[i] * x(1), f.ca[i] * y1 + f.sa[i] * x(2), f.ca[i] * x(2) - f.sa[i] * y1);
+  double o1, o2;
+  turn_x<true>(f.turn[i], f.ca[i], f.sa[i], y1, x(2), o1, o2);
+  return Vector3d(f.c[i] * x(0) + f.s[i] * x(1), o1, o2);
 }
 [[gnu::always_inline]] inline Vector3d rot(const BodyFrames& f, int i, const Vector3d& x) {
   if (!f.dh[i]) return mul(f.R[i], x);
-  const double y1 = f.ca[i] * x(1) - f.sa[i] * x(2), y2 = f.sa[i] * x(1) + f.ca[i] * x(2);  // Rx(α), then Rz(θ)
+  double y1, y2;  // Rx(α), then Rz(θ)
+  turn_x<false>(f.turn[i], f.ca[i], f.sa[i], x(1), x(2), y1, y2);
   return Vector3d(f.c[i] * x(0) - f.s[i] * y1, f.s[i] * x(0) + f.c[i] * y1, y2);
 }
 [[gnu::always_inline]] inline Motion to_child(const BodyFrames& f, int i, const Motion& x) {
@@ -230,6 +265,25 @@ namespace {
   const double b01 = c * s * (a00 - a11) + (c * c - s * s) * a01;
   const double b02 = c * a02 - s * a12, b12 = s * a02 + c * a12;
   a00 = b00, a01 = b01, a11 = b11, a02 = b02, a12 = b12;
+}
+// Rows and columns 1, 2 of a symmetric matrix turned by Rx(β) of kind t (a01, a02: the first column's).
+[[gnu::always_inline]] inline void turn_plane_x(Turn t, double cb, double sb, double& a11, double& a12, double& a22,
+                                                double& a01, double& a02) {
+  switch (t) {
+    case Turn::none: return;
+    case Turn::quarter: {
+      const double b11 = a22, b12 = -a12, b22 = a11, b01 = -a02, b02 = a01;
+      a11 = b11, a12 = b12, a22 = b22, a01 = b01, a02 = b02;
+      return;
+    }
+    case Turn::minus_quarter: {
+      const double b11 = a22, b12 = -a12, b22 = a11, b01 = a02, b02 = -a01;
+      a11 = b11, a12 = b12, a22 = b22, a01 = b01, a02 = b02;
+      return;
+    }
+    case Turn::half: a01 = -a01, a02 = -a02; return;
+    case Turn::other: turn_plane(cb, sb, a11, a12, a22, a01, a02); return;
+  }
 }
 [[gnu::always_inline]] inline Matrix3d symmetric_of(double a00, double a01, double a02, double a11, double a12, double a22) {
   Matrix3d B;
@@ -286,8 +340,8 @@ template <class Poses>
 [[gnu::always_inline]] inline Matrix3d similar(const BodyFrames& f, int i, const Matrix3d& A) {
   if (!f.dh[i]) return f.R[i] * A * f.R[i].transpose();
   double a00 = A(0, 0), a01 = A(0, 1), a02 = A(0, 2), a11 = A(1, 1), a12 = A(1, 2), a22 = A(2, 2);
-  turn_plane(f.ca[i], f.sa[i], a11, a12, a22, a01, a02);  // Rx(α): axes 1, 2 (the first column carried along)
-  turn_plane(f.c[i], f.s[i], a00, a01, a11, a02, a12);    // Rz(θ): axes 0, 1
+  turn_plane_x(f.turn[i], f.ca[i], f.sa[i], a11, a12, a22, a01, a02);  // Rx(α): axes 1, 2 (the first column carried along)
+  turn_plane(f.c[i], f.s[i], a00, a01, a11, a02, a12);                 // Rz(θ): axes 0, 1
   return symmetric_of(a00, a01, a02, a11, a12, a22);
 }
 
@@ -298,10 +352,7 @@ template <class Poses>
 // rotation Rx(β) after a standard DH link) then Rz(q_i), and a constant offset (a prismatic joint
 // adds q_i along C_i's z). The links' inertias are carried into their joint frames once
 // (update_inertias). Where C_i is a plane rotation (rx), the offset is (a, 0, d), and a quarter or
-// half turn (cos β, sin β exactly 0 and ±1, as the description makes them:
-// model/serial_description.h) is a permutation of two components with a sign: the products with an
-// exact 0 or ±1 are left out, with the same bits for finite values (but the sign of a zero).
-enum class Turn : unsigned char { none, quarter, minus_quarter, half, other };
+// half turn is a permutation of two components with a sign (Turn).
 struct JointFramesData {
   Matrix3d R[kMaxJoints];  // J_i's axes in J_{i−1} (not filled where rx: the two plane rotations)
   Vector3d p[kMaxJoints];  // J_i's origin in J_{i−1}
@@ -310,22 +361,9 @@ struct JointFramesData {
   double c[kMaxJoints], s[kMaxJoints], cb[kMaxJoints], sb[kMaxJoints];  // R = Rx(β) Rz(θ)
 };
 
-// (o1, o2) = Rx(β) (y1, y2) on components 1 and 2; Rx(β)^T with `transposed`.
 template <bool transposed>
 [[gnu::always_inline]] inline void turn_x(const JointFramesData& f, int i, double y1, double y2, double& o1, double& o2) {
-  switch (f.turn[i]) {
-    case Turn::none: o1 = y1, o2 = y2; return;
-    case Turn::quarter:  // cos β = 0, sin β = 1
-      if (transposed) o1 = y2, o2 = -y1; else o1 = -y2, o2 = y1;
-      return;
-    case Turn::minus_quarter:  // sin β = −1
-      if (transposed) o1 = -y2, o2 = y1; else o1 = y2, o2 = -y1;
-      return;
-    case Turn::half: o1 = -y1, o2 = -y2; return;
-    case Turn::other: break;
-  }
-  if (transposed) o1 = f.cb[i] * y1 + f.sb[i] * y2, o2 = f.cb[i] * y2 - f.sb[i] * y1;
-  else o1 = f.cb[i] * y1 - f.sb[i] * y2, o2 = f.sb[i] * y1 + f.cb[i] * y2;
+  turn_x<transposed>(f.turn[i], f.cb[i], f.sb[i], y1, y2, o1, o2);
 }
 
 // a × b with b's components outside the mask zero (the products with them left out), and the
@@ -426,22 +464,7 @@ template <class F>
   if (!f.rx[i]) return f.R[i] * A * f.R[i].transpose();
   double a00 = A(0, 0), a01 = A(0, 1), a02 = A(0, 2), a11 = A(1, 1), a12 = A(1, 2), a22 = A(2, 2);
   turn_plane(f.c[i], f.s[i], a00, a01, a11, a02, a12);  // Rz(θ): axes 0, 1
-  // Rx(β): axes 1, 2 (the first column carried along); a quarter or half turn swaps and signs.
-  switch (f.turn[i]) {
-    case Turn::none: break;
-    case Turn::quarter: {
-      const double b11 = a22, b12 = -a12, b22 = a11, b01 = -a02, b02 = a01;
-      a11 = b11, a12 = b12, a22 = b22, a01 = b01, a02 = b02;
-      break;
-    }
-    case Turn::minus_quarter: {
-      const double b11 = a22, b12 = -a12, b22 = a11, b01 = a02, b02 = -a01;
-      a11 = b11, a12 = b12, a22 = b22, a01 = b01, a02 = b02;
-      break;
-    }
-    case Turn::half: a01 = -a01, a02 = -a02; break;
-    case Turn::other: turn_plane(f.cb[i], f.sb[i], a11, a12, a22, a01, a02); break;
-  }
+  turn_plane_x(f.turn[i], f.cb[i], f.sb[i], a11, a12, a22, a01, a02);  // Rx(β): axes 1, 2 (the first column carried along)
   return symmetric_of(a00, a01, a02, a11, a12, a22);
 }
 
@@ -479,13 +502,8 @@ SerialArm::SerialArm(std::shared_ptr<const SerialDescription> d, const Disturban
     jrx_[i] = !l.prismatic && jC_[i](0, 0) == 1 && jC_[i](0, 1) == 0 && jC_[i](0, 2) == 0 && jC_[i](1, 0) == 0 &&
               jC_[i](2, 0) == 0 && jc_[i](1) == 0;
     jcb_[i] = jC_[i](1, 1), jsb_[i] = jC_[i](2, 1);
-    const double cb = jcb_[i], sb = jsb_[i];
-    const Turn turn = cb == 1 && sb == 0    ? Turn::none
-                      : cb == 0 && sb == 1  ? Turn::quarter
-                      : cb == 0 && sb == -1 ? Turn::minus_quarter
-                      : cb == -1 && sb == 0 ? Turn::half
-                                            : Turn::other;
-    jturn_[i] = static_cast<unsigned char>(turn);
+    jturn_[i] = static_cast<unsigned char>(turn_of(jcb_[i], jsb_[i]));
+    dturn_[i] = static_cast<unsigned char>(turn_of(l.RP(1, 1), l.RP(2, 1)));
     jprism_[i] = l.prismatic;
     joff_[i] = l.offset;
     armature_(i) = l.Jm * l.G * l.G;
@@ -648,7 +666,7 @@ template <int N>
       const double c = std::cos(x), s = std::sin(x), ca = l.RP(1, 1), sa = l.RP(2, 1);
       f.R[i] << c, -s * ca, s * sa, s, c * ca, -c * sa, 0, sa, ca;
       f.p[i] << l.pP(0) * c, l.pP(0) * s, l.pP(2);
-      f.dh[i] = true, f.c[i] = c, f.s[i] = s, f.ca[i] = ca, f.sa[i] = sa;
+      f.dh[i] = true, f.turn[i] = static_cast<Turn>(dturn_[i]), f.c[i] = c, f.s[i] = s, f.ca[i] = ca, f.sa[i] = sa;
     } else if (l.prismatic) {
       f.R[i] = l.RA * l.RP;
       f.p[i] = l.pA + l.RA * (l.pP + x * Vector3d::UnitZ());

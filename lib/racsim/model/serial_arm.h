@@ -241,6 +241,7 @@ class SerialArm {
   // Per link: the joint's twist in its body frame, and the spatial inertia about the body origin.
   Eigen::Matrix<double, 6, kMaxJoints> S_;
   bool dh_[kMaxJoints] = {};  // the link's transform is a standard DH row (a cheaper frames())
+  unsigned char dturn_[kMaxJoints] = {};  // where dh_: Rx(α)'s kind (a quarter or half turn, or another)
   double m_[kMaxJoints] = {};
   Eigen::Vector3d h_[kMaxJoints];
   Eigen::Matrix3d I_[kMaxJoints];
