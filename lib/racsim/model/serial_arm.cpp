@@ -1022,8 +1022,13 @@ void SerialArm::regressor(const JVec& q, const JVec& qd_in, const JVec& v, const
   Motion axes[kMaxJoints];
   for (int k = 0; k < n_; ++k) {
     const Motion S = twist_of(S_, k);
-    outward(fr.R[k], fr.p[k], S, qd(k), v(k), a(k), vel, velr, accr);
-    for (int j = 0; j < k; ++j) axes[j] = to_child(fr.R[k], fr.p[k], axes[j]);
+    // The two-velocity outward step (outward()), by the frames' own rotations (a DH link's two
+    // plane rotations, a quarter turn a swap with signs).
+    const Motion Sq = S * qd(k);
+    vel = to_child(fr, k, vel) + Sq;
+    velr = to_child(fr, k, velr) + S * v(k);
+    accr = to_child(fr, k, accr) + S * a(k) + cross(velr, Sq);
+    for (int j = 0; j < k; ++j) axes[j] = to_child(fr, k, axes[j]);
     axes[k] = S;
     // Link k's wrench per parameter, Φ_c = K_c(ã) + ½ [v x* K_c(v_r) + v_r x* K_c(v)], ã = a_r + ½ v x v_r,
     // K_c the c-th column of π -> I(π) x, written out per group with [a]x[b]x = b a^T − (a·b) 1:
@@ -1031,27 +1036,37 @@ void SerialArm::regressor(const JVec& q, const JVec& qd_in, const JVec& v, const
     //   h:  n = (−[ã_v]x + ½ (w v_r^T − v_r w^T + w_r v^T − v w_r^T)) e,
     //       f = ([ã_w]x + ½ (w_r w^T + w w_r^T) − (w·w_r) 1) e
     //   I:  n = L(ã_w) + ½ ([w]x L(w_r) + [w_r]x L(w)), f = 0   (L(ω) c = I(c) ω)
+    // Joint j's entries are the twist's products with them: S_j·Φ = a_v·f + a_w·n. For I,
+    // L(o)^T x = (x0 o0, x0 o1 + x1 o0, x0 o2 + x2 o0, x1 o1, x1 o2 + x2 o1, x2 o2) =: ℓ(o, x) and
+    // [w]x^T a_w = a_w x w, so the row is ℓ(ã_w, a_w) + ½ (ℓ(w_r, a_w x w) + ℓ(w, a_w x w_r)).
     const Motion at = accr + cross(vel, velr) * 0.5;
     const Vector3d &w = vel.w, &vv = vel.v, &wr = velr.w, &vr = velr.v;
-    const Vector3d fm = at.v + 0.5 * (w.cross(vr) + wr.cross(vv));
-    const Matrix3d Nh = -skew(at.v) + 0.5 * (w * vr.transpose() - vr * w.transpose() + wr * vv.transpose() - vv * wr.transpose());
-    Matrix3d Fh = skew(at.w) + 0.5 * (wr * w.transpose() + w * wr.transpose());
-    Fh.diagonal().array() -= w.dot(wr);
-    // L(ω) as 3 x 6 over (Ixx, Ixy, Ixz, Iyy, Iyz, Izz).
-    auto L = [](const Vector3d& o) {
-      Eigen::Matrix<double, 3, 6> m;
-      m << o(0), o(1), o(2), 0, 0, 0, 0, o(0), 0, o(1), o(2), 0, 0, 0, o(0), 0, o(1), o(2);
-      return m;
+    const Vector3d fm = add(at.v, scaled(add(crossv(w, vr), crossv(wr, vv)), 0.5));
+    Matrix3d Nh, Fh;  // as in the comment above, entry by entry
+    const double wwr = w(0) * wr(0) + w(1) * wr(1) + w(2) * wr(2);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        Nh(r, c) = 0.5 * (w(r) * vr(c) - vr(r) * w(c) + wr(r) * vv(c) - vv(r) * wr(c));
+        Fh(r, c) = 0.5 * (wr(r) * w(c) + w(r) * wr(c)) - (r == c ? wwr : 0.0);
+      }
+    // −[ã_v]x and [ã_w]x.
+    Nh(0, 1) += at.v(2), Nh(0, 2) -= at.v(1), Nh(1, 0) -= at.v(2), Nh(1, 2) += at.v(0), Nh(2, 0) += at.v(1),
+        Nh(2, 1) -= at.v(0);
+    Fh(0, 1) -= at.w(2), Fh(0, 2) += at.w(1), Fh(1, 0) += at.w(2), Fh(1, 2) -= at.w(0), Fh(2, 0) -= at.w(1),
+        Fh(2, 1) += at.w(0);
+    auto ell = [](const Vector3d& o, const Vector3d& x, double* out) {
+      out[0] = x(0) * o(0), out[1] = x(0) * o(1) + x(1) * o(0), out[2] = x(0) * o(2) + x(2) * o(0);
+      out[3] = x(1) * o(1), out[4] = x(1) * o(2) + x(2) * o(1), out[5] = x(2) * o(2);
     };
-    const Eigen::Matrix<double, 3, 6> NI = L(at.w) + 0.5 * (skew(w) * L(wr) + skew(wr) * L(w));
     for (int j = 0; j <= k; ++j) {
       const Vector3d& aw = axes[j].w;
       const Vector3d& av = axes[j].v;
-      put(j, 10 * k, av.dot(fm));
-      const Vector3d yh = Nh.transpose() * aw + Fh.transpose() * av;
-      const Eigen::Matrix<double, 6, 1> yi = NI.transpose() * aw;
+      put(j, 10 * k, av(0) * fm(0) + av(1) * fm(1) + av(2) * fm(2));
+      const Vector3d yh = add(mul_t(Nh, aw), mul_t(Fh, av));
       for (int c = 0; c < 3; ++c) put(j, 10 * k + 1 + c, yh(c));
-      for (int c = 0; c < 6; ++c) put(j, 10 * k + 4 + c, yi(c));
+      double l0[6], l1[6], l2[6];
+      ell(at.w, aw, l0), ell(wr, crossv(aw, w), l1), ell(w, crossv(aw, wr), l2);
+      for (int c = 0; c < 6; ++c) put(j, 10 * k + 4 + c, l0[c] + 0.5 * (l1[c] + l2[c]));
     }
   }
   int col = 10 * n_;
