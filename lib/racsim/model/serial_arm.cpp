@@ -312,7 +312,7 @@ template <class Poses>
   const double m = mc[i];
   const Matrix3d S = similar(fr, i, Icmp[i]);
   Matrix3d& parent = Icmp[i - 1];
-  const Vector3d mp = with_offset(fr, i, [&](auto K) {
+  const Vector3d mp = with_offset(fr, i, [&](auto K) __attribute__((always_inline)) {
     constexpr OffsetMask mask = decltype(K)::value;
     constexpr bool nz[3] = {(mask & 1) != 0, (mask & 2) != 0, (mask & 4) != 0};
     double pp = 0, pRh = 0;
@@ -401,14 +401,14 @@ template <class F>
 }
 // x + (w × p) and x + (p × y) for joint i's offset p: the zero components' terms left out.
 [[gnu::always_inline]] inline Vector3d plus_cross_offset(const JointFramesData& f, int i, const Vector3d& x, const Vector3d& w) {
-  return with_offset(f, i, [&](auto K) {
+  return with_offset(f, i, [&](auto K) __attribute__((always_inline)) {
     constexpr OffsetMask k = decltype(K)::value;
     if constexpr (k == 0) return x;
     else return add(x, cross_masked<k>(w, f.p[i]));
   });
 }
 [[gnu::always_inline]] inline Vector3d plus_offset_cross(const JointFramesData& f, int i, const Vector3d& x, const Vector3d& y) {
-  return with_offset(f, i, [&](auto K) {
+  return with_offset(f, i, [&](auto K) __attribute__((always_inline)) {
     constexpr OffsetMask k = decltype(K)::value;
     if constexpr (k == 0) return x;
     else return add(x, masked_cross<k>(f.p[i], y));
