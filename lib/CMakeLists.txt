@@ -56,6 +56,7 @@ add_library(racsim_lib STATIC
   racsim/sweep/grid.cpp
   racsim/sweep/pool.cpp
   racsim/sweep/sweep.cpp
+  racsim/sweep/kept_rows.cpp
   racsim/sweep/summary.cpp
   racsim/sweep/bound.cpp
   racsim/sweep/predict.cpp

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "racsim/core/error.h"
 #include "racsim/io/hdf5_util.h"
@@ -284,10 +285,12 @@ struct CheckedDataset {
 
 }  // namespace
 
-// One function for the three dataset reads: the checks, then `read(dataset, shape)`.
+// One function for the three dataset reads: the checks (the dataset has exactly n rows), then
+// `read(dataset, shape, memory space, file space)` of its rows [first, first + count).
 template <class Read>
 static void read_dataset(const H5Reader& r, hid_t file, const std::string& full, std::initializer_list<H5T_class_t> classes,
-                         const char* expected, std::size_t n, std::size_t cols, Read read) {
+                         const char* expected, std::size_t n, std::size_t cols, std::size_t first, std::size_t count,
+                         Read read) {
   if (H5Lexists(file, full.c_str(), H5P_DEFAULT) <= 0) r.refuse(full, "missing");
   CheckedDataset c;
   c.d = H5Dopen2(file, full.c_str(), H5P_DEFAULT);
@@ -305,33 +308,54 @@ static void read_dataset(const H5Reader& r, hid_t file, const std::string& full,
                        (cols ? ", " + std::to_string(cols) : std::string()) + ")";
     r.refuse(full, want + ", found " + c.s.text("dataset"));
   }
-  if (!read(c.d, c.s)) r.refuse(full, "cannot be read (damaged)");
+  if (first > n || count > n - first) throw std::logic_error(full + ": rows beyond the dataset's");
+  if (count == 0) return;
+  bool ok = false;
+  if (first == 0 && count == n) {
+    ok = read(c.d, c.s, H5S_ALL, H5S_ALL);
+  } else {  // the rows as a hyperslab
+    const std::vector<hsize_t> start{first, 0}, extent{count, cols};
+    const Id fs(H5Dget_space(c.d), H5Sclose), ms(H5Screate_simple(rank, extent.data(), nullptr), H5Sclose);
+    ok = fs >= 0 && ms >= 0 && H5Sselect_hyperslab(fs, H5S_SELECT_SET, start.data(), nullptr, extent.data(), nullptr) >= 0 &&
+         read(c.d, c.s, ms.id, fs.id);
+  }
+  if (!ok) r.refuse(full, "cannot be read (damaged)");
 }
 
 std::vector<double> H5Reader::doubles(const std::string& obj, const std::string& name, std::size_t n,
                                       std::size_t cols) const {
+  return doubles(obj, name, n, cols, 0, n);
+}
+
+std::vector<double> H5Reader::doubles(const std::string& obj, const std::string& name, std::size_t n, std::size_t cols,
+                                      std::size_t first, std::size_t count) const {
   std::vector<double> v;
-  read_dataset(*this, file_, object(obj, name), {H5T_FLOAT, H5T_INTEGER}, "numbers", n, cols,
-               [&](hid_t d, const Shape&) {
-                 v.resize(n * std::max<std::size_t>(cols, 1));
-                 return v.empty() || H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0;
+  read_dataset(*this, file_, object(obj, name), {H5T_FLOAT, H5T_INTEGER}, "numbers", n, cols, first, count,
+               [&](hid_t d, const Shape&, hid_t ms, hid_t fs) {
+                 v.resize(count * std::max<std::size_t>(cols, 1));
+                 return H5Dread(d, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, v.data()) >= 0;
                });
   return v;
 }
 
 std::vector<std::uint64_t> H5Reader::u64s(const std::string& obj, const std::string& name, std::size_t n) const {
+  return u64s(obj, name, n, 0, n);
+}
+
+std::vector<std::uint64_t> H5Reader::u64s(const std::string& obj, const std::string& name, std::size_t n, std::size_t first,
+                                          std::size_t count) const {
   std::vector<std::uint64_t> v;
   const std::string full = object(obj, name);
-  read_dataset(*this, file_, full, {H5T_INTEGER}, "integers", n, 0, [&](hid_t d, const Shape& s) {
-    if (n == 0) return true;
+  read_dataset(*this, file_, full, {H5T_INTEGER}, "integers", n, 0, first, count, [&](hid_t d, const Shape& s, hid_t ms, hid_t fs) {
     if (!s.is_signed) {
-      v.resize(n);
-      return H5Dread(d, H5T_NATIVE_UINT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) >= 0;
+      v.resize(count);
+      return H5Dread(d, H5T_NATIVE_UINT64, ms, fs, H5P_DEFAULT, v.data()) >= 0;
     }
-    std::vector<std::int64_t> x(n);
-    if (H5Dread(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, x.data()) < 0) return false;
-    for (std::size_t k = 0; k < n; ++k) {
-      if (x[k] < 0) refuse(full, "expected non-negative integers, found " + std::to_string(x[k]) + " at row " + std::to_string(k));
+    std::vector<std::int64_t> x(count);
+    if (H5Dread(d, H5T_NATIVE_INT64, ms, fs, H5P_DEFAULT, x.data()) < 0) return false;
+    for (std::size_t k = 0; k < count; ++k) {
+      if (x[k] < 0)
+        refuse(full, "expected non-negative integers, found " + std::to_string(x[k]) + " at row " + std::to_string(first + k));
       v.push_back(static_cast<std::uint64_t>(x[k]));
     }
     return true;
@@ -340,10 +364,16 @@ std::vector<std::uint64_t> H5Reader::u64s(const std::string& obj, const std::str
 }
 
 std::vector<std::string> H5Reader::strings(const std::string& obj, const std::string& name, std::size_t n) const {
+  return strings(obj, name, n, 0, n);
+}
+
+std::vector<std::string> H5Reader::strings(const std::string& obj, const std::string& name, std::size_t n, std::size_t first,
+                                           std::size_t count) const {
   std::vector<std::string> v;
-  read_dataset(*this, file_, object(obj, name), {H5T_STRING}, "strings", n, 0, [&](hid_t d, const Shape& s) {
-    return read_strings(s, n, v, [&](hid_t mt, void* buf) { return H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf); });
-  });
+  read_dataset(*this, file_, object(obj, name), {H5T_STRING}, "strings", n, 0, first, count,
+               [&](hid_t d, const Shape& s, hid_t ms, hid_t fs) {
+                 return read_strings(s, count, v, [&](hid_t mt, void* buf) { return H5Dread(d, mt, ms, fs, H5P_DEFAULT, buf); });
+               });
   return v;
 }
 

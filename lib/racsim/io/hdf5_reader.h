@@ -49,6 +49,14 @@ class H5Reader {
   std::vector<std::uint64_t> u64s(const std::string& obj, const std::string& name, std::size_t n) const;
   /// A string dataset of n values, rank 1.
   std::vector<std::string> strings(const std::string& obj, const std::string& name, std::size_t n) const;
+  /// The same three, of the rows [first, first + count) of a dataset of n rows (checked whole as
+  /// above, read as a hyperslab): a summary of 10^6 rows read a block at a time.
+  std::vector<double> doubles(const std::string& obj, const std::string& name, std::size_t n, std::size_t cols,
+                              std::size_t first, std::size_t count) const;
+  std::vector<std::uint64_t> u64s(const std::string& obj, const std::string& name, std::size_t n, std::size_t first,
+                                  std::size_t count) const;
+  std::vector<std::string> strings(const std::string& obj, const std::string& name, std::size_t n, std::size_t first,
+                                   std::size_t count) const;
 
   /// An InputError "<file>: <object>: <what>".
   [[noreturn]] void refuse(const std::string& object, const std::string& what) const;

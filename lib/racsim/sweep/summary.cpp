@@ -171,43 +171,48 @@ std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths
   return rows;
 }
 
+bool parse_csv_row(const std::string& line, std::size_t n_paths, sim::MetricShape shape, bool margin, SweepRow* row) {
+  const std::size_t metric_columns = static_cast<std::size_t>(sim::metric_values(shape.joints, shape.contact));
+  const std::size_t want = 1 + n_paths + 3 + metric_columns + 2 + (margin ? 3 : 0);
+  const auto f = csv_split(line);
+  if (f.size() != want) return false;  // a line cut short by an interruption
+  SweepRow r;
+  try {
+    std::size_t k = 0;
+    r.index = std::stoul(f[k++]);
+    for (std::size_t p = 0; p < n_paths; ++p) r.values.push_back(f[k++]);
+    auto& o = r.outcome;
+    o.status = run_status_from_name(f[k++]);
+    const std::string dt = f[k++];
+    o.diverged_time = dt.empty() ? 0 : std::stod(dt);
+    o.reason = f[k++];
+    o.metrics = sim::Metrics(shape);
+    sim::for_each_metric(o.metrics, [&](const char*, int width, bool, const char*, double* v) {
+      for (int j = 0; j < width; ++j) {
+        const std::string s = f[k++];
+        v[j] = s.empty() ? NAN : std::stod(s);
+      }
+    });
+    o.seed = std::stoull(f[k++]);
+    o.wall_time = f[k].empty() ? 0 : std::stod(f[k]);
+    ++k;
+    for (double* v : {&o.lambda_star, &o.resolution, &o.rho_max})
+      if (margin) *v = f[k].empty() ? NAN : std::stod(f[k]), ++k;
+  } catch (const std::exception&) {
+    return false;
+  }
+  *row = std::move(r);
+  return true;
+}
+
 void for_each_csv_row(const std::string& path, std::size_t n_paths, sim::MetricShape shape, bool margin,
                       const std::function<void(SweepRow&&)>& each) {
   std::ifstream in(path);
   std::string line;
   std::getline(in, line);  // header
-  const std::size_t metric_columns = static_cast<std::size_t>(sim::metric_values(shape.joints, shape.contact));
-  const std::size_t want = 1 + n_paths + 3 + metric_columns + 2 + (margin ? 3 : 0);
-  while (std::getline(in, line)) {
-    const auto f = csv_split(line);
-    if (f.size() != want) continue;  // a line cut short by an interruption
-    SweepRow r;
-    try {
-      std::size_t k = 0;
-      r.index = std::stoul(f[k++]);
-      for (std::size_t p = 0; p < n_paths; ++p) r.values.push_back(f[k++]);
-      auto& o = r.outcome;
-      o.status = run_status_from_name(f[k++]);
-      const std::string dt = f[k++];
-      o.diverged_time = dt.empty() ? 0 : std::stod(dt);
-      o.reason = f[k++];
-      o.metrics = sim::Metrics(shape);
-      sim::for_each_metric(o.metrics, [&](const char*, int width, bool, const char*, double* v) {
-        for (int j = 0; j < width; ++j) {
-          const std::string s = f[k++];
-          v[j] = s.empty() ? NAN : std::stod(s);
-        }
-      });
-      o.seed = std::stoull(f[k++]);
-      o.wall_time = f[k].empty() ? 0 : std::stod(f[k]);
-      ++k;
-      for (double* v : {&o.lambda_star, &o.resolution, &o.rho_max})
-        if (margin) *v = f[k].empty() ? NAN : std::stod(f[k]), ++k;
-    } catch (const std::exception&) {
-      continue;
-    }
-    each(std::move(r));
-  }
+  SweepRow r;
+  while (std::getline(in, line))
+    if (parse_csv_row(line, n_paths, shape, margin, &r)) each(std::move(r));
 }
 
 void append_row(RowColumns& c, const SweepRow& r, sim::MetricShape shape) {
@@ -953,14 +958,25 @@ void write_table_h5(const std::string& path, const SweepTable& t, const RowColum
   w.finish();
 }
 
-SweepTable read_table_h5(const std::string& path, std::size_t max_runs, RowColumns* rows) {
+struct SummaryReader::Impl {
+  io::H5Reader h;
+  SweepTable t;
+  std::size_t n = 0, at = 0;
+  std::string index_name;
+  std::vector<bool> seen;  // per run of the sweep: a row read (1 bit a run)
+  std::uint64_t last = 0;
+  bool in_order = true, started = false;
+  explicit Impl(const std::string& path) : h(path) {}
+};
+
+SummaryReader::SummaryReader(const std::string& path, std::size_t max_runs) : impl_(std::make_unique<Impl>(path)) {
   // Every object checked for class, rank, shape and range before it is read (io::H5Reader):
   // a shard may come from anywhere, and a forged one is bad input, never a crash.
-  const io::H5Reader h(path);
+  const io::H5Reader& h = impl_->h;
   if (!h.has_attr("/", "kind"))
     throw InputError(path + ": not a racsim sweep summary" +
                      (h.has_attr("/", "racsim_version") ? std::string(" (it is the file of one racsim run)") : ""));
-  SweepTable t;
+  SweepTable& t = impl_->t;
   if (h.attr_string("/", "kind", 64) != "racsim sweep") throw InputError(path + ": not a racsim sweep summary (its kind is not \"racsim sweep\")");
   t.version = h.attr_string("/", "racsim_version", 256);
   t.id = h.attr_string("/", "sweep_id", 256);
@@ -984,64 +1000,93 @@ SweepTable read_table_h5(const std::string& path, std::size_t max_runs, RowColum
   t.joints = h.has_attr("/", "joints") ? static_cast<int>(h.attr_u64("/", "joints", 1, kMaxJoints)) : 2;
   t.contact = h.has_attr("/", "contact_metrics") && h.attr_u64("/", "contact_metrics", 0, 1) == 1;
   t.shard = h.attr_string("/", "shard", 64);
-  const std::size_t n = h.attr_u64("/", "rows", 0, t.total);
+  impl_->n = h.attr_u64("/", "rows", 0, t.total);
   if (!h.has("/", "runs")) h.refuse("/runs", "missing (the group of the runs' rows)");
   for (auto [name, unit] : {std::pair{"max_abs_e", &t.e_unit}, std::pair{"max_abs_u", &t.u_unit}})
     if (h.has_attr(std::string("/runs/") + name, "units")) *unit = h.attr_string(std::string("/runs/") + name, "units", 64);
-  const std::vector<std::uint64_t> index = h.u64s("/runs", h.has("/runs", "run") ? "run" : "index", n);  // "index" before the run dimension
-  const std::vector<std::uint64_t> seed = h.u64s("/runs", "seed", n);
-  const auto status = h.strings("/runs", "status", n), reason = h.strings("/runs", "reason", n);
-  const auto dt = h.doubles("/runs", "diverged_time", n), wall = h.doubles("/runs", "wall_time", n);
+  impl_->index_name = h.has("/runs", "run") ? "run" : "index";  // "index" before the run dimension
   t.margin = h.has("/runs", "lambda_star");
-  std::vector<double> ls, res, rho;
-  if (t.margin) ls = h.doubles("/runs", "lambda_star", n), res = h.doubles("/runs", "resolution", n), rho = h.doubles("/runs", "rho_max", n);
+}
+
+SummaryReader::~SummaryReader() = default;
+
+const SweepTable& SummaryReader::head() const { return impl_->t; }
+std::size_t SummaryReader::rows() const { return impl_->n; }
+bool SummaryReader::in_order() const { return impl_->in_order; }
+
+bool SummaryReader::next(RowColumns* rows, std::size_t count) {
+  Impl& r = *impl_;
+  const io::H5Reader& h = r.h;
+  const SweepTable& t = r.t;
+  const std::size_t n = r.n, first = r.at, k = std::min(count, n - r.at);
   RowColumns& c = *rows;
   c = RowColumns{};
+  if (k == 0 && r.started) return false;  // (a file of no rows gives one empty block: its columns)
+  r.started = true;
+  const std::vector<std::uint64_t> index = h.u64s("/runs", r.index_name, n, first, k);
+  const std::vector<std::uint64_t> seed = h.u64s("/runs", "seed", n, first, k);
+  const auto status = h.strings("/runs", "status", n, first, k), reason = h.strings("/runs", "reason", n, first, k);
+  const auto dt = h.doubles("/runs", "diverged_time", n, 0, first, k), wall = h.doubles("/runs", "wall_time", n, 0, first, k);
+  std::vector<double> ls, res, rho;
+  if (t.margin)
+    ls = h.doubles("/runs", "lambda_star", n, 0, first, k), res = h.doubles("/runs", "resolution", n, 0, first, k),
+    rho = h.doubles("/runs", "rho_max", n, 0, first, k);
   const sim::Metrics shape(t.shape());
   sim::for_each_metric(shape, [&](const char* name, int width, bool per_joint, const char*, const double*) {
     const auto w = static_cast<std::size_t>(width);
-    if (h.has("/runs", name)) c.metrics.push_back(h.doubles("/runs", name, n, per_joint ? w : 0));
-    else c.metrics.emplace_back(n * w, NAN);  // a summary written before this metric existed (rms_u, int_e2, int_u2, hf_u)
+    if (h.has("/runs", name)) c.metrics.push_back(h.doubles("/runs", name, n, per_joint ? w : 0, first, k));
+    else c.metrics.emplace_back(k * w, NAN);  // a summary written before this metric existed (rms_u, int_e2, int_u2, hf_u)
   });
   for (const auto& p : t.paths) {
     if (h.dataset_class("/runs/values", p) == H5T_STRING) {
-      c.values.push_back(h.strings("/runs/values", p, n));
+      c.values.push_back(h.strings("/runs/values", p, n, first, k));
     } else {
       std::vector<std::string> sv;
-      sv.reserve(n);
-      for (double x : h.doubles("/runs/values", p, n)) sv.push_back(format_number(x));
+      sv.reserve(k);
+      for (double x : h.doubles("/runs/values", p, n, 0, first, k)) sv.push_back(format_number(x));
       c.values.push_back(std::move(sv));
     }
   }
-  std::vector<bool> seen(t.total, false);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (index[i] >= t.total)
-      h.refuse("/runs/run", "row " + std::to_string(i) + " is run " + std::to_string(index[i]) + ", beyond total_runs " +
+  if (r.seen.size() != t.total) r.seen.assign(t.total, false);
+  for (std::size_t j = 0; j < k; ++j) {
+    const std::size_t i = first + j;
+    if (index[j] >= t.total)
+      h.refuse("/runs/run", "row " + std::to_string(i) + " is run " + std::to_string(index[j]) + ", beyond total_runs " +
                                 std::to_string(t.total));
-    if (seen[index[i]]) h.refuse("/runs/run", "run " + std::to_string(index[i]) + " appears twice");
-    seen[index[i]] = true;
+    if (r.seen[index[j]]) h.refuse("/runs/run", "run " + std::to_string(index[j]) + " appears twice");
+    r.seen[index[j]] = true;
+    if (i > 0 && index[j] < r.last) r.in_order = false;
+    r.last = index[j];
     try {
-      c.status.push_back(run_status_from_name(status[i]));
+      c.status.push_back(run_status_from_name(status[j]));
     } catch (const std::invalid_argument&) {
       h.refuse("/runs/status", "row " + std::to_string(i) + ": expected completed, diverged, failed or timed_out, found \"" +
-                                   status[i].substr(0, 40) + "\"");
+                                   status[j].substr(0, 40) + "\"");
     }
-    c.diverged_time.push_back(std::isnan(dt[i]) ? 0 : dt[i]);
+    c.diverged_time.push_back(std::isnan(dt[j]) ? 0 : dt[j]);
   }
   c.index = index;
   c.seed = seed;
   c.reason = reason;
   c.wall_time = wall;
   if (t.margin) c.lambda_star = ls, c.resolution = res, c.rho_max = rho;
-  else c.lambda_star.assign(n, NAN), c.resolution.assign(n, NAN), c.rho_max.assign(n, NAN);
+  else c.lambda_star.assign(k, NAN), c.resolution.assign(k, NAN), c.rho_max.assign(k, NAN);
+  r.at += k;
+  return true;
+}
+
+SweepTable read_table_h5(const std::string& path, std::size_t max_runs, RowColumns* rows) {
+  SummaryReader reader(path, max_runs);
+  reader.next(rows, reader.rows());  // every row in one block
+  RowColumns& c = *rows;
   // Sorted by index (racsim writes them so; a file of another order is sorted here).
-  if (!std::is_sorted(c.index.begin(), c.index.end())) {
-    std::vector<std::size_t> order(n);
-    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  if (!reader.in_order()) {
+    std::vector<std::size_t> order(c.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return c.index[a] < c.index[b]; });
     select_rows(c, order);
   }
-  return t;
+  return reader.head();
 }
 
 SweepTable read_table_h5(const std::string& path, std::size_t max_runs) {

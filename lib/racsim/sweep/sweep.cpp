@@ -17,6 +17,7 @@
 #include "racsim/io/scenario_yaml.h"
 #include "racsim/sim/plants.h"
 #include "racsim/sim/simulation.h"
+#include "racsim/sweep/kept_rows.h"
 
 namespace racsim::sweep {
 
@@ -353,72 +354,46 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt, RowSink& si
   auto is_mine = [&](std::size_t i) {
     return i % static_cast<std::size_t>(opt.shard_n) == static_cast<std::size_t>(opt.shard_i - 1);
   };
-  auto by_index = [](const RowColumns& c) {
-    std::vector<std::size_t> order(c.size());
-    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return c.index[a] < c.index[b]; });
-    return order;
-  };
 
   // Rows already done (resume): from the finished summary, then from the journal (a run's later
-  // row wins), as columns sorted by index.
-  RowColumns kept;
+  // row wins), read in index order from the files as they are needed, not held (KeptRows).
   const std::string journal = journal_path(opt.out);
-  if (opt.resume) {
-    if (std::ifstream(opt.out).good()) {
-      RowColumns old_rows;
-      const SweepTable old = read_table_h5(opt.out, t.total, &old_rows);
-      if (old.id != t.id)
-        throw InputError("--resume: " + opt.out + " holds another sweep (id " + old.id + ", this one " + t.id + ")");
-      if (old.total != t.total || old.joints != t.joints || old.contact != t.contact || old.paths != t.paths || old.seeds != t.seeds ||
-          old.margin != t.margin)
-        throw InputError("--resume: " + opt.out + ": its total_runs, joints, paths or seeds are not this sweep's "
-                         "(a file of this sweep's id that was not written by it)");
-      append_rows(kept, std::move(old_rows));
-    }
-    for_each_csv_row(journal, t.paths.size(), t.shape(), t.margin, [&](SweepRow&& r) { append_row(kept, r, t.shape()); });
-    std::vector<std::size_t> last;
-    for (const std::size_t k : by_index(kept)) {
-      if (kept.index[k] >= t.total || (kept.status[k] != RunStatus::completed && kept.status[k] != RunStatus::diverged))
-        continue;
-      if (!last.empty() && kept.index[last.back()] == kept.index[k]) last.back() = k;
-      else last.push_back(k);
-    }
-    select_rows(kept, last);
-  }
+  std::optional<KeptRows> kept;
+  if (opt.resume) kept.emplace(t, opt.out, journal);
   std::vector<std::size_t> not_kept;  // with rows kept: the runs of mine without one
-  std::size_t next_kept = 0;
-  if (kept.size())
-    for (const auto i : mine) {
-      while (next_kept < kept.size() && kept.index[next_kept] < i) ++next_kept;
-      if (next_kept == kept.size() || kept.index[next_kept] != i) not_kept.push_back(i);
-    }
-  const std::vector<std::size_t>& todo = kept.size() ? not_kept : mine;
+  if (kept && kept->size())
+    for (const auto i : mine)
+      if (!kept->kept(i)) not_kept.push_back(i);
+  const std::vector<std::size_t>& todo = kept && kept->size() ? not_kept : mine;
   // The runs to do, checked before the first of them; a resume's finished runs were checked by
   // the sweep that ran them (of the same sweep id: text, sets, grid and seed).
   if (const std::string w = validate(spec, todo, opt.pool.jobs); !w.empty() && opt.on_warning) opt.on_warning(w);
 
-  // The journal: the rows kept, then every finished row appended as it comes.
+  // The journal: the rows kept (one pass, called in order), then every finished row appended as it comes.
+  std::optional<KeptRows::Pass> rewrite;
+  if (kept) rewrite.emplace(kept->pass());
   JournalAppender appender(
-      journal, csv_header(t.paths, t.shape(), t.margin) + "\n", kept.size(),
-      [&](std::size_t k) { return csv_line(row_of(kept, k, t.shape()), t.shape(), t.margin); }, opt.on_warning);
-  // This shard's rows, in index order: the kept ones of its runs, and the fresh ones as soon as
-  // every run before them is done (held until then: a window of the runs finished while the
-  // oldest ran, not the sweep).
-  {
-    std::vector<std::size_t> own;
-    for (std::size_t k = 0; k < kept.size(); ++k)
-      if (is_mine(kept.index[k])) own.push_back(k);
-    select_rows(kept, own);
-  }
+      journal, csv_header(t.paths, t.shape(), t.margin) + "\n", kept ? kept->size() : 0,
+      [&](std::size_t) { return csv_line(rewrite->take(), t.shape(), t.margin); }, opt.on_warning);
+  rewrite.reset();
+  // This shard's rows, in index order: the kept ones of its runs (a second pass), and the fresh
+  // ones as soon as every run before them is done (held until then: a window of the runs
+  // finished while the oldest ran, not the sweep).
+  std::optional<KeptRows::Pass> own;
+  if (kept) own.emplace(kept->pass());
+  auto next_own = [&] {  // the kept rows of other shards' runs passed over
+    while (own && own->index() != SIZE_MAX && !is_mine(own->index())) own->take();
+  };
+  next_own();
   sink.begin(t, mine.size(), numeric_values(spec, mine));
-  std::size_t next = 0, kept_at = 0;  // in mine, in kept
+  std::size_t next = 0;  // in mine
   std::map<std::size_t, SweepRow> waiting;
   auto drain = [&] {
     while (next < mine.size()) {
       const std::size_t i = mine[next];
-      if (kept_at < kept.size() && kept.index[kept_at] == i) {
-        sink.add(row_of(kept, kept_at++, t.shape()));
+      if (own && own->index() == i) {
+        sink.add(own->take());
+        next_own();
       } else {
         const auto it = waiting.find(i);
         if (it == waiting.end()) return;

@@ -195,6 +195,8 @@ std::string csv_line(const SweepRow& r, sim::MetricShape shape, bool margin = fa
 /// Rows of a CSV summary or journal (lines that do not parse are skipped: an interrupted write).
 std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths, sim::MetricShape shape,
                                     bool margin = false);
+/// One line of a CSV summary or journal (false: it does not parse, `row` untouched).
+bool parse_csv_row(const std::string& line, std::size_t n_paths, sim::MetricShape shape, bool margin, SweepRow* row);
 /// The same, each row handed to `each` as it is read (a journal of 10^6 rows).
 void for_each_csv_row(const std::string& path, std::size_t n_paths, sim::MetricShape shape, bool margin,
                       const std::function<void(SweepRow&&)>& each);
@@ -278,5 +280,29 @@ class Merger {
 
 /// Reads a summary (or a shard) as read_table_h5 does, its rows as columns in `rows`.
 SweepTable read_table_h5(const std::string& path, std::size_t max_runs, RowColumns* rows);
+
+/// A summary (or a shard) read a block of rows at a time, every object and row checked as
+/// read_table_h5 checks them: a --resume of a 10^6-row summary holds one block (docs/scale.md).
+class SummaryReader {
+ public:
+  /// Opens the file and reads its attributes (InputError as read_table_h5's).
+  explicit SummaryReader(const std::string& path, std::size_t max_runs = kDefaultMaxRuns);
+  ~SummaryReader();
+  SummaryReader(const SummaryReader&) = delete;
+  SummaryReader& operator=(const SummaryReader&) = delete;
+  /// The table (its rows empty).
+  const SweepTable& head() const;
+  /// The rows the file holds.
+  std::size_t rows() const;
+  /// The next `count` rows (fewer at the end) in the file's order into `c`; false when every row
+  /// was read (a file of no rows gives one empty block first, with its columns).
+  bool next(RowColumns* c, std::size_t count);
+  /// Whether the rows read so far are in increasing index order (racsim writes them so).
+  bool in_order() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace racsim::sweep
