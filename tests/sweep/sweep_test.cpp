@@ -18,6 +18,7 @@
 #include "racsim/io/hdf5_reader.h"
 #include "racsim/sim/metrics.h"
 #include "racsim/sweep/bound.h"
+#include "racsim/sweep/kept_rows.h"
 #include "racsim/sweep/sweep.h"
 
 namespace racsim::sweep {
@@ -613,6 +614,174 @@ TEST(Bound, CriteriaBeyondCompletionMakeARunUnbounded) {
   o.status = RunStatus::timed_out;
   o.reason.clear();
   EXPECT_EQ(unbounded_reason(o, b), "timed_out");
+}
+
+
+// --resume's kept rows (KeptRows) against their definition, restated here over the rows held
+// whole: the old summary's rows, then the journal's in file order, sorted by index (stably), the
+// completed and diverged ones of runs below the total, a run's last row winning. The journal is
+// out of order, repeats runs (a later line with other results, a later failed line that must not
+// win), has a torn line and a run beyond the total; its pieces of 7 lines are merged back from
+// the spill (86 pieces), and two passes give the same rows.
+TEST(Sweep, KeptRowsAreTheLastKeptRowOfEachRunInIndexOrder) {
+  TempDir tmp;
+  const SweepSpec spec = dual_timing({parse_axis("controller.adaptation.P=lin(1,6,20)", false),
+                                      parse_axis("controller.lambda=lin(10,30,30)", false)});
+  auto job = [&](std::size_t i) {
+    RunOutcome r;
+    r.status = i % 11 == 0 ? RunStatus::failed : i % 13 == 0 ? RunStatus::diverged : RunStatus::completed;
+    r.diverged_time = r.status == RunStatus::diverged ? 0.001 * static_cast<double>(i) : 0;
+    r.reason = r.status == RunStatus::diverged ? "|x| > 1e6, a \"quoted\", reason" : r.status == RunStatus::failed ? "error: x" : "";
+    r.metrics = sim::Metrics(2);
+    r.metrics.max_abs_e << 1e-3 * std::sqrt(static_cast<double>(i)), 1.0 / (1.0 + static_cast<double>(i));
+    r.seed = seed_of(spec, i);
+    r.wall_time = 1e-6 * static_cast<double>(i % 7);
+    return r;
+  };
+  ExecuteOptions o;
+  o.out = tmp / "k.h5";
+  o.pool.jobs = 2;
+  o.job = job;
+  const SweepTable full = execute(spec, o);
+  ASSERT_EQ(full.rows.size(), 600u);
+  SweepTable summary = full;  // the old summary: every third run of the first half
+  summary.rows.clear();
+  for (const auto& r : full.rows)
+    if (r.index % 3 == 0 && r.index < 300) summary.rows.push_back(r);
+  write_table_h5(o.out, summary);
+  std::vector<std::string> lines;  // the journal: runs 100..599 but every fifth, shuffled
+  for (const auto& r : full.rows)
+    if (r.index >= 100 && r.index % 5 != 0) lines.push_back(csv_line(r, 2));
+  for (std::size_t k = lines.size(); k > 1; --k) std::swap(lines[k - 1], lines[(k * 7919) % k]);
+  SweepRow again = full.rows[151];  // run 151 twice more, later, with other results: the last wins
+  again.outcome.metrics.max_abs_e[0] = 41;
+  lines.push_back(csv_line(again, 2));
+  again.outcome.metrics.max_abs_e[0] = 42;
+  lines.push_back(csv_line(again, 2));
+  SweepRow failed = full.rows[152];  // run 152 failed later: its completed row stays
+  failed.outcome.status = RunStatus::failed;
+  lines.push_back(csv_line(failed, 2));
+  SweepRow beyond = full.rows[1];
+  beyond.index = 600;
+  lines.push_back(csv_line(beyond, 2));
+  {
+    std::ofstream j(journal_path(o.out));
+    j << csv_header(full.paths, 2) << "\n";
+    for (const auto& l : lines) j << l << "\n";
+    j << "3,4,compl";
+  }
+  // The definition.
+  std::vector<SweepRow> all = read_table_h5(o.out).rows;
+  for (auto& r : read_csv_rows(journal_path(o.out), 2, 2)) all.push_back(r);
+  std::stable_sort(all.begin(), all.end(), [](const SweepRow& a, const SweepRow& b) { return a.index < b.index; });
+  std::vector<std::string> want;
+  std::vector<bool> kept(600, false);
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const auto s = all[k].outcome.status;
+    if (all[k].index >= 600 || (s != RunStatus::completed && s != RunStatus::diverged)) continue;
+    if (kept[all[k].index]) want.pop_back();
+    kept[all[k].index] = true;
+    want.push_back(csv_line(all[k], 2));
+  }
+  ASSERT_GT(want.size(), 400u);
+  const KeptRows rows(full, o.out, journal_path(o.out), 7);
+  EXPECT_EQ(rows.size(), want.size());
+  for (std::size_t i = 0; i < 601; ++i) EXPECT_EQ(rows.kept(i), i < 600 && kept[i]) << i;
+  for (int pass = 0; pass < 2; ++pass) {
+    KeptRows::Pass p = rows.pass();
+    std::vector<std::string> got;
+    while (p.index() != SIZE_MAX) {
+      const std::size_t i = p.index();
+      const SweepRow r = p.take();
+      EXPECT_EQ(r.index, i);
+      got.push_back(csv_line(r, 2));
+    }
+    EXPECT_EQ(got, want) << "pass " << pass;
+  }
+  EXPECT_NE(std::find(want.begin(), want.end(), csv_line(again, 2)), want.end());
+  EXPECT_NE(std::find(want.begin(), want.end(), csv_line(full.rows[152], 2)), want.end());
+}
+
+// A resume whose journal is out of order and interleaves with the runs still to do (and an old
+// summary whose failed rows run again), of one shard of three: its summary files are those of
+// the uninterrupted shard byte for byte (HDF5 and CSV), its journal holds the kept rows once in
+// index order before the fresh ones, and only the runs without a kept row ran.
+TEST(Sweep, ResumeFromAnOutOfOrderJournalWritesTheUninterruptedFiles) {
+  TempDir tmp;
+  SweepSpec spec = dual_timing({parse_axis("controller.adaptation.P=lin(1,6,30)", false),
+                                parse_axis("controller.lambda=lin(10,30,50)", false)});
+  spec.seeds = 2;  // /points too (a shard has none: the whole sweep below)
+  auto job = [&](std::size_t i) {
+    RunOutcome r;
+    r.status = i % 13 == 0 ? RunStatus::diverged : RunStatus::completed;
+    r.diverged_time = r.status == RunStatus::diverged ? 0.001 * static_cast<double>(i) : 0;
+    r.reason = r.status == RunStatus::diverged ? "|x| > 1e6, a \"quoted\", reason" : "";
+    r.metrics = sim::Metrics(2);
+    r.metrics.max_abs_e << 1e-3 * std::sqrt(static_cast<double>(i)), 1.0 / (1.0 + static_cast<double>(i));
+    r.metrics.drift = std::exp(-static_cast<double>(i) / 1000.0);
+    r.seed = seed_of(spec, i);
+    r.wall_time = 1e-6 * static_cast<double>(i % 7);
+    return r;
+  };
+  for (const int shard_n : {1, 3}) {
+    ExecuteOptions o;
+    o.pool.jobs = 2;
+    o.shard_i = shard_n == 1 ? 1 : 2, o.shard_n = shard_n;
+    o.job = job;
+    o.out = tmp / "whole.h5";
+    SummaryWriter w(o.out, tmp / "whole.csv");
+    execute(spec, o, w);
+    w.finish();
+    const SweepTable whole = read_table_h5(o.out);
+    ASSERT_EQ(whole.rows.size(), shard_n == 1 ? 3000u : 1000u);
+    // The interrupted sweep: a summary with every fourth row failed, and a journal of the runs
+    // i % 6 in {1, 2, 4} (of every shard) in the order 2999, 2998, ... (then their rows again).
+    SweepTable old = whole;
+    for (auto& r : old.rows)
+      if (r.index % 4 == 0) r.outcome.status = RunStatus::failed, r.outcome.reason = "error: x";
+    o.out = tmp / "r.h5";
+    write_table_h5(o.out, old);
+    std::vector<std::size_t> want;
+    {
+      std::ofstream j(journal_path(o.out));
+      j << csv_header(whole.paths, 2) << "\n";
+      for (int round = 0; round < 2; ++round)
+        for (std::size_t i = 3000; i-- > 0;)
+          if (i % 6 == 1 || i % 6 == 2 || i % 6 == 4) j << csv_line(SweepRow{i, spec.grid.values(point_of(spec, i)), job(i)}, 2) << "\n";
+    }
+    for (const auto& r : old.rows)
+      if (r.index % 4 == 0 && !(r.index % 6 == 1 || r.index % 6 == 2 || r.index % 6 == 4)) want.push_back(r.index);
+    std::vector<std::size_t> ran;
+    o.resume = true;
+    o.pool.on_done = [&](std::size_t i, const RunOutcome&) { ran.push_back(i); };
+    SummaryWriter rw(o.out, tmp / "r.csv");
+    execute(spec, o, rw);
+    std::sort(ran.begin(), ran.end());
+    EXPECT_EQ(ran, want) << shard_n;
+    // The journal: every kept row once (of every shard), in index order, then the fresh rows.
+    const std::vector<SweepRow> journal = read_csv_rows(journal_path(o.out), 2, 2);
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < 3000; ++i)
+      kept += (i % 6 == 1 || i % 6 == 2 || i % 6 == 4) || (i % 4 != 0 && o.shard_n == 3 ? (i % 3 == 1) : i % 4 != 0);
+    ASSERT_EQ(journal.size(), kept + want.size()) << shard_n;
+    for (std::size_t k = 1; k < kept; ++k) ASSERT_LT(journal[k - 1].index, journal[k].index) << k;
+    rw.finish();
+    EXPECT_TRUE(read_file(tmp / "r.csv") == read_file(tmp / "whole.csv")) << shard_n;
+    // The HDF5 files (their bytes hold the objects' modification times): every row read back,
+    // and /points' statistics bit for bit.
+    const SweepTable back = read_table_h5(tmp / "r.h5");
+    ASSERT_EQ(back.rows.size(), whole.rows.size());
+    for (std::size_t k = 0; k < back.rows.size(); ++k)
+      ASSERT_EQ(csv_line(back.rows[k], 2), csv_line(whole.rows[k], 2)) << shard_n << " " << k;
+    const io::H5Reader a(tmp / "r.h5"), b(tmp / "whole.h5");
+    EXPECT_EQ(a.has("/", "points"), shard_n == 1);
+    if (shard_n == 1)
+      for (const char* d : {"p_diverged", "diverged_time", "drift"}) {
+        const std::size_t cols = std::string(d) == "p_diverged" ? 0 : 5;
+        const auto x = a.doubles("/points", d, 1500, cols), y = b.doubles("/points", d, 1500, cols);
+        EXPECT_TRUE(x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(double)) == 0) << d;
+      }
+  }
 }
 
 }  // namespace
