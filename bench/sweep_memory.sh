@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # A sweep's peak memory and CPU against its number of runs (docs/scale.md):
-#   [DURATION=s] bench/sweep_memory.sh [RACSIM] [N...]   (default build/racsim; N = 1000 10000 100000)
+#   [DURATION=s] bench/sweep_memory.sh [RACSIM] [N...]   (default build/racsim; N = 1000 10000 100000;
+#                                                         also 200000, 1000000)
 # N runs of the chapter 4 case (DURATION long: 1 s unless given; 0.001 for the memory alone) over
 # three keys (P, lambda, P2), -j 2, summary only; GNU time's peak RSS is the largest of the
 # sweep's processes (the parent).
@@ -16,7 +17,9 @@ for n in "${@:-1000 10000 100000}"; do
       1000) g=(10 10 10) ;;
       10000) g=(25 20 20) ;;
       100000) g=(50 40 50) ;;
-      *) echo "N is 1000, 10000 or 100000"; exit 2 ;;
+      200000) g=(50 40 100) ;;
+      1000000) g=(100 100 100) ;;
+      *) echo "N is 1000, 10000, 100000, 200000 or 1000000"; exit 2 ;;
     esac
     /usr/bin/time -f "$k runs: %e s wall, %U s user, %S s sys, peak RSS %M KB" "$racsim" sweep \
       scenarios/thesis/ch4_present_P50.yaml --set duration=${DURATION:-1} --set 'expect={}' \

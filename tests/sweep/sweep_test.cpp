@@ -71,7 +71,13 @@ TEST(Grid, ProductOrderZipAndShards) {
   EXPECT_EQ(g.assignments(2), (std::vector<std::string>{"a=1", "b=y", "c=10", "d=p"}));
   EXPECT_EQ(g.assignments(11), (std::vector<std::string>{"a=3", "b=y", "c=20", "d=q"}));
   EXPECT_THROW(Grid({parse_axis("c=1,2", true), parse_axis("d=1,2,3", true)}), InputError);
-  EXPECT_EQ(shard_indices(10, 2, 3), (std::vector<std::size_t>{1, 4, 7}));
+  EXPECT_EQ(shard_indices(10, 2, 3).to_vector(), (std::vector<std::size_t>{1, 4, 7}));
+  EXPECT_EQ(shard_indices(10, 1, 3).to_vector(), (std::vector<std::size_t>{0, 3, 6, 9}));
+  EXPECT_EQ(shard_indices(9, 3, 3).to_vector(), (std::vector<std::size_t>{2, 5, 8}));
+  EXPECT_TRUE(shard_indices(2, 3, 3).empty());  // more shards than runs
+  EXPECT_EQ(shard_indices(1000000, 7, 1000).size(), 1000u);
+  EXPECT_EQ(shard_indices(1000000, 7, 1000)[999], 999006u);
+  EXPECT_EQ(RunList({5, 3}).to_vector(), (std::vector<std::size_t>{5, 3}));
   EXPECT_EQ(parse_shard("2/8"), std::make_pair(2, 8));
   EXPECT_THROW(parse_shard("9/8"), InputError);
   EXPECT_NE(derived_seed(1, 0), derived_seed(1, 1));

@@ -198,10 +198,9 @@ std::string Grid::canonical() const {
   return s;
 }
 
-std::vector<std::size_t> shard_indices(std::size_t total, int i, int n) {
-  std::vector<std::size_t> out;
-  for (std::size_t k = static_cast<std::size_t>(i - 1); k < total; k += static_cast<std::size_t>(n)) out.push_back(k);
-  return out;
+RunList shard_indices(std::size_t total, int i, int n) {
+  const auto first = static_cast<std::size_t>(i - 1), step = static_cast<std::size_t>(n);
+  return RunList(first, step, first < total ? (total - first + step - 1) / step : 0);
 }
 
 std::pair<int, int> parse_shard(const std::string& s) {

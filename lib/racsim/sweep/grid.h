@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "racsim/sweep/run_list.h"
+
 namespace racsim::sweep {
 
 /// One swept key and its values, as YAML text (numbers in shortest exact form).
@@ -59,8 +61,8 @@ class Grid {
 Grid parse_grid(const std::vector<std::string>& grids, const std::vector<std::string>& zips,
                 std::size_t max_runs = kDefaultMaxRuns);
 
-/// Run indices of shard i of n (1-based i): index mod n == i − 1.
-std::vector<std::size_t> shard_indices(std::size_t total, int i, int n);
+/// Run indices of shard i of n (1-based i): index mod n == i − 1 (a progression, not a list).
+RunList shard_indices(std::size_t total, int i, int n);
 /// Parses "i/N".
 std::pair<int, int> parse_shard(const std::string& s);
 

@@ -108,7 +108,7 @@ struct Worker {
 
 }  // namespace
 
-std::vector<RunOutcome> run_pool(const std::vector<std::size_t>& indices, const JobFn& fn, const PoolOptions& opt) {
+std::vector<RunOutcome> run_pool(const RunList& indices, const JobFn& fn, const PoolOptions& opt) {
   std::vector<RunOutcome> out(opt.keep ? indices.size() : 0);
   std::vector<Worker> workers;
   std::size_t next = 0;

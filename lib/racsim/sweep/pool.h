@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "racsim/sim/metrics.h"
+#include "racsim/sweep/run_list.h"
 
 namespace racsim::sweep {
 
@@ -55,6 +56,6 @@ struct PoolOptions {
 };
 
 /// Runs fn(i) for every i in `indices`; the outcomes in the same order (none without opt.keep).
-std::vector<RunOutcome> run_pool(const std::vector<std::size_t>& indices, const JobFn& fn, const PoolOptions& opt);
+std::vector<RunOutcome> run_pool(const RunList& indices, const JobFn& fn, const PoolOptions& opt);
 
 }  // namespace racsim::sweep

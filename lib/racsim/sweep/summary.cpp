@@ -739,7 +739,7 @@ std::vector<bool> numeric_values(const RowColumns& rows, std::size_t keys) {
   return out;
 }
 
-std::vector<bool> numeric_values(const SweepSpec& spec, const std::vector<std::size_t>& runs) {
+std::vector<bool> numeric_values(const SweepSpec& spec, const RunList& runs) {
   const auto& axes = spec.grid.axes();
   std::vector<bool> out(axes.size(), true);
   bool all = true;

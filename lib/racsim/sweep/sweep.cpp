@@ -117,14 +117,16 @@ sim::Scenario scenario_of(const SweepSpec& spec, std::size_t i) {
   return io::load_scenario_text(spec.scenario_text, spec.source, options_of(spec, i));
 }
 
-std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& all, int threads) {
+std::string validate(const SweepSpec& spec, const RunList& all, int threads) {
   // An ensemble's members differ in their seed only: one member per point is loaded (without
-  // one, every run is its own point: `all` itself, not a copy).
-  std::vector<std::size_t> firsts;
-  if (spec.seeds)
-    for (std::size_t k = 0; k < all.size(); ++k)
-      if (k == 0 || point_of(spec, all[k]) != point_of(spec, all[k - 1])) firsts.push_back(all[k]);
-  const std::vector<std::size_t>& indices = spec.seeds ? firsts : all;
+  // one, every run is its own point). The runs to load come a block at a time from `all` (no
+  // list of them: memory flat in the points).
+  std::size_t cursor = 0;  // in all
+  auto next_block = [&](std::vector<std::size_t>& out, std::size_t most) {
+    out.clear();
+    for (; cursor < all.size() && out.size() < most; ++cursor)
+      if (!spec.seeds || cursor == 0 || point_of(spec, all[cursor]) != point_of(spec, all[cursor - 1])) out.push_back(all[cursor]);
+  };
   // Loading every point is most of a sweep's serial time (about 0.3 ms a point): the points are
   // loaded by `threads` threads at once, in stripes, then judged in order as one loop would.
   struct Check {
@@ -133,18 +135,26 @@ std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& all,
     int joints = -1;
     std::exception_ptr error;
   };
-  std::vector<std::optional<sim::Scenario>> loaded(std::min(indices.size(), kKeptPoints));  // kept for the runs
+  // The first kKeptPoints points' scenarios, kept for the runs, with their runs.
+  std::vector<std::pair<std::size_t, std::optional<sim::Scenario>>> loaded;
   ValidatedPoints& kept = validated_points();
   kept = ValidatedPoints{};
-  const std::size_t n = std::clamp<std::size_t>(threads < 1 ? 1 : static_cast<std::size_t>(threads), 1,
-                                                std::max<std::size_t>(indices.size(), 1));
-  std::size_t warned = 0;
+  std::size_t warned = 0, points = 0;
   std::string first;
   int joints = -1;
   // A block of points at a time (its checks held, then judged): memory flat in the points.
   constexpr std::size_t kBlock = 4096;
-  for (std::size_t b0 = 0; b0 < indices.size(); b0 += kBlock) {
-    const std::size_t b1 = std::min(indices.size(), b0 + kBlock);
+  std::vector<std::size_t> block;
+  for (std::size_t b0 = 0;; b0 += block.size()) {
+    next_block(block, kBlock);
+    if (block.empty()) break;
+    const std::size_t b1 = b0 + block.size();
+    points = b1;
+    if (b0 < kKeptPoints) {
+      loaded.resize(std::min(b1, kKeptPoints));
+      for (std::size_t k = b0; k < loaded.size(); ++k) loaded[k].first = block[k - b0];
+    }
+    const std::size_t n = std::clamp<std::size_t>(threads < 1 ? 1 : static_cast<std::size_t>(threads), 1, block.size());
     std::vector<Check> checks(b1 - b0);
     // The first position known to fail: every stripe checks all the points before it, none after.
     std::atomic<std::size_t> first_failure{b1};
@@ -156,13 +166,13 @@ std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& all,
           // itself, whose error (file, line, column, key path) is the one reported.
           sim::Scenario s;
           try {
-            s = validated_scenario_of(spec, indices[k]);
+            s = validated_scenario_of(spec, block[k - b0]);
           } catch (const InputError&) {
-            s = scenario_of(spec, indices[k]);
+            s = scenario_of(spec, block[k - b0]);
           }
           c.warning = sim::stiffness_warning(s);
           c.joints = sim::joints(s);
-          if (k < loaded.size()) loaded[k] = std::move(s);
+          if (k < loaded.size()) loaded[k].second = std::move(s);
         } catch (...) {
           c.error = std::current_exception();
           std::size_t seen = first_failure.load();
@@ -180,7 +190,7 @@ std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& all,
     for (std::size_t k = b0; k < b1; ++k) {
       const Check& c = checks[k - b0];
       if (!c.done) continue;  // only after the first failure, which stops the loop first
-      const std::size_t i = indices[k];
+      const std::size_t i = block[k - b0];
       try {
         if (c.error) std::rethrow_exception(c.error);
         if (joints >= 0 && c.joints != joints)
@@ -200,12 +210,12 @@ std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& all,
   kept.text = spec.scenario_text, kept.source = spec.source, kept.grid = spec.grid.canonical(), kept.sets = spec.sets;
   kept.seeds = spec.seeds, kept.max_steps = spec.limits.max_steps, kept.max_log_bytes = spec.limits.max_log_bytes;
   kept.keep_runs_dir = spec.keep_runs_dir;
-  for (std::size_t k = 0; k < loaded.size(); ++k)
-    if (loaded[k]) kept.points.emplace_back(point_of(spec, indices[k]), std::move(*loaded[k]));
+  for (auto& [i, scenario] : loaded)
+    if (scenario) kept.points.emplace_back(point_of(spec, i), std::move(*scenario));
   std::sort(kept.points.begin(), kept.points.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
 
   if (warned == 0) return {};
-  return std::to_string(warned) + " of " + std::to_string(indices.size()) + " runs have a step too coarse for the plant (" +
+  return std::to_string(warned) + " of " + std::to_string(points) + " runs have a step too coarse for the plant (" +
          first + ")";
 }
 
@@ -360,11 +370,13 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt, RowSink& si
   const std::string journal = journal_path(opt.out);
   std::optional<KeptRows> kept;
   if (opt.resume) kept.emplace(t, opt.out, journal);
-  std::vector<std::size_t> not_kept;  // with rows kept: the runs of mine without one
-  if (kept && kept->size())
-    for (const auto i : mine)
-      if (!kept->kept(i)) not_kept.push_back(i);
-  const std::vector<std::size_t>& todo = kept && kept->size() ? not_kept : mine;
+  RunList todo = mine;  // with rows kept: the runs of mine without one (a list)
+  if (kept && kept->size()) {
+    std::vector<std::size_t> not_kept;
+    for (std::size_t k = 0; k < mine.size(); ++k)
+      if (!kept->kept(mine[k])) not_kept.push_back(mine[k]);
+    todo = RunList(std::move(not_kept));
+  }
   // The runs to do, checked before the first of them; a resume's finished runs were checked by
   // the sweep that ran them (of the same sweep id: text, sets, grid and seed).
   if (const std::string w = validate(spec, todo, opt.pool.jobs); !w.empty() && opt.on_warning) opt.on_warning(w);

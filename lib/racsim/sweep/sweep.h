@@ -48,7 +48,7 @@ sim::Scenario scenario_of(const SweepSpec& spec, std::size_t i);
 /// Returns, for the runs whose integrator step is too coarse for their plant
 /// (sim::stiffness_warning), one line naming how many and the first; else empty.
 /// `threads` threads load the points (the result is the same for any number).
-std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& indices, int threads = 1);
+std::string validate(const SweepSpec& spec, const RunList& indices, int threads = 1);
 /// Runs point i in this process (the pool calls it in a child).
 RunOutcome run_point(const SweepSpec& spec, std::size_t i);
 /// Runs a resolved scenario in this process, summary only.
@@ -185,7 +185,7 @@ class SummaryWriter final : public RowSink {
 /// Per swept key (of `keys`), whether every value of it in `rows` is a number.
 std::vector<bool> numeric_values(const RowColumns& rows, std::size_t keys);
 /// The same for the rows of the runs `runs` of the sweep `spec` (before they are run).
-std::vector<bool> numeric_values(const SweepSpec& spec, const std::vector<std::size_t>& runs);
+std::vector<bool> numeric_values(const SweepSpec& spec, const RunList& runs);
 /// Journal: the CSV lines of finished runs, appended and flushed one by one,
 /// so an interrupted sweep can be resumed.
 /// With `margin`, three more columns at the end: lambda_star, resolution, rho_max.
