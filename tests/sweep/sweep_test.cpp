@@ -790,5 +790,76 @@ TEST(Sweep, ResumeFromAnOutOfOrderJournalWritesTheUninterruptedFiles) {
   }
 }
 
+
+// A journal line's numbers are read as std::stod and std::stoull read them (the parse has a
+// fast path, std::from_chars, for the usual fields): every field string here, put in a line's
+// first metric column or its index, is refused where they throw and read to the same bits
+// where they do not; 20000 random doubles in four formats among them.
+TEST(Sweep, AJournalLineReadsItsNumbersAsStodAndStoullDo) {
+  SweepRow r;
+  r.index = 7;
+  r.values = {"1.5"};
+  r.outcome.status = RunStatus::completed;
+  r.outcome.metrics = sim::Metrics(2);
+  r.outcome.metrics.max_abs_e << 1, 2;
+  const std::string line = csv_line(r, 2);
+  std::vector<std::string> fields;
+  for (std::size_t a = 0, b; a <= line.size(); a = b + 1) {
+    b = std::min(line.find(',', a), line.size());
+    fields.push_back(line.substr(a, b - a));
+  }
+  auto with = [&](std::size_t at, const std::string& v) {
+    std::vector<std::string> f = fields;
+    f[at] = v;
+    return join(f, ",");
+  };
+  std::vector<std::string> cases{"0", "-0", "0.0", "1", "-1", "1e308", "1.7976931348623157e308", "1.8e308", "1e400",
+                                 "-1e400", "1e-400", "4.9e-324", "2.2250738585072009e-308", "2.2250738585072014e-308",
+                                 "inf", "-inf", "infinity", "nan", "NaN", "-nan", " 1", "1 ", "+1", "1e", "1e+", ".5", "5.",
+                                 "-.5", "1.5x", "x", "-", "0x10", "0x1p-3", "00012", "1_000", "1e-5", "123456789012345678901234"};
+  std::uint64_t state = 12345;
+  auto next = [&] { return state = state * 6364136223846793005ULL + 1442695040888963407ULL; };
+  for (int k = 0; k < 5000; ++k) {
+    const std::uint64_t bits = next();
+    double x = 0;
+    std::memcpy(&x, &bits, sizeof x);
+    if (!std::isfinite(x)) continue;
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", x), cases.push_back(buf);
+    std::snprintf(buf, sizeof buf, "%.3e", x), cases.push_back(buf);
+    std::snprintf(buf, sizeof buf, "%a", x), cases.push_back(buf);
+    cases.push_back(format_number(x));
+  }
+  const std::size_t metric = 5;  // index, the value, status, diverged_time, reason, then max_abs_e_1
+  std::size_t read = 0;
+  for (const auto& c : cases) {
+    double want = 0;
+    bool ok = true;
+    try {
+      want = std::stod(c);
+    } catch (const std::exception&) {
+      ok = false;
+    }
+    SweepRow got;
+    ASSERT_EQ(parse_csv_row(with(metric, c), 1, 2, false, &got), ok) << "\"" << c << "\"";
+    if (!ok) continue;
+    ++read;
+    EXPECT_EQ(std::memcmp(&got.outcome.metrics.max_abs_e[0], &want, sizeof want), 0) << "\"" << c << "\"";
+  }
+  EXPECT_GT(read, 19000u);
+  for (const std::string c : {"12", "-1", " 5", "+5", "5x", "x", "18446744073709551615", "18446744073709551616", "0x10"}) {
+    unsigned long long want = 0;
+    bool ok = true;
+    try {
+      want = std::stoull(c);
+    } catch (const std::exception&) {
+      ok = false;
+    }
+    SweepRow got;
+    ASSERT_EQ(parse_csv_row(with(0, c), 1, 2, false, &got), ok) << "\"" << c << "\"";
+    if (ok) EXPECT_EQ(got.index, want) << "\"" << c << "\"";
+  }
+}
+
 }  // namespace
 }  // namespace racsim::sweep

@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -67,27 +69,84 @@ std::string csv_field(const std::string& s) {
   return q + "\"";
 }
 
-std::vector<std::string> csv_split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') cur += '"', ++i;
-      else if (c == '"') quoted = false;
-      else cur += c;
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
+/// The fields of a CSV line into `out` (its strings reused: a journal of 10^6 lines allocates
+/// little): a '"' opens a quoted stretch, in which "" is a quote and ',' is text.
+void csv_split(const std::string& line, std::vector<std::string>& out) {
+  std::size_t n = 0;
+  auto field = [&]() -> std::string& {
+    if (n == out.size()) out.emplace_back();
+    std::string& f = out[n++];
+    f.clear();
+    return f;
+  };
+  std::string* cur = &field();
+  const std::size_t size = line.size();
+  for (std::size_t i = 0; i < size;) {
+    std::size_t j = i;  // plain text up to the next ',' or '"'
+    while (j < size && line[j] != ',' && line[j] != '"') ++j;
+    cur->append(line, i, j - i);
+    if (j == size) break;
+    if (line[j] == ',') {
+      cur = &field();
+      i = j + 1;
+      continue;
+    }
+    for (i = j + 1; i < size; ++i) {  // quoted, up to its closing quote
+      if (line[i] != '"') {
+        cur->push_back(line[i]);
+      } else if (i + 1 < size && line[i + 1] == '"') {
+        cur->push_back('"');
+        ++i;
+      } else {
+        ++i;
+        break;
+      }
     }
   }
-  out.push_back(cur);
-  return out;
+  out.resize(n);
+}
+
+/// The number std::stod reads from s (false where it throws). A field that std::from_chars reads
+/// whole to a normal double (or "0") is that double: both round to nearest; anything else
+/// (spaces, a '+', hex, inf, nan, a subnormal or out-of-range value, text after the number) is
+/// left to strtod as std::stod leaves it.
+bool stod_value(const std::string& s, double* x) {
+  const char* const b = s.data();
+  const char* const e = b + s.size();
+  double v = 0;
+  const auto r = std::from_chars(b, e, v);
+  if (r.ec == std::errc() && r.ptr == e && (std::fpclassify(v) == FP_NORMAL || (v == 0 && s == "0"))) {
+    *x = v;
+    return true;
+  }
+  const int saved = errno;
+  errno = 0;
+  char* end = nullptr;
+  v = std::strtod(s.c_str(), &end);
+  const bool ok = end != s.c_str() && errno != ERANGE;
+  if (errno == 0) errno = saved;
+  if (ok) *x = v;
+  return ok;
+}
+
+/// The same for std::stoull (unsigned long long, base 10).
+bool stoull_value(const std::string& s, unsigned long long* x) {
+  const char* const b = s.data();
+  const char* const e = b + s.size();
+  unsigned long long v = 0;
+  const auto r = std::from_chars(b, e, v);
+  if (r.ec == std::errc() && r.ptr == e) {
+    *x = v;
+    return true;
+  }
+  const int saved = errno;
+  errno = 0;
+  char* end = nullptr;
+  v = std::strtoull(s.c_str(), &end, 10);
+  const bool ok = end != s.c_str() && errno != ERANGE;
+  if (errno == 0) errno = saved;
+  if (ok) *x = v;
+  return ok;
 }
 
 std::string num(double x) { return std::isnan(x) ? "" : format_number(x); }
@@ -174,33 +233,47 @@ std::vector<SweepRow> read_csv_rows(const std::string& path, std::size_t n_paths
 bool parse_csv_row(const std::string& line, std::size_t n_paths, sim::MetricShape shape, bool margin, SweepRow* row) {
   const std::size_t metric_columns = static_cast<std::size_t>(sim::metric_values(shape.joints, shape.contact));
   const std::size_t want = 1 + n_paths + 3 + metric_columns + 2 + (margin ? 3 : 0);
-  const auto f = csv_split(line);
+  thread_local std::vector<std::string> f;
+  csv_split(line, f);
   if (f.size() != want) return false;  // a line cut short by an interruption
+  // The numbers as std::stoul, stod and stoull read them (stod_value): a field they refuse
+  // refuses the line.
   SweepRow r;
+  std::size_t k = 0;
+  unsigned long long u = 0;
+  if (!stoull_value(f[k++], &u)) return false;
+  r.index = static_cast<std::size_t>(u);
+  for (std::size_t p = 0; p < n_paths; ++p) r.values.push_back(f[k++]);
+  auto& o = r.outcome;
   try {
-    std::size_t k = 0;
-    r.index = std::stoul(f[k++]);
-    for (std::size_t p = 0; p < n_paths; ++p) r.values.push_back(f[k++]);
-    auto& o = r.outcome;
     o.status = run_status_from_name(f[k++]);
-    const std::string dt = f[k++];
-    o.diverged_time = dt.empty() ? 0 : std::stod(dt);
-    o.reason = f[k++];
-    o.metrics = sim::Metrics(shape);
-    sim::for_each_metric(o.metrics, [&](const char*, int width, bool, const char*, double* v) {
-      for (int j = 0; j < width; ++j) {
-        const std::string s = f[k++];
-        v[j] = s.empty() ? NAN : std::stod(s);
-      }
-    });
-    o.seed = std::stoull(f[k++]);
-    o.wall_time = f[k].empty() ? 0 : std::stod(f[k]);
-    ++k;
-    for (double* v : {&o.lambda_star, &o.resolution, &o.rho_max})
-      if (margin) *v = f[k].empty() ? NAN : std::stod(f[k]), ++k;
   } catch (const std::exception&) {
     return false;
   }
+  const std::string& dt = f[k++];
+  o.diverged_time = 0;
+  if (!dt.empty() && !stod_value(dt, &o.diverged_time)) return false;
+  o.reason = f[k++];
+  o.metrics = sim::Metrics(shape);
+  bool ok = true;
+  sim::for_each_metric(o.metrics, [&](const char*, int width, bool, const char*, double* v) {
+    for (int j = 0; j < width; ++j) {
+      const std::string& s = f[k++];
+      v[j] = NAN;
+      if (!s.empty() && !stod_value(s, &v[j])) ok = false;
+    }
+  });
+  if (!ok || !stoull_value(f[k++], &u)) return false;
+  o.seed = u;
+  o.wall_time = 0;
+  if (!f[k].empty() && !stod_value(f[k], &o.wall_time)) return false;
+  ++k;
+  for (double* v : {&o.lambda_star, &o.resolution, &o.rho_max})
+    if (margin) {
+      *v = NAN;
+      if (!f[k].empty() && !stod_value(f[k], v)) return false;
+      ++k;
+    }
   *row = std::move(r);
   return true;
 }
