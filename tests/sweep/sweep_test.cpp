@@ -52,6 +52,23 @@ struct TempDir {
   std::string operator/(const std::string& f) const { return (p / f).string(); }
 };
 
+// A stand-in for run i of `spec`, a function of its index, so that a large sweep stays cheap:
+// diverged when i % 13 == 0, else failed when failed_every > 0 and i % failed_every == failed_at.
+RunOutcome stand_in_run(const SweepSpec& spec, std::size_t i, std::size_t failed_every = 0, std::size_t failed_at = 0) {
+  RunOutcome r;
+  r.status = i % 13 == 0                                   ? RunStatus::diverged
+             : failed_every && i % failed_every == failed_at ? RunStatus::failed
+                                                             : RunStatus::completed;
+  r.diverged_time = r.status == RunStatus::diverged ? 0.001 * static_cast<double>(i) : 0;
+  r.reason = r.status == RunStatus::diverged ? "|x| > 1e6, a \"quoted\", reason" : r.status == RunStatus::failed ? "error: x" : "";
+  r.metrics = sim::Metrics(2);
+  r.metrics.max_abs_e << 1e-3 * std::sqrt(static_cast<double>(i)), 1.0 / (1.0 + static_cast<double>(i));
+  r.metrics.drift = std::exp(-static_cast<double>(i) / 1000.0);
+  r.seed = seed_of(spec, i);
+  r.wall_time = 1e-6 * static_cast<double>(i % 7);
+  return r;
+}
+
 TEST(Grid, ExpandsListsRangesAndKeepsYamlValuesWhole) {
   EXPECT_EQ(expand_values("1,2.5,x", "t"), (std::vector<std::string>{"1", "2.5", "x"}));
   EXPECT_EQ(expand_values("lin(0,1,5)", "t"), (std::vector<std::string>{"0", "0.25", "0.5", "0.75", "1"}));
@@ -342,18 +359,7 @@ TEST(Sweep, ResumeFromALargeJournalEqualsTheUninterruptedSweep) {
   TempDir tmp;
   const SweepSpec spec = dual_timing({parse_axis("controller.adaptation.P=lin(1,6,50)", false),
                                       parse_axis("controller.lambda=lin(10,30,100)", false)});
-  auto job = [&](std::size_t i) {
-    RunOutcome r;
-    r.status = i % 13 == 0 ? RunStatus::diverged : RunStatus::completed;
-    r.diverged_time = r.status == RunStatus::diverged ? 0.001 * static_cast<double>(i) : 0;
-    r.reason = r.status == RunStatus::diverged ? "|x| > 1e6, a \"quoted\", reason" : "";
-    r.metrics = sim::Metrics(2);
-    r.metrics.max_abs_e << 1e-3 * std::sqrt(static_cast<double>(i)), 1.0 / (1.0 + static_cast<double>(i));
-    r.metrics.drift = std::exp(-static_cast<double>(i) / 1000.0);
-    r.seed = derived_seed(spec.base_seed, i);
-    r.wall_time = 1e-6 * static_cast<double>(i % 7);
-    return r;
-  };
+  auto job = [&](std::size_t i) { return stand_in_run(spec, i); };
   ExecuteOptions o;
   o.out = tmp / "big.h5";
   o.pool.jobs = 2;
@@ -392,16 +398,7 @@ TEST(Sweep, SummaryWrittenAsTheRunsFinishIsTheSummaryOfAllTheRows) {
   spec.seeds = 3;
   auto job = [&](std::size_t i) {
     if (i % 997 == 3) std::this_thread::sleep_for(std::chrono::milliseconds(30));  // later rows finish first
-    RunOutcome r;
-    r.status = i % 13 == 0 ? RunStatus::diverged : i % 101 == 7 ? RunStatus::failed : RunStatus::completed;
-    r.diverged_time = r.status == RunStatus::diverged ? 0.001 * static_cast<double>(i) : 0;
-    r.reason = r.status == RunStatus::diverged ? "|x| > 1e6, a \"quoted\", reason" : r.status == RunStatus::failed ? "error: x" : "";
-    r.metrics = sim::Metrics(2);
-    r.metrics.max_abs_e << 1e-3 * std::sqrt(static_cast<double>(i)), 1.0 / (1.0 + static_cast<double>(i));
-    r.metrics.drift = std::exp(-static_cast<double>(i) / 1000.0);
-    r.seed = seed_of(spec, i);
-    r.wall_time = 1e-6 * static_cast<double>(i % 7);
-    return r;
+    return stand_in_run(spec, i, 101, 7);
   };
   ExecuteOptions o;
   o.out = tmp / "streamed.h5";
@@ -628,26 +625,15 @@ TEST(Bound, CriteriaBeyondCompletionMakeARunUnbounded) {
 // completed and diverged ones of runs below the total, a run's last row winning. The journal is
 // out of order, repeats runs (a later line with other results, a later failed line that must not
 // win), has a torn line and a run beyond the total; its pieces of 7 lines are merged back from
-// the spill (86 pieces), and two passes give the same rows.
+// the spill (53 pieces), and two passes give the same rows.
 TEST(Sweep, KeptRowsAreTheLastKeptRowOfEachRunInIndexOrder) {
   TempDir tmp;
   const SweepSpec spec = dual_timing({parse_axis("controller.adaptation.P=lin(1,6,20)", false),
                                       parse_axis("controller.lambda=lin(10,30,30)", false)});
-  auto job = [&](std::size_t i) {
-    RunOutcome r;
-    r.status = i % 11 == 0 ? RunStatus::failed : i % 13 == 0 ? RunStatus::diverged : RunStatus::completed;
-    r.diverged_time = r.status == RunStatus::diverged ? 0.001 * static_cast<double>(i) : 0;
-    r.reason = r.status == RunStatus::diverged ? "|x| > 1e6, a \"quoted\", reason" : r.status == RunStatus::failed ? "error: x" : "";
-    r.metrics = sim::Metrics(2);
-    r.metrics.max_abs_e << 1e-3 * std::sqrt(static_cast<double>(i)), 1.0 / (1.0 + static_cast<double>(i));
-    r.seed = seed_of(spec, i);
-    r.wall_time = 1e-6 * static_cast<double>(i % 7);
-    return r;
-  };
   ExecuteOptions o;
   o.out = tmp / "k.h5";
   o.pool.jobs = 2;
-  o.job = job;
+  o.job = [&](std::size_t i) { return stand_in_run(spec, i, 11, 0); };
   const SweepTable full = execute(spec, o);
   ASSERT_EQ(full.rows.size(), 600u);
   SweepTable summary = full;  // the old summary: every third run of the first half
@@ -717,18 +703,7 @@ TEST(Sweep, ResumeFromAnOutOfOrderJournalWritesTheUninterruptedFiles) {
   SweepSpec spec = dual_timing({parse_axis("controller.adaptation.P=lin(1,6,30)", false),
                                 parse_axis("controller.lambda=lin(10,30,50)", false)});
   spec.seeds = 2;  // /points too (a shard has none: the whole sweep below)
-  auto job = [&](std::size_t i) {
-    RunOutcome r;
-    r.status = i % 13 == 0 ? RunStatus::diverged : RunStatus::completed;
-    r.diverged_time = r.status == RunStatus::diverged ? 0.001 * static_cast<double>(i) : 0;
-    r.reason = r.status == RunStatus::diverged ? "|x| > 1e6, a \"quoted\", reason" : "";
-    r.metrics = sim::Metrics(2);
-    r.metrics.max_abs_e << 1e-3 * std::sqrt(static_cast<double>(i)), 1.0 / (1.0 + static_cast<double>(i));
-    r.metrics.drift = std::exp(-static_cast<double>(i) / 1000.0);
-    r.seed = seed_of(spec, i);
-    r.wall_time = 1e-6 * static_cast<double>(i % 7);
-    return r;
-  };
+  auto job = [&](std::size_t i) { return stand_in_run(spec, i); };
   for (const int shard_n : {1, 3}) {
     ExecuteOptions o;
     o.pool.jobs = 2;
@@ -832,14 +807,18 @@ TEST(Sweep, AJournalLineReadsItsNumbersAsStodAndStoullDo) {
   }
   const std::size_t metric = 5;  // index, the value, status, diverged_time, reason, then max_abs_e_1
   std::size_t read = 0;
+  // What the standard function reads from c, or false where it throws.
+  auto standard = [](auto read, const std::string& c, auto* value) {
+    try {
+      *value = read(c);
+      return true;
+    } catch (const std::exception&) {
+      return false;
+    }
+  };
   for (const auto& c : cases) {
     double want = 0;
-    bool ok = true;
-    try {
-      want = std::stod(c);
-    } catch (const std::exception&) {
-      ok = false;
-    }
+    const bool ok = standard([](const std::string& x) { return std::stod(x); }, c, &want);
     SweepRow got;
     ASSERT_EQ(parse_csv_row(with(metric, c), 1, 2, false, &got), ok) << "\"" << c << "\"";
     if (!ok) continue;
@@ -849,12 +828,7 @@ TEST(Sweep, AJournalLineReadsItsNumbersAsStodAndStoullDo) {
   EXPECT_GT(read, 19000u);
   for (const std::string c : {"12", "-1", " 5", "+5", "5x", "x", "18446744073709551615", "18446744073709551616", "0x10"}) {
     unsigned long long want = 0;
-    bool ok = true;
-    try {
-      want = std::stoull(c);
-    } catch (const std::exception&) {
-      ok = false;
-    }
+    const bool ok = standard([](const std::string& x) { return std::stoull(x); }, c, &want);
     SweepRow got;
     ASSERT_EQ(parse_csv_row(with(0, c), 1, 2, false, &got), ok) << "\"" << c << "\"";
     if (ok) EXPECT_EQ(got.index, want) << "\"" << c << "\"";
