@@ -95,6 +95,9 @@ TEST(Grid, ProductOrderZipAndShards) {
   EXPECT_EQ(shard_indices(1000000, 7, 1000).size(), 1000u);
   EXPECT_EQ(shard_indices(1000000, 7, 1000)[999], 999006u);
   EXPECT_EQ(RunList({5, 3}).to_vector(), (std::vector<std::size_t>{5, 3}));
+  std::vector<std::size_t> walked;
+  for (const std::size_t i : shard_indices(10, 2, 3)) walked.push_back(i);
+  EXPECT_EQ(walked, (std::vector<std::size_t>{1, 4, 7}));
   EXPECT_EQ(parse_shard("2/8"), std::make_pair(2, 8));
   EXPECT_THROW(parse_shard("9/8"), InputError);
   EXPECT_NE(derived_seed(1, 0), derived_seed(1, 1));

@@ -23,6 +23,22 @@ class RunList {
   bool empty() const { return size() == 0; }
   /// The k-th run's index.
   std::size_t operator[](std::size_t k) const { return listed_ ? list_[k] : first_ + k * step_; }
+  /// The runs in order (a range-for over a RunList as over a list).
+  class const_iterator {
+   public:
+    using value_type = std::size_t;
+    const_iterator(const RunList* l, std::size_t k) : l_(l), k_(k) {}
+    std::size_t operator*() const { return (*l_)[k_]; }
+    const_iterator& operator++() { return ++k_, *this; }
+    bool operator!=(const const_iterator& o) const { return k_ != o.k_; }
+    bool operator==(const const_iterator& o) const { return k_ == o.k_; }
+
+   private:
+    const RunList* l_;
+    std::size_t k_;
+  };
+  const_iterator begin() const { return {this, 0}; }
+  const_iterator end() const { return {this, size()}; }
   std::vector<std::size_t> to_vector() const {
     if (listed_) return list_;
     std::vector<std::size_t> v(count_);
