@@ -18,6 +18,7 @@
 #include "racsim/io/hdf5_reader.h"
 #include "racsim/sim/metrics.h"
 #include "racsim/sweep/bound.h"
+#include "racsim/sweep/kept_rows.h"
 #include "racsim/sweep/sweep.h"
 
 namespace racsim::sweep {
@@ -51,6 +52,23 @@ struct TempDir {
   std::string operator/(const std::string& f) const { return (p / f).string(); }
 };
 
+// A stand-in for run i of `spec`, a function of its index, so that a large sweep stays cheap:
+// diverged when i % 13 == 0, else failed when failed_every > 0 and i % failed_every == failed_at.
+RunOutcome stand_in_run(const SweepSpec& spec, std::size_t i, std::size_t failed_every = 0, std::size_t failed_at = 0) {
+  RunOutcome r;
+  r.status = i % 13 == 0                                   ? RunStatus::diverged
+             : failed_every && i % failed_every == failed_at ? RunStatus::failed
+                                                             : RunStatus::completed;
+  r.diverged_time = r.status == RunStatus::diverged ? 0.001 * static_cast<double>(i) : 0;
+  r.reason = r.status == RunStatus::diverged ? "|x| > 1e6, a \"quoted\", reason" : r.status == RunStatus::failed ? "error: x" : "";
+  r.metrics = sim::Metrics(2);
+  r.metrics.max_abs_e << 1e-3 * std::sqrt(static_cast<double>(i)), 1.0 / (1.0 + static_cast<double>(i));
+  r.metrics.drift = std::exp(-static_cast<double>(i) / 1000.0);
+  r.seed = seed_of(spec, i);
+  r.wall_time = 1e-6 * static_cast<double>(i % 7);
+  return r;
+}
+
 TEST(Grid, ExpandsListsRangesAndKeepsYamlValuesWhole) {
   EXPECT_EQ(expand_values("1,2.5,x", "t"), (std::vector<std::string>{"1", "2.5", "x"}));
   EXPECT_EQ(expand_values("lin(0,1,5)", "t"), (std::vector<std::string>{"0", "0.25", "0.5", "0.75", "1"}));
@@ -70,7 +88,16 @@ TEST(Grid, ProductOrderZipAndShards) {
   EXPECT_EQ(g.assignments(2), (std::vector<std::string>{"a=1", "b=y", "c=10", "d=p"}));
   EXPECT_EQ(g.assignments(11), (std::vector<std::string>{"a=3", "b=y", "c=20", "d=q"}));
   EXPECT_THROW(Grid({parse_axis("c=1,2", true), parse_axis("d=1,2,3", true)}), InputError);
-  EXPECT_EQ(shard_indices(10, 2, 3), (std::vector<std::size_t>{1, 4, 7}));
+  EXPECT_EQ(shard_indices(10, 2, 3).to_vector(), (std::vector<std::size_t>{1, 4, 7}));
+  EXPECT_EQ(shard_indices(10, 1, 3).to_vector(), (std::vector<std::size_t>{0, 3, 6, 9}));
+  EXPECT_EQ(shard_indices(9, 3, 3).to_vector(), (std::vector<std::size_t>{2, 5, 8}));
+  EXPECT_TRUE(shard_indices(2, 3, 3).empty());  // more shards than runs
+  EXPECT_EQ(shard_indices(1000000, 7, 1000).size(), 1000u);
+  EXPECT_EQ(shard_indices(1000000, 7, 1000)[999], 999006u);
+  EXPECT_EQ(RunList({5, 3}).to_vector(), (std::vector<std::size_t>{5, 3}));
+  std::vector<std::size_t> walked;
+  for (const std::size_t i : shard_indices(10, 2, 3)) walked.push_back(i);
+  EXPECT_EQ(walked, (std::vector<std::size_t>{1, 4, 7}));
   EXPECT_EQ(parse_shard("2/8"), std::make_pair(2, 8));
   EXPECT_THROW(parse_shard("9/8"), InputError);
   EXPECT_NE(derived_seed(1, 0), derived_seed(1, 1));
@@ -335,18 +362,7 @@ TEST(Sweep, ResumeFromALargeJournalEqualsTheUninterruptedSweep) {
   TempDir tmp;
   const SweepSpec spec = dual_timing({parse_axis("controller.adaptation.P=lin(1,6,50)", false),
                                       parse_axis("controller.lambda=lin(10,30,100)", false)});
-  auto job = [&](std::size_t i) {
-    RunOutcome r;
-    r.status = i % 13 == 0 ? RunStatus::diverged : RunStatus::completed;
-    r.diverged_time = r.status == RunStatus::diverged ? 0.001 * static_cast<double>(i) : 0;
-    r.reason = r.status == RunStatus::diverged ? "|x| > 1e6, a \"quoted\", reason" : "";
-    r.metrics = sim::Metrics(2);
-    r.metrics.max_abs_e << 1e-3 * std::sqrt(static_cast<double>(i)), 1.0 / (1.0 + static_cast<double>(i));
-    r.metrics.drift = std::exp(-static_cast<double>(i) / 1000.0);
-    r.seed = derived_seed(spec.base_seed, i);
-    r.wall_time = 1e-6 * static_cast<double>(i % 7);
-    return r;
-  };
+  auto job = [&](std::size_t i) { return stand_in_run(spec, i); };
   ExecuteOptions o;
   o.out = tmp / "big.h5";
   o.pool.jobs = 2;
@@ -385,16 +401,7 @@ TEST(Sweep, SummaryWrittenAsTheRunsFinishIsTheSummaryOfAllTheRows) {
   spec.seeds = 3;
   auto job = [&](std::size_t i) {
     if (i % 997 == 3) std::this_thread::sleep_for(std::chrono::milliseconds(30));  // later rows finish first
-    RunOutcome r;
-    r.status = i % 13 == 0 ? RunStatus::diverged : i % 101 == 7 ? RunStatus::failed : RunStatus::completed;
-    r.diverged_time = r.status == RunStatus::diverged ? 0.001 * static_cast<double>(i) : 0;
-    r.reason = r.status == RunStatus::diverged ? "|x| > 1e6, a \"quoted\", reason" : r.status == RunStatus::failed ? "error: x" : "";
-    r.metrics = sim::Metrics(2);
-    r.metrics.max_abs_e << 1e-3 * std::sqrt(static_cast<double>(i)), 1.0 / (1.0 + static_cast<double>(i));
-    r.metrics.drift = std::exp(-static_cast<double>(i) / 1000.0);
-    r.seed = seed_of(spec, i);
-    r.wall_time = 1e-6 * static_cast<double>(i % 7);
-    return r;
+    return stand_in_run(spec, i, 101, 7);
   };
   ExecuteOptions o;
   o.out = tmp / "streamed.h5";
@@ -613,6 +620,222 @@ TEST(Bound, CriteriaBeyondCompletionMakeARunUnbounded) {
   o.status = RunStatus::timed_out;
   o.reason.clear();
   EXPECT_EQ(unbounded_reason(o, b), "timed_out");
+}
+
+
+// --resume's kept rows (KeptRows) against their definition, restated here over the rows held
+// whole: the old summary's rows, then the journal's in file order, sorted by index (stably), the
+// completed and diverged ones of runs below the total, a run's last row winning. The journal is
+// out of order, repeats runs (a later line with other results, a later failed line that must not
+// win), has a torn line and a run beyond the total; its pieces of 7 lines are merged back from
+// the spill (53 pieces), and two passes give the same rows.
+TEST(Sweep, KeptRowsAreTheLastKeptRowOfEachRunInIndexOrder) {
+  TempDir tmp;
+  const SweepSpec spec = dual_timing({parse_axis("controller.adaptation.P=lin(1,6,20)", false),
+                                      parse_axis("controller.lambda=lin(10,30,30)", false)});
+  ExecuteOptions o;
+  o.out = tmp / "k.h5";
+  o.pool.jobs = 2;
+  o.job = [&](std::size_t i) { return stand_in_run(spec, i, 11, 0); };
+  const SweepTable full = execute(spec, o);
+  ASSERT_EQ(full.rows.size(), 600u);
+  SweepTable summary = full;  // the old summary: every third run of the first half
+  summary.rows.clear();
+  for (const auto& r : full.rows)
+    if (r.index % 3 == 0 && r.index < 300) summary.rows.push_back(r);
+  write_table_h5(o.out, summary);
+  std::vector<std::string> lines;  // the journal: runs 100..599 but every fifth, shuffled
+  for (const auto& r : full.rows)
+    if (r.index >= 100 && r.index % 5 != 0) lines.push_back(csv_line(r, 2));
+  for (std::size_t k = lines.size(); k > 1; --k) std::swap(lines[k - 1], lines[(k * 7919) % k]);
+  SweepRow again = full.rows[151];  // run 151 twice more, later, with other results: the last wins
+  again.outcome.metrics.max_abs_e[0] = 41;
+  lines.push_back(csv_line(again, 2));
+  again.outcome.metrics.max_abs_e[0] = 42;
+  lines.push_back(csv_line(again, 2));
+  SweepRow failed = full.rows[152];  // run 152 failed later: its completed row stays
+  failed.outcome.status = RunStatus::failed;
+  lines.push_back(csv_line(failed, 2));
+  SweepRow beyond = full.rows[1];
+  beyond.index = 600;
+  lines.push_back(csv_line(beyond, 2));
+  {
+    std::ofstream j(journal_path(o.out));
+    j << csv_header(full.paths, 2) << "\n";
+    for (const auto& l : lines) j << l << "\n";
+    j << "3,4,compl";
+  }
+  // The definition.
+  std::vector<SweepRow> all = read_table_h5(o.out).rows;
+  for (auto& r : read_csv_rows(journal_path(o.out), 2, 2)) all.push_back(r);
+  std::stable_sort(all.begin(), all.end(), [](const SweepRow& a, const SweepRow& b) { return a.index < b.index; });
+  std::vector<std::string> want;
+  std::vector<bool> kept(600, false);
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const auto s = all[k].outcome.status;
+    if (all[k].index >= 600 || (s != RunStatus::completed && s != RunStatus::diverged)) continue;
+    if (kept[all[k].index]) want.pop_back();
+    kept[all[k].index] = true;
+    want.push_back(csv_line(all[k], 2));
+  }
+  ASSERT_GT(want.size(), 400u);
+  const KeptRows rows(full, o.out, journal_path(o.out), 7);
+  EXPECT_EQ(rows.size(), want.size());
+  for (std::size_t i = 0; i < 601; ++i) EXPECT_EQ(rows.kept(i), i < 600 && kept[i]) << i;
+  for (int pass = 0; pass < 2; ++pass) {
+    KeptRows::Pass p = rows.pass();
+    std::vector<std::string> got;
+    while (p.index() != SIZE_MAX) {
+      const std::size_t i = p.index();
+      const SweepRow r = p.take();
+      EXPECT_EQ(r.index, i);
+      got.push_back(csv_line(r, 2));
+    }
+    EXPECT_EQ(got, want) << "pass " << pass;
+  }
+  EXPECT_NE(std::find(want.begin(), want.end(), csv_line(again, 2)), want.end());
+  EXPECT_NE(std::find(want.begin(), want.end(), csv_line(full.rows[152], 2)), want.end());
+}
+
+// A resume whose journal is out of order and interleaves with the runs still to do (and an old
+// summary whose failed rows run again), of one shard of three: its summary files are those of
+// the uninterrupted shard byte for byte (HDF5 and CSV), its journal holds the kept rows once in
+// index order before the fresh ones, and only the runs without a kept row ran.
+TEST(Sweep, ResumeFromAnOutOfOrderJournalWritesTheUninterruptedFiles) {
+  TempDir tmp;
+  SweepSpec spec = dual_timing({parse_axis("controller.adaptation.P=lin(1,6,30)", false),
+                                parse_axis("controller.lambda=lin(10,30,50)", false)});
+  spec.seeds = 2;  // /points too (a shard has none: the whole sweep below)
+  auto job = [&](std::size_t i) { return stand_in_run(spec, i); };
+  for (const int shard_n : {1, 3}) {
+    ExecuteOptions o;
+    o.pool.jobs = 2;
+    o.shard_i = shard_n == 1 ? 1 : 2, o.shard_n = shard_n;
+    o.job = job;
+    o.out = tmp / "whole.h5";
+    SummaryWriter w(o.out, tmp / "whole.csv");
+    execute(spec, o, w);
+    w.finish();
+    const SweepTable whole = read_table_h5(o.out);
+    ASSERT_EQ(whole.rows.size(), shard_n == 1 ? 3000u : 1000u);
+    // The interrupted sweep: a summary with every fourth row failed, and a journal of the runs
+    // i % 6 in {1, 2, 4} (of every shard) in the order 2999, 2998, ... (then their rows again).
+    SweepTable old = whole;
+    for (auto& r : old.rows)
+      if (r.index % 4 == 0) r.outcome.status = RunStatus::failed, r.outcome.reason = "error: x";
+    o.out = tmp / "r.h5";
+    write_table_h5(o.out, old);
+    std::vector<std::size_t> want;
+    {
+      std::ofstream j(journal_path(o.out));
+      j << csv_header(whole.paths, 2) << "\n";
+      for (int round = 0; round < 2; ++round)
+        for (std::size_t i = 3000; i-- > 0;)
+          if (i % 6 == 1 || i % 6 == 2 || i % 6 == 4) j << csv_line(SweepRow{i, spec.grid.values(point_of(spec, i)), job(i)}, 2) << "\n";
+    }
+    for (const auto& r : old.rows)
+      if (r.index % 4 == 0 && !(r.index % 6 == 1 || r.index % 6 == 2 || r.index % 6 == 4)) want.push_back(r.index);
+    std::vector<std::size_t> ran;
+    o.resume = true;
+    o.pool.on_done = [&](std::size_t i, const RunOutcome&) { ran.push_back(i); };
+    SummaryWriter rw(o.out, tmp / "r.csv");
+    execute(spec, o, rw);
+    std::sort(ran.begin(), ran.end());
+    EXPECT_EQ(ran, want) << shard_n;
+    // The journal: every kept row once (of every shard), in index order, then the fresh rows.
+    const std::vector<SweepRow> journal = read_csv_rows(journal_path(o.out), 2, 2);
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < 3000; ++i)
+      kept += (i % 6 == 1 || i % 6 == 2 || i % 6 == 4) || (i % 4 != 0 && o.shard_n == 3 ? (i % 3 == 1) : i % 4 != 0);
+    ASSERT_EQ(journal.size(), kept + want.size()) << shard_n;
+    for (std::size_t k = 1; k < kept; ++k) ASSERT_LT(journal[k - 1].index, journal[k].index) << k;
+    rw.finish();
+    EXPECT_TRUE(read_file(tmp / "r.csv") == read_file(tmp / "whole.csv")) << shard_n;
+    // The HDF5 files (their bytes hold the objects' modification times): every row read back,
+    // and /points' statistics bit for bit.
+    const SweepTable back = read_table_h5(tmp / "r.h5");
+    ASSERT_EQ(back.rows.size(), whole.rows.size());
+    for (std::size_t k = 0; k < back.rows.size(); ++k)
+      ASSERT_EQ(csv_line(back.rows[k], 2), csv_line(whole.rows[k], 2)) << shard_n << " " << k;
+    const io::H5Reader a(tmp / "r.h5"), b(tmp / "whole.h5");
+    EXPECT_EQ(a.has("/", "points"), shard_n == 1);
+    if (shard_n == 1)
+      for (const char* d : {"p_diverged", "diverged_time", "drift"}) {
+        const std::size_t cols = std::string(d) == "p_diverged" ? 0 : 5;
+        const auto x = a.doubles("/points", d, 1500, cols), y = b.doubles("/points", d, 1500, cols);
+        EXPECT_TRUE(x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(double)) == 0) << d;
+      }
+  }
+}
+
+
+// A journal line's numbers are read as std::stod and std::stoull read them (the parse has a
+// fast path, std::from_chars, for the usual fields): every field string here, put in a line's
+// first metric column or its index, is refused where they throw and read to the same bits
+// where they do not; 20000 random doubles in four formats among them.
+TEST(Sweep, AJournalLineReadsItsNumbersAsStodAndStoullDo) {
+  SweepRow r;
+  r.index = 7;
+  r.values = {"1.5"};
+  r.outcome.status = RunStatus::completed;
+  r.outcome.metrics = sim::Metrics(2);
+  r.outcome.metrics.max_abs_e << 1, 2;
+  const std::string line = csv_line(r, 2);
+  std::vector<std::string> fields;
+  for (std::size_t a = 0, b; a <= line.size(); a = b + 1) {
+    b = std::min(line.find(',', a), line.size());
+    fields.push_back(line.substr(a, b - a));
+  }
+  auto with = [&](std::size_t at, const std::string& v) {
+    std::vector<std::string> f = fields;
+    f[at] = v;
+    return join(f, ",");
+  };
+  std::vector<std::string> cases{"0", "-0", "0.0", "1", "-1", "1e308", "1.7976931348623157e308", "1.8e308", "1e400",
+                                 "-1e400", "1e-400", "4.9e-324", "2.2250738585072009e-308", "2.2250738585072014e-308",
+                                 "inf", "-inf", "infinity", "nan", "NaN", "-nan", " 1", "1 ", "+1", "1e", "1e+", ".5", "5.",
+                                 "-.5", "1.5x", "x", "-", "0x10", "0x1p-3", "00012", "1_000", "1e-5", "123456789012345678901234"};
+  std::uint64_t state = 12345;
+  auto next = [&] { return state = state * 6364136223846793005ULL + 1442695040888963407ULL; };
+  for (int k = 0; k < 5000; ++k) {
+    const std::uint64_t bits = next();
+    double x = 0;
+    std::memcpy(&x, &bits, sizeof x);
+    if (!std::isfinite(x)) continue;
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", x), cases.push_back(buf);
+    std::snprintf(buf, sizeof buf, "%.3e", x), cases.push_back(buf);
+    std::snprintf(buf, sizeof buf, "%a", x), cases.push_back(buf);
+    cases.push_back(format_number(x));
+  }
+  const std::size_t metric = 5;  // index, the value, status, diverged_time, reason, then max_abs_e_1
+  std::size_t read = 0;
+  // What the standard function reads from c, or false where it throws.
+  auto standard = [](auto read, const std::string& c, auto* value) {
+    try {
+      *value = read(c);
+      return true;
+    } catch (const std::exception&) {
+      return false;
+    }
+  };
+  for (const auto& c : cases) {
+    double want = 0;
+    const bool ok = standard([](const std::string& x) { return std::stod(x); }, c, &want);
+    SweepRow got;
+    ASSERT_EQ(parse_csv_row(with(metric, c), 1, 2, false, &got), ok) << "\"" << c << "\"";
+    if (!ok) continue;
+    ++read;
+    EXPECT_EQ(std::memcmp(&got.outcome.metrics.max_abs_e[0], &want, sizeof want), 0) << "\"" << c << "\"";
+  }
+  EXPECT_GT(read, 19000u);
+  for (const std::string c : {"12", "-1", " 5", "+5", "5x", "x", "18446744073709551615", "18446744073709551616", "0x10"}) {
+    unsigned long long want = 0;
+    const bool ok = standard([](const std::string& x) { return std::stoull(x); }, c, &want);
+    SweepRow got;
+    ASSERT_EQ(parse_csv_row(with(0, c), 1, 2, false, &got), ok) << "\"" << c << "\"";
+    if (ok) EXPECT_EQ(got.index, want) << "\"" << c << "\"";
+  }
 }
 
 }  // namespace

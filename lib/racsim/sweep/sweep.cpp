@@ -17,6 +17,7 @@
 #include "racsim/io/scenario_yaml.h"
 #include "racsim/sim/plants.h"
 #include "racsim/sim/simulation.h"
+#include "racsim/sweep/kept_rows.h"
 
 namespace racsim::sweep {
 
@@ -116,14 +117,16 @@ sim::Scenario scenario_of(const SweepSpec& spec, std::size_t i) {
   return io::load_scenario_text(spec.scenario_text, spec.source, options_of(spec, i));
 }
 
-std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& all, int threads) {
+std::string validate(const SweepSpec& spec, const RunList& all, int threads) {
   // An ensemble's members differ in their seed only: one member per point is loaded (without
-  // one, every run is its own point: `all` itself, not a copy).
-  std::vector<std::size_t> firsts;
-  if (spec.seeds)
-    for (std::size_t k = 0; k < all.size(); ++k)
-      if (k == 0 || point_of(spec, all[k]) != point_of(spec, all[k - 1])) firsts.push_back(all[k]);
-  const std::vector<std::size_t>& indices = spec.seeds ? firsts : all;
+  // one, every run is its own point). The runs to load come a block at a time from `all` (no
+  // list of them: memory flat in the points).
+  std::size_t cursor = 0;  // in all
+  auto next_block = [&](std::vector<std::size_t>& out, std::size_t most) {
+    out.clear();
+    for (; cursor < all.size() && out.size() < most; ++cursor)
+      if (!spec.seeds || cursor == 0 || point_of(spec, all[cursor]) != point_of(spec, all[cursor - 1])) out.push_back(all[cursor]);
+  };
   // Loading every point is most of a sweep's serial time (about 0.3 ms a point): the points are
   // loaded by `threads` threads at once, in stripes, then judged in order as one loop would.
   struct Check {
@@ -132,18 +135,26 @@ std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& all,
     int joints = -1;
     std::exception_ptr error;
   };
-  std::vector<std::optional<sim::Scenario>> loaded(std::min(indices.size(), kKeptPoints));  // kept for the runs
+  // The first kKeptPoints points' scenarios, kept for the runs, with their runs.
+  std::vector<std::pair<std::size_t, std::optional<sim::Scenario>>> loaded;
   ValidatedPoints& kept = validated_points();
   kept = ValidatedPoints{};
-  const std::size_t n = std::clamp<std::size_t>(threads < 1 ? 1 : static_cast<std::size_t>(threads), 1,
-                                                std::max<std::size_t>(indices.size(), 1));
-  std::size_t warned = 0;
+  std::size_t warned = 0, points = 0;
   std::string first;
   int joints = -1;
   // A block of points at a time (its checks held, then judged): memory flat in the points.
   constexpr std::size_t kBlock = 4096;
-  for (std::size_t b0 = 0; b0 < indices.size(); b0 += kBlock) {
-    const std::size_t b1 = std::min(indices.size(), b0 + kBlock);
+  std::vector<std::size_t> block;
+  for (std::size_t b0 = 0;; b0 += block.size()) {
+    next_block(block, kBlock);
+    if (block.empty()) break;
+    const std::size_t b1 = b0 + block.size();
+    points = b1;
+    if (b0 < kKeptPoints) {
+      loaded.resize(std::min(b1, kKeptPoints));
+      for (std::size_t k = b0; k < loaded.size(); ++k) loaded[k].first = block[k - b0];
+    }
+    const std::size_t n = std::clamp<std::size_t>(threads < 1 ? 1 : static_cast<std::size_t>(threads), 1, block.size());
     std::vector<Check> checks(b1 - b0);
     // The first position known to fail: every stripe checks all the points before it, none after.
     std::atomic<std::size_t> first_failure{b1};
@@ -155,13 +166,13 @@ std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& all,
           // itself, whose error (file, line, column, key path) is the one reported.
           sim::Scenario s;
           try {
-            s = validated_scenario_of(spec, indices[k]);
+            s = validated_scenario_of(spec, block[k - b0]);
           } catch (const InputError&) {
-            s = scenario_of(spec, indices[k]);
+            s = scenario_of(spec, block[k - b0]);
           }
           c.warning = sim::stiffness_warning(s);
           c.joints = sim::joints(s);
-          if (k < loaded.size()) loaded[k] = std::move(s);
+          if (k < loaded.size()) loaded[k].second = std::move(s);
         } catch (...) {
           c.error = std::current_exception();
           std::size_t seen = first_failure.load();
@@ -179,7 +190,7 @@ std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& all,
     for (std::size_t k = b0; k < b1; ++k) {
       const Check& c = checks[k - b0];
       if (!c.done) continue;  // only after the first failure, which stops the loop first
-      const std::size_t i = indices[k];
+      const std::size_t i = block[k - b0];
       try {
         if (c.error) std::rethrow_exception(c.error);
         if (joints >= 0 && c.joints != joints)
@@ -199,12 +210,12 @@ std::string validate(const SweepSpec& spec, const std::vector<std::size_t>& all,
   kept.text = spec.scenario_text, kept.source = spec.source, kept.grid = spec.grid.canonical(), kept.sets = spec.sets;
   kept.seeds = spec.seeds, kept.max_steps = spec.limits.max_steps, kept.max_log_bytes = spec.limits.max_log_bytes;
   kept.keep_runs_dir = spec.keep_runs_dir;
-  for (std::size_t k = 0; k < loaded.size(); ++k)
-    if (loaded[k]) kept.points.emplace_back(point_of(spec, indices[k]), std::move(*loaded[k]));
+  for (auto& [i, scenario] : loaded)
+    if (scenario) kept.points.emplace_back(point_of(spec, i), std::move(*scenario));
   std::sort(kept.points.begin(), kept.points.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
 
   if (warned == 0) return {};
-  return std::to_string(warned) + " of " + std::to_string(indices.size()) + " runs have a step too coarse for the plant (" +
+  return std::to_string(warned) + " of " + std::to_string(points) + " runs have a step too coarse for the plant (" +
          first + ")";
 }
 
@@ -353,72 +364,48 @@ SweepTable execute(const SweepSpec& spec, const ExecuteOptions& opt, RowSink& si
   auto is_mine = [&](std::size_t i) {
     return i % static_cast<std::size_t>(opt.shard_n) == static_cast<std::size_t>(opt.shard_i - 1);
   };
-  auto by_index = [](const RowColumns& c) {
-    std::vector<std::size_t> order(c.size());
-    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return c.index[a] < c.index[b]; });
-    return order;
-  };
 
   // Rows already done (resume): from the finished summary, then from the journal (a run's later
-  // row wins), as columns sorted by index.
-  RowColumns kept;
+  // row wins), read in index order from the files as they are needed, not held (KeptRows).
   const std::string journal = journal_path(opt.out);
-  if (opt.resume) {
-    if (std::ifstream(opt.out).good()) {
-      RowColumns old_rows;
-      const SweepTable old = read_table_h5(opt.out, t.total, &old_rows);
-      if (old.id != t.id)
-        throw InputError("--resume: " + opt.out + " holds another sweep (id " + old.id + ", this one " + t.id + ")");
-      if (old.total != t.total || old.joints != t.joints || old.contact != t.contact || old.paths != t.paths || old.seeds != t.seeds ||
-          old.margin != t.margin)
-        throw InputError("--resume: " + opt.out + ": its total_runs, joints, paths or seeds are not this sweep's "
-                         "(a file of this sweep's id that was not written by it)");
-      append_rows(kept, std::move(old_rows));
-    }
-    for_each_csv_row(journal, t.paths.size(), t.shape(), t.margin, [&](SweepRow&& r) { append_row(kept, r, t.shape()); });
-    std::vector<std::size_t> last;
-    for (const std::size_t k : by_index(kept)) {
-      if (kept.index[k] >= t.total || (kept.status[k] != RunStatus::completed && kept.status[k] != RunStatus::diverged))
-        continue;
-      if (!last.empty() && kept.index[last.back()] == kept.index[k]) last.back() = k;
-      else last.push_back(k);
-    }
-    select_rows(kept, last);
+  std::optional<KeptRows> kept;
+  if (opt.resume) kept.emplace(t, opt.out, journal);
+  RunList todo = mine;  // with rows kept: the runs of mine without one (a list)
+  if (kept && kept->size()) {
+    std::vector<std::size_t> not_kept;
+    for (std::size_t k = 0; k < mine.size(); ++k)
+      if (!kept->kept(mine[k])) not_kept.push_back(mine[k]);
+    todo = RunList(std::move(not_kept));
   }
-  std::vector<std::size_t> not_kept;  // with rows kept: the runs of mine without one
-  std::size_t next_kept = 0;
-  if (kept.size())
-    for (const auto i : mine) {
-      while (next_kept < kept.size() && kept.index[next_kept] < i) ++next_kept;
-      if (next_kept == kept.size() || kept.index[next_kept] != i) not_kept.push_back(i);
-    }
-  const std::vector<std::size_t>& todo = kept.size() ? not_kept : mine;
   // The runs to do, checked before the first of them; a resume's finished runs were checked by
   // the sweep that ran them (of the same sweep id: text, sets, grid and seed).
   if (const std::string w = validate(spec, todo, opt.pool.jobs); !w.empty() && opt.on_warning) opt.on_warning(w);
 
-  // The journal: the rows kept, then every finished row appended as it comes.
+  // The journal: the rows kept (one pass, called in order), then every finished row appended as it comes.
+  std::optional<KeptRows::Pass> rewrite;
+  if (kept) rewrite.emplace(kept->pass());
   JournalAppender appender(
-      journal, csv_header(t.paths, t.shape(), t.margin) + "\n", kept.size(),
-      [&](std::size_t k) { return csv_line(row_of(kept, k, t.shape()), t.shape(), t.margin); }, opt.on_warning);
-  // This shard's rows, in index order: the kept ones of its runs, and the fresh ones as soon as
-  // every run before them is done (held until then: a window of the runs finished while the
-  // oldest ran, not the sweep).
-  {
-    std::vector<std::size_t> own;
-    for (std::size_t k = 0; k < kept.size(); ++k)
-      if (is_mine(kept.index[k])) own.push_back(k);
-    select_rows(kept, own);
-  }
+      journal, csv_header(t.paths, t.shape(), t.margin) + "\n", kept ? kept->size() : 0,
+      [&](std::size_t) { return csv_line(rewrite->take(), t.shape(), t.margin); }, opt.on_warning);
+  rewrite.reset();
+  // This shard's rows, in index order: the kept ones of its runs (a second pass), and the fresh
+  // ones as soon as every run before them is done (held until then: a window of the runs
+  // finished while the oldest ran, not the sweep).
+  std::optional<KeptRows::Pass> own;
+  if (kept) own.emplace(kept->pass());
+  auto next_own = [&] {  // the kept rows of other shards' runs passed over
+    while (own && own->index() != SIZE_MAX && !is_mine(own->index())) own->take();
+  };
+  next_own();
   sink.begin(t, mine.size(), numeric_values(spec, mine));
-  std::size_t next = 0, kept_at = 0;  // in mine, in kept
+  std::size_t next = 0;  // in mine
   std::map<std::size_t, SweepRow> waiting;
   auto drain = [&] {
     while (next < mine.size()) {
       const std::size_t i = mine[next];
-      if (kept_at < kept.size() && kept.index[kept_at] == i) {
-        sink.add(row_of(kept, kept_at++, t.shape()));
+      if (own && own->index() == i) {
+        sink.add(own->take());
+        next_own();
       } else {
         const auto it = waiting.find(i);
         if (it == waiting.end()) return;
