@@ -349,6 +349,16 @@ TEST(SerialArms, QuarterTurnKernelsAgreeWithThePlaneRotation) {
       const SerialArm::State da = a.derivatives(0, x, u), db = b.derivatives(0, x, u);
       ASSERT_LT(rel(JVec(da.tail(6)), JVec(db.tail(6))), 1e-11) << convention << ": " << da.transpose() << " vs "
                                                                << db.transpose();
+      // The body frames' kernels (a standard DH link's two plane rotations): the inverse dynamics,
+      // the Slotine–Li form, M and the regressor.
+      const JVec q = x.head(6), qd = x.tail(6), v = random_vec(rng, 6, 2), acc = random_vec(rng, 6, 10);
+      ASSERT_LT(rel(a.inverse_dynamics(q, qd, acc), b.inverse_dynamics(q, qd, acc)), 1e-11) << convention;
+      ASSERT_LT(rel(a.slotine_li(q, qd, v, acc), b.slotine_li(q, qd, v, acc)), 1e-11) << convention;
+      ASSERT_LT(rel(a.mass_matrix(q), b.mass_matrix(q)), 1e-11) << convention;
+      RegressorMat Ya, Yb;
+      a.regressor(q, qd, v, acc, qd, Ya);
+      b.regressor(q, qd, v, acc, qd, Yb);
+      ASSERT_LT((Ya - Yb).cwiseAbs().maxCoeff() / (1 + Yb.cwiseAbs().maxCoeff()), 1e-11) << convention;
     }
   }
 }

@@ -366,32 +366,27 @@ template <bool transposed>
   turn_x<transposed>(f.turn[i], f.cb[i], f.sb[i], y1, y2, o1, o2);
 }
 
-// a × b with b's components outside the mask zero (the products with them left out), and the
-// mask's other order, b × a.
+// x·y − u·v with each product present only where its factor (y, v) of the masked vector may be
+// other than zero (first, second).
+[[gnu::always_inline]] inline double masked_difference(bool first, double x, double y, bool second, double u, double v) {
+  if (first && second) return x * y - u * v;
+  if (first) return x * y;
+  if (second) return -(u * v);
+  return 0.0;
+}
+// a × b with b's components outside the mask K zero (the products with them left out).
 template <OffsetMask K>
 [[gnu::always_inline]] inline Vector3d cross_masked(const Vector3d& a, const Vector3d& b) {
   constexpr bool b0 = K & 1, b1 = K & 2, b2 = K & 4;
-  // x·y − u·v with each product present only where its factor of b is not zero.
-  auto diff = [](bool first, double x, double y, bool second, double u, double v) {
-    if (first && second) return x * y - u * v;
-    if (first) return x * y;
-    if (second) return -(u * v);
-    return 0.0;
-  };
-  return Vector3d(diff(b2, a(1), b(2), b1, a(2), b(1)), diff(b0, a(2), b(0), b2, a(0), b(2)),
-                  diff(b1, a(0), b(1), b0, a(1), b(0)));
+  return Vector3d(masked_difference(b2, a(1), b(2), b1, a(2), b(1)), masked_difference(b0, a(2), b(0), b2, a(0), b(2)),
+                  masked_difference(b1, a(0), b(1), b0, a(1), b(0)));
 }
+// b × a, the same mask on b.
 template <OffsetMask K>
-[[gnu::always_inline]] inline Vector3d masked_cross(const Vector3d& b, const Vector3d& a) {  // b × a
+[[gnu::always_inline]] inline Vector3d masked_cross(const Vector3d& b, const Vector3d& a) {
   constexpr bool b0 = K & 1, b1 = K & 2, b2 = K & 4;
-  auto diff = [](bool first, double x, double y, bool second, double u, double v) {
-    if (first && second) return x * y - u * v;
-    if (first) return x * y;
-    if (second) return -(u * v);
-    return 0.0;
-  };
-  return Vector3d(diff(b1, b(1), a(2), b2, b(2), a(1)), diff(b2, b(2), a(0), b0, b(0), a(2)),
-                  diff(b0, b(0), a(1), b1, b(1), a(0)));
+  return Vector3d(masked_difference(b1, b(1), a(2), b2, b(2), a(1)), masked_difference(b2, b(2), a(0), b0, b(0), a(2)),
+                  masked_difference(b0, b(0), a(1), b1, b(1), a(0)));
 }
 // A joint frame after a standard DH link (rx) has its offset in the x-z plane (a, 0, d).
 template <class F>
