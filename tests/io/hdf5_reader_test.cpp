@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
+#include <type_traits>
 
 #include "racsim/core/error.h"
 #include "racsim/io/hdf5_reader.h"
@@ -39,6 +41,9 @@ class H5ReaderTest : public ::testing::Test {
     h5_put_strings(g, "s", {"p", "q", "r"}, {});
     const std::int64_t signed_v[3] = {0, -1, 2};
     h5_put(g, "signed", H5T_STD_I64LE, H5T_NATIVE_INT64, signed_v, 3, 0, {});
+    h5_put_doubles(g, "y", {0.5, 1.5, 2.5, 3.5, 4.5}, 0, {});
+    const std::uint64_t u[5] = {10, 11, 12, 13, 14};
+    h5_put(g, "u", H5T_STD_U64LE, H5T_NATIVE_UINT64, u, 5, 0, {});
     H5Gclose(g);
     H5Fclose(f);
   }
@@ -69,6 +74,39 @@ TEST_F(H5ReaderTest, ReadsWhatIsThereAsItIs) {
   EXPECT_EQ(h.doubles("/runs", "x", 3, 2), (std::vector<double>{1, 2, 3, 4, 5, 6}));
   EXPECT_EQ(h.strings("/runs", "s", 3), (std::vector<std::string>{"p", "q", "r"}));
   EXPECT_EQ(h.dataset_class("/runs", "s"), H5T_STRING);
+}
+
+// The rows [first, first + count) of a dataset (a hyperslab; a summary read a block at a time)
+// are those of the whole read, for every start and length, of rank 1 and 2, doubles, integers
+// (unsigned, and signed with a negative row outside or inside the range) and strings; a range
+// beyond the dataset's rows is a logic_error (the caller's bug), its shape still checked first.
+TEST_F(H5ReaderTest, ReadsAnyRangeOfRowsAsTheSameRowsOfTheWhole) {
+  const H5Reader h(path.string());
+  const auto x = h.doubles("/runs", "x", 3, 2), y = h.doubles("/runs", "y", 5);
+  const auto u = h.u64s("/runs", "u", 5);
+  const auto s = h.strings("/runs", "s", 3);
+  ASSERT_EQ(y.size(), 5u);
+  ASSERT_EQ(u, (std::vector<std::uint64_t>{10, 11, 12, 13, 14}));
+  auto part = [](const auto& v, std::size_t first, std::size_t count, std::size_t width = 1) {
+    return std::decay_t<decltype(v)>(v.begin() + static_cast<std::ptrdiff_t>(first * width),
+                                     v.begin() + static_cast<std::ptrdiff_t>((first + count) * width));
+  };
+  for (std::size_t first = 0; first <= 5; ++first)
+    for (std::size_t count = 0; first + count <= 5; ++count) {
+      EXPECT_EQ(h.doubles("/runs", "y", 5, 0, first, count), part(y, first, count)) << first << " " << count;
+      EXPECT_EQ(h.u64s("/runs", "u", 5, first, count), part(u, first, count)) << first << " " << count;
+      if (first + count > 3) continue;
+      EXPECT_EQ(h.doubles("/runs", "x", 3, 2, first, count), part(x, first, count, 2)) << first << " " << count;
+      EXPECT_EQ(h.strings("/runs", "s", 3, first, count), part(s, first, count)) << first << " " << count;
+    }
+  EXPECT_EQ(h.u64s("/runs", "signed", 3, 2, 1), (std::vector<std::uint64_t>{2}));
+  EXPECT_NE(error([&] { h.u64s("/runs", "signed", 3, 1, 2); }).find("found -1 at row 1"), std::string::npos);
+  EXPECT_THROW(h.doubles("/runs", "x", 3, 2, 2, 2), std::logic_error);
+  EXPECT_THROW(h.doubles("/runs", "y", 5, 0, 6, 0), std::logic_error);
+  EXPECT_THROW(h.u64s("/runs", "u", 5, 4, 2), std::logic_error);
+  EXPECT_THROW(h.strings("/runs", "s", 3, 0, 4), std::logic_error);
+  EXPECT_THROW(h.strings("/runs", "s", 3, SIZE_MAX, 2), std::logic_error);
+  EXPECT_EQ(error([&] { h.doubles("/runs", "x", 4, 2, 0, 9); }).find(path.string() + ": /runs/x: expected numbers of shape (4, 2)"), 0u);
 }
 
 TEST_F(H5ReaderTest, RefusesAnArrayWhereAScalarIsMeant) {

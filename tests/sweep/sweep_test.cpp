@@ -1,11 +1,13 @@
 // Sweeps: grid expansion, a 3x3 grid of real runs, isolation of crashing and
 // hanging runs with resume, sharding and merging, bisection against a fine grid.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -51,6 +53,15 @@ struct TempDir {
   ~TempDir() { fs::remove_all(p); }
   std::string operator/(const std::string& f) const { return (p / f).string(); }
 };
+
+// Whether the rows of the summary `path` are in index order (as racsim writes them).
+bool in_index_order(const std::string& path) {
+  SummaryReader r(path);
+  RowColumns c;
+  while (r.next(&c, 1000)) {
+  }
+  return r.in_order();
+}
 
 // A stand-in for run i of `spec`, a function of its index, so that a large sweep stays cheap:
 // diverged when i % 13 == 0, else failed when failed_every > 0 and i % failed_every == failed_at.
@@ -627,8 +638,10 @@ TEST(Bound, CriteriaBeyondCompletionMakeARunUnbounded) {
 // whole: the old summary's rows, then the journal's in file order, sorted by index (stably), the
 // completed and diverged ones of runs below the total, a run's last row winning. The journal is
 // out of order, repeats runs (a later line with other results, a later failed line that must not
-// win), has a torn line and a run beyond the total; its pieces of 7 lines are merged back from
-// the spill (53 pieces), and two passes give the same rows.
+// win, run 102's line with other results than the summary's: the journal's wins), has a torn line
+// and a run beyond the total; its pieces of 7 lines are merged back from the spill (53 pieces),
+// the summary read in blocks of 7 rows (15 blocks), and two passes give the same rows. The same
+// summary written in reverse order (held whole and sorted) gives the same rows.
 TEST(Sweep, KeptRowsAreTheLastKeptRowOfEachRunInIndexOrder) {
   TempDir tmp;
   const SweepSpec spec = dual_timing({parse_axis("controller.adaptation.P=lin(1,6,20)", false),
@@ -645,8 +658,10 @@ TEST(Sweep, KeptRowsAreTheLastKeptRowOfEachRunInIndexOrder) {
     if (r.index % 3 == 0 && r.index < 300) summary.rows.push_back(r);
   write_table_h5(o.out, summary);
   std::vector<std::string> lines;  // the journal: runs 100..599 but every fifth, shuffled
+  SweepRow both = full.rows[102];  // in the summary and, with other results, in the journal
+  both.outcome.metrics.max_abs_e[0] = 43;
   for (const auto& r : full.rows)
-    if (r.index >= 100 && r.index % 5 != 0) lines.push_back(csv_line(r, 2));
+    if (r.index >= 100 && r.index % 5 != 0) lines.push_back(csv_line(r.index == 102 ? both : r, 2));
   for (std::size_t k = lines.size(); k > 1; --k) std::swap(lines[k - 1], lines[(k * 7919) % k]);
   SweepRow again = full.rows[151];  // run 151 twice more, later, with other results: the last wins
   again.outcome.metrics.max_abs_e[0] = 41;
@@ -679,22 +694,92 @@ TEST(Sweep, KeptRowsAreTheLastKeptRowOfEachRunInIndexOrder) {
     want.push_back(csv_line(all[k], 2));
   }
   ASSERT_GT(want.size(), 400u);
-  const KeptRows rows(full, o.out, journal_path(o.out), 7);
-  EXPECT_EQ(rows.size(), want.size());
-  for (std::size_t i = 0; i < 601; ++i) EXPECT_EQ(rows.kept(i), i < 600 && kept[i]) << i;
-  for (int pass = 0; pass < 2; ++pass) {
-    KeptRows::Pass p = rows.pass();
-    std::vector<std::string> got;
-    while (p.index() != SIZE_MAX) {
-      const std::size_t i = p.index();
-      const SweepRow r = p.take();
-      EXPECT_EQ(r.index, i);
-      got.push_back(csv_line(r, 2));
+  for (const bool reversed : {false, true}) {
+    if (reversed) {
+      SweepTable back = summary;
+      std::reverse(back.rows.begin(), back.rows.end());
+      write_table_h5(o.out, back);
+      ASSERT_FALSE(in_index_order(o.out));
     }
-    EXPECT_EQ(got, want) << "pass " << pass;
+    const KeptRows rows(full, o.out, journal_path(o.out), 7, 7);
+    EXPECT_EQ(rows.size(), want.size());
+    for (std::size_t i = 0; i < 601; ++i) EXPECT_EQ(rows.kept(i), i < 600 && kept[i]) << i;
+    for (int pass = 0; pass < 2; ++pass) {
+      KeptRows::Pass p = rows.pass();
+      std::vector<std::string> got;
+      while (p.index() != SIZE_MAX) {
+        const std::size_t i = p.index();
+        const SweepRow r = p.take();
+        EXPECT_EQ(r.index, i);
+        got.push_back(csv_line(r, 2));
+      }
+      EXPECT_EQ(got, want) << "pass " << pass << (reversed ? " (reversed summary)" : "");
+    }
   }
   EXPECT_NE(std::find(want.begin(), want.end(), csv_line(again, 2)), want.end());
   EXPECT_NE(std::find(want.begin(), want.end(), csv_line(full.rows[152], 2)), want.end());
+  EXPECT_NE(std::find(want.begin(), want.end(), csv_line(both, 2)), want.end());
+  // A summary of another sweep is refused before its rows are read (here, a run twice).
+  SweepTable other = summary;
+  other.id = "another";
+  other.rows.resize(2);
+  other.rows[1] = other.rows[0];
+  write_table_h5(tmp / "other.h5", other);
+  try {
+    KeptRows k(full, tmp / "other.h5", journal_path(o.out), 7, 7);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(tmp / "other.h5" + " holds another sweep (id another, this one " + full.id + ")"),
+              std::string::npos) << e.what();
+  }
+}
+
+// When the sorted journal cannot be written (here, a file size limit: EFBIG, as a full disk's
+// ENOSPC), the KeptRows constructor throws and its temporary file is closed with it (no
+// descriptor of a deleted ".sort." file left open).
+TEST(Sweep, KeptRowsLeavesNoTemporaryOpenWhenTheSpillCannotBeWritten) {
+  TempDir tmp;
+  const SweepSpec spec = dual_timing({parse_axis("controller.adaptation.P=lin(1,6,40)", false)});
+  ExecuteOptions o;
+  o.out = tmp / "k.h5";
+  o.job = [&](std::size_t i) { return stand_in_run(spec, i); };
+  const SweepTable full = execute(spec, o);
+  {
+    std::ofstream j(journal_path(o.out));
+    j << csv_header(full.paths, 2) << "\n";
+    for (const auto& r : full.rows) j << csv_line(r, 2) << "\n";
+  }
+  auto open_spills = [&] {
+    std::size_t n = 0;
+    for (const auto& e : fs::directory_iterator("/proc/self/fd")) {
+      std::error_code ec;
+      const std::string target = fs::read_symlink(e.path(), ec).string();
+      if (!ec && target.find(journal_path(o.out) + ".sort.") == 0) ++n;
+    }
+    return n;
+  };
+  {
+    const KeptRows k(full, tmp / "none.h5", journal_path(o.out), 7);  // it works, its spill open while it lives
+    EXPECT_EQ(k.size(), full.rows.size());
+    EXPECT_EQ(open_spills(), 1u);
+  }
+  EXPECT_EQ(open_spills(), 0u);
+  struct rlimit old {};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
+  void (*const handler)(int) = std::signal(SIGXFSZ, SIG_IGN);
+  struct rlimit small = old;
+  small.rlim_cur = 256;  // less than one piece of 7 lines
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+  bool threw = false;
+  try {
+    KeptRows k(full, tmp / "none.h5", journal_path(o.out), 7);
+  } catch (const std::exception&) {
+    threw = true;
+  }
+  ::setrlimit(RLIMIT_FSIZE, &old);
+  std::signal(SIGXFSZ, handler);
+  EXPECT_TRUE(threw);
+  EXPECT_EQ(open_spills(), 0u);
 }
 
 // A resume whose journal is out of order and interleaves with the runs still to do (and an old
@@ -769,6 +854,57 @@ TEST(Sweep, ResumeFromAnOutOfOrderJournalWritesTheUninterruptedFiles) {
 }
 
 
+// The files a resume writes when a run is in both the old summary and the journal with other
+// results (run 50: the journal's row wins), and when the old summary is not in index order (not
+// a file racsim writes: held whole and sorted): those of the uninterrupted sweep, the same
+// journal either way, and only the runs without a kept row ran.
+TEST(Sweep, AResumeKeepsTheJournalsRowOverTheSummarysAndTakesASummaryInAnyOrder) {
+  TempDir tmp;
+  const SweepSpec spec = dual_timing({parse_axis("controller.adaptation.P=lin(1,6,10)", false),
+                                      parse_axis("controller.lambda=lin(10,30,12)", false)});
+  ExecuteOptions o;
+  o.pool.jobs = 1;  // the fresh rows appended to the journal in index order
+  o.job = [&](std::size_t i) { return stand_in_run(spec, i); };
+  o.out = tmp / "whole.h5";
+  SummaryWriter w(o.out, tmp / "whole.csv");
+  execute(spec, o, w);
+  w.finish();
+  const SweepTable whole = read_table_h5(o.out);
+  ASSERT_EQ(whole.rows.size(), 120u);
+  std::string first_journal;
+  for (const bool reversed : {false, true}) {
+    SweepTable old = whole;  // runs 0..79, run 50 with other results
+    old.rows.resize(80);
+    old.rows[50].outcome.metrics.max_abs_e[0] = 99;
+    if (reversed) std::reverse(old.rows.begin(), old.rows.end());
+    o.out = tmp / "r.h5";
+    write_table_h5(o.out, old);
+    ASSERT_EQ(in_index_order(o.out), !reversed);
+    {
+      std::ofstream j(journal_path(o.out));  // runs 99 down to 40
+      j << csv_header(whole.paths, 2) << "\n";
+      for (std::size_t i = 100; i-- > 40;) j << csv_line(whole.rows[i], 2) << "\n";
+    }
+    std::vector<std::size_t> ran;
+    o.resume = true;
+    o.pool.on_done = [&](std::size_t i, const RunOutcome&) { ran.push_back(i); };
+    SummaryWriter rw(o.out, tmp / "r.csv");
+    execute(spec, o, rw);
+    rw.finish();
+    ASSERT_EQ(ran.size(), 20u) << reversed;
+    EXPECT_EQ(ran.front(), 100u) << reversed;
+    EXPECT_TRUE(read_file(tmp / "r.csv") == read_file(tmp / "whole.csv")) << reversed;
+    const SweepTable back = read_table_h5(o.out);
+    ASSERT_EQ(back.rows.size(), whole.rows.size());
+    for (std::size_t k = 0; k < back.rows.size(); ++k)
+      ASSERT_EQ(csv_line(back.rows[k], 2), csv_line(whole.rows[k], 2)) << reversed << " " << k;
+    const std::string journal = read_file(journal_path(o.out));
+    if (!reversed) first_journal = journal;
+    else EXPECT_TRUE(journal == first_journal);
+    fs::remove(journal_path(o.out));
+  }
+}
+
 // A journal line's numbers are read as std::stod and std::stoull read them (the parse has a
 // fast path, std::from_chars, for the usual fields): every field string here, put in a line's
 // first metric column or its index, is refused where they throw and read to the same bits
@@ -793,6 +929,7 @@ TEST(Sweep, AJournalLineReadsItsNumbersAsStodAndStoullDo) {
   };
   std::vector<std::string> cases{"0", "-0", "0.0", "1", "-1", "1e308", "1.7976931348623157e308", "1.8e308", "1e400",
                                  "-1e400", "1e-400", "4.9e-324", "2.2250738585072009e-308", "2.2250738585072014e-308",
+                                 "2.2250738585072012e-308", "-2.2250738585072012e-308",
                                  "inf", "-inf", "infinity", "nan", "NaN", "-nan", " 1", "1 ", "+1", "1e", "1e+", ".5", "5.",
                                  "-.5", "1.5x", "x", "-", "0x10", "0x1p-3", "00012", "1_000", "1e-5", "123456789012345678901234"};
   std::uint64_t state = 12345;

@@ -20,8 +20,6 @@ namespace racsim::sweep {
 namespace {
 
 constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
-/// Rows of the summary read at a time (the summary writer's block).
-constexpr std::size_t kSummaryReadBlock = 4096;
 /// Bytes a reader of one sorted piece reads at a time.
 constexpr std::size_t kPieceBuffer = 1 << 14;
 
@@ -84,16 +82,14 @@ struct PieceReader {
 
 using kept_rows_detail::PieceReader;
 
-KeptRows::KeptRows(const SweepTable& t, const std::string& summary, const std::string& journal, std::size_t piece_lines)
-    : head_(t), bits_(t.total, false) {
+KeptRows::KeptRows(const SweepTable& t, const std::string& summary, const std::string& journal, std::size_t piece_lines,
+                   std::size_t summary_block)
+    : head_(t), block_(std::max<std::size_t>(summary_block, 1)), bits_(t.total, false) {
   head_.rows.clear();
-  // The old summary: every row checked (SummaryReader), then its head against this sweep's.
+  // The old summary: its head against this sweep's (before any row is read), then every row
+  // checked (SummaryReader).
   if (std::ifstream(summary).good()) {
     SummaryReader r(summary, t.total);
-    RowColumns block;
-    while (r.next(&block, kSummaryReadBlock))
-      for (std::size_t k = 0; k < block.size(); ++k)
-        if (block.index[k] < t.total && keeps(block.status[k])) bits_[block.index[k]] = true;
     const SweepTable& old = r.head();
     if (old.id != t.id)
       throw InputError("--resume: " + summary + " holds another sweep (id " + old.id + ", this one " + t.id + ")");
@@ -101,6 +97,10 @@ KeptRows::KeptRows(const SweepTable& t, const std::string& summary, const std::s
         old.seeds != t.seeds || old.margin != t.margin)
       throw InputError("--resume: " + summary + ": its total_runs, joints, paths or seeds are not this sweep's "
                        "(a file of this sweep's id that was not written by it)");
+    RowColumns block;
+    while (r.next(&block, block_))
+      for (std::size_t k = 0; k < block.size(); ++k)
+        if (block.index[k] < t.total && keeps(block.status[k])) bits_[block.index[k]] = true;
     summary_ = summary;
     if (!r.in_order()) {  // not a file racsim wrote: held whole, sorted, as before
       summary_in_memory_ = true;
@@ -116,9 +116,9 @@ KeptRows::KeptRows(const SweepTable& t, const std::string& summary, const std::s
   std::string spill_path = journal + ".sort.XXXXXX";
   auto flush = [&] {
     if (piece.empty()) return;
-    if (spill_ < 0) {
-      spill_ = ::mkostemp(&spill_path[0], O_CLOEXEC);
-      if (spill_ < 0) io::throw_output_error("cannot create a temporary file beside " + journal, errno);
+    if (spill_.fd < 0) {
+      spill_.fd = ::mkostemp(&spill_path[0], O_CLOEXEC);
+      if (spill_.fd < 0) io::throw_output_error("cannot create a temporary file beside " + journal, errno);
       ::unlink(spill_path.c_str());  // gone with its descriptor, whatever ends the process
     }
     std::stable_sort(piece.begin(), piece.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -131,9 +131,9 @@ KeptRows::KeptRows(const SweepTable& t, const std::string& summary, const std::s
       text += ' ';
       text += piece[k].second;
       text += '\n';
-      if (text.size() >= (1u << 20)) write_all(spill_, text, "the sorted journal"), bytes += text.size(), text.clear();
+      if (text.size() >= (1u << 20)) write_all(spill_.fd, text, "the sorted journal"), bytes += text.size(), text.clear();
     }
-    write_all(spill_, text, "the sorted journal");
+    write_all(spill_.fd, text, "the sorted journal");
     bytes += text.size();
     pieces_.emplace_back(start, start + bytes);
     piece.clear();
@@ -150,8 +150,10 @@ KeptRows::KeptRows(const SweepTable& t, const std::string& summary, const std::s
   count_ = static_cast<std::size_t>(std::count(bits_.begin(), bits_.end(), true));
 }
 
-KeptRows::~KeptRows() {
-  if (spill_ >= 0) ::close(spill_);
+KeptRows::~KeptRows() = default;
+
+KeptRows::Fd::~Fd() {
+  if (fd >= 0) ::close(fd);
 }
 
 struct KeptRows::Pass::Impl {
@@ -178,7 +180,7 @@ struct KeptRows::Pass::Impl {
           s_index = rows->index[at];
           return;
         }
-      if (!reader || !reader->next(&block, kSummaryReadBlock)) return;
+      if (!reader || !reader->next(&block, k->block_)) return;
       at = 0;
     }
   }
@@ -219,7 +221,7 @@ KeptRows::Pass KeptRows::pass() const {
   p->pieces.resize(pieces_.size());
   for (std::size_t k = 0; k < pieces_.size(); ++k) {
     PieceReader& r = p->pieces[k];
-    r.fd = spill_, r.pos = pieces_[k].first, r.end = pieces_[k].second;
+    r.fd = spill_.fd, r.pos = pieces_[k].first, r.end = pieces_[k].second;
     if (r.next()) p->heap.emplace(r.index, k);
   }
   p->next_journal();

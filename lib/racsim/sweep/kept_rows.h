@@ -18,14 +18,17 @@ class KeptRows {
  public:
   /// Journal lines a piece holds before it is sorted and written out.
   static constexpr std::size_t kPieceLines = 16384;
+  /// Rows of the old summary read at a time (the summary writer's block).
+  static constexpr std::size_t kSummaryBlock = 4096;
 
   /// Reads both sources once: `summary` (none when the file does not exist) and the journal
   /// `journal` (its lines that do not parse are skipped: an interrupted write). `sweep` is the
   /// sweep being resumed (its head): a summary of another sweep is an InputError. The rows kept
   /// are the completed and diverged ones of runs below its total; a journal row wins over the
-  /// summary's, a later journal line over an earlier one (each run once).
+  /// summary's, a later journal line over an earlier one (each run once). The summary is read
+  /// `summary_block` rows at a time.
   KeptRows(const SweepTable& sweep, const std::string& summary, const std::string& journal,
-           std::size_t piece_lines = kPieceLines);
+           std::size_t piece_lines = kPieceLines, std::size_t summary_block = kSummaryBlock);
   ~KeptRows();
   KeptRows(const KeptRows&) = delete;
   KeptRows& operator=(const KeptRows&) = delete;
@@ -55,11 +58,20 @@ class KeptRows {
   Pass pass() const;
 
  private:
+  /// A file descriptor, closed with its holder (also when the constructor throws).
+  struct Fd {
+    int fd = -1;
+    Fd() = default;
+    Fd(const Fd&) = delete;
+    Fd& operator=(const Fd&) = delete;
+    ~Fd();
+  };
   SweepTable head_;
+  std::size_t block_;
   std::string summary_;
   bool summary_in_memory_ = false;   // a summary not in index order: held sorted (racsim writes none)
   RowColumns summary_rows_;
-  int spill_ = -1;                   // the journal's sorted pieces, one after another
+  Fd spill_;                         // the journal's sorted pieces, one after another
   std::vector<std::pair<std::uint64_t, std::uint64_t>> pieces_;  // byte ranges in the spill
   std::vector<bool> bits_;           // per run: kept
   std::size_t count_ = 0;

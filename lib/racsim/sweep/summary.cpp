@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cfloat>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -106,47 +107,44 @@ void csv_split(const std::string& line, std::vector<std::string>& out) {
   out.resize(n);
 }
 
-/// The number std::stod reads from s (false where it throws). A field that std::from_chars reads
-/// whole to a normal double (or "0") is that double: both round to nearest; anything else
-/// (spaces, a '+', hex, inf, nan, a subnormal or out-of-range value, text after the number) is
-/// left to strtod as std::stod leaves it.
-bool stod_value(const std::string& s, double* x) {
-  const char* const b = s.data();
-  const char* const e = b + s.size();
-  double v = 0;
-  const auto r = std::from_chars(b, e, v);
-  if (r.ec == std::errc() && r.ptr == e && (std::fpclassify(v) == FP_NORMAL || (v == 0 && s == "0"))) {
+/// What std::stod (std::stoull) reads from s, false where it throws: `fast_ok(v)` says where
+/// std::from_chars's v, read from the whole field, is that number; anything else is left to the
+/// C function `strto` (strtod, strtoull) as std::sto* leaves it (no number, or ERANGE: false),
+/// errno kept as it was.
+template <class T, class FastOk, class Strto>
+bool std_number(const std::string& s, T* x, FastOk fast_ok, Strto strto) {
+  const char* const e = s.data() + s.size();
+  T v{};
+  const auto r = std::from_chars(s.data(), e, v);
+  if (r.ec == std::errc() && r.ptr == e && fast_ok(v)) {
     *x = v;
     return true;
   }
   const int saved = errno;
   errno = 0;
   char* end = nullptr;
-  v = std::strtod(s.c_str(), &end);
+  v = strto(s.c_str(), &end);
   const bool ok = end != s.c_str() && errno != ERANGE;
   if (errno == 0) errno = saved;
   if (ok) *x = v;
   return ok;
 }
 
-/// The same for std::stoull (unsigned long long, base 10).
+/// The number std::stod reads from s. Both round to nearest, so a field from_chars reads to a
+/// normal double above DBL_MIN in magnitude (or "0") is that double; at DBL_MIN and below
+/// glibc's strtod may set ERANGE where from_chars does not ("2.2250738585072012e-308" rounds up
+/// to DBL_MIN), and spaces, a '+', hex, inf, nan, subnormal or out-of-range values and text
+/// after the number are strtod's too.
+bool stod_value(const std::string& s, double* x) {
+  return std_number(
+      s, x, [&](double v) { return (std::isnormal(v) && std::abs(v) > DBL_MIN) || (v == 0 && s == "0"); },
+      [](const char* c, char** end) { return std::strtod(c, end); });
+}
+
+/// The same for std::stoull (unsigned long long, base 10): from_chars's whole-field reads are its.
 bool stoull_value(const std::string& s, unsigned long long* x) {
-  const char* const b = s.data();
-  const char* const e = b + s.size();
-  unsigned long long v = 0;
-  const auto r = std::from_chars(b, e, v);
-  if (r.ec == std::errc() && r.ptr == e) {
-    *x = v;
-    return true;
-  }
-  const int saved = errno;
-  errno = 0;
-  char* end = nullptr;
-  v = std::strtoull(s.c_str(), &end, 10);
-  const bool ok = end != s.c_str() && errno != ERANGE;
-  if (errno == 0) errno = saved;
-  if (ok) *x = v;
-  return ok;
+  return std_number(
+      s, x, [](unsigned long long) { return true; }, [](const char* c, char** end) { return std::strtoull(c, end, 10); });
 }
 
 std::string num(double x) { return std::isnan(x) ? "" : format_number(x); }
