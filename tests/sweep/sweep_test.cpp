@@ -971,7 +971,9 @@ TEST(Sweep, AJournalLineReadsItsNumbersAsStodAndStoullDo) {
     const bool ok = standard([](const std::string& x) { return std::stoull(x); }, c, &want);
     SweepRow got;
     ASSERT_EQ(parse_csv_row(with(0, c), 1, 2, false, &got), ok) << "\"" << c << "\"";
-    if (ok) EXPECT_EQ(got.index, want) << "\"" << c << "\"";
+    if (ok) {
+      EXPECT_EQ(got.index, want) << "\"" << c << "\"";
+    }
   }
 }
 
