@@ -187,7 +187,6 @@ DriveTerms SerialDescription::drive_terms() const {
 
 namespace {
 
-// The pose of every body frame in its parent's at one configuration.
 // A plane rotation Rx(β) (cos β, sin β) by its kind: a quarter or half turn (cos β and sin β
 // exactly 0 and ±1, as the description makes them: model/serial_description.h) is a permutation of
 // two components with a sign. The products with an exact 0 or ±1 are left out: the same bits for
@@ -219,6 +218,7 @@ template <bool transposed>
   else o1 = cb * y1 - sb * y2, o2 = sb * y1 + cb * y2;
 }
 
+// The pose of every body frame in its parent's at one configuration.
 struct BodyFrames {
   Matrix3d R[kMaxJoints];
   Vector3d p[kMaxJoints];
@@ -302,7 +302,7 @@ template <class F>
 [[gnu::always_inline]] inline decltype(auto) with_offset(const BodyFrames&, int, F&& f) { return f(Offsets<7>{}); }
 
 // The composite-rigid-body algorithm's step from link i to its parent, in either frames' form
-// (BodyFrames, JointFramesData: rot, similar, p and offset_mask of the pose of i in its parent):
+// (BodyFrames, JointFramesData: rot, similar, p and with_offset of the pose of i in its parent):
 // the subtree's mass mc, first moment hc and inertia Icmp carried to the parent's frame and added
 // to its own, I' = R I R^T − m [p]×² − [p]×[Rh]× − [Rh]×[p]× with [a]×[b]× = b a^T − (a·b) 1.
 template <class Poses>
