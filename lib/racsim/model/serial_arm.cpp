@@ -325,7 +325,7 @@ template <class Poses>
         if (nz[a] && nz[b]) v -= m * (p(a) * p(b));
         if (nz[b]) v -= Rh(a) * p(b);
         if (nz[a]) v -= Rh(b) * p(a);
-        if (a == b && mask != 0) v += k;
+        if (a == b) v += k;
         parent(a, b) += v;
         if (a != b) parent(b, a) += v;
       }
@@ -397,16 +397,12 @@ template <class F>
 // x + (w × p) and x + (p × y) for joint i's offset p: the zero components' terms left out.
 [[gnu::always_inline]] inline Vector3d plus_cross_offset(const JointFramesData& f, int i, const Vector3d& x, const Vector3d& w) {
   return with_offset(f, i, [&](auto K) __attribute__((always_inline)) {
-    constexpr OffsetMask k = decltype(K)::value;
-    if constexpr (k == 0) return x;
-    else return add(x, cross_masked<k>(w, f.p[i]));
+    return add(x, cross_masked<decltype(K)::value>(w, f.p[i]));
   });
 }
 [[gnu::always_inline]] inline Vector3d plus_offset_cross(const JointFramesData& f, int i, const Vector3d& x, const Vector3d& y) {
   return with_offset(f, i, [&](auto K) __attribute__((always_inline)) {
-    constexpr OffsetMask k = decltype(K)::value;
-    if constexpr (k == 0) return x;
-    else return add(x, masked_cross<k>(f.p[i], y));
+    return add(x, masked_cross<decltype(K)::value>(f.p[i], y));
   });
 }
 

@@ -189,15 +189,11 @@ struct KeptRows::Pass::Impl {
     j_index = kNone;
     if (heap.empty()) return;
     const std::uint64_t i = heap.top().first;
-    std::size_t winner = 0;
-    bool any = false;
-    while (!heap.empty() && heap.top().first == i) {  // a run in several pieces: the last piece's line
+    // A run in several pieces: the heap gives its entries by piece, the last piece's line last.
+    while (!heap.empty() && heap.top().first == i) {
       const std::size_t p = heap.top().second;
       heap.pop();
-      if (!any || p > winner) {
-        winner = p, any = true;
-        j_line = pieces[p].line;
-      }
+      j_line = pieces[p].line;
       if (pieces[p].next()) heap.emplace(pieces[p].index, p);
     }
     j_index = static_cast<std::size_t>(i);

@@ -18,15 +18,13 @@ class KeptRows {
  public:
   /// Journal lines a piece holds before it is sorted and written out.
   static constexpr std::size_t kPieceLines = 16384;
-  /// Rows of the old summary read at a time (the summary writer's block).
-  static constexpr std::size_t kSummaryBlock = 4096;
 
   /// Reads both sources once: `summary` (none when the file does not exist) and the journal
   /// `journal` (its lines that do not parse are skipped: an interrupted write). `sweep` is the
   /// sweep being resumed (its head): a summary of another sweep is an InputError. The rows kept
   /// are the completed and diverged ones of runs below its total; a journal row wins over the
   /// summary's, a later journal line over an earlier one (each run once). The summary is read
-  /// `summary_block` rows at a time.
+  /// `summary_block` rows at a time (the summary writer's block, sweep.h).
   KeptRows(const SweepTable& sweep, const std::string& summary, const std::string& journal,
            std::size_t piece_lines = kPieceLines, std::size_t summary_block = kSummaryBlock);
   ~KeptRows();

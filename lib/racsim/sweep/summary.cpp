@@ -790,14 +790,10 @@ struct PointsGroup {
   }
 };
 
-/// Rows a SummaryWriter holds before it writes them.
-constexpr std::size_t kSummaryBlock = 4096;
-
 }  // namespace summary_h5
 
 using summary_h5::PointsGroup;
 using summary_h5::RunsGroup;
-using summary_h5::kSummaryBlock;
 
 std::vector<bool> numeric_values(const RowColumns& rows, std::size_t keys) {
   std::vector<bool> out(keys, true);

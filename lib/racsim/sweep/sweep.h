@@ -163,6 +163,8 @@ class RowSink {
 /// begin() and filled block by block; /points (with seeds, every run present) one point at a
 /// time as its last member comes. Both files are written to temporary names and renamed by
 /// finish(). A failed write (disk full) stops the writing, not the sweep: finish() throws it.
+/// Rows a SummaryWriter holds before it writes them, and a resume reads of the old summary at a time.
+constexpr std::size_t kSummaryBlock = 4096;
 class SummaryWriter final : public RowSink {
  public:
   SummaryWriter(std::string h5_path, std::string csv_path);
